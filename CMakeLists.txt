@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.16)
+project(meshcoarsen VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MCO_WERROR "Treat warnings as errors" OFF)
+option(MCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MCO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev)" OFF)
+set(MCO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with meshes/")
+
+include(GNUInstallDirs)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+set(MCO_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla)
+if(MCO_WERROR)
+  list(APPEND MCO_WARNINGS -Werror)
+endif()
+if(MCO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(MCO_SOURCES
+  src/util.c src/io.c src/io_ply.c src/io_obj.c src/io_off.c src/io_stl.c
+  src/stats.c src/clean.c src/topology.c src/demo.c)
+
+# one set of objects, built position-independent, for both libraries
+add_library(mco_objects OBJECT ${MCO_SOURCES})
+set_target_properties(mco_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET default)
+target_include_directories(mco_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(mco_objects PRIVATE ${MCO_WARNINGS})
+target_link_libraries(mco_objects PUBLIC ZLIB::ZLIB Threads::Threads m)
+
+add_library(meshcoarsen_static STATIC $<TARGET_OBJECTS:mco_objects>)
+set_target_properties(meshcoarsen_static PROPERTIES OUTPUT_NAME meshcoarsen)
+target_include_directories(meshcoarsen_static PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(meshcoarsen_static PUBLIC ZLIB::ZLIB Threads::Threads m)
+
+add_library(meshcoarsen_shared SHARED $<TARGET_OBJECTS:mco_objects>)
+set_target_properties(meshcoarsen_shared PROPERTIES OUTPUT_NAME meshcoarsen
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(meshcoarsen_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(meshcoarsen_shared PUBLIC ZLIB::ZLIB Threads::Threads m)
+
+add_executable(meshcoarsen cli/main.c cli/json.c)
+target_compile_options(meshcoarsen PRIVATE ${MCO_WARNINGS})
+target_link_libraries(meshcoarsen PRIVATE meshcoarsen_static)
+
+enable_testing()
+add_subdirectory(tests)
+if(MCO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(MCO_BENCH)
+  add_subdirectory(bench)
+endif()
+
+install(FILES include/meshcoarsen.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS meshcoarsen_static meshcoarsen_shared meshcoarsen
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+configure_file(meshcoarsen.pc.in meshcoarsen.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsen.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE MCO_FORMAT_FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/*.[ch]
+    ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.[ch]
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.[ch]
+    ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${MCO_FORMAT_FILES})
+endif()

@@ -1,0 +1,253 @@
+/*
+ * meshcoarsen: coarsen a dense, irregular triangle mesh into a uniform mesh
+ * with exactly n vertices by discrete constrained centroidal Voronoi
+ * tessellation (CCVT) of its faces.
+ *
+ * This is the one public header of the library. Everything the library can do
+ * is declared and documented here; the rest of src/ is private.
+ *
+ * Conventions (after meshoptimizer, zstd and cgltf):
+ * - Every public name starts with mco_ (types, functions) or MCO_ (macros).
+ * - Functions that can fail return an mco_result; MCO_OK (0) is success.
+ *   mco_result_string() names a result. Functions that read files also fill
+ *   an optional, caller-owned mco_error with the file, the line or byte
+ *   offset and what was wrong.
+ * - Option structs are valid when zero-initialised; 0 means "the default" for
+ *   every field, and each field documents its range.
+ * - What a function allocates, the matching _free releases; _free(NULL) and
+ *   freeing a zeroed struct are no-ops.
+ * - The library never prints and never exits.
+ * - Indices are 32-bit: a mesh holds fewer than 2^32 - 1 vertices and faces.
+ */
+#ifndef MESHCOARSEN_H
+#define MESHCOARSEN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MCO_VERSION_MAJOR 0
+#define MCO_VERSION_MINOR 1
+#define MCO_VERSION_PATCH 0
+#define MCO_VERSION_STRING "0.1.0"
+
+/* Version of the library actually linked, as "MAJOR.MINOR.PATCH". */
+const char *mco_version(void);
+
+/* ------------------------------------------------------------------------ */
+/* Results and errors                                                        */
+/* ------------------------------------------------------------------------ */
+
+typedef enum mco_result {
+  MCO_OK = 0,
+  MCO_ERROR_INVALID_ARGUMENT,  /* a caller's argument or option is out of range */
+  MCO_ERROR_UNKNOWN_FORMAT,    /* the file name's extension names no supported format */
+  MCO_ERROR_OPEN,              /* the file cannot be opened (missing, a directory, no permission) */
+  MCO_ERROR_READ,              /* an I/O error while reading */
+  MCO_ERROR_PARSE,             /* the content is malformed, truncated or inconsistent */
+  MCO_ERROR_OUT_OF_MEMORY,     /* an allocation failed */
+  MCO_ERROR_WRITE,             /* the output could not be written or renamed into place */
+  MCO_ERROR_EMPTY,             /* no face is left (after reading or clean-up) */
+  MCO_ERROR_TOO_LARGE,         /* more than 2^32 - 2 vertices or faces */
+  MCO_RESULT_COUNT
+} mco_result;
+
+/* A short, constant, lowercase description of a result ("parse error", ...). */
+const char *mco_result_string(mco_result result);
+
+/* Details of a failure, filled by the functions that take one (optional). */
+typedef struct mco_error {
+  mco_result code;
+  char file[512];     /* the file involved, or "" */
+  int64_t line;       /* 1-based line for text formats, 0 when not known */
+  int64_t offset;     /* byte offset (in the decompressed stream for .gz), -1 when not known */
+  char message[512];  /* what was wrong, in plain words */
+} mco_error;
+
+/* Formats `error` as "file:line: message", "file: byte N: message" or
+   "file: message" into buf (always NUL-terminated when size > 0).
+   Returns the length the full text would have, as snprintf does. */
+int mco_error_format(const mco_error *error, char *buf, size_t size);
+
+/* ------------------------------------------------------------------------ */
+/* Meshes                                                                    */
+/* ------------------------------------------------------------------------ */
+
+/* An indexed triangle mesh. The mesh owns both arrays (free with
+   mco_mesh_free). Positions are kept in double precision whatever the file
+   had; writers store float when every coordinate is exactly a float. */
+typedef struct mco_mesh {
+  uint32_t vertex_count;
+  uint32_t face_count;
+  double *positions; /* 3 * vertex_count: x, y, z of each vertex */
+  uint32_t *indices; /* 3 * face_count: the vertices of each triangle, counter-clockwise */
+} mco_mesh;
+
+/* Allocates a mesh of the given size with uninitialised arrays. */
+mco_result mco_mesh_alloc(mco_mesh *mesh, uint32_t vertex_count, uint32_t face_count);
+
+/* Releases the arrays of `mesh` and zeroes it. */
+void mco_mesh_free(mco_mesh *mesh);
+
+/* ------------------------------------------------------------------------ */
+/* Files                                                                     */
+/* ------------------------------------------------------------------------ */
+
+typedef enum mco_format {
+  MCO_FORMAT_UNKNOWN = 0,
+  MCO_FORMAT_PLY,
+  MCO_FORMAT_OBJ,
+  MCO_FORMAT_OFF,
+  MCO_FORMAT_STL
+} mco_format;
+
+/* The format named by a path's extension, case-insensitively, after removing
+   a trailing ".gz" (and then *gzipped is set to 1, when gzipped is not NULL). */
+mco_format mco_format_from_path(const char *path, int *gzipped);
+
+/* Lowercase name of a format ("ply", "obj", "off", "stl", "unknown"). */
+const char *mco_format_name(mco_format format);
+
+/* Reads a triangle mesh from `path`: PLY (ascii, binary little and big
+   endian, faces or triangle strips), OBJ, OFF, STL (ascii or binary, told by
+   content and size); any of them may be gzip-compressed (".gz"). Polygons are
+   triangulated as fans. Every value read is validated: indices in range,
+   finite coordinates, counts that agree with the data. On failure `mesh` is
+   left zeroed and `error` (optional) says where and what. */
+mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error);
+
+/* Reads a mesh of a known format from memory. `gzipped` non-zero means the
+   bytes are a gzip stream. `name` is used in error messages (may be NULL). */
+mco_result mco_read_memory(const void *data, size_t size, mco_format format, int gzipped,
+                           const char *name, mco_mesh *mesh, mco_error *error);
+
+typedef struct mco_write_options {
+  mco_format format; /* 0: from the path's extension */
+  int ascii;         /* PLY only: 0 binary little-endian (default), 1 ascii */
+  int gzip;          /* 0: from the path (".gz" compresses), 1: compress, -1: never */
+} mco_write_options;
+
+/* Writes `mesh` to `path`: PLY, OBJ, OFF or binary STL. The data goes to a
+   temporary file in the same folder, renamed onto `path` only when complete,
+   so a failure never leaves a partial file nor damages an existing one.
+   Text formats write each coordinate with the fewest digits that read back
+   to exactly the same value. `options` may be NULL. */
+mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
+                     mco_error *error);
+
+/* ------------------------------------------------------------------------ */
+/* Statistics of a mesh as it is                                             */
+/* ------------------------------------------------------------------------ */
+
+/* Counts on a mesh as it is, with the definitions of the project's mesh
+   manifest: edges are undirected vertex pairs (a, b), a != b, taken from the
+   consecutive corners of every face (degenerate and duplicate faces
+   included); an edge used once is a boundary edge, three or more times a
+   non-manifold edge. */
+typedef struct mco_mesh_stats {
+  uint32_t vertices;             /* vertices stored */
+  uint32_t faces;                /* faces stored */
+  uint32_t referenced_vertices;  /* vertices used by at least one face */
+  uint32_t components;           /* groups of faces joined through shared vertices */
+  uint32_t edge_components;      /* groups of faces joined through manifold edges */
+  uint64_t edges;                /* distinct undirected edges */
+  uint64_t boundary_edges;       /* edges used once */
+  uint32_t boundary_loops;       /* connected pieces of the graph of boundary edges */
+  uint64_t nonmanifold_edges;    /* edges used three or more times */
+  uint32_t nonmanifold_vertices; /* vertices whose faces form more than one fan */
+  uint32_t duplicate_positions;  /* vertices whose position equals an earlier vertex's */
+  uint32_t degenerate_faces;     /* faces with a repeated index */
+  uint32_t duplicate_faces;      /* faces with the same index set as an earlier face */
+  uint32_t zero_area_faces;      /* faces with three distinct indices and zero area */
+  int64_t euler_characteristic;  /* referenced_vertices - edges + faces */
+  double bbox_min[3], bbox_max[3]; /* of the referenced vertices (zeros when none) */
+  double area;                   /* total area of the faces */
+} mco_mesh_stats;
+
+/* Computes the statistics of `mesh` as it is. */
+mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *stats);
+
+/* ------------------------------------------------------------------------ */
+/* Clean-up                                                                  */
+/* ------------------------------------------------------------------------ */
+
+typedef struct mco_clean_options {
+  /* Also weld vertices closer than this fraction of the bounding-box
+     diagonal. 0 (default): weld bit-identical positions only (-0 equals +0).
+     Range [0, 0.1]. */
+  double weld_tolerance;
+} mco_clean_options;
+
+/* What clean-up did; every count refers to the input mesh. */
+typedef struct mco_clean_report {
+  uint32_t welded_vertices;        /* referenced vertices merged into another one */
+  uint32_t unreferenced_vertices;  /* vertices used by no face, dropped */
+  uint32_t degenerate_faces;       /* faces with a repeated index after welding, dropped */
+  uint32_t duplicate_faces;        /* repeats of a face (either orientation), dropped */
+  uint32_t zero_area_faces;        /* zero-area faces with distinct indices, kept */
+  uint64_t nonmanifold_edges;      /* edges of three or more faces, cut */
+  uint32_t nonmanifold_vertices;   /* vertices with more than one fan, split */
+  uint32_t vertex_copies;          /* vertices added by those splits */
+  uint32_t flipped_faces;          /* faces reversed to orient their component */
+  uint64_t orientation_cuts;       /* edges cut because no consistent orientation exists */
+} mco_clean_report;
+
+/* Makes a mesh the algorithms can trust: welds positions, drops faces with a
+   repeated index and duplicate faces (keeping the first), keeps zero-area
+   faces, drops unreferenced vertices, orients every edge-connected component
+   consistently (breadth-first from its first face) and splits every vertex
+   whose faces form several fans into one vertex per fan. In the result every
+   edge has one or two faces, every vertex one fan; vertices keep the input's
+   order. `options` and `report` may be NULL. MCO_ERROR_EMPTY when no face is
+   left. */
+mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
+                     mco_clean_report *report);
+
+/* ------------------------------------------------------------------------ */
+/* Components                                                                */
+/* ------------------------------------------------------------------------ */
+
+/* One edge-connected component of a mesh (faces joined through edges that
+   two faces use in opposite directions). */
+typedef struct mco_component {
+  uint32_t faces;
+  uint32_t vertices;
+  uint64_t edges;
+  uint64_t boundary_edges;
+  uint32_t boundary_loops;
+  int64_t euler_characteristic; /* vertices - edges + faces */
+  int32_t genus;                /* (2 - boundary_loops - euler) / 2 */
+  double area;
+} mco_component;
+
+/* Splits a cleaned mesh (see mco_clean) into its edge-connected components,
+   ordered by their lowest face index. *components is allocated (release with
+   mco_free) and *count set. */
+mco_result mco_mesh_components(const mco_mesh *mesh, mco_component **components, uint32_t *count);
+
+/* Releases memory the library returned through a plain pointer. */
+void mco_free(void *pointer);
+
+/* ------------------------------------------------------------------------ */
+/* Built-in test surface                                                     */
+/* ------------------------------------------------------------------------ */
+
+typedef struct mco_demo_options {
+  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [8, 2000] */
+  uint64_t seed;       /* jitter of the sampling grid; any value */
+} mco_demo_options;
+
+/* Makes the built-in default mesh: a closed genus-2 surface with bumps,
+   triangulated like a scan (marching tetrahedra over a jittered grid whose
+   spacing varies sevenfold), so its triangles vary strongly in size and
+   shape. About 2.4 * resolution^2 faces. `options` may be NULL. */
+mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MESHCOARSEN_H */

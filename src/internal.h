@@ -1,0 +1,202 @@
+/*
+ * Private declarations shared by the library's modules: error helpers,
+ * checked allocation, byte-buffer reading, number parsing, the readers and
+ * writers of each format, and the topology of a cleaned mesh that the
+ * clustering stages walk (flat arrays, 32-bit indices).
+ */
+#ifndef MCO_INTERNAL_H
+#define MCO_INTERNAL_H
+
+#include "meshcoarsen.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+#define MCO_NONE 0xffffffffu
+#define MCO_MAX_ELEMENTS 0xfffffffeu
+
+#if defined(__GNUC__)
+#define MCO_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define MCO_PRINTF(a, b)
+#endif
+
+/* ---- errors ---- */
+
+/* Fills `error` (if not NULL) and returns `code`. line 0 / offset -1: unknown. */
+mco_result mco_fail(mco_error *error, mco_result code, const char *file, int64_t line,
+                    int64_t offset, const char *format, ...) MCO_PRINTF(6, 7);
+void mco_error_clear(mco_error *error, const char *file);
+
+/* ---- allocation: every size is overflow-checked ---- */
+
+void *mco_alloc_array(size_t count, size_t size);              /* NULL on overflow or failure */
+void *mco_realloc_array(void *p, size_t count, size_t size);   /* NULL on failure, p kept */
+
+/* A growable array of 32-bit values or doubles that grows as data arrives,
+   never from a count read in a file. */
+typedef struct mco_vec_u32 {
+  uint32_t *data;
+  size_t size, capacity;
+} mco_vec_u32;
+typedef struct mco_vec_f64 {
+  double *data;
+  size_t size, capacity;
+} mco_vec_f64;
+int mco_vec_u32_reserve(mco_vec_u32 *v, size_t capacity); /* 0 on failure */
+int mco_vec_f64_reserve(mco_vec_f64 *v, size_t capacity);
+int mco_vec_u32_grow(mco_vec_u32 *v, size_t extra);       /* room for `extra` more */
+int mco_vec_f64_grow(mco_vec_f64 *v, size_t extra);
+
+/* ---- text scanning ---- */
+
+/* Parses a decimal number (optional sign, digits, '.', exponent; also "inf"
+   and "nan", which the callers reject) starting exactly at p, correctly
+   rounded to double (as_float 0) or to float (as_float 1). Returns the
+   position after it, or NULL when p does not start a number that ends at a
+   delimiter (space, tab, CR, LF, '/', '#' or end). */
+const char *mco_parse_real(const char *p, const char *end, int as_float, double *out);
+/* Parses an optional sign and decimal digits into a 64-bit integer (saturating
+   beyond +-2^62). Returns the position after it or NULL. */
+const char *mco_parse_integer(const char *p, const char *end, int64_t *out);
+
+/* A cursor over a text buffer that counts lines. */
+typedef struct mco_text {
+  const char *begin, *p, *end;
+  int64_t line;
+  const char *name;
+  mco_error *error;
+} mco_text;
+void mco_text_init(mco_text *t, const void *data, size_t size, const char *name, mco_error *error);
+void mco_text_skip_blanks(mco_text *t);        /* spaces, tabs, CR on the current line */
+void mco_text_next_line(mco_text *t);          /* past the next LF */
+int mco_text_at_line_end(const mco_text *t);   /* LF, end, or '#' comment */
+int64_t mco_text_offset(const mco_text *t);
+/* Error at the cursor: "file:line: message". */
+mco_result mco_text_fail(mco_text *t, const char *format, ...) MCO_PRINTF(2, 3);
+/* Reads a finite real on the current line after blanks; on failure reports
+   "expected WHAT". */
+mco_result mco_text_real(mco_text *t, int as_float, double *out, const char *what);
+mco_result mco_text_integer(mco_text *t, int64_t *out, const char *what);
+
+/* Text of a double with the fewest significant digits that read back to
+   exactly the same value (as a float when as_float). Returns the length. */
+int mco_format_real(char *buf, double value, int as_float);
+
+/* ---- mesh building helpers for readers ---- */
+
+typedef struct mco_builder {
+  mco_vec_f64 positions;
+  mco_vec_u32 indices;
+  mco_vec_u32 polygon; /* scratch for one polygon */
+} mco_builder;
+void mco_builder_free(mco_builder *b);
+/* Appends the fan triangulation of b->polygon (n >= 3). 0 on out of memory. */
+int mco_builder_emit_polygon(mco_builder *b);
+/* Moves the arrays into `mesh` (after checking every index < vertex count). */
+mco_result mco_builder_finish(mco_builder *b, mco_mesh *mesh, const char *name, mco_error *error);
+
+/* ---- formats: read from a complete, decompressed buffer ---- */
+
+mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
+                        mco_error *error);
+mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
+                        mco_error *error);
+mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
+                        mco_error *error);
+mco_result mco_read_stl(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
+                        mco_error *error);
+
+/* An output stream: buffered, optionally gzip-compressing, reporting the
+   first failure. */
+typedef struct mco_out mco_out;
+void mco_out_write(mco_out *out, const void *data, size_t size);
+void mco_out_printf(mco_out *out, const char *format, ...) MCO_PRINTF(2, 3);
+void mco_out_real(mco_out *out, double value, int as_float); /* mco_format_real's text */
+
+mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii);
+mco_result mco_write_obj(mco_out *out, const mco_mesh *mesh);
+mco_result mco_write_off(mco_out *out, const mco_mesh *mesh);
+mco_result mco_write_stl(mco_out *out, const mco_mesh *mesh);
+
+/* 1 when every coordinate is exactly representable as a float. */
+int mco_positions_are_float(const mco_mesh *mesh);
+
+/* ---- geometry ---- */
+
+double mco_triangle_area(const double *a, const double *b, const double *c);
+
+/* ---- vertex -> corner incidence (counting sort), used by stats, clean-up
+   and topology. Corner c = 3 * face + k. ---- */
+
+typedef struct mco_incidence {
+  uint32_t *offsets; /* vertex_count + 1 */
+  uint32_t *corners; /* 3 * face_count, grouped by vertex, in face order */
+} mco_incidence;
+mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc);
+void mco_incidence_free(mco_incidence *inc);
+
+/* ---- union-find over 32-bit ids ---- */
+uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
+void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */
+
+/* ---- topology of a cleaned mesh ---- */
+
+/* Face adjacency across edges used by exactly two faces in opposite
+   directions: opposite[3 * f + k] is the corner (3 * g + j) of the face g
+   across the edge from corner k to corner k + 1 of f, where that edge runs
+   from corner j + 1 to corner j of g; MCO_NONE on a boundary or cut edge. */
+typedef struct mco_topology {
+  uint32_t vertex_count, face_count;
+  uint32_t *opposite;        /* 3 * face_count */
+  uint32_t *face_component;  /* face_count: component id, ordered by lowest face */
+  uint32_t component_count;
+  /* vertex fans in cyclic order: the faces around vertex v are
+     fan_faces[fan_offsets[v] .. fan_offsets[v + 1]), counter-clockwise, and
+     an open fan (boundary vertex) starts at the face whose edge leaving v is
+     a boundary. */
+  uint32_t *fan_offsets;     /* vertex_count + 1 */
+  uint32_t *fan_faces;       /* 3 * face_count */
+  uint8_t *vertex_flags;     /* MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN */
+} mco_topology;
+
+#define MCO_VERTEX_BOUNDARY 1u
+#define MCO_VERTEX_MULTI_FAN 2u
+
+/* One use of an undirected edge, met at its lower vertex. */
+typedef struct mco_edge_use {
+  uint32_t other;    /* the edge's higher vertex */
+  uint32_t halfedge; /* 3 * face + k: the edge from corner k to corner k + 1 */
+} mco_edge_use;
+
+/* Lists the uses of the edges (v, w), w > v, sorted by w then half-edge.
+   `scratch` grows as needed; returns the count, or SIZE_MAX on no memory. */
+size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t v,
+                        mco_edge_use **scratch, size_t *capacity);
+
+/* Pairs the two half-edges of every edge used by exactly two faces (in
+   either direction); MCO_NONE elsewhere. Counts edges of 3+ uses. */
+mco_result mco_opposite_build_counted(const mco_mesh *mesh, const mco_incidence *inc,
+                                      uint32_t *opposite, uint64_t *nonmanifold_edges);
+mco_result mco_opposite_build(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite);
+/* Removes the pairings whose two half-edges run the same way. */
+void mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite);
+/* Labels faces by edge-connected component (through `opposite`), numbered in
+   order of their lowest face. */
+mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, uint32_t *component,
+                               uint32_t *count);
+mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *topology);
+void mco_topology_free(mco_topology *topology);
+
+#endif /* MCO_INTERNAL_H */
+
+/* ---- welding ---- */
+
+/* rep[v] = the first vertex (in index order) with exactly v's position
+   (-0 equal to +0), among the vertices with mask[v] != 0 (all when mask is
+   NULL); rep[v] = v for the first one and MCO_NONE outside the mask. */
+mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep);
+/* The same with a tolerance: each vertex joins the first earlier
+   representative within `distance` of it, or becomes one. */
+mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,
+                              double distance, uint32_t *rep);

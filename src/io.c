@@ -1,0 +1,391 @@
+/*
+ * File access for every format: tells the format from the extension, loads
+ * a file (inflating gzip with zlib, growing the buffer as decoded data
+ * arrives), hands the bytes to the format's reader, and writes through a
+ * buffered stream into a temporary file that is renamed into place only when
+ * everything was written and flushed.
+ */
+#define _GNU_SOURCE
+#include "internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <locale.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+static int ends_with_ci(const char *s, size_t len, const char *suffix) {
+  size_t n = strlen(suffix);
+  if (len < n) return 0;
+  for (size_t i = 0; i < n; ++i) {
+    char c = s[len - n + i];
+    if (c >= 'A' && c <= 'Z') c = (char)(c + 32);
+    if (c != suffix[i]) return 0;
+  }
+  return 1;
+}
+
+mco_format mco_format_from_path(const char *path, int *gzipped) {
+  if (gzipped) *gzipped = 0;
+  if (!path) return MCO_FORMAT_UNKNOWN;
+  size_t len = strlen(path);
+  if (ends_with_ci(path, len, ".gz")) {
+    len -= 3;
+    if (gzipped) *gzipped = 1;
+  }
+  if (ends_with_ci(path, len, ".ply")) return MCO_FORMAT_PLY;
+  if (ends_with_ci(path, len, ".obj")) return MCO_FORMAT_OBJ;
+  if (ends_with_ci(path, len, ".off")) return MCO_FORMAT_OFF;
+  if (ends_with_ci(path, len, ".stl")) return MCO_FORMAT_STL;
+  return MCO_FORMAT_UNKNOWN;
+}
+
+const char *mco_format_name(mco_format format) {
+  switch (format) {
+    case MCO_FORMAT_PLY: return "ply";
+    case MCO_FORMAT_OBJ: return "obj";
+    case MCO_FORMAT_OFF: return "off";
+    case MCO_FORMAT_STL: return "stl";
+    default: return "unknown";
+  }
+}
+
+/* ---- reading ---- */
+
+static mco_result inflate_all(const uint8_t *data, size_t size, const char *name, uint8_t **out,
+                              size_t *out_size, mco_error *error) {
+  z_stream z;
+  memset(&z, 0, sizeof z);
+  if (inflateInit2(&z, 15 + 16) != Z_OK)
+    return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, -1, "cannot start zlib");
+  size_t capacity = size < ((size_t)1 << 26) ? size * 4 + 4096 : size * 2, used = 0;
+  uint8_t *buf = (uint8_t *)mco_alloc_array(capacity, 1);
+  if (!buf) {
+    inflateEnd(&z);
+    return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, -1, "out of memory");
+  }
+  size_t consumed = 0;
+  int status = Z_OK;
+  for (;;) {
+    if (used == capacity) {
+      size_t grown = capacity + capacity / 2;
+      uint8_t *next = grown > capacity ? (uint8_t *)mco_realloc_array(buf, grown, 1) : NULL;
+      if (!next) {
+        free(buf);
+        inflateEnd(&z);
+        return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, -1,
+                        "out of memory after inflating %zu bytes", used);
+      }
+      buf = next;
+      capacity = grown;
+    }
+    size_t in_chunk = size - consumed > (1u << 30) ? (1u << 30) : size - consumed;
+    size_t out_chunk = capacity - used > (1u << 30) ? (1u << 30) : capacity - used;
+    z.next_in = (Bytef *)(data + consumed);
+    z.avail_in = (uInt)in_chunk;
+    z.next_out = buf + used;
+    z.avail_out = (uInt)out_chunk;
+    status = inflate(&z, Z_NO_FLUSH);
+    consumed += in_chunk - z.avail_in;
+    used += out_chunk - z.avail_out;
+    if (status == Z_STREAM_END) {
+      /* concatenated gzip members continue; trailing zero padding ends it */
+      size_t rest = consumed;
+      while (rest < size && data[rest] == 0) ++rest;
+      if (rest >= size) break;
+      if (size - rest >= 2 && data[rest] == 0x1f && data[rest + 1] == 0x8b) {
+        consumed = rest;
+        inflateReset(&z);
+        continue;
+      }
+      break; /* trailing garbage after the stream is ignored, as gzip does */
+    }
+    if (status == Z_BUF_ERROR && consumed == size) {
+      free(buf);
+      inflateEnd(&z);
+      return mco_fail(error, MCO_ERROR_PARSE, name, 0, (int64_t)consumed,
+                      "gzip stream is truncated (%zu bytes decoded)", used);
+    }
+    if (status != Z_OK && status != Z_BUF_ERROR) {
+      const char *why = z.msg ? z.msg : "corrupt data";
+      mco_fail(error, status == Z_MEM_ERROR ? MCO_ERROR_OUT_OF_MEMORY : MCO_ERROR_PARSE, name, 0,
+               (int64_t)consumed, "gzip stream is invalid: %s", why);
+      free(buf);
+      inflateEnd(&z);
+      return status == Z_MEM_ERROR ? MCO_ERROR_OUT_OF_MEMORY : MCO_ERROR_PARSE;
+    }
+  }
+  inflateEnd(&z);
+  *out = buf;
+  *out_size = used;
+  return MCO_OK;
+}
+
+static mco_result dispatch(const uint8_t *data, size_t size, mco_format format, const char *name,
+                           mco_mesh *mesh, mco_error *error) {
+  switch (format) {
+    case MCO_FORMAT_PLY: return mco_read_ply(data, size, name, mesh, error);
+    case MCO_FORMAT_OBJ: return mco_read_obj(data, size, name, mesh, error);
+    case MCO_FORMAT_OFF: return mco_read_off(data, size, name, mesh, error);
+    case MCO_FORMAT_STL: return mco_read_stl(data, size, name, mesh, error);
+    default:
+      return mco_fail(error, MCO_ERROR_UNKNOWN_FORMAT, name, 0, -1,
+                      "unknown format (expected .ply, .obj, .off or .stl, optionally .gz)");
+  }
+}
+
+mco_result mco_read_memory(const void *data, size_t size, mco_format format, int gzipped,
+                           const char *name, mco_mesh *mesh, mco_error *error) {
+  if (!name) name = "<memory>";
+  mco_error_clear(error, name);
+  if (!mesh || (!data && size)) return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, name, 0, -1, "no data");
+  memset(mesh, 0, sizeof *mesh);
+  if (format == MCO_FORMAT_UNKNOWN) return dispatch(NULL, 0, format, name, mesh, error);
+  if (!gzipped) return dispatch((const uint8_t *)data, size, format, name, mesh, error);
+  if (size < 2 || ((const uint8_t *)data)[0] != 0x1f || ((const uint8_t *)data)[1] != 0x8b)
+    return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "not a gzip file (no gzip signature)");
+  uint8_t *plain = NULL;
+  size_t plain_size = 0;
+  mco_result r = inflate_all((const uint8_t *)data, size, name, &plain, &plain_size, error);
+  if (r != MCO_OK) return r;
+  r = dispatch(plain, plain_size, format, name, mesh, error);
+  free(plain);
+  return r;
+}
+
+mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
+  mco_error_clear(error, path);
+  if (!path || !mesh) return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path");
+  memset(mesh, 0, sizeof *mesh);
+  int gzipped = 0;
+  mco_format format = mco_format_from_path(path, &gzipped);
+  if (format == MCO_FORMAT_UNKNOWN) return dispatch(NULL, 0, format, path, mesh, error);
+  int fd = open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s", strerror(errno));
+  struct stat st;
+  if (fstat(fd, &st) != 0) {
+    int e = errno;
+    close(fd);
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot stat: %s", strerror(e));
+  }
+  if (S_ISDIR(st.st_mode)) {
+    close(fd);
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "is a directory, not a file");
+  }
+  size_t capacity = S_ISREG(st.st_mode) && st.st_size > 0 ? (size_t)st.st_size : 65536, size = 0;
+  uint8_t *data = (uint8_t *)mco_alloc_array(capacity, 1);
+  if (!data) {
+    close(fd);
+    return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory for %zu bytes", capacity);
+  }
+  for (;;) {
+    if (size == capacity) {
+      if (S_ISREG(st.st_mode) && size == (size_t)st.st_size) {
+        /* a regular file read completely: check for growth without reallocating first */
+        uint8_t probe;
+        ssize_t extra = read(fd, &probe, 1);
+        if (extra == 0) break;
+        if (extra < 0) {
+          if (errno == EINTR) continue;
+          break;
+        }
+        uint8_t *grown = (uint8_t *)mco_realloc_array(data, capacity, 2);
+        if (!grown) { free(data); close(fd); return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory"); }
+        data = grown;
+        capacity *= 2;
+        data[size++] = probe;
+        continue;
+      }
+      size_t grown_capacity = capacity * 2;
+      uint8_t *grown = grown_capacity > capacity ? (uint8_t *)mco_realloc_array(data, grown_capacity, 1) : NULL;
+      if (!grown) { free(data); close(fd); return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory"); }
+      data = grown;
+      capacity = grown_capacity;
+    }
+    size_t want = capacity - size > (1u << 30) ? (1u << 30) : capacity - size;
+    ssize_t got = read(fd, data + size, want);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      int e = errno;
+      free(data);
+      close(fd);
+      return mco_fail(error, MCO_ERROR_READ, path, 0, (int64_t)size, "read failed: %s", strerror(e));
+    }
+    if (got == 0) break;
+    size += (size_t)got;
+  }
+  close(fd);
+  mco_result r = mco_read_memory(data, size, format, gzipped, path, mesh, error);
+  free(data);
+  return r;
+}
+
+/* ---- writing ---- */
+
+struct mco_out {
+  int fd;
+  gzFile gz;
+  uint8_t *buf;
+  size_t used, capacity;
+  int failed;
+  int saved_errno;
+};
+
+static void out_flush(mco_out *out) {
+  if (out->failed || out->used == 0) {
+    out->used = 0;
+    return;
+  }
+  if (out->gz) {
+    size_t done = 0;
+    while (done < out->used) {
+      unsigned chunk = out->used - done > (1u << 30) ? (1u << 30) : (unsigned)(out->used - done);
+      int n = gzwrite(out->gz, out->buf + done, chunk);
+      if (n <= 0) {
+        out->failed = 1;
+        out->saved_errno = errno ? errno : EIO;
+        break;
+      }
+      done += (size_t)n;
+    }
+  } else {
+    size_t done = 0;
+    while (done < out->used) {
+      ssize_t n = write(out->fd, out->buf + done, out->used - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        out->failed = 1;
+        out->saved_errno = n < 0 ? errno : EIO;
+        break;
+      }
+      done += (size_t)n;
+    }
+  }
+  out->used = 0;
+}
+
+void mco_out_write(mco_out *out, const void *data, size_t size) {
+  const uint8_t *p = (const uint8_t *)data;
+  while (size && !out->failed) {
+    size_t room = out->capacity - out->used;
+    size_t n = size < room ? size : room;
+    memcpy(out->buf + out->used, p, n);
+    out->used += n;
+    p += n;
+    size -= n;
+    if (out->used == out->capacity) out_flush(out);
+  }
+}
+
+void mco_out_printf(mco_out *out, const char *format, ...) {
+  char line[1024];
+  va_list args;
+  va_start(args, format);
+  int n = vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  if (n < 0) {
+    out->failed = 1;
+    return;
+  }
+  mco_out_write(out, line, (size_t)n < sizeof line ? (size_t)n : sizeof line - 1);
+}
+
+void mco_out_real(mco_out *out, double value, int as_float) {
+  char buf[40];
+  int n = mco_format_real(buf, value, as_float);
+  mco_out_write(out, buf, (size_t)n);
+}
+
+mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
+                     mco_error *error) {
+  mco_error_clear(error, path);
+  mco_write_options opts;
+  memset(&opts, 0, sizeof opts);
+  if (options) opts = *options;
+  if (!path || !mesh || (mesh->vertex_count && !mesh->positions) ||
+      (mesh->face_count && !mesh->indices))
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path or no mesh");
+  int gzipped = 0;
+  mco_format from_path = mco_format_from_path(path, &gzipped);
+  mco_format format = opts.format ? opts.format : from_path;
+  if (format == MCO_FORMAT_UNKNOWN || format > MCO_FORMAT_STL)
+    return mco_fail(error, MCO_ERROR_UNKNOWN_FORMAT, path, 0, -1,
+                    "unknown output format (expected .ply, .obj, .off or .stl, optionally .gz)");
+  if (opts.gzip) gzipped = opts.gzip > 0;
+  for (size_t i = 0; i < (size_t)mesh->face_count * 3; ++i)
+    if (mesh->indices[i] >= mesh->vertex_count)
+      return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                      "face %zu uses vertex %u of %u", i / 3, mesh->indices[i], mesh->vertex_count);
+
+  size_t len = strlen(path);
+  char *temp = (char *)malloc(len + 16);
+  if (!temp) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
+  snprintf(temp, len + 16, "%s.tmp-XXXXXX", path);
+  int fd = mkostemp(temp, O_CLOEXEC);
+  if (fd < 0) {
+    int e = errno;
+    free(temp);
+    return mco_fail(error, MCO_ERROR_WRITE, path, 0, -1, "cannot create a temporary file beside it: %s",
+                    strerror(e));
+  }
+  mode_t mask = umask(0);
+  umask(mask);
+  (void)fchmod(fd, 0666 & ~mask);
+
+  mco_out out;
+  memset(&out, 0, sizeof out);
+  out.fd = fd;
+  out.capacity = (size_t)1 << 20;
+  out.buf = (uint8_t *)malloc(out.capacity);
+  mco_result r = MCO_OK;
+  if (!out.buf) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && gzipped) {
+    int dup_fd = dup(fd);
+    out.gz = dup_fd >= 0 ? gzdopen(dup_fd, "wb6") : NULL;
+    if (!out.gz) {
+      if (dup_fd >= 0) close(dup_fd);
+      r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
+  if (r == MCO_OK) {
+    switch (format) {
+      case MCO_FORMAT_PLY: r = mco_write_ply(&out, mesh, opts.ascii); break;
+      case MCO_FORMAT_OBJ: r = mco_write_obj(&out, mesh); break;
+      case MCO_FORMAT_OFF: r = mco_write_off(&out, mesh); break;
+      default: r = mco_write_stl(&out, mesh); break;
+    }
+    out_flush(&out);
+    if (out.gz && gzclose(out.gz) != Z_OK && !out.failed) {
+      out.failed = 1;
+      out.saved_errno = EIO;
+    }
+    out.gz = NULL;
+    if (r == MCO_OK && out.failed) r = MCO_ERROR_WRITE;
+  }
+  if (r == MCO_OK && fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
+    out.saved_errno = errno;
+    r = MCO_ERROR_WRITE;
+  }
+  if (close(fd) != 0 && r == MCO_OK) {
+    out.saved_errno = errno;
+    r = MCO_ERROR_WRITE;
+  }
+  if (r == MCO_OK && rename(temp, path) != 0) {
+    out.saved_errno = errno;
+    r = MCO_ERROR_WRITE;
+  }
+  if (r != MCO_OK) {
+    unlink(temp);
+    if (r == MCO_ERROR_WRITE)
+      mco_fail(error, r, path, 0, -1, "cannot write: %s",
+               strerror(out.saved_errno ? out.saved_errno : EIO));
+    else
+      mco_fail(error, r, path, 0, -1, "%s", mco_result_string(r));
+  }
+  free(out.buf);
+  free(temp);
+  return r;
+}

@@ -1,0 +1,487 @@
+/*
+ * Shared helpers: result strings and error records, overflow-checked
+ * allocation, growable arrays, a text cursor that counts lines, correctly
+ * rounded number parsing (Clinger's fast path, else strtod_l in the C locale)
+ * and shortest round-trip number formatting, the polygon builder the readers
+ * share, union-find, and the vertex -> corner incidence built by counting sort.
+ */
+#define _GNU_SOURCE
+#include "internal.h"
+
+#include <locale.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+
+const char *mco_version(void) { return MCO_VERSION_STRING; }
+
+const char *mco_result_string(mco_result result) {
+  static const char *const names[MCO_RESULT_COUNT] = {
+      "success",       "invalid argument", "unknown format", "cannot open file",
+      "read error",    "invalid data",     "out of memory",  "write error",
+      "empty mesh",    "mesh too large"};
+  if ((unsigned)result >= MCO_RESULT_COUNT) return "unknown result";
+  return names[result];
+}
+
+void mco_error_clear(mco_error *error, const char *file) {
+  if (!error) return;
+  memset(error, 0, sizeof *error);
+  error->offset = -1;
+  if (file) snprintf(error->file, sizeof error->file, "%s", file);
+}
+
+mco_result mco_fail(mco_error *error, mco_result code, const char *file, int64_t line,
+                    int64_t offset, const char *format, ...) {
+  if (!error) return code;
+  error->code = code;
+  if (file) snprintf(error->file, sizeof error->file, "%s", file);
+  error->line = line;
+  error->offset = offset;
+  va_list args;
+  va_start(args, format);
+  vsnprintf(error->message, sizeof error->message, format, args);
+  va_end(args);
+  return code;
+}
+
+int mco_error_format(const mco_error *error, char *buf, size_t size) {
+  if (!error) return snprintf(buf, size, "unknown error");
+  const char *file = error->file[0] ? error->file : "<input>";
+  const char *message = error->message[0] ? error->message : mco_result_string(error->code);
+  if (error->line > 0)
+    return snprintf(buf, size, "%s:%lld: %s", file, (long long)error->line, message);
+  if (error->offset >= 0)
+    return snprintf(buf, size, "%s: byte %lld: %s", file, (long long)error->offset, message);
+  return snprintf(buf, size, "%s: %s", file, message);
+}
+
+/* ---- allocation ---- */
+
+/* Large arrays ask for transparent huge pages: on virtual machines the first
+   touch of each 4 KiB page costs microseconds, and the pipeline's arrays are
+   touched once, in order. Only a hint: nothing depends on it. */
+static void advise_huge(void *p, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  const size_t huge = (size_t)2 << 20;
+  if (!p || bytes < 2 * huge) return;
+  uintptr_t begin = ((uintptr_t)p + huge - 1) & ~(uintptr_t)(huge - 1);
+  uintptr_t end = ((uintptr_t)p + bytes) & ~(uintptr_t)(huge - 1);
+  if (end > begin) (void)madvise((void *)begin, end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+void *mco_alloc_array(size_t count, size_t size) {
+  if (size && count > SIZE_MAX / size) return NULL;
+  size_t bytes = count * size;
+  void *p = malloc(bytes ? bytes : 1);
+  advise_huge(p, bytes);
+  return p;
+}
+
+void *mco_realloc_array(void *p, size_t count, size_t size) {
+  if (size && count > SIZE_MAX / size) return NULL;
+  size_t bytes = count * size;
+  void *q = realloc(p, bytes ? bytes : 1);
+  advise_huge(q, bytes);
+  return q;
+}
+
+void mco_free(void *pointer) { free(pointer); }
+
+#define MCO_VEC_IMPL(NAME, TYPE)                                                     \
+  int NAME##_reserve(NAME *v, size_t capacity) {                                     \
+    if (capacity <= v->capacity) return 1;                                           \
+    TYPE *data = (TYPE *)mco_realloc_array(v->data, capacity, sizeof(TYPE));         \
+    if (!data) return 0;                                                             \
+    v->data = data;                                                                  \
+    v->capacity = capacity;                                                          \
+    return 1;                                                                        \
+  }                                                                                  \
+  int NAME##_grow(NAME *v, size_t extra) {                                           \
+    if (v->size + extra <= v->capacity) return 1;                                    \
+    size_t want = v->capacity < 1024 ? 1024 : v->capacity + v->capacity / 2;         \
+    if (want < v->size + extra) want = v->size + extra;                              \
+    return NAME##_reserve(v, want);                                                  \
+  }
+MCO_VEC_IMPL(mco_vec_u32, uint32_t)
+MCO_VEC_IMPL(mco_vec_f64, double)
+
+/* ---- meshes ---- */
+
+mco_result mco_mesh_alloc(mco_mesh *mesh, uint32_t vertex_count, uint32_t face_count) {
+  if (!mesh) return MCO_ERROR_INVALID_ARGUMENT;
+  memset(mesh, 0, sizeof *mesh);
+  if (vertex_count > MCO_MAX_ELEMENTS || face_count > MCO_MAX_ELEMENTS) return MCO_ERROR_TOO_LARGE;
+  mesh->positions = (double *)mco_alloc_array((size_t)vertex_count * 3, sizeof(double));
+  mesh->indices = (uint32_t *)mco_alloc_array((size_t)face_count * 3, sizeof(uint32_t));
+  if (!mesh->positions || !mesh->indices) {
+    mco_mesh_free(mesh);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  mesh->vertex_count = vertex_count;
+  mesh->face_count = face_count;
+  return MCO_OK;
+}
+
+void mco_mesh_free(mco_mesh *mesh) {
+  if (!mesh) return;
+  free(mesh->positions);
+  free(mesh->indices);
+  memset(mesh, 0, sizeof *mesh);
+}
+
+int mco_positions_are_float(const mco_mesh *mesh) {
+  size_t n = (size_t)mesh->vertex_count * 3;
+  for (size_t i = 0; i < n; ++i) {
+    double x = mesh->positions[i];
+    if ((double)(float)x != x) return 0;
+  }
+  return 1;
+}
+
+double mco_triangle_area(const double *a, const double *b, const double *c) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+/* ---- numbers ---- */
+
+static pthread_once_t c_locale_once = PTHREAD_ONCE_INIT;
+static locale_t c_locale;
+static void c_locale_init(void) { c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0); }
+static locale_t get_c_locale(void) {
+  pthread_once(&c_locale_once, c_locale_init);
+  return c_locale;
+}
+
+static int is_delimiter(const char *p, const char *end) {
+  if (p >= end) return 1;
+  char c = *p;
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v' || c == '/' ||
+         c == '#' || c == '\0';
+}
+
+static int starts_word(const char *p, const char *end, const char *word) {
+  size_t n = strlen(word);
+  if ((size_t)(end - p) < n) return 0;
+  for (size_t i = 0; i < n; ++i)
+    if ((p[i] | 0x20) != word[i]) return 0;
+  return 1;
+}
+
+const char *mco_parse_real(const char *p, const char *end, int as_float, double *out) {
+  static const double pow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char *start = p;
+  int negative = 0;
+  if (p < end && (*p == '-' || *p == '+')) negative = *p++ == '-';
+  if (p < end && (*p == 'n' || *p == 'N' || *p == 'i' || *p == 'I')) {
+    size_t len = 0;
+    double v = 0;
+    if (starts_word(p, end, "nan")) len = 3, v = NAN;
+    else if (starts_word(p, end, "infinity")) len = 8, v = INFINITY;
+    else if (starts_word(p, end, "inf")) len = 3, v = INFINITY;
+    if (!len || !is_delimiter(p + len, end)) return NULL;
+    *out = negative ? -v : v;
+    return p + len;
+  }
+  uint64_t mantissa = 0;
+  int digits = 0, any = 0, exp10 = 0, overflow = 0;
+  while (p < end && *p >= '0' && *p <= '9') {
+    any = 1;
+    if (digits < 19) {
+      mantissa = mantissa * 10 + (uint64_t)(*p - '0');
+      if (mantissa) ++digits;
+    } else {
+      ++exp10;
+      if (*p != '0') overflow = 1;
+    }
+    ++p;
+  }
+  if (p < end && *p == '.') {
+    ++p;
+    while (p < end && *p >= '0' && *p <= '9') {
+      any = 1;
+      if (digits < 19) {
+        mantissa = mantissa * 10 + (uint64_t)(*p - '0');
+        if (mantissa) ++digits;
+        --exp10;
+      } else if (*p != '0') {
+        overflow = 1;
+      }
+      ++p;
+    }
+  }
+  if (!any) return NULL;
+  if (p < end && (*p == 'e' || *p == 'E')) {
+    const char *q = p + 1;
+    int eneg = 0;
+    if (q < end && (*q == '-' || *q == '+')) eneg = *q++ == '-';
+    if (q >= end || *q < '0' || *q > '9') return NULL;
+    int e = 0;
+    while (q < end && *q >= '0' && *q <= '9') {
+      if (e < 100000) e = e * 10 + (*q - '0');
+      ++q;
+    }
+    exp10 += eneg ? -e : e;
+    p = q;
+  }
+  if (!is_delimiter(p, end)) return NULL;
+  if (!overflow) {
+    if (mantissa == 0) {
+      *out = negative ? -0.0 : 0.0;
+      return p;
+    }
+    if (!as_float && mantissa <= (1ull << 53) && exp10 >= -22 && exp10 <= 22) {
+      double v = (double)mantissa;
+      v = exp10 < 0 ? v / pow10[-exp10] : v * pow10[exp10];
+      *out = negative ? -v : v;
+      return p;
+    }
+    if (as_float && mantissa <= (1ull << 24) && exp10 >= -10 && exp10 <= 10) {
+      float v = (float)mantissa;
+      v = exp10 < 0 ? v / (float)pow10[-exp10] : v * (float)pow10[exp10];
+      *out = negative ? -(double)v : (double)v;
+      return p;
+    }
+  }
+  /* slow path: the C library's correctly rounded conversion */
+  char buf[512];
+  size_t len = (size_t)(p - start);
+  if (len >= sizeof buf) return NULL;
+  memcpy(buf, start, len);
+  buf[len] = '\0';
+  if (as_float) *out = (double)strtof_l(buf, NULL, get_c_locale());
+  else *out = strtod_l(buf, NULL, get_c_locale());
+  return p;
+}
+
+const char *mco_parse_integer(const char *p, const char *end, int64_t *out) {
+  int negative = 0;
+  if (p < end && (*p == '-' || *p == '+')) negative = *p++ == '-';
+  if (p >= end || *p < '0' || *p > '9') return NULL;
+  int64_t v = 0;
+  while (p < end && *p >= '0' && *p <= '9') {
+    if (v < ((int64_t)1 << 62)) v = v * 10 + (*p - '0');
+    ++p;
+  }
+  *out = negative ? -v : v;
+  return p;
+}
+
+int mco_format_real(char *buf, double value, int as_float) {
+  locale_t old = uselocale(get_c_locale());
+  int len = 0;
+  if (value == 0) {
+    len = snprintf(buf, 32, signbit(value) ? "-0" : "0");
+  } else {
+    for (int precision = as_float ? 6 : 15; precision <= (as_float ? 9 : 17); ++precision) {
+      len = snprintf(buf, 32, "%.*g", precision, value);
+      double back = as_float ? (double)strtof(buf, NULL) : strtod(buf, NULL);
+      if (back == value) break;
+    }
+  }
+  uselocale(old);
+  return len;
+}
+
+/* ---- text cursor ---- */
+
+void mco_text_init(mco_text *t, const void *data, size_t size, const char *name, mco_error *error) {
+  t->begin = t->p = (const char *)data;
+  t->end = t->begin + size;
+  t->line = 1;
+  t->name = name;
+  t->error = error;
+}
+
+void mco_text_skip_blanks(mco_text *t) {
+  while (t->p < t->end &&
+         (*t->p == ' ' || *t->p == '\t' || *t->p == '\r' || *t->p == '\f' || *t->p == '\v'))
+    ++t->p;
+}
+
+void mco_text_next_line(mco_text *t) {
+  const char *nl = (const char *)memchr(t->p, '\n', (size_t)(t->end - t->p));
+  if (nl) {
+    t->p = nl + 1;
+    ++t->line;
+  } else {
+    t->p = t->end;
+  }
+}
+
+int mco_text_at_line_end(const mco_text *t) {
+  return t->p >= t->end || *t->p == '\n' || *t->p == '#';
+}
+
+int64_t mco_text_offset(const mco_text *t) { return (int64_t)(t->p - t->begin); }
+
+mco_result mco_text_fail(mco_text *t, const char *format, ...) {
+  if (!t->error) return MCO_ERROR_PARSE;
+  char message[400];
+  va_list args;
+  va_start(args, format);
+  vsnprintf(message, sizeof message, format, args);
+  va_end(args);
+  return mco_fail(t->error, MCO_ERROR_PARSE, t->name, t->line, mco_text_offset(t), "%s", message);
+}
+
+static void describe_token(const mco_text *t, char *buf, size_t size) {
+  if (t->p >= t->end) {
+    snprintf(buf, size, "end of file");
+    return;
+  }
+  if (*t->p == '\n' || *t->p == '#') {
+    snprintf(buf, size, "end of line");
+    return;
+  }
+  size_t n = 0;
+  const char *q = t->p;
+  while (q < t->end && n < 24 && *q != ' ' && *q != '\t' && *q != '\r' && *q != '\n') {
+    unsigned char c = (unsigned char)*q++;
+    buf[n++] = (c >= 32 && c < 127) ? (char)c : '?';
+  }
+  buf[n] = '\0';
+  if (n == 0) snprintf(buf, size, "a blank");
+}
+
+mco_result mco_text_real(mco_text *t, int as_float, double *out, const char *what) {
+  mco_text_skip_blanks(t);
+  const char *q = mco_parse_real(t->p, t->end, as_float, out);
+  char token[32];
+  if (!q) {
+    describe_token(t, token, sizeof token);
+    return mco_text_fail(t, "expected %s, found '%s'", what, token);
+  }
+  if (!isfinite(*out)) {
+    describe_token(t, token, sizeof token);
+    return mco_text_fail(t, "%s is not a finite number: '%s'", what, token);
+  }
+  t->p = q;
+  return MCO_OK;
+}
+
+mco_result mco_text_integer(mco_text *t, int64_t *out, const char *what) {
+  mco_text_skip_blanks(t);
+  const char *q = mco_parse_integer(t->p, t->end, out);
+  if (!q || !(q >= t->end || *q == ' ' || *q == '\t' || *q == '\r' || *q == '\n' || *q == '/' ||
+              *q == '#' || *q == '\f' || *q == '\v')) {
+    char token[32];
+    describe_token(t, token, sizeof token);
+    return mco_text_fail(t, "expected %s, found '%s'", what, token);
+  }
+  t->p = q;
+  return MCO_OK;
+}
+
+/* ---- builder ---- */
+
+void mco_builder_free(mco_builder *b) {
+  free(b->positions.data);
+  free(b->indices.data);
+  free(b->polygon.data);
+  memset(b, 0, sizeof *b);
+}
+
+int mco_builder_emit_polygon(mco_builder *b) {
+  size_t n = b->polygon.size;
+  if (n < 3) return 1;
+  if (!mco_vec_u32_grow(&b->indices, 3 * (n - 2))) return 0;
+  const uint32_t *p = b->polygon.data;
+  uint32_t *out = b->indices.data + b->indices.size;
+  for (size_t i = 1; i + 1 < n; ++i) {
+    *out++ = p[0];
+    *out++ = p[i];
+    *out++ = p[i + 1];
+  }
+  b->indices.size += 3 * (n - 2);
+  return 1;
+}
+
+mco_result mco_builder_finish(mco_builder *b, mco_mesh *mesh, const char *name, mco_error *error) {
+  size_t vertices = b->positions.size / 3, faces = b->indices.size / 3;
+  if (vertices > MCO_MAX_ELEMENTS || faces > MCO_MAX_ELEMENTS) {
+    mco_builder_free(b);
+    return mco_fail(error, MCO_ERROR_TOO_LARGE, name, 0, -1,
+                    "%zu vertices and %zu faces exceed the limit of 2^32 - 2", vertices, faces);
+  }
+  for (size_t i = 0; i < b->indices.size; ++i) {
+    if (b->indices.data[i] >= vertices) {
+      uint32_t bad = b->indices.data[i];
+      mco_builder_free(b);
+      return mco_fail(error, MCO_ERROR_PARSE, name, 0, -1,
+                      "face %zu uses vertex %u, but the file has only %zu vertices", i / 3, bad,
+                      vertices);
+    }
+  }
+  memset(mesh, 0, sizeof *mesh);
+  mesh->vertex_count = (uint32_t)vertices;
+  mesh->face_count = (uint32_t)faces;
+  mesh->positions = b->positions.data ? b->positions.data : (double *)malloc(sizeof(double));
+  mesh->indices = b->indices.data ? b->indices.data : (uint32_t *)malloc(sizeof(uint32_t));
+  b->positions.data = NULL;
+  b->indices.data = NULL;
+  mco_builder_free(b);
+  if (!mesh->positions || !mesh->indices) {
+    mco_mesh_free(mesh);
+    return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, -1, "out of memory");
+  }
+  return MCO_OK;
+}
+
+/* ---- union-find ---- */
+
+uint32_t mco_uf_find(uint32_t *parent, uint32_t x) {
+  uint32_t root = x;
+  while (parent[root] != root) root = parent[root];
+  while (parent[x] != root) {
+    uint32_t next = parent[x];
+    parent[x] = root;
+    x = next;
+  }
+  return root;
+}
+
+void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b) {
+  a = mco_uf_find(parent, a);
+  b = mco_uf_find(parent, b);
+  if (a < b) parent[b] = a;
+  else if (b < a) parent[a] = b;
+}
+
+/* ---- incidence ---- */
+
+mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc) {
+  size_t corners = (size_t)mesh->face_count * 3;
+  inc->offsets = (uint32_t *)calloc((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
+  inc->corners = (uint32_t *)mco_alloc_array(corners, sizeof(uint32_t));
+  if (!inc->offsets || !inc->corners) {
+    mco_incidence_free(inc);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  const uint32_t *idx = mesh->indices;
+  uint32_t *off = inc->offsets;
+  for (size_t c = 0; c < corners; ++c) off[idx[c] + 1]++;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) off[v + 1] += off[v];
+  /* fill using offsets[v] as a cursor, then shift back */
+  for (size_t c = 0; c < corners; ++c) inc->corners[off[idx[c]]++] = (uint32_t)c;
+  for (uint32_t v = mesh->vertex_count; v > 0; --v) off[v] = off[v - 1];
+  off[0] = 0;
+  return MCO_OK;
+}
+
+void mco_incidence_free(mco_incidence *inc) {
+  free(inc->offsets);
+  free(inc->corners);
+  inc->offsets = inc->corners = NULL;
+}
