@@ -180,27 +180,26 @@ static int command_info(int argc, char **argv) {
   }
   double t1 = now_seconds();
   mco_mesh_stats raw, clean;
+  memset(&clean, 0, sizeof clean);
   r = mco_mesh_stats_compute(&mesh, &raw);
   double t2 = now_seconds();
   mco_mesh cleaned;
   mco_clean_report report;
+  memset(&report, 0, sizeof report);
   if (r == MCO_OK) r = mco_clean(&mesh, &clean_options, &cleaned, &report);
   int empty = r == MCO_ERROR_EMPTY;
   if (empty) r = MCO_OK;
   mco_mesh_free(&mesh);
-  double t3 = now_seconds();
-  mco_component *components = NULL;
-  uint32_t component_count = 0;
-  memset(&clean, 0, sizeof clean);
-  if (r == MCO_OK && !empty) r = mco_mesh_stats_compute(&cleaned, &clean);
-  if (r == MCO_OK && !empty) r = mco_mesh_components(&cleaned, &components, &component_count);
-  double t4 = now_seconds();
   if (!empty) mco_mesh_free(&cleaned);
+  double t3 = now_seconds();
   if (r != MCO_OK) {
     fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(r));
-    mco_free(components);
     return exit_code_for(r, 1);
   }
+  /* the report describes the cleaned mesh: its statistics and components */
+  clean = report.result;
+  const mco_component *components = report.components;
+  uint32_t component_count = report.component_count;
   int gzipped = 0;
   mco_format format = mco_format_from_path(path, &gzipped);
   int64_t total_genus = 0;
@@ -254,8 +253,7 @@ static int command_info(int argc, char **argv) {
     json_kdouble(&j, "read", t1 - t0);
     json_kdouble(&j, "stats", t2 - t1);
     json_kdouble(&j, "clean", t3 - t2);
-    json_kdouble(&j, "topology", t4 - t3);
-    json_kdouble(&j, "total", t4 - t0);
+    json_kdouble(&j, "total", t3 - t0);
     json_end_object(&j);
     json_end_object(&j);
     fputc('\n', stdout);
@@ -280,7 +278,7 @@ static int command_info(int argc, char **argv) {
              (long long)components[i].euler_characteristic, components[i].genus, components[i].area);
     if (shown < component_count) printf("  ... %u more\n", component_count - shown);
   }
-  mco_free(components);
+  mco_clean_report_free(&report);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     fprintf(stderr, "meshcoarsen: cannot write to standard output\n");
     return EXIT_OUTPUT;
@@ -322,8 +320,7 @@ static int command_convert(int argc, char **argv) {
   }
   if (clean) {
     mco_mesh cleaned;
-    mco_clean_report report;
-    r = mco_clean(&mesh, &clean_options, &cleaned, &report);
+    r = mco_clean(&mesh, &clean_options, &cleaned, NULL);
     mco_mesh_free(&mesh);
     if (r != MCO_OK) {
       fprintf(stderr, "meshcoarsen: %s: clean-up failed: %s\n", in, mco_result_string(r));

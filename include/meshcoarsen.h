@@ -181,7 +181,20 @@ typedef struct mco_clean_options {
   double weld_tolerance;
 } mco_clean_options;
 
-/* What clean-up did; every count refers to the input mesh. */
+/* One edge-connected component of a mesh (faces joined through edges that
+   two faces use in opposite directions). */
+typedef struct mco_component {
+  uint32_t faces;
+  uint32_t vertices;
+  uint64_t edges;
+  uint64_t boundary_edges;
+  uint32_t boundary_loops;
+  int64_t euler_characteristic; /* vertices - edges + faces */
+  int32_t genus;                /* (2 - boundary_loops - euler_characteristic) / 2 */
+  double area;
+} mco_component;
+
+/* What clean-up did (counts refer to the input) and what it made. */
 typedef struct mco_clean_report {
   uint32_t welded_vertices;        /* referenced vertices merged into another one */
   uint32_t unreferenced_vertices;  /* vertices used by no face, dropped */
@@ -193,7 +206,13 @@ typedef struct mco_clean_report {
   uint32_t vertex_copies;          /* vertices added by those splits */
   uint32_t flipped_faces;          /* faces reversed to orient their component */
   uint64_t orientation_cuts;       /* edges cut because no consistent orientation exists */
+  mco_mesh_stats result;           /* statistics of the cleaned mesh */
+  mco_component *components;       /* its edge-connected components */
+  uint32_t component_count;
 } mco_clean_report;
+
+/* Releases report->components and zeroes the report. */
+void mco_clean_report_free(mco_clean_report *report);
 
 /* Makes a mesh the algorithms can trust: welds positions, drops faces with a
    repeated index and duplicate faces (keeping the first), keeps zero-area
@@ -201,8 +220,9 @@ typedef struct mco_clean_report {
    consistently (breadth-first from its first face) and splits every vertex
    whose faces form several fans into one vertex per fan. In the result every
    edge has one or two faces, every vertex one fan; vertices keep the input's
-   order. `options` and `report` may be NULL. MCO_ERROR_EMPTY when no face is
-   left. */
+   order (copies made by splits come last). `options` and `report` may be
+   NULL; a report is released with mco_clean_report_free. MCO_ERROR_EMPTY
+   when no face is left. */
 mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
                      mco_clean_report *report);
 
@@ -210,18 +230,6 @@ mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mc
 /* Components                                                                */
 /* ------------------------------------------------------------------------ */
 
-/* One edge-connected component of a mesh (faces joined through edges that
-   two faces use in opposite directions). */
-typedef struct mco_component {
-  uint32_t faces;
-  uint32_t vertices;
-  uint64_t edges;
-  uint64_t boundary_edges;
-  uint32_t boundary_loops;
-  int64_t euler_characteristic; /* vertices - edges + faces */
-  int32_t genus;                /* (2 - boundary_loops - euler) / 2 */
-  double area;
-} mco_component;
 
 /* Splits a cleaned mesh (see mco_clean) into its edge-connected components,
    ordered by their lowest face index. *components is allocated (release with
@@ -236,14 +244,15 @@ void mco_free(void *pointer);
 /* ------------------------------------------------------------------------ */
 
 typedef struct mco_demo_options {
-  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [8, 2000] */
+  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [8, 800] */
   uint64_t seed;       /* jitter of the sampling grid; any value */
 } mco_demo_options;
 
 /* Makes the built-in default mesh: a closed genus-2 surface with bumps,
    triangulated like a scan (marching tetrahedra over a jittered grid whose
    spacing varies sevenfold), so its triangles vary strongly in size and
-   shape. About 2.4 * resolution^2 faces. `options` may be NULL. */
+   shape. About 8.7 * resolution^2 faces (222,000 at the default). `options`
+   may be NULL. */
 mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh);
 
 #ifdef __cplusplus

@@ -21,27 +21,15 @@ typedef struct work_mesh {
   mco_mesh mesh;
   mco_incidence inc;
   uint32_t *opposite;
+  uint8_t *flags; /* per vertex, from the fan walk */
 } work_mesh;
 
 static void work_free(work_mesh *w) {
   mco_mesh_free(&w->mesh);
   mco_incidence_free(&w->inc);
   free(w->opposite);
+  free(w->flags);
   memset(w, 0, sizeof *w);
-}
-
-static inline uint64_t face_hash(uint32_t a, uint32_t b, uint32_t c) {
-  uint64_t h = (uint64_t)a * 0x9e3779b97f4a7c15ull;
-  h ^= (uint64_t)b * 0xc2b2ae3d27d4eb4full + (h << 6) + (h >> 2);
-  h ^= (uint64_t)c * 0x165667b19e3779f9ull + (h << 6) + (h >> 2);
-  return h ^ (h >> 29);
-}
-
-static void sort3(uint32_t *t) {
-  uint32_t x;
-  if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
-  if (t[1] > t[2]) x = t[1], t[1] = t[2], t[2] = x;
-  if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
 }
 
 /* Welds, drops bad faces, compacts vertices: the first working mesh. */
@@ -92,48 +80,18 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
     }
   }
   free(used);
-  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F * 3, sizeof(uint32_t));
-  size_t table_size = 16;
-  while (table_size < (size_t)F * 2) table_size <<= 1;
-  uint32_t *table = (uint32_t *)mco_alloc_array(table_size, sizeof(uint32_t));
-  if (!faces || !table) {
-    free(faces);
-    free(table);
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
+  if (!faces) {
     free(map);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  memset(table, 0xff, table_size * sizeof(uint32_t));
   uint32_t out_faces = 0;
   for (uint32_t f = 0; f < F; ++f) {
-    uint32_t t[3] = {map[idx[3 * (size_t)f]], map[idx[3 * (size_t)f + 1]], map[idx[3 * (size_t)f + 2]]};
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-      rep->degenerate_faces++;
-      continue;
-    }
-    uint32_t s[3] = {t[0], t[1], t[2]};
-    sort3(s);
-    size_t slot = (size_t)face_hash(s[0], s[1], s[2]) & (table_size - 1);
-    int duplicate = 0;
-    for (;;) {
-      uint32_t g = table[slot];
-      if (g == MCO_NONE) break;
-      uint32_t u[3] = {faces[3 * (size_t)g], faces[3 * (size_t)g + 1], faces[3 * (size_t)g + 2]};
-      sort3(u);
-      if (u[0] == s[0] && u[1] == s[1] && u[2] == s[2]) {
-        duplicate = 1;
-        break;
-      }
-      slot = (slot + 1) & (table_size - 1);
-    }
-    if (duplicate) {
-      rep->duplicate_faces++;
-      continue;
-    }
-    table[slot] = out_faces;
-    memcpy(faces + 3 * (size_t)out_faces, t, sizeof t);
-    ++out_faces;
+    uint32_t *t = faces + 3 * (size_t)out_faces;
+    t[0] = map[idx[3 * (size_t)f]], t[1] = map[idx[3 * (size_t)f + 1]], t[2] = map[idx[3 * (size_t)f + 2]];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) rep->degenerate_faces++;
+    else ++out_faces;
   }
-  free(table);
   double *positions = (double *)mco_alloc_array((size_t)kept * 3, sizeof(double));
   if (!positions) {
     free(faces);
@@ -158,45 +116,45 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
   return MCO_OK;
 }
 
-/* Orients each component by BFS; returns the number of faces flipped. */
-static mco_result orient(work_mesh *w, uint32_t *flipped) {
+/* Orients each component by breadth-first search from its lowest face,
+   keeping the orientation most of its faces have; labels the components
+   (component[], by lowest face) and counts the faces flipped. */
+static mco_result orient(work_mesh *w, uint32_t *component, uint32_t *component_count, uint32_t *flipped) {
   uint32_t F = w->mesh.face_count;
   uint32_t *idx = w->mesh.indices;
   uint8_t *flip = (uint8_t *)calloc((size_t)F + 1, 1);
-  uint8_t *seen = (uint8_t *)calloc((size_t)F + 1, 1);
-  uint32_t *queue = (uint32_t *)mco_alloc_array(F, sizeof(uint32_t));
-  if (!flip || !seen || !queue) {
+  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!flip || !queue) {
     free(flip);
-    free(seen);
     free(queue);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  uint32_t tail = 0;
+  memset(component, 0xff, (size_t)F * sizeof(uint32_t));
+  uint32_t tail = 0, count = 0;
   for (uint32_t seed = 0; seed < F; ++seed) {
-    if (seen[seed]) continue;
+    if (component[seed] != MCO_NONE) continue;
     uint32_t start = tail, head = tail, flips = 0;
     queue[tail++] = seed;
-    seen[seed] = 1;
+    component[seed] = count;
     while (head < tail) {
       uint32_t f = queue[head++];
       for (uint32_t k = 0; k < 3; ++k) {
         uint32_t h = 3 * f + k, o = w->opposite[h];
         if (o == MCO_NONE) continue;
         uint32_t g = o / 3;
-        if (seen[g]) continue;
-        uint8_t same = idx[h] == idx[o];
-        flip[g] = same ^ flip[f];
+        if (component[g] != MCO_NONE) continue;
+        flip[g] = (uint8_t)((idx[h] == idx[o]) ^ flip[f]);
         flips += flip[g];
-        seen[g] = 1;
+        component[g] = count;
         queue[tail++] = g;
       }
     }
-    /* keep the orientation most faces of the component already have */
     if (2 * (uint64_t)flips > (uint64_t)(tail - start)) {
       for (uint32_t i = start; i < tail; ++i) flip[queue[i]] ^= 1;
       flips = (tail - start) - flips;
     }
     *flipped += flips;
+    ++count;
   }
   for (uint32_t f = 0; f < F; ++f) {
     if (!flip[f]) continue;
@@ -205,58 +163,50 @@ static mco_result orient(work_mesh *w, uint32_t *flipped) {
     idx[3 * (size_t)f + 2] = x;
   }
   free(flip);
-  free(seen);
   free(queue);
+  *component_count = count;
   return MCO_OK;
 }
 
-/* Splits vertices into one copy per fan. Sets *split_vertices and
-   *copies; replaces w->mesh when anything was split. */
+/* Orders every vertex's fan; where a vertex has several fans, splits it
+   into one copy per fan (replacing w->mesh; the incidence then holds faces
+   of the old mesh and must be rebuilt). */
 static mco_result split_fans(work_mesh *w, uint32_t *split_vertices, uint32_t *copies) {
   const uint32_t V = w->mesh.vertex_count, F = w->mesh.face_count;
+  *split_vertices = *copies = 0;
+  free(w->flags);
+  w->flags = (uint8_t *)calloc((size_t)V + 1, 1);
+  if (!w->flags) return MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = mco_incidence_order_fans(&w->mesh, &w->inc, w->opposite, w->flags, split_vertices);
+  if (r != MCO_OK || *split_vertices == 0) return r;
+  /* rare: label every corner with its fan's vertex */
+  mco_incidence_free(&w->inc);
+  if ((r = mco_incidence_build(&w->mesh, &w->inc)) != MCO_OK) return r;
   size_t corners = (size_t)F * 3;
-  uint32_t *label = (uint32_t *)mco_alloc_array(corners, sizeof(uint32_t));
-  if (!label) return MCO_ERROR_OUT_OF_MEMORY;
-  memset(label, 0xff, corners * sizeof(uint32_t));
-  const uint32_t *opp = w->opposite;
-  uint64_t next_id = V;
-  uint32_t split = 0;
-  for (uint32_t v = 0; v < V; ++v) {
-    int fans = 0;
-    for (uint32_t i = w->inc.offsets[v]; i < w->inc.offsets[v + 1]; ++i) {
-      uint32_t c = w->inc.corners[i];
-      if (label[c] != MCO_NONE) continue;
-      uint64_t id = fans == 0 ? v : next_id++;
-      if (id > MCO_MAX_ELEMENTS) {
-        free(label);
-        return MCO_ERROR_TOO_LARGE;
-      }
-      ++fans;
-      /* forward: across the edge arriving at v */
-      for (uint32_t cur = c; label[cur] == MCO_NONE;) {
-        label[cur] = (uint32_t)id;
-        uint32_t o = opp[cur - cur % 3 + (cur % 3 + 2) % 3];
-        if (o == MCO_NONE) break;
-        cur = o;
-      }
-      /* backward: across the edge leaving v */
-      for (uint32_t cur = c;;) {
-        uint32_t o = opp[cur];
-        if (o == MCO_NONE) break;
-        uint32_t nc = o - o % 3 + (o % 3 + 1) % 3;
-        if (label[nc] != MCO_NONE) break;
-        label[nc] = (uint32_t)id;
-        cur = nc;
-      }
-    }
-    if (fans > 1) ++split;
-  }
-  *split_vertices = split;
-  *copies = (uint32_t)(next_id - V);
-  if (next_id == V) {
+  uint32_t *label = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
+  uint8_t *visited = (uint8_t *)calloc(corners + 1, 1);
+  if (!label || !visited) {
     free(label);
-    return MCO_OK;
+    free(visited);
+    return MCO_ERROR_OUT_OF_MEMORY;
   }
+  mco_fan_walker walker;
+  memset(&walker, 0, sizeof walker);
+  walker.visited = visited;
+  walker.label = label;
+  walker.next_id = V;
+  for (uint32_t v = 0; v < V; ++v) {
+    walker.first_id = v;
+    mco_fan_walk(&w->mesh, &w->inc, w->opposite, v, &walker);
+    if (walker.next_id > MCO_MAX_ELEMENTS) {
+      free(label);
+      free(visited);
+      return MCO_ERROR_TOO_LARGE;
+    }
+  }
+  free(visited);
+  uint64_t next_id = walker.next_id;
+  *copies = (uint32_t)(next_id - V);
   double *positions = (double *)mco_alloc_array((size_t)next_id * 3, sizeof(double));
   if (!positions) {
     free(label);
@@ -292,11 +242,11 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
     }
     for (size_t i = 0; i < n;) {
       size_t j = i + 1;
-      while (j < n && uses[j].other == uses[i].other) ++j;
+      while (j < n && MCO_USE_OTHER(uses[j]) == MCO_USE_OTHER(uses[i])) ++j;
       if (j - i >= 3)
         for (size_t k = i; k < j; ++k) {
-          marked += !mark[uses[k].halfedge / 3];
-          mark[uses[k].halfedge / 3] = 1;
+          marked += !mark[MCO_USE_HALFEDGE(uses[k]) / 3];
+          mark[MCO_USE_HALFEDGE(uses[k]) / 3] = 1;
         }
       i = j;
     }
@@ -328,22 +278,46 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
   return MCO_OK;
 }
 
-static mco_result rebuild(work_mesh *w, uint64_t *nonmanifold) {
-  mco_incidence_free(&w->inc);
-  free(w->opposite);
-  w->opposite = (uint32_t *)mco_alloc_array((size_t)w->mesh.face_count * 3, sizeof(uint32_t));
-  if (!w->opposite) return MCO_ERROR_OUT_OF_MEMORY;
-  mco_result r = mco_incidence_build(&w->mesh, &w->inc);
-  if (r != MCO_OK) return r;
-  return mco_opposite_build_counted(&w->mesh, &w->inc, w->opposite, nonmanifold);
+/* Incidence and pairing of the working mesh; drops repeated faces first. */
+static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep) {
+  for (;;) {
+    mco_incidence_free(&w->inc);
+    free(w->opposite);
+    w->opposite = (uint32_t *)mco_alloc_array((size_t)w->mesh.face_count * 3 + 1, sizeof(uint32_t));
+    uint8_t *duplicate = (uint8_t *)calloc((size_t)w->mesh.face_count + 1, 1);
+    mco_result r = w->opposite && duplicate ? mco_incidence_build(&w->mesh, &w->inc) : MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK) r = mco_pair_halfedges(&w->mesh, &w->inc, w->opposite, NULL, duplicate, counts);
+    if (r != MCO_OK || counts->duplicate_faces == 0) {
+      free(duplicate);
+      return r;
+    }
+    /* keep the first of each set of equal faces, then pair again */
+    uint32_t kept = 0;
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+      if (duplicate[f]) continue;
+      memmove(w->mesh.indices + 3 * (size_t)kept, w->mesh.indices + 3 * (size_t)f, 3 * sizeof(uint32_t));
+      ++kept;
+    }
+    rep->duplicate_faces += w->mesh.face_count - kept;
+    w->mesh.face_count = kept;
+    free(duplicate);
+  }
 }
 
-mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
-                     mco_clean_report *report) {
+void mco_clean_report_free(mco_clean_report *report) {
+  if (!report) return;
+  free(report->components);
+  memset(report, 0, sizeof *report);
+}
+
+mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
+                              mco_clean_report *report, mco_topology *topology) {
   mco_clean_report local;
   mco_clean_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
-  if (!input || !output) return MCO_ERROR_INVALID_ARGUMENT;
+  if (topology) memset(topology, 0, sizeof *topology);
+  if (!input || !output || (input->vertex_count && !input->positions) || (input->face_count && !input->indices))
+    return MCO_ERROR_INVALID_ARGUMENT;
   memset(output, 0, sizeof *output);
   double tolerance = options ? options->weld_tolerance : 0;
   if (!(tolerance >= 0 && tolerance <= 0.1)) return MCO_ERROR_INVALID_ARGUMENT;
@@ -351,52 +325,73 @@ mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mc
     if (input->indices[i] >= input->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
   work_mesh w;
   memset(&w, 0, sizeof w);
+  uint32_t *component = NULL, component_count = 0;
   mco_result r = weld_and_filter(input, tolerance, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
   for (int round = 0; r == MCO_OK; ++round) {
-    uint64_t nonmanifold = 0;
-    if ((r = rebuild(&w, &nonmanifold)) != MCO_OK) break;
+    mco_edge_counts counts;
+    if ((r = rebuild(&w, &counts, rep)) != MCO_OK) break;
+    uint64_t nonmanifold = counts.nonmanifold_edges;
     if (round == 0) rep->nonmanifold_edges = nonmanifold;
     if (nonmanifold && round >= 3) {
       if ((r = detach_nonmanifold(&w, &rep->vertex_copies)) != MCO_OK) break;
       continue;
     }
     uint32_t flipped = 0;
-    if ((r = orient(&w, &flipped)) != MCO_OK) break;
-    rep->flipped_faces += flipped;
-    if (flipped) {
-      /* flips move corners within faces: rebuild incidence and pairing */
-      if ((r = rebuild(&w, NULL)) != MCO_OK) break;
+    free(component);
+    component = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
+    if (!component) {
+      r = MCO_ERROR_OUT_OF_MEMORY;
+      break;
     }
-    size_t halfedges = (size_t)w.mesh.face_count * 3;
-    uint64_t paired = 0;
-    for (size_t h = 0; h < halfedges; ++h) paired += w.opposite[h] != MCO_NONE;
-    mco_opposite_keep_oriented(&w.mesh, w.opposite);
-    for (size_t h = 0; h < halfedges; ++h) paired -= w.opposite[h] != MCO_NONE;
-    rep->orientation_cuts = paired / 2; /* of the latest round: cuts persist */
+    if ((r = orient(&w, component, &component_count, &flipped)) != MCO_OK) break;
+    rep->flipped_faces += flipped;
+    /* flips move corners within faces: pair again */
+    if (flipped && (r = rebuild(&w, &counts, rep)) != MCO_OK) break;
+    /* edges that cannot be oriented are cut; later rounds only see those
+       that no vertex split has separated */
+    uint64_t cuts = mco_opposite_keep_oriented(&w.mesh, w.opposite);
+    if (round == 0) rep->orientation_cuts = cuts;
     uint32_t split = 0, copies = 0;
     if ((r = split_fans(&w, &split, &copies)) != MCO_OK) break;
     rep->nonmanifold_vertices += split;
     rep->vertex_copies += copies;
     if (!split && !nonmanifold) break;
     if (round > 12) {
-      r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen: every round removes non-manifoldness */
+      r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen: each round removes non-manifoldness */
       break;
     }
   }
+  mco_topology t;
+  if (r == MCO_OK) {
+    /* the last round ordered the fans and labelled the components */
+    r = mco_topology_finish(&w.mesh, &w.inc, w.opposite, w.flags, component, component_count, &t);
+    w.opposite = NULL;
+    w.flags = NULL;
+    component = NULL;
+  }
+  free(component);
+  if (r == MCO_OK) {
+    r = mco_topology_describe(&w.mesh, &t, &rep->result, &rep->components, &rep->component_count);
+    rep->result.duplicate_positions = rep->vertex_copies; /* welded positions are distinct */
+    rep->zero_area_faces = rep->result.zero_area_faces;
+    if (r == MCO_OK && topology) *topology = t;
+    else mco_topology_free(&t);
+  }
+  if (!report) mco_clean_report_free(&local);
   if (r != MCO_OK) {
+    if (report) mco_clean_report_free(report);
     work_free(&w);
     return r;
-  }
-  for (uint32_t f = 0; f < w.mesh.face_count; ++f) {
-    const uint32_t *t = w.mesh.indices + 3 * (size_t)f;
-    if (mco_triangle_area(w.mesh.positions + 3 * (size_t)t[0], w.mesh.positions + 3 * (size_t)t[1],
-                          w.mesh.positions + 3 * (size_t)t[2]) == 0)
-      rep->zero_area_faces++;
   }
   *output = w.mesh;
   w.mesh.positions = NULL;
   w.mesh.indices = NULL;
   work_free(&w);
   return MCO_OK;
+}
+
+mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
+                     mco_clean_report *report) {
+  return mco_clean_topology(input, options, output, report, NULL);
 }

@@ -1,6 +1,6 @@
 /*
- * The built-in default mesh: a closed genus-2 surface, the tube
- * (x (x-1)^2 (x-2) + y^2)^2 + z^2 = 0.01 with small bumps, extracted by
+ * The built-in default mesh: a closed genus-2 surface (two tori blended
+ * into a thick figure eight, with small bumps), extracted by
  * marching tetrahedra (each grid cube split into the six Kuhn tetrahedra,
  * which match across cube faces) over a jittered grid whose spacing varies
  * sevenfold along x and y. The result looks like a scan: triangles of very
@@ -15,10 +15,21 @@
 
 static const double PI = 3.14159265358979323846;
 
+/* Two tori of tube radius 0.35 around rings of radius 1 centred at x = -1
+   and x = +1, which touch at the origin, blended by a smooth minimum: a
+   thick figure eight, genus 2, with small bumps. Negative inside. */
+static double torus(double x, double y, double z) {
+  double q = sqrt(x * x + y * y) - 1.0;
+  return sqrt(q * q + z * z) - 0.35;
+}
+
 static double field(double x, double y, double z) {
-  double g = x * (x - 1) * (x - 1) * (x - 2) + y * y;
-  double bumps = 0.0012 * sin(31 * x) * sin(27 * y + 1) * cos(23 * z);
-  return g * g + z * z - 0.01 - bumps;
+  double a = torus(x + 1, y, z), b = torus(x - 1, y, z);
+  const double k = 0.25; /* polynomial smooth minimum */
+  double h = 0.5 + 0.5 * (b - a) / k;
+  h = h < 0 ? 0 : h > 1 ? 1 : h;
+  double d = b + (a - b) * h - k * h * (1 - h);
+  return d - 0.012 * sin(9 * x) * sin(8 * y + 1) * cos(11 * z);
 }
 
 static uint64_t splitmix(uint64_t x) {
@@ -146,9 +157,9 @@ mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh) {
   uint32_t res = options && options->resolution ? options->resolution : 160;
   uint64_t seed = options ? options->seed : 0;
   if (res < 8 || res > 800) return MCO_ERROR_INVALID_ARGUMENT;
-  const double x0 = -0.25, x1 = 2.25, y0 = -0.65, y1 = 0.65, z0 = -0.16, z1 = 0.16;
+  const double x0 = -2.5, x1 = 2.5, y0 = -1.5, y1 = 1.5, z0 = -0.5, z1 = 0.5;
   uint32_t nx = res, ny = (uint32_t)ceil(res * (y1 - y0) / (x1 - x0)) + 1;
-  uint32_t nz = (uint32_t)ceil(res * 1.6 * (z1 - z0) / (x1 - x0)) + 2;
+  uint32_t nz = (uint32_t)ceil(res * (z1 - z0) / (x1 - x0)) + 2;
   size_t nodes = (size_t)(nx + 1) * (ny + 1) * (nz + 1);
   double *pos = (double *)mco_alloc_array(nodes * 3, sizeof(double));
   double *val = (double *)mco_alloc_array(nodes, sizeof(double));

@@ -163,32 +163,82 @@ typedef struct mco_topology {
 #define MCO_VERTEX_BOUNDARY 1u
 #define MCO_VERTEX_MULTI_FAN 2u
 
-/* One use of an undirected edge, met at its lower vertex. */
-typedef struct mco_edge_use {
-  uint32_t other;    /* the edge's higher vertex */
-  uint32_t halfedge; /* 3 * face + k: the edge from corner k to corner k + 1 */
-} mco_edge_use;
+/* One use of an undirected edge, met at its lower vertex: the edge's higher
+   vertex in the upper 32 bits, the half-edge (3 * face + k: the edge from
+   corner k to corner k + 1) in the lower, so that sorting the keys groups
+   an edge's uses in face order. */
+typedef uint64_t mco_edge_use;
+#define MCO_USE_OTHER(u) ((uint32_t)((u) >> 32))
+#define MCO_USE_HALFEDGE(u) ((uint32_t)(u))
 
-/* Lists the uses of the edges (v, w), w > v, sorted by w then half-edge.
-   `scratch` grows as needed; returns the count, or SIZE_MAX on no memory. */
+/* Lists the uses of the edges (v, w), w > v, sorted. `scratch` grows as
+   needed; returns the count, or SIZE_MAX on no memory. */
 size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t v,
                         mco_edge_use **scratch, size_t *capacity);
 
-/* Pairs the two half-edges of every edge used by exactly two faces (in
-   either direction); MCO_NONE elsewhere. Counts edges of 3+ uses. */
-mco_result mco_opposite_build_counted(const mco_mesh *mesh, const mco_incidence *inc,
-                                      uint32_t *opposite, uint64_t *nonmanifold_edges);
-mco_result mco_opposite_build(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite);
-/* Removes the pairings whose two half-edges run the same way. */
-void mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite);
+/* What the edge walk counted. */
+typedef struct mco_edge_counts {
+  uint64_t edges, boundary_edges, nonmanifold_edges;
+  uint64_t duplicate_faces; /* non-degenerate faces repeating an earlier face's vertices */
+} mco_edge_counts;
+
+/* The edge walk: pairs the two half-edges of every edge used by exactly two
+   distinct faces, in either direction (opposite[h], MCO_NONE elsewhere);
+   unions the ends of boundary edges in loop_parent (optional); marks faces
+   that repeat an earlier face in duplicate_mark (optional, zeroed by the
+   caller); counts. */
+mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
+                              uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts);
+/* Removes the pairings whose two half-edges run the same way; returns how
+   many edges that cut. */
+uint64_t mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite);
+/* Walks the fans around v: faces joined through paired edges, whatever
+   their orientation. visited[] (per corner, required) must be 0 for v's
+   corners; label[] (optional) gets the fan's id per corner: first_id for
+   the first fan, next_id++ for each further one; order[] (optional, room for
+   v's corners) gets v's corners fan by fan, counter-clockwise in an oriented
+   mesh, an open fan starting at the face whose edge leaving v is a boundary.
+   Returns the number of fans. */
+typedef struct mco_fan_walker {
+  int open; /* set by the walk: some fan of v is open (v is on a boundary) */
+  uint8_t *visited;
+  uint32_t *label;
+  uint32_t first_id;
+  uint64_t next_id;
+  uint32_t *order;
+} mco_fan_walker;
+uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint32_t *opposite,
+                      uint32_t v, mco_fan_walker *walker);
 /* Labels faces by edge-connected component (through `opposite`), numbered in
    order of their lowest face. */
 mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, uint32_t *component,
                                uint32_t *count);
+
+/* Rewrites each vertex's range of the incidence as its faces (no longer
+   corners), fan by fan, counter-clockwise (see mco_fan_walk); counts the
+   vertices with more than one fan. */
+mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
+                                   uint8_t *vertex_flags, uint32_t *multi_fan_vertices);
+/* Assembles the topology of a cleaned mesh, taking over `fans` (ordered by
+   mco_incidence_order_fans), `opposite` (an oriented pairing), vertex_flags
+   (from the same call) and face_component (NULL: computed here); all are
+   owned by the topology, or freed, whatever the result. */
+mco_result mco_topology_finish(const mco_mesh *mesh, mco_incidence *fans, uint32_t *opposite,
+                               uint8_t *vertex_flags, uint32_t *face_component, uint32_t component_count,
+                               mco_topology *topology);
+/* Statistics and components of a cleaned mesh from its topology (no new
+   walk). duplicate_positions is left 0. Either output may be NULL. */
+mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *topology,
+                                 mco_mesh_stats *stats, mco_component **components,
+                                 uint32_t *component_count);
 mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *topology);
 void mco_topology_free(mco_topology *topology);
 
 #endif /* MCO_INTERNAL_H */
+
+/* mco_clean that also hands over the cleaned mesh's topology (optional). */
+mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
+                              mco_clean_report *report, mco_topology *topology);
 
 /* ---- welding ---- */
 

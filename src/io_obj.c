@@ -2,7 +2,8 @@
  * Wavefront OBJ reader and writer: `v` and `f` statements only. Face corners
  * may be written i, i/j, i//k or i/j/k; negative indices count back from the
  * last vertex defined so far. Polygons are fan-triangulated; every other
- * statement (vt, vn, g, o, s, usemtl, l, ...) is ignored.
+ * statement (vt, vn, g, o, s, usemtl, l, ...) is ignored. An empty file or
+ * one with a NUL byte (not text) is refused.
  */
 #include "internal.h"
 
@@ -22,8 +23,16 @@ static mco_result oom(mco_text *t) {
 
 mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error) {
+  if (size == 0) return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "file is empty");
   mco_text t;
   mco_text_init(&t, data, size, name, error);
+  const uint8_t *nul = (const uint8_t *)memchr(data, 0, size);
+  if (nul) {
+    int64_t line = 1;
+    for (const uint8_t *q = data; q < nul; ++q) line += *q == '\n';
+    return mco_fail(error, MCO_ERROR_PARSE, name, line, (int64_t)(nul - data),
+                    "NUL byte: not a text file");
+  }
   mco_builder b;
   memset(&b, 0, sizeof b);
   /* a vertex line takes at least 8 bytes, a face line at least 8 */

@@ -4,10 +4,12 @@
  * (vertices, faces and an optional edge count, possibly on the keyword's own
  * line), one vertex per line (anything after x y z, such as colours or
  * normals, is ignored) and one polygon per line (a trailing colour is
- * ignored). Polygons are fan-triangulated.
+ * ignored). Polygons are fan-triangulated. After the last face only blanks and
+ * comments may follow.
  */
 #include "internal.h"
 
+#include <math.h>
 #include <string.h>
 
 /* Skips blanks, empty lines and comment lines. */
@@ -28,9 +30,9 @@ static mco_result oom(mco_text *t) {
 
 mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error) {
+  if (size == 0) return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "file is empty");
   mco_text t;
   mco_text_init(&t, data, size, name, error);
-  if (size == 0) return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "file is empty");
   skip_to_data(&t);
   /* keyword: [ST][C][N][4][n]OFF */
   const char *k = t.p;
@@ -89,6 +91,8 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
       res = mco_text_real(&t, 0, &w, "the homogeneous coordinate");
       if (res == MCO_OK && w == 0) res = mco_text_fail(&t, "homogeneous coordinate is 0");
       if (res == MCO_OK) out[0] /= w, out[1] /= w, out[2] /= w;
+      if (res == MCO_OK && !(isfinite(out[0]) && isfinite(out[1]) && isfinite(out[2])))
+        res = mco_text_fail(&t, "vertex %lld is not finite after the division by w", (long long)v);
     }
     b.positions.size += 3;
     mco_text_next_line(&t);
@@ -126,6 +130,12 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
     if (res != MCO_OK) break;
     if (!mco_builder_emit_polygon(&b)) res = oom(&t);
     mco_text_next_line(&t);
+  }
+  if (res == MCO_OK) {
+    skip_to_data(&t);
+    if (t.p < t.end)
+      res = mco_text_fail(&t, "data after the last face (the face count %lld is smaller than the data)",
+                          (long long)faces);
   }
   if (res != MCO_OK) {
     mco_builder_free(&b);

@@ -3,7 +3,8 @@
  * and big-endian. Vertex x, y, z of any numeric type among other properties,
  * which are skipped; faces as a `vertex_indices` or `vertex_index` list of
  * any integer type, polygons fan-triangulated; the `tristrips` element
- * (strips separated by -1); every other element skipped. Every count is
+ * (strips separated by -1, 0xffffffff in a uint list); every other element
+ * skipped; after the last element only blanks may follow. Every count is
  * checked against the bytes that remain before anything is sized from it.
  */
 #include "internal.h"
@@ -354,8 +355,9 @@ static mco_result read_strip_list(ply_reader *r, const ply_element *e, uint64_t 
   mco_builder *b = &r->builder;
   size_t begin = 0;
   for (size_t i = 0; i <= n; ++i) {
-    if (i == n || values[i] == -1) {
-      if (!emit_strip(b, b->polygon.data + begin, b->polygon.size - begin))
+    if (i == n || values[i] == -1 || values[i] == 0xffffffff) { /* -1 as int or as uint */
+      if (b->polygon.size - begin >= 3 &&
+          !emit_strip(b, b->polygon.data + begin, b->polygon.size - begin))
         return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
       begin = b->polygon.size;
       continue;
@@ -480,9 +482,11 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
       int64_t count = binary_integer(r->data + r->pos, p->count_type, swap);
       size_t count_at = r->pos;
       r->pos += (size_t)cs;
-      if (count < 0)
+      if (count < 0) {
+        free(strip_values);
         return fail_at(r, 0, count_at, "%s %llu has a negative list length %lld", e->name,
                        (unsigned long long)record, (long long)count);
+      }
       if ((uint64_t)count > (r->size - r->pos) / (size_t)s) goto truncated;
       if (p->role != ROLE_INDICES) {
         r->pos += (size_t)count * (size_t)s;
@@ -635,6 +639,25 @@ done:
   return res;
 }
 
+/* After the last element only blanks may follow: more data means that an
+   element count is smaller than the data. */
+static mco_result check_end(ply_reader *r) {
+  if (r->encoding == PLY_ASCII) {
+    skip_space(&r->text);
+    if (r->text.p < r->text.end)
+      return mco_text_fail(&r->text, "data after the last element (a count is smaller than the data)");
+    return MCO_OK;
+  }
+  size_t pos = r->pos;
+  while (pos < r->size && (r->data[pos] == ' ' || r->data[pos] == '\t' || r->data[pos] == '\r' ||
+                           r->data[pos] == '\n'))
+    ++pos;
+  if (pos < r->size)
+    return fail_at(r, 0, r->pos, "%zu bytes after the last element (a count is smaller than the data)",
+                   r->size - r->pos);
+  return MCO_OK;
+}
+
 mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error) {
   ply_reader r;
@@ -652,9 +675,11 @@ mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_
     for (const char *q = (const char *)data; q < r.text.p; ++q) r.text.line += *q == '\n';
   }
   for (size_t i = 0; res == MCO_OK && i < r.element_count; ++i) {
+    if (r.elements[i].prop_count == 0) continue; /* its records take no bytes, however many */
     res = r.encoding == PLY_ASCII ? read_ascii_element(&r, &r.elements[i])
                                   : read_binary_element(&r, &r.elements[i]);
   }
+  if (res == MCO_OK) res = check_end(&r);
   if (res == MCO_OK) res = mco_builder_finish(&r.builder, mesh, name, error);
   free_reader(&r);
   return res;

@@ -153,52 +153,15 @@ mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uin
 
 /* ---- statistics ---- */
 
-static int compare_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
+typedef struct sorted_face {
+  uint32_t v[3];
+} sorted_face;
 
-typedef struct fan_item {
-  uint32_t other; /* neighbour vertex across the corner's edge */
-  uint32_t slot;  /* position of the corner in the vertex's list */
-} fan_item;
-
-static int compare_fan_item(const void *a, const void *b) {
-  const fan_item *x = (const fan_item *)a, *y = (const fan_item *)b;
-  if (x->other != y->other) return x->other < y->other ? -1 : 1;
-  return x->slot < y->slot ? -1 : x->slot > y->slot;
-}
-
-/* Number of fans (groups of faces joined through edges at v) around v. */
-static uint32_t count_fans(const mco_mesh *mesh, const mco_incidence *inc, uint32_t v,
-                           fan_item *items, uint32_t *parent) {
-  uint32_t begin = inc->offsets[v], n = inc->offsets[v + 1] - begin;
-  const uint32_t *idx = mesh->indices;
-  size_t m = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    uint32_t c = inc->corners[begin + i], f3 = c - c % 3, k = c % 3;
-    parent[i] = i;
-    uint32_t next = idx[f3 + (k + 1) % 3], prev = idx[f3 + (k + 2) % 3];
-    if (next != v) items[m].other = next, items[m].slot = i, ++m;
-    if (prev != v) items[m].other = prev, items[m].slot = i, ++m;
-    /* a degenerate face lists v twice: its corners are one face */
-    if (i > 0 && inc->corners[begin + i - 1] / 3 == c / 3) mco_uf_union(parent, i - 1, i);
-  }
-  if (m > 32) {
-    qsort(items, m, sizeof *items, compare_fan_item);
-  } else {
-    for (size_t i = 1; i < m; ++i) {
-      fan_item x = items[i];
-      size_t j = i;
-      while (j > 0 && compare_fan_item(&items[j - 1], &x) > 0) items[j] = items[j - 1], --j;
-      items[j] = x;
-    }
-  }
-  for (size_t i = 1; i < m; ++i)
-    if (items[i].other == items[i - 1].other) mco_uf_union(parent, items[i - 1].slot, items[i].slot);
-  uint32_t fans = 0;
-  for (uint32_t i = 0; i < n; ++i) fans += parent[i] == i;
-  return fans;
+static int compare_sorted_face(const void *a, const void *b) {
+  const sorted_face *x = (const sorted_face *)a, *y = (const sorted_face *)b;
+  for (int k = 0; k < 3; ++k)
+    if (x->v[k] != y->v[k]) return x->v[k] < y->v[k] ? -1 : 1;
+  return 0;
 }
 
 mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
@@ -214,38 +177,41 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   memset(&inc, 0, sizeof inc);
   mco_result r = mco_incidence_build(mesh, &inc);
   if (r != MCO_OK) return r;
-  uint32_t *vertex_parent = (uint32_t *)mco_alloc_array(V, sizeof(uint32_t));
-  uint32_t *loop_parent = (uint32_t *)mco_alloc_array(V, sizeof(uint32_t));
-  uint32_t *face_parent = (uint32_t *)mco_alloc_array(F, sizeof(uint32_t));
-  uint8_t *on_boundary = (uint8_t *)calloc((size_t)V + 1, 1);
-  uint32_t *rep = (uint32_t *)mco_alloc_array(V, sizeof(uint32_t));
-  mco_edge_use *uses = NULL;
-  size_t use_capacity = 0, local_capacity = 0;
-  fan_item *items = NULL;
-  uint32_t *local_parent = NULL;
-  uint64_t *keys = NULL;
-  if (!vertex_parent || !loop_parent || !face_parent || !on_boundary || !rep) {
+  size_t halfedges = (size_t)F * 3;
+  uint32_t *vertex_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  uint32_t *loop_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  uint32_t *opposite = (uint32_t *)mco_alloc_array(halfedges + 1, sizeof(uint32_t));
+  uint8_t *visited = (uint8_t *)calloc(halfedges + 1, 1);
+  uint8_t *flag = (uint8_t *)calloc((size_t)V + 1, 1);
+  mco_vec_u32 degenerate;
+  memset(&degenerate, 0, sizeof degenerate);
+  if (!vertex_parent || !loop_parent || !opposite || !visited || !flag) {
     r = MCO_ERROR_OUT_OF_MEMORY;
     goto done;
   }
   for (uint32_t v = 0; v < V; ++v) vertex_parent[v] = loop_parent[v] = v;
-  for (uint32_t f = 0; f < F; ++f) face_parent[f] = f;
 
-  int have_box = 0;
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t a = idx[3 * (size_t)f], b = idx[3 * (size_t)f + 1], c = idx[3 * (size_t)f + 2];
     mco_uf_union(vertex_parent, a, b);
     mco_uf_union(vertex_parent, a, c);
-    const double *pa = mesh->positions + 3 * (size_t)a, *pb = mesh->positions + 3 * (size_t)b,
-                 *pc = mesh->positions + 3 * (size_t)c;
-    double area = mco_triangle_area(pa, pb, pc);
+    double area = mco_triangle_area(mesh->positions + 3 * (size_t)a, mesh->positions + 3 * (size_t)b,
+                                    mesh->positions + 3 * (size_t)c);
     s->area += area;
-    if (a == b || b == c || a == c) s->degenerate_faces++;
-    else if (area == 0) s->zero_area_faces++;
+    if (a == b || b == c || a == c) {
+      s->degenerate_faces++;
+      if (!mco_vec_u32_grow(&degenerate, 1)) {
+        r = MCO_ERROR_OUT_OF_MEMORY;
+        goto done;
+      }
+      degenerate.data[degenerate.size++] = f;
+    } else if (area == 0) {
+      s->zero_area_faces++;
+    }
   }
+  int have_box = 0;
   for (uint32_t v = 0; v < V; ++v) {
-    uint32_t n = inc.offsets[v + 1] - inc.offsets[v];
-    if (!n) continue;
+    if (inc.offsets[v + 1] == inc.offsets[v]) continue;
     s->referenced_vertices++;
     const double *p = mesh->positions + 3 * (size_t)v;
     for (int k = 0; k < 3; ++k) {
@@ -255,89 +221,64 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
     have_box = 1;
     if (mco_uf_find(vertex_parent, v) == v) s->components++;
   }
-  r = mco_weld_exact(mesh->positions, V, NULL, rep);
+  /* equal positions: the weld's representatives (vertex_parent is free now) */
+  r = mco_weld_exact(mesh->positions, V, NULL, vertex_parent);
   if (r != MCO_OK) goto done;
-  for (uint32_t v = 0; v < V; ++v) s->duplicate_positions += rep[v] != v;
+  for (uint32_t v = 0; v < V; ++v) s->duplicate_positions += vertex_parent[v] != v;
 
-  for (uint32_t v = 0; v < V; ++v) {
-    size_t n = mco_vertex_edges(mesh, &inc, v, &uses, &use_capacity);
-    if (n == SIZE_MAX) {
+  mco_edge_counts counts;
+  r = mco_pair_halfedges(mesh, &inc, opposite, loop_parent, NULL, &counts);
+  if (r != MCO_OK) goto done;
+  s->edges = counts.edges;
+  s->boundary_edges = counts.boundary_edges;
+  s->nonmanifold_edges = counts.nonmanifold_edges;
+  s->duplicate_faces = (uint32_t)counts.duplicate_faces;
+  /* boundary loops: union-find sets of two or more vertices */
+  for (uint32_t v = 0; v < V; ++v)
+    if (loop_parent[v] != v) flag[mco_uf_find(loop_parent, v)] = 1;
+  for (uint32_t v = 0; v < V; ++v) s->boundary_loops += flag[v];
+
+  mco_fan_walker walker;
+  memset(&walker, 0, sizeof walker);
+  walker.visited = visited;
+  for (uint32_t v = 0; v < V; ++v)
+    if (mco_fan_walk(mesh, &inc, opposite, v, &walker) > 1) s->nonmanifold_vertices++;
+  /* edge-connected components: union-find over faces through the pairing,
+     in the incidence's corner array (no longer needed) */
+  uint32_t *face_parent = inc.corners;
+  for (uint32_t f = 0; f < F; ++f) face_parent[f] = f;
+  for (size_t h = 0; h < halfedges; ++h)
+    if (opposite[h] != MCO_NONE && opposite[h] > h) mco_uf_union(face_parent, (uint32_t)(h / 3), opposite[h] / 3);
+  for (uint32_t f = 0; f < F; ++f) s->edge_components += face_parent[f] == f;
+
+  /* repeats among degenerate faces (the edge walk sees only the others) */
+  if (degenerate.size > 1) {
+    sorted_face *list = (sorted_face *)mco_alloc_array(degenerate.size, sizeof(sorted_face));
+    if (!list) {
       r = MCO_ERROR_OUT_OF_MEMORY;
       goto done;
     }
-    for (size_t i = 0; i < n;) {
-      size_t j = i + 1;
-      while (j < n && uses[j].other == uses[i].other) ++j;
-      s->edges++;
-      if (j - i == 1) {
-        s->boundary_edges++;
-        mco_uf_union(loop_parent, v, uses[i].other);
-        on_boundary[v] = on_boundary[uses[i].other] = 1;
-      } else if (j - i == 2) {
-        if (uses[i].halfedge / 3 != uses[i + 1].halfedge / 3)
-          mco_uf_union(face_parent, uses[i].halfedge / 3, uses[i + 1].halfedge / 3);
-      } else {
-        s->nonmanifold_edges++;
-      }
-      i = j;
+    for (size_t i = 0; i < degenerate.size; ++i) {
+      uint32_t *t = list[i].v;
+      memcpy(t, idx + 3 * (size_t)degenerate.data[i], 3 * sizeof(uint32_t));
+      uint32_t x;
+      if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
+      if (t[1] > t[2]) x = t[1], t[1] = t[2], t[2] = x;
+      if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
     }
-    /* fans and duplicate faces, on v's corners */
-    uint32_t count = inc.offsets[v + 1] - inc.offsets[v];
-    if (count > local_capacity) {
-      fan_item *gi = (fan_item *)mco_realloc_array(items, 2 * (size_t)count, sizeof(fan_item));
-      if (gi) items = gi;
-      uint32_t *gp = (uint32_t *)mco_realloc_array(local_parent, count, sizeof(uint32_t));
-      if (gp) local_parent = gp;
-      uint64_t *gk = (uint64_t *)mco_realloc_array(keys, count, sizeof(uint64_t));
-      if (gk) keys = gk;
-      if (!gi || !gp || !gk) {
-        r = MCO_ERROR_OUT_OF_MEMORY;
-        goto done;
-      }
-      local_capacity = count;
-    }
-    if (count && count_fans(mesh, &inc, v, items, local_parent) > 1) s->nonmanifold_vertices++;
-    size_t key_count = 0;
-    for (uint32_t i = inc.offsets[v]; i < inc.offsets[v + 1]; ++i) {
-      uint32_t c = inc.corners[i], f3 = c - c % 3;
-      uint32_t t[3] = {idx[f3], idx[f3 + 1], idx[f3 + 2]};
-      if (i > inc.offsets[v] && inc.corners[i - 1] / 3 == c / 3) continue; /* face listed twice */
-      uint32_t lo = t[0] < t[1] ? t[0] : t[1];
-      lo = lo < t[2] ? lo : t[2];
-      if (lo != v) continue;
-      uint32_t hi = t[0] > t[1] ? t[0] : t[1];
-      hi = hi > t[2] ? hi : t[2];
-      uint32_t mid = (uint32_t)((uint64_t)t[0] + t[1] + t[2] - lo - hi);
-      keys[key_count++] = ((uint64_t)mid << 32) | hi;
-    }
-    if (key_count > 1) {
-      if (key_count > 32) {
-        qsort(keys, key_count, sizeof *keys, compare_u64);
-      } else {
-        for (size_t i = 1; i < key_count; ++i) {
-          uint64_t x = keys[i];
-          size_t j = i;
-          while (j > 0 && keys[j - 1] > x) keys[j] = keys[j - 1], --j;
-          keys[j] = x;
-        }
-      }
-      for (size_t i = 1; i < key_count; ++i) s->duplicate_faces += keys[i] == keys[i - 1];
-    }
+    qsort(list, degenerate.size, sizeof *list, compare_sorted_face);
+    for (size_t i = 1; i < degenerate.size; ++i)
+      s->duplicate_faces += compare_sorted_face(&list[i], &list[i - 1]) == 0;
+    free(list);
   }
-  for (uint32_t v = 0; v < V; ++v)
-    if (on_boundary[v] && mco_uf_find(loop_parent, v) == v) s->boundary_loops++;
-  for (uint32_t f = 0; f < F; ++f) s->edge_components += mco_uf_find(face_parent, f) == f;
   s->euler_characteristic = (int64_t)s->referenced_vertices - (int64_t)s->edges + (int64_t)F;
 done:
   free(vertex_parent);
   free(loop_parent);
-  free(face_parent);
-  free(on_boundary);
-  free(rep);
-  free(uses);
-  free(items);
-  free(local_parent);
-  free(keys);
+  free(opposite);
+  free(visited);
+  free(flag);
+  free(degenerate.data);
   mco_incidence_free(&inc);
   return r;
 }

@@ -1,24 +1,41 @@
 /*
- * Topology of a triangle mesh, after ../shared/METHOD.md section 0: the
- * edges walked vertex by vertex (each undirected edge is met once, at its
- * lower vertex, with every face corner that uses it), the pairing of the two
- * half-edges of every edge that exactly two faces use, the face adjacency
- * of a cleaned mesh (only across edges whose two faces run them in opposite
- * directions), its edge-connected components, vertex fans in cyclic order,
- * boundary loops, Euler characteristic and genus per component.
+ * Topology of a triangle mesh, after ../shared/METHOD.md section 0.
+ *
+ * Edges are never stored in a table: they are walked vertex by vertex
+ * through the vertex -> corner incidence, each undirected edge met once at
+ * its lower vertex with every face corner that uses it. That walk pairs the
+ * two half-edges of every edge used by exactly two faces (the face
+ * adjacency), counts boundary and non-manifold edges, and finds duplicate
+ * faces (faces with the same three vertices share their lowest edge and
+ * their third vertex). Fans are walked through the pairing, corner to
+ * corner, whatever the faces' orientation. On a cleaned mesh the pairing
+ * keeps only edges whose two faces run them in opposite directions; from it
+ * come the edge-connected components, the vertex fans in cyclic order, the
+ * boundary loops, and Euler characteristic and genus per component.
  */
 #include "internal.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- edges met at their lower vertex ---- */
+static const uint32_t next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
 
+static int compare_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
 
-static int compare_use(const void *a, const void *b) {
-  const mco_edge_use *x = (const mco_edge_use *)a, *y = (const mco_edge_use *)b;
-  if (x->other != y->other) return x->other < y->other ? -1 : 1;
-  return x->halfedge < y->halfedge ? -1 : x->halfedge > y->halfedge;
+static void sort_u64(uint64_t *u, size_t n) {
+  if (n > 24) {
+    qsort(u, n, sizeof *u, compare_u64);
+    return;
+  }
+  for (size_t i = 1; i < n; ++i) {
+    uint64_t x = u[i];
+    size_t j = i;
+    while (j > 0 && u[j - 1] > x) u[j] = u[j - 1], --j;
+    u[j] = x;
+  }
 }
 
 size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t v,
@@ -26,79 +43,206 @@ size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t
   uint32_t begin = inc->offsets[v], end = inc->offsets[v + 1];
   size_t need = 2 * (size_t)(end - begin);
   if (need > *capacity) {
-    mco_edge_use *grown = (mco_edge_use *)mco_realloc_array(*scratch, need, sizeof(mco_edge_use));
-    if (!grown) return SIZE_MAX;
-    *scratch = grown;
-    *capacity = need;
+    size_t grown = need < 64 ? 64 : need;
+    mco_edge_use *p = (mco_edge_use *)mco_realloc_array(*scratch, grown, sizeof(mco_edge_use));
+    if (!p) return SIZE_MAX;
+    *scratch = p;
+    *capacity = grown;
   }
   mco_edge_use *u = *scratch;
   size_t n = 0;
   const uint32_t *idx = mesh->indices;
+  /* the walk is bound by the latency of face loads: fetch those of a vertex
+     a few steps ahead */
+  if (v + 6 < mesh->vertex_count) {
+    for (uint32_t i = inc->offsets[v + 6], e = inc->offsets[v + 7]; i < e; ++i)
+      __builtin_prefetch(idx + inc->corners[i]);
+  }
   for (uint32_t i = begin; i < end; ++i) {
-    uint32_t c = inc->corners[i], f3 = c - c % 3, k = c % 3;
-    uint32_t next = idx[f3 + (k + 1) % 3], prev = idx[f3 + (k + 2) % 3];
-    if (next > v) u[n].other = next, u[n].halfedge = c, ++n;
-    if (prev > v) u[n].other = prev, u[n].halfedge = f3 + (k + 2) % 3, ++n;
+    uint32_t c = inc->corners[i], k = c % 3, f3 = c - k;
+    uint32_t next = idx[f3 + next3[k]], prev = idx[f3 + prev3[k]];
+    if (next > v) u[n++] = ((uint64_t)next << 32) | c;
+    if (prev > v) u[n++] = ((uint64_t)prev << 32) | (f3 + prev3[k]);
   }
-  if (n > 24) {
-    qsort(u, n, sizeof *u, compare_use);
-  } else {
-    for (size_t i = 1; i < n; ++i) {
-      mco_edge_use x = u[i];
-      size_t j = i;
-      while (j > 0 && compare_use(&u[j - 1], &x) > 0) u[j] = u[j - 1], --j;
-      u[j] = x;
-    }
-  }
+  sort_u64(u, n);
   return n;
 }
 
-mco_result mco_opposite_build_counted(const mco_mesh *mesh, const mco_incidence *inc,
-                                      uint32_t *opposite, uint64_t *nonmanifold_edges) {
+static inline uint32_t third_vertex(const uint32_t *idx, uint32_t h) {
+  uint32_t k = h % 3;
+  return idx[h - k + prev3[k]];
+}
+
+/* Faces among uses[0..n) (one edge's uses, in face order) whose third vertex
+   is above the edge's: those with the same third vertex are the same face
+   again. Marks and counts every repeat after the first. */
+static uint32_t find_duplicates(const uint32_t *idx, const mco_edge_use *uses, size_t n, uint32_t w,
+                                uint8_t *mark, uint64_t **keys, size_t *key_capacity) {
+  uint32_t found = 0;
+  if (n <= 32) {
+    for (size_t i = 1; i < n; ++i) {
+      uint32_t h = MCO_USE_HALFEDGE(uses[i]), t = third_vertex(idx, h);
+      if (t <= w) continue;
+      for (size_t j = 0; j < i; ++j) {
+        uint32_t g = MCO_USE_HALFEDGE(uses[j]);
+        if (third_vertex(idx, g) == t && g / 3 != h / 3) {
+          ++found;
+          if (mark) mark[h / 3] = 1;
+          break;
+        }
+      }
+    }
+    return found;
+  }
+  if (n > *key_capacity) {
+    uint64_t *p = (uint64_t *)mco_realloc_array(*keys, n, sizeof(uint64_t));
+    if (!p) return UINT32_MAX;
+    *keys = p;
+    *key_capacity = n;
+  }
+  size_t m = 0;
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t h = MCO_USE_HALFEDGE(uses[i]), t = third_vertex(idx, h);
+    if (t > w) (*keys)[m++] = ((uint64_t)t << 32) | (h / 3);
+  }
+  qsort(*keys, m, sizeof(uint64_t), compare_u64);
+  for (size_t i = 1; i < m; ++i) {
+    if ((*keys)[i] >> 32 == (*keys)[i - 1] >> 32) {
+      ++found;
+      if (mark) mark[(uint32_t)(*keys)[i]] = 1;
+    }
+  }
+  return found;
+}
+
+mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
+                              uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts) {
   size_t halfedges = (size_t)mesh->face_count * 3;
   memset(opposite, 0xff, halfedges * sizeof(uint32_t));
-  mco_edge_use *scratch = NULL;
-  size_t capacity = 0;
-  uint64_t nonmanifold = 0;
+  memset(counts, 0, sizeof *counts);
+  mco_edge_use *uses = NULL;
+  uint64_t *keys = NULL;
+  size_t capacity = 0, key_capacity = 0;
+  const uint32_t *idx = mesh->indices;
   for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    size_t n = mco_vertex_edges(mesh, inc, v, &scratch, &capacity);
-    if (n == SIZE_MAX) {
-      free(scratch);
-      return MCO_ERROR_OUT_OF_MEMORY;
-    }
+    size_t n = mco_vertex_edges(mesh, inc, v, &uses, &capacity);
+    if (n == SIZE_MAX) goto oom;
     for (size_t i = 0; i < n;) {
+      uint32_t w = MCO_USE_OTHER(uses[i]);
       size_t j = i + 1;
-      while (j < n && scratch[j].other == scratch[i].other) ++j;
-      if (j - i == 2 && scratch[i].halfedge / 3 != scratch[i + 1].halfedge / 3) {
-        opposite[scratch[i].halfedge] = scratch[i + 1].halfedge;
-        opposite[scratch[i + 1].halfedge] = scratch[i].halfedge;
-      } else if (j - i >= 3) {
-        ++nonmanifold;
+      while (j < n && MCO_USE_OTHER(uses[j]) == w) ++j;
+      counts->edges++;
+      size_t k = j - i;
+      if (k == 1) {
+        counts->boundary_edges++;
+        if (loop_parent) mco_uf_union(loop_parent, v, w);
+      } else if (k == 2) {
+        uint32_t a = MCO_USE_HALFEDGE(uses[i]), b = MCO_USE_HALFEDGE(uses[i + 1]);
+        if (a / 3 != b / 3) {
+          opposite[a] = b;
+          opposite[b] = a;
+          uint32_t t = third_vertex(idx, b);
+          if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
+            counts->duplicate_faces++;
+            if (duplicate_mark) duplicate_mark[b / 3] = 1;
+          }
+        }
+      } else {
+        counts->nonmanifold_edges++;
+        uint32_t d = find_duplicates(idx, uses + i, k, w, duplicate_mark, &keys, &key_capacity);
+        if (d == UINT32_MAX) goto oom;
+        counts->duplicate_faces += d;
       }
       i = j;
     }
   }
-  free(scratch);
-  if (nonmanifold_edges) *nonmanifold_edges = nonmanifold;
+  free(uses);
+  free(keys);
   return MCO_OK;
+oom:
+  free(uses);
+  free(keys);
+  return MCO_ERROR_OUT_OF_MEMORY;
 }
 
-mco_result mco_opposite_build(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite) {
-  return mco_opposite_build_counted(mesh, inc, opposite, NULL);
-}
-
-void mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite) {
+uint64_t mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite) {
   const uint32_t *idx = mesh->indices;
   size_t halfedges = (size_t)mesh->face_count * 3;
+  uint64_t removed = 0;
   for (size_t h = 0; h < halfedges; ++h) {
     uint32_t o = opposite[h];
-    if (o == MCO_NONE) continue;
-    uint32_t from = idx[h], o_from = idx[o];
-    if (from == o_from) opposite[h] = MCO_NONE; /* same direction: not adjacent */
+    if (o != MCO_NONE && idx[h] == idx[o]) { /* same direction: not adjacent */
+      opposite[h] = MCO_NONE;
+      ++removed;
+    }
   }
+  return removed / 2;
 }
 
-/* ---- components ---- */
+uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint32_t *opposite,
+                      uint32_t v, mco_fan_walker *walker) {
+  const uint32_t *idx = mesh->indices;
+  uint8_t *visited = walker->visited;
+  uint32_t fans = 0, ordered = 0, begin = inc->offsets[v], end = inc->offsets[v + 1];
+  uint32_t *order = walker->order;
+  walker->open = 0;
+  for (uint32_t i = begin; i < end; ++i) {
+    uint32_t start = inc->corners[i];
+    if (visited[start]) continue;
+    uint32_t id = fans == 0 ? walker->first_id : (uint32_t)walker->next_id++;
+    ++fans;
+    uint32_t fan_begin = ordered;
+    for (int direction = 0; direction < 2; ++direction) {
+      uint32_t c = start, backward_begin = ordered;
+      /* forward leaves through the edge arriving at v (counter-clockwise in
+         an oriented mesh), backward through the edge leaving v */
+      uint32_t arrived = direction == 0 ? c : c - c % 3 + prev3[c % 3];
+      for (;;) {
+        uint32_t k = c % 3, f3 = c - k;
+        if (direction == 0 || c != start) {
+          visited[c] = 1;
+          if (walker->label) walker->label[c] = id;
+          /* a degenerate face lists v twice: its corners are one face */
+          if (idx[f3 + next3[k]] == v || idx[f3 + prev3[k]] == v) {
+            for (uint32_t j = 0; j < 3; ++j) {
+              if (idx[f3 + j] != v) continue;
+              visited[f3 + j] = 1;
+              if (walker->label) walker->label[f3 + j] = id;
+            }
+          }
+          if (order) order[ordered++] = c;
+        }
+        uint32_t in = f3 + prev3[k];
+        uint32_t leave = arrived == c ? in : c;
+        uint32_t o = opposite[leave];
+        if (o == MCO_NONE) {
+          walker->open = 1;
+          break;
+        }
+        uint32_t ko = o % 3;
+        uint32_t nc = idx[o] == v ? o : o - ko + next3[ko];
+        if (visited[nc]) break;
+        arrived = o;
+        c = nc;
+      }
+      if (order && direction == 1 && ordered > backward_begin) {
+        /* counter-clockwise order is the backward part reversed, then the
+           forward part: [F B] -> [rev(B) F] by reversing F, then all */
+        for (uint32_t a = fan_begin, b = backward_begin - 1; a < b; ++a, --b) {
+          uint32_t x = order[a];
+          order[a] = order[b];
+          order[b] = x;
+        }
+        for (uint32_t a = fan_begin, b = ordered - 1; a < b; ++a, --b) {
+          uint32_t x = order[a];
+          order[a] = order[b];
+          order[b] = x;
+        }
+      }
+    }
+  }
+  return fans;
+}
 
 mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, uint32_t *component,
                                uint32_t *count) {
@@ -131,7 +275,7 @@ mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, u
   return MCO_OK;
 }
 
-/* ---- full topology of a cleaned mesh ---- */
+/* ---- topology of a cleaned mesh ---- */
 
 void mco_topology_free(mco_topology *t) {
   if (!t) return;
@@ -143,74 +287,170 @@ void mco_topology_free(mco_topology *t) {
   memset(t, 0, sizeof *t);
 }
 
+mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
+                                   uint8_t *vertex_flags, uint32_t *multi_fan_vertices) {
+  size_t halfedges = (size_t)mesh->face_count * 3;
+  uint32_t longest = 0, multi = 0;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    uint32_t n = inc->offsets[v + 1] - inc->offsets[v];
+    longest = n > longest ? n : longest;
+  }
+  uint8_t *visited = (uint8_t *)calloc(halfedges + 1, 1);
+  uint32_t *order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
+  if (!visited || !order) {
+    free(visited);
+    free(order);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  mco_fan_walker walker;
+  memset(&walker, 0, sizeof walker);
+  walker.visited = visited;
+  walker.order = order;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, &walker);
+    multi += fans > 1;
+    if (vertex_flags)
+      vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+    uint32_t begin = inc->offsets[v], n = inc->offsets[v + 1] - begin;
+    for (uint32_t i = 0; i < n; ++i) inc->corners[begin + i] = order[i] / 3;
+  }
+  free(visited);
+  free(order);
+  if (multi_fan_vertices) *multi_fan_vertices = multi;
+  return MCO_OK;
+}
 
-mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *t) {
+mco_result mco_topology_finish(const mco_mesh *mesh, mco_incidence *fans, uint32_t *opposite,
+                               uint8_t *vertex_flags, uint32_t *face_component, uint32_t component_count,
+                               mco_topology *t) {
   memset(t, 0, sizeof *t);
   t->vertex_count = mesh->vertex_count;
   t->face_count = mesh->face_count;
-  size_t halfedges = (size_t)mesh->face_count * 3;
+  t->opposite = opposite;
+  t->fan_offsets = fans->offsets;
+  t->fan_faces = fans->corners;
+  fans->offsets = fans->corners = NULL;
+  t->vertex_flags = vertex_flags;
+  t->face_component = face_component;
+  t->component_count = component_count;
+  mco_result r = MCO_OK;
+  if (!face_component) {
+    t->face_component = (uint32_t *)mco_alloc_array((size_t)mesh->face_count + 1, sizeof(uint32_t));
+    r = t->face_component ? mco_face_components(mesh, opposite, t->face_component, &t->component_count)
+                          : MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r != MCO_OK) mco_topology_free(t);
+  return r;
+}
+
+mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *t) {
+  memset(t, 0, sizeof *t);
   mco_incidence inc;
   memset(&inc, 0, sizeof inc);
   mco_result r = mco_incidence_build(mesh, &inc);
   if (r != MCO_OK) return r;
-  t->opposite = (uint32_t *)mco_alloc_array(halfedges, sizeof(uint32_t));
-  t->face_component = (uint32_t *)mco_alloc_array(mesh->face_count, sizeof(uint32_t));
-  t->vertex_flags = (uint8_t *)calloc((size_t)mesh->vertex_count + 1, 1);
-  if (!t->opposite || !t->face_component || !t->vertex_flags) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK) r = mco_opposite_build(mesh, &inc, t->opposite);
+  uint32_t *opposite = (uint32_t *)mco_alloc_array((size_t)mesh->face_count * 3 + 1, sizeof(uint32_t));
+  uint8_t *flags = (uint8_t *)calloc((size_t)mesh->vertex_count + 1, 1);
+  mco_edge_counts counts;
+  r = opposite && flags ? mco_pair_halfedges(mesh, &inc, opposite, NULL, NULL, &counts)
+                        : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
-    mco_opposite_keep_oriented(mesh, t->opposite);
-    r = mco_face_components(mesh, t->opposite, t->face_component, &t->component_count);
+    mco_opposite_keep_oriented(mesh, opposite);
+    r = mco_incidence_order_fans(mesh, &inc, opposite, flags, NULL);
   }
   if (r != MCO_OK) {
+    free(opposite);
+    free(flags);
     mco_incidence_free(&inc);
-    mco_topology_free(t);
     return r;
   }
-  /* ordered fans: reuse the incidence arrays (same sizes), rewriting each
-     vertex's corner range in cyclic order */
-  uint8_t *done = (uint8_t *)calloc(halfedges + 1, 1);
-  uint32_t *order = (uint32_t *)mco_alloc_array(halfedges, sizeof(uint32_t));
-  if (!done || !order) {
-    free(done);
-    free(order);
-    mco_incidence_free(&inc);
-    mco_topology_free(t);
+  return mco_topology_finish(mesh, &inc, opposite, flags, NULL, 0, t);
+}
+
+/* 1 when no other face uses the edge of half-edge h (in a cleaned mesh, an
+   unpaired half-edge is a boundary unless its edge was cut for orientation). */
+static int is_boundary_halfedge(const mco_mesh *mesh, const mco_topology *t, uint32_t h) {
+  const uint32_t *idx = mesh->indices;
+  uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+  for (uint32_t i = t->fan_offsets[a]; i < t->fan_offsets[a + 1]; ++i) {
+    uint32_t f = t->fan_faces[i];
+    if (f == h / 3) continue;
+    if (idx[3 * (size_t)f] == b || idx[3 * (size_t)f + 1] == b || idx[3 * (size_t)f + 2] == b) return 0;
+  }
+  return 1;
+}
+
+mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *t, mco_mesh_stats *stats,
+                                 mco_component **components, uint32_t *component_count) {
+  mco_component *list = (mco_component *)calloc((size_t)t->component_count + 1, sizeof(mco_component));
+  uint32_t *loop_parent = (uint32_t *)mco_alloc_array((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
+  uint8_t *on_boundary = (uint8_t *)calloc((size_t)mesh->vertex_count + 1, 1);
+  if (!list || !loop_parent || !on_boundary) {
+    free(list);
+    free(loop_parent);
+    free(on_boundary);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  const uint32_t *opp = t->opposite;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    uint32_t begin = inc.offsets[v], end = inc.offsets[v + 1], out = begin;
-    int fans = 0, boundary = 0;
-    /* first the open fans (from their first face), then the closed ones */
-    for (int pass = 0; pass < 2; ++pass) {
-      for (uint32_t i = begin; i < end; ++i) {
-        uint32_t c = inc.corners[i];
-        if (done[c]) continue;
-        int opens = opp[c] == MCO_NONE; /* edge leaving v is a boundary */
-        if (pass == 0 && !opens) continue;
-        if (opens) boundary = 1;
-        ++fans;
-        uint32_t cur = c;
-        for (;;) {
-          done[cur] = 1;
-          order[out++] = cur / 3;
-          uint32_t back = cur - cur % 3 + (cur % 3 + 2) % 3; /* edge arriving at v */
-          uint32_t o = opp[back];
-          if (o == MCO_NONE) break;
-          uint32_t nc = o; /* o runs v -> prev, so its start corner is at v */
-          if (done[nc]) break;
-          cur = nc;
-        }
-      }
+  const uint32_t *idx = mesh->indices;
+  const double *P = mesh->positions;
+  mco_mesh_stats s;
+  memset(&s, 0, sizeof s);
+  s.vertices = mesh->vertex_count;
+  s.faces = mesh->face_count;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) loop_parent[v] = v;
+  for (uint32_t f = 0; f < mesh->face_count; ++f) {
+    mco_component *c = &list[t->face_component[f]];
+    c->faces++;
+    const uint32_t *tri = idx + 3 * (size_t)f;
+    double area = mco_triangle_area(P + 3 * (size_t)tri[0], P + 3 * (size_t)tri[1], P + 3 * (size_t)tri[2]);
+    c->area += area;
+    s.area += area;
+    s.zero_area_faces += area == 0;
+    const uint32_t *opp = t->opposite + 3 * (size_t)f;
+    if (opp[0] != MCO_NONE && opp[1] != MCO_NONE && opp[2] != MCO_NONE) continue;
+    for (uint32_t k = 0; k < 3; ++k) {
+      if (opp[k] != MCO_NONE || !is_boundary_halfedge(mesh, t, 3 * f + k)) continue;
+      c->boundary_edges++;
+      uint32_t a = tri[k], b = tri[k == 2 ? 0 : k + 1];
+      on_boundary[a] = on_boundary[b] = 1;
+      mco_uf_union(loop_parent, a, b);
     }
-    t->vertex_flags[v] = (uint8_t)((boundary ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
-    memcpy(inc.corners + begin, order + begin, (size_t)(out - begin) * sizeof(uint32_t));
   }
-  free(done);
-  free(order);
-  t->fan_offsets = inc.offsets;
-  t->fan_faces = inc.corners;
+  int have_box = 0;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    if (t->fan_offsets[v + 1] == t->fan_offsets[v]) continue;
+    s.referenced_vertices++;
+    list[t->face_component[t->fan_faces[t->fan_offsets[v]]]].vertices++;
+    for (int k = 0; k < 3; ++k) {
+      double x = P[3 * (size_t)v + (size_t)k];
+      if (!have_box || x < s.bbox_min[k]) s.bbox_min[k] = x;
+      if (!have_box || x > s.bbox_max[k]) s.bbox_max[k] = x;
+    }
+    have_box = 1;
+  }
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v)
+    if (on_boundary[v] && mco_uf_find(loop_parent, v) == v)
+      list[t->face_component[t->fan_faces[t->fan_offsets[v]]]].boundary_loops++;
+  for (uint32_t i = 0; i < t->component_count; ++i) {
+    mco_component *c = &list[i];
+    c->edges = (3 * (uint64_t)c->faces + c->boundary_edges) / 2;
+    c->euler_characteristic = (int64_t)c->vertices - (int64_t)c->edges + (int64_t)c->faces;
+    c->genus = (int32_t)((2 - (int64_t)c->boundary_loops - c->euler_characteristic) / 2);
+    s.edges += c->edges;
+    s.boundary_edges += c->boundary_edges;
+    s.boundary_loops += c->boundary_loops;
+  }
+  s.components = s.edge_components = t->component_count;
+  s.euler_characteristic = (int64_t)s.referenced_vertices - (int64_t)s.edges + (int64_t)s.faces;
+  free(loop_parent);
+  free(on_boundary);
+  if (stats) *stats = s;
+  if (components) {
+    *components = list;
+    *component_count = t->component_count;
+  } else {
+    free(list);
+  }
   return MCO_OK;
 }
 
@@ -218,74 +458,12 @@ mco_result mco_mesh_components(const mco_mesh *mesh, mco_component **components,
   if (!mesh || !components || !count) return MCO_ERROR_INVALID_ARGUMENT;
   *components = NULL;
   *count = 0;
+  for (size_t i = 0; i < (size_t)mesh->face_count * 3; ++i)
+    if (mesh->indices[i] >= mesh->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
   mco_topology t;
   mco_result r = mco_topology_build(mesh, &t);
   if (r != MCO_OK) return r;
-  mco_component *list = (mco_component *)calloc((size_t)t.component_count + 1, sizeof(mco_component));
-  uint32_t *loop_parent = (uint32_t *)mco_alloc_array(mesh->vertex_count, sizeof(uint32_t));
-  uint8_t *on_boundary = (uint8_t *)calloc((size_t)mesh->vertex_count + 1, 1);
-  mco_incidence inc;
-  memset(&inc, 0, sizeof inc);
-  if (!list || !loop_parent || !on_boundary || mco_incidence_build(mesh, &inc) != MCO_OK) {
-    free(list);
-    free(loop_parent);
-    free(on_boundary);
-    mco_topology_free(&t);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
-  const uint32_t *idx = mesh->indices;
-  for (uint32_t f = 0; f < mesh->face_count; ++f) {
-    mco_component *c = &list[t.face_component[f]];
-    c->faces++;
-    c->area += mco_triangle_area(mesh->positions + 3 * (size_t)idx[3 * (size_t)f],
-                                 mesh->positions + 3 * (size_t)idx[3 * (size_t)f + 1],
-                                 mesh->positions + 3 * (size_t)idx[3 * (size_t)f + 2]);
-  }
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    loop_parent[v] = v;
-    if (t.fan_offsets[v + 1] > t.fan_offsets[v]) list[t.face_component[t.fan_faces[t.fan_offsets[v]]]].vertices++;
-  }
-  mco_edge_use *scratch = NULL;
-  size_t capacity = 0;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    size_t n = mco_vertex_edges(mesh, &inc, v, &scratch, &capacity);
-    if (n == SIZE_MAX) {
-      r = MCO_ERROR_OUT_OF_MEMORY;
-      break;
-    }
-    for (size_t i = 0; i < n;) {
-      size_t j = i + 1;
-      while (j < n && scratch[j].other == scratch[i].other) ++j;
-      mco_component *c = &list[t.face_component[scratch[i].halfedge / 3]];
-      c->edges++;
-      if (j - i == 1) {
-        c->boundary_edges++;
-        mco_uf_union(loop_parent, v, scratch[i].other);
-        on_boundary[v] = on_boundary[scratch[i].other] = 1;
-      }
-      i = j;
-    }
-  }
-  free(scratch);
-  for (uint32_t v = 0; r == MCO_OK && v < mesh->vertex_count; ++v) {
-    if (on_boundary[v] && mco_uf_find(loop_parent, v) == v)
-      list[t.face_component[t.fan_faces[t.fan_offsets[v]]]].boundary_loops++;
-  }
-  for (uint32_t i = 0; i < t.component_count; ++i) {
-    mco_component *c = &list[i];
-    c->euler_characteristic = (int64_t)c->vertices - (int64_t)c->edges + (int64_t)c->faces;
-    c->genus = (int32_t)((2 - (int64_t)c->boundary_loops - c->euler_characteristic) / 2);
-  }
-  uint32_t n = t.component_count;
-  free(loop_parent);
-  free(on_boundary);
-  mco_incidence_free(&inc);
+  r = mco_topology_describe(mesh, &t, NULL, components, count);
   mco_topology_free(&t);
-  if (r != MCO_OK) {
-    free(list);
-    return r;
-  }
-  *components = list;
-  *count = n;
-  return MCO_OK;
+  return r;
 }

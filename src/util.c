@@ -269,9 +269,11 @@ const char *mco_parse_integer(const char *p, const char *end, int64_t *out) {
   int negative = 0;
   if (p < end && (*p == '-' || *p == '+')) negative = *p++ == '-';
   if (p >= end || *p < '0' || *p > '9') return NULL;
+  const int64_t limit = (int64_t)1 << 62;
   int64_t v = 0;
   while (p < end && *p >= '0' && *p <= '9') {
-    if (v < ((int64_t)1 << 62)) v = v * 10 + (*p - '0');
+    int digit = *p - '0';
+    v = v > (limit - digit) / 10 ? limit : v * 10 + digit; /* saturate without overflowing */
     ++p;
   }
   *out = negative ? -v : v;

@@ -9,3 +9,16 @@ endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/fuzz/replay.cmake)
   include(${CMAKE_SOURCE_DIR}/fuzz/replay.cmake)
 endif()
+
+add_executable(test_core test_core.c)
+target_link_libraries(test_core PRIVATE meshcoarsen_static)
+target_compile_options(test_core PRIVATE ${MCO_WARNINGS})
+add_test(NAME core COMMAND test_core)
+
+add_executable(test_meshes test_meshes.c)
+target_link_libraries(test_meshes PRIVATE meshcoarsen_static)
+target_compile_options(test_meshes PRIVATE ${MCO_WARNINGS})
+add_test(NAME real_meshes COMMAND test_meshes ${MCO_SHARED_DIR})
+set_tests_properties(real_meshes PROPERTIES TIMEOUT 1800)
+add_test(NAME manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/manifest_check.py
+         $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})

@@ -1,0 +1,39 @@
+# Benchmarks (built with -DMCO_BENCH=ON; needs libassimp-dev and a C++ compiler):
+# - bench_io: read, stats and clean+topology throughput and peak memory of the
+#   library beside Assimp's ReadFile, in one run (bench_io.c, assimp_import.cpp).
+#   Target `bench` runs it on the default meshes from MCO_SHARED_DIR.
+# - bench_info.sh: whole-process time and peak memory of `meshcoarsen info`
+#   beside `assimp info` (target `bench_info`, needs assimp-utils).
+enable_language(CXX)
+
+find_package(assimp CONFIG QUIET)
+if(TARGET assimp::assimp)
+  set(MCO_BENCH_ASSIMP assimp::assimp)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+  set(MCO_BENCH_ASSIMP PkgConfig::ASSIMP)
+endif()
+
+add_executable(bench_io bench_io.c assimp_import.cpp)
+set_target_properties(bench_io PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON
+  CXX_EXTENSIONS OFF)
+target_include_directories(bench_io PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(bench_io PRIVATE
+  MCO_SHARED_DIR="${MCO_SHARED_DIR}"
+  MCO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_compile_options(bench_io PRIVATE
+  $<$<COMPILE_LANGUAGE:C>:${MCO_WARNINGS}>
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
+target_link_libraries(bench_io PRIVATE meshcoarsen_static ${MCO_BENCH_ASSIMP} ZLIB::ZLIB)
+
+add_custom_target(bench
+  COMMAND bench_io
+  DEPENDS bench_io
+  USES_TERMINAL
+  COMMENT "bench_io on the default meshes")
+add_custom_target(bench_info
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_info.sh ${CMAKE_BINARY_DIR}
+  DEPENDS meshcoarsen
+  USES_TERMINAL
+  COMMENT "bench_info.sh: meshcoarsen info vs assimp info")
