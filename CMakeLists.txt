@@ -69,6 +69,8 @@ install(TARGETS meshcoarsen_static meshcoarsen_shared meshcoarsen
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the pkg-config file finds the prefix relative to itself, so the install can move
+file(RELATIVE_PATH MCO_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(meshcoarsen.pc.in meshcoarsen.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsen.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -2,7 +2,7 @@
  * bench_io: read, clean-up and topology throughput of meshcoarsen beside the
  * same figures for Assimp, measured in one run.
  *
- *   bench_io [--repeat N] [FILE...]
+ *   bench_io [--repeat N] [--verbose] [FILE...]
  *
  * Default files: MCO_SHARED_DIR/meshes/dragon.ply and
  * MCO_SHARED_DIR/meshes/orig/dragon_vrip.ply.gz.
@@ -15,18 +15,23 @@
  *   topology (weld, drop degenerate and duplicate faces, orient, split
  *   non-manifold vertices, adjacency, components, ordered fans); "read+clean+
  *   topology" is read + clean+topology of the same run (stats excluded). An
- *   Assimp run times Assimp::Importer::ReadFile with aiProcess_JoinIdentical
- *   Vertices | aiProcess_Triangulate (see assimp_import.cpp), split at the end
- *   of parsing. Freeing is not timed on either side. The median and the best
- *   of the N runs are printed, throughput as file bytes on disk and as input
- *   faces per second of the median.
- * - Peak memory: before any timed run (so that the parent is still small),
- *   each step runs once in a forked child, which resets its peak RSS to its
- *   current RSS (writing 5 to /proc/self/clear_refs; a forked child otherwise
- *   inherits the parent's peak), reads ru_maxrss (the start), does the step,
- *   reads ru_maxrss again (the peak) and sends both to the parent through a
- *   pipe. "step" = peak - start is the memory of that step alone; the bytes per
- *   input face target uses it. The whole-process peak is printed too.
+ *   Assimp run times Assimp::Importer::ReadFile with the flags
+ *   aiProcess_JoinIdenticalVertices | aiProcess_Triangulate (see
+ *   assimp_import.cpp), split at the end of parsing. Freeing is not timed
+ *   on either side. The median and the best of the N runs are printed, and
+ *   throughput as file bytes on disk and as input faces per second of the
+ *   median. There is no warm-up round: the first round pays first-touch page
+ *   faults on both sides, as a fresh process would; --verbose prints every
+ *   run.
+ * - Peak memory: each step runs once in a forked child, which resets its
+ *   peak RSS to its current RSS (writing 5 to /proc/self/clear_refs), reads
+ *   getrusage(RUSAGE_SELF).ru_maxrss (the start), does the step, reads
+ *   ru_maxrss again (the peak) and sends both to the parent through a pipe.
+ *   "step" = peak - start is the memory of that step alone; the bytes per
+ *   input face target uses it. The whole-process peak is printed too. A
+ *   forked child's RSS counts the parent's resident pages that it shares
+ *   copy-on-write, so all of this runs before any timed run, while the
+ *   parent is still small (and has no freed heap to hide allocations).
  * - Assimp cannot read gzip files: for a .gz file it reads a gunzipped
  *   temporary copy (made once, untimed, which favours Assimp).
  *
@@ -429,7 +434,7 @@ static void print_file(const bench_file *f, int n) {
         "           untimed (in Assimp's favour); its MB/s are of that copy\n",
         f->assimp_bytes / 1e6);
   printf(
-      "  result   meshcoarsen clean: %u vertices, %u faces, %u components; "
+      "  result   meshcoarsen clean: %u vertices, %u faces, %u component(s); "
       "Assimp: %llu vertices, %llu faces in %u mesh(es)\n",
       f->clean_vertices, f->clean_faces, f->components, (unsigned long long)f->assimp_vertices,
       (unsigned long long)f->assimp_faces, f->assimp_meshes);
@@ -470,16 +475,16 @@ static void print_file(const bench_file *f, int n) {
 
 static void usage(FILE *out) {
   fprintf(out,
-          "usage: bench_io [--repeat N] [FILE...]\n"
+          "usage: bench_io [--repeat N] [--verbose] [FILE...]\n"
           "Times meshcoarsen's read, stats and clean+topology beside Assimp's ReadFile\n"
           "(JoinIdenticalVertices | Triangulate), alternating runs, and measures peak memory\n"
-          "in forked children. N runs of each (default 5).\n"
+          "in forked children. N runs of each (default 5); --verbose prints every run.\n"
           "Default files: %s/meshes/dragon.ply %s/meshes/orig/dragon_vrip.ply.gz\n",
           MCO_SHARED_DIR, MCO_SHARED_DIR);
 }
 
 int main(int argc, char **argv) {
-  int repeat = 5;
+  int repeat = 5, verbose = 0;
   const char **paths = calloc((size_t)argc + 2, sizeof *paths);
   int count = 0;
   if (!paths) return 1;
@@ -501,6 +506,8 @@ int main(int argc, char **argv) {
         return 2;
       }
       repeat = (int)v;
+    } else if (strcmp(argv[i], "--verbose") == 0 || strcmp(argv[i], "-v") == 0) {
+      verbose = 1;
     } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
       usage(stdout);
       return 0;
@@ -581,7 +588,7 @@ int main(int argc, char **argv) {
   fflush(stdout);
 
   /* peak memory first, while this process is small: a forked child counts the
-     parent's resident pages in its own RSS */
+     parent's resident pages in its own RSS, and would reuse its freed heap */
   for (int i = 0; i < count; ++i)
     for (int m = 0; m < M_COUNT; ++m)
       if (!measure_peak(m, &files[i], &files[i].mem[m])) return 1;
@@ -617,6 +624,12 @@ int main(int argc, char **argv) {
       f->assimp_vertices = ar.vertices;
       f->assimp_faces = ar.faces;
       f->assimp_meshes = ar.meshes;
+      if (verbose)
+        printf(
+            "bench_io: %s run %d: ours read %.4f stats %.4f clean+topology %.4f; "
+            "Assimp read %.4f ReadFile %.4f\n",
+            base_name(f->path), r + 1, run.read, run.stats, run.clean, ar.read_seconds,
+            ar.total_seconds);
     }
     if (f->faces == 0) {
       fprintf(stderr, "bench_io: ERROR: %s has no faces\n", f->path);

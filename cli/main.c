@@ -348,8 +348,8 @@ static int command_demo(int argc, char **argv) {
   for (int i = 0; i < argc; ++i) {
     uint64_t v = 0;
     if (strcmp(argv[i], "--resolution") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v < 8 || v > 800)
-        return usage_error("--resolution takes a whole number from 8 to 800%s", "");
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v < 16 || v > 800)
+        return usage_error("--resolution takes a whole number from 16 to 800%s", "");
       options.resolution = (uint32_t)v;
     } else if (strcmp(argv[i], "--seed") == 0) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v)) return usage_error("--seed takes a whole number%s", "");

@@ -66,8 +66,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   /* no data may come as NULL: the API allows it when size is 0 */
   mco_result r = mco_read_memory(size ? data : NULL, size, MCO_FUZZ_FORMAT, MCO_FUZZ_GZIP,
                                  FUZZ_NAME, &mesh, &error);
-  if (r == MCO_OK) check_success(&mesh);
-  else check_failure(r, &mesh, &error);
+  if (r == MCO_OK)
+    check_success(&mesh);
+  else
+    check_failure(r, &mesh, &error);
   mco_mesh_free(&mesh);
   return 0;
 }

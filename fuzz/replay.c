@@ -105,8 +105,10 @@ static long run_dir(const char *dir) {
   for (size_t i = 0; i < count; ++i) {
     struct stat st;
     if (stat(names[i], &st) == 0 && S_ISREG(st.st_mode)) {
-      if (!run_file(names[i])) done = -1;
-      else if (done >= 0) ++done;
+      if (!run_file(names[i]))
+        done = -1;
+      else if (done >= 0)
+        ++done;
     }
     free(names[i]);
   }
@@ -130,8 +132,10 @@ int main(int argc, char **argv) {
       continue;
     }
     long n = S_ISDIR(st.st_mode) ? run_dir(argv[i]) : run_file(argv[i]) ? 1 : -1;
-    if (n < 0) status = 1;
-    else total += n;
+    if (n < 0)
+      status = 1;
+    else
+      total += n;
   }
   printf("replay: %ld inputs, no invariant broken\n", total);
   if (total == 0) {

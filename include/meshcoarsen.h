@@ -167,7 +167,8 @@ typedef struct mco_mesh_stats {
   double area;                   /* total area of the faces */
 } mco_mesh_stats;
 
-/* Computes the statistics of `mesh` as it is. */
+/* Computes the statistics of `mesh` as it is (on the machine's cores, at
+   most 8; the result does not depend on their number). */
 mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *stats);
 
 /* ------------------------------------------------------------------------ */
@@ -179,6 +180,9 @@ typedef struct mco_clean_options {
      diagonal. 0 (default): weld bit-identical positions only (-0 equals +0).
      Range [0, 0.1]. */
   double weld_tolerance;
+  /* Threads for the edge and fan walks. 0 (default): the machine's cores, at
+     most 8; 1: the calling thread only. The result does not depend on it. */
+  int threads;
 } mco_clean_options;
 
 /* One edge-connected component of a mesh (faces joined through edges that
@@ -244,7 +248,7 @@ void mco_free(void *pointer);
 /* ------------------------------------------------------------------------ */
 
 typedef struct mco_demo_options {
-  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [8, 800] */
+  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [16, 800] (coarser grids lose the genus) */
   uint64_t seed;       /* jitter of the sampling grid; any value */
 } mco_demo_options;
 

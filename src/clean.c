@@ -22,6 +22,7 @@ typedef struct work_mesh {
   mco_incidence inc;
   uint32_t *opposite;
   uint8_t *flags; /* per vertex, from the fan walk */
+  int threads;
 } work_mesh;
 
 static void work_free(work_mesh *w) {
@@ -168,20 +169,14 @@ static mco_result orient(work_mesh *w, uint32_t *component, uint32_t *component_
   return MCO_OK;
 }
 
-/* Orders every vertex's fan; where a vertex has several fans, splits it
-   into one copy per fan (replacing w->mesh; the incidence then holds faces
-   of the old mesh and must be rebuilt). */
-static mco_result split_fans(work_mesh *w, uint32_t *split_vertices, uint32_t *copies) {
+/* Splits every vertex with several fans into one copy per fan (replacing
+   w->mesh; the incidence is rebuilt, then holds corners of the old mesh). */
+static mco_result split_fans(work_mesh *w, uint32_t *copies) {
   const uint32_t V = w->mesh.vertex_count, F = w->mesh.face_count;
-  *split_vertices = *copies = 0;
-  free(w->flags);
-  w->flags = (uint8_t *)calloc((size_t)V + 1, 1);
-  if (!w->flags) return MCO_ERROR_OUT_OF_MEMORY;
-  mco_result r = mco_incidence_order_fans(&w->mesh, &w->inc, w->opposite, w->flags, split_vertices);
-  if (r != MCO_OK || *split_vertices == 0) return r;
-  /* rare: label every corner with its fan's vertex */
+  *copies = 0;
   mco_incidence_free(&w->inc);
-  if ((r = mco_incidence_build(&w->mesh, &w->inc)) != MCO_OK) return r;
+  mco_result r = mco_incidence_build(&w->mesh, &w->inc);
+  if (r != MCO_OK) return r;
   size_t corners = (size_t)F * 3;
   uint32_t *label = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
   uint8_t *visited = (uint8_t *)calloc(corners + 1, 1);
@@ -278,15 +273,49 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
   return MCO_OK;
 }
 
-/* Incidence and pairing of the working mesh; drops repeated faces first. */
-static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep) {
+/* Incidence and pairing of the working mesh (dropping repeated faces
+   first), with each vertex's fans walked in the same pass: the incidence
+   then holds every vertex's faces in fan order, w->flags the vertex flags
+   and *multi the vertices with several fans. */
+static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep, uint32_t *multi) {
   for (;;) {
     mco_incidence_free(&w->inc);
     free(w->opposite);
-    w->opposite = (uint32_t *)mco_alloc_array((size_t)w->mesh.face_count * 3 + 1, sizeof(uint32_t));
+    free(w->flags);
+    size_t corners = (size_t)w->mesh.face_count * 3;
+    w->opposite = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
+    w->flags = (uint8_t *)calloc((size_t)w->mesh.vertex_count + 1, 1);
     uint8_t *duplicate = (uint8_t *)calloc((size_t)w->mesh.face_count + 1, 1);
-    mco_result r = w->opposite && duplicate ? mco_incidence_build(&w->mesh, &w->inc) : MCO_ERROR_OUT_OF_MEMORY;
-    if (r == MCO_OK) r = mco_pair_halfedges(&w->mesh, &w->inc, w->opposite, NULL, duplicate, counts);
+    uint8_t *visited = (uint8_t *)calloc(corners + 1, 1);
+    uint32_t *order = NULL;
+    mco_result r = w->opposite && w->flags && duplicate && visited ? mco_incidence_build(&w->mesh, &w->inc)
+                                                                    : MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK) {
+      uint32_t longest = 0;
+      for (uint32_t v = 0; v < w->mesh.vertex_count; ++v) {
+        uint32_t n = w->inc.offsets[v + 1] - w->inc.offsets[v];
+        longest = n > longest ? n : longest;
+      }
+      order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
+      if (!order) r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+    if (r == MCO_OK) {
+      mco_fan_walker walker;
+      memset(&walker, 0, sizeof walker);
+      walker.visited = visited;
+      walker.order = order;
+      mco_pair_extras extras;
+      memset(&extras, 0, sizeof extras);
+      extras.duplicate_mark = duplicate;
+      extras.walker = &walker;
+      extras.write_order = 1;
+      extras.vertex_flags = w->flags;
+      extras.threads = w->threads;
+      r = mco_pair_halfedges_ex(&w->mesh, &w->inc, w->opposite, &extras, counts);
+      *multi = extras.multi_fan_vertices;
+    }
+    free(visited);
+    free(order);
     if (r != MCO_OK || counts->duplicate_faces == 0) {
       free(duplicate);
       return r;
@@ -320,20 +349,25 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
     return MCO_ERROR_INVALID_ARGUMENT;
   memset(output, 0, sizeof *output);
   double tolerance = options ? options->weld_tolerance : 0;
-  if (!(tolerance >= 0 && tolerance <= 0.1)) return MCO_ERROR_INVALID_ARGUMENT;
+  int threads = options ? options->threads : 0;
+  if (!(tolerance >= 0 && tolerance <= 0.1) || threads < 0 || threads > 64) return MCO_ERROR_INVALID_ARGUMENT;
   for (size_t i = 0; i < (size_t)input->face_count * 3; ++i)
     if (input->indices[i] >= input->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
   work_mesh w;
   memset(&w, 0, sizeof w);
   uint32_t *component = NULL, component_count = 0;
+  w.threads = threads;
   mco_result r = weld_and_filter(input, tolerance, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
   for (int round = 0; r == MCO_OK; ++round) {
     mco_edge_counts counts;
-    if ((r = rebuild(&w, &counts, rep)) != MCO_OK) break;
+    uint32_t multi = 0;
+    if ((r = rebuild(&w, &counts, rep, &multi)) != MCO_OK) break;
     uint64_t nonmanifold = counts.nonmanifold_edges;
     if (round == 0) rep->nonmanifold_edges = nonmanifold;
     if (nonmanifold && round >= 3) {
+      mco_incidence_free(&w.inc); /* the walk left faces in it: corners again */
+      if ((r = mco_incidence_build(&w.mesh, &w.inc)) != MCO_OK) break;
       if ((r = detach_nonmanifold(&w, &rep->vertex_copies)) != MCO_OK) break;
       continue;
     }
@@ -346,17 +380,25 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
     }
     if ((r = orient(&w, component, &component_count, &flipped)) != MCO_OK) break;
     rep->flipped_faces += flipped;
-    /* flips move corners within faces: pair again */
-    if (flipped && (r = rebuild(&w, &counts, rep)) != MCO_OK) break;
+    /* flips move corners within faces: pair (and order the fans) again */
+    if (flipped && (r = rebuild(&w, &counts, rep, &multi)) != MCO_OK) break;
     /* edges that cannot be oriented are cut; later rounds only see those
        that no vertex split has separated */
     uint64_t cuts = mco_opposite_keep_oriented(&w.mesh, w.opposite);
     if (round == 0) rep->orientation_cuts = cuts;
-    uint32_t split = 0, copies = 0;
-    if ((r = split_fans(&w, &split, &copies)) != MCO_OK) break;
-    rep->nonmanifold_vertices += split;
-    rep->vertex_copies += copies;
-    if (!split && !nonmanifold) break;
+    if (cuts) {
+      /* cuts change fans: walk them again on the oriented pairing */
+      mco_incidence_free(&w.inc);
+      if ((r = mco_incidence_build(&w.mesh, &w.inc)) != MCO_OK) break;
+      if ((r = mco_incidence_order_fans(&w.mesh, &w.inc, w.opposite, w.flags, &multi)) != MCO_OK) break;
+    }
+    if (multi) {
+      uint32_t copies = 0;
+      if ((r = split_fans(&w, &copies)) != MCO_OK) break;
+      rep->nonmanifold_vertices += multi;
+      rep->vertex_copies += copies;
+    }
+    if (!multi && !nonmanifold) break;
     if (round > 12) {
       r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen: each round removes non-manifoldness */
       break;

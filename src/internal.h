@@ -189,6 +189,24 @@ typedef struct mco_edge_counts {
    caller); counts. */
 mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
                               uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts);
+/* What the edge walk may do besides pairing (every field optional). */
+typedef struct mco_fan_walker mco_fan_walker;
+typedef struct mco_pair_extras {
+  uint32_t *loop_parent;    /* union-find over vertices: ends of boundary edges joined */
+  uint8_t *duplicate_mark;  /* per face, zeroed: set on faces repeating an earlier one */
+  uint32_t *face_parent;    /* union-find over faces: faces of paired half-edges joined */
+  mco_fan_walker *walker;   /* walk each vertex's fans as soon as its edges are paired */
+  int write_order;          /* with walker->order: rewrite each vertex's incidence range as
+                               its faces in fan order (the incidence then holds faces) */
+  uint8_t *vertex_flags;    /* with walker: MCO_VERTEX_BOUNDARY / MCO_VERTEX_MULTI_FAN */
+  uint32_t multi_fan_vertices; /* out, with walker */
+  int threads;              /* 0: as many as cores (up to 8); results do not depend on it */
+} mco_pair_extras;
+/* The number of threads to use for a request (0: the machine's cores, at most 8). */
+int mco_thread_count(int requested);
+mco_result mco_pair_halfedges_ex(const mco_mesh *mesh, mco_incidence *inc, uint32_t *opposite,
+                                 mco_pair_extras *extras, mco_edge_counts *counts);
+
 /* Removes the pairings whose two half-edges run the same way; returns how
    many edges that cut. */
 uint64_t mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite);
@@ -199,14 +217,14 @@ uint64_t mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite);
    v's corners) gets v's corners fan by fan, counter-clockwise in an oriented
    mesh, an open fan starting at the face whose edge leaving v is a boundary.
    Returns the number of fans. */
-typedef struct mco_fan_walker {
+struct mco_fan_walker {
   int open; /* set by the walk: some fan of v is open (v is on a boundary) */
   uint8_t *visited;
   uint32_t *label;
   uint32_t first_id;
   uint64_t next_id;
   uint32_t *order;
-} mco_fan_walker;
+};
 uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint32_t *opposite,
                       uint32_t v, mco_fan_walker *walker);
 /* Labels faces by edge-connected component (through `opposite`), numbered in

@@ -226,30 +226,39 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   if (r != MCO_OK) goto done;
   for (uint32_t v = 0; v < V; ++v) s->duplicate_positions += vertex_parent[v] != v;
 
+  /* the edge walk pairs half-edges, joins boundary loops and faces, and
+     counts each vertex's fans as soon as its edges are paired */
+  uint32_t *face_parent = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!face_parent) {
+    r = MCO_ERROR_OUT_OF_MEMORY;
+    goto done;
+  }
+  for (uint32_t f = 0; f < F; ++f) face_parent[f] = f;
+  mco_fan_walker walker;
+  memset(&walker, 0, sizeof walker);
+  walker.visited = visited;
+  mco_pair_extras extras;
+  memset(&extras, 0, sizeof extras);
+  extras.loop_parent = loop_parent;
+  extras.face_parent = face_parent;
+  extras.walker = &walker;
   mco_edge_counts counts;
-  r = mco_pair_halfedges(mesh, &inc, opposite, loop_parent, NULL, &counts);
-  if (r != MCO_OK) goto done;
+  r = mco_pair_halfedges_ex(mesh, &inc, opposite, &extras, &counts);
+  if (r != MCO_OK) {
+    free(face_parent);
+    goto done;
+  }
   s->edges = counts.edges;
   s->boundary_edges = counts.boundary_edges;
   s->nonmanifold_edges = counts.nonmanifold_edges;
   s->duplicate_faces = (uint32_t)counts.duplicate_faces;
+  s->nonmanifold_vertices = extras.multi_fan_vertices;
+  for (uint32_t f = 0; f < F; ++f) s->edge_components += face_parent[f] == f;
+  free(face_parent);
   /* boundary loops: union-find sets of two or more vertices */
   for (uint32_t v = 0; v < V; ++v)
     if (loop_parent[v] != v) flag[mco_uf_find(loop_parent, v)] = 1;
   for (uint32_t v = 0; v < V; ++v) s->boundary_loops += flag[v];
-
-  mco_fan_walker walker;
-  memset(&walker, 0, sizeof walker);
-  walker.visited = visited;
-  for (uint32_t v = 0; v < V; ++v)
-    if (mco_fan_walk(mesh, &inc, opposite, v, &walker) > 1) s->nonmanifold_vertices++;
-  /* edge-connected components: union-find over faces through the pairing,
-     in the incidence's corner array (no longer needed) */
-  uint32_t *face_parent = inc.corners;
-  for (uint32_t f = 0; f < F; ++f) face_parent[f] = f;
-  for (size_t h = 0; h < halfedges; ++h)
-    if (opposite[h] != MCO_NONE && opposite[h] > h) mco_uf_union(face_parent, (uint32_t)(h / 3), opposite[h] / 3);
-  for (uint32_t f = 0; f < F; ++f) s->edge_components += face_parent[f] == f;
 
   /* repeats among degenerate faces (the edge walk sees only the others) */
   if (degenerate.size > 1) {

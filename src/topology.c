@@ -15,8 +15,10 @@
  */
 #include "internal.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const uint32_t next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
 
@@ -73,12 +75,19 @@ static inline uint32_t third_vertex(const uint32_t *idx, uint32_t h) {
   return idx[h - k + prev3[k]];
 }
 
+static int push_u32(mco_vec_u32 *v, uint32_t x) {
+  if (!mco_vec_u32_grow(v, 1)) return 0;
+  v->data[v->size++] = x;
+  return 1;
+}
+
 /* Faces among uses[0..n) (one edge's uses, in face order) whose third vertex
    is above the edge's: those with the same third vertex are the same face
-   again. Marks and counts every repeat after the first. */
+   again. Counts every repeat after the first and appends it to `found`
+   (optional). UINT32_MAX when out of memory. */
 static uint32_t find_duplicates(const uint32_t *idx, const mco_edge_use *uses, size_t n, uint32_t w,
-                                uint8_t *mark, uint64_t **keys, size_t *key_capacity) {
-  uint32_t found = 0;
+                                mco_vec_u32 *found, uint64_t **keys, size_t *key_capacity) {
+  uint32_t count = 0;
   if (n <= 32) {
     for (size_t i = 1; i < n; ++i) {
       uint32_t h = MCO_USE_HALFEDGE(uses[i]), t = third_vertex(idx, h);
@@ -86,13 +95,13 @@ static uint32_t find_duplicates(const uint32_t *idx, const mco_edge_use *uses, s
       for (size_t j = 0; j < i; ++j) {
         uint32_t g = MCO_USE_HALFEDGE(uses[j]);
         if (third_vertex(idx, g) == t && g / 3 != h / 3) {
-          ++found;
-          if (mark) mark[h / 3] = 1;
+          ++count;
+          if (found && !push_u32(found, h / 3)) return UINT32_MAX;
           break;
         }
       }
     }
-    return found;
+    return count;
   }
   if (n > *key_capacity) {
     uint64_t *p = (uint64_t *)mco_realloc_array(*keys, n, sizeof(uint64_t));
@@ -108,22 +117,201 @@ static uint32_t find_duplicates(const uint32_t *idx, const mco_edge_use *uses, s
   qsort(*keys, m, sizeof(uint64_t), compare_u64);
   for (size_t i = 1; i < m; ++i) {
     if ((*keys)[i] >> 32 == (*keys)[i - 1] >> 32) {
-      ++found;
-      if (mark) mark[(uint32_t)(*keys)[i]] = 1;
+      ++count;
+      if (found && !push_u32(found, (uint32_t)(*keys)[i])) return UINT32_MAX;
     }
   }
-  return found;
+  return count;
 }
 
-mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
-                              uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts) {
+/* One thread's share of the edge walk: the vertices [begin, end). What
+   another thread could also touch (union-find sets, duplicate marks) is
+   collected here and applied after the join. */
+typedef struct walk_job {
+  const mco_mesh *mesh;
+  mco_incidence *inc;
+  uint32_t *opposite;
+  const mco_pair_extras *extras;
+  uint32_t begin, end;
+  int fans_only; /* second pass: walk fans, pairing is done */
+  mco_edge_counts counts;
+  mco_vec_u32 boundary;   /* pairs (v, w) of boundary edges */
+  mco_vec_u32 duplicates; /* faces repeating an earlier one */
+  uint32_t multi;
+  mco_result result;
+} walk_job;
+
+static mco_result pair_range(walk_job *job) {
+  const mco_mesh *mesh = job->mesh;
+  const uint32_t *idx = mesh->indices;
+  uint32_t *opposite = job->opposite;
+  mco_edge_counts *counts = &job->counts;
+  mco_edge_use *uses = NULL;
+  uint64_t *keys = NULL;
+  size_t capacity = 0, key_capacity = 0;
+  /* duplicates go to a list: another thread may find the same face */
+  for (uint32_t v = job->begin; v < job->end; ++v) {
+    size_t n = mco_vertex_edges(mesh, job->inc, v, &uses, &capacity);
+    if (n == SIZE_MAX) goto oom;
+    for (size_t i = 0; i < n;) {
+      uint32_t w = MCO_USE_OTHER(uses[i]);
+      size_t j = i + 1;
+      while (j < n && MCO_USE_OTHER(uses[j]) == w) ++j;
+      counts->edges++;
+      size_t k = j - i;
+      if (k == 1) {
+        counts->boundary_edges++;
+        if (job->extras->loop_parent && (!push_u32(&job->boundary, v) || !push_u32(&job->boundary, w))) goto oom;
+      } else if (k == 2) {
+        uint32_t a = MCO_USE_HALFEDGE(uses[i]), b = MCO_USE_HALFEDGE(uses[i + 1]);
+        if (a / 3 != b / 3) {
+          opposite[a] = b;
+          opposite[b] = a;
+          uint32_t t = third_vertex(idx, b);
+          if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
+            counts->duplicate_faces++;
+            if (!push_u32(&job->duplicates, b / 3)) goto oom;
+          }
+        }
+      } else {
+        counts->nonmanifold_edges++;
+        uint32_t d = find_duplicates(idx, uses + i, k, w, &job->duplicates, &keys, &key_capacity);
+        if (d == UINT32_MAX) goto oom;
+        counts->duplicate_faces += d;
+      }
+      i = j;
+    }
+  }
+  free(uses);
+  free(keys);
+  return MCO_OK;
+oom:
+  free(uses);
+  free(keys);
+  return MCO_ERROR_OUT_OF_MEMORY;
+}
+
+static mco_result fan_range(walk_job *job) {
+  const mco_pair_extras *x = job->extras;
+  mco_fan_walker walker = *x->walker;
+  uint32_t longest = 0;
+  for (uint32_t v = job->begin; v < job->end; ++v) {
+    uint32_t n = job->inc->offsets[v + 1] - job->inc->offsets[v];
+    longest = n > longest ? n : longest;
+  }
+  uint32_t *order = NULL;
+  if (x->walker->order) {
+    order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
+    if (!order) return MCO_ERROR_OUT_OF_MEMORY;
+    walker.order = order;
+  }
+  for (uint32_t v = job->begin; v < job->end; ++v) {
+    uint32_t fans = mco_fan_walk(job->mesh, job->inc, job->opposite, v, &walker);
+    job->multi += fans > 1;
+    if (x->vertex_flags)
+      x->vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+    if (x->write_order && order) {
+      uint32_t begin = job->inc->offsets[v], count = job->inc->offsets[v + 1] - begin;
+      for (uint32_t i = 0; i < count; ++i) job->inc->corners[begin + i] = order[i] / 3;
+    }
+  }
+  free(order);
+  return MCO_OK;
+}
+
+static void *walk_thread(void *arg) {
+  walk_job *job = (walk_job *)arg;
+  job->result = job->fans_only ? fan_range(job) : pair_range(job);
+  return NULL;
+}
+
+int mco_thread_count(int requested) {
+  if (requested > 0) return requested > 64 ? 64 : requested;
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n < 1 ? 1 : n > 8 ? 8 : (int)n;
+}
+
+/* Runs the jobs on threads (the last on the calling thread). */
+static mco_result run_jobs(walk_job *jobs, int count) {
+  pthread_t threads[64];
+  int started[64] = {0};
+  for (int i = 0; i + 1 < count; ++i) started[i] = pthread_create(&threads[i], NULL, walk_thread, &jobs[i]) == 0;
+  for (int i = 0; i + 1 < count; ++i)
+    if (!started[i]) walk_thread(&jobs[i]); /* no thread to be had: do it here */
+  walk_thread(&jobs[count - 1]);
+  mco_result r = MCO_OK;
+  for (int i = 0; i < count; ++i) {
+    if (i + 1 < count && started[i]) pthread_join(threads[i], NULL);
+    if (jobs[i].result != MCO_OK) r = jobs[i].result;
+  }
+  return r;
+}
+
+static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32_t *opposite,
+                                mco_pair_extras *x, mco_edge_counts *counts, int threads) {
+  walk_job jobs[64];
+  memset(jobs, 0, sizeof(jobs[0]) * (size_t)threads);
+  /* split the vertices into ranges of about equal corner counts */
+  uint64_t total = inc->offsets[mesh->vertex_count];
+  uint32_t v = 0;
+  for (int t = 0; t < threads; ++t) {
+    jobs[t].mesh = mesh;
+    jobs[t].inc = inc;
+    jobs[t].opposite = opposite;
+    jobs[t].extras = x;
+    jobs[t].begin = v;
+    uint64_t goal = total * (uint64_t)(t + 1) / (uint64_t)threads;
+    while (v < mesh->vertex_count && (t == threads - 1 || inc->offsets[v] < goal)) ++v;
+    jobs[t].end = v;
+  }
+  mco_result r = run_jobs(jobs, threads);
+  for (int t = 0; r == MCO_OK && t < threads; ++t) {
+    counts->edges += jobs[t].counts.edges;
+    counts->boundary_edges += jobs[t].counts.boundary_edges;
+    counts->nonmanifold_edges += jobs[t].counts.nonmanifold_edges;
+    counts->duplicate_faces += jobs[t].counts.duplicate_faces;
+    for (size_t i = 0; x->loop_parent && i < jobs[t].boundary.size; i += 2)
+      mco_uf_union(x->loop_parent, jobs[t].boundary.data[i], jobs[t].boundary.data[i + 1]);
+    for (size_t i = 0; x->duplicate_mark && i < jobs[t].duplicates.size; ++i)
+      x->duplicate_mark[jobs[t].duplicates.data[i]] = 1;
+  }
+  for (int t = 0; t < threads; ++t) {
+    free(jobs[t].boundary.data);
+    free(jobs[t].duplicates.data);
+    jobs[t].fans_only = 1;
+    jobs[t].result = MCO_OK;
+  }
+  if (r != MCO_OK) return r;
+  if (x->face_parent) {
+    size_t halfedges = (size_t)mesh->face_count * 3;
+    for (size_t h = 0; h < halfedges; ++h)
+      if (opposite[h] != MCO_NONE && opposite[h] > h) mco_uf_union(x->face_parent, (uint32_t)(h / 3), opposite[h] / 3);
+  }
+  if (!x->walker) return MCO_OK;
+  r = run_jobs(jobs, threads);
+  for (int t = 0; t < threads; ++t) x->multi_fan_vertices += jobs[t].multi;
+  return r;
+}
+
+mco_result mco_pair_halfedges_ex(const mco_mesh *mesh, mco_incidence *inc, uint32_t *opposite,
+                                 mco_pair_extras *x, mco_edge_counts *counts) {
   size_t halfedges = (size_t)mesh->face_count * 3;
   memset(opposite, 0xff, halfedges * sizeof(uint32_t));
   memset(counts, 0, sizeof *counts);
+  if (x) x->multi_fan_vertices = 0;
+  int threads = x ? mco_thread_count(x->threads) : 1;
+  /* a walk that labels fans numbers the extra ones in order: one thread */
+  if (threads > 1 && mesh->face_count >= 100000 && !(x->walker && x->walker->label))
+    return pair_parallel(mesh, inc, opposite, x, counts, threads);
   mco_edge_use *uses = NULL;
   uint64_t *keys = NULL;
   size_t capacity = 0, key_capacity = 0;
   const uint32_t *idx = mesh->indices;
+  uint32_t *loop_parent = x ? x->loop_parent : NULL, *face_parent = x ? x->face_parent : NULL;
+  uint8_t *duplicate_mark = x ? x->duplicate_mark : NULL;
+  mco_fan_walker *walker = x ? x->walker : NULL;
+  mco_vec_u32 found;
+  memset(&found, 0, sizeof found);
   for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
     size_t n = mco_vertex_edges(mesh, inc, v, &uses, &capacity);
     if (n == SIZE_MAX) goto oom;
@@ -141,6 +329,7 @@ mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, ui
         if (a / 3 != b / 3) {
           opposite[a] = b;
           opposite[b] = a;
+          if (face_parent) mco_uf_union(face_parent, a / 3, b / 3);
           uint32_t t = third_vertex(idx, b);
           if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
             counts->duplicate_faces++;
@@ -149,20 +338,45 @@ mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, ui
         }
       } else {
         counts->nonmanifold_edges++;
-        uint32_t d = find_duplicates(idx, uses + i, k, w, duplicate_mark, &keys, &key_capacity);
+        found.size = 0;
+        uint32_t d = find_duplicates(idx, uses + i, k, w, duplicate_mark ? &found : NULL, &keys, &key_capacity);
         if (d == UINT32_MAX) goto oom;
+        for (size_t m = 0; m < found.size; ++m) duplicate_mark[found.data[m]] = 1;
         counts->duplicate_faces += d;
       }
       i = j;
     }
+    if (walker) {
+      /* every edge at v is paired now (those to lower vertices earlier):
+         walk v's fans while its faces are in cache */
+      uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, walker);
+      x->multi_fan_vertices += fans > 1;
+      if (x->vertex_flags)
+        x->vertex_flags[v] = (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+      if (x->write_order && walker->order) {
+        uint32_t begin = inc->offsets[v], count = inc->offsets[v + 1] - begin;
+        for (uint32_t i = 0; i < count; ++i) inc->corners[begin + i] = walker->order[i] / 3;
+      }
+    }
   }
   free(uses);
   free(keys);
+  free(found.data);
   return MCO_OK;
 oom:
   free(uses);
   free(keys);
+  free(found.data);
   return MCO_ERROR_OUT_OF_MEMORY;
+}
+
+mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
+                              uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts) {
+  mco_pair_extras x;
+  memset(&x, 0, sizeof x);
+  x.loop_parent = loop_parent;
+  x.duplicate_mark = duplicate_mark;
+  return mco_pair_halfedges_ex(mesh, (mco_incidence *)inc, opposite, &x, counts);
 }
 
 uint64_t mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite) {

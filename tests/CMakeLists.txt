@@ -22,3 +22,8 @@ add_test(NAME real_meshes COMMAND test_meshes ${MCO_SHARED_DIR})
 set_tests_properties(real_meshes PROPERTIES TIMEOUT 1800)
 add_test(NAME manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/manifest_check.py
          $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
+
+add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
+         $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
+
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})

@@ -205,7 +205,7 @@ static void test_weld_tolerance(void) {
   CHECK_EQ_U(rep.result.components, 2);
   mco_clean_report_free(&rep);
   mco_mesh_free(&clean);
-  mco_clean_options opt = {1e-6};
+  mco_clean_options opt = {1e-6, 0};
   CHECK(mco_clean(&m, &opt, &clean, &rep) == MCO_OK);
   CHECK_EQ_U(rep.welded_vertices, 2);
   CHECK_EQ_U(rep.result.components, 1);
@@ -214,7 +214,7 @@ static void test_weld_tolerance(void) {
   CHECK(clean.positions[0] == 0 && clean.positions[6 + 2] == 0);
   mco_clean_report_free(&rep);
   mco_mesh_free(&clean);
-  mco_clean_options bad = {0.5};
+  mco_clean_options bad = {0.5, 0};
   CHECK(mco_clean(&m, &bad, &clean, NULL) == MCO_ERROR_INVALID_ARGUMENT);
   mco_mesh_free(&m);
 }

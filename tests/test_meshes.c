@@ -150,6 +150,25 @@ static void check_mesh(const char *name, const char *original) {
     CHECK_EQ_I(2 - 2 * (int64_t)c->genus - (int64_t)c->boundary_loops, c->euler_characteristic);
   }
   CHECK_EQ_I(chi, s.euler_characteristic);
+  /* the same result on one thread as on several (the walks split above
+     100,000 faces) */
+  {
+    mco_clean_options one = {0, 1}, four = {0, 4};
+    mco_mesh a, b;
+    mco_clean_report ra, rb;
+    CHECK(mco_clean(&m, &one, &a, &ra) == MCO_OK);
+    CHECK(mco_clean(&m, &four, &b, &rb) == MCO_OK);
+    CHECK(a.vertex_count == clean.vertex_count && b.vertex_count == clean.vertex_count);
+    CHECK(a.face_count == clean.face_count && b.face_count == clean.face_count);
+    CHECK(memcmp(a.indices, clean.indices, 12 * (size_t)clean.face_count) == 0);
+    CHECK(memcmp(b.indices, clean.indices, 12 * (size_t)clean.face_count) == 0);
+    CHECK(same_stats(&ra.result, &rb.result) && ra.component_count == rb.component_count);
+    CHECK(memcmp(ra.components, rb.components, sizeof(mco_component) * ra.component_count) == 0);
+    mco_clean_report_free(&ra);
+    mco_clean_report_free(&rb);
+    mco_mesh_free(&a);
+    mco_mesh_free(&b);
+  }
   /* idempotent */
   mco_mesh twice;
   mco_clean_report rep2;
