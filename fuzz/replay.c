@@ -2,32 +2,19 @@
  * Replays inputs through the fuzz entry point without libFuzzer: every file
  * named on the command line, and every file of every directory named (in
  * name order, not recursing), goes through LLVMFuzzerTestOneInput once. A
- * broken invariant or a sanitizer report aborts; the abort handler names the
- * file that caused it. Used by the fuzz_replay_* tests over fuzz/corpus/.
+ * broken invariant or a sanitizer report ends the program; each file's name
+ * is printed on stderr before it runs, so the last name printed is the
+ * culprit. Used by the fuzz_replay_* tests over fuzz/corpus/.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
-#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-static const char *current = "";
-
-static void on_abort(int sig) {
-  static const char text[] = "replay: aborted on input ";
-  ssize_t ignored = write(2, text, sizeof text - 1);
-  ignored = write(2, current, strlen(current));
-  ignored = write(2, "\n", 1);
-  (void)ignored;
-  signal(sig, SIG_DFL);
-  raise(sig);
-}
 
 static int run_file(const char *path) {
   FILE *f = fopen(path, "rb");
@@ -66,9 +53,8 @@ static int run_file(const char *path) {
   }
   if (size) memcpy(exact, data, size);
   free(data);
-  current = path;
+  fprintf(stderr, "%s\n", path);
   LLVMFuzzerTestOneInput(exact, size);
-  current = "";
   free(exact);
   return 1;
 }
@@ -121,7 +107,6 @@ int main(int argc, char **argv) {
     fprintf(stderr, "usage: %s FILE_OR_DIR...\n", argv[0]);
     return 2;
   }
-  signal(SIGABRT, on_abort);
   long total = 0;
   int status = 0;
   for (int i = 1; i < argc; ++i) {

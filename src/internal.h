@@ -9,6 +9,7 @@
 
 #include "meshcoarsen.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 
@@ -69,6 +70,7 @@ typedef struct mco_text {
 } mco_text;
 void mco_text_init(mco_text *t, const void *data, size_t size, const char *name, mco_error *error);
 void mco_text_skip_blanks(mco_text *t);        /* spaces, tabs, CR on the current line */
+void mco_text_skip_space(mco_text *t);         /* blanks and line ends, counting lines */
 void mco_text_next_line(mco_text *t);          /* past the next LF */
 int mco_text_at_line_end(const mco_text *t);   /* LF, end, or '#' comment */
 int64_t mco_text_offset(const mco_text *t);
@@ -89,6 +91,7 @@ typedef struct mco_builder {
   mco_vec_f64 positions;
   mco_vec_u32 indices;
   mco_vec_u32 polygon; /* scratch for one polygon */
+  int indices_checked; /* the reader checked every index against the vertex count */
 } mco_builder;
 void mco_builder_free(mco_builder *b);
 /* Appends the fan triangulation of b->polygon (n >= 3). 0 on out of memory. */
@@ -113,6 +116,8 @@ typedef struct mco_out mco_out;
 void mco_out_write(mco_out *out, const void *data, size_t size);
 void mco_out_printf(mco_out *out, const char *format, ...) MCO_PRINTF(2, 3);
 void mco_out_real(mco_out *out, double value, int as_float); /* mco_format_real's text */
+/* Writes each vertex as `prefix` x y z on a line (text formats). */
+void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, int as_float);
 
 mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii);
 mco_result mco_write_obj(mco_out *out, const mco_mesh *mesh);
@@ -124,7 +129,12 @@ int mco_positions_are_float(const mco_mesh *mesh);
 
 /* ---- geometry ---- */
 
-double mco_triangle_area(const double *a, const double *b, const double *c);
+static inline double mco_triangle_area(const double *a, const double *b, const double *c) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
 
 /* ---- vertex -> corner incidence (counting sort), used by stats, clean-up
    and topology. Corner c = 3 * face + k. ---- */
@@ -218,7 +228,8 @@ uint64_t mco_opposite_keep_oriented(const mco_mesh *mesh, uint32_t *opposite);
    mesh, an open fan starting at the face whose edge leaving v is a boundary.
    Returns the number of fans. */
 struct mco_fan_walker {
-  int open; /* set by the walk: some fan of v is open (v is on a boundary) */
+  int open;       /* set by the walk: some fan of v is open (v is on a boundary) */
+  int degenerate; /* the mesh may have faces with a repeated index */
   uint8_t *visited;
   uint32_t *label;
   uint32_t first_id;

@@ -299,6 +299,20 @@ void mco_out_real(mco_out *out, double value, int as_float) {
   mco_out_write(out, buf, (size_t)n);
 }
 
+void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, int as_float) {
+  size_t prefix_length = strlen(prefix);
+  const double *p = mesh->positions;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v, p += 3) {
+    mco_out_write(out, prefix, prefix_length);
+    mco_out_real(out, p[0], as_float);
+    mco_out_write(out, " ", 1);
+    mco_out_real(out, p[1], as_float);
+    mco_out_write(out, " ", 1);
+    mco_out_real(out, p[2], as_float);
+    mco_out_write(out, "\n", 1);
+  }
+}
+
 mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
                      mco_error *error) {
   mco_error_clear(error, path);

@@ -143,16 +143,7 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
 mco_result mco_write_obj(mco_out *out, const mco_mesh *mesh) {
   mco_out_printf(out, "# written by meshcoarsen %s\n# %u vertices, %u faces\n", MCO_VERSION_STRING,
                  mesh->vertex_count, mesh->face_count);
-  const double *p = mesh->positions;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v, p += 3) {
-    mco_out_write(out, "v ", 2);
-    mco_out_real(out, p[0], 0);
-    mco_out_write(out, " ", 1);
-    mco_out_real(out, p[1], 0);
-    mco_out_write(out, " ", 1);
-    mco_out_real(out, p[2], 0);
-    mco_out_write(out, "\n", 1);
-  }
+  mco_out_positions(out, mesh, "v ", 0);
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     const uint32_t *t = mesh->indices + 3 * (size_t)f;
     mco_out_printf(out, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);

@@ -134,7 +134,8 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
   if (res == MCO_OK) {
     skip_to_data(&t);
     if (t.p < t.end)
-      res = mco_text_fail(&t, "data after the last face (the face count %lld is smaller than the data)",
+      res = mco_text_fail(&t,
+                          "data after the last face (the face count %lld is smaller than the data)",
                           (long long)faces);
   }
   if (res != MCO_OK) {
@@ -147,15 +148,7 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
 mco_result mco_write_off(mco_out *out, const mco_mesh *mesh) {
   mco_out_printf(out, "OFF\n# written by meshcoarsen %s\n%u %u 0\n", MCO_VERSION_STRING,
                  mesh->vertex_count, mesh->face_count);
-  const double *p = mesh->positions;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v, p += 3) {
-    mco_out_real(out, p[0], 0);
-    mco_out_write(out, " ", 1);
-    mco_out_real(out, p[1], 0);
-    mco_out_write(out, " ", 1);
-    mco_out_real(out, p[2], 0);
-    mco_out_write(out, "\n", 1);
-  }
+  mco_out_positions(out, mesh, "", 0);
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     const uint32_t *t = mesh->indices + 3 * (size_t)f;
     mco_out_printf(out, "3 %u %u %u\n", t[0], t[1], t[2]);

@@ -435,18 +435,18 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
                        (unsigned long long)record, (long long)count);
       if ((uint64_t)count > (r->size - r->pos) / 4) goto truncated;
       if (count == 3) {
-        if (!mco_vec_u32_grow(&b->indices, 3))
+        if (b->indices.size + 3 > b->indices.capacity && !mco_vec_u32_grow(&b->indices, 3))
           return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
         uint32_t *out = b->indices.data + b->indices.size;
-        uint32_t raw[3];
-        memcpy(raw, r->data + r->pos, 12);
-        for (int k = 0; k < 3; ++k) {
-          /* as unsigned, a negative int32 is >= 2^31 > any vertex count */
-          uint32_t index = swap ? (uint32_t)binary_integer(r->data + r->pos + 4 * (size_t)k, PLY_U32, 1) : raw[k];
-          if (index >= r->vertex_count)
-            return take_index(r, binary_integer(r->data + r->pos + 4 * (size_t)k, p->type, swap), record, e, 0,
-                              r->pos + 4 * (size_t)k);
-          out[k] = index;
+        memcpy(out, r->data + r->pos, 12);
+        if (swap)
+          for (int k = 0; k < 3; ++k) out[k] = (uint32_t)binary_integer(r->data + r->pos + 4 * (size_t)k, PLY_U32, 1);
+        /* as unsigned, a negative int32 is >= 2^31 > any vertex count */
+        if ((out[0] >= r->vertex_count) | (out[1] >= r->vertex_count) | (out[2] >= r->vertex_count)) {
+          for (int k = 0; k < 3; ++k)
+            if (out[k] >= r->vertex_count)
+              return take_index(r, binary_integer(r->data + r->pos + 4 * (size_t)k, p->type, swap), record, e, 0,
+                                r->pos + 4 * (size_t)k);
         }
         b->indices.size += 3;
         r->pos += 12;
@@ -538,20 +538,8 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
 
 /* ---- ascii body ---- */
 
-static void skip_space(mco_text *t) {
-  for (;;) {
-    mco_text_skip_blanks(t);
-    if (t->p < t->end && *t->p == '\n') {
-      ++t->p;
-      ++t->line;
-      continue;
-    }
-    return;
-  }
-}
-
 static mco_result ascii_integer(ply_reader *r, int64_t *out, const char *what) {
-  skip_space(&r->text);
+  mco_text_skip_space(&r->text);
   return mco_text_integer(&r->text, out, what);
 }
 
@@ -566,14 +554,14 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
   memset(&strip, 0, sizeof strip);
   int64_t *strip_values = NULL;
   for (uint64_t record = 0; record < e->count; ++record) {
-    skip_space(t);
+    mco_text_skip_space(t);
     int64_t line = t->line;
     size_t record_start = (size_t)mco_text_offset(t);
     double xyz[3] = {0, 0, 0};
     for (size_t k = 0; k < e->prop_count; ++k) {
       const ply_property *p = &e->props[k];
       if (!p->count_type) {
-        skip_space(t);
+        mco_text_skip_space(t);
         double v = 0;
         if (is_integer_type(p->type)) {
           int64_t iv = 0;
@@ -603,7 +591,7 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
         strip_values = grown;
       }
       for (int64_t i = 0; i < count; ++i) {
-        skip_space(t);
+        mco_text_skip_space(t);
         size_t at = (size_t)mco_text_offset(t);
         double v = 0;
         int64_t iv = 0;
@@ -643,9 +631,10 @@ done:
    element count is smaller than the data. */
 static mco_result check_end(ply_reader *r) {
   if (r->encoding == PLY_ASCII) {
-    skip_space(&r->text);
+    mco_text_skip_space(&r->text);
     if (r->text.p < r->text.end)
-      return mco_text_fail(&r->text, "data after the last element (a count is smaller than the data)");
+      return mco_text_fail(&r->text,
+                           "data after the last element (a count is smaller than the data)");
     return MCO_OK;
   }
   size_t pos = r->pos;
@@ -653,7 +642,8 @@ static mco_result check_end(ply_reader *r) {
                            r->data[pos] == '\n'))
     ++pos;
   if (pos < r->size)
-    return fail_at(r, 0, r->pos, "%zu bytes after the last element (a count is smaller than the data)",
+    return fail_at(r, 0, r->pos,
+                   "%zu bytes after the last element (a count is smaller than the data)",
                    r->size - r->pos);
   return MCO_OK;
 }
@@ -680,6 +670,9 @@ mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_
                                   : read_binary_element(&r, &r.elements[i]);
   }
   if (res == MCO_OK) res = check_end(&r);
+  /* take_index checked every index against the header's vertex count, which
+     is the number of vertices read */
+  r.builder.indices_checked = r.builder.positions.size / 3 == r.vertex_count;
   if (res == MCO_OK) res = mco_builder_finish(&r.builder, mesh, name, error);
   free_reader(&r);
   return res;
@@ -698,14 +691,7 @@ mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii) {
                  type, type, type, mesh->face_count, mesh->vertex_count > 0x7fffffffu ? "uint" : "int");
   const double *p = mesh->positions;
   if (ascii) {
-    for (uint32_t v = 0; v < mesh->vertex_count; ++v, p += 3) {
-      mco_out_real(out, p[0], as_float);
-      mco_out_write(out, " ", 1);
-      mco_out_real(out, p[1], as_float);
-      mco_out_write(out, " ", 1);
-      mco_out_real(out, p[2], as_float);
-      mco_out_write(out, "\n", 1);
-    }
+    mco_out_positions(out, mesh, "", as_float);
     for (uint32_t f = 0; f < mesh->face_count; ++f) {
       const uint32_t *t = mesh->indices + 3 * (size_t)f;
       mco_out_printf(out, "3 %u %u %u\n", t[0], t[1], t[2]);

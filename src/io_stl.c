@@ -21,20 +21,8 @@ static int word_at(const mco_text *t, const char *word) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n';
 }
 
-static void skip_space(mco_text *t) {
-  for (;;) {
-    mco_text_skip_blanks(t);
-    if (t->p < t->end && *t->p == '\n') {
-      ++t->p;
-      ++t->line;
-      continue;
-    }
-    return;
-  }
-}
-
 static mco_result expect(mco_text *t, const char *word) {
-  skip_space(t);
+  mco_text_skip_space(t);
   if (!word_at(t, word)) return mco_text_fail(t, "expected '%s'", word);
   t->p += strlen(word);
   return MCO_OK;
@@ -49,7 +37,7 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
   mco_result res = MCO_OK;
   int solids = 0;
   for (;;) {
-    skip_space(&t);
+    mco_text_skip_space(&t);
     if (t.p >= t.end) break;
     if (!word_at(&t, "solid")) {
       res = mco_text_fail(&t, solids ? "expected 'solid' or end of file" : "expected 'solid'");
@@ -58,7 +46,7 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
     ++solids;
     mco_text_next_line(&t); /* the solid's name */
     for (;;) {
-      skip_space(&t);
+      mco_text_skip_space(&t);
       if (word_at(&t, "endsolid")) {
         mco_text_next_line(&t);
         break;
@@ -72,7 +60,7 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
       if ((res = expect(&t, "outer")) != MCO_OK || (res = expect(&t, "loop")) != MCO_OK) break;
       b.polygon.size = 0;
       for (;;) {
-        skip_space(&t);
+        mco_text_skip_space(&t);
         if (word_at(&t, "endloop")) {
           t.p += 7;
           break;

@@ -237,6 +237,7 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   mco_fan_walker walker;
   memset(&walker, 0, sizeof walker);
   walker.visited = visited;
+  walker.degenerate = s->degenerate_faces > 0;
   mco_pair_extras extras;
   memset(&extras, 0, sizeof extras);
   extras.loop_parent = loop_parent;

@@ -134,6 +134,7 @@ typedef struct walk_job {
   const mco_pair_extras *extras;
   uint32_t begin, end;
   int fans_only; /* second pass: walk fans, pairing is done */
+  int direct;    /* the only job: apply everything at once (see pair_range) */
   mco_edge_counts counts;
   mco_vec_u32 boundary;   /* pairs (v, w) of boundary edges */
   mco_vec_u32 duplicates; /* faces repeating an earlier one */
@@ -141,15 +142,37 @@ typedef struct walk_job {
   mco_result result;
 } walk_job;
 
+/* Fans of v once all of v's edges are paired; the walker's order, flags and
+   multi-fan count as the extras ask. */
+static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
+                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v) {
+  uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, walker);
+  if (x->vertex_flags)
+    x->vertex_flags[v] = (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+  if (x->write_order && walker->order) {
+    uint32_t begin = inc->offsets[v], count = inc->offsets[v + 1] - begin;
+    for (uint32_t i = 0; i < count; ++i) inc->corners[begin + i] = walker->order[i] / 3;
+  }
+  return fans > 1;
+}
+
+/* The edge walk over [begin, end). With job->direct (one thread for all
+   vertices) it joins union-find sets and marks duplicates at once and walks
+   each vertex's fans as soon as its edges are paired, while its faces are in
+   cache; otherwise it collects what another thread could also touch. */
 static mco_result pair_range(walk_job *job) {
   const mco_mesh *mesh = job->mesh;
+  const mco_pair_extras *x = job->extras;
   const uint32_t *idx = mesh->indices;
   uint32_t *opposite = job->opposite;
   mco_edge_counts *counts = &job->counts;
   mco_edge_use *uses = NULL;
   uint64_t *keys = NULL;
   size_t capacity = 0, key_capacity = 0;
-  /* duplicates go to a list: another thread may find the same face */
+  mco_vec_u32 found;
+  memset(&found, 0, sizeof found);
+  mco_vec_u32 *duplicates = job->direct ? &found : &job->duplicates;
+  int want_duplicates = x->duplicate_mark != NULL;
   for (uint32_t v = job->begin; v < job->end; ++v) {
     size_t n = mco_vertex_edges(mesh, job->inc, v, &uses, &capacity);
     if (n == SIZE_MAX) goto oom;
@@ -161,33 +184,46 @@ static mco_result pair_range(walk_job *job) {
       size_t k = j - i;
       if (k == 1) {
         counts->boundary_edges++;
-        if (job->extras->loop_parent && (!push_u32(&job->boundary, v) || !push_u32(&job->boundary, w))) goto oom;
+        if (!x->loop_parent) {
+        } else if (job->direct) {
+          mco_uf_union(x->loop_parent, v, w);
+        } else if (!push_u32(&job->boundary, v) || !push_u32(&job->boundary, w)) {
+          goto oom;
+        }
       } else if (k == 2) {
         uint32_t a = MCO_USE_HALFEDGE(uses[i]), b = MCO_USE_HALFEDGE(uses[i + 1]);
         if (a / 3 != b / 3) {
           opposite[a] = b;
           opposite[b] = a;
+          if (job->direct && x->face_parent) mco_uf_union(x->face_parent, a / 3, b / 3);
           uint32_t t = third_vertex(idx, b);
           if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
             counts->duplicate_faces++;
-            if (!push_u32(&job->duplicates, b / 3)) goto oom;
+            if (want_duplicates && !push_u32(duplicates, b / 3)) goto oom;
           }
         }
       } else {
         counts->nonmanifold_edges++;
-        uint32_t d = find_duplicates(idx, uses + i, k, w, &job->duplicates, &keys, &key_capacity);
+        uint32_t d = find_duplicates(idx, uses + i, k, w, want_duplicates ? duplicates : NULL, &keys, &key_capacity);
         if (d == UINT32_MAX) goto oom;
         counts->duplicate_faces += d;
       }
       i = j;
     }
+    if (job->direct) {
+      for (size_t m = 0; m < found.size; ++m) x->duplicate_mark[found.data[m]] = 1;
+      found.size = 0;
+      if (x->walker) job->multi += walk_vertex(mesh, job->inc, opposite, x, x->walker, v);
+    }
   }
   free(uses);
   free(keys);
+  free(found.data);
   return MCO_OK;
 oom:
   free(uses);
   free(keys);
+  free(found.data);
   return MCO_ERROR_OUT_OF_MEMORY;
 }
 
@@ -205,16 +241,7 @@ static mco_result fan_range(walk_job *job) {
     if (!order) return MCO_ERROR_OUT_OF_MEMORY;
     walker.order = order;
   }
-  for (uint32_t v = job->begin; v < job->end; ++v) {
-    uint32_t fans = mco_fan_walk(job->mesh, job->inc, job->opposite, v, &walker);
-    job->multi += fans > 1;
-    if (x->vertex_flags)
-      x->vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
-    if (x->write_order && order) {
-      uint32_t begin = job->inc->offsets[v], count = job->inc->offsets[v + 1] - begin;
-      for (uint32_t i = 0; i < count; ++i) job->inc->corners[begin + i] = order[i] / 3;
-    }
-  }
+  for (uint32_t v = job->begin; v < job->end; ++v) job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v);
   free(order);
   return MCO_OK;
 }
@@ -303,71 +330,21 @@ mco_result mco_pair_halfedges_ex(const mco_mesh *mesh, mco_incidence *inc, uint3
   /* a walk that labels fans numbers the extra ones in order: one thread */
   if (threads > 1 && mesh->face_count >= 100000 && !(x->walker && x->walker->label))
     return pair_parallel(mesh, inc, opposite, x, counts, threads);
-  mco_edge_use *uses = NULL;
-  uint64_t *keys = NULL;
-  size_t capacity = 0, key_capacity = 0;
-  const uint32_t *idx = mesh->indices;
-  uint32_t *loop_parent = x ? x->loop_parent : NULL, *face_parent = x ? x->face_parent : NULL;
-  uint8_t *duplicate_mark = x ? x->duplicate_mark : NULL;
-  mco_fan_walker *walker = x ? x->walker : NULL;
-  mco_vec_u32 found;
-  memset(&found, 0, sizeof found);
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    size_t n = mco_vertex_edges(mesh, inc, v, &uses, &capacity);
-    if (n == SIZE_MAX) goto oom;
-    for (size_t i = 0; i < n;) {
-      uint32_t w = MCO_USE_OTHER(uses[i]);
-      size_t j = i + 1;
-      while (j < n && MCO_USE_OTHER(uses[j]) == w) ++j;
-      counts->edges++;
-      size_t k = j - i;
-      if (k == 1) {
-        counts->boundary_edges++;
-        if (loop_parent) mco_uf_union(loop_parent, v, w);
-      } else if (k == 2) {
-        uint32_t a = MCO_USE_HALFEDGE(uses[i]), b = MCO_USE_HALFEDGE(uses[i + 1]);
-        if (a / 3 != b / 3) {
-          opposite[a] = b;
-          opposite[b] = a;
-          if (face_parent) mco_uf_union(face_parent, a / 3, b / 3);
-          uint32_t t = third_vertex(idx, b);
-          if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
-            counts->duplicate_faces++;
-            if (duplicate_mark) duplicate_mark[b / 3] = 1;
-          }
-        }
-      } else {
-        counts->nonmanifold_edges++;
-        found.size = 0;
-        uint32_t d = find_duplicates(idx, uses + i, k, w, duplicate_mark ? &found : NULL, &keys, &key_capacity);
-        if (d == UINT32_MAX) goto oom;
-        for (size_t m = 0; m < found.size; ++m) duplicate_mark[found.data[m]] = 1;
-        counts->duplicate_faces += d;
-      }
-      i = j;
-    }
-    if (walker) {
-      /* every edge at v is paired now (those to lower vertices earlier):
-         walk v's fans while its faces are in cache */
-      uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, walker);
-      x->multi_fan_vertices += fans > 1;
-      if (x->vertex_flags)
-        x->vertex_flags[v] = (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
-      if (x->write_order && walker->order) {
-        uint32_t begin = inc->offsets[v], count = inc->offsets[v + 1] - begin;
-        for (uint32_t i = 0; i < count; ++i) inc->corners[begin + i] = walker->order[i] / 3;
-      }
-    }
-  }
-  free(uses);
-  free(keys);
-  free(found.data);
-  return MCO_OK;
-oom:
-  free(uses);
-  free(keys);
-  free(found.data);
-  return MCO_ERROR_OUT_OF_MEMORY;
+  mco_pair_extras none;
+  memset(&none, 0, sizeof none);
+  walk_job job;
+  memset(&job, 0, sizeof job);
+  job.mesh = mesh;
+  job.inc = inc;
+  job.opposite = opposite;
+  job.extras = x ? x : &none;
+  job.begin = 0;
+  job.end = mesh->vertex_count;
+  job.direct = 1;
+  mco_result r = pair_range(&job);
+  *counts = job.counts;
+  if (x) x->multi_fan_vertices = job.multi;
+  return r;
 }
 
 mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
@@ -410,14 +387,14 @@ uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint
       uint32_t c = start, backward_begin = ordered;
       /* forward leaves through the edge arriving at v (counter-clockwise in
          an oriented mesh), backward through the edge leaving v */
-      uint32_t arrived = direction == 0 ? c : c - c % 3 + prev3[c % 3];
+      uint32_t k = c % 3, f3 = c - k;
+      uint32_t arrived = direction == 0 ? c : f3 + prev3[k];
       for (;;) {
-        uint32_t k = c % 3, f3 = c - k;
         if (direction == 0 || c != start) {
           visited[c] = 1;
           if (walker->label) walker->label[c] = id;
           /* a degenerate face lists v twice: its corners are one face */
-          if (idx[f3 + next3[k]] == v || idx[f3 + prev3[k]] == v) {
+          if (walker->degenerate && (idx[f3 + next3[k]] == v || idx[f3 + prev3[k]] == v)) {
             for (uint32_t j = 0; j < 3; ++j) {
               if (idx[f3 + j] != v) continue;
               visited[f3 + j] = 1;
@@ -433,11 +410,15 @@ uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint
           walker->open = 1;
           break;
         }
-        uint32_t ko = o % 3;
-        uint32_t nc = idx[o] == v ? o : o - ko + next3[ko];
-        if (visited[nc]) break;
+        uint32_t ko = o % 3, g3 = o - ko;
+        if (idx[o] == v) { /* o leaves v: consistent orientation */
+          c = o, k = ko;
+        } else {
+          k = next3[ko], c = g3 + k;
+        }
+        f3 = g3;
+        if (visited[c]) break;
         arrived = o;
-        c = nc;
       }
       if (order && direction == 1 && ordered > backward_begin) {
         /* counter-clockwise order is the backward part reversed, then the

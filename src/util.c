@@ -145,13 +145,6 @@ int mco_positions_are_float(const mco_mesh *mesh) {
   return 1;
 }
 
-double mco_triangle_area(const double *a, const double *b, const double *c) {
-  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-}
-
 /* ---- numbers ---- */
 
 static pthread_once_t c_locale_once = PTHREAD_ONCE_INIT;
@@ -312,6 +305,18 @@ void mco_text_skip_blanks(mco_text *t) {
     ++t->p;
 }
 
+void mco_text_skip_space(mco_text *t) {
+  for (;;) {
+    mco_text_skip_blanks(t);
+    if (t->p < t->end && *t->p == '\n') {
+      ++t->p;
+      ++t->line;
+      continue;
+    }
+    return;
+  }
+}
+
 void mco_text_next_line(mco_text *t) {
   const char *nl = (const char *)memchr(t->p, '\n', (size_t)(t->end - t->p));
   if (nl) {
@@ -417,7 +422,7 @@ mco_result mco_builder_finish(mco_builder *b, mco_mesh *mesh, const char *name, 
     return mco_fail(error, MCO_ERROR_TOO_LARGE, name, 0, -1,
                     "%zu vertices and %zu faces exceed the limit of 2^32 - 2", vertices, faces);
   }
-  for (size_t i = 0; i < b->indices.size; ++i) {
+  for (size_t i = 0; !b->indices_checked && i < b->indices.size; ++i) {
     if (b->indices.data[i] >= vertices) {
       uint32_t bad = b->indices.data[i];
       mco_builder_free(b);

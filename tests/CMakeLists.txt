@@ -27,3 +27,7 @@ add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_
          $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
 
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+if(MCO_SANITIZE)
+  # a program linking the sanitized library needs the sanitizers' runtimes too
+  set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=address,undefined")
+endif()

@@ -28,9 +28,9 @@ int main(void) {
   return strcmp(mco_version(), MCO_VERSION_STRING) != 0;
 }
 C
-cc -std=c11 "$prefix/use.c" -o "$prefix/use_static" $(pkg-config --cflags meshcoarsen) "$libdir/libmeshcoarsen.a" $(pkg-config --libs --static meshcoarsen | sed 's/-lmeshcoarsen//')
+cc -std=c11 ${MCO_TEST_CFLAGS:-} "$prefix/use.c" -o "$prefix/use_static" $(pkg-config --cflags meshcoarsen) "$libdir/libmeshcoarsen.a" $(pkg-config --libs --static meshcoarsen | sed 's/-lmeshcoarsen//')
 "$prefix/use_static"
-cc -std=c11 "$prefix/use.c" -o "$prefix/use_shared" $(pkg-config --cflags --libs meshcoarsen)
+cc -std=c11 ${MCO_TEST_CFLAGS:-} "$prefix/use.c" -o "$prefix/use_shared" $(pkg-config --cflags --libs meshcoarsen)
 LD_LIBRARY_PATH="$libdir" "$prefix/use_shared"
 "$prefix/bin/meshcoarsen" --version
 echo "1 passed, 0 failed"
