@@ -38,7 +38,7 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
                                   mco_clean_report *rep) {
   const uint32_t V = in->vertex_count, F = in->face_count;
   const uint32_t *idx = in->indices;
-  uint8_t *used = (uint8_t *)calloc((size_t)V + 1, 1);
+  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
   uint32_t *map = (uint32_t *)mco_alloc_array(V, sizeof(uint32_t));
   if (!used || !map) {
     free(used);
@@ -123,7 +123,7 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
 static mco_result orient(work_mesh *w, uint32_t *component, uint32_t *component_count, uint32_t *flipped) {
   uint32_t F = w->mesh.face_count;
   uint32_t *idx = w->mesh.indices;
-  uint8_t *flip = (uint8_t *)calloc((size_t)F + 1, 1);
+  uint8_t *flip = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   if (!flip || !queue) {
     free(flip);
@@ -179,7 +179,7 @@ static mco_result split_fans(work_mesh *w, uint32_t *copies) {
   if (r != MCO_OK) return r;
   size_t corners = (size_t)F * 3;
   uint32_t *label = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
-  uint8_t *visited = (uint8_t *)calloc(corners + 1, 1);
+  uint8_t *visited = (uint8_t *)mco_calloc_array(corners + 1, 1);
   if (!label || !visited) {
     free(label);
     free(visited);
@@ -223,7 +223,7 @@ static mco_result split_fans(work_mesh *w, uint32_t *copies) {
 /* Gives every face on an edge of 3+ faces its own three vertices. */
 static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
   const uint32_t F = w->mesh.face_count;
-  uint8_t *mark = (uint8_t *)calloc((size_t)F + 1, 1);
+  uint8_t *mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   if (!mark) return MCO_ERROR_OUT_OF_MEMORY;
   mco_edge_use *uses = NULL;
   size_t capacity = 0;
@@ -284,9 +284,9 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
     free(w->flags);
     size_t corners = (size_t)w->mesh.face_count * 3;
     w->opposite = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
-    w->flags = (uint8_t *)calloc((size_t)w->mesh.vertex_count + 1, 1);
-    uint8_t *duplicate = (uint8_t *)calloc((size_t)w->mesh.face_count + 1, 1);
-    uint8_t *visited = (uint8_t *)calloc(corners + 1, 1);
+    w->flags = (uint8_t *)mco_calloc_array((size_t)w->mesh.vertex_count + 1, 1);
+    uint8_t *duplicate = (uint8_t *)mco_calloc_array((size_t)w->mesh.face_count + 1, 1);
+    uint8_t *visited = (uint8_t *)mco_calloc_array(corners + 1, 1);
     uint32_t *order = NULL;
     mco_result r = w->opposite && w->flags && duplicate && visited ? mco_incidence_build(&w->mesh, &w->inc)
                                                                     : MCO_ERROR_OUT_OF_MEMORY;

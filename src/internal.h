@@ -32,6 +32,7 @@ void mco_error_clear(mco_error *error, const char *file);
 /* ---- allocation: every size is overflow-checked ---- */
 
 void *mco_alloc_array(size_t count, size_t size);              /* NULL on overflow or failure */
+void *mco_calloc_array(size_t count, size_t size);             /* zeroed */
 void *mco_realloc_array(void *p, size_t count, size_t size);   /* NULL on failure, p kept */
 
 /* A growable array of 32-bit values or doubles that grows as data arrives,

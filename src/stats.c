@@ -181,8 +181,8 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   uint32_t *vertex_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
   uint32_t *loop_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
   uint32_t *opposite = (uint32_t *)mco_alloc_array(halfedges + 1, sizeof(uint32_t));
-  uint8_t *visited = (uint8_t *)calloc(halfedges + 1, 1);
-  uint8_t *flag = (uint8_t *)calloc((size_t)V + 1, 1);
+  uint8_t *visited = (uint8_t *)mco_calloc_array(halfedges + 1, 1);
+  uint8_t *flag = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
   mco_vec_u32 degenerate;
   memset(&degenerate, 0, sizeof degenerate);
   if (!vertex_parent || !loop_parent || !opposite || !visited || !flag) {
@@ -193,8 +193,6 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
 
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t a = idx[3 * (size_t)f], b = idx[3 * (size_t)f + 1], c = idx[3 * (size_t)f + 2];
-    mco_uf_union(vertex_parent, a, b);
-    mco_uf_union(vertex_parent, a, c);
     double area = mco_triangle_area(mesh->positions + 3 * (size_t)a, mesh->positions + 3 * (size_t)b,
                                     mesh->positions + 3 * (size_t)c);
     s->area += area;
@@ -219,7 +217,6 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
       if (!have_box || p[k] > s->bbox_max[k]) s->bbox_max[k] = p[k];
     }
     have_box = 1;
-    if (mco_uf_find(vertex_parent, v) == v) s->components++;
   }
   /* equal positions: the weld's representatives (vertex_parent is free now) */
   r = mco_weld_exact(mesh->positions, V, NULL, vertex_parent);
@@ -256,6 +253,20 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   s->nonmanifold_vertices = extras.multi_fan_vertices;
   for (uint32_t f = 0; f < F; ++f) s->edge_components += face_parent[f] == f;
   free(face_parent);
+  /* components through shared vertices: where every vertex has one fan, the
+     faces around each vertex are joined through edges, and these are the
+     edge-connected ones */
+  if (s->nonmanifold_vertices == 0) {
+    s->components = s->edge_components;
+  } else {
+    for (uint32_t v = 0; v < V; ++v) vertex_parent[v] = v;
+    for (uint32_t f = 0; f < F; ++f) {
+      mco_uf_union(vertex_parent, idx[3 * (size_t)f], idx[3 * (size_t)f + 1]);
+      mco_uf_union(vertex_parent, idx[3 * (size_t)f], idx[3 * (size_t)f + 2]);
+    }
+    for (uint32_t v = 0; v < V; ++v)
+      s->components += inc.offsets[v + 1] > inc.offsets[v] && mco_uf_find(vertex_parent, v) == v;
+  }
   /* boundary loops: union-find sets of two or more vertices */
   for (uint32_t v = 0; v < V; ++v)
     if (loop_parent[v] != v) flag[mco_uf_find(loop_parent, v)] = 1;

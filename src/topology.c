@@ -490,7 +490,7 @@ mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, co
     uint32_t n = inc->offsets[v + 1] - inc->offsets[v];
     longest = n > longest ? n : longest;
   }
-  uint8_t *visited = (uint8_t *)calloc(halfedges + 1, 1);
+  uint8_t *visited = (uint8_t *)mco_calloc_array(halfedges + 1, 1);
   uint32_t *order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
   if (!visited || !order) {
     free(visited);
@@ -545,7 +545,7 @@ mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *t) {
   mco_result r = mco_incidence_build(mesh, &inc);
   if (r != MCO_OK) return r;
   uint32_t *opposite = (uint32_t *)mco_alloc_array((size_t)mesh->face_count * 3 + 1, sizeof(uint32_t));
-  uint8_t *flags = (uint8_t *)calloc((size_t)mesh->vertex_count + 1, 1);
+  uint8_t *flags = (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1);
   mco_edge_counts counts;
   r = opposite && flags ? mco_pair_halfedges(mesh, &inc, opposite, NULL, NULL, &counts)
                         : MCO_ERROR_OUT_OF_MEMORY;
@@ -577,9 +577,9 @@ static int is_boundary_halfedge(const mco_mesh *mesh, const mco_topology *t, uin
 
 mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *t, mco_mesh_stats *stats,
                                  mco_component **components, uint32_t *component_count) {
-  mco_component *list = (mco_component *)calloc((size_t)t->component_count + 1, sizeof(mco_component));
+  mco_component *list = (mco_component *)mco_calloc_array((size_t)t->component_count + 1, sizeof(mco_component));
   uint32_t *loop_parent = (uint32_t *)mco_alloc_array((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
-  uint8_t *on_boundary = (uint8_t *)calloc((size_t)mesh->vertex_count + 1, 1);
+  uint8_t *on_boundary = (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1);
   if (!list || !loop_parent || !on_boundary) {
     free(list);
     free(loop_parent);

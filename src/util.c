@@ -84,6 +84,12 @@ void *mco_alloc_array(size_t count, size_t size) {
   return p;
 }
 
+void *mco_calloc_array(size_t count, size_t size) {
+  void *p = mco_alloc_array(count, size);
+  if (p) memset(p, 0, count * size);
+  return p;
+}
+
 void *mco_realloc_array(void *p, size_t count, size_t size) {
   if (size && count > SIZE_MAX / size) return NULL;
   size_t bytes = count * size;
