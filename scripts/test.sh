@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Everything the tests need, then every test: the Release build (warnings as
 # errors) with unit, real-mesh, CLI, bad-input, fuzz-corpus and install
-# tests, then the same suite under AddressSanitizer and
+# tests; the libFuzzer targets built with clang and run for 15 seconds each;
+# then the whole suite again under AddressSanitizer and
 # UndefinedBehaviorSanitizer. The real-mesh tests read ../shared/meshes
 # (override with MCO_SHARED_DIR=...); they fail, loudly, when it is missing.
 set -euo pipefail
@@ -11,6 +12,21 @@ scripts/setup.sh --bench
 cmake -S . -B build -DMCO_SHARED_DIR="$shared" >/dev/null
 cmake --build build -j "$(nproc)"
 (cd build && ctest --output-on-failure -j 2)
+
+# The fuzz targets still build with clang and find nothing in 15 seconds each.
+CC=clang cmake -S . -B build-fuzz-ci -DCMAKE_BUILD_TYPE=Debug -DMCO_FUZZ=ON -DMCO_WERROR=ON \
+  -DMCO_SHARED_DIR="$shared" >/dev/null
+cmake --build build-fuzz-ci -j "$(nproc)" --target fuzz_ply fuzz_obj fuzz_off fuzz_stl fuzz_gz
+work="$(mktemp -d)"
+for fmt in ply obj off stl gz; do
+  if ! fuzz/run_fuzz.sh build-fuzz-ci "$fmt" 15 "$work"; then
+    tail -n 40 "$work/$fmt.log"
+    echo "fuzz_$fmt found a failure (input in $work/artifacts-$fmt)"
+    exit 1
+  fi
+  echo "fuzz_$fmt: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$work/$fmt.log" || true)"
+done
+rm -rf "$work"
 
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DMCO_SANITIZE=ON -DMCO_WERROR=ON \
   -DMCO_SHARED_DIR="$shared"

@@ -36,6 +36,7 @@ static void work_free(work_mesh *w) {
 /* Welds, drops bad faces, compacts vertices: the first working mesh. */
 static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mesh *w,
                                   mco_clean_report *rep) {
+  int threads = w->threads;
   const uint32_t V = in->vertex_count, F = in->face_count;
   const uint32_t *idx = in->indices;
   uint8_t *used = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
@@ -61,7 +62,8 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
     for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
     distance = tolerance * sqrt(d2);
   }
-  mco_result r = mco_weld_tolerance(in->positions, V, used, distance, map);
+  mco_result r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
+                               : mco_weld_exact_threads(in->positions, V, used, map, threads);
   if (r != MCO_OK) {
     free(used);
     free(map);
@@ -277,7 +279,8 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
    first), with each vertex's fans walked in the same pass: the incidence
    then holds every vertex's faces in fan order, w->flags the vertex flags
    and *multi the vertices with several fans. */
-static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep, uint32_t *multi) {
+static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep, uint32_t *multi,
+                          uint32_t *face_parent) {
   for (;;) {
     mco_incidence_free(&w->inc);
     free(w->opposite);
@@ -288,8 +291,9 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
     uint8_t *duplicate = (uint8_t *)mco_calloc_array((size_t)w->mesh.face_count + 1, 1);
     uint8_t *visited = (uint8_t *)mco_calloc_array(corners + 1, 1);
     uint32_t *order = NULL;
-    mco_result r = w->opposite && w->flags && duplicate && visited ? mco_incidence_build(&w->mesh, &w->inc)
-                                                                    : MCO_ERROR_OUT_OF_MEMORY;
+    mco_result r = w->opposite && w->flags && duplicate && visited
+                       ? mco_incidence_build_parts(&w->mesh, &w->inc, mco_thread_count(w->threads))
+                       : MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK) {
       uint32_t longest = 0;
       for (uint32_t v = 0; v < w->mesh.vertex_count; ++v) {
@@ -311,6 +315,8 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
       extras.write_order = 1;
       extras.vertex_flags = w->flags;
       extras.threads = w->threads;
+      extras.face_parent = face_parent;
+      for (uint32_t f = 0; face_parent && f < w->mesh.face_count; ++f) face_parent[f] = f;
       r = mco_pair_halfedges_ex(&w->mesh, &w->inc, w->opposite, &extras, counts);
       *multi = extras.multi_fan_vertices;
     }
@@ -362,7 +368,13 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
   for (int round = 0; r == MCO_OK; ++round) {
     mco_edge_counts counts;
     uint32_t multi = 0;
-    if ((r = rebuild(&w, &counts, rep, &multi)) != MCO_OK) break;
+    free(component);
+    component = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
+    if (!component) {
+      r = MCO_ERROR_OUT_OF_MEMORY;
+      break;
+    }
+    if ((r = rebuild(&w, &counts, rep, &multi, component)) != MCO_OK) break;
     uint64_t nonmanifold = counts.nonmanifold_edges;
     if (round == 0) rep->nonmanifold_edges = nonmanifold;
     if (nonmanifold && round >= 3) {
@@ -371,20 +383,19 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
       if ((r = detach_nonmanifold(&w, &rep->vertex_copies)) != MCO_OK) break;
       continue;
     }
-    uint32_t flipped = 0;
-    free(component);
-    component = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
-    if (!component) {
-      r = MCO_ERROR_OUT_OF_MEMORY;
-      break;
+    if (counts.same_direction == 0) {
+      /* consistently oriented already: the walk's union-find has the components */
+      component_count = mco_uf_label(component, w.mesh.face_count);
+    } else {
+      uint32_t flipped = 0;
+      if ((r = orient(&w, component, &component_count, &flipped)) != MCO_OK) break;
+      rep->flipped_faces += flipped;
+      /* flips move corners within faces: pair (and order the fans) again */
+      if (flipped && (r = rebuild(&w, &counts, rep, &multi, NULL)) != MCO_OK) break;
     }
-    if ((r = orient(&w, component, &component_count, &flipped)) != MCO_OK) break;
-    rep->flipped_faces += flipped;
-    /* flips move corners within faces: pair (and order the fans) again */
-    if (flipped && (r = rebuild(&w, &counts, rep, &multi)) != MCO_OK) break;
     /* edges that cannot be oriented are cut; later rounds only see those
        that no vertex split has separated */
-    uint64_t cuts = mco_opposite_keep_oriented(&w.mesh, w.opposite);
+    uint64_t cuts = counts.same_direction ? mco_opposite_keep_oriented(&w.mesh, w.opposite) : 0;
     if (round == 0) rep->orientation_cuts = cuts;
     if (cuts) {
       /* cuts change fans: walk them again on the oriented pairing */

@@ -145,11 +145,20 @@ typedef struct mco_incidence {
   uint32_t *corners; /* 3 * face_count, grouped by vertex, in face order */
 } mco_incidence;
 mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc);
+/* The same on `parts` threads (the same result). */
+mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts);
+
+/* Runs fn(ctx, part, parts) for every part, on `parts` threads (this one
+   included); returns when all are done. */
+void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx);
 void mco_incidence_free(mco_incidence *inc);
 
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */
+/* Replaces each element's parent by its set's label, sets numbered in
+   order of their lowest element; returns the number of sets. */
+uint32_t mco_uf_label(uint32_t *parent, uint32_t count);
 
 /* ---- topology of a cleaned mesh ---- */
 
@@ -191,6 +200,7 @@ size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t
 typedef struct mco_edge_counts {
   uint64_t edges, boundary_edges, nonmanifold_edges;
   uint64_t duplicate_faces; /* non-degenerate faces repeating an earlier face's vertices */
+  uint64_t same_direction;  /* paired edges whose two faces run them the same way */
 } mco_edge_counts;
 
 /* The edge walk: pairs the two half-edges of every edge used by exactly two
@@ -276,6 +286,8 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
    (-0 equal to +0), among the vertices with mask[v] != 0 (all when mask is
    NULL); rep[v] = v for the first one and MCO_NONE outside the mask. */
 mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep);
+mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep,
+                                  int threads); /* 0: the machine's cores */
 /* The same with a tolerance: each vertex joins the first earlier
    representative within `distance` of it, or becomes one. */
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,

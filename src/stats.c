@@ -42,35 +42,81 @@ static size_t table_size_for(uint32_t count) {
   return size;
 }
 
-mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep) {
-  size_t size = table_size_for(count);
+/* Each part of the work takes the vertices whose hash falls in its share of
+   the hash space, in index order, into a table of its own: the first vertex
+   of each position is found whatever the number of parts. */
+typedef struct weld_job {
+  const double *positions;
+  uint32_t count;
+  const uint8_t *mask;
+  uint32_t *rep;
+  uint64_t *hashes;
+  int phase;
+  mco_result result;
+} weld_job;
+
+static void weld_part(void *ctx, int part, int parts) {
+  weld_job *job = (weld_job *)ctx;
+  if (job->phase == 0) {
+    uint32_t begin = (uint32_t)((uint64_t)job->count * (uint64_t)part / (uint64_t)parts);
+    uint32_t end = (uint32_t)((uint64_t)job->count * (uint64_t)(part + 1) / (uint64_t)parts);
+    for (uint32_t v = begin; v < end; ++v) job->hashes[v] = hash_position(job->positions + 3 * (size_t)v);
+    return;
+  }
+  /* how many of the vertices fall here: size the table from that */
+  uint32_t mine = 0;
+  for (uint32_t v = 0; v < job->count; ++v)
+    mine += (!job->mask || job->mask[v]) && (int)(job->hashes[v] % (uint64_t)parts) == part;
+  size_t size = table_size_for(mine);
   uint32_t *table = (uint32_t *)mco_alloc_array(size, sizeof(uint32_t));
-  if (!table) return MCO_ERROR_OUT_OF_MEMORY;
+  if (!table) {
+    __atomic_store_n(&job->result, MCO_ERROR_OUT_OF_MEMORY, __ATOMIC_RELAXED);
+    return;
+  }
   memset(table, 0xff, size * sizeof(uint32_t));
-  for (uint32_t v = 0; v < count; ++v) {
-    if (mask && !mask[v]) {
-      rep[v] = MCO_NONE;
+  const double *positions = job->positions;
+  for (uint32_t v = 0; v < job->count; ++v) {
+    if (job->mask && !job->mask[v]) {
+      if (part == 0) job->rep[v] = MCO_NONE;
       continue;
     }
+    uint64_t h = job->hashes[v];
+    if ((int)(h % (uint64_t)parts) != part) continue;
     const double *p = positions + 3 * (size_t)v;
-    size_t slot = (size_t)hash_position(p) & (size - 1);
+    size_t slot = (size_t)(h >> 8) & (size - 1);
     for (;;) {
       uint32_t u = table[slot];
       if (u == MCO_NONE) {
         table[slot] = v;
-        rep[v] = v;
+        job->rep[v] = v;
         break;
       }
       const double *q = positions + 3 * (size_t)u;
       if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
-        rep[v] = u;
+        job->rep[v] = u;
         break;
       }
       slot = (slot + 1) & (size - 1);
     }
   }
   free(table);
-  return MCO_OK;
+}
+
+mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep) {
+  return mco_weld_exact_threads(positions, count, mask, rep, 0);
+}
+
+mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep,
+                                  int threads) {
+  weld_job job = {positions, count, mask, rep, NULL, 0, MCO_OK};
+  job.hashes = (uint64_t *)mco_alloc_array((size_t)count + 1, sizeof(uint64_t));
+  if (!job.hashes) return MCO_ERROR_OUT_OF_MEMORY;
+  int parts = count >= 100000 ? mco_thread_count(threads) : 1;
+  mco_parallel(parts, weld_part, &job);
+  job.phase = 1;
+  mco_parallel(parts, weld_part, &job);
+  free(job.hashes);
+  return job.result;
 }
 
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,
@@ -175,7 +221,7 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   s->faces = F;
   mco_incidence inc;
   memset(&inc, 0, sizeof inc);
-  mco_result r = mco_incidence_build(mesh, &inc);
+  mco_result r = mco_incidence_build_parts(mesh, &inc, mco_thread_count(0));
   if (r != MCO_OK) return r;
   size_t halfedges = (size_t)F * 3;
   uint32_t *vertex_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));

@@ -142,6 +142,43 @@ typedef struct walk_job {
   mco_result result;
 } walk_job;
 
+/* Union-find that threads may share: a root is linked under a smaller one
+   by compare-and-swap, and paths are halved; parents only ever decrease, so
+   a set's root is its lowest element whatever the interleaving. */
+static uint32_t uf_find_shared(uint32_t *parent, uint32_t x) {
+  for (;;) {
+    uint32_t p = __atomic_load_n(&parent[x], __ATOMIC_RELAXED);
+    if (p == x) return x;
+    uint32_t g = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
+    if (g == p) return p;
+    __atomic_compare_exchange_n(&parent[x], &p, g, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+    x = g;
+  }
+}
+
+static void uf_union_shared(uint32_t *parent, uint32_t a, uint32_t b) {
+  for (;;) {
+    a = uf_find_shared(parent, a);
+    b = uf_find_shared(parent, b);
+    if (a == b) return;
+    if (a < b) {
+      uint32_t t = a;
+      a = b;
+      b = t;
+    }
+    uint32_t expected = a;
+    if (__atomic_compare_exchange_n(&parent[a], &expected, b, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return;
+  }
+}
+
+uint32_t mco_uf_label(uint32_t *parent, uint32_t count) {
+  uint32_t labels = 0;
+  for (uint32_t i = 0; i < count; ++i) parent[i] = mco_uf_find(parent, i);
+  /* roots are the lowest members: label them in order, in place */
+  for (uint32_t i = 0; i < count; ++i) parent[i] = parent[i] == i ? labels++ : parent[parent[i]];
+  return labels;
+}
+
 /* Fans of v once all of v's edges are paired; the walker's order, flags and
    multi-fan count as the extras ask. */
 static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
@@ -195,7 +232,11 @@ static mco_result pair_range(walk_job *job) {
         if (a / 3 != b / 3) {
           opposite[a] = b;
           opposite[b] = a;
-          if (job->direct && x->face_parent) mco_uf_union(x->face_parent, a / 3, b / 3);
+          if (idx[a] == idx[b]) counts->same_direction++;
+          if (x->face_parent) {
+            if (job->direct) mco_uf_union(x->face_parent, a / 3, b / 3);
+            else uf_union_shared(x->face_parent, a / 3, b / 3);
+          }
           uint32_t t = third_vertex(idx, b);
           if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
             counts->duplicate_faces++;
@@ -297,6 +338,7 @@ static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32
     counts->boundary_edges += jobs[t].counts.boundary_edges;
     counts->nonmanifold_edges += jobs[t].counts.nonmanifold_edges;
     counts->duplicate_faces += jobs[t].counts.duplicate_faces;
+    counts->same_direction += jobs[t].counts.same_direction;
     for (size_t i = 0; x->loop_parent && i < jobs[t].boundary.size; i += 2)
       mco_uf_union(x->loop_parent, jobs[t].boundary.data[i], jobs[t].boundary.data[i + 1]);
     for (size_t i = 0; x->duplicate_mark && i < jobs[t].duplicates.size; ++i)
@@ -309,11 +351,6 @@ static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32
     jobs[t].result = MCO_OK;
   }
   if (r != MCO_OK) return r;
-  if (x->face_parent) {
-    size_t halfedges = (size_t)mesh->face_count * 3;
-    for (size_t h = 0; h < halfedges; ++h)
-      if (opposite[h] != MCO_NONE && opposite[h] > h) mco_uf_union(x->face_parent, (uint32_t)(h / 3), opposite[h] / 3);
-  }
   if (!x->walker) return MCO_OK;
   r = run_jobs(jobs, threads);
   for (int t = 0; t < threads; ++t) x->multi_fan_vertices += jobs[t].multi;

@@ -452,6 +452,39 @@ mco_result mco_builder_finish(mco_builder *b, mco_mesh *mesh, const char *name, 
   return MCO_OK;
 }
 
+/* ---- threads ---- */
+
+typedef struct parallel_task {
+  void (*fn)(void *ctx, int part, int parts);
+  void *ctx;
+  int part, parts;
+} parallel_task;
+
+static void *parallel_main(void *arg) {
+  parallel_task *t = (parallel_task *)arg;
+  t->fn(t->ctx, t->part, t->parts);
+  return NULL;
+}
+
+void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx) {
+  if (parts > 64) parts = 64;
+  if (parts <= 1) {
+    fn(ctx, 0, 1);
+    return;
+  }
+  pthread_t threads[64];
+  parallel_task tasks[64];
+  int started[64];
+  for (int i = 0; i < parts; ++i) {
+    tasks[i].fn = fn, tasks[i].ctx = ctx, tasks[i].part = i, tasks[i].parts = parts;
+    started[i] = i > 0 && pthread_create(&threads[i], NULL, parallel_main, &tasks[i]) == 0;
+  }
+  for (int i = 0; i < parts; ++i)
+    if (!started[i]) fn(ctx, i, parts); /* this thread's part, or one no thread could take */
+  for (int i = 1; i < parts; ++i)
+    if (started[i]) pthread_join(threads[i], NULL);
+}
+
 /* ---- union-find ---- */
 
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x) {
@@ -474,23 +507,62 @@ void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b) {
 
 /* ---- incidence ---- */
 
-mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc) {
+/* The counting sort in parts: part t counts and places the corners of its
+   own range of faces; ranges are in face order, so the result is the same
+   for any number of parts. */
+typedef struct incidence_job {
+  const mco_mesh *mesh;
+  mco_incidence *inc;
+  uint32_t *counts; /* parts * (vertex_count + 1): per part, then cursors */
+  int phase;
+} incidence_job;
+
+static void incidence_part(void *ctx, int part, int parts) {
+  incidence_job *job = (incidence_job *)ctx;
+  size_t corners = (size_t)job->mesh->face_count * 3;
+  size_t begin = corners / 3 * (size_t)part / (size_t)parts * 3, end = corners / 3 * (size_t)(part + 1) / (size_t)parts * 3;
+  const uint32_t *idx = job->mesh->indices;
+  uint32_t *cursor = job->counts + (size_t)part * ((size_t)job->mesh->vertex_count + 1);
+  if (job->phase == 0) {
+    for (size_t c = begin; c < end; ++c) cursor[idx[c]]++;
+  } else {
+    for (size_t c = begin; c < end; ++c) job->inc->corners[cursor[idx[c]]++] = (uint32_t)c;
+  }
+}
+
+mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts) {
   size_t corners = (size_t)mesh->face_count * 3;
-  inc->offsets = (uint32_t *)calloc((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
-  inc->corners = (uint32_t *)mco_alloc_array(corners, sizeof(uint32_t));
-  if (!inc->offsets || !inc->corners) {
+  if (parts < 1 || mesh->face_count < 100000) parts = 1;
+  size_t stride = (size_t)mesh->vertex_count + 1;
+  inc->offsets = (uint32_t *)mco_alloc_array(stride, sizeof(uint32_t));
+  inc->corners = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
+  uint32_t *counts = (uint32_t *)mco_calloc_array(stride * (size_t)parts, sizeof(uint32_t));
+  if (!inc->offsets || !inc->corners || !counts) {
+    free(counts);
     mco_incidence_free(inc);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  const uint32_t *idx = mesh->indices;
-  uint32_t *off = inc->offsets;
-  for (size_t c = 0; c < corners; ++c) off[idx[c] + 1]++;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) off[v + 1] += off[v];
-  /* fill using offsets[v] as a cursor, then shift back */
-  for (size_t c = 0; c < corners; ++c) inc->corners[off[idx[c]]++] = (uint32_t)c;
-  for (uint32_t v = mesh->vertex_count; v > 0; --v) off[v] = off[v - 1];
-  off[0] = 0;
+  incidence_job job = {mesh, inc, counts, 0};
+  mco_parallel(parts, incidence_part, &job);
+  /* offsets, and each part's cursor: after the earlier parts' corners of v */
+  uint32_t total = 0;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    inc->offsets[v] = total;
+    for (int p = 0; p < parts; ++p) {
+      uint32_t n = counts[(size_t)p * stride + v];
+      counts[(size_t)p * stride + v] = total;
+      total += n;
+    }
+  }
+  inc->offsets[mesh->vertex_count] = total;
+  job.phase = 1;
+  mco_parallel(parts, incidence_part, &job);
+  free(counts);
   return MCO_OK;
+}
+
+mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc) {
+  return mco_incidence_build_parts(mesh, inc, 1);
 }
 
 void mco_incidence_free(mco_incidence *inc) {
