@@ -69,9 +69,20 @@ static mco_result inflate_all(const uint8_t *data, size_t size, const char *name
   }
   size_t consumed = 0;
   int status = Z_OK;
+  /* a gzip bomb must fail cleanly, not exhaust the machine: no more than
+     half of the physical memory for the decompressed bytes */
+  long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGESIZE);
+  size_t limit = pages > 0 && page_size > 0 ? (size_t)pages / 2 * (size_t)page_size : SIZE_MAX;
   for (;;) {
     if (used == capacity) {
+      if (capacity >= limit) {
+        free(buf);
+        inflateEnd(&z);
+        return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, (int64_t)consumed,
+                        "gzip stream decompresses to more than %zu bytes, half of this machine's memory", limit);
+      }
       size_t grown = capacity + capacity / 2;
+      if (grown > limit) grown = limit;
       uint8_t *next = grown > capacity ? (uint8_t *)mco_realloc_array(buf, grown, 1) : NULL;
       if (!next) {
         free(buf);

@@ -20,6 +20,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#ifndef MCO_PREFETCH
+#define MCO_PREFETCH 6
+#endif
+
 static const uint32_t next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
 
 static int compare_u64(const void *a, const void *b) {
@@ -56,8 +60,8 @@ size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t
   const uint32_t *idx = mesh->indices;
   /* the walk is bound by the latency of face loads: fetch those of a vertex
      a few steps ahead */
-  if (v + 6 < mesh->vertex_count) {
-    for (uint32_t i = inc->offsets[v + 6], e = inc->offsets[v + 7]; i < e; ++i)
+  if (v + MCO_PREFETCH < mesh->vertex_count) {
+    for (uint32_t i = inc->offsets[v + MCO_PREFETCH], e = inc->offsets[v + MCO_PREFETCH + 1]; i < e; ++i)
       __builtin_prefetch(idx + inc->corners[i]);
   }
   for (uint32_t i = begin; i < end; ++i) {

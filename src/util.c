@@ -66,7 +66,7 @@ int mco_error_format(const mco_error *error, char *buf, size_t size) {
 static void advise_huge(void *p, size_t bytes) {
 #ifdef MADV_HUGEPAGE
   const size_t huge = (size_t)2 << 20;
-  if (!p || bytes < 2 * huge) return;
+  if (!p || bytes < huge) return;
   uintptr_t begin = ((uintptr_t)p + huge - 1) & ~(uintptr_t)(huge - 1);
   uintptr_t end = ((uintptr_t)p + bytes) & ~(uintptr_t)(huge - 1);
   if (end > begin) (void)madvise((void *)begin, end - begin, MADV_HUGEPAGE);
@@ -79,9 +79,16 @@ static void advise_huge(void *p, size_t bytes) {
 void *mco_alloc_array(size_t count, size_t size) {
   if (size && count > SIZE_MAX / size) return NULL;
   size_t bytes = count * size;
-  void *p = malloc(bytes ? bytes : 1);
-  advise_huge(p, bytes);
-  return p;
+  const size_t huge = (size_t)2 << 20;
+  if (bytes >= huge) {
+    /* start on a huge-page boundary, so that every whole 2 MiB of the array
+       can be one huge page (no padding: the tail keeps small pages) */
+    void *p = NULL;
+    if (posix_memalign(&p, huge, bytes) != 0) return NULL;
+    advise_huge(p, bytes);
+    return p;
+  }
+  return malloc(bytes ? bytes : 1);
 }
 
 void *mco_calloc_array(size_t count, size_t size) {
