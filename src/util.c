@@ -64,6 +64,7 @@ int mco_error_format(const mco_error *error, char *buf, size_t size) {
    touch of each 4 KiB page costs microseconds, and the pipeline's arrays are
    touched once, in order. Only a hint: nothing depends on it. */
 static void advise_huge(void *p, size_t bytes) {
+  if (getenv("MCO_NO_THP")) return;
 #ifdef MADV_HUGEPAGE
   const size_t huge = (size_t)2 << 20;
   if (!p || bytes < huge) return;
