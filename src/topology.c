@@ -139,6 +139,7 @@ typedef struct walk_job {
   uint32_t begin, end;
   int fans_only; /* second pass: walk fans, pairing is done */
   int direct;    /* the only job: apply everything at once (see pair_range) */
+  int oriented;  /* fans: every pairing runs opposite ways, no degenerate face */
   mco_edge_counts counts;
   mco_vec_u32 boundary;   /* pairs (v, w) of boundary edges */
   mco_vec_u32 duplicates; /* faces repeating an earlier one */
@@ -272,6 +273,47 @@ oom:
   return MCO_ERROR_OUT_OF_MEMORY;
 }
 
+/* mco_fan_walk for a mesh whose paired edges all run opposite ways and which
+   has no degenerate face: then the edge leaving v of a corner's predecessor
+   and the edge arriving at v of its successor are found without tests. */
+static uint32_t fan_walk_oriented(const mco_incidence *inc, const uint32_t *opposite, uint32_t v,
+                                  mco_fan_walker *walker) {
+  uint8_t *visited = walker->visited;
+  uint32_t *order = walker->order;
+  uint32_t fans = 0, ordered = 0;
+  walker->open = 0;
+  for (uint32_t i = inc->offsets[v]; i < inc->offsets[v + 1]; ++i) {
+    uint32_t s = inc->corners[i];
+    if (visited[s]) continue;
+    ++fans;
+    /* back to the fan's first corner, or round to s */
+    uint32_t c = s;
+    for (;;) {
+      uint32_t o = opposite[c];
+      if (o == MCO_NONE) {
+        walker->open = 1;
+        break;
+      }
+      uint32_t p = o - o % 3 + next3[o % 3];
+      if (p == s) { /* closed: start where the loop started, as mco_fan_walk does */
+        c = s;
+        break;
+      }
+      if (visited[p]) break;
+      c = p;
+    }
+    uint32_t first = c;
+    do {
+      visited[c] = 1;
+      if (order) order[ordered++] = c;
+      uint32_t o = opposite[c - c % 3 + prev3[c % 3]];
+      if (o == MCO_NONE) break;
+      c = o;
+    } while (c != first && !visited[c]);
+  }
+  return fans;
+}
+
 static mco_result fan_range(walk_job *job) {
   const mco_pair_extras *x = job->extras;
   mco_fan_walker walker = *x->walker;
@@ -286,7 +328,21 @@ static mco_result fan_range(walk_job *job) {
     if (!order) return MCO_ERROR_OUT_OF_MEMORY;
     walker.order = order;
   }
-  for (uint32_t v = job->begin; v < job->end; ++v) job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v);
+  if (job->oriented) {
+    for (uint32_t v = job->begin; v < job->end; ++v) {
+      uint32_t fans = fan_walk_oriented(job->inc, job->opposite, v, &walker);
+      job->multi += fans > 1;
+      if (x->vertex_flags)
+        x->vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+      if (x->write_order && order) {
+        uint32_t begin = job->inc->offsets[v], count = job->inc->offsets[v + 1] - begin;
+        for (uint32_t i = 0; i < count; ++i) job->inc->corners[begin + i] = order[i] / 3;
+      }
+    }
+  } else {
+    for (uint32_t v = job->begin; v < job->end; ++v)
+      job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v);
+  }
   free(order);
   return MCO_OK;
 }
@@ -356,6 +412,8 @@ static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32
   }
   if (r != MCO_OK) return r;
   if (!x->walker) return MCO_OK;
+  int oriented = counts->same_direction == 0 && !x->walker->degenerate && !x->walker->label;
+  for (int t = 0; t < threads; ++t) jobs[t].oriented = oriented;
   r = run_jobs(jobs, threads);
   for (int t = 0; t < threads; ++t) x->multi_fan_vertices += jobs[t].multi;
   return r;

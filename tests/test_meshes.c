@@ -156,8 +156,28 @@ static void check_mesh(const char *name, const char *original) {
     mco_clean_options one = {0, 1}, four = {0, 4};
     mco_mesh a, b;
     mco_clean_report ra, rb;
-    CHECK(mco_clean(&m, &one, &a, &ra) == MCO_OK);
-    CHECK(mco_clean(&m, &four, &b, &rb) == MCO_OK);
+    mco_topology ta, tb;
+    CHECK(mco_clean_topology(&m, &one, &a, &ra, &ta) == MCO_OK);
+    CHECK(mco_clean_topology(&m, &four, &b, &rb, &tb) == MCO_OK);
+    size_t H = 3 * (size_t)a.face_count;
+    CHECK(ta.component_count == tb.component_count);
+    CHECK(memcmp(ta.opposite, tb.opposite, 4 * H) == 0);
+    CHECK(memcmp(ta.face_component, tb.face_component, 4 * (size_t)a.face_count) == 0);
+    CHECK(memcmp(ta.fan_offsets, tb.fan_offsets, 4 * ((size_t)a.vertex_count + 1)) == 0);
+    CHECK(memcmp(ta.fan_faces, tb.fan_faces, 4 * H) == 0);
+    CHECK(memcmp(ta.vertex_flags, tb.vertex_flags, a.vertex_count) == 0);
+    /* consecutive faces of a fan share the edge between them */
+    uint32_t bad_fans = 0;
+    for (uint32_t v = 0; v < a.vertex_count; ++v)
+      for (uint32_t i = ta.fan_offsets[v]; i + 1 < ta.fan_offsets[v + 1]; ++i) {
+        uint32_t f = ta.fan_faces[i], g = ta.fan_faces[i + 1], k = 0;
+        while (k < 3 && a.indices[3 * f + k] != v) ++k;
+        uint32_t o = k < 3 ? ta.opposite[3 * f + (k + 2) % 3] : MCO_NONE;
+        bad_fans += o == MCO_NONE || o / 3 != g;
+      }
+    CHECK_EQ_U(bad_fans, 0);
+    mco_topology_free(&ta);
+    mco_topology_free(&tb);
     CHECK(a.vertex_count == clean.vertex_count && b.vertex_count == clean.vertex_count);
     CHECK(a.face_count == clean.face_count && b.face_count == clean.face_count);
     CHECK(memcmp(a.indices, clean.indices, 12 * (size_t)clean.face_count) == 0);
