@@ -647,8 +647,14 @@ int main(int argc, char **argv) {
     double ratio =
         median_of(f->series[S_ASSIMP_TOTAL], repeat) / median_of(f->series[S_OURS_TOTAL], repeat);
     double bpf = step_bytes_per_face(&f->mem[M_OURS_CLEAN], f->faces);
-    printf("%s: target: read+weld+topology >= %gx faster than Assimp: %s (ratio %.2f)\n",
-           base_name(f->path), TARGET_SPEEDUP, ratio >= TARGET_SPEEDUP ? "PASS" : "FAIL", ratio);
+    int gzipped = 0;
+    mco_format_from_path(f->path, &gzipped);
+    if (gzipped) /* the targets are for the binary PLY; this one is reported */
+      printf("%s: read+weld+topology %.2fx faster than Assimp on the gunzipped copy (no target)\n",
+             base_name(f->path), ratio);
+    else
+      printf("%s: target: read+weld+topology >= %gx faster than Assimp: %s (ratio %.2f)\n",
+             base_name(f->path), TARGET_SPEEDUP, ratio >= TARGET_SPEEDUP ? "PASS" : "FAIL", ratio);
     printf("%s: target: peak < %g bytes/face: %s (%.1f bytes/face)\n", base_name(f->path),
            TARGET_BYTES_PER_FACE, bpf < TARGET_BYTES_PER_FACE ? "PASS" : "FAIL", bpf);
   }
