@@ -18,13 +18,7 @@
 #include <string.h>
 #include <time.h>
 
-enum {
-  EXIT_OK = 0,
-  EXIT_USAGE = 2,
-  EXIT_INPUT = 3,
-  EXIT_OUTPUT = 4,
-  EXIT_MEMORY = 6
-};
+enum { EXIT_OK = 0, EXIT_USAGE = 2, EXIT_INPUT = 3, EXIT_OUTPUT = 4, EXIT_MEMORY = 6 };
 
 static const char usage_text[] =
     "usage: meshcoarsen COMMAND [ARGS]\n"
@@ -130,7 +124,8 @@ static void json_stats(json_writer *j, const mco_mesh_stats *s) {
   for (int k = 0; k < 3; ++k) json_double(j, s->bbox_max[k]);
   json_end_array(j);
   double d2 = 0;
-  for (int k = 0; k < 3; ++k) d2 += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
+  for (int k = 0; k < 3; ++k)
+    d2 += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
   json_kdouble(j, "diagonal", sqrt(d2));
   json_end_object(j);
   json_kdouble(j, "area", s->area);
@@ -142,15 +137,17 @@ static void print_stats(const char *title, const mco_mesh_stats *s) {
   printf("  faces                 %u\n", s->faces);
   printf("  components            %u by vertex, %u by edge\n", s->components, s->edge_components);
   printf("  edges                 %llu\n", (unsigned long long)s->edges);
-  printf("  boundary edges        %llu in %u loops\n", (unsigned long long)s->boundary_edges, s->boundary_loops);
-  printf("  non-manifold          %llu edges, %u vertices\n", (unsigned long long)s->nonmanifold_edges,
-         s->nonmanifold_vertices);
+  printf("  boundary edges        %llu in %u loops\n", (unsigned long long)s->boundary_edges,
+         s->boundary_loops);
+  printf("  non-manifold          %llu edges, %u vertices\n",
+         (unsigned long long)s->nonmanifold_edges, s->nonmanifold_vertices);
   printf("  duplicate positions   %u\n", s->duplicate_positions);
-  printf("  degenerate faces      %u (repeated index), %u zero-area\n", s->degenerate_faces, s->zero_area_faces);
+  printf("  degenerate faces      %u (repeated index), %u zero-area\n", s->degenerate_faces,
+         s->zero_area_faces);
   printf("  duplicate faces       %u\n", s->duplicate_faces);
   printf("  Euler characteristic  %lld\n", (long long)s->euler_characteristic);
-  printf("  bounding box          [%g %g %g] - [%g %g %g]\n", s->bbox_min[0], s->bbox_min[1], s->bbox_min[2],
-         s->bbox_max[0], s->bbox_max[1], s->bbox_max[2]);
+  printf("  bounding box          [%g %g %g] - [%g %g %g]\n", s->bbox_min[0], s->bbox_min[1],
+         s->bbox_min[2], s->bbox_max[0], s->bbox_max[1], s->bbox_max[2]);
   printf("  area                  %g\n", s->area);
 }
 
@@ -160,14 +157,18 @@ static int command_info(int argc, char **argv) {
   mco_clean_options clean_options;
   memset(&clean_options, 0, sizeof clean_options);
   for (int i = 0; i < argc; ++i) {
-    if (strcmp(argv[i], "--json") == 0) json = 1;
+    if (strcmp(argv[i], "--json") == 0)
+      json = 1;
     else if (strcmp(argv[i], "--weld-tolerance") == 0) {
       if (i + 1 >= argc || !parse_double(argv[++i], &clean_options.weld_tolerance) ||
           clean_options.weld_tolerance < 0 || clean_options.weld_tolerance > 0.1)
         return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
-    } else if (argv[i][0] == '-' && argv[i][1]) return usage_error("info: unknown option '%s'", argv[i]);
-    else if (!path) path = argv[i];
-    else return usage_error("info: unexpected argument '%s'", argv[i]);
+    } else if (argv[i][0] == '-' && argv[i][1])
+      return usage_error("info: unknown option '%s'", argv[i]);
+    else if (!path)
+      path = argv[i];
+    else
+      return usage_error("info: unexpected argument '%s'", argv[i]);
   }
   if (!path) return usage_error("info: no input file%s", "");
   double t0 = now_seconds();
@@ -263,19 +264,22 @@ static int command_info(int argc, char **argv) {
     print_stats("after clean-up:", &clean);
     printf("  genus                 %lld (sum over components)%s\n", (long long)total_genus,
            report.orientation_cuts ? ", not orientable" : "");
-    printf("clean-up: %u vertices welded, %u unreferenced, %u degenerate and %u duplicate faces dropped,\n"
-           "  %u zero-area faces kept, %llu non-manifold edges cut, %u vertices split (%u copies),\n"
-           "  %u faces flipped, %llu orientation cuts\n",
-           report.welded_vertices, report.unreferenced_vertices, report.degenerate_faces,
-           report.duplicate_faces, report.zero_area_faces, (unsigned long long)report.nonmanifold_edges,
-           report.nonmanifold_vertices, report.vertex_copies, report.flipped_faces,
-           (unsigned long long)report.orientation_cuts);
+    printf(
+        "clean-up: %u vertices welded, %u unreferenced, %u degenerate and %u duplicate faces "
+        "dropped,\n"
+        "  %u zero-area faces kept, %llu non-manifold edges cut, %u vertices split (%u copies),\n"
+        "  %u faces flipped, %llu orientation cuts\n",
+        report.welded_vertices, report.unreferenced_vertices, report.degenerate_faces,
+        report.duplicate_faces, report.zero_area_faces,
+        (unsigned long long)report.nonmanifold_edges, report.nonmanifold_vertices,
+        report.vertex_copies, report.flipped_faces, (unsigned long long)report.orientation_cuts);
     uint32_t shown = component_count < 20 ? component_count : 20;
     printf("components (edge-connected, after clean-up): %u\n", component_count);
     for (uint32_t i = 0; i < shown; ++i)
       printf("  #%u: %u faces, %u vertices, %u boundary loops, chi %lld, genus %d, area %g\n", i,
              components[i].faces, components[i].vertices, components[i].boundary_loops,
-             (long long)components[i].euler_characteristic, components[i].genus, components[i].area);
+             (long long)components[i].euler_characteristic, components[i].genus,
+             components[i].area);
     if (shown < component_count) printf("  ... %u more\n", component_count - shown);
   }
   mco_clean_report_free(&report);
@@ -296,21 +300,28 @@ static int command_convert(int argc, char **argv) {
   mco_clean_options clean_options;
   memset(&clean_options, 0, sizeof clean_options);
   for (int i = 0; i < argc; ++i) {
-    if (strcmp(argv[i], "--ascii") == 0) write_options.ascii = 1;
-    else if (strcmp(argv[i], "--clean") == 0) clean = 1;
+    if (strcmp(argv[i], "--ascii") == 0)
+      write_options.ascii = 1;
+    else if (strcmp(argv[i], "--clean") == 0)
+      clean = 1;
     else if (strcmp(argv[i], "--weld-tolerance") == 0) {
       if (i + 1 >= argc || !parse_double(argv[++i], &clean_options.weld_tolerance) ||
           clean_options.weld_tolerance < 0 || clean_options.weld_tolerance > 0.1)
         return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
       clean = 1;
-    } else if (argv[i][0] == '-' && argv[i][1]) return usage_error("convert: unknown option '%s'", argv[i]);
-    else if (!in) in = argv[i];
-    else if (!out) out = argv[i];
-    else return usage_error("convert: unexpected argument '%s'", argv[i]);
+    } else if (argv[i][0] == '-' && argv[i][1])
+      return usage_error("convert: unknown option '%s'", argv[i]);
+    else if (!in)
+      in = argv[i];
+    else if (!out)
+      out = argv[i];
+    else
+      return usage_error("convert: unexpected argument '%s'", argv[i]);
   }
   if (!in || !out) return usage_error("convert: needs an input and an output file%s", "");
   if (mco_format_from_path(out, NULL) == MCO_FORMAT_UNKNOWN)
-    return usage_error("convert: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
+    return usage_error(
+        "convert: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
   mco_mesh mesh;
   mco_error error;
   mco_result r = mco_read(in, &mesh, &error);
@@ -334,7 +345,9 @@ static int command_convert(int argc, char **argv) {
     mco_mesh_free(&mesh);
     return exit_code_for(r, 0);
   }
-  if (!quiet) fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh.vertex_count, mesh.face_count);
+  if (!quiet)
+    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh.vertex_count,
+            mesh.face_count);
   mco_mesh_free(&mesh);
   return EXIT_OK;
 }
@@ -352,15 +365,20 @@ static int command_demo(int argc, char **argv) {
         return usage_error("--resolution takes a whole number from 16 to 800%s", "");
       options.resolution = (uint32_t)v;
     } else if (strcmp(argv[i], "--seed") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v)) return usage_error("--seed takes a whole number%s", "");
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v))
+        return usage_error("--seed takes a whole number%s", "");
       options.seed = v;
-    } else if (argv[i][0] == '-' && argv[i][1]) return usage_error("demo: unknown option '%s'", argv[i]);
-    else if (!out) out = argv[i];
-    else return usage_error("demo: unexpected argument '%s'", argv[i]);
+    } else if (argv[i][0] == '-' && argv[i][1])
+      return usage_error("demo: unknown option '%s'", argv[i]);
+    else if (!out)
+      out = argv[i];
+    else
+      return usage_error("demo: unexpected argument '%s'", argv[i]);
   }
   if (!out) return usage_error("demo: no output file%s", "");
   if (mco_format_from_path(out, NULL) == MCO_FORMAT_UNKNOWN)
-    return usage_error("demo: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
+    return usage_error(
+        "demo: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
   mco_mesh mesh;
   mco_result r = mco_demo_mesh(&options, &mesh);
   if (r != MCO_OK) {
@@ -374,7 +392,9 @@ static int command_demo(int argc, char **argv) {
     mco_mesh_free(&mesh);
     return exit_code_for(r, 0);
   }
-  if (!quiet) fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh.vertex_count, mesh.face_count);
+  if (!quiet)
+    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh.vertex_count,
+            mesh.face_count);
   mco_mesh_free(&mesh);
   return EXIT_OK;
 }

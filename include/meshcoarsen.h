@@ -43,15 +43,15 @@ const char *mco_version(void);
 
 typedef enum mco_result {
   MCO_OK = 0,
-  MCO_ERROR_INVALID_ARGUMENT,  /* a caller's argument or option is out of range */
-  MCO_ERROR_UNKNOWN_FORMAT,    /* the file name's extension names no supported format */
-  MCO_ERROR_OPEN,              /* the file cannot be opened (missing, a directory, no permission) */
-  MCO_ERROR_READ,              /* an I/O error while reading */
-  MCO_ERROR_PARSE,             /* the content is malformed, truncated or inconsistent */
-  MCO_ERROR_OUT_OF_MEMORY,     /* an allocation failed */
-  MCO_ERROR_WRITE,             /* the output could not be written or renamed into place */
-  MCO_ERROR_EMPTY,             /* no face is left (after reading or clean-up) */
-  MCO_ERROR_TOO_LARGE,         /* more than 2^32 - 2 vertices or faces */
+  MCO_ERROR_INVALID_ARGUMENT, /* a caller's argument or option is out of range */
+  MCO_ERROR_UNKNOWN_FORMAT,   /* the file name's extension names no supported format */
+  MCO_ERROR_OPEN,             /* the file cannot be opened (missing, a directory, no permission) */
+  MCO_ERROR_READ,             /* an I/O error while reading */
+  MCO_ERROR_PARSE,            /* the content is malformed, truncated or inconsistent */
+  MCO_ERROR_OUT_OF_MEMORY,    /* an allocation failed */
+  MCO_ERROR_WRITE,            /* the output could not be written or renamed into place */
+  MCO_ERROR_EMPTY,            /* no face is left (after reading or clean-up) */
+  MCO_ERROR_TOO_LARGE,        /* more than 2^32 - 2 vertices or faces */
   MCO_RESULT_COUNT
 } mco_result;
 
@@ -61,10 +61,10 @@ const char *mco_result_string(mco_result result);
 /* Details of a failure, filled by the functions that take one (optional). */
 typedef struct mco_error {
   mco_result code;
-  char file[512];     /* the file involved, or "" */
-  int64_t line;       /* 1-based line for text formats, 0 when not known */
-  int64_t offset;     /* byte offset (in the decompressed stream for .gz), -1 when not known */
-  char message[512];  /* what was wrong, in plain words */
+  char file[512];    /* the file involved, or "" */
+  int64_t line;      /* 1-based line for text formats, 0 when not known */
+  int64_t offset;    /* byte offset (in the decompressed stream for .gz), -1 when not known */
+  char message[512]; /* what was wrong, in plain words */
 } mco_error;
 
 /* Formats `error` as "file:line: message", "file: byte N: message" or
@@ -148,23 +148,23 @@ mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_opt
    included); an edge used once is a boundary edge, three or more times a
    non-manifold edge. */
 typedef struct mco_mesh_stats {
-  uint32_t vertices;             /* vertices stored */
-  uint32_t faces;                /* faces stored */
-  uint32_t referenced_vertices;  /* vertices used by at least one face */
-  uint32_t components;           /* groups of faces joined through shared vertices */
-  uint32_t edge_components;      /* groups of faces joined through manifold edges */
-  uint64_t edges;                /* distinct undirected edges */
-  uint64_t boundary_edges;       /* edges used once */
-  uint32_t boundary_loops;       /* connected pieces of the graph of boundary edges */
-  uint64_t nonmanifold_edges;    /* edges used three or more times */
-  uint32_t nonmanifold_vertices; /* vertices whose faces form more than one fan */
-  uint32_t duplicate_positions;  /* vertices whose position equals an earlier vertex's */
-  uint32_t degenerate_faces;     /* faces with a repeated index */
-  uint32_t duplicate_faces;      /* faces with the same index set as an earlier face */
-  uint32_t zero_area_faces;      /* faces with three distinct indices and zero area */
-  int64_t euler_characteristic;  /* referenced_vertices - edges + faces */
+  uint32_t vertices;               /* vertices stored */
+  uint32_t faces;                  /* faces stored */
+  uint32_t referenced_vertices;    /* vertices used by at least one face */
+  uint32_t components;             /* groups of faces joined through shared vertices */
+  uint32_t edge_components;        /* groups of faces joined through manifold edges */
+  uint64_t edges;                  /* distinct undirected edges */
+  uint64_t boundary_edges;         /* edges used once */
+  uint32_t boundary_loops;         /* connected pieces of the graph of boundary edges */
+  uint64_t nonmanifold_edges;      /* edges used three or more times */
+  uint32_t nonmanifold_vertices;   /* vertices whose faces form more than one fan */
+  uint32_t duplicate_positions;    /* vertices whose position equals an earlier vertex's */
+  uint32_t degenerate_faces;       /* faces with a repeated index */
+  uint32_t duplicate_faces;        /* faces with the same index set as an earlier face */
+  uint32_t zero_area_faces;        /* faces with three distinct indices and zero area */
+  int64_t euler_characteristic;    /* referenced_vertices - edges + faces */
   double bbox_min[3], bbox_max[3]; /* of the referenced vertices (zeros when none) */
-  double area;                   /* total area of the faces */
+  double area;                     /* total area of the faces */
 } mco_mesh_stats;
 
 /* Computes the statistics of `mesh` as it is (on the machine's cores, at
@@ -200,18 +200,18 @@ typedef struct mco_component {
 
 /* What clean-up did (counts refer to the input) and what it made. */
 typedef struct mco_clean_report {
-  uint32_t welded_vertices;        /* referenced vertices merged into another one */
-  uint32_t unreferenced_vertices;  /* vertices used by no face, dropped */
-  uint32_t degenerate_faces;       /* faces with a repeated index after welding, dropped */
-  uint32_t duplicate_faces;        /* repeats of a face (either orientation), dropped */
-  uint32_t zero_area_faces;        /* zero-area faces with distinct indices, kept */
-  uint64_t nonmanifold_edges;      /* edges of three or more faces, cut */
-  uint32_t nonmanifold_vertices;   /* vertices with more than one fan, split */
-  uint32_t vertex_copies;          /* vertices added by those splits */
-  uint32_t flipped_faces;          /* faces reversed to orient their component */
-  uint64_t orientation_cuts;       /* edges cut because no consistent orientation exists */
-  mco_mesh_stats result;           /* statistics of the cleaned mesh */
-  mco_component *components;       /* its edge-connected components */
+  uint32_t welded_vertices;       /* referenced vertices merged into another one */
+  uint32_t unreferenced_vertices; /* vertices used by no face, dropped */
+  uint32_t degenerate_faces;      /* faces with a repeated index after welding, dropped */
+  uint32_t duplicate_faces;       /* repeats of a face (either orientation), dropped */
+  uint32_t zero_area_faces;       /* zero-area faces with distinct indices, kept */
+  uint64_t nonmanifold_edges;     /* edges of three or more faces, cut */
+  uint32_t nonmanifold_vertices;  /* vertices with more than one fan, split */
+  uint32_t vertex_copies;         /* vertices added by those splits */
+  uint32_t flipped_faces;         /* faces reversed to orient their component */
+  uint64_t orientation_cuts;      /* edges cut because no consistent orientation exists */
+  mco_mesh_stats result;          /* statistics of the cleaned mesh */
+  mco_component *components;      /* its edge-connected components */
   uint32_t component_count;
 } mco_clean_report;
 
@@ -234,7 +234,6 @@ mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mc
 /* Components                                                                */
 /* ------------------------------------------------------------------------ */
 
-
 /* Splits a cleaned mesh (see mco_clean) into its edge-connected components,
    ordered by their lowest face index. *components is allocated (release with
    mco_free) and *count set. */
@@ -248,7 +247,8 @@ void mco_free(void *pointer);
 /* ------------------------------------------------------------------------ */
 
 typedef struct mco_demo_options {
-  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [16, 800] (coarser grids lose the genus) */
+  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [16, 800] (coarser grids
+                          lose the genus) */
   uint64_t seed;       /* jitter of the sampling grid; any value */
 } mco_demo_options;
 

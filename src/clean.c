@@ -63,7 +63,7 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
     distance = tolerance * sqrt(d2);
   }
   mco_result r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
-                               : mco_weld_exact_threads(in->positions, V, used, map, threads);
+                              : mco_weld_exact_threads(in->positions, V, used, map, threads);
   if (r != MCO_OK) {
     free(used);
     free(map);
@@ -76,7 +76,8 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
       rep->unreferenced_vertices++;
       continue;
     }
-    if (map[v] == v) map[v] = kept++;
+    if (map[v] == v)
+      map[v] = kept++;
     else {
       rep->welded_vertices++;
       map[v] = map[map[v]]; /* representatives come first, so already renumbered */
@@ -91,9 +92,12 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
   uint32_t out_faces = 0;
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t *t = faces + 3 * (size_t)out_faces;
-    t[0] = map[idx[3 * (size_t)f]], t[1] = map[idx[3 * (size_t)f + 1]], t[2] = map[idx[3 * (size_t)f + 2]];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) rep->degenerate_faces++;
-    else ++out_faces;
+    t[0] = map[idx[3 * (size_t)f]], t[1] = map[idx[3 * (size_t)f + 1]],
+    t[2] = map[idx[3 * (size_t)f + 2]];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      rep->degenerate_faces++;
+    else
+      ++out_faces;
   }
   double *positions = (double *)mco_alloc_array((size_t)kept * 3, sizeof(double));
   if (!positions) {
@@ -122,7 +126,8 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
 /* Orients each component by breadth-first search from its lowest face,
    keeping the orientation most of its faces have; labels the components
    (component[], by lowest face) and counts the faces flipped. */
-static mco_result orient(work_mesh *w, uint32_t *component, uint32_t *component_count, uint32_t *flipped) {
+static mco_result orient(work_mesh *w, uint32_t *component, uint32_t *component_count,
+                         uint32_t *flipped) {
   uint32_t F = w->mesh.face_count;
   uint32_t *idx = w->mesh.indices;
   uint8_t *flip = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
@@ -212,7 +217,9 @@ static mco_result split_fans(work_mesh *w, uint32_t *copies) {
   memcpy(positions, w->mesh.positions, (size_t)V * 3 * sizeof(double));
   for (size_t c = 0; c < corners; ++c) {
     uint32_t id = label[c];
-    if (id >= V) memcpy(positions + 3 * (size_t)id, w->mesh.positions + 3 * (size_t)w->mesh.indices[c], 3 * sizeof(double));
+    if (id >= V)
+      memcpy(positions + 3 * (size_t)id, w->mesh.positions + 3 * (size_t)w->mesh.indices[c],
+             3 * sizeof(double));
   }
   free(w->mesh.positions);
   free(w->mesh.indices);
@@ -254,7 +261,8 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
     free(mark);
     return MCO_ERROR_TOO_LARGE;
   }
-  double *positions = (double *)mco_realloc_array(w->mesh.positions, (size_t)total * 3, sizeof(double));
+  double *positions =
+      (double *)mco_realloc_array(w->mesh.positions, (size_t)total * 3, sizeof(double));
   if (!positions) {
     free(mark);
     return MCO_ERROR_OUT_OF_MEMORY;
@@ -279,8 +287,8 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
    first), with each vertex's fans walked in the same pass: the incidence
    then holds every vertex's faces in fan order, w->flags the vertex flags
    and *multi the vertices with several fans. */
-static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep, uint32_t *multi,
-                          uint32_t *face_parent) {
+static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_report *rep,
+                          uint32_t *multi, uint32_t *face_parent) {
   for (;;) {
     mco_incidence_free(&w->inc);
     free(w->opposite);
@@ -330,7 +338,8 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
     uint32_t kept = 0;
     for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
       if (duplicate[f]) continue;
-      memmove(w->mesh.indices + 3 * (size_t)kept, w->mesh.indices + 3 * (size_t)f, 3 * sizeof(uint32_t));
+      memmove(w->mesh.indices + 3 * (size_t)kept, w->mesh.indices + 3 * (size_t)f,
+              3 * sizeof(uint32_t));
       ++kept;
     }
     rep->duplicate_faces += w->mesh.face_count - kept;
@@ -345,18 +354,20 @@ void mco_clean_report_free(mco_clean_report *report) {
   memset(report, 0, sizeof *report);
 }
 
-mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
-                              mco_clean_report *report, mco_topology *topology) {
+mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
+                              mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
   mco_clean_report local;
   mco_clean_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
   if (topology) memset(topology, 0, sizeof *topology);
-  if (!input || !output || (input->vertex_count && !input->positions) || (input->face_count && !input->indices))
+  if (!input || !output || (input->vertex_count && !input->positions) ||
+      (input->face_count && !input->indices))
     return MCO_ERROR_INVALID_ARGUMENT;
   memset(output, 0, sizeof *output);
   double tolerance = options ? options->weld_tolerance : 0;
   int threads = options ? options->threads : 0;
-  if (!(tolerance >= 0 && tolerance <= 0.1) || threads < 0 || threads > 64) return MCO_ERROR_INVALID_ARGUMENT;
+  if (!(tolerance >= 0 && tolerance <= 0.1) || threads < 0 || threads > 64)
+    return MCO_ERROR_INVALID_ARGUMENT;
   for (size_t i = 0; i < (size_t)input->face_count * 3; ++i)
     if (input->indices[i] >= input->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
   work_mesh w;
@@ -401,7 +412,8 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
       /* cuts change fans: walk them again on the oriented pairing */
       mco_incidence_free(&w.inc);
       if ((r = mco_incidence_build(&w.mesh, &w.inc)) != MCO_OK) break;
-      if ((r = mco_incidence_order_fans(&w.mesh, &w.inc, w.opposite, w.flags, &multi)) != MCO_OK) break;
+      if ((r = mco_incidence_order_fans(&w.mesh, &w.inc, w.opposite, w.flags, &multi)) != MCO_OK)
+        break;
     }
     if (multi) {
       uint32_t copies = 0;
@@ -428,8 +440,10 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
     r = mco_topology_describe(&w.mesh, &t, &rep->result, &rep->components, &rep->component_count);
     rep->result.duplicate_positions = rep->vertex_copies; /* welded positions are distinct */
     rep->zero_area_faces = rep->result.zero_area_faces;
-    if (r == MCO_OK && topology) *topology = t;
-    else mco_topology_free(&t);
+    if (r == MCO_OK && topology)
+      *topology = t;
+    else
+      mco_topology_free(&t);
   }
   if (!report) mco_clean_report_free(&local);
   if (r != MCO_OK) {

@@ -112,7 +112,8 @@ static uint32_t edge_vertex(demo_state *s, uint32_t i, uint32_t j) {
 
 /* Emits triangle (a, b, c), turned so that its normal points from node
    `inside` towards node `outside`. */
-static int emit(demo_state *s, uint32_t a, uint32_t b, uint32_t c, uint32_t inside, uint32_t outside) {
+static int emit(demo_state *s, uint32_t a, uint32_t b, uint32_t c, uint32_t inside,
+                uint32_t outside) {
   if (a == MCO_NONE || b == MCO_NONE || c == MCO_NONE) return 0;
   if (!mco_vec_u32_grow(&s->b.indices, 3)) return 0;
   const double *P = s->b.positions.data;
@@ -134,8 +135,10 @@ static int march_tet(demo_state *s, const uint32_t *node) {
   uint32_t in[4], out[4];
   int ni = 0, no = 0;
   for (int k = 0; k < 4; ++k) {
-    if (s->node_val[node[k]] < 0) in[ni++] = node[k];
-    else out[no++] = node[k];
+    if (s->node_val[node[k]] < 0)
+      in[ni++] = node[k];
+    else
+      out[no++] = node[k];
   }
   if (ni == 0 || no == 0) return 1;
   if (ni == 1 || no == 1) {
@@ -178,7 +181,8 @@ mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh) {
         int border = i == 0 || j == 0 || k == 0 || i == nx || j == ny || k == nz;
         double jit[3] = {0, 0, 0};
         if (!border)
-          for (int c = 0; c < 3; ++c) jit[c] = 0.3 * (unit_random(seed, 3 * (uint64_t)n + (uint64_t)c) - 0.5);
+          for (int c = 0; c < 3; ++c)
+            jit[c] = 0.3 * (unit_random(seed, 3 * (uint64_t)n + (uint64_t)c) - 0.5);
         double u = ((double)i + jit[0]) / nx, w = ((double)j + jit[1]) / ny;
         double x = x0 + (x1 - x0) * warp(u, 0.7), y = y0 + (y1 - y0) * warp(w, 2.1);
         double z = z0 + hz * ((double)k + jit[2]);
@@ -197,8 +201,9 @@ mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh) {
       for (uint32_t i = 0; i < nx && ok; ++i) {
         uint32_t corner[8];
         for (int c = 0; c < 8; ++c)
-          corner[c] = (uint32_t)((((size_t)k + ((c >> 2) & 1)) * (ny + 1) + j + ((c >> 1) & 1)) * (nx + 1) +
-                                 i + (c & 1));
+          corner[c] =
+              (uint32_t)((((size_t)k + ((c >> 2) & 1)) * (ny + 1) + j + ((c >> 1) & 1)) * (nx + 1) +
+                         i + (c & 1));
         for (int t = 0; t < 6 && ok; ++t) {
           int a = kuhn[t][0], b = a | kuhn[t][1];
           uint32_t tet[4] = {corner[0], corner[a], corner[b], corner[7]};

@@ -31,9 +31,9 @@ void mco_error_clear(mco_error *error, const char *file);
 
 /* ---- allocation: every size is overflow-checked ---- */
 
-void *mco_alloc_array(size_t count, size_t size);              /* NULL on overflow or failure */
-void *mco_calloc_array(size_t count, size_t size);             /* zeroed */
-void *mco_realloc_array(void *p, size_t count, size_t size);   /* NULL on failure, p kept */
+void *mco_alloc_array(size_t count, size_t size);            /* NULL on overflow or failure */
+void *mco_calloc_array(size_t count, size_t size);           /* zeroed */
+void *mco_realloc_array(void *p, size_t count, size_t size); /* NULL on failure, p kept */
 
 /* A growable array of 32-bit values or doubles that grows as data arrives,
    never from a count read in a file. */
@@ -47,7 +47,7 @@ typedef struct mco_vec_f64 {
 } mco_vec_f64;
 int mco_vec_u32_reserve(mco_vec_u32 *v, size_t capacity); /* 0 on failure */
 int mco_vec_f64_reserve(mco_vec_f64 *v, size_t capacity);
-int mco_vec_u32_grow(mco_vec_u32 *v, size_t extra);       /* room for `extra` more */
+int mco_vec_u32_grow(mco_vec_u32 *v, size_t extra); /* room for `extra` more */
 int mco_vec_f64_grow(mco_vec_f64 *v, size_t extra);
 
 /* ---- text scanning ---- */
@@ -70,10 +70,10 @@ typedef struct mco_text {
   mco_error *error;
 } mco_text;
 void mco_text_init(mco_text *t, const void *data, size_t size, const char *name, mco_error *error);
-void mco_text_skip_blanks(mco_text *t);        /* spaces, tabs, CR on the current line */
-void mco_text_skip_space(mco_text *t);         /* blanks and line ends, counting lines */
-void mco_text_next_line(mco_text *t);          /* past the next LF */
-int mco_text_at_line_end(const mco_text *t);   /* LF, end, or '#' comment */
+void mco_text_skip_blanks(mco_text *t);      /* spaces, tabs, CR on the current line */
+void mco_text_skip_space(mco_text *t);       /* blanks and line ends, counting lines */
+void mco_text_next_line(mco_text *t);        /* past the next LF */
+int mco_text_at_line_end(const mco_text *t); /* LF, end, or '#' comment */
 int64_t mco_text_offset(const mco_text *t);
 /* Error at the cursor: "file:line: message". */
 mco_result mco_text_fail(mco_text *t, const char *format, ...) MCO_PRINTF(2, 3);
@@ -168,16 +168,16 @@ uint32_t mco_uf_label(uint32_t *parent, uint32_t count);
    from corner j + 1 to corner j of g; MCO_NONE on a boundary or cut edge. */
 typedef struct mco_topology {
   uint32_t vertex_count, face_count;
-  uint32_t *opposite;        /* 3 * face_count */
-  uint32_t *face_component;  /* face_count: component id, ordered by lowest face */
+  uint32_t *opposite;       /* 3 * face_count */
+  uint32_t *face_component; /* face_count: component id, ordered by lowest face */
   uint32_t component_count;
   /* vertex fans in cyclic order: the faces around vertex v are
      fan_faces[fan_offsets[v] .. fan_offsets[v + 1]), counter-clockwise, and
      an open fan (boundary vertex) starts at the face whose edge leaving v is
      a boundary. */
-  uint32_t *fan_offsets;     /* vertex_count + 1 */
-  uint32_t *fan_faces;       /* 3 * face_count */
-  uint8_t *vertex_flags;     /* MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN */
+  uint32_t *fan_offsets; /* vertex_count + 1 */
+  uint32_t *fan_faces;   /* 3 * face_count */
+  uint8_t *vertex_flags; /* MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN */
 } mco_topology;
 
 #define MCO_VERTEX_BOUNDARY 1u
@@ -209,19 +209,20 @@ typedef struct mco_edge_counts {
    that repeat an earlier face in duplicate_mark (optional, zeroed by the
    caller); counts. */
 mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
-                              uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts);
+                              uint32_t *loop_parent, uint8_t *duplicate_mark,
+                              mco_edge_counts *counts);
 /* What the edge walk may do besides pairing (every field optional). */
 typedef struct mco_fan_walker mco_fan_walker;
 typedef struct mco_pair_extras {
-  uint32_t *loop_parent;    /* union-find over vertices: ends of boundary edges joined */
-  uint8_t *duplicate_mark;  /* per face, zeroed: set on faces repeating an earlier one */
-  uint32_t *face_parent;    /* union-find over faces: faces of paired half-edges joined */
-  mco_fan_walker *walker;   /* walk each vertex's fans as soon as its edges are paired */
-  int write_order;          /* with walker->order: rewrite each vertex's incidence range as
-                               its faces in fan order (the incidence then holds faces) */
-  uint8_t *vertex_flags;    /* with walker: MCO_VERTEX_BOUNDARY / MCO_VERTEX_MULTI_FAN */
+  uint32_t *loop_parent;       /* union-find over vertices: ends of boundary edges joined */
+  uint8_t *duplicate_mark;     /* per face, zeroed: set on faces repeating an earlier one */
+  uint32_t *face_parent;       /* union-find over faces: faces of paired half-edges joined */
+  mco_fan_walker *walker;      /* walk each vertex's fans as soon as its edges are paired */
+  int write_order;             /* with walker->order: rewrite each vertex's incidence range as
+                                  its faces in fan order (the incidence then holds faces) */
+  uint8_t *vertex_flags;       /* with walker: MCO_VERTEX_BOUNDARY / MCO_VERTEX_MULTI_FAN */
   uint32_t multi_fan_vertices; /* out, with walker */
-  int threads;              /* 0: as many as cores (up to 8); results do not depend on it */
+  int threads;                 /* 0: as many as cores (up to 8); results do not depend on it */
 } mco_pair_extras;
 /* The number of threads to use for a request (0: the machine's cores, at most 8). */
 int mco_thread_count(int requested);
@@ -257,15 +258,16 @@ mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, u
 /* Rewrites each vertex's range of the incidence as its faces (no longer
    corners), fan by fan, counter-clockwise (see mco_fan_walk); counts the
    vertices with more than one fan. */
-mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
-                                   uint8_t *vertex_flags, uint32_t *multi_fan_vertices);
+mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc,
+                                    const uint32_t *opposite, uint8_t *vertex_flags,
+                                    uint32_t *multi_fan_vertices);
 /* Assembles the topology of a cleaned mesh, taking over `fans` (ordered by
    mco_incidence_order_fans), `opposite` (an oriented pairing), vertex_flags
    (from the same call) and face_component (NULL: computed here); all are
    owned by the topology, or freed, whatever the result. */
 mco_result mco_topology_finish(const mco_mesh *mesh, mco_incidence *fans, uint32_t *opposite,
-                               uint8_t *vertex_flags, uint32_t *face_component, uint32_t component_count,
-                               mco_topology *topology);
+                               uint8_t *vertex_flags, uint32_t *face_component,
+                               uint32_t component_count, mco_topology *topology);
 /* Statistics and components of a cleaned mesh from its topology (no new
    walk). duplicate_positions is left 0. Either output may be NULL. */
 mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *topology,
@@ -277,17 +279,18 @@ void mco_topology_free(mco_topology *topology);
 #endif /* MCO_INTERNAL_H */
 
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */
-mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
-                              mco_clean_report *report, mco_topology *topology);
+mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
+                              mco_mesh *output, mco_clean_report *report, mco_topology *topology);
 
 /* ---- welding ---- */
 
 /* rep[v] = the first vertex (in index order) with exactly v's position
    (-0 equal to +0), among the vertices with mask[v] != 0 (all when mask is
    NULL); rep[v] = v for the first one and MCO_NONE outside the mask. */
-mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep);
-mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep,
-                                  int threads); /* 0: the machine's cores */
+mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask,
+                          uint32_t *rep);
+mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask,
+                                  uint32_t *rep, int threads); /* 0: the machine's cores */
 /* The same with a tolerance: each vertex joins the first earlier
    representative within `distance` of it, or becomes one. */
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,

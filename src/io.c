@@ -78,8 +78,10 @@ static mco_result inflate_all(const uint8_t *data, size_t size, const char *name
       if (capacity >= limit) {
         free(buf);
         inflateEnd(&z);
-        return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, (int64_t)consumed,
-                        "gzip stream decompresses to more than %zu bytes, half of this machine's memory", limit);
+        return mco_fail(
+            error, MCO_ERROR_OUT_OF_MEMORY, name, 0, (int64_t)consumed,
+            "gzip stream decompresses to more than %zu bytes, half of this machine's memory",
+            limit);
       }
       size_t grown = capacity + capacity / 2;
       if (grown > limit) grown = limit;
@@ -152,7 +154,8 @@ mco_result mco_read_memory(const void *data, size_t size, mco_format format, int
                            const char *name, mco_mesh *mesh, mco_error *error) {
   if (!name) name = "<memory>";
   mco_error_clear(error, name);
-  if (!mesh || (!data && size)) return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, name, 0, -1, "no data");
+  if (!mesh || (!data && size))
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, name, 0, -1, "no data");
   memset(mesh, 0, sizeof *mesh);
   if (format == MCO_FORMAT_UNKNOWN) return dispatch(NULL, 0, format, name, mesh, error);
   if (!gzipped) return dispatch((const uint8_t *)data, size, format, name, mesh, error);
@@ -175,7 +178,8 @@ mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
   mco_format format = mco_format_from_path(path, &gzipped);
   if (format == MCO_FORMAT_UNKNOWN) return dispatch(NULL, 0, format, path, mesh, error);
   int fd = open(path, O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s", strerror(errno));
+  if (fd < 0)
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s", strerror(errno));
   struct stat st;
   if (fstat(fd, &st) != 0) {
     int e = errno;
@@ -190,7 +194,8 @@ mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
   uint8_t *data = (uint8_t *)mco_alloc_array(capacity, 1);
   if (!data) {
     close(fd);
-    return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory for %zu bytes", capacity);
+    return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory for %zu bytes",
+                    capacity);
   }
   for (;;) {
     if (size == capacity) {
@@ -204,15 +209,24 @@ mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
           break;
         }
         uint8_t *grown = (uint8_t *)mco_realloc_array(data, capacity, 2);
-        if (!grown) { free(data); close(fd); return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory"); }
+        if (!grown) {
+          free(data);
+          close(fd);
+          return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
+        }
         data = grown;
         capacity *= 2;
         data[size++] = probe;
         continue;
       }
       size_t grown_capacity = capacity * 2;
-      uint8_t *grown = grown_capacity > capacity ? (uint8_t *)mco_realloc_array(data, grown_capacity, 1) : NULL;
-      if (!grown) { free(data); close(fd); return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory"); }
+      uint8_t *grown =
+          grown_capacity > capacity ? (uint8_t *)mco_realloc_array(data, grown_capacity, 1) : NULL;
+      if (!grown) {
+        free(data);
+        close(fd);
+        return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
+      }
       data = grown;
       capacity = grown_capacity;
     }
@@ -223,7 +237,8 @@ mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
       int e = errno;
       free(data);
       close(fd);
-      return mco_fail(error, MCO_ERROR_READ, path, 0, (int64_t)size, "read failed: %s", strerror(e));
+      return mco_fail(error, MCO_ERROR_READ, path, 0, (int64_t)size, "read failed: %s",
+                      strerror(e));
     }
     if (got == 0) break;
     size += (size_t)got;
@@ -353,8 +368,8 @@ mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_opt
   if (fd < 0) {
     int e = errno;
     free(temp);
-    return mco_fail(error, MCO_ERROR_WRITE, path, 0, -1, "cannot create a temporary file beside it: %s",
-                    strerror(e));
+    return mco_fail(error, MCO_ERROR_WRITE, path, 0, -1,
+                    "cannot create a temporary file beside it: %s", strerror(e));
   }
   mode_t mask = umask(0);
   umask(mask);

@@ -78,8 +78,9 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
         if (index < 0) {
           if ((uint64_t)(-index) > defined) {
             t.p = t.begin + at;
-            res = mco_text_fail(&t, "relative vertex index %lld reaches before the first vertex (%llu defined)",
-                                (long long)index, (unsigned long long)defined);
+            res = mco_text_fail(
+                &t, "relative vertex index %lld reaches before the first vertex (%llu defined)",
+                (long long)index, (unsigned long long)defined);
             break;
           }
           index = (int64_t)defined + index;
@@ -103,7 +104,8 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
           }
         }
         if (res != MCO_OK) break;
-        if (t.p < t.end && !(*t.p == ' ' || *t.p == '\t' || *t.p == '\r' || *t.p == '\n' || *t.p == '#')) {
+        if (t.p < t.end &&
+            !(*t.p == ' ' || *t.p == '\t' || *t.p == '\r' || *t.p == '\n' || *t.p == '#')) {
           res = mco_text_fail(&t, "unexpected character '%c' in a face corner", *t.p);
           break;
         }

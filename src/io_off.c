@@ -43,7 +43,8 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
   if (k < t.end && *k == '4') homogeneous = 1, ++k;
   if (k < t.end && *k == 'n') ndim = 1, ++k;
   if (t.end - k < 3 || memcmp(k, "OFF", 3) != 0 ||
-      (t.end - k > 3 && !(k[3] == ' ' || k[3] == '\t' || k[3] == '\r' || k[3] == '\n' || k[3] == '#')))
+      (t.end - k > 3 &&
+       !(k[3] == ' ' || k[3] == '\t' || k[3] == '\r' || k[3] == '\n' || k[3] == '#')))
     return mco_text_fail(&t, "not an OFF file (no OFF keyword)");
   t.p = k + 3;
   mco_text_skip_blanks(&t);
@@ -55,7 +56,8 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
     int64_t dim = 0;
     skip_to_data(&t);
     if ((res = mco_text_integer(&t, &dim, "the dimension")) != MCO_OK) return res;
-    if (dim != 3) return mco_text_fail(&t, "only 3-dimensional nOFF is supported, not %lld", (long long)dim);
+    if (dim != 3)
+      return mco_text_fail(&t, "only 3-dimensional nOFF is supported, not %lld", (long long)dim);
   }
   skip_to_data(&t);
   if ((res = mco_text_integer(&t, &vertices, "the vertex count")) != MCO_OK) return res;
@@ -68,8 +70,9 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
   size_t remaining = (size_t)(t.end - t.p);
   if ((uint64_t)vertices > remaining / 6 || (uint64_t)faces > remaining / 8 ||
       (uint64_t)vertices * 6 + (uint64_t)faces * 8 > remaining)
-    return mco_text_fail(&t, "counts of %lld vertices and %lld faces need more than the %zu bytes that remain",
-                         (long long)vertices, (long long)faces, remaining);
+    return mco_text_fail(
+        &t, "counts of %lld vertices and %lld faces need more than the %zu bytes that remain",
+        (long long)vertices, (long long)faces, remaining);
   if ((uint64_t)vertices > MCO_MAX_ELEMENTS)
     return mco_fail(error, MCO_ERROR_TOO_LARGE, name, t.line, -1, "too many vertices");
   mco_text_next_line(&t);
@@ -81,11 +84,13 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
   for (int64_t v = 0; v < vertices && res == MCO_OK; ++v) {
     skip_to_data(&t);
     if (t.p >= t.end) {
-      res = mco_text_fail(&t, "file ends after %lld of %lld vertices", (long long)v, (long long)vertices);
+      res = mco_text_fail(&t, "file ends after %lld of %lld vertices", (long long)v,
+                          (long long)vertices);
       break;
     }
     double *out = b.positions.data + b.positions.size;
-    for (int c = 0; c < 3 && res == MCO_OK; ++c) res = mco_text_real(&t, 0, &out[c], "a coordinate");
+    for (int c = 0; c < 3 && res == MCO_OK; ++c)
+      res = mco_text_real(&t, 0, &out[c], "a coordinate");
     if (res == MCO_OK && homogeneous) {
       double w = 1;
       res = mco_text_real(&t, 0, &w, "the homogeneous coordinate");

@@ -14,7 +14,15 @@
 #include <string.h>
 
 typedef enum ply_type {
-  PLY_NONE = 0, PLY_I8, PLY_U8, PLY_I16, PLY_U16, PLY_I32, PLY_U32, PLY_F32, PLY_F64
+  PLY_NONE = 0,
+  PLY_I8,
+  PLY_U8,
+  PLY_I16,
+  PLY_U16,
+  PLY_I32,
+  PLY_U32,
+  PLY_F32,
+  PLY_F64
 } ply_type;
 
 static const int ply_size[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
@@ -52,11 +60,13 @@ typedef struct ply_reader {
 } ply_reader;
 
 static ply_type parse_type(const char *s) {
-  static const struct { const char *name; ply_type type; } names[] = {
-      {"char", PLY_I8},    {"int8", PLY_I8},     {"uchar", PLY_U8},   {"uint8", PLY_U8},
-      {"short", PLY_I16},  {"int16", PLY_I16},   {"ushort", PLY_U16}, {"uint16", PLY_U16},
-      {"int", PLY_I32},    {"int32", PLY_I32},   {"uint", PLY_U32},   {"uint32", PLY_U32},
-      {"float", PLY_F32},  {"float32", PLY_F32}, {"double", PLY_F64}, {"float64", PLY_F64}};
+  static const struct {
+    const char *name;
+    ply_type type;
+  } names[] = {{"char", PLY_I8},   {"int8", PLY_I8},     {"uchar", PLY_U8},   {"uint8", PLY_U8},
+               {"short", PLY_I16}, {"int16", PLY_I16},   {"ushort", PLY_U16}, {"uint16", PLY_U16},
+               {"int", PLY_I32},   {"int32", PLY_I32},   {"uint", PLY_U32},   {"uint32", PLY_U32},
+               {"float", PLY_F32}, {"float32", PLY_F32}, {"double", PLY_F64}, {"float64", PLY_F64}};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
     if (strcmp(s, names[i].name) == 0) return names[i].type;
   return PLY_NONE;
@@ -101,8 +111,7 @@ static mco_result parse_header(ply_reader *r) {
   char line[1024];
   for (;;) {
     size_t start = r->pos;
-    if (start >= r->size)
-      return fail_at(r, line_no + 1, start, "header has no end_header line");
+    if (start >= r->size) return fail_at(r, line_no + 1, start, "header has no end_header line");
     const uint8_t *nl = (const uint8_t *)memchr(r->data + start, '\n', r->size - start);
     size_t end = nl ? (size_t)(nl - r->data) : r->size;
     r->pos = nl ? end + 1 : r->size;
@@ -114,7 +123,8 @@ static mco_result parse_header(ply_reader *r) {
     line[len] = '\0';
     if (memchr(line, '\0', len)) return fail_at(r, line_no, start, "header contains a NUL byte");
     if (line_no == 1) {
-      if (strcmp(line, "ply") != 0) return fail_at(r, 1, 0, "not a PLY file (first line is not 'ply')");
+      if (strcmp(line, "ply") != 0)
+        return fail_at(r, 1, 0, "not a PLY file (first line is not 'ply')");
       continue;
     }
     char *words[8];
@@ -123,10 +133,14 @@ static mco_result parse_header(ply_reader *r) {
     if (strcmp(words[0], "comment") == 0 || strcmp(words[0], "obj_info") == 0) continue;
     if (strcmp(words[0], "format") == 0) {
       if (n < 3) return fail_at(r, line_no, start, "format line needs an encoding and a version");
-      if (strcmp(words[1], "ascii") == 0) r->encoding = PLY_ASCII;
-      else if (strcmp(words[1], "binary_little_endian") == 0) r->encoding = PLY_LE;
-      else if (strcmp(words[1], "binary_big_endian") == 0) r->encoding = PLY_BE;
-      else return fail_at(r, line_no, start, "unknown encoding '%s'", words[1]);
+      if (strcmp(words[1], "ascii") == 0)
+        r->encoding = PLY_ASCII;
+      else if (strcmp(words[1], "binary_little_endian") == 0)
+        r->encoding = PLY_LE;
+      else if (strcmp(words[1], "binary_big_endian") == 0)
+        r->encoding = PLY_BE;
+      else
+        return fail_at(r, line_no, start, "unknown encoding '%s'", words[1]);
       if (strcmp(words[2], "1.0") != 0 && strcmp(words[2], "1") != 0)
         return fail_at(r, line_no, start, "unsupported PLY version '%s'", words[2]);
       have_format = 1;
@@ -137,11 +151,13 @@ static mco_result parse_header(ply_reader *r) {
       int64_t count = 0;
       const char *q = mco_parse_integer(words[2], words[2] + strlen(words[2]), &count);
       if (!q || *q || count < 0)
-        return fail_at(r, line_no, start, "element count '%s' is not a non-negative integer", words[2]);
+        return fail_at(r, line_no, start, "element count '%s' is not a non-negative integer",
+                       words[2]);
       if (r->element_count >= 256) return fail_at(r, line_no, start, "too many elements");
-      ply_element *grown = (ply_element *)mco_realloc_array(r->elements, r->element_count + 1,
-                                                            sizeof(ply_element));
-      if (!grown) return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+      ply_element *grown =
+          (ply_element *)mco_realloc_array(r->elements, r->element_count + 1, sizeof(ply_element));
+      if (!grown)
+        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
       r->elements = grown;
       ply_element *e = &r->elements[r->element_count++];
       memset(e, 0, sizeof *e);
@@ -169,7 +185,8 @@ static mco_result parse_header(ply_reader *r) {
         p.type = parse_type(words[3]);
         pname = words[4];
         if (!is_integer_type(p.count_type))
-          return fail_at(r, line_no, start, "list count type '%s' is not an integer type", words[2]);
+          return fail_at(r, line_no, start, "list count type '%s' is not an integer type",
+                         words[2]);
         if (p.type == PLY_NONE) return fail_at(r, line_no, start, "unknown type '%s'", words[3]);
       } else {
         if (n != 3) return fail_at(r, line_no, start, "property line needs a type and a name");
@@ -178,23 +195,28 @@ static mco_result parse_header(ply_reader *r) {
         if (p.type == PLY_NONE) return fail_at(r, line_no, start, "unknown type '%s'", words[1]);
       }
       if (e->kind == ELEMENT_VERTEX && !p.count_type) {
-        if (strcmp(pname, "x") == 0) p.role = ROLE_X;
-        else if (strcmp(pname, "y") == 0) p.role = ROLE_Y;
-        else if (strcmp(pname, "z") == 0) p.role = ROLE_Z;
+        if (strcmp(pname, "x") == 0)
+          p.role = ROLE_X;
+        else if (strcmp(pname, "y") == 0)
+          p.role = ROLE_Y;
+        else if (strcmp(pname, "z") == 0)
+          p.role = ROLE_Z;
       }
       if ((e->kind == ELEMENT_FACE || e->kind == ELEMENT_STRIPS) && p.count_type &&
           (strcmp(pname, "vertex_indices") == 0 || strcmp(pname, "vertex_index") == 0)) {
         if (!is_integer_type(p.type))
-          return fail_at(r, line_no, start, "vertex index type '%s' is not an integer type", words[3]);
+          return fail_at(r, line_no, start, "vertex index type '%s' is not an integer type",
+                         words[3]);
         p.role = ROLE_INDICES;
       }
       for (size_t i = 0; i < e->prop_count; ++i)
         if (p.role && e->props[i].role == p.role)
           return fail_at(r, line_no, start, "property '%s' appears twice", pname);
       if (e->prop_count >= 1024) return fail_at(r, line_no, start, "too many properties");
-      ply_property *grown = (ply_property *)mco_realloc_array(e->props, e->prop_count + 1,
-                                                              sizeof(ply_property));
-      if (!grown) return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+      ply_property *grown =
+          (ply_property *)mco_realloc_array(e->props, e->prop_count + 1, sizeof(ply_property));
+      if (!grown)
+        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
       e->props = grown;
       e->props[e->prop_count++] = p;
       continue;
@@ -293,16 +315,19 @@ static inline int64_t binary_integer(const uint8_t *p, ply_type t, int swap) {
 static size_t min_record_bytes(const ply_element *e, int ascii) {
   size_t n = 0;
   for (size_t k = 0; k < e->prop_count; ++k)
-    n += ascii ? 2 : (size_t)ply_size[e->props[k].count_type ? e->props[k].count_type : e->props[k].type];
+    n += ascii
+             ? 2
+             : (size_t)ply_size[e->props[k].count_type ? e->props[k].count_type : e->props[k].type];
   return n;
 }
 
 static mco_result check_room(ply_reader *r, const ply_element *e, size_t remaining, size_t offset) {
   size_t per = min_record_bytes(e, r->encoding == PLY_ASCII);
   if (per && e->count > remaining / per)
-    return fail_at(r, r->encoding == PLY_ASCII ? r->text.line : 0, offset,
-                   "element '%s' declares %llu records of at least %zu bytes, but only %zu bytes remain",
-                   e->name, (unsigned long long)e->count, per, remaining);
+    return fail_at(
+        r, r->encoding == PLY_ASCII ? r->text.line : 0, offset,
+        "element '%s' declares %llu records of at least %zu bytes, but only %zu bytes remain",
+        e->name, (unsigned long long)e->count, per, remaining);
   return MCO_OK;
 }
 
@@ -391,7 +416,8 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
   size_t record_size = 0, offset[3] = {0, 0, 0};
   ply_type xyz_type[3] = {PLY_NONE, PLY_NONE, PLY_NONE};
   for (size_t k = 0; fixed && k < e->prop_count; ++k) {
-    if (e->props[k].count_type) fixed = 0;
+    if (e->props[k].count_type)
+      fixed = 0;
     else {
       if (e->props[k].role >= ROLE_X && e->props[k].role <= ROLE_Z) {
         offset[e->props[k].role - ROLE_X] = record_size;
@@ -403,7 +429,8 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
   if (fixed) {
     const uint8_t *base = r->data + r->pos;
     double *out = b->positions.data;
-    int all_float = xyz_type[0] == PLY_F32 && xyz_type[1] == PLY_F32 && xyz_type[2] == PLY_F32 && !swap;
+    int all_float =
+        xyz_type[0] == PLY_F32 && xyz_type[1] == PLY_F32 && xyz_type[2] == PLY_F32 && !swap;
     for (uint64_t record = 0; record < e->count; ++record, base += record_size, out += 3) {
       if (all_float) {
         float f[3];
@@ -415,7 +442,8 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
         for (int c = 0; c < 3; ++c) out[c] = binary_real(base + offset[c], xyz_type[c], swap);
       }
       if (!isfinite(out[0]) || !isfinite(out[1]) || !isfinite(out[2]))
-        return fail_at(r, 0, (size_t)(base - r->data), "vertex %llu has a coordinate that is not finite",
+        return fail_at(r, 0, (size_t)(base - r->data),
+                       "vertex %llu has a coordinate that is not finite",
                        (unsigned long long)record);
     }
     b->positions.size = (size_t)e->count * 3;
@@ -440,13 +468,15 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
         uint32_t *out = b->indices.data + b->indices.size;
         memcpy(out, r->data + r->pos, 12);
         if (swap)
-          for (int k = 0; k < 3; ++k) out[k] = (uint32_t)binary_integer(r->data + r->pos + 4 * (size_t)k, PLY_U32, 1);
+          for (int k = 0; k < 3; ++k)
+            out[k] = (uint32_t)binary_integer(r->data + r->pos + 4 * (size_t)k, PLY_U32, 1);
         /* as unsigned, a negative int32 is >= 2^31 > any vertex count */
-        if ((out[0] >= r->vertex_count) | (out[1] >= r->vertex_count) | (out[2] >= r->vertex_count)) {
+        if ((out[0] >= r->vertex_count) | (out[1] >= r->vertex_count) |
+            (out[2] >= r->vertex_count)) {
           for (int k = 0; k < 3; ++k)
             if (out[k] >= r->vertex_count)
-              return take_index(r, binary_integer(r->data + r->pos + 4 * (size_t)k, p->type, swap), record, e, 0,
-                                r->pos + 4 * (size_t)k);
+              return take_index(r, binary_integer(r->data + r->pos + 4 * (size_t)k, p->type, swap),
+                                record, e, 0, r->pos + 4 * (size_t)k);
         }
         b->indices.size += 3;
         r->pos += 12;
@@ -494,7 +524,8 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
       }
       if (e->kind == ELEMENT_STRIPS) {
         if ((size_t)count > strip_capacity) {
-          int64_t *grown = (int64_t *)mco_realloc_array(strip_values, (size_t)count, sizeof(int64_t));
+          int64_t *grown =
+              (int64_t *)mco_realloc_array(strip_values, (size_t)count, sizeof(int64_t));
           if (!grown) {
             free(strip_values);
             return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
@@ -595,8 +626,10 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
         size_t at = (size_t)mco_text_offset(t);
         double v = 0;
         int64_t iv = 0;
-        if (is_integer_type(p->type)) res = mco_text_integer(t, &iv, "a list item");
-        else res = mco_text_real(t, 0, &v, "a list item");
+        if (is_integer_type(p->type))
+          res = mco_text_integer(t, &iv, "a list item");
+        else
+          res = mco_text_real(t, 0, &v, "a list item");
         if (res != MCO_OK) goto done;
         if (p->role != ROLE_INDICES) continue;
         if (e->kind == ELEMENT_STRIPS) {
@@ -688,7 +721,8 @@ mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii) {
                  "property %s x\nproperty %s y\nproperty %s z\nelement face %u\n"
                  "property list uchar %s vertex_indices\nend_header\n",
                  ascii ? "ascii" : "binary_little_endian", MCO_VERSION_STRING, mesh->vertex_count,
-                 type, type, type, mesh->face_count, mesh->vertex_count > 0x7fffffffu ? "uint" : "int");
+                 type, type, type, mesh->face_count,
+                 mesh->vertex_count > 0x7fffffffu ? "uint" : "int");
   const double *p = mesh->positions;
   if (ascii) {
     mco_out_positions(out, mesh, "", as_float);

@@ -71,7 +71,8 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
           break;
         }
         double *out = b.positions.data + b.positions.size;
-        for (int c = 0; c < 3 && res == MCO_OK; ++c) res = mco_text_real(&t, 0, &out[c], "a coordinate");
+        for (int c = 0; c < 3 && res == MCO_OK; ++c)
+          res = mco_text_real(&t, 0, &out[c], "a coordinate");
         if (res != MCO_OK) break;
         if (b.positions.size / 3 >= MCO_MAX_ELEMENTS) {
           res = mco_fail(error, MCO_ERROR_TOO_LARGE, name, t.line, -1, "too many vertices");
@@ -107,8 +108,8 @@ static mco_result read_binary(const uint8_t *data, size_t size, const char *name
   uint64_t need = 84 + 50 * (uint64_t)count;
   if (need != size)
     return mco_fail(error, MCO_ERROR_PARSE, name, 0, 80,
-                    "binary STL declares %u triangles (%llu bytes) but the file has %zu bytes", count,
-                    (unsigned long long)need, size);
+                    "binary STL declares %u triangles (%llu bytes) but the file has %zu bytes",
+                    count, (unsigned long long)need, size);
   if ((uint64_t)count * 3 > MCO_MAX_ELEMENTS)
     return mco_fail(error, MCO_ERROR_TOO_LARGE, name, 0, 80, "too many triangles");
   mco_result res = mco_mesh_alloc(mesh, count * 3, count);
@@ -139,14 +140,17 @@ mco_result mco_read_stl(const uint8_t *data, size_t size, const char *name, mco_
     if (84 + 50 * (uint64_t)count == size) return read_binary(data, size, name, mesh, error);
   }
   size_t lead = 0;
-  while (lead < size && (data[lead] == ' ' || data[lead] == '\t' || data[lead] == '\r' || data[lead] == '\n'))
+  while (lead < size &&
+         (data[lead] == ' ' || data[lead] == '\t' || data[lead] == '\r' || data[lead] == '\n'))
     ++lead;
   size_t probe = size < 1024 ? size : 1024;
   int textual = size - lead >= 5 && memcmp(data + lead, "solid", 5) == 0 && !memchr(data, 0, probe);
   if (textual) return read_ascii(data, size, name, mesh, error);
   if (size < 84)
-    return mco_fail(error, MCO_ERROR_PARSE, name, 0, (int64_t)size,
-                    "neither ascii STL (no 'solid') nor binary STL (%zu bytes, the header alone takes 84)", size);
+    return mco_fail(
+        error, MCO_ERROR_PARSE, name, 0, (int64_t)size,
+        "neither ascii STL (no 'solid') nor binary STL (%zu bytes, the header alone takes 84)",
+        size);
   return read_binary(data, size, name, mesh, error);
 }
 
@@ -160,7 +164,8 @@ mco_result mco_write_stl(mco_out *out, const mco_mesh *mesh) {
   memset(rec, 0, sizeof rec);
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     const double *p[3];
-    for (int k = 0; k < 3; ++k) p[k] = mesh->positions + 3 * (size_t)mesh->indices[3 * (size_t)f + (size_t)k];
+    for (int k = 0; k < 3; ++k)
+      p[k] = mesh->positions + 3 * (size_t)mesh->indices[3 * (size_t)f + (size_t)k];
     double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
     double v[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
     double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};

@@ -60,7 +60,8 @@ static void weld_part(void *ctx, int part, int parts) {
   if (job->phase == 0) {
     uint32_t begin = (uint32_t)((uint64_t)job->count * (uint64_t)part / (uint64_t)parts);
     uint32_t end = (uint32_t)((uint64_t)job->count * (uint64_t)(part + 1) / (uint64_t)parts);
-    for (uint32_t v = begin; v < end; ++v) job->hashes[v] = hash_position(job->positions + 3 * (size_t)v);
+    for (uint32_t v = begin; v < end; ++v)
+      job->hashes[v] = hash_position(job->positions + 3 * (size_t)v);
     return;
   }
   /* how many of the vertices fall here: size the table from that */
@@ -102,12 +103,13 @@ static void weld_part(void *ctx, int part, int parts) {
   free(table);
 }
 
-mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep) {
+mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask,
+                          uint32_t *rep) {
   return mco_weld_exact_threads(positions, count, mask, rep, 0);
 }
 
-mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask, uint32_t *rep,
-                                  int threads) {
+mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask,
+                                  uint32_t *rep, int threads) {
   weld_job job = {positions, count, mask, rep, NULL, 0, MCO_OK};
   job.hashes = (uint64_t *)mco_alloc_array((size_t)count + 1, sizeof(uint64_t));
   if (!job.hashes) return MCO_ERROR_OUT_OF_MEMORY;
@@ -239,8 +241,9 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
 
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t a = idx[3 * (size_t)f], b = idx[3 * (size_t)f + 1], c = idx[3 * (size_t)f + 2];
-    double area = mco_triangle_area(mesh->positions + 3 * (size_t)a, mesh->positions + 3 * (size_t)b,
-                                    mesh->positions + 3 * (size_t)c);
+    double area =
+        mco_triangle_area(mesh->positions + 3 * (size_t)a, mesh->positions + 3 * (size_t)b,
+                          mesh->positions + 3 * (size_t)c);
     s->area += area;
     if (a == b || b == c || a == c) {
       s->degenerate_faces++;

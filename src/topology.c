@@ -61,7 +61,8 @@ size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t
   /* the walk is bound by the latency of face loads: fetch those of a vertex
      a few steps ahead */
   if (v + MCO_PREFETCH < mesh->vertex_count) {
-    for (uint32_t i = inc->offsets[v + MCO_PREFETCH], e = inc->offsets[v + MCO_PREFETCH + 1]; i < e; ++i)
+    for (uint32_t i = inc->offsets[v + MCO_PREFETCH], e = inc->offsets[v + MCO_PREFETCH + 1]; i < e;
+         ++i)
       __builtin_prefetch(idx + inc->corners[i]);
   }
   for (uint32_t i = begin; i < end; ++i) {
@@ -172,7 +173,9 @@ static void uf_union_shared(uint32_t *parent, uint32_t a, uint32_t b) {
       b = t;
     }
     uint32_t expected = a;
-    if (__atomic_compare_exchange_n(&parent[a], &expected, b, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return;
+    if (__atomic_compare_exchange_n(&parent[a], &expected, b, 0, __ATOMIC_RELAXED,
+                                    __ATOMIC_RELAXED))
+      return;
   }
 }
 
@@ -190,7 +193,8 @@ static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint
                             const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v) {
   uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, walker);
   if (x->vertex_flags)
-    x->vertex_flags[v] = (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+    x->vertex_flags[v] =
+        (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
   if (x->write_order && walker->order) {
     uint32_t begin = inc->offsets[v], count = inc->offsets[v + 1] - begin;
     for (uint32_t i = 0; i < count; ++i) inc->corners[begin + i] = walker->order[i] / 3;
@@ -239,8 +243,10 @@ static mco_result pair_range(walk_job *job) {
           opposite[b] = a;
           if (idx[a] == idx[b]) counts->same_direction++;
           if (x->face_parent) {
-            if (job->direct) mco_uf_union(x->face_parent, a / 3, b / 3);
-            else uf_union_shared(x->face_parent, a / 3, b / 3);
+            if (job->direct)
+              mco_uf_union(x->face_parent, a / 3, b / 3);
+            else
+              uf_union_shared(x->face_parent, a / 3, b / 3);
           }
           uint32_t t = third_vertex(idx, b);
           if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
@@ -250,7 +256,8 @@ static mco_result pair_range(walk_job *job) {
         }
       } else {
         counts->nonmanifold_edges++;
-        uint32_t d = find_duplicates(idx, uses + i, k, w, want_duplicates ? duplicates : NULL, &keys, &key_capacity);
+        uint32_t d = find_duplicates(idx, uses + i, k, w, want_duplicates ? duplicates : NULL,
+                                     &keys, &key_capacity);
         if (d == UINT32_MAX) goto oom;
         counts->duplicate_faces += d;
       }
@@ -333,7 +340,8 @@ static mco_result fan_range(walk_job *job) {
       uint32_t fans = fan_walk_oriented(job->inc, job->opposite, v, &walker);
       job->multi += fans > 1;
       if (x->vertex_flags)
-        x->vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+        x->vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) |
+                                       (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
       if (x->write_order && order) {
         uint32_t begin = job->inc->offsets[v], count = job->inc->offsets[v + 1] - begin;
         for (uint32_t i = 0; i < count; ++i) job->inc->corners[begin + i] = order[i] / 3;
@@ -363,7 +371,8 @@ int mco_thread_count(int requested) {
 static mco_result run_jobs(walk_job *jobs, int count) {
   pthread_t threads[64];
   int started[64] = {0};
-  for (int i = 0; i + 1 < count; ++i) started[i] = pthread_create(&threads[i], NULL, walk_thread, &jobs[i]) == 0;
+  for (int i = 0; i + 1 < count; ++i)
+    started[i] = pthread_create(&threads[i], NULL, walk_thread, &jobs[i]) == 0;
   for (int i = 0; i + 1 < count; ++i)
     if (!started[i]) walk_thread(&jobs[i]); /* no thread to be had: do it here */
   walk_thread(&jobs[count - 1]);
@@ -447,7 +456,8 @@ mco_result mco_pair_halfedges_ex(const mco_mesh *mesh, mco_incidence *inc, uint3
 }
 
 mco_result mco_pair_halfedges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t *opposite,
-                              uint32_t *loop_parent, uint8_t *duplicate_mark, mco_edge_counts *counts) {
+                              uint32_t *loop_parent, uint8_t *duplicate_mark,
+                              mco_edge_counts *counts) {
   mco_pair_extras x;
   memset(&x, 0, sizeof x);
   x.loop_parent = loop_parent;
@@ -581,8 +591,9 @@ void mco_topology_free(mco_topology *t) {
   memset(t, 0, sizeof *t);
 }
 
-mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
-                                   uint8_t *vertex_flags, uint32_t *multi_fan_vertices) {
+mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc,
+                                    const uint32_t *opposite, uint8_t *vertex_flags,
+                                    uint32_t *multi_fan_vertices) {
   size_t halfedges = (size_t)mesh->face_count * 3;
   uint32_t longest = 0, multi = 0;
   for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
@@ -604,7 +615,8 @@ mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, co
     uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, &walker);
     multi += fans > 1;
     if (vertex_flags)
-      vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+      vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) |
+                                  (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
     uint32_t begin = inc->offsets[v], n = inc->offsets[v + 1] - begin;
     for (uint32_t i = 0; i < n; ++i) inc->corners[begin + i] = order[i] / 3;
   }
@@ -615,8 +627,8 @@ mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc, co
 }
 
 mco_result mco_topology_finish(const mco_mesh *mesh, mco_incidence *fans, uint32_t *opposite,
-                               uint8_t *vertex_flags, uint32_t *face_component, uint32_t component_count,
-                               mco_topology *t) {
+                               uint8_t *vertex_flags, uint32_t *face_component,
+                               uint32_t component_count, mco_topology *t) {
   memset(t, 0, sizeof *t);
   t->vertex_count = mesh->vertex_count;
   t->face_count = mesh->face_count;
@@ -630,8 +642,9 @@ mco_result mco_topology_finish(const mco_mesh *mesh, mco_incidence *fans, uint32
   mco_result r = MCO_OK;
   if (!face_component) {
     t->face_component = (uint32_t *)mco_alloc_array((size_t)mesh->face_count + 1, sizeof(uint32_t));
-    r = t->face_component ? mco_face_components(mesh, opposite, t->face_component, &t->component_count)
-                          : MCO_ERROR_OUT_OF_MEMORY;
+    r = t->face_component
+            ? mco_face_components(mesh, opposite, t->face_component, &t->component_count)
+            : MCO_ERROR_OUT_OF_MEMORY;
   }
   if (r != MCO_OK) mco_topology_free(t);
   return r;
@@ -643,7 +656,8 @@ mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *t) {
   memset(&inc, 0, sizeof inc);
   mco_result r = mco_incidence_build(mesh, &inc);
   if (r != MCO_OK) return r;
-  uint32_t *opposite = (uint32_t *)mco_alloc_array((size_t)mesh->face_count * 3 + 1, sizeof(uint32_t));
+  uint32_t *opposite =
+      (uint32_t *)mco_alloc_array((size_t)mesh->face_count * 3 + 1, sizeof(uint32_t));
   uint8_t *flags = (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1);
   mco_edge_counts counts;
   r = opposite && flags ? mco_pair_halfedges(mesh, &inc, opposite, NULL, NULL, &counts)
@@ -669,15 +683,18 @@ static int is_boundary_halfedge(const mco_mesh *mesh, const mco_topology *t, uin
   for (uint32_t i = t->fan_offsets[a]; i < t->fan_offsets[a + 1]; ++i) {
     uint32_t f = t->fan_faces[i];
     if (f == h / 3) continue;
-    if (idx[3 * (size_t)f] == b || idx[3 * (size_t)f + 1] == b || idx[3 * (size_t)f + 2] == b) return 0;
+    if (idx[3 * (size_t)f] == b || idx[3 * (size_t)f + 1] == b || idx[3 * (size_t)f + 2] == b)
+      return 0;
   }
   return 1;
 }
 
 mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *t, mco_mesh_stats *stats,
                                  mco_component **components, uint32_t *component_count) {
-  mco_component *list = (mco_component *)mco_calloc_array((size_t)t->component_count + 1, sizeof(mco_component));
-  uint32_t *loop_parent = (uint32_t *)mco_alloc_array((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
+  mco_component *list =
+      (mco_component *)mco_calloc_array((size_t)t->component_count + 1, sizeof(mco_component));
+  uint32_t *loop_parent =
+      (uint32_t *)mco_alloc_array((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
   uint8_t *on_boundary = (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1);
   if (!list || !loop_parent || !on_boundary) {
     free(list);
@@ -696,7 +713,8 @@ mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *t, mc
     mco_component *c = &list[t->face_component[f]];
     c->faces++;
     const uint32_t *tri = idx + 3 * (size_t)f;
-    double area = mco_triangle_area(P + 3 * (size_t)tri[0], P + 3 * (size_t)tri[1], P + 3 * (size_t)tri[2]);
+    double area =
+        mco_triangle_area(P + 3 * (size_t)tri[0], P + 3 * (size_t)tri[1], P + 3 * (size_t)tri[2]);
     c->area += area;
     s.area += area;
     s.zero_area_faces += area == 0;

@@ -19,9 +19,8 @@ const char *mco_version(void) { return MCO_VERSION_STRING; }
 
 const char *mco_result_string(mco_result result) {
   static const char *const names[MCO_RESULT_COUNT] = {
-      "success",       "invalid argument", "unknown format", "cannot open file",
-      "read error",    "invalid data",     "out of memory",  "write error",
-      "empty mesh",    "mesh too large"};
+      "success",      "invalid argument", "unknown format", "cannot open file", "read error",
+      "invalid data", "out of memory",    "write error",    "empty mesh",       "mesh too large"};
   if ((unsigned)result >= MCO_RESULT_COUNT) return "unknown result";
   return names[result];
 }
@@ -64,7 +63,6 @@ int mco_error_format(const mco_error *error, char *buf, size_t size) {
    touch of each 4 KiB page costs microseconds, and the pipeline's arrays are
    touched once, in order. Only a hint: nothing depends on it. */
 static void advise_huge(void *p, size_t bytes) {
-  if (getenv("MCO_NO_THP")) return;
 #ifdef MADV_HUGEPAGE
   const size_t huge = (size_t)2 << 20;
   if (!p || bytes < huge) return;
@@ -108,20 +106,20 @@ void *mco_realloc_array(void *p, size_t count, size_t size) {
 
 void mco_free(void *pointer) { free(pointer); }
 
-#define MCO_VEC_IMPL(NAME, TYPE)                                                     \
-  int NAME##_reserve(NAME *v, size_t capacity) {                                     \
-    if (capacity <= v->capacity) return 1;                                           \
-    TYPE *data = (TYPE *)mco_realloc_array(v->data, capacity, sizeof(TYPE));         \
-    if (!data) return 0;                                                             \
-    v->data = data;                                                                  \
-    v->capacity = capacity;                                                          \
-    return 1;                                                                        \
-  }                                                                                  \
-  int NAME##_grow(NAME *v, size_t extra) {                                           \
-    if (v->size + extra <= v->capacity) return 1;                                    \
-    size_t want = v->capacity < 1024 ? 1024 : v->capacity + v->capacity / 2;         \
-    if (want < v->size + extra) want = v->size + extra;                              \
-    return NAME##_reserve(v, want);                                                  \
+#define MCO_VEC_IMPL(NAME, TYPE)                                             \
+  int NAME##_reserve(NAME *v, size_t capacity) {                             \
+    if (capacity <= v->capacity) return 1;                                   \
+    TYPE *data = (TYPE *)mco_realloc_array(v->data, capacity, sizeof(TYPE)); \
+    if (!data) return 0;                                                     \
+    v->data = data;                                                          \
+    v->capacity = capacity;                                                  \
+    return 1;                                                                \
+  }                                                                          \
+  int NAME##_grow(NAME *v, size_t extra) {                                   \
+    if (v->size + extra <= v->capacity) return 1;                            \
+    size_t want = v->capacity < 1024 ? 1024 : v->capacity + v->capacity / 2; \
+    if (want < v->size + extra) want = v->size + extra;                      \
+    return NAME##_reserve(v, want);                                          \
   }
 MCO_VEC_IMPL(mco_vec_u32, uint32_t)
 MCO_VEC_IMPL(mco_vec_f64, double)
@@ -194,9 +192,12 @@ const char *mco_parse_real(const char *p, const char *end, int as_float, double 
   if (p < end && (*p == 'n' || *p == 'N' || *p == 'i' || *p == 'I')) {
     size_t len = 0;
     double v = 0;
-    if (starts_word(p, end, "nan")) len = 3, v = NAN;
-    else if (starts_word(p, end, "infinity")) len = 8, v = INFINITY;
-    else if (starts_word(p, end, "inf")) len = 3, v = INFINITY;
+    if (starts_word(p, end, "nan"))
+      len = 3, v = NAN;
+    else if (starts_word(p, end, "infinity"))
+      len = 8, v = INFINITY;
+    else if (starts_word(p, end, "inf"))
+      len = 3, v = INFINITY;
     if (!len || !is_delimiter(p + len, end)) return NULL;
     *out = negative ? -v : v;
     return p + len;
@@ -267,8 +268,10 @@ const char *mco_parse_real(const char *p, const char *end, int as_float, double 
   if (len >= sizeof buf) return NULL;
   memcpy(buf, start, len);
   buf[len] = '\0';
-  if (as_float) *out = (double)strtof_l(buf, NULL, get_c_locale());
-  else *out = strtod_l(buf, NULL, get_c_locale());
+  if (as_float)
+    *out = (double)strtof_l(buf, NULL, get_c_locale());
+  else
+    *out = strtod_l(buf, NULL, get_c_locale());
   return p;
 }
 
@@ -509,8 +512,10 @@ uint32_t mco_uf_find(uint32_t *parent, uint32_t x) {
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b) {
   a = mco_uf_find(parent, a);
   b = mco_uf_find(parent, b);
-  if (a < b) parent[b] = a;
-  else if (b < a) parent[a] = b;
+  if (a < b)
+    parent[b] = a;
+  else if (b < a)
+    parent[a] = b;
 }
 
 /* ---- incidence ---- */
@@ -528,7 +533,8 @@ typedef struct incidence_job {
 static void incidence_part(void *ctx, int part, int parts) {
   incidence_job *job = (incidence_job *)ctx;
   size_t corners = (size_t)job->mesh->face_count * 3;
-  size_t begin = corners / 3 * (size_t)part / (size_t)parts * 3, end = corners / 3 * (size_t)(part + 1) / (size_t)parts * 3;
+  size_t begin = corners / 3 * (size_t)part / (size_t)parts * 3,
+         end = corners / 3 * (size_t)(part + 1) / (size_t)parts * 3;
   const uint32_t *idx = job->mesh->indices;
   uint32_t *cursor = job->counts + (size_t)part * ((size_t)job->mesh->vertex_count + 1);
   if (job->phase == 0) {

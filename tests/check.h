@@ -13,51 +13,51 @@
 static int check_failures_in_test = 0;
 static int tests_passed = 0, tests_failed = 0;
 
-#define CHECK(cond)                                                              \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);   \
-      ++check_failures_in_test;                                                  \
-    }                                                                            \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++check_failures_in_test;                                                \
+    }                                                                          \
   } while (0)
 
-#define CHECK_EQ_U(a, b)                                                                 \
-  do {                                                                                   \
-    unsigned long long check_a_ = (unsigned long long)(a), check_b_ = (unsigned long long)(b); \
-    if (check_a_ != check_b_) {                                                          \
-      fprintf(stderr, "%s:%d: check failed: %s == %s (%llu != %llu)\n", __FILE__, __LINE__, #a, #b, \
-              check_a_, check_b_);                                                       \
-      ++check_failures_in_test;                                                          \
-    }                                                                                    \
+#define CHECK_EQ_U(a, b)                                                                        \
+  do {                                                                                          \
+    unsigned long long check_a_ = (unsigned long long)(a), check_b_ = (unsigned long long)(b);  \
+    if (check_a_ != check_b_) {                                                                 \
+      fprintf(stderr, "%s:%d: check failed: %s == %s (%llu != %llu)\n", __FILE__, __LINE__, #a, \
+              #b, check_a_, check_b_);                                                          \
+      ++check_failures_in_test;                                                                 \
+    }                                                                                           \
   } while (0)
 
-#define CHECK_EQ_I(a, b)                                                                 \
-  do {                                                                                   \
-    long long check_a_ = (long long)(a), check_b_ = (long long)(b);                      \
-    if (check_a_ != check_b_) {                                                          \
-      fprintf(stderr, "%s:%d: check failed: %s == %s (%lld != %lld)\n", __FILE__, __LINE__, #a, #b, \
-              check_a_, check_b_);                                                       \
-      ++check_failures_in_test;                                                          \
-    }                                                                                    \
+#define CHECK_EQ_I(a, b)                                                                        \
+  do {                                                                                          \
+    long long check_a_ = (long long)(a), check_b_ = (long long)(b);                             \
+    if (check_a_ != check_b_) {                                                                 \
+      fprintf(stderr, "%s:%d: check failed: %s == %s (%lld != %lld)\n", __FILE__, __LINE__, #a, \
+              #b, check_a_, check_b_);                                                          \
+      ++check_failures_in_test;                                                                 \
+    }                                                                                           \
   } while (0)
 
-#define RUN(test)                                                   \
-  do {                                                              \
-    check_failures_in_test = 0;                                     \
-    test();                                                         \
-    if (check_failures_in_test) {                                   \
-      ++tests_failed;                                               \
-      fprintf(stderr, "FAIL %s\n", #test);                          \
-    } else {                                                        \
-      ++tests_passed;                                               \
-      printf("ok %s\n", #test);                                     \
-    }                                                               \
+#define RUN(test)                          \
+  do {                                     \
+    check_failures_in_test = 0;            \
+    test();                                \
+    if (check_failures_in_test) {          \
+      ++tests_failed;                      \
+      fprintf(stderr, "FAIL %s\n", #test); \
+    } else {                               \
+      ++tests_passed;                      \
+      printf("ok %s\n", #test);            \
+    }                                      \
   } while (0)
 
-#define FINISH()                                                    \
-  do {                                                              \
-    printf("%d passed, %d failed\n", tests_passed, tests_failed);   \
-    return tests_failed ? 1 : 0;                                    \
+#define FINISH()                                                  \
+  do {                                                            \
+    printf("%d passed, %d failed\n", tests_passed, tests_failed); \
+    return tests_failed ? 1 : 0;                                  \
   } while (0)
 
 #endif

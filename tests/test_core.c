@@ -146,7 +146,8 @@ static void test_degenerate_and_duplicate_faces(void) {
   CHECK_EQ_U(rep.degenerate_faces, 3);
   CHECK_EQ_U(rep.duplicate_faces, 2);
   CHECK_EQ_U(clean.face_count, 1);
-  CHECK(clean.indices[0] == 0 && clean.indices[1] == 1 && clean.indices[2] == 2); /* the first kept */
+  CHECK(clean.indices[0] == 0 && clean.indices[1] == 1 &&
+        clean.indices[2] == 2); /* the first kept */
   mco_clean_report_free(&rep);
   mco_mesh_free(&clean);
   mco_mesh_free(&m);
@@ -244,7 +245,8 @@ static void test_orientation_follows_majority(void) {
   CHECK_EQ_U(rep.flipped_faces, 1);
   CHECK_EQ_U(rep.orientation_cuts, 0);
   CHECK_EQ_I(count_same_direction_edges(&clean), 0);
-  CHECK(clean.indices[0] == 0 && clean.indices[1] == 1 && clean.indices[2] == 2); /* face 0 turned */
+  CHECK(clean.indices[0] == 0 && clean.indices[1] == 1 &&
+        clean.indices[2] == 2); /* face 0 turned */
   CHECK(memcmp(clean.indices + 3, f + 3, 9 * sizeof(uint32_t)) == 0);
   mco_clean_report_free(&rep);
   mco_mesh_free(&clean);
@@ -267,8 +269,10 @@ static void test_mobius_strip_is_cut(void) {
   }
   for (int i = 0; i < N; ++i) {
     uint32_t a = 2 * i, b = 2 * i + 1, c, d;
-    if (i + 1 < N) c = 2 * (i + 1), d = 2 * (i + 1) + 1;
-    else c = 1, d = 0; /* the twist swaps the sides */
+    if (i + 1 < N)
+      c = 2 * (i + 1), d = 2 * (i + 1) + 1;
+    else
+      c = 1, d = 0; /* the twist swaps the sides */
     uint32_t *q = f + 6 * i;
     q[0] = a, q[1] = c, q[2] = b, q[3] = b, q[4] = c, q[5] = d;
   }
@@ -367,7 +371,8 @@ static void test_fans_are_ordered(void) {
   double p[3 * 8];
   const double pi = 3.14159265358979323846;
   p[0] = p[1] = p[2] = 0;
-  for (int i = 0; i < 6; ++i) p[3 * (i + 1)] = cos(pi * i / 3), p[3 * (i + 1) + 1] = sin(pi * i / 3), p[3 * (i + 1) + 2] = 0;
+  for (int i = 0; i < 6; ++i)
+    p[3 * (i + 1)] = cos(pi * i / 3), p[3 * (i + 1) + 1] = sin(pi * i / 3), p[3 * (i + 1) + 2] = 0;
   uint32_t f[18];
   const int order[6] = {3, 0, 5, 1, 4, 2}; /* faces stored out of order */
   for (int i = 0; i < 6; ++i) {
@@ -424,7 +429,8 @@ static void test_number_parsing_is_exact(void) {
     const char *end2 = mco_parse_real(buf, buf + strlen(buf), 1, &fl);
     double want = strtod(buf, NULL);
     float wantf = strtof(buf, NULL);
-    if (!end || !end2 || memcmp(&ours, &want, 8) != 0 || (float)fl != wantf || fl != (double)wantf) {
+    if (!end || !end2 || memcmp(&ours, &want, 8) != 0 || (float)fl != wantf ||
+        fl != (double)wantf) {
       fprintf(stderr, "parse mismatch on '%s': %.17g vs %.17g\n", buf, ours, want);
       ++bad;
     }
@@ -446,7 +452,8 @@ static void test_number_formatting_round_trips(void) {
     double d;
     memcpy(&d, &bits, 8);
     if (!isfinite(d)) continue;
-    float f = (float)((double)(int64_t)(rng() % 4000001 - 2000000) * 1e-4 * pow(10, (int)(rng() % 9) - 4));
+    float f = (float)((double)(int64_t)(rng() % 4000001 - 2000000) * 1e-4 *
+                      pow(10, (int)(rng() % 9) - 4));
     int n = mco_format_real(buf, d, 0);
     double back = 0;
     if (!mco_parse_real(buf, buf + n, 0, &back) || memcmp(&back, &d, 8) != 0) ++bad;
@@ -471,7 +478,8 @@ static mco_result read_text(const char *text, mco_format format, mco_mesh *m, mc
 static void test_ply_ascii_with_extras(void) {
   const char *text =
       "ply\r\nformat ascii 1.0\r\ncomment hi\r\nelement vertex 4\r\nproperty float x\r\n"
-      "property uchar red\r\nproperty float y\r\nproperty double z\r\nproperty list uchar int junk\r\n"
+      "property uchar red\r\nproperty float y\r\nproperty double z\r\nproperty list uchar int "
+      "junk\r\n"
       "element face 1\r\nproperty uchar flags\r\nproperty list uchar uint vertex_index\r\n"
       "element camera 1\r\nproperty float f\r\nend_header\r\n"
       "0 255 0 0 2 7 7\r\n1 0 0 0 0\r\n1 0 1 0.5 0\r\n0 0 1 0.25 1 9\r\n3 4 0 1 2 3\r\n1.5\r\n";
@@ -487,11 +495,12 @@ static void test_ply_ascii_with_extras(void) {
 }
 
 static size_t build_binary_ply(uint8_t *out, int big_endian, int strips) {
-  size_t n = (size_t)sprintf((char *)out,
-                             "ply\nformat %s 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                             "property float z\nelement %s 1\nproperty list %s int vertex_indices\nend_header\n",
-                             big_endian ? "binary_big_endian" : "binary_little_endian",
-                             strips ? "tristrips" : "face", strips ? "int" : "uchar");
+  size_t n = (size_t)sprintf(
+      (char *)out,
+      "ply\nformat %s 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement %s 1\nproperty list %s int vertex_indices\nend_header\n",
+      big_endian ? "binary_big_endian" : "binary_little_endian", strips ? "tristrips" : "face",
+      strips ? "int" : "uchar");
   const float p[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
   for (int i = 0; i < 12; ++i) {
     uint8_t b[4];
@@ -515,7 +524,8 @@ static size_t build_binary_ply(uint8_t *out, int big_endian, int strips) {
 
 static void test_ply_binary_endianness_and_strips(void) {
   uint8_t le[512], be[512], st[512];
-  size_t nle = build_binary_ply(le, 0, 0), nbe = build_binary_ply(be, 1, 0), nst = build_binary_ply(st, 0, 1);
+  size_t nle = build_binary_ply(le, 0, 0), nbe = build_binary_ply(be, 1, 0),
+         nst = build_binary_ply(st, 0, 1);
   mco_mesh a, b, c;
   mco_error e;
   CHECK(mco_read_memory(le, nle, MCO_FORMAT_PLY, 0, "le", &a, &e) == MCO_OK);
@@ -541,7 +551,8 @@ static void test_ply_binary_endianness_and_strips(void) {
 
 static void test_ply_strip_orientation_alternates(void) {
   const char *text =
-      "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+      "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
       "element tristrips 1\nproperty list int int vertex_indices\nend_header\n"
       "0 0 0\n0 1 0\n1 0 0\n1 1 0\n2 0 0\n7 0 1 2 3 4 4 4\n";
   mco_mesh m;
@@ -555,8 +566,10 @@ static void test_ply_strip_orientation_alternates(void) {
 
 static void test_obj_forms(void) {
   const char *text =
-      "# comment\nmtllib x.mtl\nv 0 0 0\nv 1 0 0 1.0\nv 1 1 0 0.5 0.5 0.5\nv 0 1 0\nvt 0 0\nvn 0 0 1\n"
-      "g group\nusemtl m\ns off\nf 1 2 3\nf 1/1 3/1 4/1\nf -4//1 -2//1 -1//1\nf 1/1/1 2/1/1 3/1/1 4/1/1\nl 1 2\n";
+      "# comment\nmtllib x.mtl\nv 0 0 0\nv 1 0 0 1.0\nv 1 1 0 0.5 0.5 0.5\nv 0 1 0\nvt 0 0\nvn 0 0 "
+      "1\n"
+      "g group\nusemtl m\ns off\nf 1 2 3\nf 1/1 3/1 4/1\nf -4//1 -2//1 -1//1\nf 1/1/1 2/1/1 3/1/1 "
+      "4/1/1\nl 1 2\n";
   mco_mesh m;
   mco_error e;
   CHECK(read_text(text, MCO_FORMAT_OBJ, &m, &e) == MCO_OK);
@@ -565,36 +578,43 @@ static void test_obj_forms(void) {
   const uint32_t want[] = {0, 1, 2, 0, 2, 3, 0, 2, 3, 0, 1, 2, 0, 2, 3};
   if (m.face_count == 5) CHECK(memcmp(m.indices, want, sizeof want) == 0);
   mco_mesh_free(&m);
-  CHECK(read_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", MCO_FORMAT_OBJ, &m, &e) == MCO_ERROR_PARSE);
+  CHECK(read_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", MCO_FORMAT_OBJ, &m, &e) ==
+        MCO_ERROR_PARSE);
   CHECK_EQ_I(e.line, 4);
-  CHECK(read_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", MCO_FORMAT_OBJ, &m, &e) == MCO_ERROR_PARSE);
+  CHECK(read_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", MCO_FORMAT_OBJ, &m, &e) ==
+        MCO_ERROR_PARSE);
   CHECK_EQ_I(e.line, 4);
   CHECK(read_text("v 0 0 nan\n", MCO_FORMAT_OBJ, &m, &e) == MCO_ERROR_PARSE);
   CHECK_EQ_I(e.line, 1);
-  CHECK(read_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 -5 2\n", MCO_FORMAT_OBJ, &m, &e) == MCO_ERROR_PARSE);
+  CHECK(read_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 -5 2\n", MCO_FORMAT_OBJ, &m, &e) ==
+        MCO_ERROR_PARSE);
 }
 
 static void test_off_forms(void) {
-  const char *text = "# made by hand\nOFF 4 2 0\n\n0 0 0\n# a comment\n1 0 0 255 0 0\n1 1 0\n0 1 0\n"
-                     "4 0 1 2 3 0.5 0.5 0.5\n3 0 2 3\n";
+  const char *text =
+      "# made by hand\nOFF 4 2 0\n\n0 0 0\n# a comment\n1 0 0 255 0 0\n1 1 0\n0 1 0\n"
+      "4 0 1 2 3 0.5 0.5 0.5\n3 0 2 3\n";
   mco_mesh m;
   mco_error e;
   CHECK(read_text(text, MCO_FORMAT_OFF, &m, &e) == MCO_OK);
   CHECK_EQ_U(m.vertex_count, 4);
   CHECK_EQ_U(m.face_count, 3);
   mco_mesh_free(&m);
-  CHECK(read_text("COFF\n3 1\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n", MCO_FORMAT_OFF, &m, &e) ==
-        MCO_OK);
+  CHECK(read_text("COFF\n3 1\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n",
+                  MCO_FORMAT_OFF, &m, &e) == MCO_OK);
   mco_mesh_free(&m);
-  CHECK(read_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", MCO_FORMAT_OFF, &m, &e) == MCO_ERROR_PARSE);
+  CHECK(read_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", MCO_FORMAT_OFF, &m, &e) ==
+        MCO_ERROR_PARSE);
   CHECK_EQ_I(e.line, 6);
-  CHECK(read_text("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MCO_FORMAT_OFF, &m, &e) == MCO_ERROR_PARSE);
+  CHECK(read_text("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MCO_FORMAT_OFF, &m, &e) ==
+        MCO_ERROR_PARSE);
   CHECK(read_text("OFF\n4000000000 1 0\n0 0 0\n", MCO_FORMAT_OFF, &m, &e) == MCO_ERROR_PARSE);
 }
 
 static void test_stl_ascii_and_binary(void) {
   const char *text =
-      "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n"
+      "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 "
+      "0\n"
       "  endloop\n endfacet\nendsolid t\n";
   mco_mesh a, b;
   mco_error e;
@@ -639,7 +659,8 @@ static void test_gzip_input(void) {
   CHECK_EQ_U(m.face_count, 1);
   mco_mesh_free(&m);
   CHECK(mco_read_memory(packed, n - 5, MCO_FORMAT_OFF, 1, "x.off.gz", &m, &e) == MCO_ERROR_PARSE);
-  CHECK(mco_read_memory(text, strlen(text), MCO_FORMAT_OFF, 1, "x.off.gz", &m, &e) == MCO_ERROR_PARSE);
+  CHECK(mco_read_memory(text, strlen(text), MCO_FORMAT_OFF, 1, "x.off.gz", &m, &e) ==
+        MCO_ERROR_PARSE);
 }
 
 static void test_format_detection(void) {
@@ -686,14 +707,16 @@ static void test_writers_round_trip_and_replace_atomically(void) {
   CHECK(mco_write(path, &m, &opt, &e) == MCO_OK);
   mco_mesh back;
   CHECK(mco_read(path, &back, &e) == MCO_OK);
-  CHECK(back.vertex_count == m.vertex_count && memcmp(back.positions, m.positions, 3 * 8 * m.vertex_count) == 0);
+  CHECK(back.vertex_count == m.vertex_count &&
+        memcmp(back.positions, m.positions, 3 * 8 * m.vertex_count) == 0);
   mco_mesh_free(&back);
   /* a failed write leaves the existing file as it was and no temporary */
   struct stat before, after;
   CHECK(stat(path, &before) == 0);
   m.indices[0] = 9999;
   CHECK(mco_write(path, &m, &opt, &e) == MCO_ERROR_INVALID_ARGUMENT);
-  CHECK(stat(path, &after) == 0 && after.st_size == before.st_size && after.st_mtime == before.st_mtime);
+  CHECK(stat(path, &after) == 0 && after.st_size == before.st_size &&
+        after.st_mtime == before.st_mtime);
   m.indices[0] = 0;
   CHECK(mco_write("/nonexistent-dir/x.ply", &m, NULL, &e) == MCO_ERROR_WRITE);
   CHECK(mco_write("x.unknown", &m, NULL, &e) == MCO_ERROR_UNKNOWN_FORMAT);
@@ -725,10 +748,12 @@ static void test_demo_mesh_is_a_closed_genus_two_manifold(void) {
   /* same seed, same mesh; another seed, another one */
   mco_mesh again, other;
   CHECK(mco_demo_mesh(&opt, &again) == MCO_OK);
-  CHECK(again.face_count == m.face_count && memcmp(again.positions, m.positions, 24 * (size_t)m.vertex_count) == 0);
+  CHECK(again.face_count == m.face_count &&
+        memcmp(again.positions, m.positions, 24 * (size_t)m.vertex_count) == 0);
   opt.seed = 8;
   CHECK(mco_demo_mesh(&opt, &other) == MCO_OK);
-  CHECK(other.vertex_count != m.vertex_count || memcmp(other.positions, m.positions, 24 * (size_t)m.vertex_count) != 0);
+  CHECK(other.vertex_count != m.vertex_count ||
+        memcmp(other.positions, m.positions, 24 * (size_t)m.vertex_count) != 0);
   mco_mesh_free(&again);
   mco_mesh_free(&other);
   mco_clean_report_free(&rep);

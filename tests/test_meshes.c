@@ -76,12 +76,15 @@ static uint32_t faces_not_in(const mco_mesh *m, const mco_mesh *ref) {
 }
 
 static int same_stats(const mco_mesh_stats *a, const mco_mesh_stats *b) {
-  return a->vertices == b->vertices && a->faces == b->faces && a->referenced_vertices == b->referenced_vertices &&
-         a->components == b->components && a->edge_components == b->edge_components && a->edges == b->edges &&
+  return a->vertices == b->vertices && a->faces == b->faces &&
+         a->referenced_vertices == b->referenced_vertices && a->components == b->components &&
+         a->edge_components == b->edge_components && a->edges == b->edges &&
          a->boundary_edges == b->boundary_edges && a->boundary_loops == b->boundary_loops &&
-         a->nonmanifold_edges == b->nonmanifold_edges && a->nonmanifold_vertices == b->nonmanifold_vertices &&
-         a->duplicate_positions == b->duplicate_positions && a->degenerate_faces == b->degenerate_faces &&
-         a->duplicate_faces == b->duplicate_faces && a->zero_area_faces == b->zero_area_faces &&
+         a->nonmanifold_edges == b->nonmanifold_edges &&
+         a->nonmanifold_vertices == b->nonmanifold_vertices &&
+         a->duplicate_positions == b->duplicate_positions &&
+         a->degenerate_faces == b->degenerate_faces && a->duplicate_faces == b->duplicate_faces &&
+         a->zero_area_faces == b->zero_area_faces &&
          a->euler_characteristic == b->euler_characteristic &&
          memcmp(a->bbox_min, b->bbox_min, 24) == 0 && memcmp(a->bbox_max, b->bbox_max, 24) == 0 &&
          a->area == b->area;
@@ -196,7 +199,9 @@ static void check_mesh(const char *name, const char *original) {
   CHECK(twice.vertex_count == clean.vertex_count && twice.face_count == clean.face_count);
   CHECK(memcmp(twice.indices, clean.indices, 12 * (size_t)clean.face_count) == 0);
   CHECK(memcmp(twice.positions, clean.positions, 24 * (size_t)clean.vertex_count) == 0);
-  CHECK_EQ_U(rep2.degenerate_faces + rep2.duplicate_faces + rep2.flipped_faces + rep2.unreferenced_vertices, 0);
+  CHECK_EQ_U(rep2.degenerate_faces + rep2.duplicate_faces + rep2.flipped_faces +
+                 rep2.unreferenced_vertices,
+             0);
   /* the copies made by splits share positions: they weld and split again */
   CHECK_EQ_U(rep2.welded_vertices, rep.vertex_copies);
   CHECK_EQ_U(rep2.vertex_copies, rep.vertex_copies);
@@ -225,7 +230,8 @@ static void check_mesh(const char *name, const char *original) {
           a.boundary_loops == b.boundary_loops && a.components == b.components &&
           a.euler_characteristic == b.euler_characteristic);
     CHECK(same_triangles(&back_clean, &clean, 0));
-    if (check_failures_in_test > failures_before) fprintf(stderr, "  after the %s round trip of %s\n", formats[i], name);
+    if (check_failures_in_test > failures_before)
+      fprintf(stderr, "  after the %s round trip of %s\n", formats[i], name);
     mco_clean_report_free(&back_rep);
     mco_mesh_free(&back_clean);
     mco_mesh_free(&back);
@@ -246,7 +252,8 @@ int main(int argc, char **argv) {
   snprintf(manifest, sizeof manifest, "%s/meshes/MANIFEST.md", shared_dir);
   FILE *f = fopen(manifest, "r");
   if (!f) {
-    printf("FAIL: %s is missing: the real-mesh tests need ../shared/meshes\n0 passed, 1 failed\n", manifest);
+    printf("FAIL: %s is missing: the real-mesh tests need ../shared/meshes\n0 passed, 1 failed\n",
+           manifest);
     return 1;
   }
   snprintf(temp_dir, sizeof temp_dir, "/tmp/mco-meshes-XXXXXX");
