@@ -276,6 +276,43 @@ mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *topol
 mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *topology);
 void mco_topology_free(mco_topology *topology);
 
+/* ---- clustering (src/cluster.c; the coarsening of issue 3, in progress) ---- */
+
+typedef struct mco_cluster_input {
+  uint32_t face_count;
+  const uint32_t *indices;      /* the cleaned mesh's faces */
+  const mco_topology *topology; /* its topology */
+  const double *weight;         /* per face: area, floored at a tiny positive value */
+  const double *centroid;       /* per face, 3 values, centred on the mesh */
+} mco_cluster_input;
+
+typedef struct mco_cluster_progress {
+  double energy_initial, energy_final;
+  double *energy_per_pass; /* optional, energy_capacity entries */
+  uint32_t energy_capacity;
+  uint32_t passes;
+  uint64_t moves;
+} mco_cluster_progress;
+
+/* Clusters per component: largest remainder over areas with minima 4
+   (closed) or 3 (with boundary); below the sum of the minima, the smallest
+   components get 0. MCO_ERROR_INVALID_ARGUMENT when not even the largest
+   component's minimum fits. */
+mco_result mco_cluster_budget(const double *component_area, const uint8_t *component_closed,
+                              uint32_t component_count, uint32_t n, uint32_t *budget);
+/* Exactly budget[c] connected clusters in each component c, grown from
+   seeds (seeded). Faces of dropped components get MCO_NONE. */
+mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
+                                 uint32_t *face_cluster, uint32_t *cluster_count);
+/* The energy F of a clustering, from scratch. */
+double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
+                          uint32_t cluster_count);
+/* Moves faces across cluster edges while that lowers F by more than a tiny
+   fraction of it, keeping every cluster connected and non-empty. */
+mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_cluster,
+                                uint32_t cluster_count, uint32_t max_passes,
+                                mco_cluster_progress *progress);
+
 #endif /* MCO_INTERNAL_H */
 
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */

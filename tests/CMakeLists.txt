@@ -31,3 +31,8 @@ if(MCO_SANITIZE)
   # a program linking the sanitized library needs the sanitizers' runtimes too
   set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=address,undefined")
 endif()
+
+add_executable(test_cluster test_cluster.c)
+target_link_libraries(test_cluster PRIVATE meshcoarsen_static)
+target_compile_options(test_cluster PRIVATE ${MCO_WARNINGS})
+add_test(NAME cluster COMMAND test_cluster ${MCO_SHARED_DIR})

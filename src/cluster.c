@@ -1,0 +1,428 @@
+/*
+ * Face clustering by discrete constrained centroidal Voronoi tessellation:
+ * "3D Mesh Coarsening via Uniform Clustering" (../shared/paper/), restated in
+ * ../shared/METHOD.md sections 2 to 5. Per edge-connected component: the
+ * budget of clusters (largest remainder over areas, 4 for a closed
+ * component and 3 with boundary at least), an initial clustering by growing
+ * regions from seeds spread over the component (a geodesic Voronoi
+ * partition: every cluster connected, exactly n_c of them), then the
+ * minimisation of F = sum_i sum_{k in V_i} |T_k| |x_k - z_i|^2 by moving
+ * faces across cluster edges, each move accepted only when its exact
+ * energy change is below -eps and it keeps the old cluster connected, sums
+ * updated at once so that F decreases strictly at every pass that moves.
+ *
+ * Not yet here (issue 3): refinement of faces larger than a cluster's share,
+ * hierarchical initialisation, the repairs of section 6, the dual.
+ */
+#include "internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static uint64_t splitmix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+mco_result mco_cluster_budget(const double *component_area, const uint8_t *component_closed,
+                              uint32_t component_count, uint32_t n, uint32_t *budget) {
+  for (uint32_t c = 0; c < component_count; ++c) budget[c] = 0;
+  /* components kept: all when n covers every minimum, else the largest by
+     area that fit (the smallest are dropped, budget 0) */
+  uint8_t *kept = (uint8_t *)mco_calloc_array((size_t)component_count + 1, 1);
+  uint32_t *order = (uint32_t *)mco_alloc_array((size_t)component_count + 1, sizeof(uint32_t));
+  if (!kept || !order) {
+    free(kept);
+    free(order);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < component_count; ++c) order[c] = c;
+  /* largest area first (ties: lower index) */
+  for (uint32_t i = 1; i < component_count; ++i) {
+    uint32_t x = order[i], j = i;
+    while (j > 0 && (component_area[order[j - 1]] < component_area[x] ||
+                     (component_area[order[j - 1]] == component_area[x] && order[j - 1] > x)))
+      order[j] = order[j - 1], --j;
+    order[j] = x;
+  }
+  uint32_t used = 0;
+  double area = 0;
+  for (uint32_t i = 0; i < component_count; ++i) {
+    uint32_t c = order[i], need = component_closed[c] ? 4 : 3;
+    if (used + need > n) break; /* this one and every smaller one are dropped */
+    kept[c] = 1;
+    used += need;
+    area += component_area[c];
+  }
+  if (used == 0) {
+    free(kept);
+    free(order);
+    return MCO_ERROR_INVALID_ARGUMENT; /* n below the largest component's minimum */
+  }
+  /* minima first, then the rest by largest remainder of the area shares */
+  uint32_t rest = n - used;
+  double *remainder = (double *)mco_alloc_array((size_t)component_count + 1, sizeof(double));
+  if (!remainder) {
+    free(kept);
+    free(order);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  uint32_t given = 0;
+  for (uint32_t c = 0; c < component_count; ++c) {
+    remainder[c] = -1;
+    if (!kept[c]) continue;
+    double share = area > 0 ? (double)n * component_area[c] / area : 0;
+    double minimum = component_closed[c] ? 4 : 3;
+    double extra = share > minimum ? share - minimum : 0;
+    uint32_t whole = (uint32_t)extra;
+    if (whole > rest - given) whole = rest - given;
+    budget[c] = (uint32_t)minimum + whole;
+    given += whole;
+    remainder[c] = extra - whole;
+  }
+  while (given < rest) {
+    uint32_t best = MCO_NONE;
+    for (uint32_t c = 0; c < component_count; ++c)
+      if (kept[c] && (best == MCO_NONE || remainder[c] > remainder[best])) best = c;
+    budget[best]++;
+    remainder[best] = -1;
+    ++given;
+    if (given < rest) {
+      /* every component may take several: renew remainders when all used */
+      int any = 0;
+      for (uint32_t c = 0; c < component_count; ++c) any |= kept[c] && remainder[c] >= 0;
+      if (!any)
+        for (uint32_t c = 0; c < component_count; ++c)
+          if (kept[c]) remainder[c] = component_area[c];
+    }
+  }
+  free(remainder);
+  free(kept);
+  free(order);
+  return MCO_OK;
+}
+
+/* ---- a binary heap of (key, face) for the region growing ---- */
+
+typedef struct heap_item {
+  double key;
+  uint32_t face, cluster;
+} heap_item;
+
+typedef struct heap {
+  heap_item *items;
+  size_t size, capacity;
+} heap;
+
+static int heap_less(const heap_item *a, const heap_item *b) {
+  if (a->key != b->key) return a->key < b->key;
+  return a->face < b->face; /* deterministic ties */
+}
+
+static int heap_push(heap *h, heap_item item) {
+  if (h->size == h->capacity) {
+    size_t grown = h->capacity ? h->capacity * 2 : 1024;
+    heap_item *p = (heap_item *)mco_realloc_array(h->items, grown, sizeof(heap_item));
+    if (!p) return 0;
+    h->items = p;
+    h->capacity = grown;
+  }
+  size_t i = h->size++;
+  while (i > 0) {
+    size_t parent = (i - 1) / 2;
+    if (!heap_less(&item, &h->items[parent])) break;
+    h->items[i] = h->items[parent];
+    i = parent;
+  }
+  h->items[i] = item;
+  return 1;
+}
+
+static heap_item heap_pop(heap *h) {
+  heap_item top = h->items[0], last = h->items[--h->size];
+  size_t i = 0;
+  for (;;) {
+    size_t child = 2 * i + 1;
+    if (child >= h->size) break;
+    if (child + 1 < h->size && heap_less(&h->items[child + 1], &h->items[child])) ++child;
+    if (!heap_less(&h->items[child], &last)) break;
+    h->items[i] = h->items[child];
+    i = child;
+  }
+  if (h->size) h->items[i] = last;
+  return top;
+}
+
+static double distance2(const double *a, const double *b) {
+  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
+mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
+                                 uint32_t *face_cluster, uint32_t *cluster_count) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  /* faces of each component in order; seeds at weight quantiles of a seeded
+     random order, so that they spread over the component */
+  uint32_t C = t->component_count;
+  uint32_t *start = (uint32_t *)mco_calloc_array((size_t)C + 2, sizeof(uint32_t));
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint64_t *keys = (uint64_t *)mco_alloc_array((size_t)F + 1, sizeof(uint64_t));
+  heap h;
+  memset(&h, 0, sizeof h);
+  if (!start || !faces || !keys) {
+    free(start);
+    free(faces);
+    free(keys);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t f = 0; f < F; ++f) start[t->face_component[f] + 1]++;
+  for (uint32_t c = 0; c < C; ++c) start[c + 1] += start[c];
+  for (uint32_t f = 0; f < F; ++f)
+    keys[f] = ((uint64_t)t->face_component[f] << 32) | (splitmix(seed ^ f) >> 32);
+  /* order faces by (component, random key): counting by component, then sort each range */
+  uint32_t *cursor = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  if (!cursor) {
+    free(start);
+    free(faces);
+    free(keys);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  memcpy(cursor, start, sizeof(uint32_t) * C);
+  for (uint32_t f = 0; f < F; ++f) faces[cursor[t->face_component[f]]++] = f;
+  free(cursor);
+  for (uint32_t c = 0; c < C; ++c) {
+    /* insertion-free: sort the range by key with a simple merge via qsort on pairs */
+    uint32_t b = start[c], e = start[c + 1];
+    for (uint32_t i = b + 1; i < e && e - b <= 64; ++i) {
+      uint32_t x = faces[i], j = i;
+      while (j > b && (keys[faces[j - 1]] & 0xffffffffu) > (keys[x] & 0xffffffffu))
+        faces[j] = faces[j - 1], --j;
+      faces[j] = x;
+    }
+    if (e - b > 64) {
+      /* a shuffle is enough for larger components (Fisher-Yates, seeded) */
+      for (uint32_t i = e - 1; i > b; --i) {
+        uint32_t j = b + (uint32_t)(splitmix(seed + i) % (uint64_t)(i - b + 1));
+        uint32_t x = faces[i];
+        faces[i] = faces[j];
+        faces[j] = x;
+      }
+    }
+  }
+  free(keys);
+  memset(face_cluster, 0xff, sizeof(uint32_t) * F);
+  uint32_t next = 0;
+  mco_result r = MCO_OK;
+  for (uint32_t c = 0; c < C && r == MCO_OK; ++c) {
+    uint32_t b = start[c], e = start[c + 1], n = budget[c];
+    if (n == 0) continue; /* dropped component */
+    if (n > e - b) {
+      r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces: refine first */
+      break;
+    }
+    double total = 0;
+    for (uint32_t i = b; i < e; ++i) total += in->weight[faces[i]];
+    /* seed k: the face where the shuffled cumulative weight passes (k + 1/2) / n */
+    double acc = 0;
+    uint32_t k = 0;
+    for (uint32_t i = b; i < e && k < n; ++i) {
+      acc += in->weight[faces[i]];
+      /* take a face when it crosses the quantile, or when the faces left are
+         exactly the seeds still needed */
+      if (acc >= total * ((double)k + 0.5) / n || e - i <= n - k) {
+        uint32_t f = faces[i];
+        face_cluster[f] = next + k;
+        heap_item item = {0.0, f, next + k};
+        if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+        ++k;
+      }
+    }
+    next += n;
+  }
+  /* grow all regions together, nearest first (Dijkstra over the dual graph):
+     a face joins the first cluster to reach it at the least distance, from
+     a neighbour of that cluster, so every cluster stays connected */
+  uint8_t *done = r == MCO_OK ? (uint8_t *)mco_calloc_array((size_t)F + 1, 1) : NULL;
+  if (r == MCO_OK && !done) r = MCO_ERROR_OUT_OF_MEMORY;
+  while (r == MCO_OK && h.size) {
+    heap_item item = heap_pop(&h);
+    uint32_t f = item.face;
+    if (done[f]) continue;
+    if (face_cluster[f] == MCO_NONE) face_cluster[f] = item.cluster;
+    if (face_cluster[f] != item.cluster) continue;
+    done[f] = 1;
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)f + j];
+      if (o == MCO_NONE) continue;
+      uint32_t g = o / 3;
+      if (face_cluster[g] != MCO_NONE) continue;
+      heap_item push = {
+          item.key + sqrt(distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)g)), g,
+          item.cluster};
+      if (!heap_push(&h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
+  free(done);
+  free(h.items);
+  free(start);
+  free(faces);
+  if (r != MCO_OK) return r;
+  *cluster_count = next;
+  return MCO_OK;
+}
+
+/* ---- minimisation ---- */
+
+typedef struct cluster_sums {
+  double *w;       /* W_i */
+  double *s;       /* S_i, 3 per cluster */
+  double *q;       /* Q_i */
+  uint32_t *faces; /* faces per cluster */
+} cluster_sums;
+
+static double cluster_energy(const cluster_sums *c, uint32_t i) {
+  const double *s = c->s + 3 * (size_t)i;
+  return c->q[i] - (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) / c->w[i];
+}
+
+double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
+                          uint32_t cluster_count) {
+  double *acc = (double *)mco_calloc_array((size_t)cluster_count * 5 + 1, sizeof(double));
+  if (!acc) return -1;
+  for (uint32_t f = 0; f < in->face_count; ++f) {
+    uint32_t i = face_cluster[f];
+    if (i == MCO_NONE) continue;
+    const double *x = in->centroid + 3 * (size_t)f;
+    double w = in->weight[f];
+    double *a = acc + 5 * (size_t)i;
+    a[0] += w, a[1] += w * x[0], a[2] += w * x[1], a[3] += w * x[2];
+    a[4] += w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  }
+  double e = 0;
+  for (uint32_t i = 0; i < cluster_count; ++i) {
+    const double *a = acc + 5 * (size_t)i;
+    if (a[0] > 0) e += a[4] - (a[1] * a[1] + a[2] * a[2] + a[3] * a[3]) / a[0];
+  }
+  free(acc);
+  return e;
+}
+
+/* Moving face f out of cluster p (towards the neighbour across its edge j)
+   keeps p connected: see METHOD.md section 5. */
+static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                           uint32_t j, uint32_t p) {
+  const mco_topology *t = in->topology;
+  uint32_t oa = t->opposite[3 * (size_t)f + (j + 1) % 3],
+           ob = t->opposite[3 * (size_t)f + (j + 2) % 3];
+  int a = oa != MCO_NONE && cluster[oa / 3] == p, b = ob != MCO_NONE && cluster[ob / 3] == p;
+  if (!(a && b)) return 1;
+  uint32_t v = in->indices[3 * (size_t)f + (j + 2) % 3];
+  if (t->vertex_flags[v] & MCO_VERTEX_BOUNDARY) return 0;
+  for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) {
+    uint32_t g = t->fan_faces[i];
+    if (g != f && cluster[g] != p) return 0;
+  }
+  return 1;
+}
+
+mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
+                                uint32_t cluster_count, uint32_t max_passes,
+                                mco_cluster_progress *progress) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  cluster_sums c;
+  c.w = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
+  c.s = (double *)mco_calloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
+  c.q = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
+  c.faces = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  uint8_t *active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1),
+          *next = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  mco_result r = c.w && c.s && c.q && c.faces && active && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memset(active, 1, F);
+    for (uint32_t f = 0; f < F; ++f) {
+      uint32_t i = cluster[f];
+      if (i == MCO_NONE) continue;
+      const double *x = in->centroid + 3 * (size_t)f;
+      double w = in->weight[f];
+      c.w[i] += w;
+      c.s[3 * (size_t)i] += w * x[0], c.s[3 * (size_t)i + 1] += w * x[1],
+          c.s[3 * (size_t)i + 2] += w * x[2];
+      c.q[i] += w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+      c.faces[i]++;
+    }
+    double energy = 0;
+    for (uint32_t i = 0; i < cluster_count; ++i)
+      if (c.faces[i]) energy += cluster_energy(&c, i);
+    progress->energy_initial = energy;
+    progress->passes = 0;
+    progress->moves = 0;
+    double eps = 1e-12 * (energy > 0 ? energy : 1);
+    for (uint32_t pass = 0; pass < max_passes; ++pass) {
+      uint64_t moves = 0;
+      for (uint32_t f = 0; f < F; ++f) {
+        if (!active[f]) continue;
+        uint32_t p = cluster[f];
+        if (p == MCO_NONE || c.faces[p] <= 1) continue;
+        const double *x = in->centroid + 3 * (size_t)f;
+        double w = in->weight[f];
+        const double *sp = c.s + 3 * (size_t)p;
+        double zp[3] = {sp[0] / c.w[p], sp[1] / c.w[p], sp[2] / c.w[p]};
+        double wp = c.w[p] - w;
+        if (!(wp > 0)) continue;
+        double leave = w * c.w[p] / wp * distance2(x, zp);
+        double best = -eps;
+        uint32_t best_q = MCO_NONE, best_j = 0;
+        for (uint32_t j = 0; j < 3; ++j) {
+          uint32_t o = t->opposite[3 * (size_t)f + j];
+          if (o == MCO_NONE) continue;
+          uint32_t q = cluster[o / 3];
+          if (q == p || q == MCO_NONE) continue;
+          const double *sq = c.s + 3 * (size_t)q;
+          double zq[3] = {sq[0] / c.w[q], sq[1] / c.w[q], sq[2] / c.w[q]};
+          double de = w * c.w[q] / (c.w[q] + w) * distance2(x, zq) - leave;
+          if (de < best) best = de, best_q = q, best_j = j;
+        }
+        if (best_q == MCO_NONE || !keeps_connected(in, cluster, f, best_j, p)) continue;
+        uint32_t q = best_q;
+        double wx[3] = {w * x[0], w * x[1], w * x[2]},
+               wxx = w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        c.w[p] -= w, c.w[q] += w;
+        for (int k = 0; k < 3; ++k)
+          c.s[3 * (size_t)p + k] -= wx[k], c.s[3 * (size_t)q + k] += wx[k];
+        c.q[p] -= wxx, c.q[q] += wxx;
+        c.faces[p]--, c.faces[q]++;
+        cluster[f] = q;
+        ++moves;
+        next[f] = 1;
+        for (uint32_t j = 0; j < 3; ++j) {
+          uint32_t o = t->opposite[3 * (size_t)f + j];
+          if (o != MCO_NONE) next[o / 3] = 1;
+        }
+      }
+      energy = 0;
+      for (uint32_t i = 0; i < cluster_count; ++i)
+        if (c.faces[i]) energy += cluster_energy(&c, i);
+      if (progress->energy_per_pass && pass < progress->energy_capacity)
+        progress->energy_per_pass[pass] = energy;
+      progress->passes = pass + 1;
+      progress->moves += moves;
+      progress->energy_final = energy;
+      if (!moves) break;
+      uint8_t *swap = active;
+      active = next;
+      next = swap;
+      memset(next, 0, F);
+    }
+  }
+  free(c.w);
+  free(c.s);
+  free(c.q);
+  free(c.faces);
+  free(active);
+  free(next);
+  return r;
+}

@@ -1,0 +1,165 @@
+/*
+ * Tests of the face clustering (src/cluster.c, issue 3 in progress) on tiny
+ * inputs and on real meshes (path from the command line): budgets that sum
+ * to n with every kept component at its minimum, exactly n connected
+ * non-empty clusters after the initial growth, an energy that decreases
+ * strictly at every minimisation pass that moves, clusters still connected
+ * and non-empty after it, the same result twice.
+ */
+#include "check.h"
+#include "../src/internal.h"
+
+#include <string.h>
+
+static void test_budget(void) {
+  double area[4] = {10, 1, 5, 0.5};
+  uint8_t closed[4] = {1, 0, 1, 1};
+  uint32_t b[4];
+  CHECK(mco_cluster_budget(area, closed, 4, 100, b) == MCO_OK);
+  CHECK_EQ_U(b[0] + b[1] + b[2] + b[3], 100);
+  CHECK(b[0] >= 4 && b[1] >= 3 && b[2] >= 4 && b[3] >= 4);
+  CHECK(b[0] > b[2] && b[2] > b[1]);
+  /* exactly the sum of minima */
+  CHECK(mco_cluster_budget(area, closed, 4, 15, b) == MCO_OK);
+  CHECK(b[0] == 4 && b[1] == 3 && b[2] == 4 && b[3] == 4);
+  /* below it, the smallest components go first */
+  CHECK(mco_cluster_budget(area, closed, 4, 9, b) == MCO_OK);
+  CHECK_EQ_U(b[0] + b[1] + b[2] + b[3], 9);
+  CHECK(b[3] == 0 && b[1] == 0 && b[0] >= 4 && b[2] >= 4);
+  CHECK(mco_cluster_budget(area, closed, 4, 3, b) == MCO_ERROR_INVALID_ARGUMENT);
+}
+
+/* every cluster connected through face adjacency */
+static int clusters_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F,
+                              uint32_t n) {
+  uint32_t *seen = (uint32_t *)calloc(n + 1, sizeof(uint32_t));
+  uint32_t *queue = (uint32_t *)malloc(sizeof(uint32_t) * (F + 1));
+  uint8_t *done = (uint8_t *)calloc(F + 1, 1);
+  int ok = 1;
+  for (uint32_t f = 0; f < F && ok; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE || done[f]) continue;
+    if (seen[c]) ok = 0; /* a second piece of the same cluster */
+    seen[c] = 1;
+    uint32_t head = 0, tail = 0;
+    queue[tail++] = f;
+    done[f] = 1;
+    while (head < tail) {
+      uint32_t g = queue[head++];
+      for (int j = 0; j < 3; ++j) {
+        uint32_t o = t->opposite[3 * g + j];
+        if (o == MCO_NONE || done[o / 3] || cluster[o / 3] != c) continue;
+        done[o / 3] = 1;
+        queue[tail++] = o / 3;
+      }
+    }
+  }
+  for (uint32_t c = 0; c < n && ok; ++c) ok = seen[c] != 0; /* none empty */
+  free(seen);
+  free(queue);
+  free(done);
+  return ok;
+}
+
+static void check_mesh(const char *path, uint32_t n) {
+  mco_mesh raw, m;
+  mco_error e;
+  CHECK(mco_read(path, &raw, &e) == MCO_OK);
+  mco_clean_report rep;
+  mco_topology t;
+  CHECK(mco_clean_topology(&raw, NULL, &m, &rep, &t) == MCO_OK);
+  uint32_t F = m.face_count, C = t.component_count;
+  double *weight = (double *)malloc(sizeof(double) * F),
+         *centroid = (double *)malloc(sizeof(double) * 3 * F);
+  double *area = (double *)calloc(C, sizeof(double));
+  uint8_t *closed = (uint8_t *)calloc(C, 1);
+  uint32_t *budget = (uint32_t *)calloc(C, sizeof(uint32_t));
+  double centre[3] = {0, 0, 0}, mean = rep.result.area / F;
+  for (int k = 0; k < 3; ++k) centre[k] = 0.5 * (rep.result.bbox_min[k] + rep.result.bbox_max[k]);
+  for (uint32_t f = 0; f < F; ++f) {
+    const double *a = m.positions + 3 * m.indices[3 * f],
+                 *b = m.positions + 3 * m.indices[3 * f + 1],
+                 *c = m.positions + 3 * m.indices[3 * f + 2];
+    double w = mco_triangle_area(a, b, c);
+    weight[f] = w > 1e-9 * mean ? w : 1e-9 * mean;
+    for (int k = 0; k < 3; ++k) centroid[3 * f + k] = (a[k] + b[k] + c[k]) / 3 - centre[k];
+    area[t.face_component[f]] += w;
+  }
+  for (uint32_t c = 0; c < C; ++c) closed[c] = rep.components[c].boundary_loops == 0;
+  CHECK(mco_cluster_budget(area, closed, C, n, budget) == MCO_OK);
+  uint64_t sum = 0;
+  for (uint32_t c = 0; c < C; ++c) sum += budget[c];
+  CHECK_EQ_U(sum, n);
+  mco_cluster_input in = {F, m.indices, &t, weight, centroid};
+  uint32_t *cluster = (uint32_t *)malloc(sizeof(uint32_t) * F),
+           *again = (uint32_t *)malloc(sizeof(uint32_t) * F);
+  uint32_t count = 0;
+  CHECK(mco_cluster_init_grow(&in, budget, 1, cluster, &count) == MCO_OK);
+  CHECK_EQ_U(count, n);
+  CHECK(clusters_connected(&t, cluster, F, count));
+  double before = mco_cluster_energy(&in, cluster, count);
+  double per_pass[400];
+  mco_cluster_progress progress;
+  memset(&progress, 0, sizeof progress);
+  progress.energy_per_pass = per_pass;
+  progress.energy_capacity = 400;
+  CHECK(mco_cluster_minimize(&in, cluster, count, 400, &progress) == MCO_OK);
+  CHECK(progress.passes >= 1 && progress.moves > 0);
+  double previous = progress.energy_initial;
+  CHECK(fabs(previous - before) <= 1e-9 * before);
+  int strict = 1;
+  for (uint32_t p = 0; p < progress.passes; ++p) {
+    int last_without_moves = p + 1 == progress.passes && progress.passes < 400;
+    if (!last_without_moves && !(per_pass[p] < previous)) strict = 0;
+    previous = per_pass[p];
+  }
+  CHECK(strict);
+  CHECK(progress.energy_final < progress.energy_initial);
+  double after = mco_cluster_energy(&in, cluster, count);
+  CHECK(fabs(after - progress.energy_final) <= 1e-6 * after);
+  CHECK(clusters_connected(&t, cluster, F, count));
+  /* deterministic */
+  CHECK(mco_cluster_init_grow(&in, budget, 1, again, &count) == MCO_OK);
+  mco_cluster_progress p2;
+  memset(&p2, 0, sizeof p2);
+  CHECK(mco_cluster_minimize(&in, again, count, 400, &p2) == MCO_OK);
+  CHECK(memcmp(cluster, again, sizeof(uint32_t) * F) == 0);
+  printf("  %s n=%u: energy %.6g -> %.6g in %u passes, %llu moves\n", path, n,
+         progress.energy_initial, progress.energy_final, progress.passes,
+         (unsigned long long)progress.moves);
+  free(weight);
+  free(centroid);
+  free(area);
+  free(closed);
+  free(budget);
+  free(cluster);
+  free(again);
+  mco_topology_free(&t);
+  mco_clean_report_free(&rep);
+  mco_mesh_free(&m);
+  mco_mesh_free(&raw);
+}
+
+static const char *shared;
+
+static void test_real_meshes(void) {
+  const char *names[] = {"bunny_lowpoly", "fandisk", "eight",
+                         "blobby_3cc",    "bunny",   "spider_dirty"};
+  const uint32_t sizes[] = {200, 1000, 80, 100, 2000, 60};
+  for (int i = 0; i < 6; ++i) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, names[i]);
+    check_mesh(path, sizes[i]);
+  }
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    printf("usage: test_cluster SHARED_DIR\\n0 passed, 1 failed\n");
+    return 1;
+  }
+  shared = argv[1];
+  RUN(test_budget);
+  RUN(test_real_meshes);
+  FINISH();
+}
