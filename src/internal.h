@@ -313,6 +313,13 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_clus
                                 uint32_t cluster_count, uint32_t max_passes,
                                 mco_cluster_progress *progress);
 
+/* Splits the faces of `mesh` conformingly until no face has more area than
+   group_limit[(*face_group)[f]] (src/refine.c). *face_group (one group per
+   face, e.g. its component) is replaced and follows the faces; new vertices
+   are appended. *rounds counts the rounds of splits. */
+mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group_limit,
+                      uint32_t *rounds);
+
 #endif /* MCO_INTERNAL_H */
 
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */
