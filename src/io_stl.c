@@ -145,7 +145,22 @@ mco_result mco_read_stl(const uint8_t *data, size_t size, const char *name, mco_
     ++lead;
   size_t probe = size < 1024 ? size : 1024;
   int textual = size - lead >= 5 && memcmp(data + lead, "solid", 5) == 0 && !memchr(data, 0, probe);
-  if (textual) return read_ascii(data, size, name, mesh, error);
+  if (textual) {
+    mco_result r = read_ascii(data, size, name, mesh, error);
+    if (r != MCO_ERROR_PARSE || size < 84 || !error) return r;
+    /* it may be a binary file whose header starts with "solid" and whose
+       triangle count disagrees with its size: say both */
+    uint32_t count;
+    memcpy(&count, data + 80, 4);
+    char ascii_message[sizeof error->message];
+    snprintf(ascii_message, sizeof ascii_message, "%s", error->message);
+    int64_t line = error->line;
+    return mco_fail(
+        error, MCO_ERROR_PARSE, name, line, error->offset,
+        "%s (read as ascii STL; as binary STL its count of %u triangles needs %llu bytes, "
+        "the file has %zu)",
+        ascii_message, count, (unsigned long long)(84 + 50 * (uint64_t)count), size);
+  }
   if (size < 84)
     return mco_fail(
         error, MCO_ERROR_PARSE, name, 0, (int64_t)size,
