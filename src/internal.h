@@ -320,6 +320,23 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_clus
 mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group_limit,
                       uint32_t *rounds);
 
+/* What keeps a dual from being manifold (src/dual.c, in progress). */
+typedef struct mco_dual_defects {
+  uint32_t repeated_cluster_vertices; /* a cluster twice around an input vertex (polygon skipped) */
+  uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (skipped) */
+  uint32_t polygons;                  /* m-gons (m >= 4) split into triangles */
+} mco_dual_defects;
+/* Appends the dual's triangles (3 cluster indices each) to `triangles`. */
+mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
+                          const uint32_t *cluster, const double *cluster_position,
+                          uint32_t cluster_count, mco_vec_u32 *triangles,
+                          mco_dual_defects *defects);
+/* Each cluster's vertex: the input vertex of its faces nearest to its mass
+   centroid that no earlier cluster has taken (the paper's placement). */
+mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
+                                 const double *weight, const double *centroid,
+                                 uint32_t cluster_count, double *position);
+
 #endif /* MCO_INTERNAL_H */
 
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */

@@ -127,6 +127,46 @@ static void check_mesh(const char *path, uint32_t n) {
   printf("  %s n=%u: energy %.6g -> %.6g in %u passes, %llu moves\n", path, n,
          progress.energy_initial, progress.energy_final, progress.passes,
          (unsigned long long)progress.moves);
+  /* the dual, as far as it goes (section 6 repairs are still to come) */
+  double *uncentred = (double *)malloc(sizeof(double) * 3 * F),
+         *position = (double *)malloc(sizeof(double) * 3 * n);
+  for (uint32_t f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) uncentred[3 * f + k] = centroid[3 * f + k] + centre[k];
+  CHECK(mco_place_at_vertices(&m, cluster, weight, uncentred, count, position) == MCO_OK);
+  mco_vec_u32 tris;
+  memset(&tris, 0, sizeof tris);
+  mco_dual_defects defects;
+  CHECK(mco_dual_build(&m, &t, cluster, position, count, &tris, &defects) == MCO_OK);
+  uint32_t bad_index = 0, repeated = 0;
+  for (size_t i = 0; i < tris.size; i += 3) {
+    bad_index += tris.data[i] >= n || tris.data[i + 1] >= n || tris.data[i + 2] >= n;
+    repeated += tris.data[i] == tris.data[i + 1] || tris.data[i + 1] == tris.data[i + 2] ||
+                tris.data[i] == tris.data[i + 2];
+  }
+  CHECK_EQ_U(bad_index, 0);
+  CHECK_EQ_U(repeated, 0);
+  mco_mesh dual;
+  CHECK(mco_mesh_alloc(&dual, n, (uint32_t)(tris.size / 3)) == MCO_OK);
+  memcpy(dual.positions, position, sizeof(double) * 3 * n);
+  memcpy(dual.indices, tris.data, sizeof(uint32_t) * tris.size);
+  mco_mesh_stats ds;
+  CHECK(mco_mesh_stats_compute(&dual, &ds) == MCO_OK);
+  /* distinct positions: each cluster took an input vertex no other took */
+  CHECK_EQ_U(ds.duplicate_positions, 0);
+  printf(
+      "    dual: %u of %u vertices used, %u faces, %llu non-manifold edges, %u duplicate faces, "
+      "chi %lld (input %lld), %u repeated-cluster vertices, %u polygons\n",
+      ds.referenced_vertices, n, ds.faces, (unsigned long long)ds.nonmanifold_edges,
+      ds.duplicate_faces, (long long)ds.euler_characteristic,
+      (long long)rep.result.euler_characteristic, defects.repeated_cluster_vertices,
+      defects.polygons);
+  if (defects.repeated_cluster_vertices == 0 && ds.nonmanifold_edges == 0 &&
+      ds.duplicate_faces == 0 && ds.referenced_vertices == n)
+    CHECK_EQ_I(ds.euler_characteristic, rep.result.euler_characteristic);
+  mco_mesh_free(&dual);
+  free(tris.data);
+  free(uncentred);
+  free(position);
   free(weight);
   free(centroid);
   free(area);
