@@ -82,3 +82,8 @@ if(CLANG_FORMAT)
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${MCO_FORMAT_FILES})
 endif()
+
+# developer tools (not installed)
+add_executable(render_png tools/render_png.c)
+target_compile_options(render_png PRIVATE ${MCO_WARNINGS})
+target_link_libraries(render_png PRIVATE meshcoarsen_static)
