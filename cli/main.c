@@ -290,6 +290,20 @@ static int command_info(int argc, char **argv) {
   return EXIT_OK;
 }
 
+/* Writes `mesh` to `out`, says so, releases the mesh; the exit code. */
+static int write_and_free(const char *out, mco_mesh *mesh, const mco_write_options *options) {
+  mco_error error;
+  mco_result r = mco_write(out, mesh, options, &error);
+  if (r != MCO_OK) {
+    report_error(&error);
+  } else if (!quiet) {
+    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh->vertex_count,
+            mesh->face_count);
+  }
+  mco_mesh_free(mesh);
+  return exit_code_for(r, 0);
+}
+
 /* ---- convert ---- */
 
 static int command_convert(int argc, char **argv) {
@@ -339,17 +353,7 @@ static int command_convert(int argc, char **argv) {
     }
     mesh = cleaned;
   }
-  r = mco_write(out, &mesh, &write_options, &error);
-  if (r != MCO_OK) {
-    report_error(&error);
-    mco_mesh_free(&mesh);
-    return exit_code_for(r, 0);
-  }
-  if (!quiet)
-    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh.vertex_count,
-            mesh.face_count);
-  mco_mesh_free(&mesh);
-  return EXIT_OK;
+  return write_and_free(out, &mesh, &write_options);
 }
 
 /* ---- demo ---- */
@@ -385,18 +389,7 @@ static int command_demo(int argc, char **argv) {
     fprintf(stderr, "meshcoarsen: demo: %s\n", mco_result_string(r));
     return r == MCO_ERROR_OUT_OF_MEMORY ? EXIT_MEMORY : EXIT_USAGE;
   }
-  mco_error error;
-  r = mco_write(out, &mesh, NULL, &error);
-  if (r != MCO_OK) {
-    report_error(&error);
-    mco_mesh_free(&mesh);
-    return exit_code_for(r, 0);
-  }
-  if (!quiet)
-    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh.vertex_count,
-            mesh.face_count);
-  mco_mesh_free(&mesh);
-  return EXIT_OK;
+  return write_and_free(out, &mesh, NULL);
 }
 
 int main(int argc, char **argv) {
