@@ -426,3 +426,95 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   free(next);
   return r;
 }
+
+/* ---- hierarchical face clustering (Garland, Willmott, Heckbert 2001) ---- */
+
+static double ward_cost(const double *w, const double *s, uint32_t a, uint32_t b) {
+  const double *sa = s + 3 * (size_t)a, *sb = s + 3 * (size_t)b;
+  double za[3] = {sa[0] / w[a], sa[1] / w[a], sa[2] / w[a]},
+         zb[3] = {sb[0] / w[b], sb[1] / w[b], sb[2] / w[b]};
+  return w[a] * w[b] / (w[a] + w[b]) * distance2(za, zb);
+}
+
+mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
+                                         uint32_t *face_cluster, uint32_t *cluster_count) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  const uint32_t C = t->component_count;
+  double *w = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
+  double *s = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
+  uint32_t *left = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  heap h;
+  memset(&h, 0, sizeof h);
+  mco_result r = w && s && left ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    face_cluster[f] = f; /* union-find parent: every face its own cluster */
+    w[f] = in->weight[f];
+    for (int k = 0; k < 3; ++k)
+      s[3 * (size_t)f + (size_t)k] = in->weight[f] * in->centroid[3 * (size_t)f + (size_t)k];
+    left[t->face_component[f]]++;
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
+    if (budget[c] > left[c])
+      r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces: refine first */
+  /* one entry per dual edge; the heap's `cluster` field holds the second face */
+  for (size_t he = 0; r == MCO_OK && he < 3 * (size_t)F; ++he) {
+    uint32_t o = t->opposite[he];
+    if (o == MCO_NONE || o < he) continue;
+    uint32_t f = (uint32_t)(he / 3), g = o / 3;
+    if (budget[t->face_component[f]] == 0) continue;
+    heap_item item = {ward_cost(w, s, f, g), f, g};
+    if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  /* merge the cheapest pair of clusters; an entry whose clusters have grown
+     is put back at its current cost (Ward's cost is reducible, so the
+     cheapest current pair is still found) */
+  while (r == MCO_OK && h.size) {
+    heap_item item = heap_pop(&h);
+    uint32_t a = mco_uf_find(face_cluster, item.face), b = mco_uf_find(face_cluster, item.cluster);
+    if (a == b) continue;
+    uint32_t c = t->face_component[a];
+    if (left[c] <= budget[c]) continue;
+    double cost = ward_cost(w, s, a, b);
+    if (cost > item.key) {
+      item.key = cost;
+      if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+      continue;
+    }
+    uint32_t root = a < b ? a : b, other = a < b ? b : a;
+    face_cluster[other] = root;
+    w[root] += w[other];
+    for (int k = 0; k < 3; ++k) s[3 * (size_t)root + (size_t)k] += s[3 * (size_t)other + (size_t)k];
+    left[c]--;
+  }
+  free(h.items);
+  free(w);
+  free(s);
+  if (r != MCO_OK) {
+    free(left);
+    return r;
+  }
+  /* clusters numbered in order of their lowest face; dropped components none */
+  uint32_t labels = mco_uf_label(face_cluster, F);
+  (void)labels;
+  uint32_t *remap = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!remap) {
+    free(left);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  memset(remap, 0xff, sizeof(uint32_t) * ((size_t)F + 1));
+  uint32_t next = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    if (budget[t->face_component[f]] == 0) {
+      face_cluster[f] = MCO_NONE;
+      continue;
+    }
+    uint32_t l = face_cluster[f];
+    if (remap[l] == MCO_NONE) remap[l] = next++;
+    face_cluster[f] = remap[l];
+  }
+  free(remap);
+  free(left);
+  *cluster_count = next;
+  return MCO_OK;
+}

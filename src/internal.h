@@ -304,6 +304,11 @@ mco_result mco_cluster_budget(const double *component_area, const uint8_t *compo
    seeds (seeded). Faces of dropped components get MCO_NONE. */
 mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
                                  uint32_t *face_cluster, uint32_t *cluster_count);
+/* The same by hierarchical face clustering: every face a cluster, then the
+   adjacent pair of least Ward cost merged until each component has its
+   budget. Deterministic; no seed. */
+mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
+                                         uint32_t *face_cluster, uint32_t *cluster_count);
 /* The energy F of a clustering, from scratch. */
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
                           uint32_t cluster_count);

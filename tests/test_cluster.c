@@ -118,6 +118,23 @@ static void check_mesh(const char *path, uint32_t n) {
   double after = mco_cluster_energy(&in, cluster, count);
   CHECK(fabs(after - progress.energy_final) <= 1e-6 * after);
   CHECK(clusters_connected(&t, cluster, F, count));
+  /* the hierarchical initialisation: exactly n connected clusters too */
+  {
+    uint32_t *hfc = (uint32_t *)malloc(sizeof(uint32_t) * F), hcount = 0;
+    CHECK(mco_cluster_init_hierarchical(&in, budget, hfc, &hcount) == MCO_OK);
+    CHECK_EQ_U(hcount, n);
+    CHECK(clusters_connected(&t, hfc, F, hcount));
+    double h0 = mco_cluster_energy(&in, hfc, hcount);
+    mco_cluster_progress hp;
+    memset(&hp, 0, sizeof hp);
+    CHECK(mco_cluster_minimize(&in, hfc, hcount, 400, &hp) == MCO_OK);
+    CHECK(hp.energy_final <= h0);
+    CHECK(clusters_connected(&t, hfc, F, hcount));
+    printf("    hierarchical init: energy %.6g -> %.6g in %u passes (growth: %.6g -> %.6g in %u)\n",
+           h0, hp.energy_final, hp.passes, progress.energy_initial, progress.energy_final,
+           progress.passes);
+    free(hfc);
+  }
   /* deterministic */
   CHECK(mco_cluster_init_grow(&in, budget, 1, again, &count) == MCO_OK);
   mco_cluster_progress p2;
