@@ -3,15 +3,9 @@
 # one program per reader, fuzz_replay_<fmt>, and one ctest test of that name.
 # Included from tests/CMakeLists.txt.
 set(MCO_FUZZ_DIR ${PROJECT_SOURCE_DIR}/fuzz)
+include(${PROJECT_SOURCE_DIR}/fuzz/formats.cmake)
 foreach(fmt ply obj off stl gz)
-  if(fmt STREQUAL "gz")
-    set(format MCO_FORMAT_PLY)
-    set(gzip 1)
-  else()
-    string(TOUPPER ${fmt} upper)
-    set(format MCO_FORMAT_${upper})
-    set(gzip 0)
-  endif()
+  mco_fuzz_format(${fmt} format gzip)
   add_executable(fuzz_replay_${fmt} ${MCO_FUZZ_DIR}/fuzz_reader.c ${MCO_FUZZ_DIR}/replay.c)
   target_compile_definitions(fuzz_replay_${fmt} PRIVATE MCO_FUZZ_FORMAT=${format}
     MCO_FUZZ_GZIP=${gzip})

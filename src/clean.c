@@ -303,11 +303,7 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
                        ? mco_incidence_build_parts(&w->mesh, &w->inc, mco_thread_count(w->threads))
                        : MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK) {
-      uint32_t longest = 0;
-      for (uint32_t v = 0; v < w->mesh.vertex_count; ++v) {
-        uint32_t n = w->inc.offsets[v + 1] - w->inc.offsets[v];
-        longest = n > longest ? n : longest;
-      }
+      uint32_t longest = mco_incidence_longest(&w->inc, 0, w->mesh.vertex_count);
       order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
       if (!order) r = MCO_ERROR_OUT_OF_MEMORY;
     }

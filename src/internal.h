@@ -152,6 +152,8 @@ mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, i
    included); returns when all are done. */
 void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx);
 void mco_incidence_free(mco_incidence *inc);
+/* The most corners any vertex of [begin, end) has. */
+uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_t end);
 
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);

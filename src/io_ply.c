@@ -581,8 +581,6 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
   mco_builder *b = &r->builder;
   if (e->kind == ELEMENT_VERTEX && !mco_vec_f64_reserve(&b->positions, (size_t)e->count * 3))
     return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
-  mco_vec_u32 strip;
-  memset(&strip, 0, sizeof strip);
   int64_t *strip_values = NULL;
   for (uint64_t record = 0; record < e->count; ++record) {
     mco_text_skip_space(t);
@@ -656,7 +654,6 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
   res = MCO_OK;
 done:
   free(strip_values);
-  free(strip.data);
   return res;
 }
 

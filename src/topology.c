@@ -20,10 +20,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#ifndef MCO_PREFETCH
-#define MCO_PREFETCH 6
-#endif
-
 static const uint32_t next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
 
 static int compare_u64(const void *a, const void *b) {
@@ -58,13 +54,6 @@ size_t mco_vertex_edges(const mco_mesh *mesh, const mco_incidence *inc, uint32_t
   mco_edge_use *u = *scratch;
   size_t n = 0;
   const uint32_t *idx = mesh->indices;
-  /* the walk is bound by the latency of face loads: fetch those of a vertex
-     a few steps ahead */
-  if (v + MCO_PREFETCH < mesh->vertex_count) {
-    for (uint32_t i = inc->offsets[v + MCO_PREFETCH], e = inc->offsets[v + MCO_PREFETCH + 1]; i < e;
-         ++i)
-      __builtin_prefetch(idx + inc->corners[i]);
-  }
   for (uint32_t i = begin; i < end; ++i) {
     uint32_t c = inc->corners[i], k = c % 3, f3 = c - k;
     uint32_t next = idx[f3 + next3[k]], prev = idx[f3 + prev3[k]];
@@ -187,20 +176,12 @@ uint32_t mco_uf_label(uint32_t *parent, uint32_t count) {
   return labels;
 }
 
-/* Fans of v once all of v's edges are paired; the walker's order, flags and
-   multi-fan count as the extras ask. */
+/* Fans of v once all of v's edges are paired (by the oriented walk where
+   that is known to hold); the walker's order, flags and multi-fan count as
+   the extras ask. Defined below the two walks. */
 static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
-                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v) {
-  uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, walker);
-  if (x->vertex_flags)
-    x->vertex_flags[v] =
-        (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
-  if (x->write_order && walker->order) {
-    uint32_t begin = inc->offsets[v], count = inc->offsets[v + 1] - begin;
-    for (uint32_t i = 0; i < count; ++i) inc->corners[begin + i] = walker->order[i] / 3;
-  }
-  return fans > 1;
-}
+                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v,
+                            int oriented);
 
 /* The edge walk over [begin, end). With job->direct (one thread for all
    vertices) it joins union-find sets and marks duplicates at once and walks
@@ -266,7 +247,7 @@ static mco_result pair_range(walk_job *job) {
     if (job->direct) {
       for (size_t m = 0; m < found.size; ++m) x->duplicate_mark[found.data[m]] = 1;
       found.size = 0;
-      if (x->walker) job->multi += walk_vertex(mesh, job->inc, opposite, x, x->walker, v);
+      if (x->walker) job->multi += walk_vertex(mesh, job->inc, opposite, x, x->walker, v, 0);
     }
   }
   free(uses);
@@ -324,35 +305,32 @@ static uint32_t fan_walk_oriented(const mco_incidence *inc, const uint32_t *oppo
 static mco_result fan_range(walk_job *job) {
   const mco_pair_extras *x = job->extras;
   mco_fan_walker walker = *x->walker;
-  uint32_t longest = 0;
-  for (uint32_t v = job->begin; v < job->end; ++v) {
-    uint32_t n = job->inc->offsets[v + 1] - job->inc->offsets[v];
-    longest = n > longest ? n : longest;
-  }
   uint32_t *order = NULL;
   if (x->walker->order) {
-    order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
+    order = (uint32_t *)mco_alloc_array(
+        (size_t)mco_incidence_longest(job->inc, job->begin, job->end) + 1, sizeof(uint32_t));
     if (!order) return MCO_ERROR_OUT_OF_MEMORY;
     walker.order = order;
   }
-  if (job->oriented) {
-    for (uint32_t v = job->begin; v < job->end; ++v) {
-      uint32_t fans = fan_walk_oriented(job->inc, job->opposite, v, &walker);
-      job->multi += fans > 1;
-      if (x->vertex_flags)
-        x->vertex_flags[v] = (uint8_t)((walker.open ? MCO_VERTEX_BOUNDARY : 0) |
-                                       (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
-      if (x->write_order && order) {
-        uint32_t begin = job->inc->offsets[v], count = job->inc->offsets[v + 1] - begin;
-        for (uint32_t i = 0; i < count; ++i) job->inc->corners[begin + i] = order[i] / 3;
-      }
-    }
-  } else {
-    for (uint32_t v = job->begin; v < job->end; ++v)
-      job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v);
-  }
+  for (uint32_t v = job->begin; v < job->end; ++v)
+    job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v, job->oriented);
   free(order);
   return MCO_OK;
+}
+
+static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
+                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v,
+                            int oriented) {
+  uint32_t fans = oriented ? fan_walk_oriented(inc, opposite, v, walker)
+                           : mco_fan_walk(mesh, inc, opposite, v, walker);
+  if (x->vertex_flags)
+    x->vertex_flags[v] =
+        (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+  if (x->write_order && walker->order) {
+    uint32_t begin = inc->offsets[v], count = inc->offsets[v + 1] - begin;
+    for (uint32_t i = 0; i < count; ++i) inc->corners[begin + i] = walker->order[i] / 3;
+  }
+  return fans > 1;
 }
 
 static void *walk_thread(void *arg) {
@@ -595,11 +573,7 @@ mco_result mco_incidence_order_fans(const mco_mesh *mesh, mco_incidence *inc,
                                     const uint32_t *opposite, uint8_t *vertex_flags,
                                     uint32_t *multi_fan_vertices) {
   size_t halfedges = (size_t)mesh->face_count * 3;
-  uint32_t longest = 0, multi = 0;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    uint32_t n = inc->offsets[v + 1] - inc->offsets[v];
-    longest = n > longest ? n : longest;
-  }
+  uint32_t longest = mco_incidence_longest(inc, 0, mesh->vertex_count), multi = 0;
   uint8_t *visited = (uint8_t *)mco_calloc_array(halfedges + 1, 1);
   uint32_t *order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
   if (!visited || !order) {

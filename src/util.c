@@ -97,6 +97,7 @@ void *mco_calloc_array(size_t count, size_t size) {
 }
 
 void *mco_realloc_array(void *p, size_t count, size_t size) {
+  if (!p) return mco_alloc_array(count, size); /* a first reservation: huge-page aligned too */
   if (size && count > SIZE_MAX / size) return NULL;
   size_t bytes = count * size;
   void *q = realloc(p, bytes ? bytes : 1);
@@ -573,6 +574,15 @@ mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, i
   mco_parallel(parts, incidence_part, &job);
   free(counts);
   return MCO_OK;
+}
+
+uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_t end) {
+  uint32_t longest = 0;
+  for (uint32_t v = begin; v < end; ++v) {
+    uint32_t n = inc->offsets[v + 1] - inc->offsets[v];
+    longest = n > longest ? n : longest;
+  }
+  return longest;
 }
 
 mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc) {

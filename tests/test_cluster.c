@@ -61,13 +61,19 @@ static int clusters_connected(const mco_topology *t, const uint32_t *cluster, ui
   return ok;
 }
 
+/* Reads and cleans a mesh, keeping its topology. */
+static void load_clean(const char *path, mco_mesh *raw, mco_mesh *m, mco_clean_report *rep,
+                       mco_topology *t) {
+  mco_error e;
+  CHECK(mco_read(path, raw, &e) == MCO_OK);
+  CHECK(mco_clean_topology(raw, NULL, m, rep, t) == MCO_OK);
+}
+
 static void check_mesh(const char *path, uint32_t n) {
   mco_mesh raw, m;
-  mco_error e;
-  CHECK(mco_read(path, &raw, &e) == MCO_OK);
   mco_clean_report rep;
   mco_topology t;
-  CHECK(mco_clean_topology(&raw, NULL, &m, &rep, &t) == MCO_OK);
+  load_clean(path, &raw, &m, &rep, &t);
   uint32_t F = m.face_count, C = t.component_count;
   double *weight = (double *)malloc(sizeof(double) * F),
          *centroid = (double *)malloc(sizeof(double) * 3 * F);
@@ -204,11 +210,9 @@ static void check_refine(const char *name, uint32_t n, double s_factor) {
   char path[1024];
   snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, name);
   mco_mesh raw, m;
-  mco_error e;
-  CHECK(mco_read(path, &raw, &e) == MCO_OK);
   mco_clean_report rep;
   mco_topology t;
-  CHECK(mco_clean_topology(&raw, NULL, &m, &rep, &t) == MCO_OK);
+  load_clean(path, &raw, &m, &rep, &t);
   uint32_t C = t.component_count;
   double *limit = (double *)calloc(C, sizeof(double)), *area = (double *)calloc(C, sizeof(double));
   uint8_t *closed = (uint8_t *)calloc(C, 1);

@@ -1,0 +1,12 @@
+# The reader each fuzz target and corpus replayer feeds: mco_fuzz_format(FMT FORMAT GZIP)
+# sets FORMAT to the mco_format constant and GZIP to 0 or 1 ("gz" is PLY inside gzip).
+function(mco_fuzz_format fmt format_var gzip_var)
+  if(fmt STREQUAL "gz")
+    set(${format_var} MCO_FORMAT_PLY PARENT_SCOPE)
+    set(${gzip_var} 1 PARENT_SCOPE)
+  else()
+    string(TOUPPER ${fmt} upper)
+    set(${format_var} MCO_FORMAT_${upper} PARENT_SCOPE)
+    set(${gzip_var} 0 PARENT_SCOPE)
+  endif()
+endfunction()
