@@ -287,14 +287,17 @@ static int ours_once(const char *path, int do_stats, int do_clean, ours_run *run
   }
   if (ok && do_clean) {
     t0 = now_seconds();
-    r = mco_clean_topology(&mesh, NULL, &clean, &report, &topology);
+    r = mco_clean_topology_in_place(&mesh, NULL, &report, &topology); /* as the CLI does */
+    clean = mesh;
+    memset(&mesh, 0, sizeof mesh);
     run->clean = now_seconds() - t0;
     if (r != MCO_OK) {
-      snprintf(error, error_size, "mco_clean_topology: %s", mco_result_string(r));
+      snprintf(error, error_size, "mco_clean_topology_in_place: %s", mco_result_string(r));
       ok = 0;
     } else if (topology.face_count != clean.face_count || !topology.opposite ||
                !topology.fan_offsets || !topology.face_component) {
-      snprintf(error, error_size, "mco_clean_topology returned no or an inconsistent topology");
+      snprintf(error, error_size,
+               "mco_clean_topology_in_place returned no or an inconsistent topology");
       ok = 0;
     }
     run->clean_vertices = clean.vertex_count;

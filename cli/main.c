@@ -184,14 +184,12 @@ static int command_info(int argc, char **argv) {
   memset(&clean, 0, sizeof clean);
   r = mco_mesh_stats_compute(&mesh, &raw);
   double t2 = now_seconds();
-  mco_mesh cleaned;
   mco_clean_report report;
   memset(&report, 0, sizeof report);
-  if (r == MCO_OK) r = mco_clean(&mesh, &clean_options, &cleaned, &report);
+  if (r == MCO_OK) r = mco_clean_in_place(&mesh, &clean_options, &report);
   int empty = r == MCO_ERROR_EMPTY;
   if (empty) r = MCO_OK;
   mco_mesh_free(&mesh);
-  if (!empty) mco_mesh_free(&cleaned);
   double t3 = now_seconds();
   if (r != MCO_OK) {
     fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(r));
@@ -344,14 +342,12 @@ static int command_convert(int argc, char **argv) {
     return exit_code_for(r, 1);
   }
   if (clean) {
-    mco_mesh cleaned;
-    r = mco_clean(&mesh, &clean_options, &cleaned, NULL);
-    mco_mesh_free(&mesh);
+    r = mco_clean_in_place(&mesh, &clean_options, NULL);
     if (r != MCO_OK) {
+      mco_mesh_free(&mesh);
       fprintf(stderr, "meshcoarsen: %s: clean-up failed: %s\n", in, mco_result_string(r));
       return exit_code_for(r, 1);
     }
-    mesh = cleaned;
   }
   return write_and_free(out, &mesh, &write_options);
 }

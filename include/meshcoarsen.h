@@ -230,6 +230,14 @@ void mco_clean_report_free(mco_clean_report *report);
 mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
                      mco_clean_report *report);
 
+/* mco_clean in place: the mesh is replaced by its cleaned version, which
+   reuses its arrays (no second copy of the mesh is ever held, so the peak
+   memory is lower). MCO_ERROR_INVALID_ARGUMENT (a refusal of the mesh or
+   the options) leaves the mesh untouched; on any other failure it is
+   released (an empty mesh). */
+mco_result mco_clean_in_place(mco_mesh *mesh, const mco_clean_options *options,
+                              mco_clean_report *report);
+
 /* ------------------------------------------------------------------------ */
 /* Components                                                                */
 /* ------------------------------------------------------------------------ */

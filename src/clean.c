@@ -33,8 +33,10 @@ static void work_free(work_mesh *w) {
   memset(w, 0, sizeof *w);
 }
 
-/* Welds, drops bad faces, compacts vertices: the first working mesh. */
-static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mesh *w,
+/* Welds, drops bad faces, compacts vertices: the first working mesh. With
+   `consume`, in's arrays become the working mesh's, rewritten in place (a
+   vertex or face only ever moves to a lower place), and `in` is emptied. */
+static mco_result weld_and_filter(mco_mesh *in, int consume, double tolerance, work_mesh *w,
                                   mco_clean_report *rep) {
   int threads = w->threads;
   const uint32_t V = in->vertex_count, F = in->face_count;
@@ -84,13 +86,16 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
     }
   }
   free(used);
-  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
+  uint32_t *faces = consume && in->indices
+                        ? in->indices
+                        : (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
   if (!faces) {
     free(map);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
   uint32_t out_faces = 0;
   for (uint32_t f = 0; f < F; ++f) {
+    /* in place, row out_faces <= f: each index is read before it is written */
     uint32_t *t = faces + 3 * (size_t)out_faces;
     t[0] = map[idx[3 * (size_t)f]], t[1] = map[idx[3 * (size_t)f + 1]],
     t[2] = map[idx[3 * (size_t)f + 2]];
@@ -99,7 +104,10 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
     else
       ++out_faces;
   }
-  double *positions = (double *)mco_alloc_array((size_t)kept * 3, sizeof(double));
+  double *positions = consume && in->positions
+                          ? in->positions
+                          : (double *)mco_alloc_array((size_t)kept * 3, sizeof(double));
+  if (consume) memset(in, 0, sizeof *in);
   if (!positions) {
     free(faces);
     free(map);
@@ -108,9 +116,10 @@ static mco_result weld_and_filter(const mco_mesh *in, double tolerance, work_mes
   /* a representative is the first vertex of its group, so each new id is
      written first by its representative's own position */
   uint32_t written = 0;
+  const double *source = consume ? positions : in->positions;
   for (uint32_t v = 0; v < V && written < kept; ++v) {
     if (map[v] == written) {
-      memcpy(positions + 3 * (size_t)written, in->positions + 3 * (size_t)v, 3 * sizeof(double));
+      memmove(positions + 3 * (size_t)written, source + 3 * (size_t)v, 3 * sizeof(double));
       ++written;
     }
   }
@@ -297,21 +306,15 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
     w->opposite = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
     w->flags = (uint8_t *)mco_calloc_array((size_t)w->mesh.vertex_count + 1, 1);
     uint8_t *duplicate = (uint8_t *)mco_calloc_array((size_t)w->mesh.face_count + 1, 1);
-    uint8_t *visited = (uint8_t *)mco_calloc_array(corners + 1, 1);
-    uint32_t *order = NULL;
-    mco_result r = w->opposite && w->flags && duplicate && visited
-                       ? mco_incidence_build_parts(&w->mesh, &w->inc, mco_thread_count(w->threads))
-                       : MCO_ERROR_OUT_OF_MEMORY;
+    mco_result r =
+        w->opposite && w->flags && duplicate
+            ? mco_incidence_build_parts(&w->mesh, &w->inc, mco_thread_count(w->threads), 1)
+            : MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK) {
-      uint32_t longest = mco_incidence_longest(&w->inc, 0, w->mesh.vertex_count);
-      order = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
-      if (!order) r = MCO_ERROR_OUT_OF_MEMORY;
-    }
-    if (r == MCO_OK) {
+      /* no face repeats an index here: the walk finds the fans from each
+         vertex's own corners (no visited marks, no second pass) */
       mco_fan_walker walker;
       memset(&walker, 0, sizeof walker);
-      walker.visited = visited;
-      walker.order = order;
       mco_pair_extras extras;
       memset(&extras, 0, sizeof extras);
       extras.duplicate_mark = duplicate;
@@ -323,9 +326,9 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
       for (uint32_t f = 0; face_parent && f < w->mesh.face_count; ++f) face_parent[f] = f;
       r = mco_pair_halfedges_ex(&w->mesh, &w->inc, w->opposite, &extras, counts);
       *multi = extras.multi_fan_vertices;
+      free(w->inc.ends); /* only the walk reads them */
+      w->inc.ends = NULL;
     }
-    free(visited);
-    free(order);
     if (r != MCO_OK || counts->duplicate_faces == 0) {
       free(duplicate);
       return r;
@@ -350,8 +353,10 @@ void mco_clean_report_free(mco_clean_report *report) {
   memset(report, 0, sizeof *report);
 }
 
-mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
-                              mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
+/* mco_clean_topology; with `consume`, input's arrays are taken over (and
+   input emptied) once the checks have passed. */
+static mco_result clean_run(mco_mesh *input, int consume, const mco_clean_options *options,
+                            mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
   mco_clean_report local;
   mco_clean_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
@@ -370,7 +375,7 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
   memset(&w, 0, sizeof w);
   uint32_t *component = NULL, component_count = 0;
   w.threads = threads;
-  mco_result r = weld_and_filter(input, tolerance, &w, rep);
+  mco_result r = weld_and_filter(input, consume, tolerance, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
   for (int round = 0; r == MCO_OK; ++round) {
     mco_edge_counts counts;
@@ -454,7 +459,28 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
   return MCO_OK;
 }
 
+mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
+                              mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
+  return clean_run((mco_mesh *)input, 0, options, output, report, topology);
+}
+
+mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
+                                       mco_clean_report *report, mco_topology *topology) {
+  if (!mesh) return MCO_ERROR_INVALID_ARGUMENT;
+  mco_mesh output;
+  mco_result r = clean_run(mesh, 1, options, &output, report, topology);
+  if (r == MCO_ERROR_INVALID_ARGUMENT) return r; /* refused before anything was taken */
+  mco_mesh_free(mesh);                           /* what the clean-up did not take over */
+  if (r == MCO_OK) *mesh = output;
+  return r;
+}
+
 mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
                      mco_clean_report *report) {
   return mco_clean_topology(input, options, output, report, NULL);
+}
+
+mco_result mco_clean_in_place(mco_mesh *mesh, const mco_clean_options *options,
+                              mco_clean_report *report) {
+  return mco_clean_topology_in_place(mesh, options, report, NULL);
 }

@@ -155,6 +155,80 @@ static double distance2(const double *a, const double *b) {
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
+/* 1 when face f meets region r (the faces of cluster r other than f) along
+   one arc of its boundary: one or two of its edges lie on faces of r, and
+   no vertex of f touches r without one of those edges. Adding f to r, or
+   taking it out of r, then keeps r's closure of the same topology (a disk
+   stays a disk, connected and without a pinched vertex or a new hole). */
+static int meets_along_one_arc(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                               uint32_t r) {
+  const mco_topology *t = in->topology;
+  uint32_t on_edge = 0, edges = 0;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE && cluster[o / 3] == r) on_edge |= 1u << j, ++edges;
+  }
+  if (edges == 0 || edges == 3) return 0;
+  if (edges == 2) return 1;
+  /* one edge j = (v_j, v_j+1): the third vertex must not touch r */
+  uint32_t j = on_edge == 1 ? 0 : on_edge == 2 ? 1 : 2;
+  uint32_t v = in->indices[3 * (size_t)f + (j + 2) % 3];
+  for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) {
+    uint32_t g = t->fan_faces[i];
+    if (g != f && cluster[g] == r) return 0;
+  }
+  return 1;
+}
+
+/* Faces that no region could take as a disk (around a handle or a hole,
+   or where regions met badly): each joins a neighbouring cluster, one that
+   meets it along one arc where there is one, the nearest by centroid among
+   those (then among all neighbours, should none), until none is left. */
+static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *budget,
+                                   uint32_t *face_cluster) {
+  const mco_topology *t = in->topology;
+  mco_vec_u32 left;
+  memset(&left, 0, sizeof left);
+  for (uint32_t f = 0; f < in->face_count; ++f) {
+    if (face_cluster[f] != MCO_NONE || budget[t->face_component[f]] == 0) continue;
+    if (!mco_vec_u32_grow(&left, 1)) {
+      free(left.data);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
+    left.data[left.size++] = f;
+  }
+  int force = 0;
+  while (left.size) {
+    size_t kept = 0, taken = 0;
+    for (size_t i = 0; i < left.size; ++i) {
+      uint32_t f = left.data[i], best = MCO_NONE;
+      double best_d = 0;
+      for (uint32_t j = 0; j < 3; ++j) {
+        uint32_t o = t->opposite[3 * (size_t)f + j];
+        if (o == MCO_NONE) continue;
+        uint32_t q = face_cluster[o / 3];
+        if (q == MCO_NONE) continue;
+        if (!force && in->keep_topology && !meets_along_one_arc(in, face_cluster, f, q)) continue;
+        double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
+        if (best == MCO_NONE || d < best_d) best = q, best_d = d;
+      }
+      if (best == MCO_NONE) {
+        left.data[kept++] = f;
+      } else {
+        face_cluster[f] = best;
+        ++taken;
+        force = 0; /* one face forced at a time: it may let others join as disks */
+      }
+    }
+    left.size = kept;
+    if (taken == 0 && force) break; /* cannot happen: every component has seeds */
+    force = taken == 0;             /* no face could join as a disk: let the next one join anyway */
+  }
+  mco_result r = left.size ? MCO_ERROR_INVALID_ARGUMENT : MCO_OK;
+  free(left.data);
+  return r;
+}
+
 mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
                                  uint32_t *face_cluster, uint32_t *cluster_count) {
   const uint32_t F = in->face_count;
@@ -246,7 +320,12 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
     heap_item item = heap_pop(&h);
     uint32_t f = item.face;
     if (done[f]) continue;
-    if (face_cluster[f] == MCO_NONE) face_cluster[f] = item.cluster;
+    if (face_cluster[f] == MCO_NONE) {
+      /* a region grows by faces it meets along one arc (it stays a disk);
+         a face refused now is offered again by the region's next faces */
+      if (in->keep_topology && !meets_along_one_arc(in, face_cluster, f, item.cluster)) continue;
+      face_cluster[f] = item.cluster;
+    }
     if (face_cluster[f] != item.cluster) continue;
     done[f] = 1;
     for (uint32_t j = 0; j < 3; ++j) {
@@ -264,6 +343,7 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
   free(h.items);
   free(start);
   free(faces);
+  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster);
   if (r != MCO_OK) return r;
   *cluster_count = next;
   return MCO_OK;
@@ -303,6 +383,13 @@ double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_clus
   }
   free(acc);
   return e;
+}
+
+/* Moving face f from cluster p to cluster q keeps both of the same
+   topology (METHOD.md section 6: clusters stay topological disks). */
+static int keeps_topology(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                          uint32_t p, uint32_t q) {
+  return meets_along_one_arc(in, cluster, f, q) && meets_along_one_arc(in, cluster, f, p);
 }
 
 /* Moving face f out of cluster p (towards the neighbour across its edge j)
@@ -381,7 +468,10 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
           double de = w * c.w[q] / (c.w[q] + w) * distance2(x, zq) - leave;
           if (de < best) best = de, best_q = q, best_j = j;
         }
-        if (best_q == MCO_NONE || !keeps_connected(in, cluster, f, best_j, p)) continue;
+        if (best_q == MCO_NONE) continue;
+        if (in->keep_topology ? !keeps_topology(in, cluster, f, p, best_q)
+                              : !keeps_connected(in, cluster, f, best_j, p))
+          continue;
         uint32_t q = best_q;
         double wx[3] = {w * x[0], w * x[1], w * x[2]},
                wxx = w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);

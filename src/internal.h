@@ -143,10 +143,14 @@ static inline double mco_triangle_area(const double *a, const double *b, const d
 typedef struct mco_incidence {
   uint32_t *offsets; /* vertex_count + 1 */
   uint32_t *corners; /* 3 * face_count, grouped by vertex, in face order */
+  uint32_t *ends;    /* optional, 2 per corner beside corners[]: the corner's next and
+                        previous vertex, so that a walk over the vertices reads its
+                        faces' indices in order instead of from all over the mesh */
 } mco_incidence;
 mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc);
-/* The same on `parts` threads (the same result). */
-mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts);
+/* The same on `parts` threads (the same result); with_ends: also ends[]. */
+mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts,
+                                     int with_ends);
 
 /* Runs fn(ctx, part, parts) for every part, on `parts` threads (this one
    included); returns when all are done. */
@@ -219,15 +223,21 @@ typedef struct mco_pair_extras {
   uint32_t *loop_parent;       /* union-find over vertices: ends of boundary edges joined */
   uint8_t *duplicate_mark;     /* per face, zeroed: set on faces repeating an earlier one */
   uint32_t *face_parent;       /* union-find over faces: faces of paired half-edges joined */
-  mco_fan_walker *walker;      /* walk each vertex's fans as soon as its edges are paired */
-  int write_order;             /* with walker->order: rewrite each vertex's incidence range as
-                                  its faces in fan order (the incidence then holds faces) */
+  mco_fan_walker *walker;      /* walk each vertex's fans as soon as its edges are paired;
+                                  its visited marks are needed only with degenerate (faces
+                                  repeating an index) or label: else each vertex's fans are
+                                  found from its own corners, in the pairing pass */
+  int write_order;             /* rewrite each vertex's incidence range as its faces in fan
+                                  order (the incidence then holds faces); walker->order must
+                                  have room for it where faces may repeat an index */
   uint8_t *vertex_flags;       /* with walker: MCO_VERTEX_BOUNDARY / MCO_VERTEX_MULTI_FAN */
   uint32_t multi_fan_vertices; /* out, with walker */
   int threads;                 /* 0: as many as cores (up to 8); results do not depend on it */
 } mco_pair_extras;
 /* The number of threads to use for a request (0: the machine's cores, at most 8). */
 int mco_thread_count(int requested);
+/* opposite may be NULL where the walk finds fans locally (see walker): the
+   counts, sets and fans are then had without the pairing. */
 mco_result mco_pair_halfedges_ex(const mco_mesh *mesh, mco_incidence *inc, uint32_t *opposite,
                                  mco_pair_extras *extras, mco_edge_counts *counts);
 
@@ -286,6 +296,8 @@ typedef struct mco_cluster_input {
   const mco_topology *topology; /* its topology */
   const double *weight;         /* per face: area, floored at a tiny positive value */
   const double *centroid;       /* per face, 3 values, centred on the mesh */
+  int keep_topology;            /* moves keep each cluster's topology (disks stay disks),
+                                   not only its connectivity */
 } mco_cluster_input;
 
 typedef struct mco_cluster_progress {
@@ -344,11 +356,12 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
                                  const double *weight, const double *centroid,
                                  uint32_t cluster_count, double *position);
 
-#endif /* MCO_INTERNAL_H */
-
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */
 mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
                               mco_mesh *output, mco_clean_report *report, mco_topology *topology);
+/* The same in place, as mco_clean_in_place. */
+mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
+                                       mco_clean_report *report, mco_topology *topology);
 
 /* ---- welding ---- */
 
@@ -363,3 +376,5 @@ mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const
    representative within `distance` of it, or becomes one. */
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,
                               double distance, uint32_t *rep);
+
+#endif /* MCO_INTERNAL_H */

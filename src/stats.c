@@ -223,17 +223,22 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   s->faces = F;
   mco_incidence inc;
   memset(&inc, 0, sizeof inc);
-  mco_result r = mco_incidence_build_parts(mesh, &inc, mco_thread_count(0));
+  /* ends beside the corners where the fans are found from them (no face repeats an index) */
+  int with_ends = 1;
+  for (size_t i = 0; with_ends && i < (size_t)F * 3; i += 3)
+    with_ends = idx[i] != idx[i + 1] && idx[i + 1] != idx[i + 2] && idx[i] != idx[i + 2];
+  mco_result r = mco_incidence_build_parts(mesh, &inc, mco_thread_count(0), with_ends);
   if (r != MCO_OK) return r;
   size_t halfedges = (size_t)F * 3;
   uint32_t *vertex_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
   uint32_t *loop_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
-  uint32_t *opposite = (uint32_t *)mco_alloc_array(halfedges + 1, sizeof(uint32_t));
-  uint8_t *visited = (uint8_t *)mco_calloc_array(halfedges + 1, 1);
+  /* the pairing itself is needed only where the fans are walked through it */
+  uint32_t *opposite = NULL;
+  uint8_t *visited = NULL; /* the fan walk's marks, where faces repeat an index */
   uint8_t *flag = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
   mco_vec_u32 degenerate;
   memset(&degenerate, 0, sizeof degenerate);
-  if (!vertex_parent || !loop_parent || !opposite || !visited || !flag) {
+  if (!vertex_parent || !loop_parent || !flag) {
     r = MCO_ERROR_OUT_OF_MEMORY;
     goto done;
   }
@@ -280,6 +285,13 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
     goto done;
   }
   for (uint32_t f = 0; f < F; ++f) face_parent[f] = f;
+  if (s->degenerate_faces > 0 &&
+      (!(visited = (uint8_t *)mco_calloc_array(halfedges + 1, 1)) ||
+       !(opposite = (uint32_t *)mco_alloc_array(halfedges + 1, sizeof(uint32_t))))) {
+    free(face_parent);
+    r = MCO_ERROR_OUT_OF_MEMORY;
+    goto done;
+  }
   mco_fan_walker walker;
   memset(&walker, 0, sizeof walker);
   walker.visited = visited;

@@ -7,8 +7,12 @@
  * two half-edges of every edge used by exactly two faces (the face
  * adjacency), counts boundary and non-manifold edges, and finds duplicate
  * faces (faces with the same three vertices share their lowest edge and
- * their third vertex). Fans are walked through the pairing, corner to
- * corner, whatever the faces' orientation. On a cleaned mesh the pairing
+ * their third vertex). The same pass finds each vertex's fans from its own
+ * corners: the incidence carries each corner's two other vertices, so the
+ * walk reads every vertex's faces in order and links two corners wherever
+ * their edge is paired, with no second pass and no look-up elsewhere in the
+ * mesh (where faces repeat an index, fans are walked through the pairing,
+ * corner to corner, whatever the faces' orientation). On a cleaned mesh the pairing
  * keeps only edges whose two faces run them in opposite directions; from it
  * come the edge-connected components, the vertex fans in cyclic order, the
  * boundary loops, and Euler characteristic and genus per component.
@@ -27,16 +31,21 @@ static int compare_u64(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+/* Sorts values that are all distinct (every caller's are: each holds a
+   half-edge or corner of its own). Up to 16 by rank, without branches: a
+   vertex's few edge uses come in no order, and a mispredicted branch costs
+   more than the comparisons. */
 static void sort_u64(uint64_t *u, size_t n) {
-  if (n > 24) {
+  if (n > 16) {
     qsort(u, n, sizeof *u, compare_u64);
     return;
   }
-  for (size_t i = 1; i < n; ++i) {
-    uint64_t x = u[i];
-    size_t j = i;
-    while (j > 0 && u[j - 1] > x) u[j] = u[j - 1], --j;
-    u[j] = x;
+  uint64_t copy[16];
+  memcpy(copy, u, n * sizeof *u);
+  for (size_t i = 0; i < n; ++i) {
+    size_t rank = 0;
+    for (size_t j = 0; j < n; ++j) rank += copy[j] < copy[i];
+    u[rank] = copy[i];
   }
 }
 
@@ -122,14 +131,16 @@ static uint32_t find_duplicates(const uint32_t *idx, const mco_edge_use *uses, s
    another thread could also touch (union-find sets, duplicate marks) is
    collected here and applied after the join. */
 typedef struct walk_job {
-  const mco_mesh *mesh;
+  /* each job on cache lines of its own: the jobs' counters sit side by
+     side in an array, and one thread counting beside another's counters
+     would stall both on every count */
+  _Alignas(128) const mco_mesh *mesh;
   mco_incidence *inc;
   uint32_t *opposite;
   const mco_pair_extras *extras;
   uint32_t begin, end;
   int fans_only; /* second pass: walk fans, pairing is done */
   int direct;    /* the only job: apply everything at once (see pair_range) */
-  int oriented;  /* fans: every pairing runs opposite ways, no degenerate face */
   mco_edge_counts counts;
   mco_vec_u32 boundary;   /* pairs (v, w) of boundary edges */
   mco_vec_u32 duplicates; /* faces repeating an earlier one */
@@ -176,130 +187,306 @@ uint32_t mco_uf_label(uint32_t *parent, uint32_t count) {
   return labels;
 }
 
-/* Fans of v once all of v's edges are paired (by the oriented walk where
-   that is known to hold); the walker's order, flags and multi-fan count as
-   the extras ask. Defined below the two walks. */
+/* Fans of v once all of v's edges are paired, through the pairing (where
+   faces may repeat an index); the walker's order, flags and multi-fan count
+   as the extras ask. Defined below the walks. */
 static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
-                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v,
-                            int oriented);
+                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v);
+
+/* A vertex's edges seen from its own corners, for the walk that finds its
+   fans without leaving them: every use of an edge at v, in both directions,
+   as (other << 32) | (local << 1 | port), where local is the corner's place
+   in v's incidence range and port 0 its edge leaving v, 1 its edge arriving.
+   Two uses of an edge paired by the walk link their corners; the fans are
+   the chains and cycles of these links. Needs faces without a repeated
+   index (each face then has one corner at v). */
+typedef struct local_fans {
+  uint64_t *uses;  /* 2 per corner */
+  uint32_t *link;  /* per (corner, port): (local << 1 | port) across, or MCO_NONE */
+  uint32_t *order; /* corners in fan order */
+  uint8_t *seen;
+  mco_edge_use *group;  /* one edge's uses as (other << 32) | half-edge, for find_duplicates */
+  uint32_t *own_ends;   /* ends of v's corners where the incidence has none */
+  const uint32_t *ends; /* v's corners' (next, previous) vertices */
+  size_t capacity;      /* corners */
+} local_fans;
+
+static void local_fans_free(local_fans *l) {
+  free(l->uses);
+  free(l->link);
+  free(l->order);
+  free(l->seen);
+  free(l->group);
+  free(l->own_ends);
+  memset(l, 0, sizeof *l);
+}
+
+static int local_fans_reserve(local_fans *l, size_t corners) {
+  if (corners <= l->capacity) return 1;
+  size_t grown = corners < 64 ? 64 : corners + corners / 2;
+  local_fans bigger;
+  bigger.uses = (uint64_t *)mco_alloc_array(2 * grown, sizeof(uint64_t));
+  bigger.link = (uint32_t *)mco_alloc_array(2 * grown, sizeof(uint32_t));
+  bigger.order = (uint32_t *)mco_alloc_array(grown, sizeof(uint32_t));
+  bigger.seen = (uint8_t *)mco_alloc_array(grown, 1);
+  bigger.group = (mco_edge_use *)mco_alloc_array(2 * grown, sizeof(mco_edge_use));
+  bigger.own_ends = (uint32_t *)mco_alloc_array(2 * grown, sizeof(uint32_t));
+  bigger.capacity = grown;
+  if (!bigger.uses || !bigger.link || !bigger.order || !bigger.seen || !bigger.group ||
+      !bigger.own_ends) {
+    local_fans_free(&bigger);
+    return 0;
+  }
+  local_fans_free(l);
+  *l = bigger;
+  return 1;
+}
+
+/* The half-edge of a use: the corner's edge leaving v, or the one arriving. */
+static inline uint32_t use_halfedge(const uint32_t *corners, uint64_t use) {
+  uint32_t c = corners[(uint32_t)use >> 1];
+  if (!(use & 1)) return c;
+  uint32_t k = c % 3;
+  return c - k + prev3[k];
+}
+
+/* Collects v's uses, those towards higher vertices first, then those
+   towards lower ones, each part sorted (two short sorts cost less than one
+   long one); *high gets the first part's length. SIZE_MAX when out of
+   memory. */
+static size_t local_uses(const uint32_t *idx, const mco_incidence *inc, uint32_t v, local_fans *l,
+                         size_t *high) {
+  const uint32_t *corners = inc->corners + inc->offsets[v];
+  uint32_t count = inc->offsets[v + 1] - inc->offsets[v];
+  if (!local_fans_reserve(l, count)) return SIZE_MAX;
+  if (inc->ends) {
+    l->ends = inc->ends + 2 * (size_t)inc->offsets[v];
+  } else {
+    for (uint32_t i = 0; i < count; ++i) {
+      uint32_t c = corners[i], k = c % 3, f3 = c - k;
+      l->own_ends[2 * i] = idx[f3 + next3[k]];
+      l->own_ends[2 * i + 1] = idx[f3 + prev3[k]];
+    }
+    l->ends = l->own_ends;
+  }
+  const uint32_t *ends = l->ends;
+  uint64_t *u = l->uses;
+  size_t n = 2 * (size_t)count, hi = 0, lo = n;
+  for (uint32_t i = 0; i < 2 * count; ++i) {
+    uint64_t use = ((uint64_t)ends[i] << 32) | i; /* i = local << 1 | port */
+    if (ends[i] > v)
+      u[hi++] = use;
+    else
+      u[--lo] = use;
+    l->link[i] = MCO_NONE;
+  }
+  sort_u64(u, hi);
+  sort_u64(u + hi, n - hi);
+  *high = hi;
+  return n;
+}
+
+/* Walks the fans of v's links: how many, whether one is open, and (with
+   order) v's corners fan by fan, as mco_fan_walk gives them on an oriented
+   mesh: each fan from its first corner in incidence order, an open
+   one from the corner whose edge leaving v is unpaired, then across the
+   edges arriving at v. */
+static uint32_t local_walk(const uint32_t *corners, uint32_t count, local_fans *l, int *open,
+                           uint32_t *order) {
+  const uint32_t *link = l->link;
+  uint8_t *seen = l->seen;
+  uint32_t fans = 0, ordered = 0;
+  *open = 0;
+  memset(seen, 0, count);
+  for (uint32_t s = 0; s < count; ++s) {
+    if (seen[s]) continue;
+    ++fans;
+    /* back across the edges leaving v, to the fan's first corner */
+    uint32_t cur = s, out = 0;
+    for (;;) {
+      uint32_t across = link[2 * cur + out];
+      if (across == MCO_NONE) {
+        *open = 1;
+        break;
+      }
+      uint32_t next = across >> 1;
+      if (next == s) { /* closed: start at s */
+        cur = s, out = 0;
+        break;
+      }
+      cur = next, out = 1 - (across & 1);
+    }
+    uint32_t first = cur;
+    out = 1 - out;
+    do {
+      seen[cur] = 1;
+      if (order) order[ordered++] = corners[cur];
+      uint32_t across = link[2 * cur + out];
+      if (across == MCO_NONE) break;
+      cur = across >> 1, out = 1 - (across & 1);
+    } while (cur != first && !seen[cur]);
+  }
+  return fans;
+}
+
+/* One edge (v, w), w > v, with its k uses (half-edges, in face order):
+   counts it, pairs it when two distinct faces use it, and notes boundary
+   ends and duplicate faces. 0 when out of memory. */
+static int walk_edge(walk_job *job, uint32_t v, uint32_t w, const mco_edge_use *uses, size_t k,
+                     mco_vec_u32 *duplicates, uint64_t **keys, size_t *key_capacity) {
+  const mco_pair_extras *x = job->extras;
+  const uint32_t *idx = job->mesh->indices;
+  mco_edge_counts *counts = &job->counts;
+  counts->edges++;
+  if (k == 1) {
+    counts->boundary_edges++;
+    if (!x->loop_parent) return 1;
+    if (job->direct) {
+      mco_uf_union(x->loop_parent, v, w);
+      return 1;
+    }
+    return push_u32(&job->boundary, v) && push_u32(&job->boundary, w);
+  }
+  if (k == 2) {
+    uint32_t a = MCO_USE_HALFEDGE(uses[0]), b = MCO_USE_HALFEDGE(uses[1]);
+    if (a / 3 == b / 3) return 1;
+    if (job->opposite) {
+      job->opposite[a] = b;
+      job->opposite[b] = a;
+    }
+    if (idx[a] == idx[b]) counts->same_direction++;
+    if (x->face_parent) {
+      if (job->direct)
+        mco_uf_union(x->face_parent, a / 3, b / 3);
+      else
+        uf_union_shared(x->face_parent, a / 3, b / 3);
+    }
+    uint32_t t = third_vertex(idx, b);
+    if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
+      counts->duplicate_faces++;
+      if (x->duplicate_mark && !push_u32(duplicates, b / 3)) return 0;
+    }
+    return 1;
+  }
+  counts->nonmanifold_edges++;
+  uint32_t d =
+      find_duplicates(idx, uses, k, w, x->duplicate_mark ? duplicates : NULL, keys, key_capacity);
+  if (d == UINT32_MAX) return 0;
+  counts->duplicate_faces += d;
+  return 1;
+}
+
+/* With the local walk: v's fans found from its own corners' links, in the
+   same pass as its pairing (order, flags and multi-fan count as asked). */
+static int walk_local(walk_job *job, uint32_t v, local_fans *l, mco_vec_u32 *duplicates,
+                      uint64_t **keys, size_t *key_capacity) {
+  const mco_pair_extras *x = job->extras;
+  const uint32_t *corners = job->inc->corners + job->inc->offsets[v];
+  uint32_t count = job->inc->offsets[v + 1] - job->inc->offsets[v];
+  size_t high, n = local_uses(job->mesh->indices, job->inc, v, l, &high);
+  if (n == SIZE_MAX) return 0;
+  const uint64_t *u = l->uses;
+  for (size_t i = 0; i < n;) {
+    uint32_t w = MCO_USE_OTHER(u[i]);
+    size_t j = i + 1, end = i < high ? high : n;
+    while (j < end && MCO_USE_OTHER(u[j]) == w) ++j;
+    uint32_t a = (uint32_t)u[i], b = (uint32_t)u[i + 1];
+    if (j - i == 2 && a >> 1 != b >> 1) {
+      l->link[a] = b;
+      l->link[b] = a;
+      if (w > v) {
+        /* the paired edge, told from v's corners alone: a use's half-edge
+           starts at v on port 0, so the two run the same way when their
+           ports agree, and its third vertex is the corner's other end */
+        job->counts.edges++;
+        uint32_t ha = use_halfedge(corners, a), hb = use_halfedge(corners, b);
+        if (job->opposite) {
+          job->opposite[ha] = hb;
+          job->opposite[hb] = ha;
+        }
+        if ((a & 1) == (b & 1)) job->counts.same_direction++;
+        if (x->face_parent) {
+          if (job->direct)
+            mco_uf_union(x->face_parent, ha / 3, hb / 3);
+          else
+            uf_union_shared(x->face_parent, ha / 3, hb / 3);
+        }
+        uint32_t ta = l->ends[a ^ 1], tb = l->ends[b ^ 1];
+        if (tb > w && ta == tb) { /* the same face twice */
+          job->counts.duplicate_faces++;
+          if (x->duplicate_mark && !push_u32(duplicates, hb / 3)) return 0;
+        }
+      }
+    } else if (w > v) {
+      for (size_t m = i; m < j; ++m)
+        l->group[m - i] = ((uint64_t)w << 32) | use_halfedge(corners, u[m]);
+      if (!walk_edge(job, v, w, l->group, j - i, duplicates, keys, key_capacity)) return 0;
+    }
+    i = j;
+  }
+  int open;
+  uint32_t *order = x->write_order ? l->order : NULL;
+  uint32_t fans = local_walk(corners, count, l, &open, order);
+  if (x->vertex_flags)
+    x->vertex_flags[v] =
+        (uint8_t)((open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
+  if (order) {
+    uint32_t *faces = job->inc->corners + job->inc->offsets[v];
+    for (uint32_t i = 0; i < count; ++i) faces[i] = order[i] / 3;
+  }
+  job->multi += fans > 1;
+  return 1;
+}
+
+/* 1 when the walk finds each vertex's fans from its own corners, in the
+   pairing pass (faces without a repeated index, no fan labels wanted). */
+static int walks_locally(const mco_pair_extras *x) {
+  return x->walker && !x->walker->degenerate && !x->walker->label;
+}
 
 /* The edge walk over [begin, end). With job->direct (one thread for all
-   vertices) it joins union-find sets and marks duplicates at once and walks
-   each vertex's fans as soon as its edges are paired, while its faces are in
-   cache; otherwise it collects what another thread could also touch. */
+   vertices) it joins union-find sets and marks duplicates at once;
+   otherwise it collects what another thread could also touch. The fans are
+   walked in the same pass where walks_locally() allows, else (direct) as
+   soon as each vertex's edges are paired, while its faces are in cache. */
 static mco_result pair_range(walk_job *job) {
   const mco_mesh *mesh = job->mesh;
   const mco_pair_extras *x = job->extras;
-  const uint32_t *idx = mesh->indices;
-  uint32_t *opposite = job->opposite;
-  mco_edge_counts *counts = &job->counts;
   mco_edge_use *uses = NULL;
   uint64_t *keys = NULL;
   size_t capacity = 0, key_capacity = 0;
+  local_fans l;
+  memset(&l, 0, sizeof l);
   mco_vec_u32 found;
   memset(&found, 0, sizeof found);
   mco_vec_u32 *duplicates = job->direct ? &found : &job->duplicates;
-  int want_duplicates = x->duplicate_mark != NULL;
-  for (uint32_t v = job->begin; v < job->end; ++v) {
-    size_t n = mco_vertex_edges(mesh, job->inc, v, &uses, &capacity);
-    if (n == SIZE_MAX) goto oom;
-    for (size_t i = 0; i < n;) {
-      uint32_t w = MCO_USE_OTHER(uses[i]);
-      size_t j = i + 1;
-      while (j < n && MCO_USE_OTHER(uses[j]) == w) ++j;
-      counts->edges++;
-      size_t k = j - i;
-      if (k == 1) {
-        counts->boundary_edges++;
-        if (!x->loop_parent) {
-        } else if (job->direct) {
-          mco_uf_union(x->loop_parent, v, w);
-        } else if (!push_u32(&job->boundary, v) || !push_u32(&job->boundary, w)) {
-          goto oom;
-        }
-      } else if (k == 2) {
-        uint32_t a = MCO_USE_HALFEDGE(uses[i]), b = MCO_USE_HALFEDGE(uses[i + 1]);
-        if (a / 3 != b / 3) {
-          opposite[a] = b;
-          opposite[b] = a;
-          if (idx[a] == idx[b]) counts->same_direction++;
-          if (x->face_parent) {
-            if (job->direct)
-              mco_uf_union(x->face_parent, a / 3, b / 3);
-            else
-              uf_union_shared(x->face_parent, a / 3, b / 3);
-          }
-          uint32_t t = third_vertex(idx, b);
-          if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
-            counts->duplicate_faces++;
-            if (want_duplicates && !push_u32(duplicates, b / 3)) goto oom;
-          }
-        }
-      } else {
-        counts->nonmanifold_edges++;
-        uint32_t d = find_duplicates(idx, uses + i, k, w, want_duplicates ? duplicates : NULL,
-                                     &keys, &key_capacity);
-        if (d == UINT32_MAX) goto oom;
-        counts->duplicate_faces += d;
+  int local = walks_locally(x), ok = 1;
+  for (uint32_t v = job->begin; ok && v < job->end; ++v) {
+    if (local) {
+      ok = walk_local(job, v, &l, duplicates, &keys, &key_capacity);
+    } else {
+      size_t n = mco_vertex_edges(mesh, job->inc, v, &uses, &capacity);
+      if (n == SIZE_MAX) ok = 0;
+      for (size_t i = 0; ok && i < n;) {
+        uint32_t w = MCO_USE_OTHER(uses[i]);
+        size_t j = i + 1;
+        while (j < n && MCO_USE_OTHER(uses[j]) == w) ++j;
+        ok = walk_edge(job, v, w, uses + i, j - i, duplicates, &keys, &key_capacity);
+        i = j;
       }
-      i = j;
     }
-    if (job->direct) {
+    if (ok && job->direct) {
       for (size_t m = 0; m < found.size; ++m) x->duplicate_mark[found.data[m]] = 1;
       found.size = 0;
-      if (x->walker) job->multi += walk_vertex(mesh, job->inc, opposite, x, x->walker, v, 0);
+      if (x->walker && !local)
+        job->multi += walk_vertex(mesh, job->inc, job->opposite, x, x->walker, v);
     }
   }
   free(uses);
   free(keys);
   free(found.data);
-  return MCO_OK;
-oom:
-  free(uses);
-  free(keys);
-  free(found.data);
-  return MCO_ERROR_OUT_OF_MEMORY;
-}
-
-/* mco_fan_walk for a mesh whose paired edges all run opposite ways and which
-   has no degenerate face: then the edge leaving v of a corner's predecessor
-   and the edge arriving at v of its successor are found without tests. */
-static uint32_t fan_walk_oriented(const mco_incidence *inc, const uint32_t *opposite, uint32_t v,
-                                  mco_fan_walker *walker) {
-  uint8_t *visited = walker->visited;
-  uint32_t *order = walker->order;
-  uint32_t fans = 0, ordered = 0;
-  walker->open = 0;
-  for (uint32_t i = inc->offsets[v]; i < inc->offsets[v + 1]; ++i) {
-    uint32_t s = inc->corners[i];
-    if (visited[s]) continue;
-    ++fans;
-    /* back to the fan's first corner, or round to s */
-    uint32_t c = s;
-    for (;;) {
-      uint32_t o = opposite[c];
-      if (o == MCO_NONE) {
-        walker->open = 1;
-        break;
-      }
-      uint32_t p = o - o % 3 + next3[o % 3];
-      if (p == s) { /* closed: start where the loop started, as mco_fan_walk does */
-        c = s;
-        break;
-      }
-      if (visited[p]) break;
-      c = p;
-    }
-    uint32_t first = c;
-    do {
-      visited[c] = 1;
-      if (order) order[ordered++] = c;
-      uint32_t o = opposite[c - c % 3 + prev3[c % 3]];
-      if (o == MCO_NONE) break;
-      c = o;
-    } while (c != first && !visited[c]);
-  }
-  return fans;
+  local_fans_free(&l);
+  return ok ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
 }
 
 static mco_result fan_range(walk_job *job) {
@@ -313,16 +500,14 @@ static mco_result fan_range(walk_job *job) {
     walker.order = order;
   }
   for (uint32_t v = job->begin; v < job->end; ++v)
-    job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v, job->oriented);
+    job->multi += walk_vertex(job->mesh, job->inc, job->opposite, x, &walker, v);
   free(order);
   return MCO_OK;
 }
 
 static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint32_t *opposite,
-                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v,
-                            int oriented) {
-  uint32_t fans = oriented ? fan_walk_oriented(inc, opposite, v, walker)
-                           : mco_fan_walk(mesh, inc, opposite, v, walker);
+                            const mco_pair_extras *x, mco_fan_walker *walker, uint32_t v) {
+  uint32_t fans = mco_fan_walk(mesh, inc, opposite, v, walker);
   if (x->vertex_flags)
     x->vertex_flags[v] =
         (uint8_t)((walker->open ? MCO_VERTEX_BOUNDARY : 0) | (fans > 1 ? MCO_VERTEX_MULTI_FAN : 0));
@@ -398,9 +583,11 @@ static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32
     jobs[t].result = MCO_OK;
   }
   if (r != MCO_OK) return r;
+  if (walks_locally(x)) {
+    for (int t = 0; t < threads; ++t) x->multi_fan_vertices += jobs[t].multi;
+    return MCO_OK;
+  }
   if (!x->walker) return MCO_OK;
-  int oriented = counts->same_direction == 0 && !x->walker->degenerate && !x->walker->label;
-  for (int t = 0; t < threads; ++t) jobs[t].oriented = oriented;
   r = run_jobs(jobs, threads);
   for (int t = 0; t < threads; ++t) x->multi_fan_vertices += jobs[t].multi;
   return r;
@@ -409,7 +596,8 @@ static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32
 mco_result mco_pair_halfedges_ex(const mco_mesh *mesh, mco_incidence *inc, uint32_t *opposite,
                                  mco_pair_extras *x, mco_edge_counts *counts) {
   size_t halfedges = (size_t)mesh->face_count * 3;
-  memset(opposite, 0xff, halfedges * sizeof(uint32_t));
+  if (!opposite && !(x && walks_locally(x))) return MCO_ERROR_INVALID_ARGUMENT;
+  if (opposite) memset(opposite, 0xff, halfedges * sizeof(uint32_t));
   memset(counts, 0, sizeof *counts);
   if (x) x->multi_fan_vertices = 0;
   int threads = x ? mco_thread_count(x->threads) : 1;

@@ -540,19 +540,30 @@ static void incidence_part(void *ctx, int part, int parts) {
   uint32_t *cursor = job->counts + (size_t)part * ((size_t)job->mesh->vertex_count + 1);
   if (job->phase == 0) {
     for (size_t c = begin; c < end; ++c) cursor[idx[c]]++;
-  } else {
+  } else if (!job->inc->ends) {
     for (size_t c = begin; c < end; ++c) job->inc->corners[cursor[idx[c]]++] = (uint32_t)c;
+  } else {
+    uint32_t *out = job->inc->corners, *ends = job->inc->ends;
+    for (size_t c = begin; c < end; c += 3) {
+      uint32_t a = idx[c], b = idx[c + 1], d = idx[c + 2];
+      size_t pa = cursor[a]++, pb = cursor[b]++, pd = cursor[d]++;
+      out[pa] = (uint32_t)c, ends[2 * pa] = b, ends[2 * pa + 1] = d;
+      out[pb] = (uint32_t)c + 1, ends[2 * pb] = d, ends[2 * pb + 1] = a;
+      out[pd] = (uint32_t)c + 2, ends[2 * pd] = a, ends[2 * pd + 1] = b;
+    }
   }
 }
 
-mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts) {
+mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts,
+                                     int with_ends) {
   size_t corners = (size_t)mesh->face_count * 3;
   if (parts < 1 || mesh->face_count < 100000) parts = 1;
   size_t stride = (size_t)mesh->vertex_count + 1;
   inc->offsets = (uint32_t *)mco_alloc_array(stride, sizeof(uint32_t));
   inc->corners = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
+  inc->ends = with_ends ? (uint32_t *)mco_alloc_array(2 * corners + 1, sizeof(uint32_t)) : NULL;
   uint32_t *counts = (uint32_t *)mco_calloc_array(stride * (size_t)parts, sizeof(uint32_t));
-  if (!inc->offsets || !inc->corners || !counts) {
+  if (!inc->offsets || !inc->corners || (with_ends && !inc->ends) || !counts) {
     free(counts);
     mco_incidence_free(inc);
     return MCO_ERROR_OUT_OF_MEMORY;
@@ -586,11 +597,12 @@ uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_
 }
 
 mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc) {
-  return mco_incidence_build_parts(mesh, inc, 1);
+  return mco_incidence_build_parts(mesh, inc, 1, 0);
 }
 
 void mco_incidence_free(mco_incidence *inc) {
   free(inc->offsets);
   free(inc->corners);
-  inc->offsets = inc->corners = NULL;
+  free(inc->ends);
+  inc->offsets = inc->corners = inc->ends = NULL;
 }

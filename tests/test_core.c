@@ -217,7 +217,20 @@ static void test_weld_tolerance(void) {
   mco_mesh_free(&clean);
   mco_clean_options bad = {0.5, 0};
   CHECK(mco_clean(&m, &bad, &clean, NULL) == MCO_ERROR_INVALID_ARGUMENT);
+  /* in place: a refusal leaves the mesh as it was; a success replaces it */
+  uint32_t vertices = m.vertex_count, faces = m.face_count;
+  double *positions = m.positions;
+  CHECK(mco_clean_in_place(&m, &bad, NULL) == MCO_ERROR_INVALID_ARGUMENT);
+  CHECK(m.vertex_count == vertices && m.face_count == faces && m.positions == positions);
+  CHECK(mco_clean_in_place(&m, &opt, NULL) == MCO_OK);
+  CHECK_EQ_U(m.vertex_count, 4);
+  CHECK_EQ_U(m.face_count, faces);
   mco_mesh_free(&m);
+  /* in place with nothing left: the mesh is released */
+  const uint32_t g[] = {0, 0, 1};
+  m = make_mesh(p, 3, g, 1);
+  CHECK(mco_clean_in_place(&m, NULL, NULL) == MCO_ERROR_EMPTY);
+  CHECK(m.positions == NULL && m.indices == NULL && m.face_count == 0);
 }
 
 /* every edge shared by two faces must run opposite ways */

@@ -179,6 +179,17 @@ static void check_mesh(const char *name, const char *original) {
         bad_fans += o == MCO_NONE || o / 3 != g;
       }
     CHECK_EQ_U(bad_fans, 0);
+    /* the clean-up's walk (fans found from each vertex's own corners, in the
+       pairing pass) gives what the reference walk through the pairing gives */
+    mco_topology ref;
+    CHECK(mco_topology_build(&a, &ref) == MCO_OK);
+    CHECK(memcmp(ta.opposite, ref.opposite, 4 * H) == 0);
+    CHECK(memcmp(ta.fan_offsets, ref.fan_offsets, 4 * ((size_t)a.vertex_count + 1)) == 0);
+    CHECK(memcmp(ta.fan_faces, ref.fan_faces, 4 * H) == 0);
+    CHECK(memcmp(ta.vertex_flags, ref.vertex_flags, a.vertex_count) == 0);
+    CHECK(ta.component_count == ref.component_count);
+    CHECK(memcmp(ta.face_component, ref.face_component, 4 * (size_t)a.face_count) == 0);
+    mco_topology_free(&ref);
     mco_topology_free(&ta);
     mco_topology_free(&tb);
     CHECK(a.vertex_count == clean.vertex_count && b.vertex_count == clean.vertex_count);
@@ -191,6 +202,29 @@ static void check_mesh(const char *name, const char *original) {
     mco_clean_report_free(&rb);
     mco_mesh_free(&a);
     mco_mesh_free(&b);
+  }
+  /* in place: the same mesh and report as the copying clean-up */
+  {
+    mco_mesh copy;
+    memset(&copy, 0, sizeof copy);
+    copy.vertex_count = m.vertex_count;
+    copy.face_count = m.face_count;
+    copy.positions = (double *)malloc(24 * (size_t)m.vertex_count + 1);
+    copy.indices = (uint32_t *)malloc(12 * (size_t)m.face_count + 1);
+    CHECK(copy.positions && copy.indices);
+    if (copy.positions && copy.indices) {
+      memcpy(copy.positions, m.positions, 24 * (size_t)m.vertex_count);
+      memcpy(copy.indices, m.indices, 12 * (size_t)m.face_count);
+      mco_clean_report rc;
+      CHECK(mco_clean_in_place(&copy, NULL, &rc) == MCO_OK);
+      CHECK(copy.vertex_count == clean.vertex_count && copy.face_count == clean.face_count);
+      CHECK(memcmp(copy.indices, clean.indices, 12 * (size_t)clean.face_count) == 0);
+      CHECK(memcmp(copy.positions, clean.positions, 24 * (size_t)clean.vertex_count) == 0);
+      CHECK(same_stats(&rc.result, &rep.result) && rc.welded_vertices == rep.welded_vertices &&
+            rc.flipped_faces == rep.flipped_faces && rc.vertex_copies == rep.vertex_copies);
+      mco_clean_report_free(&rc);
+    }
+    mco_mesh_free(&copy);
   }
   /* idempotent */
   mco_mesh twice;
