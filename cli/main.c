@@ -5,6 +5,8 @@
  *   meshcoarsen info FILE [--json] [--weld-tolerance T]
  *   meshcoarsen convert IN OUT [--ascii] [--clean] [--weld-tolerance T]
  *   meshcoarsen demo OUT [--resolution R] [--seed S]
+ *   meshcoarsen coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow]
+ *                       [--place vertex|surface|qem] [--clusters C.ply] [--json]
  */
 #define _GNU_SOURCE
 #include "meshcoarsen.h"
@@ -13,12 +15,23 @@
 #include <errno.h>
 #include <malloc.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
-enum { EXIT_OK = 0, EXIT_USAGE = 2, EXIT_INPUT = 3, EXIT_OUTPUT = 4, EXIT_MEMORY = 6 };
+enum {
+  EXIT_OK = 0,
+  EXIT_INTERNAL = 1,
+  EXIT_USAGE = 2,
+  EXIT_INPUT = 3,
+  EXIT_OUTPUT = 4,
+  EXIT_RANGE = 5,
+  EXIT_MEMORY = 6,
+  EXIT_INTERRUPTED = 130
+};
 
 static const char usage_text[] =
     "usage: meshcoarsen COMMAND [ARGS]\n"
@@ -32,6 +45,14 @@ static const char usage_text[] =
     "      rewrite IN in the format of OUT's extension (--clean: the cleaned mesh)\n"
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
+    "  coarsen IN OUT -n N|P% [--seed S] [--init grow|hfc] [--place surface|vertex]\n"
+    "          [--clusters CLUSTERS.ply] [--faces-per-cluster S] [--json]\n"
+    "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
+    "      oriented like the input; --clusters also writes the clustered input with\n"
+    "      each face's cluster and a colour per cluster\n"
+    "  compare REFERENCE MESH [--json] [--samples N]\n"
+    "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
+    "      the reference's diagonal, self-intersections, topology of both\n"
     "\n"
     "formats: .ply (ascii, binary; --ascii writes ascii), .obj, .off, .stl;\n"
     "         any of them gzip-compressed as .gz\n"
@@ -41,8 +62,10 @@ static const char usage_text[] =
     "                       diagonal (default 0: bit-identical positions only)\n"
     "  -q, --quiet          no messages but errors\n"
     "  -h, --help           this text;  --version  the version\n"
-    "exit codes: 0 success, 2 usage error, 3 unreadable or invalid input,\n"
-    "            4 output not written, 6 out of memory\n";
+    "exit codes: 0 success, 1 internal failure (nothing written), 2 usage error,\n"
+    "            3 unreadable or invalid input (or nothing left after clean-up),\n"
+    "            4 output not written, 5 n out of range, 6 out of memory,\n"
+    "            130 interrupted (nothing written)\n";
 
 static int quiet = 0;
 
@@ -288,6 +311,16 @@ static int command_info(int argc, char **argv) {
   return EXIT_OK;
 }
 
+/* Reads `path`; on failure prints the located error and gives the exit
+   code (else 0). */
+static int read_or_report(const char *path, mco_mesh *mesh) {
+  mco_error error;
+  mco_result r = mco_read(path, mesh, &error);
+  if (r == MCO_OK) return EXIT_OK;
+  report_error(&error);
+  return exit_code_for(r, 1);
+}
+
 /* Writes `mesh` to `out`, says so, releases the mesh; the exit code. */
 static int write_and_free(const char *out, mco_mesh *mesh, const mco_write_options *options) {
   mco_error error;
@@ -388,6 +421,382 @@ static int command_demo(int argc, char **argv) {
   return write_and_free(out, &mesh, NULL);
 }
 
+/* ---- coarsen ---- */
+
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_interrupt(int signal_number) {
+  (void)signal_number;
+  interrupted = 1;
+}
+
+typedef struct progress_state {
+  int show; /* stderr is a terminal and not quiet */
+  int shown;
+} progress_state;
+
+static int show_progress(void *user, const char *stage, double done) {
+  progress_state *p = (progress_state *)user;
+  if (p->show) {
+    fprintf(stderr, "\rmeshcoarsen: %-9s %3d%%", stage, (int)(100 * done + 0.5));
+    fflush(stderr);
+    p->shown = 1;
+  }
+  return interrupted != 0;
+}
+
+static void json_options(json_writer *j, const mco_coarsen_options *o, const char *n_text) {
+  json_key(j, "options");
+  json_begin_object(j);
+  json_kstring(j, "n", n_text);
+  json_kuint(j, "seed", o->seed);
+  json_kstring(j, "init", o->init == MCO_INIT_HIERARCHICAL ? "hfc" : "grow");
+  json_kstring(j, "place",
+               o->placement == MCO_PLACE_SURFACE ? "surface"
+               : o->placement == MCO_PLACE_QEM   ? "qem"
+                                                 : "vertex");
+  json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
+  json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
+  json_end_object(j);
+}
+
+static int command_coarsen(int argc, char **argv) {
+  const char *in = NULL, *out = NULL, *clusters_path = NULL, *n_text = NULL;
+  int json = 0;
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  for (int i = 0; i < argc; ++i) {
+    const char *a = argv[i];
+    uint64_t v = 0;
+    if (strcmp(a, "--json") == 0) {
+      json = 1;
+    } else if (strcmp(a, "-n") == 0) {
+      if (i + 1 >= argc) return usage_error("-n takes a vertex count or a share like 5%%%s", "");
+      n_text = argv[++i];
+      size_t len = strlen(n_text);
+      double share = 0;
+      if (len > 1 && n_text[len - 1] == '%') {
+        char number[64];
+        if (len >= sizeof number) return usage_error("-n: '%s' is not a share", n_text);
+        memcpy(number, n_text, len - 1);
+        number[len - 1] = 0;
+        if (!parse_double(number, &share) || !(share > 0) || share > 100)
+          return usage_error("-n: '%s' is not a share in (0%%, 100%%]", n_text);
+        o.share = share / 100;
+        o.n = 0;
+      } else if (!parse_u64(n_text, &v) || v == 0 || v > 0xfffffffeu) {
+        return usage_error("-n takes a positive whole number or a share like 5%%, not '%s'",
+                           n_text);
+      } else {
+        o.n = (uint32_t)v;
+      }
+    } else if (strcmp(a, "--seed") == 0) {
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v))
+        return usage_error("--seed takes a whole number%s", "");
+      o.seed = v;
+    } else if (strcmp(a, "--init") == 0) {
+      const char *x = i + 1 < argc ? argv[++i] : "";
+      if (strcmp(x, "hfc") == 0)
+        o.init = MCO_INIT_HIERARCHICAL;
+      else if (strcmp(x, "grow") == 0)
+        o.init = MCO_INIT_GROW;
+      else
+        return usage_error("--init takes hfc or grow, not '%s'", x);
+    } else if (strcmp(a, "--place") == 0) {
+      const char *x = i + 1 < argc ? argv[++i] : "";
+      if (strcmp(x, "vertex") == 0)
+        o.placement = MCO_PLACE_VERTEX;
+      else if (strcmp(x, "surface") == 0)
+        o.placement = MCO_PLACE_SURFACE;
+      else if (strcmp(x, "qem") == 0)
+        return usage_error("--place qem is not built yet (use vertex or surface)%s", "");
+      else
+        return usage_error("--place takes vertex or surface, not '%s'", x);
+    } else if (strcmp(a, "--clusters") == 0) {
+      if (i + 1 >= argc) return usage_error("--clusters takes a .ply file%s", "");
+      clusters_path = argv[++i];
+    } else if (strcmp(a, "--faces-per-cluster") == 0) {
+      if (i + 1 >= argc || !parse_double(argv[++i], &o.faces_per_cluster) ||
+          !(o.faces_per_cluster >= 1 && o.faces_per_cluster <= 1000))
+        return usage_error("--faces-per-cluster takes a number from 1 to 1000%s", "");
+    } else if (strcmp(a, "--weld-tolerance") == 0) {
+      if (i + 1 >= argc || !parse_double(argv[++i], &o.clean.weld_tolerance) ||
+          o.clean.weld_tolerance < 0 || o.clean.weld_tolerance > 0.1)
+        return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
+    } else if (a[0] == '-' && a[1]) {
+      return usage_error("coarsen: unknown option '%s'", a);
+    } else if (!in) {
+      in = a;
+    } else if (!out) {
+      out = a;
+    } else {
+      return usage_error("coarsen: unexpected argument '%s'", a);
+    }
+  }
+  if (!in || !out) return usage_error("coarsen: needs an input and an output file%s", "");
+  if (!n_text)
+    return usage_error("coarsen: -n is required (a vertex count or a share like 5%%)%s", "");
+  if (mco_format_from_path(out, NULL) == MCO_FORMAT_UNKNOWN)
+    return usage_error(
+        "coarsen: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
+  if (clusters_path && mco_format_from_path(clusters_path, NULL) != MCO_FORMAT_PLY)
+    return usage_error("--clusters writes a .ply file, not '%s'", clusters_path);
+  o.keep_clusters = clusters_path != NULL;
+  progress_state progress = {!quiet && isatty(2), 0};
+  o.progress = show_progress;
+  o.progress_user = &progress;
+  signal(SIGINT, on_interrupt);
+
+  double t0 = now_seconds();
+  mco_mesh mesh;
+  mco_error error;
+  int code = read_or_report(in, &mesh);
+  if (code != EXIT_OK) return code;
+  mco_result r = MCO_OK;
+  double t1 = now_seconds();
+  mco_mesh_stats input_stats;
+  memset(&input_stats, 0, sizeof input_stats);
+  if (json) r = mco_mesh_stats_compute(&mesh, &input_stats);
+  mco_mesh coarse;
+  mco_coarsen_report report;
+  memset(&report, 0, sizeof report);
+  if (r == MCO_OK) r = mco_coarsen(&mesh, &o, &coarse, &report);
+  mco_mesh_free(&mesh);
+  if (progress.shown) fputc('\n', stderr);
+  double t2 = now_seconds();
+  if (r != MCO_OK) {
+    code = exit_code_for(r, 1);
+    if (r == MCO_ERROR_RANGE) {
+      fprintf(stderr, "meshcoarsen: %s: -n %s is out of range: this mesh takes %u to %u vertices\n",
+              in, n_text, report.n_min, report.n_max);
+      code = EXIT_RANGE;
+    } else if (r == MCO_ERROR_CANCELLED) {
+      fprintf(stderr, "meshcoarsen: interrupted, nothing written\n");
+      code = EXIT_INTERRUPTED;
+    } else if (r == MCO_ERROR_INTERNAL) {
+      fprintf(stderr, "meshcoarsen: %s: could not make a manifold mesh of %s vertices (%s)\n", in,
+              n_text, mco_result_string(r));
+      code = EXIT_INTERNAL;
+    } else {
+      fprintf(stderr, "meshcoarsen: %s: %s\n", in, mco_result_string(r));
+    }
+    mco_coarsen_report_free(&report);
+    return code;
+  }
+  mco_write_options write_options;
+  memset(&write_options, 0, sizeof write_options);
+  r = mco_write(out, &coarse, &write_options, &error);
+  if (r == MCO_OK && clusters_path) {
+    mco_write_options labelled;
+    memset(&labelled, 0, sizeof labelled);
+    labelled.face_labels = report.face_cluster;
+    r = mco_write(clusters_path, &report.clusters, &labelled, &error);
+  }
+  double t3 = now_seconds();
+  if (r != MCO_OK) {
+    report_error(&error);
+    mco_mesh_free(&coarse);
+    mco_coarsen_report_free(&report);
+    return exit_code_for(r, 0);
+  }
+  mco_mesh_stats output_stats;
+  r = mco_mesh_stats_compute(&coarse, &output_stats);
+  if (json && r == MCO_OK) {
+    json_writer j;
+    json_init(&j, stdout);
+    json_begin_object(&j);
+    json_kstring(&j, "file", in);
+    json_kstring(&j, "output_file", out);
+    json_key(&j, "input");
+    json_begin_object(&j);
+    json_stats(&j, &input_stats);
+    json_key(&j, "clean");
+    json_begin_object(&j);
+    json_stats(&j, &report.clean.result);
+    json_end_object(&j);
+    json_end_object(&j);
+    json_key(&j, "output");
+    json_begin_object(&j);
+    json_stats(&j, &output_stats);
+    json_end_object(&j);
+    json_kuint(&j, "n", report.n);
+    json_kuint(&j, "n_min", report.n_min);
+    json_kuint(&j, "n_max", report.n_max);
+    json_options(&j, &o, n_text);
+    json_kuint(&j, "components", report.clean.component_count);
+    json_kuint(&j, "vertex_components", report.clean.result.components);
+    json_kuint(&j, "components_kept", report.components_kept);
+    json_key(&j, "components_dropped_list");
+    json_begin_array(&j);
+    for (uint32_t i = 0; i < report.dropped_count; ++i) {
+      const mco_component *c = &report.clean.components[report.dropped[i]];
+      json_begin_object(&j);
+      json_kuint(&j, "component", report.dropped[i]);
+      json_kuint(&j, "faces", c->faces);
+      json_kdouble(&j, "area", c->area);
+      json_end_object(&j);
+    }
+    json_end_array(&j);
+    json_kuint(&j, "refined_faces", report.refined_faces);
+    json_kuint(&j, "refine_rounds", report.refine_rounds);
+    json_kuint(&j, "loops_closed_before_clustering", report.loops_capped);
+    json_kdouble(&j, "energy_initial", report.energy_initial);
+    json_kdouble(&j, "energy_final", report.energy_final);
+    json_key(&j, "energy_per_pass");
+    json_begin_array(&j);
+    for (uint32_t i = 0; i < report.passes; ++i) json_double(&j, report.energy_per_pass[i]);
+    json_end_array(&j);
+    json_kuint(&j, "passes", report.passes);
+    json_kuint(&j, "moves", report.moves);
+    json_key(&j, "repair");
+    json_begin_object(&j);
+    json_kuint(&j, "rounds", report.repair_rounds);
+    json_kuint(&j, "moves", report.repair_moves);
+    json_kdouble(&j, "energy", report.energy_repaired);
+    json_end_object(&j);
+    json_key(&j, "topology_changes");
+    json_begin_object(&j);
+    json_kuint(&j, "holes_closed", report.holes_closed);
+    json_kuint(&j, "handles_cut", report.handles_cut);
+    json_kuint(&j, "components_dropped", report.components_dropped);
+    json_end_object(&j);
+    json_key(&j, "seconds");
+    json_begin_object(&j);
+    json_kdouble(&j, "read", t1 - t0);
+    json_kdouble(&j, "clean", report.seconds_clean);
+    json_kdouble(&j, "refine", report.seconds_refine);
+    json_kdouble(&j, "init", report.seconds_init);
+    json_kdouble(&j, "minimise", report.seconds_minimise);
+    json_kdouble(&j, "repair", report.seconds_repair);
+    json_kdouble(&j, "dual", report.seconds_dual);
+    json_kdouble(&j, "place", report.seconds_place);
+    json_kdouble(&j, "write", t3 - t2);
+    json_kdouble(&j, "total", t3 - t0);
+    json_end_object(&j);
+    json_end_object(&j);
+    fputc('\n', stdout);
+  }
+  if (!quiet)
+    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces (%.2f s)\n", out,
+            coarse.vertex_count, coarse.face_count, t3 - t0);
+  mco_mesh_free(&coarse);
+  mco_coarsen_report_free(&report);
+  if (r != MCO_OK) return exit_code_for(r, 1);
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "meshcoarsen: cannot write to standard output\n");
+    return EXIT_OUTPUT;
+  }
+  return EXIT_OK;
+}
+
+/* ---- compare ---- */
+
+/* Statistics, and genus after clean-up, of one side of a comparison. */
+static void json_side(json_writer *j, const char *key, const mco_mesh *m) {
+  mco_mesh_stats s;
+  mco_mesh cleaned;
+  mco_clean_report report;
+  json_key(j, key);
+  json_begin_object(j);
+  if (mco_mesh_stats_compute(m, &s) == MCO_OK) json_stats(j, &s);
+  if (mco_clean(m, NULL, &cleaned, &report) == MCO_OK) {
+    int64_t genus = 0;
+    for (uint32_t i = 0; i < report.component_count; ++i) genus += report.components[i].genus;
+    json_kint(j, "genus", genus);
+    json_kuint(j, "clean_components", report.component_count);
+    mco_clean_report_free(&report);
+    mco_mesh_free(&cleaned);
+  }
+  json_end_object(j);
+}
+
+static int command_compare(int argc, char **argv) {
+  const char *paths[2] = {NULL, NULL};
+  int json = 0;
+  uint64_t samples = 200000;
+  for (int i = 0; i < argc; ++i) {
+    if (strcmp(argv[i], "--json") == 0) {
+      json = 1;
+    } else if (strcmp(argv[i], "--samples") == 0) {
+      if (i + 1 >= argc || !parse_u64(argv[++i], &samples) || samples < 1000 || samples > 100000000)
+        return usage_error("--samples takes a whole number from 1000 to 100000000%s", "");
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      return usage_error("compare: unknown option '%s'", argv[i]);
+    } else if (!paths[0]) {
+      paths[0] = argv[i];
+    } else if (!paths[1]) {
+      paths[1] = argv[i];
+    } else {
+      return usage_error("compare: unexpected argument '%s'", argv[i]);
+    }
+  }
+  if (!paths[1]) return usage_error("compare: needs a reference and a mesh%s", "");
+  mco_mesh meshes[2];
+  for (int k = 0; k < 2; ++k) {
+    int code = read_or_report(paths[k], &meshes[k]);
+    if (code != EXIT_OK) {
+      if (k) mco_mesh_free(&meshes[0]);
+      return code;
+    }
+  }
+  double t0 = now_seconds();
+  mco_compare_result c;
+  mco_result r = mco_compare(&meshes[0], &meshes[1], (uint32_t)samples, 1, &c);
+  double t1 = now_seconds();
+  if (r != MCO_OK) {
+    fprintf(stderr, "meshcoarsen: compare: %s\n", mco_result_string(r));
+    mco_mesh_free(&meshes[0]);
+    mco_mesh_free(&meshes[1]);
+    return exit_code_for(r, 1);
+  }
+  if (json) {
+    json_writer j;
+    json_init(&j, stdout);
+    json_begin_object(&j);
+    json_kstring(&j, "reference_file", paths[0]);
+    json_kstring(&j, "mesh_file", paths[1]);
+    json_kdouble(&j, "q_min", c.q_min);
+    json_kdouble(&j, "q_mean", c.q_mean);
+    json_kdouble(&j, "min_angle_min", c.min_angle_min);
+    json_kdouble(&j, "min_angle_mean", c.min_angle_mean);
+    json_kdouble(&j, "pct_angle_below_30", c.pct_angle_below_30);
+    json_kuint(&j, "interior_vertices", c.interior_vertices);
+    json_kdouble(&j, "pct_valence6_interior", c.pct_valence6_interior);
+    json_kdouble(&j, "pct_valence5to7_interior", c.pct_valence5to7_interior);
+    json_kdouble(&j, "hausdorff_pct", c.hausdorff_pct);
+    json_kdouble(&j, "hausdorff_mesh_to_reference_pct", c.hausdorff_mesh_to_reference_pct);
+    json_kdouble(&j, "hausdorff_reference_to_mesh_pct", c.hausdorff_reference_to_mesh_pct);
+    json_kdouble(&j, "rms_pct", c.rms_pct);
+    json_kdouble(&j, "reference_diagonal", c.diagonal);
+    json_kuint(&j, "samples_per_side", c.samples_per_side);
+    json_kuint(&j, "self_intersections", c.self_intersections);
+    json_key(&j, "topology");
+    json_begin_object(&j);
+    json_side(&j, "reference", &meshes[0]);
+    json_side(&j, "mesh", &meshes[1]);
+    json_end_object(&j);
+    json_kdouble(&j, "seconds", t1 - t0);
+    json_end_object(&j);
+    fputc('\n', stdout);
+  } else {
+    printf("%s against %s\n", paths[1], paths[0]);
+    printf("  quality Q            min %.4f  mean %.4f\n", c.q_min, c.q_mean);
+    printf("  smallest angle       min %.2f  mean %.2f deg, %.3f%% of triangles below 30\n",
+           c.min_angle_min, c.min_angle_mean, c.pct_angle_below_30);
+    printf("  valence (interior)   %.2f%% six, %.2f%% five to seven, of %llu\n",
+           c.pct_valence6_interior, c.pct_valence5to7_interior,
+           (unsigned long long)c.interior_vertices);
+    printf("  Hausdorff            %.4f%% of the diagonal (mesh->ref %.4f%%, ref->mesh %.4f%%)\n",
+           c.hausdorff_pct, c.hausdorff_mesh_to_reference_pct, c.hausdorff_reference_to_mesh_pct);
+    printf("  RMS                  %.4f%%\n", c.rms_pct);
+    printf("  self-intersections   %llu\n", (unsigned long long)c.self_intersections);
+  }
+  mco_mesh_free(&meshes[0]);
+  mco_mesh_free(&meshes[1]);
+  if (fflush(stdout) != 0 || ferror(stdout)) return EXIT_OUTPUT;
+  return EXIT_OK;
+}
+
 int main(int argc, char **argv) {
   /* Keep freed memory in the heap for the next stage: on virtual machines a
      page touched for the first time costs far more than reused memory. */
@@ -433,5 +842,7 @@ int main(int argc, char **argv) {
   if (strcmp(command, "info") == 0) return command_info(rest, args);
   if (strcmp(command, "convert") == 0) return command_convert(rest, args);
   if (strcmp(command, "demo") == 0) return command_demo(rest, args);
+  if (strcmp(command, "coarsen") == 0) return command_coarsen(rest, args);
+  if (strcmp(command, "compare") == 0) return command_compare(rest, args);
   return usage_error("unknown command '%s'", command);
 }

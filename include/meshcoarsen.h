@@ -52,6 +52,9 @@ typedef enum mco_result {
   MCO_ERROR_WRITE,            /* the output could not be written or renamed into place */
   MCO_ERROR_EMPTY,            /* no face is left (after reading or clean-up) */
   MCO_ERROR_TOO_LARGE,        /* more than 2^32 - 2 vertices or faces */
+  MCO_ERROR_RANGE,     /* the vertex count asked for is below the minimum or above the limit */
+  MCO_ERROR_CANCELLED, /* the progress callback asked to stop */
+  MCO_ERROR_INTERNAL,  /* a step could not reach what it guarantees (a bug: please report) */
   MCO_RESULT_COUNT
 } mco_result;
 
@@ -125,9 +128,12 @@ mco_result mco_read_memory(const void *data, size_t size, mco_format format, int
                            const char *name, mco_mesh *mesh, mco_error *error);
 
 typedef struct mco_write_options {
-  mco_format format; /* 0: from the path's extension */
-  int ascii;         /* PLY only: 0 binary little-endian (default), 1 ascii */
-  int gzip;          /* 0: from the path (".gz" compresses), 1: compress, -1: never */
+  mco_format format;           /* 0: from the path's extension */
+  int ascii;                   /* PLY only: 0 binary little-endian (default), 1 ascii */
+  int gzip;                    /* 0: from the path (".gz" compresses), 1: compress, -1: never */
+  const uint32_t *face_labels; /* PLY only, optional: a label per face, written as the face
+                                  property `cluster` (uint) with a colour per label (uchar
+                                  red, green, blue) */
 } mco_write_options;
 
 /* Writes `mesh` to `path`: PLY, OBJ, OFF or binary STL. The data goes to a
@@ -249,6 +255,123 @@ mco_result mco_mesh_components(const mco_mesh *mesh, mco_component **components,
 
 /* Releases memory the library returned through a plain pointer. */
 void mco_free(void *pointer);
+
+/* ------------------------------------------------------------------------ */
+/* Coarsening                                                                */
+/* ------------------------------------------------------------------------ */
+
+/* How the clusters start (../shared/METHOD.md section 4). */
+typedef enum mco_init {
+  MCO_INIT_DEFAULT = 0,
+  MCO_INIT_GROW,        /* regions grown from seeds spread by area (seeded) */
+  MCO_INIT_HIERARCHICAL /* hierarchical face clustering, Ward's cost (no seed) */
+} mco_init;
+
+/* Where each cluster's vertex goes (../shared/METHOD.md section 7). */
+typedef enum mco_placement {
+  MCO_PLACE_DEFAULT = 0,
+  MCO_PLACE_VERTEX,  /* the input vertex nearest the cluster's centroid (the paper) */
+  MCO_PLACE_SURFACE, /* the point of the input surface nearest the centroid */
+  MCO_PLACE_QEM      /* the point minimising the cluster's face quadrics (as ACVD): not built
+                        yet, refused with MCO_ERROR_INVALID_ARGUMENT */
+} mco_placement;
+
+/* Called between stages and passes with the stage's name ("clean",
+   "refine", "init", "minimise", "repair", "dual", "place") and the share of
+   the run done, in [0, 1]. Returning nonzero cancels the run
+   (MCO_ERROR_CANCELLED, no output). */
+typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
+
+typedef struct mco_coarsen_options {
+  uint32_t n;               /* vertices wanted; 0: use `share` */
+  double share;             /* with n == 0: this share (0, 1] of the cleaned input's referenced
+                               vertices, rounded half up */
+  uint64_t seed;            /* for MCO_INIT_GROW's seeds */
+  mco_init init;            /* 0: the default (MCO_INIT_GROW) */
+  mco_placement placement;  /* 0: the default */
+  double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
+                               component's area per cluster; 0: the default (8) */
+  uint32_t max_passes;      /* of the minimisation; 0: 200 */
+  mco_clean_options clean;  /* for the input's clean-up */
+  mco_progress_callback progress; /* optional */
+  void *progress_user;
+  int keep_clusters; /* 1: report->clusters gets the refined input and each face's cluster */
+} mco_coarsen_options;
+
+typedef struct mco_coarsen_report {
+  mco_clean_report clean;   /* the input's clean-up (its `result`: the cleaned input) */
+  uint32_t n;               /* vertices made */
+  uint32_t n_min, n_max;    /* the range of n for this input */
+  uint32_t components_kept; /* edge-connected components of the cleaned input coarsened */
+  uint32_t *dropped;        /* indices (into clean.components) of the components dropped */
+  uint32_t dropped_count;
+  uint32_t refined_faces; /* faces clustered, after refinement */
+  uint32_t refine_rounds;
+  double faces_per_cluster;            /* s as used */
+  double energy_initial, energy_final; /* F after the initial clustering and at the end */
+  double *energy_per_pass;             /* F after each minimisation pass (`passes` values) */
+  uint32_t passes;
+  uint64_t moves;         /* faces moved by the minimisation */
+  uint32_t repair_rounds; /* rounds of the repairs of METHOD.md section 6 */
+  uint64_t repair_moves;  /* faces handed to another cluster by them */
+  double energy_repaired; /* F after the repairs and the minimisation that follows them */
+  uint32_t holes_closed, handles_cut, components_dropped; /* topology changes */
+  uint32_t output_components; /* edge-connected components of the output */
+  uint32_t loops_capped;      /* input boundary loops closed before clustering (shorter than 2 D) */
+  /* seconds per stage */
+  double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
+      seconds_dual, seconds_place;
+  /* with keep_clusters: the mesh that was clustered and each face's cluster */
+  mco_mesh clusters;
+  uint32_t *face_cluster;
+} mco_coarsen_report;
+
+/* Releases what a report holds and zeroes it. */
+void mco_coarsen_report_free(mco_coarsen_report *report);
+
+/* The range of n for a mesh: n_min is the minimum of its component of
+   largest area (4 when closed, 3 with boundary), n_max twice its
+   referenced vertices, both after clean-up (as mco_coarsen does it). */
+mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *clean, uint32_t *n_min,
+                             uint32_t *n_max);
+
+/* Coarsens `input` to exactly n vertices by clustering its faces
+   (../shared/METHOD.md): every vertex used by a face, no non-manifold edge
+   or vertex, no degenerate or duplicate face, every component oriented like
+   the input. MCO_ERROR_RANGE when n is below n_min or above n_max,
+   MCO_ERROR_EMPTY when nothing is left after clean-up. `report` may be
+   NULL; release it with mco_coarsen_report_free. The result depends only on
+   the input and the options (not on threads). */
+mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
+                       mco_coarsen_report *report);
+
+/* ------------------------------------------------------------------------ */
+/* Measures (../shared/METHOD.md section 8)                                   */
+/* ------------------------------------------------------------------------ */
+
+typedef struct mco_compare_result {
+  /* of the mesh's triangles: Q = 6 / sqrt(3) * area / (half-perimeter * longest edge) */
+  double q_min, q_mean;
+  double min_angle_min, min_angle_mean; /* each triangle's smallest angle, degrees */
+  double pct_angle_below_30;            /* % of triangles with an angle below 30 degrees */
+  uint64_t interior_vertices;           /* one closed fan, off any boundary */
+  double pct_valence6_interior, pct_valence5to7_interior;
+  /* distances in % of the reference's bounding-box diagonal */
+  double hausdorff_pct; /* two-sided: the larger of the two below */
+  double hausdorff_mesh_to_reference_pct, hausdorff_reference_to_mesh_pct;
+  double rms_pct; /* over the samples of both sides */
+  double diagonal;
+  uint32_t samples_per_side;   /* spread by area, besides every vertex */
+  uint64_t self_intersections; /* pairs of the mesh's triangles, without a shared vertex,
+                                  that cross */
+} mco_compare_result;
+
+/* Measures `mesh` against `reference`: quality, valence and
+   self-intersections of `mesh`, distances between the two surfaces (each
+   sampled with `samples` points chosen uniformly by area from `seed`, plus
+   all its vertices, with exact closest points). */
+mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
+                       uint64_t seed, mco_compare_result *result);
 
 /* ------------------------------------------------------------------------ */
 /* Built-in test surface                                                     */

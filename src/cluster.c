@@ -156,12 +156,15 @@ static double distance2(const double *a, const double *b) {
 }
 
 /* 1 when face f meets region r (the faces of cluster r other than f) along
-   one arc of its boundary: one or two of its edges lie on faces of r, and
-   no vertex of f touches r without one of those edges. Adding f to r, or
-   taking it out of r, then keeps r's closure of the same topology (a disk
-   stays a disk, connected and without a pinched vertex or a new hole). */
+   one arc of its boundary, so that adding f to r, or taking it out of r,
+   keeps r's closure of the same topology (a disk stays a disk: connected,
+   no new hole, no vertex where r's faces form two wedges). The arc is one
+   or two of f's edges, on faces of r: with one edge, f's third vertex must
+   not touch r; with two, f lies between faces of r around their common
+   vertex u, and taking f out keeps r one wedge at u only when r has all of
+   u's faces (`removal`: f is leaving r). */
 static int meets_along_one_arc(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
-                               uint32_t r) {
+                               uint32_t r, int removal) {
   const mco_topology *t = in->topology;
   uint32_t on_edge = 0, edges = 0;
   for (uint32_t j = 0; j < 3; ++j) {
@@ -169,15 +172,30 @@ static int meets_along_one_arc(const mco_cluster_input *in, const uint32_t *clus
     if (o != MCO_NONE && cluster[o / 3] == r) on_edge |= 1u << j, ++edges;
   }
   if (edges == 0 || edges == 3) return 0;
-  if (edges == 2) return 1;
-  /* one edge j = (v_j, v_j+1): the third vertex must not touch r */
-  uint32_t j = on_edge == 1 ? 0 : on_edge == 2 ? 1 : 2;
-  uint32_t v = in->indices[3 * (size_t)f + (j + 2) % 3];
+  if (edges == 2 && !removal) return 1;
+  uint32_t v;
+  if (edges == 1) {
+    /* edge j = (v_j, v_j+1): the third vertex must not touch r */
+    uint32_t j = on_edge == 1 ? 0 : on_edge == 2 ? 1 : 2;
+    v = in->indices[3 * (size_t)f + (j + 2) % 3];
+  } else {
+    /* edges j and j + 1 share vertex v_j+1: r must have all of its faces */
+    uint32_t j = on_edge == 3 ? 0 : on_edge == 6 ? 1 : 2;
+    v = in->indices[3 * (size_t)f + (j + 1) % 3];
+    if (t->vertex_flags[v] & MCO_VERTEX_BOUNDARY) return 0;
+  }
   for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) {
     uint32_t g = t->fan_faces[i];
-    if (g != f && cluster[g] == r) return 0;
+    if (g != f && (cluster[g] == r) == (edges == 1)) return 0;
   }
   return 1;
+}
+
+/* Moving face f from cluster p to cluster q keeps both of the same
+   topology (METHOD.md section 6: clusters stay topological disks). */
+static int keeps_topology(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                          uint32_t p, uint32_t q) {
+  return meets_along_one_arc(in, cluster, f, q, 0) && meets_along_one_arc(in, cluster, f, p, 1);
 }
 
 /* Faces that no region could take as a disk (around a handle or a hole,
@@ -190,7 +208,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   mco_vec_u32 left;
   memset(&left, 0, sizeof left);
   for (uint32_t f = 0; f < in->face_count; ++f) {
-    if (face_cluster[f] != MCO_NONE || budget[t->face_component[f]] == 0) continue;
+    if (face_cluster[f] != MCO_NONE || (budget && budget[t->face_component[f]] == 0)) continue;
     if (!mco_vec_u32_grow(&left, 1)) {
       free(left.data);
       return MCO_ERROR_OUT_OF_MEMORY;
@@ -208,7 +226,8 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         if (o == MCO_NONE) continue;
         uint32_t q = face_cluster[o / 3];
         if (q == MCO_NONE) continue;
-        if (!force && in->keep_topology && !meets_along_one_arc(in, face_cluster, f, q)) continue;
+        if (!force && in->keep_topology && !meets_along_one_arc(in, face_cluster, f, q, 0))
+          continue;
         double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
         if (best == MCO_NONE || d < best_d) best = q, best_d = d;
       }
@@ -226,6 +245,88 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   }
   mco_result r = left.size ? MCO_ERROR_INVALID_ARGUMENT : MCO_OK;
   free(left.data);
+  return r;
+}
+
+/* Grows the regions whose seeds are in the heap, all together, nearest
+   first (Dijkstra over the dual graph, by centroid distance) over the faces
+   of no cluster: a face joins the first region to reach it from a neighbour
+   (every region stays connected), and with keep_topology only when the
+   region meets it along one arc (it stays a disk; a face refused now is
+   offered again by the region's next faces). */
+static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_cluster, heap *h) {
+  const mco_topology *t = in->topology;
+  uint8_t *done = (uint8_t *)mco_calloc_array((size_t)in->face_count + 1, 1);
+  if (!done) return MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = MCO_OK;
+  while (r == MCO_OK && h->size) {
+    heap_item item = heap_pop(h);
+    uint32_t f = item.face;
+    if (done[f]) continue;
+    if (face_cluster[f] == MCO_NONE) {
+      if (in->keep_topology && !meets_along_one_arc(in, face_cluster, f, item.cluster, 0)) continue;
+      face_cluster[f] = item.cluster;
+    }
+    if (face_cluster[f] != item.cluster) continue;
+    done[f] = 1;
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)f + j];
+      if (o == MCO_NONE) continue;
+      uint32_t g = o / 3;
+      if (face_cluster[g] != MCO_NONE) continue;
+      heap_item push = {
+          item.key + sqrt(distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)g)), g,
+          item.cluster};
+      if (!heap_push(h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
+  free(done);
+  return r;
+}
+
+mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluster,
+                              uint32_t cluster_count, const uint8_t *selected) {
+  const uint32_t F = in->face_count;
+  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  uint32_t *seed = (uint32_t *)mco_alloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  double *seed_d = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  heap h;
+  memset(&h, 0, sizeof h);
+  mco_result r = z && seed && seed_d ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    uint32_t c = face_cluster[f];
+    if (c == MCO_NONE || !selected[c]) continue;
+    double *a = z + 4 * (size_t)c, w = in->weight[f];
+    for (int k = 0; k < 3; ++k) a[k] += w * in->centroid[3 * (size_t)f + (size_t)k];
+    a[3] += w;
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
+    seed[c] = MCO_NONE;
+    if (!selected[c]) continue;
+    for (int k = 0; k < 3; ++k) z[4 * (size_t)c + (size_t)k] /= z[4 * (size_t)c + 3];
+  }
+  /* seeds: each selected cluster's face nearest its centroid */
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    uint32_t c = face_cluster[f];
+    if (c == MCO_NONE || !selected[c]) continue;
+    double d = distance2(in->centroid + 3 * (size_t)f, z + 4 * (size_t)c);
+    if (seed[c] == MCO_NONE || d < seed_d[c]) seed[c] = f, seed_d[c] = d;
+  }
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    uint32_t c = face_cluster[f];
+    if (c != MCO_NONE && selected[c] && seed[c] != f) face_cluster[f] = MCO_NONE;
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
+    if (seed[c] == MCO_NONE) continue;
+    heap_item item = {0.0, seed[c], c};
+    if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, &h);
+  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster);
+  free(h.items);
+  free(z);
+  free(seed);
+  free(seed_d);
   return r;
 }
 
@@ -311,35 +412,7 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
     }
     next += n;
   }
-  /* grow all regions together, nearest first (Dijkstra over the dual graph):
-     a face joins the first cluster to reach it at the least distance, from
-     a neighbour of that cluster, so every cluster stays connected */
-  uint8_t *done = r == MCO_OK ? (uint8_t *)mco_calloc_array((size_t)F + 1, 1) : NULL;
-  if (r == MCO_OK && !done) r = MCO_ERROR_OUT_OF_MEMORY;
-  while (r == MCO_OK && h.size) {
-    heap_item item = heap_pop(&h);
-    uint32_t f = item.face;
-    if (done[f]) continue;
-    if (face_cluster[f] == MCO_NONE) {
-      /* a region grows by faces it meets along one arc (it stays a disk);
-         a face refused now is offered again by the region's next faces */
-      if (in->keep_topology && !meets_along_one_arc(in, face_cluster, f, item.cluster)) continue;
-      face_cluster[f] = item.cluster;
-    }
-    if (face_cluster[f] != item.cluster) continue;
-    done[f] = 1;
-    for (uint32_t j = 0; j < 3; ++j) {
-      uint32_t o = t->opposite[3 * (size_t)f + j];
-      if (o == MCO_NONE) continue;
-      uint32_t g = o / 3;
-      if (face_cluster[g] != MCO_NONE) continue;
-      heap_item push = {
-          item.key + sqrt(distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)g)), g,
-          item.cluster};
-      if (!heap_push(&h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
-    }
-  }
-  free(done);
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, &h);
   free(h.items);
   free(start);
   free(faces);
@@ -361,6 +434,38 @@ typedef struct cluster_sums {
 static double cluster_energy(const cluster_sums *c, uint32_t i) {
   const double *s = c->s + 3 * (size_t)i;
   return c->q[i] - (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) / c->w[i];
+}
+
+/* Zeroed sums for cluster_count clusters; 0 when out of memory (then
+   sums_free still releases what was had). */
+static int sums_alloc(cluster_sums *c, uint32_t cluster_count) {
+  c->w = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
+  c->s = (double *)mco_calloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
+  c->q = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
+  c->faces = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  return c->w && c->s && c->q && c->faces;
+}
+
+static void sums_free(cluster_sums *c) {
+  free(c->w);
+  free(c->s);
+  free(c->q);
+  free(c->faces);
+}
+
+/* Adds every face to its cluster's sums. */
+static void sums_add_all(const mco_cluster_input *in, const uint32_t *cluster, cluster_sums *c) {
+  for (uint32_t f = 0; f < in->face_count; ++f) {
+    uint32_t i = cluster[f];
+    if (i == MCO_NONE) continue;
+    const double *x = in->centroid + 3 * (size_t)f;
+    double w = in->weight[f];
+    c->w[i] += w;
+    c->s[3 * (size_t)i] += w * x[0], c->s[3 * (size_t)i + 1] += w * x[1],
+        c->s[3 * (size_t)i + 2] += w * x[2];
+    c->q[i] += w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    c->faces[i]++;
+  }
 }
 
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
@@ -385,13 +490,6 @@ double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_clus
   return e;
 }
 
-/* Moving face f from cluster p to cluster q keeps both of the same
-   topology (METHOD.md section 6: clusters stay topological disks). */
-static int keeps_topology(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
-                          uint32_t p, uint32_t q) {
-  return meets_along_one_arc(in, cluster, f, q) && meets_along_one_arc(in, cluster, f, p);
-}
-
 /* Moving face f out of cluster p (towards the neighbour across its edge j)
    keeps p connected: see METHOD.md section 5. */
 static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
@@ -410,32 +508,184 @@ static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster,
   return 1;
 }
 
+/* ---- contacts between clusters ----
+   How many mesh edges each pair of clusters shares (an open-addressing
+   table keyed by the pair), each cluster's number of neighbours and of
+   input boundary edges. The minimisation refuses a move that would leave a
+   cluster fewer than three neighbours (two where it touches the input
+   boundary): such a cluster makes a repeated or a folded dual triangle. */
+typedef struct contacts {
+  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
+  uint32_t *count;
+  size_t size; /* a power of two */
+  size_t used;
+  uint32_t *neighbours, *boundary; /* per cluster */
+} contacts;
+
+static void contacts_free(contacts *ct) {
+  free(ct->keys);
+  free(ct->count);
+  free(ct->neighbours);
+  free(ct->boundary);
+  memset(ct, 0, sizeof *ct);
+}
+
+static size_t contact_slot(const contacts *ct, uint64_t key) {
+  size_t slot = (size_t)(splitmix(key) & (ct->size - 1));
+  while (ct->keys[slot] && ct->keys[slot] != key) slot = (slot + 1) & (ct->size - 1);
+  return slot;
+}
+
+static uint64_t contact_key(uint32_t a, uint32_t b) {
+  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
+}
+
+static uint32_t contact_count(const contacts *ct, uint32_t a, uint32_t b) {
+  size_t slot = contact_slot(ct, contact_key(a, b));
+  return ct->keys[slot] ? ct->count[slot] : 0;
+}
+
+static int contacts_grow(contacts *ct);
+
+/* Adds delta (+-1) to the pair's edge count, keeping the neighbour counts. */
+static int contact_add(contacts *ct, uint32_t a, uint32_t b, int delta) {
+  if (2 * (ct->used + 1) > ct->size && !contacts_grow(ct)) return 0;
+  uint64_t key = contact_key(a, b);
+  size_t slot = contact_slot(ct, key);
+  if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = 0, ct->used++;
+  uint32_t before = ct->count[slot];
+  ct->count[slot] = (uint32_t)((int64_t)before + delta);
+  if (before == 0 && ct->count[slot] > 0) ct->neighbours[a]++, ct->neighbours[b]++;
+  if (before > 0 && ct->count[slot] == 0) ct->neighbours[a]--, ct->neighbours[b]--;
+  return 1;
+}
+
+static int contacts_grow(contacts *ct) {
+  contacts bigger = *ct;
+  bigger.size = ct->size * 2;
+  bigger.used = 0;
+  bigger.keys = (uint64_t *)mco_calloc_array(bigger.size, sizeof(uint64_t));
+  bigger.count = (uint32_t *)mco_alloc_array(bigger.size, sizeof(uint32_t));
+  if (!bigger.keys || !bigger.count) {
+    free(bigger.keys);
+    free(bigger.count);
+    return 0;
+  }
+  for (size_t i = 0; i < ct->size; ++i) {
+    if (!ct->keys[i] || !ct->count[i]) continue; /* pairs no longer in contact go */
+    size_t slot = contact_slot(&bigger, ct->keys[i]);
+    bigger.keys[slot] = ct->keys[i];
+    bigger.count[slot] = ct->count[i];
+    bigger.used++;
+  }
+  free(ct->keys);
+  free(ct->count);
+  *ct = bigger;
+  return 1;
+}
+
+static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
+                                 uint32_t cluster_count, contacts *ct) {
+  memset(ct, 0, sizeof *ct);
+  ct->size = 64;
+  while (ct->size < 16 * (size_t)cluster_count) ct->size <<= 1;
+  ct->keys = (uint64_t *)mco_calloc_array(ct->size, sizeof(uint64_t));
+  ct->count = (uint32_t *)mco_alloc_array(ct->size, sizeof(uint32_t));
+  ct->neighbours = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  ct->boundary = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  if (!ct->keys || !ct->count || !ct->neighbours || !ct->boundary) {
+    contacts_free(ct);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  const uint32_t *opposite = in->topology->opposite;
+  for (size_t h = 0; h < 3 * (size_t)in->face_count; ++h) {
+    uint32_t p = cluster[h / 3];
+    if (p == MCO_NONE) continue;
+    uint32_t o = opposite[h];
+    if (o == MCO_NONE) {
+      ct->boundary[p]++;
+      continue;
+    }
+    uint32_t q = cluster[o / 3];
+    if (o < h || q == p || q == MCO_NONE) continue;
+    if (!contact_add(ct, p, q, 1)) {
+      contacts_free(ct);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
+  return MCO_OK;
+}
+
+/* 1 when moving face f from p to q leaves every cluster that loses a
+   neighbour at least three (two when it touches the input boundary). */
+static int keeps_neighbours(const mco_cluster_input *in, const uint32_t *cluster,
+                            const contacts *ct, uint32_t f, uint32_t p, uint32_t q) {
+  const uint32_t *opposite = in->topology->opposite;
+  uint32_t x[3], p_boundary = ct->boundary[p];
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = opposite[3 * (size_t)f + j];
+    x[j] = o == MCO_NONE ? MCO_NONE : cluster[o / 3];
+    if (o == MCO_NONE) p_boundary--;
+  }
+  uint32_t p_neighbours = ct->neighbours[p];
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t y = x[j];
+    if (y == MCO_NONE || y == p) continue;
+    int seen = 0;
+    for (uint32_t i = 0; i < j; ++i) seen |= x[i] == y;
+    if (seen) continue;
+    uint32_t edges = 0;
+    for (uint32_t i = 0; i < 3; ++i) edges += x[i] == y;
+    /* p and y share `edges` of f's edges; after the move f is y's when y == q */
+    uint32_t now = contact_count(ct, p, y), gained = 0;
+    if (y == q)
+      for (uint32_t i = 0; i < 3; ++i) gained += x[i] == p;
+    if (now - edges + gained > 0) continue;
+    /* p and y lose their contact */
+    p_neighbours--;
+    uint32_t need = ct->boundary[y] ? 2 : 3;
+    if (ct->neighbours[y] - 1 < need) return 0;
+  }
+  /* p may also meet q anew (no loss then); its own count after the losses */
+  uint32_t need = p_boundary ? 2 : 3;
+  if (p_neighbours < need && p_neighbours < ct->neighbours[p]) return 0;
+  return 1;
+}
+
+/* Applies the move of f from p to q to the contacts. */
+static int contacts_move(contacts *ct, const mco_cluster_input *in, const uint32_t *cluster,
+                         uint32_t f, uint32_t p, uint32_t q) {
+  const uint32_t *opposite = in->topology->opposite;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = opposite[3 * (size_t)f + j];
+    if (o == MCO_NONE) {
+      ct->boundary[p]--, ct->boundary[q]++;
+      continue;
+    }
+    uint32_t y = cluster[o / 3];
+    if (y == MCO_NONE) continue;
+    if (y != p && !contact_add(ct, p, y, -1)) return 0;
+    if (y != q && !contact_add(ct, q, y, 1)) return 0;
+  }
+  return 1;
+}
+
 mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
                                 uint32_t cluster_count, uint32_t max_passes,
                                 mco_cluster_progress *progress) {
   const uint32_t F = in->face_count;
   const mco_topology *t = in->topology;
   cluster_sums c;
-  c.w = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
-  c.s = (double *)mco_calloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
-  c.q = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
-  c.faces = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  int have_sums = sums_alloc(&c, cluster_count);
   uint8_t *active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1),
           *next = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  mco_result r = c.w && c.s && c.q && c.faces && active && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = have_sums && active && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  contacts ct;
+  memset(&ct, 0, sizeof ct);
+  if (r == MCO_OK && in->keep_topology) r = contacts_build(in, cluster, cluster_count, &ct);
   if (r == MCO_OK) {
     memset(active, 1, F);
-    for (uint32_t f = 0; f < F; ++f) {
-      uint32_t i = cluster[f];
-      if (i == MCO_NONE) continue;
-      const double *x = in->centroid + 3 * (size_t)f;
-      double w = in->weight[f];
-      c.w[i] += w;
-      c.s[3 * (size_t)i] += w * x[0], c.s[3 * (size_t)i + 1] += w * x[1],
-          c.s[3 * (size_t)i + 2] += w * x[2];
-      c.q[i] += w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-      c.faces[i]++;
-    }
+    sums_add_all(in, cluster, &c);
     double energy = 0;
     for (uint32_t i = 0; i < cluster_count; ++i)
       if (c.faces[i]) energy += cluster_energy(&c, i);
@@ -469,9 +719,14 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
           if (de < best) best = de, best_q = q, best_j = j;
         }
         if (best_q == MCO_NONE) continue;
-        if (in->keep_topology ? !keeps_topology(in, cluster, f, p, best_q)
+        if (in->keep_topology ? !keeps_topology(in, cluster, f, p, best_q) ||
+                                    !keeps_neighbours(in, cluster, &ct, f, p, best_q)
                               : !keeps_connected(in, cluster, f, best_j, p))
           continue;
+        if (in->keep_topology && !contacts_move(&ct, in, cluster, f, p, best_q)) {
+          r = MCO_ERROR_OUT_OF_MEMORY;
+          break;
+        }
         uint32_t q = best_q;
         double wx[3] = {w * x[0], w * x[1], w * x[2]},
                wxx = w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
@@ -488,6 +743,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
           if (o != MCO_NONE) next[o / 3] = 1;
         }
       }
+      if (r != MCO_OK) break;
       energy = 0;
       for (uint32_t i = 0; i < cluster_count; ++i)
         if (c.faces[i]) energy += cluster_energy(&c, i);
@@ -496,6 +752,10 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
       progress->passes = pass + 1;
       progress->moves += moves;
       progress->energy_final = energy;
+      if (progress->tick && progress->tick(progress->tick_user, pass)) {
+        r = MCO_ERROR_CANCELLED;
+        break;
+      }
       if (!moves) break;
       uint8_t *swap = active;
       active = next;
@@ -503,12 +763,92 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
       memset(next, 0, F);
     }
   }
-  free(c.w);
-  free(c.s);
-  free(c.q);
-  free(c.faces);
+  sums_free(&c);
   free(active);
   free(next);
+  contacts_free(&ct);
+  return r;
+}
+
+mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
+                                uint32_t cluster_count, const uint8_t *move) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  cluster_sums c;
+  int have_sums = sums_alloc(&c, cluster_count);
+  uint32_t *component = (uint32_t *)mco_alloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  uint8_t *taken = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
+  heap h;
+  memset(&h, 0, sizeof h);
+  mco_result r = have_sums && component && taken ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    sums_add_all(in, face_cluster, &c);
+    for (uint32_t f = 0; f < F; ++f)
+      if (face_cluster[f] != MCO_NONE) component[face_cluster[f]] = t->face_component[f];
+    /* the clusters that move, and their neighbours, are not split */
+    for (uint32_t f = 0; f < F; ++f) {
+      uint32_t p = face_cluster[f];
+      if (p == MCO_NONE || !move[p]) continue;
+      taken[p] = 1;
+      for (uint32_t j = 0; j < 3; ++j) {
+        uint32_t o = t->opposite[3 * (size_t)f + j];
+        if (o != MCO_NONE && face_cluster[o / 3] != MCO_NONE) taken[face_cluster[o / 3]] = 1;
+      }
+    }
+  }
+  for (uint32_t m = 0; r == MCO_OK && m < cluster_count; ++m) {
+    if (!move[m]) continue;
+    /* the cluster of most energy in m's component, not taken */
+    uint32_t big = MCO_NONE;
+    double big_e = -1;
+    for (uint32_t i = 0; i < cluster_count; ++i) {
+      if (taken[i] || component[i] != component[m] || c.faces[i] < 2) continue;
+      double e = cluster_energy(&c, i);
+      if (e > big_e) big = i, big_e = e;
+    }
+    if (big == MCO_NONE) continue; /* nowhere to go: stays */
+    taken[big] = 1;
+    /* m's faces go to its neighbours */
+    for (uint32_t f = 0; f < F; ++f)
+      if (face_cluster[f] == m) face_cluster[f] = MCO_NONE;
+    r = assign_leftovers(in, NULL, face_cluster);
+    if (r != MCO_OK) break;
+    /* big splits in two: its face farthest from its centroid, and the face
+       farthest from that one, grown again together */
+    const double *sb = c.s + 3 * (size_t)big;
+    double z[3] = {sb[0] / c.w[big], sb[1] / c.w[big], sb[2] / c.w[big]};
+    uint32_t a = MCO_NONE, b = MCO_NONE;
+    double da = -1, db = -1;
+    for (uint32_t f = 0; f < F; ++f) {
+      if (face_cluster[f] != big) continue;
+      double d = distance2(in->centroid + 3 * (size_t)f, z);
+      if (d > da) a = f, da = d;
+    }
+    for (uint32_t f = 0; f < F; ++f) {
+      if (face_cluster[f] != big || f == a) continue;
+      double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)a);
+      if (d > db) b = f, db = d;
+    }
+    for (uint32_t f = 0; f < F; ++f)
+      if (face_cluster[f] == big && f != a && f != b) face_cluster[f] = MCO_NONE;
+    face_cluster[b] = m;
+    heap_item ia = {0.0, a, big}, ib = {0.0, b, m};
+    if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK) r = grow_regions(in, face_cluster, &h);
+    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster);
+    h.size = 0;
+    if (r == MCO_OK) {
+      memset(c.w, 0, sizeof(double) * cluster_count);
+      memset(c.s, 0, 3 * sizeof(double) * cluster_count);
+      memset(c.q, 0, sizeof(double) * cluster_count);
+      memset(c.faces, 0, sizeof(uint32_t) * cluster_count);
+      sums_add_all(in, face_cluster, &c);
+    }
+  }
+  free(h.items);
+  sums_free(&c);
+  free(component);
+  free(taken);
   return r;
 }
 

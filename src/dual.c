@@ -68,7 +68,7 @@ static int triangulate(const double *P, const uint32_t *p, int m, mco_vec_u32 *o
 
 mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
                           const double *cluster_position, uint32_t cluster_count,
-                          mco_vec_u32 *triangles, mco_dual_defects *defects) {
+                          mco_vec_u32 *triangles, mco_dual_defects *defects, uint8_t *skipped) {
   memset(defects, 0, sizeof *defects);
   uint32_t polygon[MAX_POLYGON];
   for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
@@ -85,6 +85,7 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
       if (m == MAX_POLYGON) {
         skip = 1;
         defects->oversized_polygons++;
+        for (int a = 0; skipped && a < m; ++a) skipped[polygon[a]] = 1;
         break;
       }
       polygon[m++] = c;
@@ -99,12 +100,28 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
       for (int b = a + 1; b < m; ++b) repeated |= polygon[a] == polygon[b];
     if (repeated) {
       defects->repeated_cluster_vertices++;
+      for (int a = 0; skipped && a < m; ++a) skipped[polygon[a]] = 1;
       continue;
     }
     if (m > 3) defects->polygons++;
     if (!triangulate(cluster_position, polygon, m, triangles)) return MCO_ERROR_OUT_OF_MEMORY;
   }
   return MCO_OK;
+}
+
+/* z[4 c .. 4 c + 2]: the mass centroid of cluster c, z[4 c + 3] its weight. */
+static void cluster_centroids(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                              const double *centroid, uint32_t cluster_count, double *z) {
+  for (uint32_t f = 0; f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE) continue;
+    double *a = z + 4 * (size_t)c;
+    for (int k = 0; k < 3; ++k) a[k] += weight[f] * centroid[3 * (size_t)f + k];
+    a[3] += weight[f];
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c)
+    for (int k = 0; k < 3; ++k)
+      z[4 * (size_t)c + k] /= z[4 * (size_t)c + 3] > 0 ? z[4 * (size_t)c + 3] : 1;
 }
 
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
@@ -123,16 +140,7 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
     free(taken);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  for (uint32_t f = 0; f < mesh->face_count; ++f) {
-    uint32_t c = cluster[f];
-    if (c == MCO_NONE) continue;
-    double *a = z + 4 * (size_t)c;
-    for (int k = 0; k < 3; ++k) a[k] += weight[f] * centroid_uncentred[3 * (size_t)f + k];
-    a[3] += weight[f];
-  }
-  for (uint32_t c = 0; c < cluster_count; ++c)
-    for (int k = 0; k < 3; ++k)
-      z[4 * (size_t)c + k] /= z[4 * (size_t)c + 3] > 0 ? z[4 * (size_t)c + 3] : 1;
+  cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
   mco_result r = MCO_OK;
   for (int round = 0; round < 8; ++round) {
     uint32_t unplaced = 0;
@@ -169,4 +177,34 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
   free(best_d);
   free(taken);
   return r;
+}
+
+mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                                const double *centroid_uncentred, uint32_t cluster_count,
+                                double *position) {
+  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  if (!z || !best) {
+    free(z);
+    free(best);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
+  for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
+  for (uint32_t f = 0; f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE) continue;
+    const uint32_t *t = mesh->indices + 3 * (size_t)f;
+    double q[3];
+    double d = mco_triangle_closest(z + 4 * (size_t)c, mesh->positions + 3 * (size_t)t[0],
+                                    mesh->positions + 3 * (size_t)t[1],
+                                    mesh->positions + 3 * (size_t)t[2], q);
+    if (d < best[c]) {
+      best[c] = d;
+      memcpy(position + 3 * (size_t)c, q, sizeof q);
+    }
+  }
+  free(z);
+  free(best);
+  return MCO_OK;
 }

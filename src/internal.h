@@ -120,7 +120,7 @@ void mco_out_real(mco_out *out, double value, int as_float); /* mco_format_real'
 /* Writes each vertex as `prefix` x y z on a line (text formats). */
 void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, int as_float);
 
-mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii);
+mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const uint32_t *labels);
 mco_result mco_write_obj(mco_out *out, const mco_mesh *mesh);
 mco_result mco_write_off(mco_out *out, const mco_mesh *mesh);
 mco_result mco_write_stl(mco_out *out, const mco_mesh *mesh);
@@ -136,6 +136,11 @@ static inline double mco_triangle_area(const double *a, const double *b, const d
   double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
   return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
+
+/* The point q of triangle abc closest to p (Ericson, Real-Time Collision
+   Detection, 5.1.5); returns |p - q|^2. */
+double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
+                            double *q);
 
 /* ---- vertex -> corner incidence (counting sort), used by stats, clean-up
    and topology. Corner c = 3 * face + k. ---- */
@@ -306,6 +311,8 @@ typedef struct mco_cluster_progress {
   uint32_t energy_capacity;
   uint32_t passes;
   uint64_t moves;
+  int (*tick)(void *user, uint32_t pass); /* optional, after each pass: nonzero cancels */
+  void *tick_user;
 } mco_cluster_progress;
 
 /* Clusters per component: largest remainder over areas with minima 4
@@ -323,6 +330,22 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
    budget. Deterministic; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
+/* Grows the selected clusters again over the faces they hold, from their
+   faces nearest their centroids (as disks where that is possible): the
+   repair of METHOD.md section 6. */
+mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluster,
+                              uint32_t cluster_count, const uint8_t *selected);
+/* Moves each cluster m with move[m] elsewhere in its component: its faces
+   go to its neighbours, and the cluster of most energy there (not moving,
+   not a neighbour of one that moves) is split in two, one half becoming m. */
+mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
+                                uint32_t cluster_count, const uint8_t *move);
+/* Marks (bad[v] = 1) every vertex of a triangle soup that is unused, on a
+   repeated or degenerate triangle, on an edge of three or more triangles
+   or a directed edge used twice, or whose triangles do not form one fan;
+   *bad_count counts them. */
+mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
+                          uint8_t *bad, uint32_t *bad_count);
 /* The energy F of a clustering, from scratch. */
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
                           uint32_t cluster_count);
@@ -345,11 +368,17 @@ typedef struct mco_dual_defects {
   uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (skipped) */
   uint32_t polygons;                  /* m-gons (m >= 4) split into triangles */
 } mco_dual_defects;
-/* Appends the dual's triangles (3 cluster indices each) to `triangles`. */
+/* Appends the dual's triangles (3 cluster indices each) to `triangles`;
+   skipped (optional, per cluster) marks the clusters of polygons it had to
+   leave out. */
 mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
                           const uint32_t *cluster, const double *cluster_position,
-                          uint32_t cluster_count, mco_vec_u32 *triangles,
-                          mco_dual_defects *defects);
+                          uint32_t cluster_count, mco_vec_u32 *triangles, mco_dual_defects *defects,
+                          uint8_t *skipped);
+/* Each cluster's vertex at the point of its own faces nearest its mass
+   centroid (the constrained centroid). */
+mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                                const double *centroid, uint32_t cluster_count, double *position);
 /* Each cluster's vertex: the input vertex of its faces nearest to its mass
    centroid that no earlier cluster has taken (the paper's placement). */
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,

@@ -392,7 +392,7 @@ mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_opt
   }
   if (r == MCO_OK) {
     switch (format) {
-      case MCO_FORMAT_PLY: r = mco_write_ply(&out, mesh, opts.ascii); break;
+      case MCO_FORMAT_PLY: r = mco_write_ply(&out, mesh, opts.ascii, opts.face_labels); break;
       case MCO_FORMAT_OBJ: r = mco_write_obj(&out, mesh); break;
       case MCO_FORMAT_OFF: r = mco_write_off(&out, mesh); break;
       default: r = mco_write_stl(&out, mesh); break;

@@ -710,22 +710,42 @@ mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_
 
 /* ---- writer ---- */
 
-mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii) {
+/* A colour per label, spread so that neighbouring labels differ. */
+static void label_colour(uint32_t label, uint8_t rgb[3]) {
+  uint64_t x = (uint64_t)label * 0x9e3779b97f4a7c15ull;
+  x ^= x >> 29;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 32;
+  for (int k = 0; k < 3; ++k) rgb[k] = (uint8_t)(48 + (x >> (8 * k)) % 192);
+}
+
+mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const uint32_t *labels) {
   int as_float = mco_positions_are_float(mesh);
   const char *type = as_float ? "float" : "double";
   mco_out_printf(out,
                  "ply\nformat %s 1.0\ncomment written by meshcoarsen %s\nelement vertex %u\n"
                  "property %s x\nproperty %s y\nproperty %s z\nelement face %u\n"
-                 "property list uchar %s vertex_indices\nend_header\n",
+                 "property list uchar %s vertex_indices\n%s",
                  ascii ? "ascii" : "binary_little_endian", MCO_VERSION_STRING, mesh->vertex_count,
                  type, type, type, mesh->face_count,
-                 mesh->vertex_count > 0x7fffffffu ? "uint" : "int");
+                 mesh->vertex_count > 0x7fffffffu ? "uint" : "int",
+                 labels ? "property uint cluster\nproperty uchar red\nproperty uchar green\n"
+                          "property uchar blue\n"
+                        : "");
+  mco_out_printf(out, "end_header\n");
   const double *p = mesh->positions;
+  uint8_t rgb[3];
   if (ascii) {
     mco_out_positions(out, mesh, "", as_float);
     for (uint32_t f = 0; f < mesh->face_count; ++f) {
       const uint32_t *t = mesh->indices + 3 * (size_t)f;
-      mco_out_printf(out, "3 %u %u %u\n", t[0], t[1], t[2]);
+      if (labels) {
+        label_colour(labels[f], rgb);
+        mco_out_printf(out, "3 %u %u %u %u %u %u %u\n", t[0], t[1], t[2], labels[f], rgb[0], rgb[1],
+                       rgb[2]);
+      } else {
+        mco_out_printf(out, "3 %u %u %u\n", t[0], t[1], t[2]);
+      }
     }
     return MCO_OK;
   }
@@ -743,7 +763,13 @@ mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii) {
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     record[0] = 3;
     memcpy(record + 1, mesh->indices + 3 * (size_t)f, 12);
-    mco_out_write(out, record, 13);
+    size_t size = 13;
+    if (labels) {
+      memcpy(record + 13, &labels[f], 4);
+      label_colour(labels[f], record + 17);
+      size = 20;
+    }
+    mco_out_write(out, record, size);
   }
   return MCO_OK;
 }

@@ -18,9 +18,19 @@
 const char *mco_version(void) { return MCO_VERSION_STRING; }
 
 const char *mco_result_string(mco_result result) {
-  static const char *const names[MCO_RESULT_COUNT] = {
-      "success",      "invalid argument", "unknown format", "cannot open file", "read error",
-      "invalid data", "out of memory",    "write error",    "empty mesh",       "mesh too large"};
+  static const char *const names[MCO_RESULT_COUNT] = {"success",
+                                                      "invalid argument",
+                                                      "unknown format",
+                                                      "cannot open file",
+                                                      "read error",
+                                                      "invalid data",
+                                                      "out of memory",
+                                                      "write error",
+                                                      "empty mesh",
+                                                      "mesh too large",
+                                                      "vertex count out of range",
+                                                      "cancelled",
+                                                      "internal error"};
   if ((unsigned)result >= MCO_RESULT_COUNT) return "unknown result";
   return names[result];
 }

@@ -36,3 +36,8 @@ add_executable(test_cluster test_cluster.c)
 target_link_libraries(test_cluster PRIVATE meshcoarsen_static)
 target_compile_options(test_cluster PRIVATE ${MCO_WARNINGS})
 add_test(NAME cluster COMMAND test_cluster ${MCO_SHARED_DIR})
+
+add_executable(test_coarsen test_coarsen.c)
+target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
+target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
+add_test(NAME coarsen COMMAND test_coarsen ${MCO_SHARED_DIR})

@@ -159,7 +159,7 @@ static void check_mesh(const char *path, uint32_t n) {
   mco_vec_u32 tris;
   memset(&tris, 0, sizeof tris);
   mco_dual_defects defects;
-  CHECK(mco_dual_build(&m, &t, cluster, position, count, &tris, &defects) == MCO_OK);
+  CHECK(mco_dual_build(&m, &t, cluster, position, count, &tris, &defects, NULL) == MCO_OK);
   uint32_t bad_index = 0, repeated = 0;
   for (size_t i = 0; i < tris.size; i += 3) {
     bad_index += tris.data[i] >= n || tris.data[i + 1] >= n || tris.data[i + 2] >= n;

@@ -715,7 +715,7 @@ static void test_writers_round_trip_and_replace_atomically(void) {
   /* ascii PLY */
   char path[256];
   snprintf(path, sizeof path, "%s/a.ply", dir);
-  mco_write_options opt = {MCO_FORMAT_UNKNOWN, 1, 0};
+  mco_write_options opt = {MCO_FORMAT_UNKNOWN, 1, 0, NULL};
   mco_error e;
   CHECK(mco_write(path, &m, &opt, &e) == MCO_OK);
   mco_mesh back;

@@ -248,7 +248,7 @@ static void check_mesh(const char *name, const char *original) {
     char out[1200];
     int failures_before = check_failures_in_test;
     snprintf(out, sizeof out, "%s/%s.%s", temp_dir, name, formats[i]);
-    mco_write_options opt = {MCO_FORMAT_UNKNOWN, i == 1, 0};
+    mco_write_options opt = {MCO_FORMAT_UNKNOWN, i == 1, 0, NULL};
     CHECK(mco_write(out, &m, &opt, &e) == MCO_OK);
     mco_mesh back, back_clean;
     mco_clean_report back_rep;

@@ -1,0 +1,601 @@
+/*
+ * The coarsening pipeline: "3D Mesh Coarsening via Uniform Clustering"
+ * (../shared/paper/), in the steps of ../shared/METHOD.md. Clean-up
+ * (section 0), the budget per edge-connected component (section 2), boundary
+ * loops shorter than two cluster diameters closed by a fan (they may close;
+ * the longest loops of at least 2 D stay, as many as the budget allows),
+ * refinement until no face has more than A_c / (s n_c) of area (section 1),
+ * the initial clustering and the minimisation (sections 3 to 5, in
+ * cluster.c), the repairs that keep the dual manifold (section 6, in
+ * repair.c), the dual and the placement of its vertices (sections 6 and 7,
+ * in dual.c and place.c).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double seconds_now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void mco_coarsen_report_free(mco_coarsen_report *report) {
+  if (!report) return;
+  mco_clean_report_free(&report->clean);
+  free(report->dropped);
+  free(report->energy_per_pass);
+  mco_mesh_free(&report->clusters);
+  free(report->face_cluster);
+  memset(report, 0, sizeof *report);
+}
+
+/* The range of n from a cleaned mesh's components. */
+static void range_of(const mco_clean_report *clean, uint32_t *n_min, uint32_t *n_max) {
+  uint32_t largest = MCO_NONE;
+  for (uint32_t c = 0; c < clean->component_count; ++c)
+    if (largest == MCO_NONE || clean->components[c].area > clean->components[largest].area)
+      largest = c;
+  *n_min = largest == MCO_NONE ? 0 : clean->components[largest].boundary_loops ? 3 : 4;
+  uint64_t limit = 2 * (uint64_t)clean->result.referenced_vertices;
+  *n_max = limit > MCO_MAX_ELEMENTS / 8 ? MCO_MAX_ELEMENTS / 8 : (uint32_t)limit;
+}
+
+mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *clean, uint32_t *n_min,
+                             uint32_t *n_max) {
+  if (!input || !n_min || !n_max) return MCO_ERROR_INVALID_ARGUMENT;
+  mco_mesh cleaned;
+  mco_clean_report report;
+  mco_result r = mco_clean(input, clean, &cleaned, &report);
+  if (r != MCO_OK) return r;
+  range_of(&report, n_min, n_max);
+  mco_clean_report_free(&report);
+  mco_mesh_free(&cleaned);
+  return MCO_OK;
+}
+
+/* ---- boundary loops ---- */
+
+typedef struct boundary_loop {
+  uint32_t first;     /* index of its first half-edge in the list of loop half-edges */
+  uint32_t count;     /* half-edges */
+  uint32_t component; /* of the cleaned mesh */
+  double length;
+  int keep; /* stays a boundary loop (else it is closed by a fan) */
+} boundary_loop;
+
+/* Lists the boundary loops of a cleaned mesh: *halfedges holds each loop's
+   half-edges in order, loop after loop. */
+static mco_result find_loops(const mco_mesh *mesh, const mco_topology *t, mco_vec_u32 *halfedges,
+                             boundary_loop **loops, uint32_t *loop_count) {
+  size_t H = 3 * (size_t)mesh->face_count;
+  uint8_t *seen = (uint8_t *)mco_calloc_array(H + 1, 1);
+  if (!seen) return MCO_ERROR_OUT_OF_MEMORY;
+  boundary_loop *list = NULL;
+  uint32_t count = 0, capacity = 0;
+  const uint32_t *idx = mesh->indices;
+  for (size_t h0 = 0; h0 < H; ++h0) {
+    if (t->opposite[h0] != MCO_NONE || seen[h0]) continue;
+    if (count == capacity) {
+      uint32_t grown = capacity ? 2 * capacity : 16;
+      boundary_loop *p = (boundary_loop *)mco_realloc_array(list, grown, sizeof(boundary_loop));
+      if (!p) goto oom;
+      list = p;
+      capacity = grown;
+    }
+    boundary_loop *loop = &list[count++];
+    loop->first = (uint32_t)halfedges->size;
+    loop->count = 0;
+    loop->component = t->face_component[h0 / 3];
+    loop->length = 0;
+    loop->keep = 0;
+    uint32_t h = (uint32_t)h0;
+    while (!seen[h]) {
+      seen[h] = 1;
+      if (!mco_vec_u32_grow(halfedges, 1)) goto oom;
+      halfedges->data[halfedges->size++] = h;
+      loop->count++;
+      uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+      const double *pa = mesh->positions + 3 * (size_t)a, *pb = mesh->positions + 3 * (size_t)b;
+      double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+      loop->length += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      /* the next half-edge leaves b: b's open fan starts at its face */
+      uint32_t g = t->fan_faces[t->fan_offsets[b]], k = 0;
+      while (k < 3 && idx[3 * (size_t)g + k] != b) ++k;
+      uint32_t next = 3 * g + k;
+      if (k == 3 || t->opposite[next] != MCO_NONE) break; /* cannot happen on a cleaned mesh */
+      h = next;
+    }
+  }
+  free(seen);
+  *loops = list;
+  *loop_count = count;
+  return MCO_OK;
+oom:
+  free(seen);
+  free(list);
+  return MCO_ERROR_OUT_OF_MEMORY;
+}
+
+static int compare_loops_longest_first(const void *a, const void *b) {
+  const boundary_loop *x = *(const boundary_loop *const *)a, *y = *(const boundary_loop *const *)b;
+  if (x->length != y->length) return x->length > y->length ? -1 : 1;
+  return x->first < y->first ? -1 : x->first > y->first;
+}
+
+/* ---- the working mesh ---- */
+
+typedef struct work {
+  mco_mesh mesh;     /* kept components, short loops closed, refined */
+  uint32_t *group;   /* per face: its component in the cleaned mesh */
+  mco_topology topo; /* of mesh */
+  uint32_t *budget;  /* per component of topo */
+  double *weight, *centroid, *centroid_uncentred;
+  uint32_t *cluster;
+} work;
+
+static void work_free(work *w) {
+  mco_mesh_free(&w->mesh);
+  free(w->group);
+  mco_topology_free(&w->topo);
+  free(w->budget);
+  free(w->weight);
+  free(w->centroid);
+  free(w->centroid_uncentred);
+  free(w->cluster);
+  memset(w, 0, sizeof *w);
+}
+
+/* The faces of kept components, and a fan over every loop to close. */
+static mco_result build_work_mesh(const mco_mesh *clean, const mco_topology *t,
+                                  const uint32_t *budget, const boundary_loop *loops,
+                                  uint32_t loop_count, const mco_vec_u32 *loop_halfedges, work *w,
+                                  uint32_t *capped) {
+  uint32_t faces = 0, extra_vertices = 0;
+  size_t extra_faces = 0;
+  *capped = 0;
+  for (uint32_t f = 0; f < clean->face_count; ++f) faces += budget[t->face_component[f]] > 0;
+  for (uint32_t i = 0; i < loop_count; ++i)
+    if (!loops[i].keep && budget[loops[i].component] > 0)
+      extra_vertices++, extra_faces += loops[i].count;
+  uint64_t V = (uint64_t)clean->vertex_count + extra_vertices, F = (uint64_t)faces + extra_faces;
+  if (V > MCO_MAX_ELEMENTS || F > MCO_MAX_ELEMENTS) return MCO_ERROR_TOO_LARGE;
+  w->mesh.positions = (double *)mco_alloc_array((size_t)V * 3 + 1, sizeof(double));
+  w->mesh.indices = (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
+  w->group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!w->mesh.positions || !w->mesh.indices || !w->group) return MCO_ERROR_OUT_OF_MEMORY;
+  memcpy(w->mesh.positions, clean->positions, (size_t)clean->vertex_count * 3 * sizeof(double));
+  uint32_t nf = 0, nv = clean->vertex_count;
+  for (uint32_t f = 0; f < clean->face_count; ++f) {
+    uint32_t c = t->face_component[f];
+    if (!budget[c]) continue;
+    memcpy(w->mesh.indices + 3 * (size_t)nf, clean->indices + 3 * (size_t)f, 3 * sizeof(uint32_t));
+    w->group[nf++] = c;
+  }
+  const uint32_t *idx = clean->indices;
+  for (uint32_t i = 0; i < loop_count; ++i) {
+    const boundary_loop *loop = &loops[i];
+    if (loop->keep || !budget[loop->component]) continue;
+    /* the centre: the mean of the loop's vertices */
+    double centre[3] = {0, 0, 0};
+    for (uint32_t j = 0; j < loop->count; ++j) {
+      uint32_t h = loop_halfedges->data[loop->first + j];
+      for (int k = 0; k < 3; ++k) centre[k] += clean->positions[3 * (size_t)idx[h] + (size_t)k];
+    }
+    for (int k = 0; k < 3; ++k)
+      w->mesh.positions[3 * (size_t)nv + (size_t)k] = centre[k] / loop->count;
+    for (uint32_t j = 0; j < loop->count; ++j) {
+      uint32_t h = loop_halfedges->data[loop->first + j];
+      uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+      uint32_t *tri = w->mesh.indices + 3 * (size_t)nf;
+      tri[0] = b, tri[1] = a, tri[2] = nv; /* against the loop: the face's orientation */
+      w->group[nf++] = loop->component;
+    }
+    ++nv;
+    ++*capped;
+  }
+  w->mesh.vertex_count = nv;
+  w->mesh.face_count = nf;
+  return MCO_OK;
+}
+
+/* Weights (area, floored) and centroids (centred on the bounding box). */
+static mco_result face_data(work *w) {
+  const mco_mesh *m = &w->mesh;
+  uint32_t F = m->face_count;
+  w->weight = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
+  w->centroid = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
+  w->centroid_uncentred = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
+  if (!w->weight || !w->centroid || !w->centroid_uncentred) return MCO_ERROR_OUT_OF_MEMORY;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double total = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    const double *a = m->positions + 3 * (size_t)t[0], *b = m->positions + 3 * (size_t)t[1],
+                 *c = m->positions + 3 * (size_t)t[2];
+    w->weight[f] = mco_triangle_area(a, b, c);
+    total += w->weight[f];
+    for (int k = 0; k < 3; ++k) {
+      double x = (a[k] + b[k] + c[k]) / 3;
+      w->centroid_uncentred[3 * (size_t)f + (size_t)k] = x;
+      lo[k] = x < lo[k] ? x : lo[k];
+      hi[k] = x > hi[k] ? x : hi[k];
+    }
+  }
+  double floor_weight = 1e-9 * (F ? total / F : 1);
+  if (!(floor_weight > 0)) floor_weight = 1e-300;
+  for (uint32_t f = 0; f < F; ++f) {
+    if (!(w->weight[f] > floor_weight)) w->weight[f] = floor_weight;
+    for (int k = 0; k < 3; ++k)
+      w->centroid[3 * (size_t)f + (size_t)k] =
+          w->centroid_uncentred[3 * (size_t)f + (size_t)k] - 0.5 * (lo[k] + hi[k]);
+  }
+  return MCO_OK;
+}
+
+typedef struct run {
+  const mco_coarsen_options *options;
+  mco_coarsen_report *report;
+  double start;
+  const char *stage; /* for pass_tick */
+  double stage_begin, stage_end;
+} run;
+
+static int cancelled(run *r, const char *stage, double done) {
+  return r->options->progress && r->options->progress(r->options->progress_user, stage, done);
+}
+
+/* After each minimisation pass: progress through the passes, as far as
+   they can be foreseen (the share grows towards the stage's end). */
+static int pass_tick(void *user, uint32_t pass) {
+  run *r = (run *)user;
+  double share = 1.0 - 1.0 / (1.0 + 0.1 * (pass + 1));
+  return cancelled(r, r->stage, r->stage_begin + share * (r->stage_end - r->stage_begin));
+}
+
+/* The dual of the working clustering with its vertices placed. */
+static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, double *position,
+                            mco_vec_u32 *triangles, uint8_t *skipped) {
+  triangles->size = 0;
+  mco_result r = placement == MCO_PLACE_VERTEX
+                     ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, w->centroid_uncentred,
+                                             n, position)
+                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, w->centroid_uncentred,
+                                            n, position);
+  mco_dual_defects defects;
+  if (r == MCO_OK)
+    r = mco_dual_build(&w->mesh, &w->topo, w->cluster, position, n, triangles, &defects, skipped);
+  return r;
+}
+
+static const mco_coarsen_options default_options;
+
+mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
+                       mco_coarsen_report *report) {
+  mco_coarsen_report local;
+  mco_coarsen_report *rep = report ? report : &local;
+  memset(rep, 0, sizeof *rep);
+  if (!input || !output) return MCO_ERROR_INVALID_ARGUMENT;
+  memset(output, 0, sizeof *output);
+  const mco_coarsen_options *o = options ? options : &default_options;
+  double s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
+  uint32_t max_passes = o->max_passes ? o->max_passes : 200;
+  /* MCO_PLACE_QEM is declared but not built yet: refused */
+  if (o->init > MCO_INIT_HIERARCHICAL || o->placement >= MCO_PLACE_QEM || !(s <= 1000) ||
+      (o->n == 0 && !(o->share > 0 && o->share <= 1)) || o->faces_per_cluster < 0)
+    return MCO_ERROR_INVALID_ARGUMENT;
+  run state = {o, rep, seconds_now(), "minimise", 0.3, 0.8};
+  rep->faces_per_cluster = s;
+  /* the default placement, by measurement (README, Quality) */
+  mco_placement placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
+
+  /* 0. clean-up */
+  double t0 = seconds_now();
+  if (cancelled(&state, "clean", 0)) return MCO_ERROR_CANCELLED;
+  mco_mesh clean;
+  mco_topology topo;
+  mco_result r = mco_clean_topology(input, &o->clean, &clean, &rep->clean, &topo);
+  if (r != MCO_OK) {
+    if (!report) mco_coarsen_report_free(&local);
+    return r;
+  }
+  rep->seconds_clean = seconds_now() - t0;
+  range_of(&rep->clean, &rep->n_min, &rep->n_max);
+  uint32_t n = o->n;
+  if (n == 0) {
+    double want = o->share * rep->clean.result.referenced_vertices + 0.5;
+    n = want >= 4294967295.0 ? MCO_NONE : (uint32_t)want;
+  }
+  work w;
+  memset(&w, 0, sizeof w);
+  mco_vec_u32 loop_halfedges;
+  memset(&loop_halfedges, 0, sizeof loop_halfedges);
+  boundary_loop *loops = NULL, **by_length = NULL;
+  uint32_t loop_count = 0;
+  uint32_t C = topo.component_count;
+  double *area = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  uint8_t *closed = (uint8_t *)mco_alloc_array((size_t)C + 1, 1);
+  uint32_t *budget = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  double *limit = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  uint32_t *kept_loops = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  if (!area || !closed || !budget || !limit || !kept_loops) r = MCO_ERROR_OUT_OF_MEMORY;
+
+  /* 2. the budget per component; components of no area weigh nothing */
+  if (r == MCO_OK && (n < rep->n_min || n > rep->n_max)) r = MCO_ERROR_RANGE;
+  if (r == MCO_OK) {
+    for (uint32_t c = 0; c < C; ++c) {
+      area[c] = rep->clean.components[c].area;
+      closed[c] = rep->clean.components[c].boundary_loops == 0;
+    }
+    r = mco_cluster_budget(area, closed, C, n, budget);
+    if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_RANGE;
+  }
+  if (r == MCO_OK) {
+    for (uint32_t c = 0; c < C; ++c) {
+      if (budget[c]) {
+        rep->components_kept++;
+        continue;
+      }
+      uint32_t *p = (uint32_t *)mco_realloc_array(rep->dropped, (size_t)rep->dropped_count + 1,
+                                                  sizeof(uint32_t));
+      if (!p) {
+        r = MCO_ERROR_OUT_OF_MEMORY;
+        break;
+      }
+      rep->dropped = p;
+      rep->dropped[rep->dropped_count++] = c;
+    }
+    rep->components_dropped = rep->dropped_count;
+  }
+
+  /* loops: the longest of at least 2 D stay, floor(n_c / 3) at most (one
+     at least where the budget cannot close the component: 3 clusters) */
+  if (r == MCO_OK) r = find_loops(&clean, &topo, &loop_halfedges, &loops, &loop_count);
+  if (r == MCO_OK && loop_count) {
+    by_length = (boundary_loop **)mco_alloc_array(loop_count, sizeof(boundary_loop *));
+    if (!by_length) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK && loop_count) {
+    for (uint32_t i = 0; i < loop_count; ++i) by_length[i] = &loops[i];
+    qsort(by_length, loop_count, sizeof *by_length, compare_loops_longest_first);
+    for (uint32_t i = 0; i < loop_count; ++i) {
+      boundary_loop *loop = by_length[i];
+      uint32_t c = loop->component;
+      if (!budget[c]) continue;
+      double D = 2 * sqrt(area[c] / (3.14159265358979323846 * budget[c]));
+      int room = kept_loops[c] < budget[c] / 3;
+      if ((loop->length >= 2 * D && room) || (kept_loops[c] == 0 && budget[c] < 4)) {
+        loop->keep = 1;
+        kept_loops[c]++;
+      }
+    }
+  }
+  uint32_t capped = 0;
+  if (r == MCO_OK)
+    r = build_work_mesh(&clean, &topo, budget, loops, loop_count, &loop_halfedges, &w, &capped);
+  rep->loops_capped = capped;
+  mco_topology_free(&topo);
+  mco_mesh_free(&clean);
+  free(loops);
+  free(by_length);
+  free(loop_halfedges.data);
+  free(kept_loops);
+
+  /* 1. refinement */
+  t0 = seconds_now();
+  if (r == MCO_OK && cancelled(&state, "refine", 0.05)) r = MCO_ERROR_CANCELLED;
+  if (r == MCO_OK) {
+    for (uint32_t c = 0; c < C; ++c) area[c] = 0;
+    for (uint32_t f = 0; f < w.mesh.face_count; ++f) {
+      const uint32_t *t = w.mesh.indices + 3 * (size_t)f;
+      area[w.group[f]] += mco_triangle_area(w.mesh.positions + 3 * (size_t)t[0],
+                                            w.mesh.positions + 3 * (size_t)t[1],
+                                            w.mesh.positions + 3 * (size_t)t[2]);
+    }
+    for (uint32_t c = 0; c < C; ++c) limit[c] = budget[c] ? area[c] / (s * budget[c]) : INFINITY;
+    r = mco_refine(&w.mesh, &w.group, limit, &rep->refine_rounds);
+  }
+  if (r == MCO_OK) r = mco_topology_build(&w.mesh, &w.topo);
+  rep->refined_faces = w.mesh.face_count;
+  rep->seconds_refine = seconds_now() - t0;
+  if (r == MCO_OK) {
+    /* each working component carries its cleaned component's budget */
+    w.budget = (uint32_t *)mco_calloc_array((size_t)w.topo.component_count + 1, sizeof(uint32_t));
+    if (!w.budget) r = MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f)
+      w.budget[w.topo.face_component[f]] = budget[w.group[f]];
+    uint64_t sum = 0;
+    for (uint32_t c = 0; r == MCO_OK && c < w.topo.component_count; ++c) sum += w.budget[c];
+    if (r == MCO_OK && sum != n) r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen */
+  }
+  if (r == MCO_OK) r = face_data(&w);
+
+  /* 4. initial clusters */
+  t0 = seconds_now();
+  if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
+  mco_cluster_input in;
+  memset(&in, 0, sizeof in);
+  in.face_count = w.mesh.face_count;
+  in.indices = w.mesh.indices;
+  in.topology = &w.topo;
+  in.weight = w.weight;
+  in.centroid = w.centroid;
+  in.keep_topology = 1;
+  uint32_t clusters = 0;
+  if (r == MCO_OK) {
+    w.cluster = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
+    if (!w.cluster) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK)
+    r = o->init == MCO_INIT_HIERARCHICAL
+            ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
+            : mco_cluster_init_grow(&in, w.budget, o->seed, w.cluster, &clusters);
+  if (r == MCO_OK && clusters != n) r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen */
+  rep->seconds_init = seconds_now() - t0;
+
+  /* 5. minimisation */
+  t0 = seconds_now();
+  if (r == MCO_OK && cancelled(&state, "minimise", 0.3)) r = MCO_ERROR_CANCELLED;
+  mco_cluster_progress progress;
+  memset(&progress, 0, sizeof progress);
+  if (r == MCO_OK) {
+    progress.energy_per_pass = (double *)mco_alloc_array(max_passes + 1, sizeof(double));
+    progress.energy_capacity = max_passes;
+    if (!progress.energy_per_pass) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  progress.tick = pass_tick;
+  progress.tick_user = &state;
+  if (r == MCO_OK) r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &progress);
+  rep->energy_initial = progress.energy_initial;
+  rep->energy_final = rep->energy_repaired = progress.energy_final;
+  rep->energy_per_pass = progress.energy_per_pass;
+  rep->passes = progress.passes;
+  rep->moves = progress.moves;
+  rep->seconds_minimise = seconds_now() - t0;
+
+  /* 6. the dual; where it is not manifold, the clusters involved (and
+     their neighbours, more of them each round) grow again and the
+     minimisation goes on */
+  t0 = seconds_now();
+  double *position = NULL;
+  mco_vec_u32 triangles;
+  memset(&triangles, 0, sizeof triangles);
+  uint8_t *bad = NULL, *grown = NULL;
+  if (r == MCO_OK) {
+    position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+    bad = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
+    grown = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
+    if (!position || !bad || !grown) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t round = 0; r == MCO_OK; ++round) {
+    if (cancelled(&state, "repair", 0.8)) {
+      r = MCO_ERROR_CANCELLED;
+      break;
+    }
+    memset(grown, 0, n);
+    r = make_dual(&w, n, placement, position, &triangles, grown);
+    uint32_t bad_count = 0;
+    if (r == MCO_OK)
+      r = mco_dual_check(triangles.data, (uint32_t)(triangles.size / 3), n, bad, &bad_count);
+    for (uint32_t c = 0; r == MCO_OK && c < n; ++c)
+      if (grown[c] && !bad[c]) bad[c] = 1, ++bad_count;
+    if (r != MCO_OK || bad_count == 0) break;
+    if (round == 16) {
+      r = MCO_ERROR_INTERNAL; /* not repaired: refused rather than written */
+      break;
+    }
+    /* a bad cluster in fewer than three triangles (two neighbours only)
+       moves elsewhere; the rest grow again, with `round / 2` rings of
+       neighbours around them; from round 4 on, every bad cluster moves */
+    memset(grown, 0, n);
+    for (size_t i = 0; i < triangles.size; ++i)
+      if (grown[triangles.data[i]] < 3) grown[triangles.data[i]]++;
+    uint32_t moving = 0;
+    for (uint32_t c = 0; c < n; ++c) {
+      grown[c] = bad[c] && (grown[c] < 3 || round >= 4);
+      moving += grown[c];
+    }
+    if (moving) {
+      r = mco_cluster_relocate(&in, w.cluster, n, grown);
+      mco_cluster_progress again;
+      memset(&again, 0, sizeof again);
+      again.tick = pass_tick;
+      again.tick_user = &state;
+      state.stage = "repair", state.stage_begin = 0.8, state.stage_end = 0.9;
+      if (r == MCO_OK) r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &again);
+      rep->repair_rounds = round + 1;
+      rep->repair_moves += again.moves;
+      rep->energy_repaired = again.energy_final;
+      continue;
+    }
+    for (uint32_t ring = 0; ring < round / 2 + (round > 0); ++ring) {
+      memcpy(grown, bad, n);
+      for (uint32_t f = 0; f < w.mesh.face_count; ++f) {
+        if (!bad[w.cluster[f]]) continue;
+        for (uint32_t k = 0; k < 3; ++k) {
+          uint32_t opp = w.topo.opposite[3 * (size_t)f + k];
+          if (opp != MCO_NONE) grown[w.cluster[opp / 3]] = 1;
+        }
+      }
+      memcpy(bad, grown, n);
+    }
+    r = mco_cluster_regrow(&in, w.cluster, n, bad);
+    mco_cluster_progress again;
+    memset(&again, 0, sizeof again);
+    if (r == MCO_OK) r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &again);
+    rep->repair_rounds = round + 1;
+    rep->repair_moves += again.moves;
+    rep->energy_repaired = again.energy_final;
+  }
+  free(bad);
+  free(grown);
+  rep->seconds_repair = seconds_now() - t0;
+  if (r == MCO_OK) {
+    output->positions = position;
+    output->vertex_count = n;
+    output->indices = triangles.data;
+    output->face_count = (uint32_t)(triangles.size / 3);
+    position = NULL;
+    triangles.data = NULL;
+    rep->n = n;
+  }
+  free(position);
+  free(triangles.data);
+  if (r == MCO_OK) {
+    /* what changed: handles cut, holes closed, components lost, counted on
+       the kept components of the cleaned input against the output */
+    mco_component *out_components = NULL;
+    uint32_t out_count = 0;
+    r = mco_mesh_components(output, &out_components, &out_count);
+    if (r == MCO_OK) {
+      int64_t genus_in = 0, genus_out = 0, loops_in = 0, loops_out = 0;
+      for (uint32_t c = 0; c < rep->clean.component_count; ++c) {
+        int dropped = 0;
+        for (uint32_t i = 0; i < rep->dropped_count; ++i) dropped |= rep->dropped[i] == c;
+        if (dropped) continue;
+        genus_in += rep->clean.components[c].genus;
+        loops_in += rep->clean.components[c].boundary_loops;
+      }
+      for (uint32_t c = 0; c < out_count; ++c) {
+        genus_out += out_components[c].genus;
+        loops_out += out_components[c].boundary_loops;
+      }
+      rep->handles_cut = genus_in > genus_out ? (uint32_t)(genus_in - genus_out) : 0;
+      rep->holes_closed = loops_in > loops_out ? (uint32_t)(loops_in - loops_out) : 0;
+      rep->components_dropped =
+          rep->dropped_count +
+          (rep->components_kept > out_count ? rep->components_kept - out_count : 0);
+      rep->output_components = out_count;
+    }
+    free(out_components);
+  }
+  if (r == MCO_OK && o->keep_clusters) {
+    rep->clusters = w.mesh;
+    rep->face_cluster = w.cluster;
+    memset(&w.mesh, 0, sizeof w.mesh);
+    w.cluster = NULL;
+  }
+  if (r == MCO_OK) rep->energy_per_pass = progress.energy_per_pass;
+  free(area);
+  free(closed);
+  free(budget);
+  free(limit);
+  work_free(&w);
+  if (r != MCO_OK) {
+    mco_mesh_free(output);
+    if (report) {
+      /* keep what tells why: the clean-up and the range */
+      uint32_t n_min = rep->n_min, n_max = rep->n_max;
+      mco_clean_report clean_report = rep->clean;
+      memset(&rep->clean, 0, sizeof rep->clean);
+      mco_coarsen_report_free(rep);
+      rep->clean = clean_report;
+      rep->n_min = n_min, rep->n_max = n_max;
+    }
+  }
+  if (!report) mco_coarsen_report_free(&local);
+  return r;
+}

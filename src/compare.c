@@ -1,0 +1,443 @@
+/*
+ * The measures of ../shared/METHOD.md section 8: triangle quality
+ * Q = 6 / sqrt(3) * A / (p h) (p the half-perimeter, h the longest edge),
+ * smallest angles, valence of interior vertices, two-sided Hausdorff and RMS
+ * distance (each side sampled uniformly by area with a fixed seed, plus all
+ * its vertices, each sample's exact closest point on the other surface
+ * found through a bounding-volume hierarchy), in % of the reference's
+ * bounding-box diagonal (the convention of the Metro tool), and
+ * self-intersections (pairs of triangles without a shared vertex that
+ * intersect, found through the same hierarchy).
+ */
+#include "internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- bounding-volume hierarchy over triangles ---- */
+
+typedef struct bvh_node {
+  double lo[3], hi[3];
+  uint32_t first, count; /* leaf: triangles order[first .. first + count); inner: count 0 */
+  uint32_t left, right;
+} bvh_node;
+
+typedef struct bvh {
+  const mco_mesh *mesh;
+  bvh_node *nodes;
+  uint32_t node_count;
+  uint32_t *order;
+  double *centre; /* per triangle */
+} bvh;
+
+static void bvh_free(bvh *b) {
+  free(b->nodes);
+  free(b->order);
+  free(b->centre);
+  memset(b, 0, sizeof *b);
+}
+
+static const double *vertex_of(const mco_mesh *m, uint32_t f, int k) {
+  return m->positions + 3 * (size_t)m->indices[3 * (size_t)f + (size_t)k];
+}
+
+static int sort_axis;
+static const double *sort_centre;
+static int compare_centre(const void *a, const void *b) {
+  double x = sort_centre[3 * (size_t)(*(const uint32_t *)a) + (size_t)sort_axis];
+  double y = sort_centre[3 * (size_t)(*(const uint32_t *)b) + (size_t)sort_axis];
+  if (x != y) return x < y ? -1 : 1;
+  uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
+  return i < j ? -1 : i > j;
+}
+
+static mco_result bvh_build(const mco_mesh *m, bvh *b) {
+  memset(b, 0, sizeof *b);
+  b->mesh = m;
+  uint32_t F = m->face_count;
+  b->nodes = (bvh_node *)mco_alloc_array(2 * (size_t)F + 1, sizeof(bvh_node));
+  b->order = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  b->centre = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
+  uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)F + 64, sizeof(uint32_t));
+  if (!b->nodes || !b->order || !b->centre || !stack) {
+    free(stack);
+    bvh_free(b);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t f = 0; f < F; ++f) {
+    b->order[f] = f;
+    for (int k = 0; k < 3; ++k)
+      b->centre[3 * (size_t)f + (size_t)k] =
+          (vertex_of(m, f, 0)[k] + vertex_of(m, f, 1)[k] + vertex_of(m, f, 2)[k]) / 3;
+  }
+  b->node_count = 1;
+  b->nodes[0].first = 0;
+  b->nodes[0].count = F;
+  uint32_t top = 0;
+  stack[top++] = 0;
+  sort_centre = b->centre;
+  while (top) {
+    bvh_node *node = &b->nodes[stack[--top]];
+    for (int k = 0; k < 3; ++k) node->lo[k] = INFINITY, node->hi[k] = -INFINITY;
+    for (uint32_t i = node->first; i < node->first + node->count; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const double *p = vertex_of(m, b->order[i], c);
+        for (int k = 0; k < 3; ++k) {
+          if (p[k] < node->lo[k]) node->lo[k] = p[k];
+          if (p[k] > node->hi[k]) node->hi[k] = p[k];
+        }
+      }
+    if (node->count <= 4) continue;
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (node->hi[k] - node->lo[k] > node->hi[axis] - node->lo[axis]) axis = k;
+    sort_axis = axis;
+    qsort(b->order + node->first, node->count, sizeof(uint32_t), compare_centre);
+    uint32_t half = node->count / 2;
+    uint32_t l = b->node_count++, r = b->node_count++;
+    b->nodes[l].first = node->first, b->nodes[l].count = half;
+    b->nodes[r].first = node->first + half, b->nodes[r].count = node->count - half;
+    node->left = l, node->right = r, node->count = 0;
+    stack[top++] = l;
+    stack[top++] = r;
+  }
+  free(stack);
+  return MCO_OK;
+}
+
+static double box_distance2(const bvh_node *n, const double *p) {
+  double d = 0;
+  for (int k = 0; k < 3; ++k) {
+    double e = p[k] < n->lo[k] ? n->lo[k] - p[k] : p[k] > n->hi[k] ? p[k] - n->hi[k] : 0;
+    d += e * e;
+  }
+  return d;
+}
+
+static double dot3(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
+                            double *q) {
+  double ab[3], ac[3], ap[3];
+  for (int k = 0; k < 3; ++k) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k], ap[k] = p[k] - a[k];
+  double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+  if (d1 <= 0 && d2 <= 0) {
+    memcpy(q, a, 3 * sizeof(double));
+  } else {
+    double bp[3], cp[3];
+    for (int k = 0; k < 3; ++k) bp[k] = p[k] - b[k], cp[k] = p[k] - c[k];
+    double d3 = dot3(ab, bp), d4 = dot3(ac, bp), d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+    double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d3 >= 0 && d4 <= d3) {
+      memcpy(q, b, 3 * sizeof(double));
+    } else if (d6 >= 0 && d5 <= d6) {
+      memcpy(q, c, 3 * sizeof(double));
+    } else if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+      double v = d1 / (d1 - d3);
+      for (int k = 0; k < 3; ++k) q[k] = a[k] + v * ab[k];
+    } else if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+      double w = d2 / (d2 - d6);
+      for (int k = 0; k < 3; ++k) q[k] = a[k] + w * ac[k];
+    } else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+      double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+      for (int k = 0; k < 3; ++k) q[k] = b[k] + w * (c[k] - b[k]);
+    } else {
+      double sum = va + vb + vc;
+      double v = sum != 0 ? vb / sum : 0, w = sum != 0 ? vc / sum : 0;
+      for (int k = 0; k < 3; ++k) q[k] = a[k] + ab[k] * v + ac[k] * w;
+    }
+  }
+  double e[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  return dot3(e, e);
+}
+
+static double triangle_distance2(const double *p, const double *a, const double *b,
+                                 const double *c) {
+  double q[3];
+  return mco_triangle_closest(p, a, b, c, q);
+}
+
+/* The squared distance from p to the nearest triangle of the hierarchy. */
+static double bvh_distance2(const bvh *b, const double *p, uint32_t *stack) {
+  double best = INFINITY;
+  uint32_t top = 0;
+  stack[top++] = 0;
+  while (top) {
+    const bvh_node *n = &b->nodes[stack[--top]];
+    if (box_distance2(n, p) >= best) continue;
+    if (n->count) {
+      for (uint32_t i = n->first; i < n->first + n->count; ++i) {
+        uint32_t f = b->order[i];
+        double d = triangle_distance2(p, vertex_of(b->mesh, f, 0), vertex_of(b->mesh, f, 1),
+                                      vertex_of(b->mesh, f, 2));
+        if (d < best) best = d;
+      }
+      continue;
+    }
+    /* the nearer child last, so that it is searched first */
+    const bvh_node *l = &b->nodes[n->left], *r = &b->nodes[n->right];
+    if (box_distance2(l, p) < box_distance2(r, p)) {
+      stack[top++] = n->right;
+      stack[top++] = n->left;
+    } else {
+      stack[top++] = n->left;
+      stack[top++] = n->right;
+    }
+  }
+  return best;
+}
+
+static uint64_t next_random(uint64_t *state) {
+  uint64_t x = (*state += 0x9e3779b97f4a7c15ull);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+static double uniform01(uint64_t *state) { return (double)(next_random(state) >> 11) * 0x1p-53; }
+
+/* The largest and the sum of squared distances from samples of `from`
+   (`samples` spread uniformly by area, then all its vertices) to `to`. */
+static mco_result one_side(const mco_mesh *from, const bvh *to, uint32_t samples, uint64_t seed,
+                           double *max_d, double *sum2, uint64_t *count) {
+  uint32_t F = from->face_count;
+  double *cumulative = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
+  uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)to->node_count + 64, sizeof(uint32_t));
+  if (!cumulative || !stack) {
+    free(cumulative);
+    free(stack);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  double total = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    total += mco_triangle_area(vertex_of(from, f, 0), vertex_of(from, f, 1), vertex_of(from, f, 2));
+    cumulative[f] = total;
+  }
+  double worst = 0, acc = 0;
+  uint64_t n = 0;
+  uint64_t state = seed;
+  for (uint32_t i = 0; F && total > 0 && i < samples; ++i) {
+    double t = uniform01(&state) * total;
+    uint32_t lo = 0, hi = F - 1;
+    while (lo < hi) {
+      uint32_t mid = (lo + hi) / 2;
+      if (cumulative[mid] < t)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    double u = uniform01(&state), v = uniform01(&state);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const double *a = vertex_of(from, lo, 0), *b = vertex_of(from, lo, 1),
+                 *c = vertex_of(from, lo, 2);
+    double p[3];
+    for (int k = 0; k < 3; ++k) p[k] = a[k] + u * (b[k] - a[k]) + v * (c[k] - a[k]);
+    double d = bvh_distance2(to, p, stack);
+    acc += d;
+    if (d > worst) worst = d;
+    ++n;
+  }
+  /* and every vertex used by a face */
+  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)from->vertex_count + 1, 1);
+  if (!used) {
+    free(cumulative);
+    free(stack);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (size_t i = 0; i < 3 * (size_t)F; ++i) used[from->indices[i]] = 1;
+  for (uint32_t v = 0; v < from->vertex_count; ++v) {
+    if (!used[v]) continue;
+    double d = bvh_distance2(to, from->positions + 3 * (size_t)v, stack);
+    acc += d;
+    if (d > worst) worst = d;
+    ++n;
+  }
+  free(used);
+  free(cumulative);
+  free(stack);
+  *max_d = sqrt(worst);
+  *sum2 = acc;
+  *count = n;
+  return MCO_OK;
+}
+
+/* ---- self-intersections ---- */
+
+/* 1 when segment pq crosses triangle abc (Moller-Trumbore, strictly inside
+   the segment). */
+static int segment_crosses(const double *p, const double *q, const double *a, const double *b,
+                           const double *c) {
+  double dir[3], e1[3], e2[3], s[3], h[3], r[3];
+  for (int k = 0; k < 3; ++k) dir[k] = q[k] - p[k], e1[k] = b[k] - a[k], e2[k] = c[k] - a[k];
+  h[0] = dir[1] * e2[2] - dir[2] * e2[1];
+  h[1] = dir[2] * e2[0] - dir[0] * e2[2];
+  h[2] = dir[0] * e2[1] - dir[1] * e2[0];
+  double det = dot3(e1, h);
+  double scale = sqrt(dot3(e1, e1) * dot3(e2, e2) * dot3(dir, dir));
+  if (!(fabs(det) > 1e-12 * scale)) return 0; /* parallel or degenerate */
+  double inv = 1 / det;
+  for (int k = 0; k < 3; ++k) s[k] = p[k] - a[k];
+  double u = inv * dot3(s, h);
+  if (u < 0 || u > 1) return 0;
+  r[0] = s[1] * e1[2] - s[2] * e1[1];
+  r[1] = s[2] * e1[0] - s[0] * e1[2];
+  r[2] = s[0] * e1[1] - s[1] * e1[0];
+  double v = inv * dot3(dir, r);
+  if (v < 0 || u + v > 1) return 0;
+  double t = inv * dot3(e2, r);
+  return t > 0 && t < 1;
+}
+
+static int triangles_cross(const mco_mesh *m, uint32_t f, uint32_t g) {
+  for (int pass = 0; pass < 2; ++pass) {
+    uint32_t x = pass ? g : f, y = pass ? f : g;
+    for (int k = 0; k < 3; ++k)
+      if (segment_crosses(vertex_of(m, x, k), vertex_of(m, x, (k + 1) % 3), vertex_of(m, y, 0),
+                          vertex_of(m, y, 1), vertex_of(m, y, 2)))
+        return 1;
+  }
+  return 0;
+}
+
+static mco_result count_self_intersections(const mco_mesh *m, const bvh *b, uint64_t *count) {
+  uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)b->node_count + 64, sizeof(uint32_t));
+  if (!stack) return MCO_ERROR_OUT_OF_MEMORY;
+  uint64_t found = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = hi[k] = vertex_of(m, f, 0)[k];
+      for (int c = 1; c < 3; ++c) {
+        double x = vertex_of(m, f, c)[k];
+        lo[k] = x < lo[k] ? x : lo[k];
+        hi[k] = x > hi[k] ? x : hi[k];
+      }
+    }
+    const uint32_t *tf = m->indices + 3 * (size_t)f;
+    uint32_t top = 0;
+    stack[top++] = 0;
+    while (top) {
+      const bvh_node *n = &b->nodes[stack[--top]];
+      int apart = 0;
+      for (int k = 0; k < 3; ++k) apart |= n->lo[k] > hi[k] || n->hi[k] < lo[k];
+      if (apart) continue;
+      if (!n->count) {
+        stack[top++] = n->left;
+        stack[top++] = n->right;
+        continue;
+      }
+      for (uint32_t i = n->first; i < n->first + n->count; ++i) {
+        uint32_t g = b->order[i];
+        if (g <= f) continue;
+        const uint32_t *tg = m->indices + 3 * (size_t)g;
+        int shared = 0;
+        for (int a = 0; a < 3; ++a)
+          for (int c = 0; c < 3; ++c) shared |= tf[a] == tg[c];
+        if (!shared && triangles_cross(m, f, g)) ++found;
+      }
+    }
+  }
+  free(stack);
+  *count = found;
+  return MCO_OK;
+}
+
+/* ---- quality ---- */
+
+static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result *r) {
+  double q_sum = 0, angle_sum = 0;
+  uint64_t below = 0, counted = 0;
+  r->q_min = r->min_angle_min = INFINITY;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const double *p[3] = {vertex_of(m, f, 0), vertex_of(m, f, 1), vertex_of(m, f, 2)};
+    double len[3];
+    for (int k = 0; k < 3; ++k) {
+      const double *a = p[k], *b = p[(k + 1) % 3];
+      double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+      len[k] = sqrt(dot3(e, e));
+    }
+    double area = mco_triangle_area(p[0], p[1], p[2]);
+    double half = (len[0] + len[1] + len[2]) / 2;
+    double longest =
+        len[0] > len[1] ? (len[0] > len[2] ? len[0] : len[2]) : (len[1] > len[2] ? len[1] : len[2]);
+    double q = half > 0 && longest > 0 ? 6 / sqrt(3.0) * area / (half * longest) : 0;
+    /* the smallest angle, opposite the shortest edge (law of cosines) */
+    double smallest = INFINITY;
+    for (int k = 0; k < 3; ++k) {
+      double a = len[k], b = len[(k + 1) % 3], c = len[(k + 2) % 3];
+      double cosine = b > 0 && c > 0 ? (b * b + c * c - a * a) / (2 * b * c) : 1;
+      cosine = cosine > 1 ? 1 : cosine < -1 ? -1 : cosine;
+      double angle = acos(cosine) * 180 / 3.14159265358979323846;
+      if (angle < smallest) smallest = angle;
+    }
+    q_sum += q;
+    angle_sum += smallest;
+    below += smallest < 30;
+    ++counted;
+    if (q < r->q_min) r->q_min = q;
+    if (smallest < r->min_angle_min) r->min_angle_min = smallest;
+  }
+  r->q_mean = counted ? q_sum / counted : 0;
+  r->min_angle_mean = counted ? angle_sum / counted : 0;
+  r->pct_angle_below_30 = counted ? 100.0 * below / counted : 0;
+  if (!counted) r->q_min = r->min_angle_min = 0;
+  uint64_t interior = 0, six = 0, five_to_seven = 0;
+  for (uint32_t v = 0; v < m->vertex_count; ++v) {
+    uint32_t valence = t->fan_offsets[v + 1] - t->fan_offsets[v];
+    if (!valence || (t->vertex_flags[v] & (MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN))) continue;
+    ++interior;
+    six += valence == 6;
+    five_to_seven += valence >= 5 && valence <= 7;
+  }
+  r->interior_vertices = interior;
+  r->pct_valence6_interior = interior ? 100.0 * six / interior : 0;
+  r->pct_valence5to7_interior = interior ? 100.0 * five_to_seven / interior : 0;
+}
+
+mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
+                       uint64_t seed, mco_compare_result *result) {
+  if (!reference || !mesh || !result) return MCO_ERROR_INVALID_ARGUMENT;
+  memset(result, 0, sizeof *result);
+  for (int pass = 0; pass < 2; ++pass) {
+    const mco_mesh *m = pass ? mesh : reference;
+    if (!m->face_count) return MCO_ERROR_EMPTY;
+    for (size_t i = 0; i < 3 * (size_t)m->face_count; ++i)
+      if (m->indices[i] >= m->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
+  }
+  mco_topology t;
+  mco_result r = mco_topology_build(mesh, &t);
+  if (r != MCO_OK) return r;
+  quality(mesh, &t, result);
+  mco_topology_free(&t);
+  mco_mesh_stats s;
+  if ((r = mco_mesh_stats_compute(reference, &s)) != MCO_OK) return r;
+  double diagonal = 0;
+  for (int k = 0; k < 3; ++k)
+    diagonal += (s.bbox_max[k] - s.bbox_min[k]) * (s.bbox_max[k] - s.bbox_min[k]);
+  diagonal = sqrt(diagonal);
+  result->diagonal = diagonal;
+  bvh to_reference, to_mesh;
+  if ((r = bvh_build(reference, &to_reference)) != MCO_OK) return r;
+  if ((r = bvh_build(mesh, &to_mesh)) != MCO_OK) {
+    bvh_free(&to_reference);
+    return r;
+  }
+  double max_ab = 0, max_ba = 0, sum_ab = 0, sum_ba = 0;
+  uint64_t n_ab = 0, n_ba = 0;
+  r = one_side(mesh, &to_reference, samples, seed, &max_ab, &sum_ab, &n_ab);
+  if (r == MCO_OK)
+    r = one_side(reference, &to_mesh, samples, seed ^ 0x5bd1e995u, &max_ba, &sum_ba, &n_ba);
+  if (r == MCO_OK) r = count_self_intersections(mesh, &to_mesh, &result->self_intersections);
+  bvh_free(&to_reference);
+  bvh_free(&to_mesh);
+  if (r != MCO_OK) return r;
+  double scale = diagonal > 0 ? 100 / diagonal : 0;
+  result->hausdorff_mesh_to_reference_pct = max_ab * scale;
+  result->hausdorff_reference_to_mesh_pct = max_ba * scale;
+  result->hausdorff_pct = (max_ab > max_ba ? max_ab : max_ba) * scale;
+  result->rms_pct = n_ab + n_ba ? sqrt((sum_ab + sum_ba) / (double)(n_ab + n_ba)) * scale : 0;
+  result->samples_per_side = samples;
+  return MCO_OK;
+}

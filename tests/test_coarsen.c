@@ -1,0 +1,282 @@
+/*
+ * Tests of the coarsening (mco_coarsen, issue 3) and of the measures
+ * (mco_compare). On every mesh of shared/meshes at its minimum and at 1%, 5%
+ * and 20% of its cleaned vertices: either a mesh of exactly n vertices, every
+ * one used, without non-manifold edge or vertex, degenerate or duplicate
+ * face, consistently oriented (a clean-up flips nothing), with an energy that
+ * fell strictly at every pass that moved; or the refusal MCO_ERROR_INTERNAL
+ * (the repairs of METHOD.md section 6 did not succeed: nothing is returned).
+ * The cases listed in must_work must succeed; the refusals are counted. The
+ * same run twice gives the same bytes; n out of range is MCO_ERROR_RANGE.
+ * compare: an icosahedron against itself (distance 0, Q = 1), a sphere
+ * against a copy scaled by 1.1 (about 10% of the radius), two crossing
+ * triangles (one self-intersection).
+ */
+#include "check.h"
+#include "../src/internal.h"
+
+#include <string.h>
+
+static const char *shared;
+static int refusals = 0, successes = 0;
+
+/* The output is what mco_coarsen promises. */
+static void check_output(const char *what, const mco_mesh *out, uint32_t n,
+                         const mco_coarsen_report *rep) {
+  mco_mesh_stats s;
+  CHECK(mco_mesh_stats_compute(out, &s) == MCO_OK);
+  if (s.vertices != n || s.referenced_vertices != n || s.nonmanifold_edges ||
+      s.nonmanifold_vertices || s.degenerate_faces || s.duplicate_faces)
+    fprintf(stderr, "%s: V=%u used=%u nmE=%llu nmV=%u deg=%u dup=%u\n", what, s.vertices,
+            s.referenced_vertices, (unsigned long long)s.nonmanifold_edges, s.nonmanifold_vertices,
+            s.degenerate_faces, s.duplicate_faces);
+  CHECK_EQ_U(s.vertices, n);
+  CHECK_EQ_U(s.referenced_vertices, n);
+  CHECK_EQ_U(s.nonmanifold_edges, 0);
+  CHECK_EQ_U(s.nonmanifold_vertices, 0);
+  CHECK_EQ_U(s.degenerate_faces, 0);
+  CHECK_EQ_U(s.duplicate_faces, 0);
+  mco_mesh again;
+  mco_clean_report cr;
+  CHECK(mco_clean(out, NULL, &again, &cr) == MCO_OK);
+  CHECK_EQ_U(cr.flipped_faces, 0);
+  CHECK_EQ_U(cr.orientation_cuts, 0);
+  CHECK_EQ_U(again.vertex_count, n);
+  mco_clean_report_free(&cr);
+  mco_mesh_free(&again);
+  /* strictly falling energy at every pass that moved (the last may not) */
+  for (uint32_t i = 1; i < rep->passes; ++i)
+    if (i + 1 < rep->passes || rep->energy_per_pass[i] != rep->energy_per_pass[i - 1])
+      CHECK(rep->energy_per_pass[i] < rep->energy_per_pass[i - 1]);
+  CHECK(rep->energy_final <= rep->energy_initial);
+}
+
+static int must_work(const char *name, const char *level) {
+  static const char *const list[] = {"armadillo_26k 1%",   "armadillo_26k 5%", "armadillo_26k 20%",
+                                     "blobby_3cc 1%",      "blobby_3cc 5%",    "blobby_3cc 20%",
+                                     "bunny 1%",           "bunny 5%",         "bunny 20%",
+                                     "bunny_lowpoly 1%",   "bunny_lowpoly 5%", "bunny_lowpoly 20%",
+                                     "eight 20%",          "fandisk 1%",       "fandisk 5%",
+                                     "fandisk 20%",        "igea 1%",          "igea 5%",
+                                     "igea 20%",           "nefertiti 1%",     "nefertiti 5%",
+                                     "nefertiti 20%",      "rotor 20%",        "suzanne_lowpoly 5%",
+                                     "suzanne_lowpoly 20%"};
+  char key[128];
+  snprintf(key, sizeof key, "%s %s", name, level);
+  for (size_t i = 0; i < sizeof list / sizeof list[0]; ++i)
+    if (strcmp(list[i], key) == 0) return 1;
+  return 0;
+}
+
+static void coarsen_mesh(const char *name) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, name);
+  mco_mesh m;
+  mco_error e;
+  if (mco_read(path, &m, &e) != MCO_OK) {
+    fprintf(stderr, "*** missing mesh %s ***\n", path);
+    CHECK(0);
+    return;
+  }
+  uint32_t n_min = 0, n_max = 0;
+  CHECK(mco_coarsen_range(&m, NULL, &n_min, &n_max) == MCO_OK);
+  mco_mesh_stats raw;
+  CHECK(mco_mesh_stats_compute(&m, &raw) == MCO_OK);
+  /* out of range: refused, with the range in the report */
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  mco_mesh out;
+  mco_coarsen_report rep;
+  o.n = n_min - 1;
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_RANGE);
+  CHECK_EQ_U(rep.n_min, n_min);
+  mco_coarsen_report_free(&rep);
+  o.n = n_max + 1;
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_RANGE);
+  mco_coarsen_report_free(&rep);
+  static const char *const levels[] = {"min", "1%", "5%", "20%"};
+  static const double shares[] = {0, 0.01, 0.05, 0.2};
+  for (int l = 0; l < 4; ++l) {
+    memset(&o, 0, sizeof o);
+    if (l == 0) {
+      o.n = n_min;
+    } else {
+      o.share = shares[l];
+      /* raised to the minimum where needed: the share first, as mco_coarsen rounds it */
+      mco_mesh cleaned;
+      mco_clean_report cr;
+      CHECK(mco_clean(&m, NULL, &cleaned, &cr) == MCO_OK);
+      uint32_t n = (uint32_t)(shares[l] * cr.result.referenced_vertices + 0.5);
+      mco_clean_report_free(&cr);
+      mco_mesh_free(&cleaned);
+      if (n < n_min) o.share = 0, o.n = n_min;
+    }
+    char what[256];
+    snprintf(what, sizeof what, "%s at %s", name, levels[l]);
+    mco_result r = mco_coarsen(&m, &o, &out, &rep);
+    if (r == MCO_ERROR_INTERNAL) {
+      ++refusals;
+      printf("  %-28s refused (repairs did not succeed)\n", what);
+      CHECK(!must_work(name, levels[l]));
+      CHECK(out.vertex_count == 0 && out.positions == NULL);
+      mco_coarsen_report_free(&rep);
+      continue;
+    }
+    CHECK(r == MCO_OK);
+    if (r != MCO_OK) continue;
+    ++successes;
+    uint32_t n = rep.n;
+    printf("  %-28s n=%u faces=%u passes=%u repair rounds=%u genus cut=%u holes closed=%u\n", what,
+           n, out.face_count, rep.passes, rep.repair_rounds, rep.handles_cut, rep.holes_closed);
+    check_output(what, &out, n, &rep);
+    if (l == 2) {
+      /* the same run again: the same mesh, bit for bit */
+      mco_mesh twice;
+      mco_coarsen_report rep2;
+      CHECK(mco_coarsen(&m, &o, &twice, &rep2) == MCO_OK);
+      CHECK(twice.vertex_count == out.vertex_count && twice.face_count == out.face_count);
+      if (twice.face_count == out.face_count && twice.vertex_count == out.vertex_count) {
+        CHECK(memcmp(twice.indices, out.indices, 12 * (size_t)out.face_count) == 0);
+        CHECK(memcmp(twice.positions, out.positions, 24 * (size_t)out.vertex_count) == 0);
+      }
+      mco_mesh_free(&twice);
+      mco_coarsen_report_free(&rep2);
+    }
+    mco_mesh_free(&out);
+    mco_coarsen_report_free(&rep);
+  }
+  mco_mesh_free(&m);
+}
+
+static void test_real_meshes(void) {
+  static const char *const names[] = {
+      "armadillo_26k",  "blobby_3cc", "bunny",        "bunny_lowpoly",  "cheese",    "eight",
+      "elephant_holes", "fandisk",    "hinge_cad",    "igea",           "nefertiti", "ogre",
+      "pig_stl",        "rotor",      "spider_dirty", "suzanne_lowpoly"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) coarsen_mesh(names[i]);
+  printf("  %d coarsened, %d refused\n", successes, refusals);
+}
+
+/* the bunny at the sizes the issue names */
+static void test_bunny_sizes(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/meshes/bunny.ply", shared);
+  mco_mesh m;
+  mco_error e;
+  if (mco_read(path, &m, &e) != MCO_OK) {
+    CHECK(0);
+    return;
+  }
+  static const uint32_t sizes[] = {100, 2000, 10000};
+  for (int i = 0; i < 3; ++i) {
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = sizes[i];
+    mco_mesh out;
+    mco_coarsen_report rep;
+    mco_result r = mco_coarsen(&m, &o, &out, &rep);
+    char what[64];
+    snprintf(what, sizeof what, "bunny at %u", sizes[i]);
+    printf("  %s: %s\n", what, mco_result_string(r));
+    CHECK(r == MCO_OK);
+    if (r == MCO_OK) check_output(what, &out, sizes[i], &rep);
+    mco_mesh_free(&out);
+    mco_coarsen_report_free(&rep);
+  }
+  mco_mesh_free(&m);
+}
+
+/* ---- compare ---- */
+
+static mco_mesh icosphere(int subdivisions, double scale) {
+  const double t = (1 + sqrt(5.0)) / 2;
+  double p[12][3] = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                     {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  static const uint32_t f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  mco_mesh m;
+  m.vertex_count = 12;
+  m.face_count = 20;
+  m.positions = (double *)malloc(sizeof p);
+  m.indices = (uint32_t *)malloc(sizeof f);
+  memcpy(m.indices, f, sizeof f);
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 3; ++k) m.positions[3 * i + k] = p[i][k];
+  for (int s = 0; s < subdivisions; ++s) {
+    /* 1-to-4 split; midpoints are duplicated per face, welded below */
+    mco_mesh next;
+    next.face_count = m.face_count * 4;
+    next.vertex_count = m.vertex_count + 3 * m.face_count;
+    next.positions = (double *)malloc(24 * (size_t)next.vertex_count);
+    next.indices = (uint32_t *)malloc(12 * (size_t)next.face_count);
+    memcpy(next.positions, m.positions, 24 * (size_t)m.vertex_count);
+    uint32_t nv = m.vertex_count;
+    for (uint32_t i = 0; i < m.face_count; ++i) {
+      uint32_t a = m.indices[3 * i], b = m.indices[3 * i + 1], c = m.indices[3 * i + 2];
+      uint32_t ab = nv++, bc = nv++, ca = nv++;
+      for (int k = 0; k < 3; ++k) {
+        next.positions[3 * ab + k] = (m.positions[3 * a + k] + m.positions[3 * b + k]) / 2;
+        next.positions[3 * bc + k] = (m.positions[3 * b + k] + m.positions[3 * c + k]) / 2;
+        next.positions[3 * ca + k] = (m.positions[3 * c + k] + m.positions[3 * a + k]) / 2;
+      }
+      uint32_t t4[12] = {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca};
+      memcpy(next.indices + 12 * i, t4, sizeof t4);
+    }
+    mco_mesh_free(&m);
+    CHECK(mco_clean(&next, NULL, &m, NULL) == MCO_OK);
+    mco_mesh_free(&next);
+  }
+  for (uint32_t v = 0; v < m.vertex_count; ++v) {
+    double *q = m.positions + 3 * v, r = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    for (int k = 0; k < 3; ++k) q[k] *= scale / r;
+  }
+  return m;
+}
+
+static void test_compare(void) {
+  mco_compare_result c;
+  mco_mesh ico = icosphere(0, 1);
+  CHECK(mco_compare(&ico, &ico, 200000, 1, &c) == MCO_OK);
+  CHECK(c.hausdorff_pct < 1e-9 && c.rms_pct < 1e-9); /* rounding only */
+  CHECK(fabs(c.q_min - 1) < 1e-12 && fabs(c.q_mean - 1) < 1e-12);
+  CHECK(fabs(c.min_angle_min - 60) < 1e-9);
+  CHECK_EQ_U(c.self_intersections, 0);
+  CHECK_EQ_U(c.interior_vertices, 12);
+  CHECK(c.pct_valence6_interior == 0 && c.pct_valence5to7_interior == 100); /* valence 5 */
+  mco_mesh_free(&ico);
+  /* a fine sphere against one scaled by 1.1: 10% of the radius; the
+     diagonal of the unit sphere's box is 2 sqrt(3) */
+  mco_mesh a = icosphere(5, 1), b = icosphere(5, 1.1);
+  CHECK(mco_compare(&a, &b, 200000, 1, &c) == MCO_OK);
+  double expected = 0.1 / (2 * sqrt(3.0)) * 100;
+  printf("  sphere x1.1: Hausdorff %.4f%% (expected %.4f%%), RMS %.4f%%\n", c.hausdorff_pct,
+         expected, c.rms_pct);
+  CHECK(fabs(c.hausdorff_pct - expected) < 0.02 * expected);
+  CHECK(c.rms_pct <= c.hausdorff_pct && c.rms_pct > 0.9 * expected);
+  mco_mesh_free(&a);
+  mco_mesh_free(&b);
+  /* two triangles that cross, and two that do not */
+  double p[] = {0, 0, 0, 2, 0, 0, 0, 2, 0, 0.5, 0.5, -1, 0.5, 0.5, 1, 1.5, 1.5, 0};
+  uint32_t f[] = {0, 1, 2, 3, 4, 5};
+  mco_mesh x = {6, 2, p, f};
+  CHECK(mco_compare(&x, &x, 1000, 1, &c) == MCO_OK);
+  CHECK_EQ_U(c.self_intersections, 1);
+  double q[] = {0, 0, 0, 2, 0, 0, 0, 2, 0, 0.5, 0.5, 1, 0.5, 0.5, 2, 1.5, 1.5, 1};
+  mco_mesh y = {6, 2, q, f};
+  CHECK(mco_compare(&y, &y, 1000, 1, &c) == MCO_OK);
+  CHECK_EQ_U(c.self_intersections, 0);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    printf("usage: test_coarsen SHARED_DIR\n0 passed, 1 failed\n");
+    return 1;
+  }
+  shared = argv[1];
+  RUN(test_compare);
+  RUN(test_bunny_sizes);
+  RUN(test_real_meshes);
+  FINISH();
+}
