@@ -520,6 +520,7 @@ typedef struct contacts {
   size_t size; /* a power of two */
   size_t used;
   uint32_t *neighbours, *boundary; /* per cluster */
+  uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
 } contacts;
 
 static void contacts_free(contacts *ct) {
@@ -527,7 +528,62 @@ static void contacts_free(contacts *ct) {
   free(ct->count);
   free(ct->neighbours);
   free(ct->boundary);
+  free(ct->runs);
   memset(ct, 0, sizeof *ct);
+}
+
+/* The boundary half-edges after and before boundary half-edge h along its
+   loop: the first face of an open fan has the boundary edge leaving the
+   vertex, the last the one arriving (topology.c). */
+static uint32_t boundary_next(const mco_cluster_input *in, uint32_t h) {
+  const mco_topology *t = in->topology;
+  uint32_t b = in->indices[h - h % 3 + (h % 3 + 1) % 3];
+  uint32_t g = t->fan_faces[t->fan_offsets[b]], k = 0;
+  while (k < 2 && in->indices[3 * (size_t)g + k] != b) ++k;
+  return 3 * g + k;
+}
+
+static uint32_t boundary_prev(const mco_cluster_input *in, uint32_t h) {
+  const mco_topology *t = in->topology;
+  uint32_t a = in->indices[h];
+  uint32_t g = t->fan_faces[t->fan_offsets[a + 1] - 1], k = 0;
+  while (k < 2 && in->indices[3 * (size_t)g + (k + 1) % 3] != a) ++k;
+  return 3 * g + k;
+}
+
+/* The cluster of face g once f has moved to q. */
+static inline uint32_t cluster_after(const uint32_t *cluster, uint32_t g, uint32_t f, uint32_t q) {
+  return g == f ? q : cluster[g];
+}
+
+/* How moving f from p to q changes the boundary runs of p and of q: a run
+   starts at a boundary half-edge whose face is in the cluster and whose
+   predecessor's face is not; only f's boundary half-edges and their
+   successors can change. */
+static void runs_change(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                        uint32_t p, uint32_t q, int *dp, int *dq) {
+  const uint32_t *opposite = in->topology->opposite;
+  uint32_t affected[6], count = 0;
+  *dp = *dq = 0;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t h = 3 * f + j;
+    if (opposite[h] != MCO_NONE) continue;
+    uint32_t both[2] = {h, boundary_next(in, h)};
+    for (int i = 0; i < 2; ++i) {
+      int seen = 0;
+      for (uint32_t k = 0; k < count; ++k) seen |= affected[k] == both[i];
+      if (!seen) affected[count++] = both[i];
+    }
+  }
+  for (uint32_t k = 0; k < count; ++k) {
+    uint32_t h = affected[k], g = h / 3, before = boundary_prev(in, h) / 3;
+    for (int side = 0; side < 2; ++side) {
+      uint32_t r = side ? q : p;
+      int was = cluster[g] == r && cluster[before] != r;
+      int now = cluster_after(cluster, g, f, q) == r && cluster_after(cluster, before, f, q) != r;
+      *(side ? dq : dp) += now - was;
+    }
+  }
 }
 
 static size_t contact_slot(const contacts *ct, uint64_t key) {
@@ -593,7 +649,8 @@ static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cl
   ct->count = (uint32_t *)mco_alloc_array(ct->size, sizeof(uint32_t));
   ct->neighbours = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   ct->boundary = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  if (!ct->keys || !ct->count || !ct->neighbours || !ct->boundary) {
+  ct->runs = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  if (!ct->keys || !ct->count || !ct->neighbours || !ct->boundary || !ct->runs) {
     contacts_free(ct);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
@@ -604,6 +661,7 @@ static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cl
     uint32_t o = opposite[h];
     if (o == MCO_NONE) {
       ct->boundary[p]++;
+      ct->runs[p] += cluster[boundary_prev(in, (uint32_t)h) / 3] != p;
       continue;
     }
     uint32_t q = cluster[o / 3];
@@ -649,6 +707,11 @@ static int keeps_neighbours(const mco_cluster_input *in, const uint32_t *cluster
   /* p may also meet q anew (no loss then); its own count after the losses */
   uint32_t need = p_boundary ? 2 : 3;
   if (p_neighbours < need && p_neighbours < ct->neighbours[p]) return 0;
+  /* no cluster may come to hold two stretches of the input boundary */
+  int dp, dq;
+  runs_change(in, cluster, f, p, q, &dp, &dq);
+  if (dp > 0 && (int64_t)ct->runs[p] + dp > 1) return 0;
+  if (dq > 0 && (int64_t)ct->runs[q] + dq > 1) return 0;
   return 1;
 }
 
@@ -656,6 +719,10 @@ static int keeps_neighbours(const mco_cluster_input *in, const uint32_t *cluster
 static int contacts_move(contacts *ct, const mco_cluster_input *in, const uint32_t *cluster,
                          uint32_t f, uint32_t p, uint32_t q) {
   const uint32_t *opposite = in->topology->opposite;
+  int dp, dq;
+  runs_change(in, cluster, f, p, q, &dp, &dq);
+  ct->runs[p] = (uint32_t)((int64_t)ct->runs[p] + dp);
+  ct->runs[q] = (uint32_t)((int64_t)ct->runs[q] + dq);
   for (uint32_t j = 0; j < 3; ++j) {
     uint32_t o = opposite[3 * (size_t)f + j];
     if (o == MCO_NONE) {

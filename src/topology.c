@@ -36,6 +36,7 @@ static int compare_u64(const void *a, const void *b) {
    vertex's few edge uses come in no order, and a mispredicted branch costs
    more than the comparisons. */
 static void sort_u64(uint64_t *u, size_t n) {
+  if (n < 2) return;
   if (n > 16) {
     qsort(u, n, sizeof *u, compare_u64);
     return;
