@@ -155,6 +155,60 @@ static double distance2(const double *a, const double *b) {
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
+/* The boundary half-edges after and before boundary half-edge h along its
+   loop: the first face of an open fan has the boundary edge leaving the
+   vertex, the last the one arriving (topology.c). */
+static uint32_t boundary_next(const mco_cluster_input *in, uint32_t h) {
+  const mco_topology *t = in->topology;
+  uint32_t b = in->indices[h - h % 3 + (h % 3 + 1) % 3];
+  uint32_t g = t->fan_faces[t->fan_offsets[b]], k = 0;
+  while (k < 2 && in->indices[3 * (size_t)g + k] != b) ++k;
+  return 3 * g + k;
+}
+
+static uint32_t boundary_prev(const mco_cluster_input *in, uint32_t h) {
+  const mco_topology *t = in->topology;
+  uint32_t a = in->indices[h];
+  uint32_t g = t->fan_faces[t->fan_offsets[a + 1] - 1], k = 0;
+  while (k < 2 && in->indices[3 * (size_t)g + (k + 1) % 3] != a) ++k;
+  return 3 * g + k;
+}
+
+/* The cluster of face g once f has moved to q. */
+static inline uint32_t cluster_after(const uint32_t *cluster, uint32_t g, uint32_t f, uint32_t q) {
+  return g == f ? q : cluster[g];
+}
+
+/* How moving f from p to q changes the boundary runs of p and of q: a run
+   starts at a boundary half-edge whose face is in the cluster and whose
+   predecessor's face is not; only f's boundary half-edges and their
+   successors can change. */
+static void runs_change(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                        uint32_t p, uint32_t q, int *dp, int *dq) {
+  const uint32_t *opposite = in->topology->opposite;
+  uint32_t affected[6], count = 0;
+  *dp = *dq = 0;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t h = 3 * f + j;
+    if (opposite[h] != MCO_NONE) continue;
+    uint32_t both[2] = {h, boundary_next(in, h)};
+    for (int i = 0; i < 2; ++i) {
+      int seen = 0;
+      for (uint32_t k = 0; k < count; ++k) seen |= affected[k] == both[i];
+      if (!seen) affected[count++] = both[i];
+    }
+  }
+  for (uint32_t k = 0; k < count; ++k) {
+    uint32_t h = affected[k], g = h / 3, before = boundary_prev(in, h) / 3;
+    for (int side = 0; side < 2; ++side) {
+      uint32_t r = side ? q : p;
+      int was = cluster[g] == r && cluster[before] != r;
+      int now = cluster_after(cluster, g, f, q) == r && cluster_after(cluster, before, f, q) != r;
+      *(side ? dq : dp) += now - was;
+    }
+  }
+}
+
 /* 1 when face f meets region r (the faces of cluster r other than f) along
    one arc of its boundary, so that adding f to r, or taking it out of r,
    keeps r's closure of the same topology (a disk stays a disk: connected,
@@ -198,12 +252,37 @@ static int keeps_topology(const mco_cluster_input *in, const uint32_t *cluster, 
   return meets_along_one_arc(in, cluster, f, q, 0) && meets_along_one_arc(in, cluster, f, p, 1);
 }
 
+/* Each cluster's stretches of input boundary edges (see runs_change). */
+static uint32_t *count_runs(const mco_cluster_input *in, const uint32_t *cluster,
+                            uint32_t cluster_count) {
+  uint32_t *runs = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  if (!runs) return NULL;
+  const uint32_t *opposite = in->topology->opposite;
+  for (size_t h = 0; h < 3 * (size_t)in->face_count; ++h) {
+    uint32_t r = cluster[h / 3];
+    if (opposite[h] != MCO_NONE || r == MCO_NONE) continue;
+    runs[r] += cluster[boundary_prev(in, (uint32_t)h) / 3] != r;
+  }
+  return runs;
+}
+
+/* 1 when face f (of no cluster) may join cluster q: q stays a disk and
+   holds one stretch of input boundary at most; *delta gets the change of
+   q's stretches. */
+static int joins_cleanly(const mco_cluster_input *in, const uint32_t *cluster, const uint32_t *runs,
+                         uint32_t f, uint32_t q, int *delta) {
+  if (!meets_along_one_arc(in, cluster, f, q, 0)) return 0;
+  int dp;
+  runs_change(in, cluster, f, MCO_NONE, q, &dp, delta);
+  return !(*delta > 0 && (int64_t)runs[q] + *delta > 1);
+}
+
 /* Faces that no region could take as a disk (around a handle or a hole,
    or where regions met badly): each joins a neighbouring cluster, one that
    meets it along one arc where there is one, the nearest by centroid among
    those (then among all neighbours, should none), until none is left. */
 static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *budget,
-                                   uint32_t *face_cluster) {
+                                   uint32_t *face_cluster, uint32_t cluster_count) {
   const mco_topology *t = in->topology;
   mco_vec_u32 left;
   memset(&left, 0, sizeof left);
@@ -214,6 +293,11 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
       return MCO_ERROR_OUT_OF_MEMORY;
     }
     left.data[left.size++] = f;
+  }
+  uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
+  if (in->keep_topology && !runs) {
+    free(left.data);
+    return MCO_ERROR_OUT_OF_MEMORY;
   }
   int force = 0;
   while (left.size) {
@@ -226,7 +310,8 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         if (o == MCO_NONE) continue;
         uint32_t q = face_cluster[o / 3];
         if (q == MCO_NONE) continue;
-        if (!force && in->keep_topology && !meets_along_one_arc(in, face_cluster, f, q, 0))
+        int delta = 0;
+        if (!force && in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, q, &delta))
           continue;
         double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
         if (best == MCO_NONE || d < best_d) best = q, best_d = d;
@@ -234,6 +319,11 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
       if (best == MCO_NONE) {
         left.data[kept++] = f;
       } else {
+        if (runs) {
+          int dp, dq;
+          runs_change(in, face_cluster, f, MCO_NONE, best, &dp, &dq);
+          runs[best] = (uint32_t)((int64_t)runs[best] + dq);
+        }
         face_cluster[f] = best;
         ++taken;
         force = 0; /* one face forced at a time: it may let others join as disks */
@@ -245,6 +335,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   }
   mco_result r = left.size ? MCO_ERROR_INVALID_ARGUMENT : MCO_OK;
   free(left.data);
+  free(runs);
   return r;
 }
 
@@ -254,18 +345,27 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
    (every region stays connected), and with keep_topology only when the
    region meets it along one arc (it stays a disk; a face refused now is
    offered again by the region's next faces). */
-static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_cluster, heap *h) {
+static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_cluster,
+                               uint32_t cluster_count, heap *h) {
   const mco_topology *t = in->topology;
   uint8_t *done = (uint8_t *)mco_calloc_array((size_t)in->face_count + 1, 1);
-  if (!done) return MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
+  if (!done || (in->keep_topology && !runs)) {
+    free(done);
+    free(runs);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
   mco_result r = MCO_OK;
   while (r == MCO_OK && h->size) {
     heap_item item = heap_pop(h);
     uint32_t f = item.face;
     if (done[f]) continue;
     if (face_cluster[f] == MCO_NONE) {
-      if (in->keep_topology && !meets_along_one_arc(in, face_cluster, f, item.cluster, 0)) continue;
+      int delta = 0;
+      if (in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, item.cluster, &delta))
+        continue;
       face_cluster[f] = item.cluster;
+      if (runs) runs[item.cluster] = (uint32_t)((int64_t)runs[item.cluster] + delta);
     }
     if (face_cluster[f] != item.cluster) continue;
     done[f] = 1;
@@ -281,6 +381,7 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
     }
   }
   free(done);
+  free(runs);
   return r;
 }
 
@@ -321,8 +422,8 @@ mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluste
     heap_item item = {0.0, seed[c], c};
     if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, &h);
-  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster);
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h);
+  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count);
   free(h.items);
   free(z);
   free(seed);
@@ -412,11 +513,11 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
     }
     next += n;
   }
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, &h);
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, next, &h);
   free(h.items);
   free(start);
   free(faces);
-  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster);
+  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster, next);
   if (r != MCO_OK) return r;
   *cluster_count = next;
   return MCO_OK;
@@ -530,60 +631,6 @@ static void contacts_free(contacts *ct) {
   free(ct->boundary);
   free(ct->runs);
   memset(ct, 0, sizeof *ct);
-}
-
-/* The boundary half-edges after and before boundary half-edge h along its
-   loop: the first face of an open fan has the boundary edge leaving the
-   vertex, the last the one arriving (topology.c). */
-static uint32_t boundary_next(const mco_cluster_input *in, uint32_t h) {
-  const mco_topology *t = in->topology;
-  uint32_t b = in->indices[h - h % 3 + (h % 3 + 1) % 3];
-  uint32_t g = t->fan_faces[t->fan_offsets[b]], k = 0;
-  while (k < 2 && in->indices[3 * (size_t)g + k] != b) ++k;
-  return 3 * g + k;
-}
-
-static uint32_t boundary_prev(const mco_cluster_input *in, uint32_t h) {
-  const mco_topology *t = in->topology;
-  uint32_t a = in->indices[h];
-  uint32_t g = t->fan_faces[t->fan_offsets[a + 1] - 1], k = 0;
-  while (k < 2 && in->indices[3 * (size_t)g + (k + 1) % 3] != a) ++k;
-  return 3 * g + k;
-}
-
-/* The cluster of face g once f has moved to q. */
-static inline uint32_t cluster_after(const uint32_t *cluster, uint32_t g, uint32_t f, uint32_t q) {
-  return g == f ? q : cluster[g];
-}
-
-/* How moving f from p to q changes the boundary runs of p and of q: a run
-   starts at a boundary half-edge whose face is in the cluster and whose
-   predecessor's face is not; only f's boundary half-edges and their
-   successors can change. */
-static void runs_change(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
-                        uint32_t p, uint32_t q, int *dp, int *dq) {
-  const uint32_t *opposite = in->topology->opposite;
-  uint32_t affected[6], count = 0;
-  *dp = *dq = 0;
-  for (uint32_t j = 0; j < 3; ++j) {
-    uint32_t h = 3 * f + j;
-    if (opposite[h] != MCO_NONE) continue;
-    uint32_t both[2] = {h, boundary_next(in, h)};
-    for (int i = 0; i < 2; ++i) {
-      int seen = 0;
-      for (uint32_t k = 0; k < count; ++k) seen |= affected[k] == both[i];
-      if (!seen) affected[count++] = both[i];
-    }
-  }
-  for (uint32_t k = 0; k < count; ++k) {
-    uint32_t h = affected[k], g = h / 3, before = boundary_prev(in, h) / 3;
-    for (int side = 0; side < 2; ++side) {
-      uint32_t r = side ? q : p;
-      int was = cluster[g] == r && cluster[before] != r;
-      int now = cluster_after(cluster, g, f, q) == r && cluster_after(cluster, before, f, q) != r;
-      *(side ? dq : dp) += now - was;
-    }
-  }
 }
 
 static size_t contact_slot(const contacts *ct, uint64_t key) {
@@ -878,7 +925,7 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
     /* m's faces go to its neighbours */
     for (uint32_t f = 0; f < F; ++f)
       if (face_cluster[f] == m) face_cluster[f] = MCO_NONE;
-    r = assign_leftovers(in, NULL, face_cluster);
+    r = assign_leftovers(in, NULL, face_cluster, cluster_count);
     if (r != MCO_OK) break;
     /* big splits in two: its face farthest from its centroid, and the face
        farthest from that one, grown again together */
@@ -901,8 +948,8 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
     face_cluster[b] = m;
     heap_item ia = {0.0, a, big}, ib = {0.0, b, m};
     if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
-    if (r == MCO_OK) r = grow_regions(in, face_cluster, &h);
-    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster);
+    if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h);
+    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count);
     h.size = 0;
     if (r == MCO_OK) {
       memset(c.w, 0, sizeof(double) * cluster_count);
