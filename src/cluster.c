@@ -431,6 +431,49 @@ mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluste
   return r;
 }
 
+mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluster,
+                              uint32_t cluster_count, uint32_t component, uint64_t seed) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
+  mco_vec_u32 faces;
+  memset(&faces, 0, sizeof faces);
+  heap h;
+  memset(&h, 0, sizeof h);
+  mco_result r = used ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    if (t->face_component[f] != component || face_cluster[f] == MCO_NONE) continue;
+    used[face_cluster[f]] = 1;
+    face_cluster[f] = MCO_NONE;
+    if (!mco_vec_u32_grow(&faces, 1))
+      r = MCO_ERROR_OUT_OF_MEMORY;
+    else
+      faces.data[faces.size++] = f;
+  }
+  /* one seed per cluster of the component, at faces drawn at random */
+  size_t drawn = 0;
+  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
+    if (!used[c]) continue;
+    if (drawn == faces.size) {
+      r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces: cannot happen */
+      break;
+    }
+    size_t j = drawn + (size_t)(splitmix(seed + c) % (uint64_t)(faces.size - drawn));
+    uint32_t f = faces.data[j];
+    faces.data[j] = faces.data[drawn];
+    faces.data[drawn++] = f;
+    face_cluster[f] = c;
+    heap_item item = {0.0, f, c};
+    if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h);
+  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count);
+  free(h.items);
+  free(faces.data);
+  free(used);
+  return r;
+}
+
 mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
                                  uint32_t *face_cluster, uint32_t *cluster_count) {
   const uint32_t F = in->face_count;

@@ -487,9 +487,38 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
       r = MCO_ERROR_INTERNAL; /* not repaired: refused rather than written */
       break;
     }
-    /* a bad cluster in fewer than three triangles (two neighbours only)
-       moves elsewhere; the rest grow again, with `round / 2` rings of
-       neighbours around them; from round 4 on, every bad cluster moves */
+    /* a component of few clusters with a bad one starts again from other
+       seeds; elsewhere a bad cluster in fewer than three triangles (two
+       neighbours only) moves elsewhere; the rest grow again, with
+       `round / 2` rings of neighbours around them; from round 4 on, every
+       bad cluster moves */
+    int reseeded = 0;
+    memset(grown, 0, n);
+    for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f) {
+      uint32_t c = w.cluster[f], comp = w.topo.face_component[f];
+      if (!bad[c] || w.budget[comp] > 64 || grown[c]) continue;
+      r = mco_cluster_reseed(&in, w.cluster, n, comp,
+                             o->seed ^ ((uint64_t)(round + 1) << 40) ^ ((uint64_t)comp << 8));
+      for (uint32_t g = 0; g < w.mesh.face_count; ++g)
+        if (w.topo.face_component[g] == comp) grown[w.cluster[g]] = 1, bad[w.cluster[g]] = 0;
+      reseeded = 1;
+    }
+    if (r != MCO_OK) break;
+    if (reseeded) {
+      uint32_t still = 0;
+      for (uint32_t c = 0; c < n; ++c) still += bad[c];
+      if (!still) {
+        mco_cluster_progress again;
+        memset(&again, 0, sizeof again);
+        again.tick = pass_tick;
+        again.tick_user = &state;
+        r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &again);
+        rep->repair_rounds = round + 1;
+        rep->repair_moves += again.moves;
+        rep->energy_repaired = again.energy_final;
+        continue;
+      }
+    }
     memset(grown, 0, n);
     for (size_t i = 0; i < triangles.size; ++i)
       if (grown[triangles.data[i]] < 3) grown[triangles.data[i]]++;

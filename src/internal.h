@@ -335,6 +335,11 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
    repair of METHOD.md section 6. */
 mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluster,
                               uint32_t cluster_count, const uint8_t *selected);
+/* Starts the clusters of one component again from seeds drawn (with
+   `seed`) among its faces: for components of few clusters, where moving
+   one cluster has nowhere to go. */
+mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluster,
+                              uint32_t cluster_count, uint32_t component, uint64_t seed);
 /* Moves each cluster m with move[m] elsewhere in its component: its faces
    go to its neighbours, and the cluster of most energy there (not moving,
    not a neighbour of one that moves) is split in two, one half becoming m. */
