@@ -326,6 +326,8 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         }
         face_cluster[f] = best;
         ++taken;
+        if (force && in->forced && mco_vec_u32_grow(in->forced, 1))
+          in->forced->data[in->forced->size++] = f;
         force = 0; /* one face forced at a time: it may let others join as disks */
       }
     }

@@ -202,10 +202,271 @@ static mco_result build_work_mesh(const mco_mesh *clean, const mco_topology *t,
   return MCO_OK;
 }
 
+/* ---- cutting handles thinner than the clusters ---- */
+
+/* A ring of faces through forced face f: f and a shortest path, through the
+   faces of the cluster that wraps around it, from one of f's neighbours in
+   that cluster to another face of it beside f (across an edge, or around
+   the vertex of f that the cluster also touches). Appended to `ring`; 0 when
+   there is none. `mark` (per face, zero) and `queue`, `from` are scratch. */
+static int find_ring(const work *w, uint32_t f, mco_vec_u32 *ring, uint8_t *mark, uint32_t *queue,
+                     uint32_t *from) {
+  const mco_topology *t = &w->topo;
+  const uint32_t *cluster = w->cluster;
+  uint32_t a = cluster[f], start = MCO_NONE;
+  for (uint32_t j = 0; j < 3 && start == MCO_NONE; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE && cluster[o / 3] == a) start = o / 3;
+  }
+  if (start == MCO_NONE) return 0;
+  /* targets: a's faces beside f, other than start and its own neighbours
+     around f's vertices that start shares */
+  for (uint32_t k = 0; k < 3; ++k) {
+    uint32_t v = w->mesh.indices[3 * (size_t)f + k];
+    int shared = 0;
+    for (uint32_t i = 0; i < 3; ++i) shared |= w->mesh.indices[3 * (size_t)start + i] == v;
+    if (shared) continue;
+    for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) {
+      uint32_t g = t->fan_faces[i];
+      if (g != f && cluster[g] == a) mark[g] = 2;
+    }
+  }
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE && o / 3 != start && cluster[o / 3] == a) mark[o / 3] = 2;
+  }
+  uint32_t head = 0, tail = 0, found = MCO_NONE;
+  queue[tail++] = start;
+  from[start] = MCO_NONE;
+  uint8_t was_target = mark[start];
+  mark[start] = 1;
+  mark[f] = 1;
+  while (head < tail && found == MCO_NONE) {
+    uint32_t g = queue[head++];
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)g + j];
+      if (o == MCO_NONE) continue;
+      uint32_t h = o / 3;
+      if (cluster[h] != a || mark[h] == 1) continue;
+      from[h] = g;
+      if (mark[h] == 2) {
+        found = h;
+        break;
+      }
+      mark[h] = 1;
+      queue[tail++] = h;
+    }
+  }
+  (void)was_target;
+  int ok = found != MCO_NONE;
+  if (ok) {
+    if (!mco_vec_u32_grow(ring, 1))
+      ok = 0;
+    else
+      ring->data[ring->size++] = f;
+    for (uint32_t g = found; ok && g != MCO_NONE; g = from[g]) {
+      if (!mco_vec_u32_grow(ring, 1))
+        ok = 0;
+      else
+        ring->data[ring->size++] = g;
+    }
+  }
+  /* clear the scratch marks: what the search touched and the targets */
+  for (uint32_t i = 0; i < tail; ++i) mark[queue[i]] = 0;
+  mark[f] = 0;
+  if (found != MCO_NONE) mark[found] = 0;
+  for (uint32_t k = 0; k < 3; ++k) {
+    uint32_t v = w->mesh.indices[3 * (size_t)f + k];
+    for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) mark[t->fan_faces[i]] = 0;
+  }
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE) mark[o / 3] = 0;
+  }
+  return ok;
+}
+
+/* 1 when taking the faces with removed[] != 0 out of f's component leaves
+   the rest of it connected (the ring goes around a handle, it does not cut
+   a piece off). */
+static int leaves_connected(const work *w, uint32_t f, const uint8_t *removed, uint8_t *seen,
+                            uint32_t *queue) {
+  const mco_topology *t = &w->topo;
+  uint32_t comp = t->face_component[f], total = 0, seed = MCO_NONE;
+  for (uint32_t g = 0; g < w->mesh.face_count; ++g) {
+    if (t->face_component[g] != comp || removed[g]) continue;
+    ++total;
+    if (seed == MCO_NONE) seed = g;
+  }
+  if (seed == MCO_NONE) return 0;
+  uint32_t head = 0, tail = 0;
+  queue[tail++] = seed;
+  seen[seed] = 1;
+  while (head < tail) {
+    uint32_t g = queue[head++];
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)g + j];
+      if (o == MCO_NONE || seen[o / 3] || removed[o / 3]) continue;
+      seen[o / 3] = 1;
+      queue[tail++] = o / 3;
+    }
+  }
+  for (uint32_t i = 0; i < tail; ++i) seen[queue[i]] = 0;
+  return tail == total;
+}
+
+static int compare_positions(const void *a, const void *b) {
+  const double *x = (const double *)a, *y = (const double *)b;
+  for (int k = 0; k < 3; ++k)
+    if (x[k] != y[k]) return x[k] < y[k] ? -1 : 1;
+  return 0;
+}
+
+/* Cuts the handles that the forced faces sit on: each ring that leaves its
+   component connected is removed, the mesh is cleaned again (vertices where
+   two rings met are split) and every boundary loop all of whose vertices
+   were on removed faces is closed by a fan. *cut counts the rings. */
+static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut) {
+  uint32_t F = w->mesh.face_count;
+  *cut = 0;
+  uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint8_t *mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  mco_vec_u32 ring;
+  memset(&ring, 0, sizeof ring);
+  mco_result r = removed && mark && queue && from ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t i = 0; r == MCO_OK && i < forced->size; ++i) {
+    uint32_t f = forced->data[i];
+    if (removed[f]) continue;
+    ring.size = 0;
+    if (!find_ring(w, f, &ring, mark, queue, from)) continue;
+    /* not where it meets the input boundary: a cluster around a hole is
+       not around a handle */
+    int overlaps = 0;
+    for (size_t k = 0; k < ring.size; ++k) {
+      const uint32_t *t = w->mesh.indices + 3 * (size_t)ring.data[k];
+      overlaps |= removed[ring.data[k]];
+      for (int c = 0; c < 3; ++c) overlaps |= w->topo.vertex_flags[t[c]] & MCO_VERTEX_BOUNDARY;
+    }
+    if (overlaps) continue;
+    for (size_t k = 0; k < ring.size; ++k) removed[ring.data[k]] = 1;
+    if (!leaves_connected(w, f, removed, mark, queue)) {
+      for (size_t k = 0; k < ring.size; ++k) removed[ring.data[k]] = 0;
+      continue;
+    }
+    ++*cut;
+  }
+  free(mark);
+  free(queue);
+  free(from);
+  free(ring.data);
+  if (r != MCO_OK || *cut == 0) {
+    free(removed);
+    return r;
+  }
+  /* positions of the vertices of removed faces, sorted */
+  size_t cut_count = 0;
+  double *cut_positions = (double *)mco_alloc_array(9 * (size_t)F + 1, sizeof(double));
+  mco_mesh kept;
+  memset(&kept, 0, sizeof kept);
+  kept.positions = (double *)mco_alloc_array(3 * (size_t)w->mesh.vertex_count + 1, sizeof(double));
+  kept.indices = (uint32_t *)mco_alloc_array(3 * (size_t)F + 1, sizeof(uint32_t));
+  uint32_t *group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!cut_positions || !kept.positions || !kept.indices || !group) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memcpy(kept.positions, w->mesh.positions, 3 * sizeof(double) * w->mesh.vertex_count);
+    kept.vertex_count = w->mesh.vertex_count;
+    for (uint32_t f = 0; f < F; ++f) {
+      const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+      if (removed[f]) {
+        for (int k = 0; k < 3; ++k)
+          memcpy(cut_positions + 3 * cut_count++, w->mesh.positions + 3 * (size_t)t[k],
+                 3 * sizeof(double));
+        continue;
+      }
+      memcpy(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
+      group[kept.face_count++] = w->group[f];
+    }
+    qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
+  }
+  free(removed);
+  /* clean again: the order of faces stays, vertices where rings met split */
+  mco_topology topo;
+  memset(&topo, 0, sizeof topo);
+  if (r == MCO_OK) r = mco_clean_topology_in_place(&kept, NULL, NULL, &topo);
+  if (r == MCO_OK && kept.face_count + 0 != 0) {
+    /* the loops to close: every vertex on a removed face */
+    mco_vec_u32 halfedges;
+    memset(&halfedges, 0, sizeof halfedges);
+    boundary_loop *loops = NULL;
+    uint32_t loop_count = 0;
+    r = find_loops(&kept, &topo, &halfedges, &loops, &loop_count);
+    for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
+      loops[i].keep = 1;
+      int all = 1;
+      for (uint32_t j = 0; j < loops[i].count && all; ++j) {
+        uint32_t h = halfedges.data[loops[i].first + j];
+        all = bsearch(kept.positions + 3 * (size_t)kept.indices[h], cut_positions, cut_count,
+                      3 * sizeof(double), compare_positions) != NULL;
+      }
+      loops[i].keep = !all;
+      loops[i].component = 0;
+    }
+    /* close them: the kept mesh with fans, as build_work_mesh does */
+    if (r == MCO_OK) {
+      uint32_t one = 1, capped = 0;
+      work closed;
+      memset(&closed, 0, sizeof closed);
+      /* every face in component 0 of a budget of one: build_work_mesh keeps them all */
+      uint32_t *zero = (uint32_t *)mco_calloc_array((size_t)kept.face_count + 1, sizeof(uint32_t));
+      uint32_t *saved = topo.face_component;
+      if (!zero) r = MCO_ERROR_OUT_OF_MEMORY;
+      if (r == MCO_OK) {
+        topo.face_component = zero;
+        r = build_work_mesh(&kept, &topo, &one, loops, loop_count, &halfedges, &closed, &capped);
+        topo.face_component = saved;
+      }
+      free(zero);
+      if (r == MCO_OK) {
+        /* the groups: kept faces keep theirs, each fan takes its loop's face's */
+        uint32_t *g =
+            (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
+        if (!g) r = MCO_ERROR_OUT_OF_MEMORY;
+        for (uint32_t f = 0; r == MCO_OK && f < kept.face_count; ++f) g[f] = group[f];
+        uint32_t next = kept.face_count;
+        for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
+          if (loops[i].keep) continue;
+          uint32_t face = halfedges.data[loops[i].first] / 3;
+          for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
+        }
+        if (r == MCO_OK) {
+          mco_mesh_free(&w->mesh);
+          free(w->group);
+          w->mesh = closed.mesh;
+          w->group = g;
+          memset(&closed.mesh, 0, sizeof closed.mesh);
+        }
+      }
+      work_free(&closed);
+    }
+    free(loops);
+    free(halfedges.data);
+  }
+  mco_topology_free(&topo);
+  mco_mesh_free(&kept);
+  free(group);
+  free(cut_positions);
+  return r;
+}
+
 /* Weights (area, floored) and centroids (centred on the bounding box). */
 static mco_result face_data(work *w) {
   const mco_mesh *m = &w->mesh;
   uint32_t F = m->face_count;
+  free(w->weight);
+  free(w->centroid);
+  free(w->centroid_uncentred);
   w->weight = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
   w->centroid = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
   w->centroid_uncentred = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
@@ -398,42 +659,61 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
     for (uint32_t c = 0; c < C; ++c) limit[c] = budget[c] ? area[c] / (s * budget[c]) : INFINITY;
     r = mco_refine(&w.mesh, &w.group, limit, &rep->refine_rounds);
   }
-  if (r == MCO_OK) r = mco_topology_build(&w.mesh, &w.topo);
   rep->refined_faces = w.mesh.face_count;
   rep->seconds_refine = seconds_now() - t0;
-  if (r == MCO_OK) {
-    /* each working component carries its cleaned component's budget */
-    w.budget = (uint32_t *)mco_calloc_array((size_t)w.topo.component_count + 1, sizeof(uint32_t));
-    if (!w.budget) r = MCO_ERROR_OUT_OF_MEMORY;
-    for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f)
-      w.budget[w.topo.face_component[f]] = budget[w.group[f]];
-    uint64_t sum = 0;
-    for (uint32_t c = 0; r == MCO_OK && c < w.topo.component_count; ++c) sum += w.budget[c];
-    if (r == MCO_OK && sum != n) r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen */
-  }
-  if (r == MCO_OK) r = face_data(&w);
 
-  /* 4. initial clusters */
+  /* 4. initial clusters; where the growth had to force a face on a cluster
+     that wraps around a handle too thin for the clusters, the handle is cut
+     (a ring of faces around it removed, the two loops closed by fans) and
+     the growth starts again */
   t0 = seconds_now();
   if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
   mco_cluster_input in;
   memset(&in, 0, sizeof in);
-  in.face_count = w.mesh.face_count;
-  in.indices = w.mesh.indices;
-  in.topology = &w.topo;
-  in.weight = w.weight;
-  in.centroid = w.centroid;
-  in.keep_topology = 1;
-  uint32_t clusters = 0;
-  if (r == MCO_OK) {
-    w.cluster = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
-    if (!w.cluster) r = MCO_ERROR_OUT_OF_MEMORY;
+  mco_vec_u32 forced;
+  memset(&forced, 0, sizeof forced);
+  for (uint32_t attempt = 0; r == MCO_OK; ++attempt) {
+    mco_topology_free(&w.topo);
+    r = mco_topology_build(&w.mesh, &w.topo);
+    if (r == MCO_OK) {
+      /* each working component carries its cleaned component's budget */
+      free(w.budget);
+      w.budget = (uint32_t *)mco_calloc_array((size_t)w.topo.component_count + 1, sizeof(uint32_t));
+      if (!w.budget) r = MCO_ERROR_OUT_OF_MEMORY;
+      for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f)
+        w.budget[w.topo.face_component[f]] = budget[w.group[f]];
+      uint64_t sum = 0;
+      for (uint32_t c = 0; r == MCO_OK && c < w.topo.component_count; ++c) sum += w.budget[c];
+      if (r == MCO_OK && sum != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
+    }
+    if (r == MCO_OK) r = face_data(&w);
+    in.face_count = w.mesh.face_count;
+    in.indices = w.mesh.indices;
+    in.topology = &w.topo;
+    in.weight = w.weight;
+    in.centroid = w.centroid;
+    in.keep_topology = 1;
+    in.forced = &forced;
+    forced.size = 0;
+    uint32_t clusters = 0;
+    if (r == MCO_OK) {
+      free(w.cluster);
+      w.cluster = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
+      if (!w.cluster) r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+    if (r == MCO_OK)
+      r = o->init == MCO_INIT_HIERARCHICAL
+              ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
+              : mco_cluster_init_grow(&in, w.budget, o->seed, w.cluster, &clusters);
+    if (r == MCO_OK && clusters != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
+    if (r != MCO_OK || forced.size == 0 || attempt == 8) break;
+    uint32_t cut = 0;
+    r = cut_handles(&w, &forced, &cut);
+    if (r != MCO_OK || cut == 0) break;
+    rep->handles_cut_before += cut;
   }
-  if (r == MCO_OK)
-    r = o->init == MCO_INIT_HIERARCHICAL
-            ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
-            : mco_cluster_init_grow(&in, w.budget, o->seed, w.cluster, &clusters);
-  if (r == MCO_OK && clusters != n) r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen */
+  in.forced = NULL;
+  free(forced.data);
   rep->seconds_init = seconds_now() - t0;
 
   /* 5. minimisation */

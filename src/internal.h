@@ -303,6 +303,8 @@ typedef struct mco_cluster_input {
   const double *centroid;       /* per face, 3 values, centred on the mesh */
   int keep_topology;            /* moves keep each cluster's topology (disks stay disks),
                                    not only its connectivity */
+  mco_vec_u32 *forced;          /* optional: faces the growth had to give a cluster that
+                                   could not take them as a disk (around a handle) */
 } mco_cluster_input;
 
 typedef struct mco_cluster_progress {
