@@ -315,10 +315,41 @@ static int leaves_connected(const work *w, uint32_t f, const uint8_t *removed, u
   return tail == total;
 }
 
+static int compare_u64_keys(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
 static int compare_positions(const void *a, const void *b) {
   const double *x = (const double *)a, *y = (const double *)b;
   for (int k = 0; k < 3; ++k)
     if (x[k] != y[k]) return x[k] < y[k] ? -1 : 1;
+  return 0;
+}
+
+static mco_result remove_rings(work *w, const uint8_t *removed);
+
+/* 1 when none of the faces of ring[0..count) is removed already or touches
+   the input boundary (a cluster around a hole is not around a handle). */
+static int ring_is_free(const work *w, const uint32_t *ring, size_t count,
+                        const uint8_t *removed) {
+  for (size_t k = 0; k < count; ++k) {
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
+    if (removed[ring[k]]) return 0;
+    for (int c = 0; c < 3; ++c)
+      if (w->topo.vertex_flags[t[c]] & MCO_VERTEX_BOUNDARY) return 0;
+  }
+  return 1;
+}
+
+/* Marks ring[0..count) removed when that leaves its component connected
+   (it goes around a handle); 1 when it did. */
+static int take_ring(const work *w, const uint32_t *ring, size_t count, uint8_t *removed,
+                     uint8_t *seen, uint32_t *queue) {
+  if (!count || !ring_is_free(w, ring, count, removed)) return 0;
+  for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
+  if (leaves_connected(w, ring[0], removed, seen, queue)) return 1;
+  for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
   return 0;
 }
 
@@ -341,30 +372,23 @@ static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut)
     if (removed[f]) continue;
     ring.size = 0;
     if (!find_ring(w, f, &ring, mark, queue, from)) continue;
-    /* not where it meets the input boundary: a cluster around a hole is
-       not around a handle */
-    int overlaps = 0;
-    for (size_t k = 0; k < ring.size; ++k) {
-      const uint32_t *t = w->mesh.indices + 3 * (size_t)ring.data[k];
-      overlaps |= removed[ring.data[k]];
-      for (int c = 0; c < 3; ++c) overlaps |= w->topo.vertex_flags[t[c]] & MCO_VERTEX_BOUNDARY;
-    }
-    if (overlaps) continue;
-    for (size_t k = 0; k < ring.size; ++k) removed[ring.data[k]] = 1;
-    if (!leaves_connected(w, f, removed, mark, queue)) {
-      for (size_t k = 0; k < ring.size; ++k) removed[ring.data[k]] = 0;
-      continue;
-    }
-    ++*cut;
+    *cut += (uint32_t)take_ring(w, ring.data, ring.size, removed, mark, queue);
   }
   free(mark);
   free(queue);
   free(from);
   free(ring.data);
-  if (r != MCO_OK || *cut == 0) {
-    free(removed);
-    return r;
-  }
+  if (r == MCO_OK && *cut) r = remove_rings(w, removed);
+  free(removed);
+  return r;
+}
+
+/* Removes the faces with removed[] != 0, cleans the mesh again (the order of
+   faces stays; vertices where two rings met are split) and closes by a fan
+   every boundary loop all of whose vertices were on removed faces. */
+static mco_result remove_rings(work *w, const uint8_t *removed) {
+  uint32_t F = w->mesh.face_count;
+  mco_result r = MCO_OK;
   /* positions of the vertices of removed faces, sorted */
   size_t cut_count = 0;
   double *cut_positions = (double *)mco_alloc_array(9 * (size_t)F + 1, sizeof(double));
@@ -390,7 +414,6 @@ static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut)
     }
     qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
   }
-  free(removed);
   /* clean again: the order of faces stays, vertices where rings met split */
   mco_topology topo;
   memset(&topo, 0, sizeof topo);
@@ -457,6 +480,116 @@ static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut)
   mco_mesh_free(&kept);
   free(group);
   free(cut_positions);
+  return r;
+}
+
+/* Where the repairs do not succeed, the clusters involved sit on a handle
+   too thin for them (two clusters meeting on both sides of a tube, three
+   around a tube too short for them): in each group of bad clusters, the
+   shortest cycles of faces through them (a breadth-first tree over their
+   faces closed by one more adjacency) are tried, shortest first, and the
+   first that goes around a handle (see take_ring) is cut. *cut counts them. */
+static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
+  uint32_t F = w->mesh.face_count;
+  const mco_topology *t = &w->topo;
+  *cut = 0;
+  uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint8_t *seen = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint8_t *scratch = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *depth = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *other = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *queue2 = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  mco_vec_u32 ring;
+  memset(&ring, 0, sizeof ring);
+  uint64_t *closing = NULL; /* (depth sum << 40 | edge << 32 | face), per group */
+  mco_result r = removed && seen && scratch && queue && parent && depth && other && queue2
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f0 = 0; r == MCO_OK && f0 < F; ++f0) {
+    if (seen[f0] || !bad[w->cluster[f0]]) continue;
+    /* the group: faces of bad clusters joined through edges */
+    uint32_t head = 0, tail = 0;
+    queue[tail++] = f0;
+    seen[f0] = 1;
+    parent[f0] = MCO_NONE;
+    depth[f0] = 0;
+    size_t closings = 0, capacity = 0;
+    while (head < tail && r == MCO_OK) {
+      uint32_t g = queue[head++];
+      for (uint32_t j = 0; j < 3; ++j) {
+        uint32_t o = t->opposite[3 * (size_t)g + j];
+        if (o == MCO_NONE) continue;
+        uint32_t h = o / 3;
+        if (!bad[w->cluster[h]]) continue;
+        if (!seen[h]) {
+          seen[h] = 1;
+          parent[h] = g;
+          depth[h] = depth[g] + 1;
+          queue[tail++] = h;
+        } else if (h > g && parent[g] != h && parent[h] != g) {
+          if (closings == capacity) {
+            size_t grown = capacity ? 2 * capacity : 64;
+            uint64_t *p = (uint64_t *)mco_realloc_array(closing, grown, sizeof(uint64_t));
+            if (!p) {
+              r = MCO_ERROR_OUT_OF_MEMORY;
+              break;
+            }
+            closing = p;
+            capacity = grown;
+          }
+          /* the pair by its first face; its partner is found again below */
+          closing[closings++] = ((uint64_t)(depth[g] + depth[h]) << 40) | ((uint64_t)j << 32) | g;
+        }
+      }
+    }
+    if (r != MCO_OK) break;
+    qsort(closing, closings, sizeof(uint64_t), compare_u64_keys);
+    for (size_t i = 0; i < closings && i < 8; ++i) {
+      uint32_t g = (uint32_t)closing[i], j = (uint32_t)(closing[i] >> 32) & 0xff;
+      uint32_t h = t->opposite[3 * (size_t)g + j] / 3;
+      /* the cycle: g and h up to their lowest common ancestor */
+      ring.size = 0;
+      uint32_t a = g, b = h;
+      size_t bside = 0;
+      while (depth[a] > depth[b]) {
+        if (!mco_vec_u32_grow(&ring, 1)) r = MCO_ERROR_OUT_OF_MEMORY;
+        if (r != MCO_OK) break;
+        ring.data[ring.size++] = a, a = parent[a];
+      }
+      while (r == MCO_OK && depth[b] > depth[a]) other[bside++] = b, b = parent[b];
+      while (r == MCO_OK && a != b) {
+        if (!mco_vec_u32_grow(&ring, 1)) {
+          r = MCO_ERROR_OUT_OF_MEMORY;
+          break;
+        }
+        ring.data[ring.size++] = a, a = parent[a];
+        other[bside++] = b, b = parent[b];
+      }
+      if (r != MCO_OK || !mco_vec_u32_grow(&ring, bside + 1)) {
+        r = MCO_ERROR_OUT_OF_MEMORY;
+        break;
+      }
+      ring.data[ring.size++] = a;
+      while (bside) ring.data[ring.size++] = other[--bside];
+      if (take_ring(w, ring.data, ring.size, removed, scratch, queue2)) {
+        ++*cut;
+        break;
+      }
+    }
+  }
+  free(closing);
+  free(seen);
+  free(scratch);
+  free(parent);
+  free(depth);
+  free(other);
+  free(queue2);
+  free(ring.data);
+  if (r == MCO_OK && *cut) r = remove_rings(w, removed);
+  free(queue);
+  free(removed);
   return r;
 }
 
@@ -666,6 +799,8 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
      that wraps around a handle too thin for the clusters, the handle is cut
      (a ring of faces around it removed, the two loops closed by fans) and
      the growth starts again */
+  uint32_t restarts = 0;
+restart:
   t0 = seconds_now();
   if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
   mco_cluster_input in;
@@ -714,7 +849,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   }
   in.forced = NULL;
   free(forced.data);
-  rep->seconds_init = seconds_now() - t0;
+  rep->seconds_init += seconds_now() - t0;
 
   /* 5. minimisation */
   t0 = seconds_now();
@@ -734,7 +869,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   rep->energy_per_pass = progress.energy_per_pass;
   rep->passes = progress.passes;
   rep->moves = progress.moves;
-  rep->seconds_minimise = seconds_now() - t0;
+  rep->seconds_minimise += seconds_now() - t0;
 
   /* 6. the dual; where it is not manifold, the clusters involved (and
      their neighbours, more of them each round) grow again and the
@@ -744,6 +879,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   mco_vec_u32 triangles;
   memset(&triangles, 0, sizeof triangles);
   uint8_t *bad = NULL, *grown = NULL;
+  int restart_now = 0;
   if (r == MCO_OK) {
     position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
     bad = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
@@ -763,8 +899,17 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
     for (uint32_t c = 0; r == MCO_OK && c < n; ++c)
       if (grown[c] && !bad[c]) bad[c] = 1, ++bad_count;
     if (r != MCO_OK || bad_count == 0) break;
-    if (round == 16) {
-      r = MCO_ERROR_INTERNAL; /* not repaired: refused rather than written */
+    if (round == 12) {
+      /* not repaired: a handle too thin for the clusters is cut, and all
+         starts again; else refused rather than written */
+      uint32_t cut = 0;
+      if (restarts < 6 && (r = cut_bad_handles(&w, bad, &cut)) == MCO_OK && cut) {
+        rep->handles_cut_before += cut;
+        ++restarts;
+        restart_now = 1;
+      } else if (r == MCO_OK) {
+        r = MCO_ERROR_INTERNAL;
+      }
       break;
     }
     /* a component of few clusters with a bad one starts again from other
@@ -841,7 +986,14 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   }
   free(bad);
   free(grown);
-  rep->seconds_repair = seconds_now() - t0;
+  rep->seconds_repair += seconds_now() - t0;
+  if (restart_now) {
+    free(position);
+    free(triangles.data);
+    free(rep->energy_per_pass);
+    rep->energy_per_pass = NULL;
+    goto restart;
+  }
   if (r == MCO_OK) {
     output->positions = position;
     output->vertex_count = n;
