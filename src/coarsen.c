@@ -315,11 +315,6 @@ static int leaves_connected(const work *w, uint32_t f, const uint8_t *removed, u
   return tail == total;
 }
 
-static int compare_u64_keys(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 static int compare_positions(const void *a, const void *b) {
   const double *x = (const double *)a, *y = (const double *)b;
   for (int k = 0; k < 3; ++k)
@@ -342,11 +337,51 @@ static int ring_is_free(const work *w, const uint32_t *ring, size_t count,
   return 1;
 }
 
-/* Marks ring[0..count) removed when that leaves its component connected
-   (it goes around a handle); 1 when it did. */
+static int compare_u64_keys(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+static int compare_u32(const void *a, const void *b) {
+  uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* 1 when the faces ring[0..count) form an annulus: V - E + F = 0 over their
+   closure (a ring around a vertex is a disk: 1). */
+static int ring_is_annulus(const work *w, const uint32_t *ring, size_t count) {
+  uint64_t *edges = (uint64_t *)mco_alloc_array(3 * count + 1, sizeof(uint64_t));
+  uint32_t *vertices = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
+  int annulus = 0;
+  if (edges && vertices) {
+    for (size_t k = 0; k < count; ++k) {
+      const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
+      for (int c = 0; c < 3; ++c) {
+        uint32_t a = t[c], b = t[(c + 1) % 3];
+        vertices[3 * k + (size_t)c] = a;
+        edges[3 * k + (size_t)c] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
+      }
+    }
+    qsort(vertices, 3 * count, sizeof(uint32_t), compare_u32);
+    qsort(edges, 3 * count, sizeof(uint64_t), compare_u64_keys);
+    size_t V = 0, E = 0;
+    for (size_t i = 0; i < 3 * count; ++i) {
+      V += i == 0 || vertices[i] != vertices[i - 1];
+      E += i == 0 || edges[i] != edges[i - 1];
+    }
+    annulus = (int64_t)V - (int64_t)E + (int64_t)count == 0;
+  }
+  free(edges);
+  free(vertices);
+  return annulus;
+}
+
+/* Marks ring[0..count) removed when it is an annulus whose removal leaves
+   its component connected (it goes around a handle); 1 when it did. */
 static int take_ring(const work *w, const uint32_t *ring, size_t count, uint8_t *removed,
                      uint8_t *seen, uint32_t *queue) {
-  if (!count || !ring_is_free(w, ring, count, removed)) return 0;
+  if (!count || !ring_is_free(w, ring, count, removed) || !ring_is_annulus(w, ring, count))
+    return 0;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
   if (leaves_connected(w, ring[0], removed, seen, queue)) return 1;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
@@ -546,7 +581,7 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
     }
     if (r != MCO_OK) break;
     qsort(closing, closings, sizeof(uint64_t), compare_u64_keys);
-    for (size_t i = 0; i < closings && i < 8; ++i) {
+    for (size_t i = 0; i < closings && i < 256; ++i) {
       uint32_t g = (uint32_t)closing[i], j = (uint32_t)(closing[i] >> 32) & 0xff;
       uint32_t h = t->opposite[3 * (size_t)g + j] / 3;
       /* the cycle: g and h up to their lowest common ancestor */
@@ -839,7 +874,8 @@ restart:
     if (r == MCO_OK)
       r = o->init == MCO_INIT_HIERARCHICAL
               ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
-              : mco_cluster_init_grow(&in, w.budget, o->seed, w.cluster, &clusters);
+              : mco_cluster_init_grow(&in, w.budget, o->seed + 0x9e3779b97f4a7c15ull * restarts,
+                                     w.cluster, &clusters);
     if (r == MCO_OK && clusters != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
     if (r != MCO_OK || forced.size == 0 || attempt == 8) break;
     uint32_t cut = 0;
@@ -903,7 +939,9 @@ restart:
       /* not repaired: a handle too thin for the clusters is cut, and all
          starts again; else refused rather than written */
       uint32_t cut = 0;
-      if (restarts < 6 && (r = cut_bad_handles(&w, bad, &cut)) == MCO_OK && cut) {
+      if (restarts < 6 && (r = cut_bad_handles(&w, bad, &cut)) == MCO_OK) {
+        /* with a handle cut or without, the growth starts again from
+           other seeds (the same ones for the same input and options) */
         rep->handles_cut_before += cut;
         ++restarts;
         restart_now = 1;
