@@ -581,7 +581,7 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
     }
     if (r != MCO_OK) break;
     qsort(closing, closings, sizeof(uint64_t), compare_u64_keys);
-    for (size_t i = 0; i < closings && i < 256; ++i) {
+    for (size_t i = 0; i < closings; ++i) {
       uint32_t g = (uint32_t)closing[i], j = (uint32_t)(closing[i] >> 32) & 0xff;
       uint32_t h = t->opposite[3 * (size_t)g + j] / 3;
       /* the cycle: g and h up to their lowest common ancestor */
