@@ -659,6 +659,8 @@ static int command_coarsen(int argc, char **argv) {
     json_kuint(&j, "holes_closed", report.holes_closed);
     json_kuint(&j, "handles_cut", report.handles_cut);
     json_kuint(&j, "components_dropped", report.components_dropped);
+    json_kuint(&j, "handles_cut_before_clustering", report.handles_cut_before);
+    json_kuint(&j, "thin_parts_cut", report.necks_cut);
     json_end_object(&j);
     json_key(&j, "seconds");
     json_begin_object(&j);

@@ -319,6 +319,7 @@ typedef struct mco_coarsen_report {
   uint32_t output_components; /* edge-connected components of the output */
   uint32_t loops_capped;      /* input boundary loops closed before clustering (shorter than 2 D) */
   uint32_t handles_cut_before; /* handles too thin for the clusters, cut before clustering */
+  uint32_t necks_cut; /* parts too thin for three clusters around them, cut off (and closed) */
   /* seconds per stage */
   double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
       seconds_dual, seconds_place;

@@ -286,14 +286,25 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   const mco_topology *t = in->topology;
   mco_vec_u32 left;
   memset(&left, 0, sizeof left);
+  /* without budgets: the components that hold a cluster at all */
+  uint8_t *held = NULL;
+  if (!budget) {
+    held = (uint8_t *)mco_calloc_array((size_t)t->component_count + 1, 1);
+    if (!held) return MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t f = 0; f < in->face_count; ++f)
+      if (face_cluster[f] != MCO_NONE) held[t->face_component[f]] = 1;
+  }
   for (uint32_t f = 0; f < in->face_count; ++f) {
-    if (face_cluster[f] != MCO_NONE || (budget && budget[t->face_component[f]] == 0)) continue;
+    if (face_cluster[f] != MCO_NONE) continue;
+    if (budget ? budget[t->face_component[f]] == 0 : !held[t->face_component[f]]) continue;
     if (!mco_vec_u32_grow(&left, 1)) {
       free(left.data);
+      free(held);
       return MCO_ERROR_OUT_OF_MEMORY;
     }
     left.data[left.size++] = f;
   }
+  free(held);
   uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
   if (in->keep_topology && !runs) {
     free(left.data);

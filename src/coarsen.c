@@ -326,8 +326,7 @@ static mco_result remove_rings(work *w, const uint8_t *removed);
 
 /* 1 when none of the faces of ring[0..count) is removed already or touches
    the input boundary (a cluster around a hole is not around a handle). */
-static int ring_is_free(const work *w, const uint32_t *ring, size_t count,
-                        const uint8_t *removed) {
+static int ring_is_free(const work *w, const uint32_t *ring, size_t count, const uint8_t *removed) {
   for (size_t k = 0; k < count; ++k) {
     const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
     if (removed[ring[k]]) return 0;
@@ -379,11 +378,11 @@ static int ring_is_annulus(const work *w, const uint32_t *ring, size_t count) {
 /* Marks ring[0..count) removed when it is an annulus whose removal leaves
    its component connected (it goes around a handle); 1 when it did. */
 static int take_ring(const work *w, const uint32_t *ring, size_t count, uint8_t *removed,
-                     uint8_t *seen, uint32_t *queue) {
+                     uint8_t *seen, uint32_t *queue, int neck) {
   if (!count || !ring_is_free(w, ring, count, removed) || !ring_is_annulus(w, ring, count))
     return 0;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
-  if (leaves_connected(w, ring[0], removed, seen, queue)) return 1;
+  if (neck || leaves_connected(w, ring[0], removed, seen, queue)) return 1;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
   return 0;
 }
@@ -407,7 +406,7 @@ static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut)
     if (removed[f]) continue;
     ring.size = 0;
     if (!find_ring(w, f, &ring, mark, queue, from)) continue;
-    *cut += (uint32_t)take_ring(w, ring.data, ring.size, removed, mark, queue);
+    *cut += (uint32_t)take_ring(w, ring.data, ring.size, removed, mark, queue, 0);
   }
   free(mark);
   free(queue);
@@ -524,10 +523,10 @@ static mco_result remove_rings(work *w, const uint8_t *removed) {
    shortest cycles of faces through them (a breadth-first tree over their
    faces closed by one more adjacency) are tried, shortest first, and the
    first that goes around a handle (see take_ring) is cut. *cut counts them. */
-static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
+static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut, uint32_t *necks) {
   uint32_t F = w->mesh.face_count;
   const mco_topology *t = &w->topo;
-  *cut = 0;
+  *cut = *necks = 0;
   uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   uint8_t *seen = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   uint8_t *scratch = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
@@ -543,7 +542,7 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
                      ? MCO_OK
                      : MCO_ERROR_OUT_OF_MEMORY;
   for (uint32_t f0 = 0; r == MCO_OK && f0 < F; ++f0) {
-    if (seen[f0] || !bad[w->cluster[f0]]) continue;
+    if (seen[f0] || w->cluster[f0] == MCO_NONE || !bad[w->cluster[f0]]) continue;
     /* the group: faces of bad clusters joined through edges */
     uint32_t head = 0, tail = 0;
     queue[tail++] = f0;
@@ -557,7 +556,7 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
         uint32_t o = t->opposite[3 * (size_t)g + j];
         if (o == MCO_NONE) continue;
         uint32_t h = o / 3;
-        if (!bad[w->cluster[h]]) continue;
+        if (w->cluster[h] == MCO_NONE || !bad[w->cluster[h]]) continue;
         if (!seen[h]) {
           seen[h] = 1;
           parent[h] = g;
@@ -581,8 +580,13 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
     }
     if (r != MCO_OK) break;
     qsort(closing, closings, sizeof(uint64_t), compare_u64_keys);
-    for (size_t i = 0; i < closings; ++i) {
-      uint32_t g = (uint32_t)closing[i], j = (uint32_t)(closing[i] >> 32) & 0xff;
+    /* a handle first; failing one, a neck: a ring around a part too thin
+       for three clusters, which the cut parts from the rest */
+    int taken = 0;
+    for (size_t i = 0; i < 2 * closings && !taken; ++i) {
+      int neck = i >= closings;
+      uint64_t key = closing[neck ? i - closings : i];
+      uint32_t g = (uint32_t)key, j = (uint32_t)(key >> 32) & 0xff;
       uint32_t h = t->opposite[3 * (size_t)g + j] / 3;
       /* the cycle: g and h up to their lowest common ancestor */
       ring.size = 0;
@@ -608,9 +612,9 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
       }
       ring.data[ring.size++] = a;
       while (bside) ring.data[ring.size++] = other[--bside];
-      if (take_ring(w, ring.data, ring.size, removed, scratch, queue2)) {
-        ++*cut;
-        break;
+      if (take_ring(w, ring.data, ring.size, removed, scratch, queue2, neck)) {
+        ++*(neck ? necks : cut);
+        taken = 1;
       }
     }
   }
@@ -622,9 +626,60 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut) {
   free(other);
   free(queue2);
   free(ring.data);
-  if (r == MCO_OK && *cut) r = remove_rings(w, removed);
+  if (r == MCO_OK && (*cut || *necks)) r = remove_rings(w, removed);
   free(queue);
   free(removed);
+  return r;
+}
+
+/* Each working component's budget: its cleaned component's, shared by
+   area (mco_cluster_budget) where a neck cut made pieces of it. */
+static mco_result split_budgets(work *w, const uint32_t *budget, uint32_t C) {
+  uint32_t K = w->topo.component_count;
+  uint32_t *group_of = (uint32_t *)mco_alloc_array((size_t)K + 1, sizeof(uint32_t));
+  uint32_t *pieces = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  double *area = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
+  uint8_t *closed = (uint8_t *)mco_alloc_array((size_t)K + 1, 1);
+  uint32_t *list = (uint32_t *)mco_alloc_array((size_t)K + 1, sizeof(uint32_t));
+  double *list_area = (double *)mco_alloc_array((size_t)K + 1, sizeof(double));
+  uint8_t *list_closed = (uint8_t *)mco_alloc_array((size_t)K + 1, 1);
+  uint32_t *share = (uint32_t *)mco_alloc_array((size_t)K + 1, sizeof(uint32_t));
+  mco_result r = group_of && pieces && area && closed && list && list_area && list_closed && share
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memset(group_of, 0xff, sizeof(uint32_t) * K);
+    memset(closed, 1, K);
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+      uint32_t k = w->topo.face_component[f];
+      const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+      if (group_of[k] == MCO_NONE) group_of[k] = w->group[f], pieces[w->group[f]]++;
+      area[k] += mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                   w->mesh.positions + 3 * (size_t)t[1],
+                                   w->mesh.positions + 3 * (size_t)t[2]);
+      for (int j = 0; j < 3; ++j)
+        if (w->topo.opposite[3 * (size_t)f + (size_t)j] == MCO_NONE) closed[k] = 0;
+    }
+    for (uint32_t k = 0; k < K; ++k)
+      w->budget[k] = pieces[group_of[k]] == 1 ? budget[group_of[k]] : 0;
+  }
+  for (uint32_t g = 0; r == MCO_OK && g < C; ++g) {
+    if (pieces[g] < 2) continue;
+    uint32_t m = 0;
+    for (uint32_t k = 0; k < K; ++k)
+      if (group_of[k] == g) list[m] = k, list_area[m] = area[k], list_closed[m] = closed[k], ++m;
+    r = mco_cluster_budget(list_area, list_closed, m, budget[g], share);
+    if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_INTERNAL;
+    for (uint32_t i = 0; r == MCO_OK && i < m; ++i) w->budget[list[i]] = share[i];
+  }
+  free(group_of);
+  free(pieces);
+  free(area);
+  free(closed);
+  free(list);
+  free(list_area);
+  free(list_closed);
+  free(share);
   return r;
 }
 
@@ -850,8 +905,7 @@ restart:
       free(w.budget);
       w.budget = (uint32_t *)mco_calloc_array((size_t)w.topo.component_count + 1, sizeof(uint32_t));
       if (!w.budget) r = MCO_ERROR_OUT_OF_MEMORY;
-      for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f)
-        w.budget[w.topo.face_component[f]] = budget[w.group[f]];
+      if (r == MCO_OK) r = split_budgets(&w, budget, C);
       uint64_t sum = 0;
       for (uint32_t c = 0; r == MCO_OK && c < w.topo.component_count; ++c) sum += w.budget[c];
       if (r == MCO_OK && sum != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
@@ -875,12 +929,13 @@ restart:
       r = o->init == MCO_INIT_HIERARCHICAL
               ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
               : mco_cluster_init_grow(&in, w.budget, o->seed + 0x9e3779b97f4a7c15ull * restarts,
-                                     w.cluster, &clusters);
+                                      w.cluster, &clusters);
     if (r == MCO_OK && clusters != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
     if (r != MCO_OK || forced.size == 0 || attempt == 8) break;
-    uint32_t cut = 0;
+    uint32_t cut = 0, rounds = 0;
     r = cut_handles(&w, &forced, &cut);
     if (r != MCO_OK || cut == 0) break;
+    r = mco_refine(&w.mesh, &w.group, limit, &rounds); /* the fans closing the cuts */
     rep->handles_cut_before += cut;
   }
   in.forced = NULL;
@@ -938,13 +993,16 @@ restart:
     if (round == 12) {
       /* not repaired: a handle too thin for the clusters is cut, and all
          starts again; else refused rather than written */
-      uint32_t cut = 0;
-      if (restarts < 6 && (r = cut_bad_handles(&w, bad, &cut)) == MCO_OK) {
+      uint32_t cut = 0, necks = 0;
+      if (restarts < 6 && (r = cut_bad_handles(&w, bad, &cut, &necks)) == MCO_OK) {
+        rep->necks_cut += necks;
         /* with a handle cut or without, the growth starts again from
            other seeds (the same ones for the same input and options) */
         rep->handles_cut_before += cut;
         ++restarts;
         restart_now = 1;
+        uint32_t rounds = 0;
+        if (cut || necks) r = mco_refine(&w.mesh, &w.group, limit, &rounds);
       } else if (r == MCO_OK) {
         r = MCO_ERROR_INTERNAL;
       }
@@ -959,11 +1017,12 @@ restart:
     memset(grown, 0, n);
     for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f) {
       uint32_t c = w.cluster[f], comp = w.topo.face_component[f];
-      if (!bad[c] || w.budget[comp] > 64 || grown[c]) continue;
+      if (c == MCO_NONE || !bad[c] || w.budget[comp] > 64 || grown[c]) continue;
       r = mco_cluster_reseed(&in, w.cluster, n, comp,
                              o->seed ^ ((uint64_t)(round + 1) << 40) ^ ((uint64_t)comp << 8));
       for (uint32_t g = 0; g < w.mesh.face_count; ++g)
-        if (w.topo.face_component[g] == comp) grown[w.cluster[g]] = 1, bad[w.cluster[g]] = 0;
+        if (w.topo.face_component[g] == comp && w.cluster[g] != MCO_NONE)
+          grown[w.cluster[g]] = 1, bad[w.cluster[g]] = 0;
       reseeded = 1;
     }
     if (r != MCO_OK) break;
@@ -1006,10 +1065,10 @@ restart:
     for (uint32_t ring = 0; ring < round / 2 + (round > 0); ++ring) {
       memcpy(grown, bad, n);
       for (uint32_t f = 0; f < w.mesh.face_count; ++f) {
-        if (!bad[w.cluster[f]]) continue;
+        if (w.cluster[f] == MCO_NONE || !bad[w.cluster[f]]) continue;
         for (uint32_t k = 0; k < 3; ++k) {
           uint32_t opp = w.topo.opposite[3 * (size_t)f + k];
-          if (opp != MCO_NONE) grown[w.cluster[opp / 3]] = 1;
+          if (opp != MCO_NONE && w.cluster[opp / 3] != MCO_NONE) grown[w.cluster[opp / 3]] = 1;
         }
       }
       memcpy(bad, grown, n);

@@ -122,6 +122,7 @@ static void coarsen_mesh(const char *name) {
       mco_coarsen_report_free(&rep);
       continue;
     }
+    if (r != MCO_OK) printf("  %-28s %s\n", what, mco_result_string(r));
     CHECK(r == MCO_OK);
     if (r != MCO_OK) continue;
     ++successes;
