@@ -854,7 +854,10 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   memset(&ct, 0, sizeof ct);
   if (r == MCO_OK && in->keep_topology) r = contacts_build(in, cluster, cluster_count, &ct);
   if (r == MCO_OK) {
-    memset(active, 1, F);
+    if (progress->start_active)
+      memcpy(active, progress->start_active, F);
+    else
+      memset(active, 1, F);
     sums_add_all(in, cluster, &c);
     double energy = 0;
     for (uint32_t i = 0; i < cluster_count; ++i)

@@ -740,6 +740,35 @@ static int pass_tick(void *user, uint32_t pass) {
   return cancelled(r, r->stage, r->stage_begin + share * (r->stage_end - r->stage_begin));
 }
 
+/* After a repair changed some faces' clusters (previous: the clusters
+   before it): the minimisation again, from those faces and their
+   neighbours only; the report counts it. */
+static mco_result repair_minimise(const mco_cluster_input *in, work *w, uint32_t n,
+                                  uint32_t max_passes, const uint32_t *previous, uint8_t *active,
+                                  run *state, uint32_t round) {
+  const uint32_t F = w->mesh.face_count;
+  memset(active, 0, F);
+  for (uint32_t f = 0; f < F; ++f) {
+    if (w->cluster[f] == previous[f]) continue;
+    active[f] = 1;
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t o = w->topo.opposite[3 * (size_t)f + k];
+      if (o != MCO_NONE) active[o / 3] = 1;
+    }
+  }
+  mco_cluster_progress again;
+  memset(&again, 0, sizeof again);
+  again.start_active = active;
+  again.tick = pass_tick;
+  again.tick_user = state;
+  state->stage = "repair", state->stage_begin = 0.8, state->stage_end = 0.9;
+  mco_result r = mco_cluster_minimize(in, w->cluster, n, max_passes, &again);
+  state->report->repair_rounds = round + 1;
+  state->report->repair_moves += again.moves;
+  state->report->energy_repaired = again.energy_final;
+  return r;
+}
+
 /* The dual of the working clustering with its vertices placed. */
 static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, double *position,
                             mco_vec_u32 *triangles, uint8_t *skipped) {
@@ -969,13 +998,16 @@ restart:
   double *position = NULL;
   mco_vec_u32 triangles;
   memset(&triangles, 0, sizeof triangles);
-  uint8_t *bad = NULL, *grown = NULL;
+  uint8_t *bad = NULL, *grown = NULL, *active = NULL;
+  uint32_t *previous = NULL;
   int restart_now = 0;
   if (r == MCO_OK) {
     position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
     bad = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
     grown = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
-    if (!position || !bad || !grown) r = MCO_ERROR_OUT_OF_MEMORY;
+    active = (uint8_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, 1);
+    previous = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
+    if (!position || !bad || !grown || !active || !previous) r = MCO_ERROR_OUT_OF_MEMORY;
   }
   for (uint32_t round = 0; r == MCO_OK; ++round) {
     if (cancelled(&state, "repair", 0.8)) {
@@ -994,7 +1026,7 @@ restart:
       /* not repaired: a handle too thin for the clusters is cut, and all
          starts again; else refused rather than written */
       uint32_t cut = 0, necks = 0;
-      if (restarts < 6 && (r = cut_bad_handles(&w, bad, &cut, &necks)) == MCO_OK) {
+      if (restarts < 12 && (r = cut_bad_handles(&w, bad, &cut, &necks)) == MCO_OK) {
         rep->necks_cut += necks;
         /* with a handle cut or without, the growth starts again from
            other seeds (the same ones for the same input and options) */
@@ -1013,6 +1045,7 @@ restart:
        neighbours only) moves elsewhere; the rest grow again, with
        `round / 2` rings of neighbours around them; from round 4 on, every
        bad cluster moves */
+    memcpy(previous, w.cluster, sizeof(uint32_t) * w.mesh.face_count);
     int reseeded = 0;
     memset(grown, 0, n);
     for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f) {
@@ -1030,14 +1063,7 @@ restart:
       uint32_t still = 0;
       for (uint32_t c = 0; c < n; ++c) still += bad[c];
       if (!still) {
-        mco_cluster_progress again;
-        memset(&again, 0, sizeof again);
-        again.tick = pass_tick;
-        again.tick_user = &state;
-        r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &again);
-        rep->repair_rounds = round + 1;
-        rep->repair_moves += again.moves;
-        rep->energy_repaired = again.energy_final;
+        r = repair_minimise(&in, &w, n, max_passes, previous, active, &state, round);
         continue;
       }
     }
@@ -1051,15 +1077,7 @@ restart:
     }
     if (moving) {
       r = mco_cluster_relocate(&in, w.cluster, n, grown);
-      mco_cluster_progress again;
-      memset(&again, 0, sizeof again);
-      again.tick = pass_tick;
-      again.tick_user = &state;
-      state.stage = "repair", state.stage_begin = 0.8, state.stage_end = 0.9;
-      if (r == MCO_OK) r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &again);
-      rep->repair_rounds = round + 1;
-      rep->repair_moves += again.moves;
-      rep->energy_repaired = again.energy_final;
+      if (r == MCO_OK) r = repair_minimise(&in, &w, n, max_passes, previous, active, &state, round);
       continue;
     }
     for (uint32_t ring = 0; ring < round / 2 + (round > 0); ++ring) {
@@ -1074,15 +1092,12 @@ restart:
       memcpy(bad, grown, n);
     }
     r = mco_cluster_regrow(&in, w.cluster, n, bad);
-    mco_cluster_progress again;
-    memset(&again, 0, sizeof again);
-    if (r == MCO_OK) r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &again);
-    rep->repair_rounds = round + 1;
-    rep->repair_moves += again.moves;
-    rep->energy_repaired = again.energy_final;
+    if (r == MCO_OK) r = repair_minimise(&in, &w, n, max_passes, previous, active, &state, round);
   }
   free(bad);
   free(grown);
+  free(active);
+  free(previous);
   rep->seconds_repair += seconds_now() - t0;
   if (restart_now) {
     free(position);

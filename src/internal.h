@@ -313,6 +313,8 @@ typedef struct mco_cluster_progress {
   uint32_t energy_capacity;
   uint32_t passes;
   uint64_t moves;
+  const uint8_t *start_active; /* optional, per face: the first pass visits only these (faces
+                                  whose cluster changed, and their neighbours); NULL: all */
   int (*tick)(void *user, uint32_t pass); /* optional, after each pass: nonzero cancels */
   void *tick_user;
 } mco_cluster_progress;
