@@ -45,8 +45,8 @@ static const char usage_text[] =
     "      rewrite IN in the format of OUT's extension (--clean: the cleaned mesh)\n"
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
-    "  coarsen IN OUT -n N|P% [--seed S] [--init grow|hfc] [--place surface|vertex]\n"
-    "          [--clusters CLUSTERS.ply] [--faces-per-cluster S] [--json]\n"
+    "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
+    "          [--clusters CLUSTERS.ply] [--faces-per-cluster S] [--threads T] [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
     "      oriented like the input; --clusters also writes the clustered input with\n"
     "      each face's cluster and a colour per cluster\n"
@@ -450,7 +450,7 @@ static void json_options(json_writer *j, const mco_coarsen_options *o, const cha
   json_begin_object(j);
   json_kstring(j, "n", n_text);
   json_kuint(j, "seed", o->seed);
-  json_kstring(j, "init", o->init == MCO_INIT_HIERARCHICAL ? "hfc" : "grow");
+  json_kstring(j, "init", o->init == MCO_INIT_GROW ? "grow" : "hfc");
   json_kstring(j, "place",
                o->placement == MCO_PLACE_SURFACE ? "surface"
                : o->placement == MCO_PLACE_QEM   ? "qem"
@@ -509,9 +509,9 @@ static int command_coarsen(int argc, char **argv) {
       else if (strcmp(x, "surface") == 0)
         o.placement = MCO_PLACE_SURFACE;
       else if (strcmp(x, "qem") == 0)
-        return usage_error("--place qem is not built yet (use vertex or surface)%s", "");
+        o.placement = MCO_PLACE_QEM;
       else
-        return usage_error("--place takes vertex or surface, not '%s'", x);
+        return usage_error("--place takes surface, qem or vertex, not '%s'", x);
     } else if (strcmp(a, "--clusters") == 0) {
       if (i + 1 >= argc) return usage_error("--clusters takes a .ply file%s", "");
       clusters_path = argv[++i];
@@ -523,6 +523,10 @@ static int command_coarsen(int argc, char **argv) {
       if (i + 1 >= argc || !parse_double(argv[++i], &o.clean.weld_tolerance) ||
           o.clean.weld_tolerance < 0 || o.clean.weld_tolerance > 0.1)
         return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
+    } else if (strcmp(a, "--threads") == 0) {
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 64)
+        return usage_error("--threads takes a whole number from 0 (all cores) to 64%s", "");
+      o.clean.threads = (int)v;
     } else if (a[0] == '-' && a[1]) {
       return usage_error("coarsen: unknown option '%s'", a);
     } else if (!in) {

@@ -272,8 +272,7 @@ typedef enum mco_placement {
   MCO_PLACE_DEFAULT = 0,
   MCO_PLACE_VERTEX,  /* the input vertex nearest the cluster's centroid (the paper) */
   MCO_PLACE_SURFACE, /* the point of the input surface nearest the centroid */
-  MCO_PLACE_QEM      /* the point minimising the cluster's face quadrics (as ACVD): not built
-                        yet, refused with MCO_ERROR_INVALID_ARGUMENT */
+  MCO_PLACE_QEM      /* the point minimising the cluster's face quadrics (as ACVD) */
 } mco_placement;
 
 /* Called between stages and passes with the stage's name ("clean",

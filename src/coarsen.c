@@ -773,11 +773,15 @@ static mco_result repair_minimise(const mco_cluster_input *in, work *w, uint32_t
 static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, double *position,
                             mco_vec_u32 *triangles, uint8_t *skipped) {
   triangles->size = 0;
-  mco_result r = placement == MCO_PLACE_VERTEX
-                     ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, w->centroid_uncentred,
-                                             n, position)
-                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, w->centroid_uncentred,
-                                            n, position);
+  mco_result r =
+      placement == MCO_PLACE_VERTEX ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight,
+                                                            w->centroid_uncentred, n, position)
+      : placement == MCO_PLACE_QEM
+          ? mco_place_qem(&w->mesh, w->cluster, w->weight, w->centroid_uncentred, n, position)
+          : mco_place_on_surface(&w->mesh, w->cluster, w->weight, w->centroid_uncentred, n,
+                                 position);
+  if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
+    r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, position);
   mco_dual_defects defects;
   if (r == MCO_OK)
     r = mco_dual_build(&w->mesh, &w->topo, w->cluster, position, n, triangles, &defects, skipped);
@@ -796,8 +800,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   const mco_coarsen_options *o = options ? options : &default_options;
   double s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
   uint32_t max_passes = o->max_passes ? o->max_passes : 200;
-  /* MCO_PLACE_QEM is declared but not built yet: refused */
-  if (o->init > MCO_INIT_HIERARCHICAL || o->placement >= MCO_PLACE_QEM || !(s <= 1000) ||
+  if (o->init > MCO_INIT_HIERARCHICAL || o->placement > MCO_PLACE_QEM || !(s <= 1000) ||
       (o->n == 0 && !(o->share > 0 && o->share <= 1)) || o->faces_per_cluster < 0)
     return MCO_ERROR_INVALID_ARGUMENT;
   run state = {o, rep, seconds_now(), "minimise", 0.3, 0.8};
@@ -954,11 +957,21 @@ restart:
       w.cluster = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
       if (!w.cluster) r = MCO_ERROR_OUT_OF_MEMORY;
     }
+    /* hierarchical by default (measured: lower energy, better triangles;
+       README); growth from seeds when asked, and for the restarts, which
+       need other starting points */
     if (r == MCO_OK)
-      r = o->init == MCO_INIT_HIERARCHICAL
+      r = o->init != MCO_INIT_GROW && restarts == 0
               ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
               : mco_cluster_init_grow(&in, w.budget, o->seed + 0x9e3779b97f4a7c15ull * restarts,
                                       w.cluster, &clusters);
+    if (r == MCO_ERROR_INVALID_ARGUMENT && attempt < 8) {
+      /* a piece cut off with fewer faces than clusters: finer faces */
+      uint32_t rounds = 0;
+      for (uint32_t c = 0; c < C; ++c) limit[c] *= 0.25;
+      r = mco_refine(&w.mesh, &w.group, limit, &rounds);
+      continue;
+    }
     if (r == MCO_OK && clusters != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
     if (r != MCO_OK || forced.size == 0 || attempt == 8) break;
     uint32_t cut = 0, rounds = 0;

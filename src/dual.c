@@ -13,6 +13,7 @@
  */
 #include "internal.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -207,4 +208,153 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
   free(z);
   free(best);
   return MCO_OK;
+}
+
+mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
+                                 const uint32_t *cluster, uint32_t cluster_count,
+                                 double *position) {
+  double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  double *moved = (double *)mco_alloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
+  if (!best || !moved) {
+    free(best);
+    free(moved);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
+  const uint32_t *idx = mesh->indices;
+  for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h) {
+    uint32_t c = cluster[h / 3];
+    if (t->opposite[h] != MCO_NONE || c == MCO_NONE) continue;
+    const double *a = mesh->positions + 3 * (size_t)idx[h],
+                 *b = mesh->positions + 3 * (size_t)idx[h - h % 3 + (h % 3 + 1) % 3];
+    const double *p = position + 3 * (size_t)c;
+    /* the point of segment ab nearest p */
+    double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double ap[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
+    double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    double u = len2 > 0 ? (ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / len2 : 0;
+    u = u < 0 ? 0 : u > 1 ? 1 : u;
+    double q[3] = {a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]};
+    double d = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+               (q[2] - p[2]) * (q[2] - p[2]);
+    if (d < best[c]) {
+      best[c] = d;
+      memcpy(moved + 3 * (size_t)c, q, sizeof q);
+    }
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c)
+    if (best[c] < INFINITY)
+      memcpy(position + 3 * (size_t)c, moved + 3 * (size_t)c, 3 * sizeof(double));
+  free(best);
+  free(moved);
+  return MCO_OK;
+}
+
+/* Eigen-decomposition of a symmetric 3x3 matrix by Jacobi rotations:
+   a becomes diagonal (the eigenvalues), v holds the eigenvectors as columns. */
+static void jacobi3(double a[3][3], double v[3][3]) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) v[i][j] = i == j;
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    if (off < 1e-30 * (a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2]) || off == 0)
+      return;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0) continue;
+        double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+        double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
+        double c = 1 / sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < 3; ++k) {
+          double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq, a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; ++k) {
+          double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk, a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; ++k) {
+          double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq, v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+}
+
+mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                         const double *centroid_uncentred, uint32_t cluster_count,
+                         double *position) {
+  /* per cluster: A = sum w n n^T, b = sum w (n . x) n, and the mass
+     centroid z; the placement x = z + A^+ (b - A z) with the singular
+     values below 1e-3 of the largest dropped (METHOD.md section 7) */
+  double *q = (double *)mco_calloc_array(9 * (size_t)cluster_count + 1, sizeof(double));
+  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  double *radius = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
+  if (!q || !z || !radius) {
+    free(q);
+    free(z);
+    free(radius);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
+  mco_result r =
+      mco_place_on_surface(mesh, cluster, weight, centroid_uncentred, cluster_count, position);
+  for (uint32_t f = 0; r == MCO_OK && f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE) continue;
+    const uint32_t *t = mesh->indices + 3 * (size_t)f;
+    const double *a = mesh->positions + 3 * (size_t)t[0], *b = mesh->positions + 3 * (size_t)t[1],
+                 *d = mesh->positions + 3 * (size_t)t[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+           v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    double nrm[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                     u[0] * v[1] - u[1] * v[0]};
+    double len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    /* how far the cluster reaches from its centroid: for the fallback */
+    for (int k = 0; k < 3; ++k) {
+      const double *p = mesh->positions + 3 * (size_t)t[k], *zc = z + 4 * (size_t)c;
+      double e = (p[0] - zc[0]) * (p[0] - zc[0]) + (p[1] - zc[1]) * (p[1] - zc[1]) +
+                 (p[2] - zc[2]) * (p[2] - zc[2]);
+      if (e > radius[c]) radius[c] = e;
+    }
+    if (!(len > 0)) continue;
+    for (int k = 0; k < 3; ++k) nrm[k] /= len;
+    double area = 0.5 * len, offset = nrm[0] * a[0] + nrm[1] * a[1] + nrm[2] * a[2];
+    double *qc = q + 9 * (size_t)c;
+    qc[0] += area * nrm[0] * nrm[0], qc[1] += area * nrm[0] * nrm[1],
+        qc[2] += area * nrm[0] * nrm[2];
+    qc[3] += area * nrm[1] * nrm[1], qc[4] += area * nrm[1] * nrm[2],
+        qc[5] += area * nrm[2] * nrm[2];
+    qc[6] += area * offset * nrm[0], qc[7] += area * offset * nrm[1],
+        qc[8] += area * offset * nrm[2];
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
+    const double *qc = q + 9 * (size_t)c, *zc = z + 4 * (size_t)c;
+    double A[3][3] = {{qc[0], qc[1], qc[2]}, {qc[1], qc[3], qc[4]}, {qc[2], qc[4], qc[5]}};
+    double rhs[3];
+    for (int i = 0; i < 3; ++i)
+      rhs[i] = qc[6 + i] - (A[i][0] * zc[0] + A[i][1] * zc[1] + A[i][2] * zc[2]);
+    double E[3][3], V[3][3];
+    memcpy(E, A, sizeof E);
+    jacobi3(E, V);
+    double largest = fabs(E[0][0]);
+    for (int i = 1; i < 3; ++i)
+      if (fabs(E[i][i]) > largest) largest = fabs(E[i][i]);
+    if (!(largest > 0)) continue;
+    double x[3] = {zc[0], zc[1], zc[2]};
+    for (int i = 0; i < 3; ++i) {
+      double lambda = E[i][i];
+      if (fabs(lambda) < 1e-3 * largest) continue;
+      double proj = V[0][i] * rhs[0] + V[1][i] * rhs[1] + V[2][i] * rhs[2];
+      for (int k = 0; k < 3; ++k) x[k] += V[k][i] * proj / lambda;
+    }
+    /* within half the cluster's reach of its centroid, else the constrained centroid stays */
+    double dx[3] = {x[0] - zc[0], x[1] - zc[1], x[2] - zc[2]};
+    if (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] <= 0.25 * radius[c])
+      memcpy(position + 3 * (size_t)c, x, sizeof x);
+  }
+  free(q);
+  free(z);
+  free(radius);
+  return r;
 }

@@ -388,6 +388,17 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
    centroid (the constrained centroid). */
 mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
                                 const double *centroid, uint32_t cluster_count, double *position);
+/* Each cluster's vertex where the sum of its faces' plane quadrics is least
+   (ACVD's QEM placement: singular values below 1e-3 of the largest
+   dropped), kept within half the cluster's reach of its centroid, else at
+   the constrained centroid. */
+mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                         const double *centroid, uint32_t cluster_count, double *position);
+/* Moves the vertex of each cluster that holds input boundary edges onto
+   them: the point of its boundary edges nearest where it was placed
+   (METHOD.md section 7: the output boundary follows the input's). */
+mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *topology,
+                                 const uint32_t *cluster, uint32_t cluster_count, double *position);
 /* Each cluster's vertex: the input vertex of its faces nearest to its mass
    centroid that no earlier cluster has taken (the paper's placement). */
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,

@@ -6,7 +6,7 @@
  * face, consistently oriented (a clean-up flips nothing), with an energy that
  * fell strictly at every pass that moved; or the refusal MCO_ERROR_INTERNAL
  * (the repairs of METHOD.md section 6 did not succeed: nothing is returned).
- * The cases listed in must_work must succeed; the refusals are counted. The
+ * Only the cases listed in may_refuse may be refused; they are counted. The
  * same run twice gives the same bytes; n out of range is MCO_ERROR_RANGE.
  * compare: an icosahedron against itself (distance 0, Q = 1), a sphere
  * against a copy scaled by 1.1 (about 10% of the radius), two crossing
@@ -51,16 +51,12 @@ static void check_output(const char *what, const mco_mesh *out, uint32_t n,
   CHECK(rep->energy_final <= rep->energy_initial);
 }
 
-static int must_work(const char *name, const char *level) {
-  static const char *const list[] = {"armadillo_26k 1%",   "armadillo_26k 5%", "armadillo_26k 20%",
-                                     "blobby_3cc 1%",      "blobby_3cc 5%",    "blobby_3cc 20%",
-                                     "bunny 1%",           "bunny 5%",         "bunny 20%",
-                                     "bunny_lowpoly 1%",   "bunny_lowpoly 5%", "bunny_lowpoly 20%",
-                                     "eight 20%",          "fandisk 1%",       "fandisk 5%",
-                                     "fandisk 20%",        "igea 1%",          "igea 5%",
-                                     "igea 20%",           "nefertiti 1%",     "nefertiti 5%",
-                                     "nefertiti 20%",      "rotor 20%",        "suzanne_lowpoly 5%",
-                                     "suzanne_lowpoly 20%"};
+/* The cases the repairs do not solve yet (measured; see README): every
+   other case must give a valid mesh, so that a regression fails here. */
+static int may_refuse(const char *name, const char *level) {
+  static const char *const list[] = {"bunny min",  "cheese 1%",         "cheese 5%",
+                                     "cheese 20%", "elephant_holes 5%", "elephant_holes 20%",
+                                     "ogre min",   "ogre 1%",           "ogre 5%"};
   char key[128];
   snprintf(key, sizeof key, "%s %s", name, level);
   for (size_t i = 0; i < sizeof list / sizeof list[0]; ++i)
@@ -117,7 +113,7 @@ static void coarsen_mesh(const char *name) {
     if (r == MCO_ERROR_INTERNAL) {
       ++refusals;
       printf("  %-28s refused (repairs did not succeed)\n", what);
-      CHECK(!must_work(name, levels[l]));
+      CHECK(may_refuse(name, levels[l]));
       CHECK(out.vertex_count == 0 && out.positions == NULL);
       mco_coarsen_report_free(&rep);
       continue;
