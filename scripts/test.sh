@@ -28,7 +28,7 @@ for fmt in ply obj off stl gz; do
 done
 rm -rf "$work"
 
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DMCO_SANITIZE=ON -DMCO_WERROR=ON \
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCO_SANITIZE=ON -DMCO_WERROR=ON \
   -DMCO_SHARED_DIR="$shared"
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
