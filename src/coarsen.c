@@ -451,8 +451,11 @@ static mco_result remove_rings(work *w, const uint8_t *removed) {
   /* clean again: the order of faces stays, vertices where rings met split */
   mco_topology topo;
   memset(&topo, 0, sizeof topo);
+  uint32_t faces_kept = kept.face_count;
   if (r == MCO_OK) r = mco_clean_topology_in_place(&kept, NULL, NULL, &topo);
-  if (r == MCO_OK && kept.face_count + 0 != 0) {
+  /* the groups follow the faces: the clean-up must have kept them all, in order */
+  if (r == MCO_OK && kept.face_count != faces_kept) r = MCO_ERROR_INTERNAL;
+  if (r == MCO_OK) {
     /* the loops to close: every vertex on a removed face */
     mco_vec_u32 halfedges;
     memset(&halfedges, 0, sizeof halfedges);
@@ -771,8 +774,9 @@ static mco_result repair_minimise(const mco_cluster_input *in, work *w, uint32_t
 
 /* The dual of the working clustering with its vertices placed. */
 static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, double *position,
-                            mco_vec_u32 *triangles, uint8_t *skipped) {
+                            mco_vec_u32 *triangles, uint8_t *skipped, mco_coarsen_report *rep) {
   triangles->size = 0;
+  double t0 = seconds_now();
   mco_result r =
       placement == MCO_PLACE_VERTEX ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight,
                                                             w->centroid_uncentred, n, position)
@@ -782,9 +786,12 @@ static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, 
                                  position);
   if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
     r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, position);
+  double t1 = seconds_now();
   mco_dual_defects defects;
   if (r == MCO_OK)
     r = mco_dual_build(&w->mesh, &w->topo, w->cluster, position, n, triangles, &defects, skipped);
+  rep->seconds_place += t1 - t0;
+  rep->seconds_dual += seconds_now() - t1;
   return r;
 }
 
@@ -1011,6 +1018,7 @@ restart:
   double *position = NULL;
   mco_vec_u32 triangles;
   memset(&triangles, 0, sizeof triangles);
+  double dual_before = rep->seconds_dual + rep->seconds_place;
   uint8_t *bad = NULL, *grown = NULL, *active = NULL;
   uint32_t *previous = NULL;
   int restart_now = 0;
@@ -1028,7 +1036,7 @@ restart:
       break;
     }
     memset(grown, 0, n);
-    r = make_dual(&w, n, placement, position, &triangles, grown);
+    r = make_dual(&w, n, placement, position, &triangles, grown, rep);
     uint32_t bad_count = 0;
     if (r == MCO_OK)
       r = mco_dual_check(triangles.data, (uint32_t)(triangles.size / 3), n, bad, &bad_count);
@@ -1111,7 +1119,9 @@ restart:
   free(grown);
   free(active);
   free(previous);
-  rep->seconds_repair += seconds_now() - t0;
+  /* the loop's time less the duals it built, counted apart */
+  rep->seconds_repair +=
+      seconds_now() - t0 - (rep->seconds_dual + rep->seconds_place - dual_before);
   if (restart_now) {
     free(position);
     free(triangles.data);
