@@ -43,12 +43,9 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
   uint64_t *edges = (uint64_t *)mco_alloc_array(3 * T + 1, sizeof(uint64_t));
   uint32_t *sorted = (uint32_t *)mco_alloc_array(4 * T + 1, sizeof(uint32_t));
   uint32_t *degree = (uint32_t *)mco_calloc_array((size_t)vertex_count + 1, sizeof(uint32_t));
-  if (!edges || !sorted || !degree) {
-    free(edges);
-    free(sorted);
-    free(degree);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+  uint32_t *offsets = NULL, *far = NULL, *id = NULL, *parent = NULL, *uses = NULL;
+  mco_result r = MCO_ERROR_OUT_OF_MEMORY;
+  if (!edges || !sorted || !degree) goto done;
   /* triangles repeated (as vertex sets), and degenerate ones */
   for (size_t i = 0; i < T; ++i) {
     uint32_t *s = sorted + 4 * i;
@@ -86,16 +83,9 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
   }
   /* one fan per vertex: the far edges (b, c) of its triangles (v, b, c)
      form one path or one cycle */
-  uint32_t *offsets = (uint32_t *)mco_alloc_array((size_t)vertex_count + 2, sizeof(uint32_t));
-  uint32_t *far = (uint32_t *)mco_alloc_array(6 * T + 1, sizeof(uint32_t));
-  if (!offsets || !far) {
-    free(offsets);
-    free(far);
-    free(edges);
-    free(sorted);
-    free(degree);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+  offsets = (uint32_t *)mco_alloc_array((size_t)vertex_count + 2, sizeof(uint32_t));
+  far = (uint32_t *)mco_alloc_array(6 * T + 1, sizeof(uint32_t));
+  if (!offsets || !far) goto done;
   offsets[0] = 0;
   for (uint32_t v = 0; v < vertex_count; ++v) offsets[v + 1] = offsets[v] + degree[v];
   memset(degree, 0, sizeof(uint32_t) * vertex_count);
@@ -109,20 +99,10 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
   uint32_t longest = 0;
   for (uint32_t v = 0; v < vertex_count; ++v)
     if (offsets[v + 1] - offsets[v] > longest) longest = offsets[v + 1] - offsets[v];
-  uint32_t *id = (uint32_t *)mco_alloc_array(2 * (size_t)longest + 1, sizeof(uint32_t));
-  uint32_t *parent = (uint32_t *)mco_alloc_array(2 * (size_t)longest + 1, sizeof(uint32_t));
-  uint32_t *uses = (uint32_t *)mco_alloc_array(2 * (size_t)longest + 1, sizeof(uint32_t));
-  if (!id || !parent || !uses) {
-    free(id);
-    free(parent);
-    free(uses);
-    free(offsets);
-    free(far);
-    free(edges);
-    free(sorted);
-    free(degree);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+  id = (uint32_t *)mco_alloc_array(2 * (size_t)longest + 1, sizeof(uint32_t));
+  parent = (uint32_t *)mco_alloc_array(2 * (size_t)longest + 1, sizeof(uint32_t));
+  uses = (uint32_t *)mco_alloc_array(2 * (size_t)longest + 1, sizeof(uint32_t));
+  if (!id || !parent || !uses) goto done;
   for (uint32_t v = 0; v < vertex_count; ++v) {
     uint32_t b = offsets[v], n = offsets[v + 1] - b;
     if (n == 0) {
@@ -155,16 +135,18 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
     /* one fan: one piece, a path (two ends) or a cycle (none) */
     if (pieces != 1 || (ends != 0 && ends != 2)) bad[v] = 1;
   }
-  free(id);
-  free(parent);
-  free(uses);
   uint32_t count = 0;
   for (uint32_t v = 0; v < vertex_count; ++v) count += bad[v];
   *bad_count = count;
+  r = MCO_OK;
+done:
+  free(id);
+  free(parent);
+  free(uses);
   free(offsets);
   free(far);
   free(edges);
   free(sorted);
   free(degree);
-  return MCO_OK;
+  return r;
 }
