@@ -238,7 +238,6 @@ static int find_ring(const work *w, uint32_t f, mco_vec_u32 *ring, uint8_t *mark
   uint32_t head = 0, tail = 0, found = MCO_NONE;
   queue[tail++] = start;
   from[start] = MCO_NONE;
-  uint8_t was_target = mark[start];
   mark[start] = 1;
   mark[f] = 1;
   while (head < tail && found == MCO_NONE) {
@@ -257,7 +256,6 @@ static int find_ring(const work *w, uint32_t f, mco_vec_u32 *ring, uint8_t *mark
       queue[tail++] = h;
     }
   }
-  (void)was_target;
   int ok = found != MCO_NONE;
   if (ok) {
     if (!mco_vec_u32_grow(ring, 1))
@@ -336,11 +334,6 @@ static int ring_is_free(const work *w, const uint32_t *ring, size_t count, const
   return 1;
 }
 
-static int compare_u64_keys(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 static int compare_u32(const void *a, const void *b) {
   uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
   return x < y ? -1 : x > y;
@@ -362,7 +355,7 @@ static int ring_is_annulus(const work *w, const uint32_t *ring, size_t count) {
       }
     }
     qsort(vertices, 3 * count, sizeof(uint32_t), compare_u32);
-    qsort(edges, 3 * count, sizeof(uint64_t), compare_u64_keys);
+    qsort(edges, 3 * count, sizeof(uint64_t), mco_compare_u64);
     size_t V = 0, E = 0;
     for (size_t i = 0; i < 3 * count; ++i) {
       V += i == 0 || vertices[i] != vertices[i - 1];
@@ -582,7 +575,7 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut, ui
       }
     }
     if (r != MCO_OK) break;
-    qsort(closing, closings, sizeof(uint64_t), compare_u64_keys);
+    qsort(closing, closings, sizeof(uint64_t), mco_compare_u64);
     /* a handle first; failing one, a neck: a ring around a part too thin
        for three clusters, which the cut parts from the rest */
     int taken = 0;

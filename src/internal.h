@@ -164,6 +164,9 @@ void mco_incidence_free(mco_incidence *inc);
 /* The most corners any vertex of [begin, end) has. */
 uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_t end);
 
+/* qsort's comparison of uint64_t values. */
+int mco_compare_u64(const void *a, const void *b);
+
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */

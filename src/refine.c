@@ -13,11 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int compare_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 static uint64_t edge_key(uint32_t a, uint32_t b) {
   return a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
 }
@@ -83,7 +78,7 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
       keys[key_count++] = edge_key(t[best], t[(best + 1) % 3]);
     }
     free(marked.data);
-    qsort(keys, key_count, sizeof(uint64_t), compare_u64);
+    qsort(keys, key_count, sizeof(uint64_t), mco_compare_u64);
     size_t unique = 0;
     for (size_t i = 0; i < key_count; ++i)
       if (i == 0 || keys[i] != keys[i - 1]) keys[unique++] = keys[i];

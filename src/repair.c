@@ -17,11 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int compare_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 static void sort3(uint32_t *t) {
   uint32_t x;
   if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
@@ -66,7 +61,7 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
       edges[3 * i + (size_t)k] = ((uint64_t)a << 32) | b;
       degree[a]++;
     }
-  qsort(edges, 3 * T, sizeof(uint64_t), compare_u64);
+  qsort(edges, 3 * T, sizeof(uint64_t), mco_compare_u64);
   for (size_t i = 1; i < 3 * T; ++i)
     if (edges[i] == edges[i - 1]) bad[edges[i] >> 32] = bad[(uint32_t)edges[i]] = 1;
   for (size_t i = 0; i < 3 * T; ++i) {
@@ -74,7 +69,7 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
     uint64_t key = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
     edges[i] = key;
   }
-  qsort(edges, 3 * T, sizeof(uint64_t), compare_u64);
+  qsort(edges, 3 * T, sizeof(uint64_t), mco_compare_u64);
   for (size_t i = 0; i < 3 * T;) {
     size_t j = i + 1;
     while (j < 3 * T && edges[j] == edges[i]) ++j;

@@ -26,11 +26,6 @@
 
 static const uint32_t next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
 
-static int compare_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 /* Sorts values that are all distinct (every caller's are: each holds a
    half-edge or corner of its own). Up to 16 by rank, without branches: a
    vertex's few edge uses come in no order, and a mispredicted branch costs
@@ -38,7 +33,7 @@ static int compare_u64(const void *a, const void *b) {
 static void sort_u64(uint64_t *u, size_t n) {
   if (n < 2) return;
   if (n > 16) {
-    qsort(u, n, sizeof *u, compare_u64);
+    qsort(u, n, sizeof *u, mco_compare_u64);
     return;
   }
   uint64_t copy[16];
@@ -118,7 +113,7 @@ static uint32_t find_duplicates(const uint32_t *idx, const mco_edge_use *uses, s
     uint32_t h = MCO_USE_HALFEDGE(uses[i]), t = third_vertex(idx, h);
     if (t > w) (*keys)[m++] = ((uint64_t)t << 32) | (h / 3);
   }
-  qsort(*keys, m, sizeof(uint64_t), compare_u64);
+  qsort(*keys, m, sizeof(uint64_t), mco_compare_u64);
   for (size_t i = 1; i < m; ++i) {
     if ((*keys)[i] >> 32 == (*keys)[i - 1] >> 32) {
       ++count;

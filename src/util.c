@@ -507,6 +507,11 @@ void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *c
     if (started[i]) pthread_join(threads[i], NULL);
 }
 
+int mco_compare_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
 /* ---- union-find ---- */
 
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x) {
