@@ -277,6 +277,15 @@ static int joins_cleanly(const mco_cluster_input *in, const uint32_t *cluster, c
   return !(*delta > 0 && (int64_t)runs[q] + *delta > 1);
 }
 
+typedef struct contacts contacts;
+typedef struct end_changes end_changes;
+static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
+                                 uint32_t cluster_count, contacts *ct);
+static void contacts_free(contacts *ct);
+static int joins_keeping_stretches(const mco_cluster_input *in, const uint32_t *cluster,
+                                   contacts *ct, uint32_t f, uint32_t q, int apply);
+static contacts *contacts_new(void);
+
 /* Faces that no region could take as a disk (around a handle or a hole,
    or where regions met badly): each joins a neighbouring cluster, one that
    meets it along one arc where there is one, the nearest by centroid among
@@ -306,10 +315,18 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   }
   free(held);
   uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
-  if (in->keep_topology && !runs) {
+  contacts *ct = in->keep_topology ? contacts_new() : NULL;
+  mco_result r = MCO_OK;
+  if (in->keep_topology && (!runs || !ct)) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
+  if (r != MCO_OK) {
     free(left.data);
-    return MCO_ERROR_OUT_OF_MEMORY;
+    free(runs);
+    free(ct);
+    return r;
   }
+  /* force 0: a join that keeps every pair of clusters to one stretch; 1:
+     one that keeps the cluster a disk; 2: any (recorded as forced) */
   int force = 0;
   while (left.size) {
     size_t kept = 0, taken = 0;
@@ -322,8 +339,9 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         uint32_t q = face_cluster[o / 3];
         if (q == MCO_NONE) continue;
         int delta = 0;
-        if (!force && in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, q, &delta))
+        if (force < 2 && in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, q, &delta))
           continue;
+        if (force < 1 && ct && !joins_keeping_stretches(in, face_cluster, ct, f, q, 0)) continue;
         double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
         if (best == MCO_NONE || d < best_d) best = q, best_d = d;
       }
@@ -335,20 +353,27 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
           runs_change(in, face_cluster, f, MCO_NONE, best, &dp, &dq);
           runs[best] = (uint32_t)((int64_t)runs[best] + dq);
         }
+        if (ct && !joins_keeping_stretches(in, face_cluster, ct, f, best, 1)) {
+          r = MCO_ERROR_OUT_OF_MEMORY;
+          break;
+        }
         face_cluster[f] = best;
         ++taken;
         if (force && in->forced && mco_vec_u32_grow(in->forced, 1))
           in->forced->data[in->forced->size++] = f;
-        force = 0; /* one face forced at a time: it may let others join as disks */
+        force = 0; /* one face forced at a time: it may let others join cleanly */
       }
     }
+    if (r != MCO_OK) break;
     left.size = kept;
-    if (taken == 0 && force) break; /* cannot happen: every component has seeds */
-    force = taken == 0;             /* no face could join as a disk: let the next one join anyway */
+    if (taken == 0 && force == 2) break; /* cannot happen: every component has seeds */
+    if (taken == 0) ++force; /* no face could join cleanly: let the next one join anyway */
   }
-  mco_result r = left.size ? MCO_ERROR_INVALID_ARGUMENT : MCO_OK;
+  if (r == MCO_OK && left.size) r = MCO_ERROR_INVALID_ARGUMENT;
   free(left.data);
   free(runs);
+  if (ct) contacts_free(ct);
+  free(ct);
   return r;
 }
 
@@ -363,20 +388,23 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
   const mco_topology *t = in->topology;
   uint8_t *done = (uint8_t *)mco_calloc_array((size_t)in->face_count + 1, 1);
   uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
-  if (!done || (in->keep_topology && !runs)) {
-    free(done);
-    free(runs);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+  contacts *ct = in->keep_topology ? contacts_new() : NULL;
   mco_result r = MCO_OK;
+  if (!done || (in->keep_topology && (!runs || !ct))) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
   while (r == MCO_OK && h->size) {
     heap_item item = heap_pop(h);
     uint32_t f = item.face;
     if (done[f]) continue;
     if (face_cluster[f] == MCO_NONE) {
       int delta = 0;
-      if (in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, item.cluster, &delta))
+      if (in->keep_topology && (!joins_cleanly(in, face_cluster, runs, f, item.cluster, &delta) ||
+                                !joins_keeping_stretches(in, face_cluster, ct, f, item.cluster, 0)))
         continue;
+      if (ct && !joins_keeping_stretches(in, face_cluster, ct, f, item.cluster, 1)) {
+        r = MCO_ERROR_OUT_OF_MEMORY;
+        break;
+      }
       face_cluster[f] = item.cluster;
       if (runs) runs[item.cluster] = (uint32_t)((int64_t)runs[item.cluster] + delta);
     }
@@ -393,6 +421,8 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
       if (!heap_push(h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
     }
   }
+  if (ct) contacts_free(ct);
+  free(ct);
   free(done);
   free(runs);
   return r;
@@ -579,6 +609,72 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
   return MCO_OK;
 }
 
+/* ---- handles thinner than the clusters, found before clustering ----
+   A disk of faces grown from a seed (nearest first, each face joining only
+   along one arc of its edges, cluster.c's disk test) cannot take a face
+   where its front meets itself around a tube: the face is offered to
+   `candidate`, which looks for a ring through it (coarsen.c). Seeds are
+   spread so that every face lies within half the radius of a disk. */
+mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *area_limit,
+                                    int (*candidate)(void *user, uint32_t f, const uint32_t *region,
+                                                     uint32_t id),
+                                    void *user) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  uint32_t *region = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint8_t *covered = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  mco_vec_u32 refused;
+  memset(&refused, 0, sizeof refused);
+  heap h;
+  memset(&h, 0, sizeof h);
+  mco_result r = region && covered ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) memset(region, 0xff, sizeof(uint32_t) * F);
+  uint32_t id = 0;
+  for (uint32_t seed = 0; r == MCO_OK && seed < F; ++seed) {
+    double limit = area_limit[t->face_component[seed]];
+    if (covered[seed] || !(limit > 0)) continue;
+    double inner = 0.5 * sqrt(limit / 3.14159265358979323846), area = 0;
+    h.size = refused.size = 0;
+    heap_item first = {0.0, seed, 0};
+    if (!heap_push(&h, first)) r = MCO_ERROR_OUT_OF_MEMORY;
+    while (r == MCO_OK && h.size && area < limit) {
+      heap_item item = heap_pop(&h);
+      uint32_t f = item.face;
+      if (region[f] == id) continue;
+      if (f != seed && !meets_along_one_arc(in, region, f, id, 0)) {
+        if (!mco_vec_u32_grow(&refused, 1)) r = MCO_ERROR_OUT_OF_MEMORY;
+        if (r == MCO_OK) refused.data[refused.size++] = f;
+        continue;
+      }
+      region[f] = id;
+      area += in->weight[f];
+      if (item.key < inner) covered[f] = 1;
+      for (uint32_t j = 0; j < 3 && r == MCO_OK; ++j) {
+        uint32_t o = t->opposite[3 * (size_t)f + j];
+        if (o == MCO_NONE || region[o / 3] == id) continue;
+        heap_item push = {item.key + sqrt(distance2(in->centroid + 3 * (size_t)f,
+                                                    in->centroid + 3 * (size_t)(o / 3))),
+                          o / 3, 0};
+        if (!heap_push(&h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
+      }
+    }
+    /* faces refused and never taken since: where the front met itself */
+    for (size_t i = 0; r == MCO_OK && i < refused.size; ++i) {
+      uint32_t f = refused.data[i];
+      if (region[f] == id) continue;
+      int res = candidate(user, f, region, id);
+      if (res < 0) r = MCO_ERROR_OUT_OF_MEMORY;
+      if (res) break;
+    }
+    ++id;
+  }
+  free(h.items);
+  free(refused.data);
+  free(region);
+  free(covered);
+  return r;
+}
+
 /* ---- minimisation ---- */
 
 typedef struct cluster_sums {
@@ -671,18 +767,20 @@ static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster,
    input boundary edges. The minimisation refuses a move that would leave a
    cluster fewer than three neighbours (two where it touches the input
    boundary): such a cluster makes a repeated or a folded dual triangle. */
-typedef struct contacts {
+struct contacts {
   uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
   uint32_t *count;
-  size_t size; /* a power of two */
+  uint32_t *ends; /* the pair's stretch ends: see vertex_ends */
+  size_t size;    /* a power of two */
   size_t used;
   uint32_t *neighbours, *boundary; /* per cluster */
   uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
-} contacts;
+};
 
 static void contacts_free(contacts *ct) {
   free(ct->keys);
   free(ct->count);
+  free(ct->ends);
   free(ct->neighbours);
   free(ct->boundary);
   free(ct->runs);
@@ -711,12 +809,26 @@ static int contact_add(contacts *ct, uint32_t a, uint32_t b, int delta) {
   if (2 * (ct->used + 1) > ct->size && !contacts_grow(ct)) return 0;
   uint64_t key = contact_key(a, b);
   size_t slot = contact_slot(ct, key);
-  if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = 0, ct->used++;
+  if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = ct->ends[slot] = 0, ct->used++;
   uint32_t before = ct->count[slot];
   ct->count[slot] = (uint32_t)((int64_t)before + delta);
   if (before == 0 && ct->count[slot] > 0) ct->neighbours[a]++, ct->neighbours[b]++;
   if (before > 0 && ct->count[slot] == 0) ct->neighbours[a]--, ct->neighbours[b]--;
   return 1;
+}
+
+/* Adds delta to the stretch ends of the pair with key `key`. */
+static int ends_add(contacts *ct, uint64_t key, int delta) {
+  if (2 * (ct->used + 1) > ct->size && !contacts_grow(ct)) return 0;
+  size_t slot = contact_slot(ct, key);
+  if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = ct->ends[slot] = 0, ct->used++;
+  ct->ends[slot] = (uint32_t)((int64_t)ct->ends[slot] + delta);
+  return 1;
+}
+
+static uint32_t ends_count(const contacts *ct, uint64_t key) {
+  size_t slot = contact_slot(ct, key);
+  return ct->keys[slot] ? ct->ends[slot] : 0;
 }
 
 static int contacts_grow(contacts *ct) {
@@ -725,22 +837,119 @@ static int contacts_grow(contacts *ct) {
   bigger.used = 0;
   bigger.keys = (uint64_t *)mco_calloc_array(bigger.size, sizeof(uint64_t));
   bigger.count = (uint32_t *)mco_alloc_array(bigger.size, sizeof(uint32_t));
-  if (!bigger.keys || !bigger.count) {
+  bigger.ends = (uint32_t *)mco_alloc_array(bigger.size, sizeof(uint32_t));
+  if (!bigger.keys || !bigger.count || !bigger.ends) {
     free(bigger.keys);
     free(bigger.count);
+    free(bigger.ends);
     return 0;
   }
   for (size_t i = 0; i < ct->size; ++i) {
-    if (!ct->keys[i] || !ct->count[i]) continue; /* pairs no longer in contact go */
+    if (!ct->keys[i] || (!ct->count[i] && !ct->ends[i]))
+      continue; /* pairs no longer in contact go */
     size_t slot = contact_slot(&bigger, ct->keys[i]);
     bigger.keys[slot] = ct->keys[i];
     bigger.count[slot] = ct->count[i];
+    bigger.ends[slot] = ct->ends[i];
     bigger.used++;
   }
   free(ct->keys);
   free(ct->count);
+  free(ct->ends);
   *ct = bigger;
   return 1;
+}
+
+/* The stretch ends at vertex v once face f has gone to cluster q (f =
+   MCO_NONE: as things are). Where three or more clusters meet around v (two
+   where v is on the input boundary), every two clusters next to each other
+   around v share an edge there that ends a stretch of their common
+   boundary; one stretch per pair means two ends per pair (METHOD.md section
+   6). Writes the pairs' keys and returns their count, or MAX_ENDS + 1 when
+   more than MAX_ENDS clusters meet at v (too many to follow: the caller
+   refuses the move). */
+#define MAX_ENDS 32
+static uint32_t vertex_ends(const mco_cluster_input *in, const uint32_t *cluster, uint32_t v,
+                            uint32_t f, uint32_t q, uint64_t *keys) {
+  const mco_topology *t = in->topology;
+  uint32_t run[MAX_ENDS], m = 0;
+  for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) {
+    uint32_t c = cluster_after(cluster, t->fan_faces[i], f, q);
+    if (m && run[m - 1] == c) continue;
+    if (m == MAX_ENDS) return MAX_ENDS + 1;
+    run[m++] = c;
+  }
+  int open = (t->vertex_flags[v] & MCO_VERTEX_BOUNDARY) != 0;
+  if (!open && m > 1 && run[m - 1] == run[0]) --m;
+  if (m < (open ? 2u : 3u)) return 0;
+  uint32_t count = 0;
+  for (uint32_t i = 0; i < (open ? m - 1 : m); ++i) {
+    uint32_t a = run[i], b = run[(i + 1) % m];
+    if (a != MCO_NONE && b != MCO_NONE && a != b) keys[count++] = contact_key(a, b);
+  }
+  return count;
+}
+
+/* How moving f to q changes the stretch ends of each pair (only f's
+   vertices can change): keys[i] gains delta[i]. 0 when a vertex has too
+   many clusters around it to follow. */
+struct end_changes {
+  uint64_t keys[6 * MAX_ENDS];
+  int delta[6 * MAX_ENDS];
+  uint32_t count;
+};
+
+static int stretch_ends_change(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                               uint32_t q, end_changes *ch) {
+  uint64_t keys[MAX_ENDS];
+  ch->count = 0;
+  for (uint32_t k = 0; k < 3; ++k) {
+    uint32_t v = in->indices[3 * (size_t)f + k];
+    for (int after = 0; after < 2; ++after) {
+      uint32_t n = vertex_ends(in, cluster, v, after ? f : MCO_NONE, q, keys);
+      if (n > MAX_ENDS) return 0;
+      for (uint32_t i = 0; i < n; ++i) {
+        uint32_t j = 0;
+        while (j < ch->count && ch->keys[j] != keys[i]) ++j;
+        if (j == ch->count) ch->keys[ch->count] = keys[i], ch->delta[ch->count++] = 0;
+        ch->delta[j] += after ? 1 : -1;
+      }
+    }
+  }
+  return 1;
+}
+
+/* 1 when no pair gains a stretch end beyond two (a pair that has more, from
+   the initial clusters, may lose them). */
+static int keeps_stretches(const contacts *ct, const end_changes *ch) {
+  for (uint32_t i = 0; i < ch->count; ++i)
+    if (ch->delta[i] > 0 && ends_count(ct, ch->keys[i]) + (uint32_t)ch->delta[i] > 2) return 0;
+  return 1;
+}
+
+static int apply_stretch_ends(contacts *ct, const end_changes *ch) {
+  for (uint32_t i = 0; i < ch->count; ++i)
+    if (ch->delta[i] && !ends_add(ct, ch->keys[i], ch->delta[i])) return 0;
+  return 1;
+}
+
+static contacts *contacts_new(void) { return (contacts *)mco_calloc_array(1, sizeof(contacts)); }
+
+/* For the growth: 1 when face f (of no cluster) may join q without giving
+   a pair a second stretch; with apply, records the join (edges and ends;
+   0 when out of memory). */
+static int joins_keeping_stretches(const mco_cluster_input *in, const uint32_t *cluster,
+                                   contacts *ct, uint32_t f, uint32_t q, int apply) {
+  end_changes ch;
+  if (!stretch_ends_change(in, cluster, f, q, &ch)) return apply ? 1 : 0;
+  if (!apply) return keeps_stretches(ct, &ch);
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = in->topology->opposite[3 * (size_t)f + j];
+    if (o == MCO_NONE) continue;
+    uint32_t y = cluster[o / 3];
+    if (y != MCO_NONE && y != q && !contact_add(ct, q, y, 1)) return 0;
+  }
+  return apply_stretch_ends(ct, &ch);
 }
 
 static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
@@ -750,10 +959,11 @@ static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cl
   while (ct->size < 16 * (size_t)cluster_count) ct->size <<= 1;
   ct->keys = (uint64_t *)mco_calloc_array(ct->size, sizeof(uint64_t));
   ct->count = (uint32_t *)mco_alloc_array(ct->size, sizeof(uint32_t));
+  ct->ends = (uint32_t *)mco_alloc_array(ct->size, sizeof(uint32_t));
   ct->neighbours = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   ct->boundary = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   ct->runs = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  if (!ct->keys || !ct->count || !ct->neighbours || !ct->boundary || !ct->runs) {
+  if (!ct->keys || !ct->count || !ct->ends || !ct->neighbours || !ct->boundary || !ct->runs) {
     contacts_free(ct);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
@@ -773,6 +983,15 @@ static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cl
       contacts_free(ct);
       return MCO_ERROR_OUT_OF_MEMORY;
     }
+  }
+  uint64_t keys[MAX_ENDS];
+  for (uint32_t v = 0; v < in->topology->vertex_count; ++v) {
+    uint32_t n = vertex_ends(in, cluster, v, MCO_NONE, 0, keys);
+    for (uint32_t i = 0; i < n && n <= MAX_ENDS; ++i)
+      if (!ends_add(ct, keys[i], 1)) {
+        contacts_free(ct);
+        return MCO_ERROR_OUT_OF_MEMORY;
+      }
   }
   return MCO_OK;
 }
@@ -852,6 +1071,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   mco_result r = have_sums && active && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   contacts ct;
   memset(&ct, 0, sizeof ct);
+  end_changes changes;
   if (r == MCO_OK && in->keep_topology) r = contacts_build(in, cluster, cluster_count, &ct);
   if (r == MCO_OK) {
     if (progress->start_active)
@@ -893,10 +1113,13 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
         }
         if (best_q == MCO_NONE) continue;
         if (in->keep_topology ? !keeps_topology(in, cluster, f, p, best_q) ||
-                                    !keeps_neighbours(in, cluster, &ct, f, p, best_q)
+                                    !keeps_neighbours(in, cluster, &ct, f, p, best_q) ||
+                                    !stretch_ends_change(in, cluster, f, best_q, &changes) ||
+                                    !keeps_stretches(&ct, &changes)
                               : !keeps_connected(in, cluster, f, best_j, p))
           continue;
-        if (in->keep_topology && !contacts_move(&ct, in, cluster, f, p, best_q)) {
+        if (in->keep_topology && (!contacts_move(&ct, in, cluster, f, p, best_q) ||
+                                  !apply_stretch_ends(&ct, &changes))) {
           r = MCO_ERROR_OUT_OF_MEMORY;
           break;
         }

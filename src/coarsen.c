@@ -204,16 +204,15 @@ static mco_result build_work_mesh(const mco_mesh *clean, const mco_topology *t,
 
 /* ---- cutting handles thinner than the clusters ---- */
 
-/* A ring of faces through forced face f: f and a shortest path, through the
-   faces of the cluster that wraps around it, from one of f's neighbours in
+/* A ring of faces through face f: f and a shortest path, through the faces
+   of cluster a (cluster[g] == a) that wraps around it, from one of f's neighbours in
    that cluster to another face of it beside f (across an edge, or around
    the vertex of f that the cluster also touches). Appended to `ring`; 0 when
    there is none. `mark` (per face, zero) and `queue`, `from` are scratch. */
-static int find_ring(const work *w, uint32_t f, mco_vec_u32 *ring, uint8_t *mark, uint32_t *queue,
-                     uint32_t *from) {
+static int find_ring(const work *w, const uint32_t *cluster, uint32_t a, uint32_t f,
+                     mco_vec_u32 *ring, uint8_t *mark, uint32_t *queue, uint32_t *from) {
   const mco_topology *t = &w->topo;
-  const uint32_t *cluster = w->cluster;
-  uint32_t a = cluster[f], start = MCO_NONE;
+  uint32_t start = MCO_NONE;
   for (uint32_t j = 0; j < 3 && start == MCO_NONE; ++j) {
     uint32_t o = t->opposite[3 * (size_t)f + j];
     if (o != MCO_NONE && cluster[o / 3] == a) start = o / 3;
@@ -284,33 +283,74 @@ static int find_ring(const work *w, uint32_t f, mco_vec_u32 *ring, uint8_t *mark
   return ok;
 }
 
-/* 1 when taking the faces with removed[] != 0 out of f's component leaves
-   the rest of it connected (the ring goes around a handle, it does not cut
-   a piece off). */
-static int leaves_connected(const work *w, uint32_t f, const uint8_t *removed, uint8_t *seen,
-                            uint32_t *queue) {
+/* 1 when taking the faces with removed[] != 0 (ring[0..count) among them)
+   out of the mesh leaves the ring's component connected (the ring goes
+   around a handle, it does not cut a piece off). The rest is connected
+   exactly when all the ring's neighbours are: a search from all of them at
+   once, each with its own label joined where two meet, ends when one label
+   is left (connected) or when a label runs out of faces while others
+   remain (a piece cut off), so it costs about the smaller side. `label`
+   (per face, MCO_NONE) and `queue` are scratch, restored. */
+static int leaves_connected(const work *w, const uint32_t *ring, size_t count,
+                            const uint8_t *removed, uint32_t *label, uint32_t *queue) {
   const mco_topology *t = &w->topo;
-  uint32_t comp = t->face_component[f], total = 0, seed = MCO_NONE;
-  for (uint32_t g = 0; g < w->mesh.face_count; ++g) {
-    if (t->face_component[g] != comp || removed[g]) continue;
-    ++total;
-    if (seed == MCO_NONE) seed = g;
+  uint32_t *parent = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
+  uint32_t *pending = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
+  if (!parent || !pending) {
+    free(parent);
+    free(pending);
+    return 0;
   }
-  if (seed == MCO_NONE) return 0;
-  uint32_t head = 0, tail = 0;
-  queue[tail++] = seed;
-  seen[seed] = 1;
-  while (head < tail) {
-    uint32_t g = queue[head++];
+  uint32_t head = 0, tail = 0, groups = 0, labels = 0;
+  for (size_t k = 0; k < count; ++k)
     for (uint32_t j = 0; j < 3; ++j) {
-      uint32_t o = t->opposite[3 * (size_t)g + j];
-      if (o == MCO_NONE || seen[o / 3] || removed[o / 3]) continue;
-      seen[o / 3] = 1;
+      uint32_t o = t->opposite[3 * (size_t)ring[k] + j];
+      if (o == MCO_NONE || removed[o / 3] || label[o / 3] != MCO_NONE) continue;
+      label[o / 3] = labels;
+      parent[labels] = labels;
+      pending[labels++] = 1;
+      ++groups;
       queue[tail++] = o / 3;
     }
+  int connected = groups == 1;
+  while (head < tail && groups > 1) {
+    uint32_t g = queue[head++];
+    uint32_t root = mco_uf_find(parent, label[g]);
+    pending[root]--;
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)g + j];
+      if (o == MCO_NONE || removed[o / 3]) continue;
+      uint32_t h = o / 3;
+      if (label[h] == MCO_NONE) {
+        label[h] = root;
+        pending[root]++;
+        queue[tail++] = h;
+        continue;
+      }
+      uint32_t other = mco_uf_find(parent, label[h]);
+      if (other == root) continue;
+      uint32_t low = root < other ? root : other, high = root < other ? other : root;
+      parent[high] = low;
+      pending[low] += pending[high];
+      root = low;
+      --groups;
+    }
+    if (groups == 1)
+      connected = 1;
+    else if (pending[mco_uf_find(parent, root)] == 0)
+      break; /* a piece with no way out */
   }
-  for (uint32_t i = 0; i < tail; ++i) seen[queue[i]] = 0;
-  return tail == total;
+  for (uint32_t i = 0; i < tail; ++i) label[queue[i]] = MCO_NONE;
+  free(parent);
+  free(pending);
+  return connected;
+}
+
+/* F + 1 labels, all MCO_NONE (leaves_connected's scratch); NULL when out of memory. */
+static uint32_t *alloc_labels(uint32_t F) {
+  uint32_t *label = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (label) memset(label, 0xff, sizeof(uint32_t) * ((size_t)F + 1));
+  return label;
 }
 
 static int compare_positions(const void *a, const void *b) {
@@ -328,6 +368,10 @@ static int ring_is_free(const work *w, const uint32_t *ring, size_t count, const
   for (size_t k = 0; k < count; ++k) {
     const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
     if (removed[ring[k]]) return 0;
+    for (int j = 0; j < 3; ++j) {
+      uint32_t o = w->topo.opposite[3 * (size_t)ring[k] + (size_t)j];
+      if (o != MCO_NONE && removed[o / 3]) return 0; /* beside another ring: the same handle */
+    }
     for (int c = 0; c < 3; ++c)
       if (w->topo.vertex_flags[t[c]] & MCO_VERTEX_BOUNDARY) return 0;
   }
@@ -371,11 +415,11 @@ static int ring_is_annulus(const work *w, const uint32_t *ring, size_t count) {
 /* Marks ring[0..count) removed when it is an annulus whose removal leaves
    its component connected (it goes around a handle); 1 when it did. */
 static int take_ring(const work *w, const uint32_t *ring, size_t count, uint8_t *removed,
-                     uint8_t *seen, uint32_t *queue, int neck) {
+                     uint32_t *label, uint32_t *queue, int neck) {
   if (!count || !ring_is_free(w, ring, count, removed) || !ring_is_annulus(w, ring, count))
     return 0;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
-  if (neck || leaves_connected(w, ring[0], removed, seen, queue)) return 1;
+  if (neck || leaves_connected(w, ring, count, removed, label, queue)) return 1;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
   return 0;
 }
@@ -391,22 +435,77 @@ static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut)
   uint8_t *mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   uint32_t *from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *label = alloc_labels(F);
   mco_vec_u32 ring;
   memset(&ring, 0, sizeof ring);
-  mco_result r = removed && mark && queue && from ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = removed && mark && queue && from && label ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   for (size_t i = 0; r == MCO_OK && i < forced->size; ++i) {
     uint32_t f = forced->data[i];
     if (removed[f]) continue;
     ring.size = 0;
-    if (!find_ring(w, f, &ring, mark, queue, from)) continue;
-    *cut += (uint32_t)take_ring(w, ring.data, ring.size, removed, mark, queue, 0);
+    if (!find_ring(w, w->cluster, w->cluster[f], f, &ring, mark, queue, from)) continue;
+    *cut += (uint32_t)take_ring(w, ring.data, ring.size, removed, label, queue, 0);
   }
+  free(label);
   free(mark);
   free(queue);
   free(from);
   free(ring.data);
   if (r == MCO_OK && *cut) r = remove_rings(w, removed);
   free(removed);
+  return r;
+}
+
+typedef struct scan_state {
+  work *w;
+  uint8_t *removed, *mark;
+  uint32_t *label, *queue, *from;
+  mco_vec_u32 ring;
+  uint32_t cut;
+} scan_state;
+
+static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32_t id) {
+  scan_state *st = (scan_state *)user;
+  if (st->removed[f]) return 0;
+  st->ring.size = 0;
+  if (!find_ring(st->w, region, id, f, &st->ring, st->mark, st->queue, st->from)) return 0;
+  int taken = take_ring(st->w, st->ring.data, st->ring.size, st->removed, st->label, st->queue, 0);
+  st->cut += (uint32_t)taken;
+  return taken;
+}
+
+/* Cuts, before clustering, the handles around which a disk of two
+   clusters' area closes on itself (thinner than the clusters could go
+   around as disks): see mco_cluster_scan_handles. */
+static mco_result cut_thin_handles(work *w, const mco_cluster_input *in, uint32_t *cut) {
+  uint32_t F = w->mesh.face_count, K = w->topo.component_count;
+  scan_state st;
+  memset(&st, 0, sizeof st);
+  st.w = w;
+  st.removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  st.mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  st.label = alloc_labels(F);
+  st.queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  st.from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  double *limit = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
+  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < F; ++f) limit[w->topo.face_component[f]] += w->weight[f];
+    for (uint32_t c = 0; c < K; ++c)
+      limit[c] = w->budget[c] ? 2 * limit[c] / w->budget[c] : 0; /* two clusters' area */
+    r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
+  }
+  *cut = st.cut;
+  if (r == MCO_OK && st.cut) r = remove_rings(w, st.removed);
+  free(st.removed);
+  free(st.mark);
+  free(st.label);
+  free(st.queue);
+  free(st.from);
+  free(st.ring.data);
+  free(limit);
   return r;
 }
 
@@ -525,7 +624,7 @@ static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut, ui
   *cut = *necks = 0;
   uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   uint8_t *seen = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  uint8_t *scratch = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint32_t *scratch = alloc_labels(F);
   uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   uint32_t *depth = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
@@ -922,6 +1021,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
      (a ring of faces around it removed, the two loops closed by fans) and
      the growth starts again */
   uint32_t restarts = 0;
+  int scanned = 0;
 restart:
   t0 = seconds_now();
   if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
@@ -952,6 +1052,17 @@ restart:
     in.forced = &forced;
     forced.size = 0;
     uint32_t clusters = 0;
+    if (r == MCO_OK && !scanned) {
+      /* handles too thin for the clusters go first (then the mesh again) */
+      uint32_t cut = 0, rounds = 0;
+      scanned = 1;
+      r = cut_thin_handles(&w, &in, &cut);
+      if (r == MCO_OK && cut) {
+        rep->handles_cut_before += cut;
+        r = mco_refine(&w.mesh, &w.group, limit, &rounds);
+        continue;
+      }
+    }
     if (r == MCO_OK) {
       free(w.cluster);
       w.cluster = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));

@@ -352,6 +352,14 @@ mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluste
    not a neighbour of one that moves) is split in two, one half becoming m. */
 mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
                                 uint32_t cluster_count, const uint8_t *move);
+/* Grows disks of faces of at most area_limit[c] (per component; 0: none)
+   from seeds spread over the mesh and offers each face where a disk's front
+   met itself to `candidate` with the disk's faces (region[g] == id); a
+   candidate returning nonzero ends that disk (negative: out of memory). */
+mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *area_limit,
+                                    int (*candidate)(void *user, uint32_t f, const uint32_t *region,
+                                                     uint32_t id),
+                                    void *user);
 /* Marks (bad[v] = 1) every vertex of a triangle soup that is unused, on a
    repeated or degenerate triangle, on an edge of three or more triangles
    or a directed edge used twice, or whose triangles do not form one fan;

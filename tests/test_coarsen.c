@@ -10,7 +10,9 @@
  * same run twice gives the same bytes; n out of range is MCO_ERROR_RANGE.
  * compare: an icosahedron against itself (distance 0, Q = 1), a sphere
  * against a copy scaled by 1.1 (about 10% of the radius), two crossing
- * triangles (one self-intersection).
+ * triangles (one self-intersection). The closed meshes at n = 80 (and 200)
+ * keep their genus and components; on the bunny every cluster has one outer
+ * curve; the dragon at 20,000 is valid.
  */
 #include "check.h"
 #include "../src/internal.h"
@@ -54,9 +56,9 @@ static void check_output(const char *what, const mco_mesh *out, uint32_t n,
 /* The cases the repairs do not solve yet (measured; see README): every
    other case must give a valid mesh, so that a regression fails here. */
 static int may_refuse(const char *name, const char *level) {
-  static const char *const list[] = {
-      "bunny min",         "cheese min",         "cheese 1%", "cheese 5%", "cheese 20%",
-      "elephant_holes 5%", "elephant_holes 20%", "ogre min",  "ogre 1%",   "ogre 5%"};
+  static const char *const list[] = {"cheese 1%",         "cheese 5%", "cheese 20%",
+                                     "elephant_holes 5%", "ogre min",  "ogre 5%",
+                                     "elephant_holes 20%"};
   char key[128];
   snprintf(key, sizeof key, "%s %s", name, level);
   for (size_t i = 0; i < sizeof list / sizeof list[0]; ++i)
@@ -64,16 +66,20 @@ static int may_refuse(const char *name, const char *level) {
   return 0;
 }
 
-static void coarsen_mesh(const char *name) {
+/* Reads shared/meshes/NAME.ply; a missing mesh fails loudly. */
+static int read_mesh(const char *name, mco_mesh *m) {
   char path[1024];
   snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, name);
-  mco_mesh m;
   mco_error e;
-  if (mco_read(path, &m, &e) != MCO_OK) {
-    fprintf(stderr, "*** missing mesh %s ***\n", path);
-    CHECK(0);
-    return;
-  }
+  if (mco_read(path, m, &e) == MCO_OK) return 1;
+  fprintf(stderr, "*** missing mesh %s ***\n", path);
+  CHECK(0);
+  return 0;
+}
+
+static void coarsen_mesh(const char *name) {
+  mco_mesh m;
+  if (!read_mesh(name, &m)) return;
   uint32_t n_min = 0, n_max = 0;
   CHECK(mco_coarsen_range(&m, NULL, &n_min, &n_max) == MCO_OK);
   mco_mesh_stats raw;
@@ -154,21 +160,80 @@ static void test_real_meshes(void) {
   printf("  %d coarsened, %d refused\n", successes, refusals);
 }
 
+static int compare_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Every cluster has one outer curve: the edges between its faces and other
+   clusters' (or the input boundary) form one connected curve, counted as
+   the pieces of the graph of those edges, cluster by cluster. */
+static void check_one_outer_curve(const char *what, const mco_coarsen_report *rep, uint32_t n) {
+  const mco_mesh *m = &rep->clusters;
+  const uint32_t *cluster = rep->face_cluster;
+  CHECK(m->face_count > 0 && cluster != NULL);
+  if (!m->face_count || !cluster) return;
+  mco_topology t;
+  CHECK(mco_topology_build(m, &t) == MCO_OK);
+  /* the ends of every boundary edge of a cluster, keyed (cluster, vertex) */
+  size_t count = 0;
+  uint64_t *keys = (uint64_t *)malloc(sizeof(uint64_t) * 6 * (size_t)m->face_count);
+  CHECK(keys != NULL);
+  for (size_t h = 0; keys && h < 3 * (size_t)m->face_count; ++h) {
+    uint32_t c = cluster[h / 3], o = t.opposite[h];
+    if (c == MCO_NONE || (o != MCO_NONE && cluster[o / 3] == c)) continue;
+    uint32_t a = m->indices[h], b = m->indices[h - h % 3 + (h % 3 + 1) % 3];
+    keys[count++] = ((uint64_t)c << 32) | a;
+    keys[count++] = ((uint64_t)c << 32) | b;
+  }
+  size_t edges = count / 2;
+  if (keys) {
+    uint64_t *sorted = (uint64_t *)malloc(sizeof(uint64_t) * (count + 1));
+    CHECK(sorted != NULL);
+    if (sorted) {
+      memcpy(sorted, keys, sizeof(uint64_t) * count);
+      qsort(sorted, count, sizeof(uint64_t), compare_u64);
+      size_t unique = 0;
+      for (size_t i = 0; i < count; ++i)
+        if (i == 0 || sorted[i] != sorted[i - 1]) sorted[unique++] = sorted[i];
+      uint32_t *parent = (uint32_t *)malloc(sizeof(uint32_t) * (unique + 1));
+      CHECK(parent != NULL);
+      for (size_t i = 0; parent && i < unique; ++i) parent[i] = (uint32_t)i;
+      for (size_t e = 0; parent && e < edges; ++e) {
+        uint64_t *x = (uint64_t *)bsearch(&keys[2 * e], sorted, unique, 8, compare_u64),
+                 *y = (uint64_t *)bsearch(&keys[2 * e + 1], sorted, unique, 8, compare_u64);
+        uint32_t a = mco_uf_find(parent, (uint32_t)(x - sorted)),
+                 b = mco_uf_find(parent, (uint32_t)(y - sorted));
+        if (a != b) parent[a > b ? a : b] = a < b ? a : b;
+      }
+      /* pieces per cluster */
+      uint32_t *pieces = (uint32_t *)calloc((size_t)n + 1, sizeof(uint32_t));
+      CHECK(pieces != NULL);
+      for (size_t i = 0; parent && pieces && i < unique; ++i)
+        if (mco_uf_find(parent, (uint32_t)i) == i) pieces[sorted[i] >> 32]++;
+      uint32_t wrong = 0;
+      for (uint32_t c = 0; pieces && c < n; ++c) wrong += pieces[c] != 1;
+      if (wrong) fprintf(stderr, "%s: %u clusters without exactly one outer curve\n", what, wrong);
+      CHECK_EQ_U(wrong, 0);
+      free(pieces);
+      free(parent);
+      free(sorted);
+    }
+  }
+  free(keys);
+  mco_topology_free(&t);
+}
+
 /* the bunny at the sizes the issue names */
 static void test_bunny_sizes(void) {
-  char path[1024];
-  snprintf(path, sizeof path, "%s/meshes/bunny.ply", shared);
   mco_mesh m;
-  mco_error e;
-  if (mco_read(path, &m, &e) != MCO_OK) {
-    CHECK(0);
-    return;
-  }
+  if (!read_mesh("bunny", &m)) return;
   static const uint32_t sizes[] = {100, 2000, 10000};
   for (int i = 0; i < 3; ++i) {
     mco_coarsen_options o;
     memset(&o, 0, sizeof o);
     o.n = sizes[i];
+    o.keep_clusters = 1;
     mco_mesh out;
     mco_coarsen_report rep;
     mco_result r = mco_coarsen(&m, &o, &out, &rep);
@@ -177,9 +242,78 @@ static void test_bunny_sizes(void) {
     printf("  %s: %s\n", what, mco_result_string(r));
     CHECK(r == MCO_OK);
     if (r == MCO_OK) check_output(what, &out, sizes[i], &rep);
+    if (r == MCO_OK) check_one_outer_curve(what, &rep, sizes[i]);
     mco_mesh_free(&out);
     mco_coarsen_report_free(&rep);
   }
+  mco_mesh_free(&m);
+}
+
+/* Topology kept where the resolution allows (issue 3, point 4): on the
+   closed manifold meshes at n = 80 (eight and rotor at 80 and 200 too), the
+   output has the cleaned input's genus and component count, component by
+   component in sum, and no change is reported. */
+static void test_topology_kept(void) {
+  static const struct {
+    const char *name;
+    uint32_t n;
+  } cases[] = {{"igea", 80},    {"nefertiti", 80}, {"armadillo_26k", 80},
+               {"fandisk", 80}, {"eight", 80},     {"eight", 200},
+               {"rotor", 80},   {"rotor", 200},    {"bunny_lowpoly", 80}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    mco_mesh m;
+    if (!read_mesh(cases[i].name, &m)) continue;
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = cases[i].n;
+    mco_mesh out;
+    mco_coarsen_report rep;
+    mco_result r = mco_coarsen(&m, &o, &out, &rep);
+    CHECK(r == MCO_OK);
+    if (r == MCO_OK) {
+      int64_t genus_in = 0, genus_out = 0;
+      for (uint32_t c = 0; c < rep.clean.component_count; ++c) {
+        genus_in += rep.clean.components[c].genus;
+        CHECK_EQ_U(rep.clean.components[c].boundary_loops, 0); /* the meshes are closed */
+      }
+      mco_component *comps = NULL;
+      uint32_t count = 0;
+      CHECK(mco_mesh_components(&out, &comps, &count) == MCO_OK);
+      for (uint32_t c = 0; c < count; ++c) {
+        genus_out += comps[c].genus;
+        CHECK_EQ_U(comps[c].boundary_loops, 0);
+      }
+      printf("  %-14s n=%-4u genus %lld -> %lld, components %u -> %u\n", cases[i].name, cases[i].n,
+             (long long)genus_in, (long long)genus_out, rep.clean.component_count, count);
+      CHECK(genus_out == genus_in);
+      CHECK_EQ_U(count, rep.clean.component_count);
+      CHECK_EQ_U(rep.handles_cut, 0);
+      CHECK_EQ_U(rep.components_dropped, 0);
+      check_output(cases[i].name, &out, cases[i].n, &rep);
+      free(comps);
+    }
+    mco_mesh_free(&out);
+    mco_coarsen_report_free(&rep);
+    mco_mesh_free(&m);
+  }
+}
+
+/* the dragon at 20,000 (the benchmark's largest case) */
+static void test_dragon(void) {
+  mco_mesh m;
+  if (!read_mesh("dragon", &m)) return;
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = 20000;
+  mco_mesh out;
+  mco_coarsen_report rep;
+  mco_result r = mco_coarsen(&m, &o, &out, &rep);
+  printf("  dragon at 20000: %s, %u handles cut, %u thin parts cut off\n", mco_result_string(r),
+         rep.handles_cut, rep.necks_cut);
+  CHECK(r == MCO_OK);
+  if (r == MCO_OK) check_output("dragon at 20000", &out, 20000, &rep);
+  mco_mesh_free(&out);
+  mco_coarsen_report_free(&rep);
   mco_mesh_free(&m);
 }
 
@@ -274,6 +408,8 @@ int main(int argc, char **argv) {
   shared = argv[1];
   RUN(test_compare);
   RUN(test_bunny_sizes);
+  RUN(test_topology_kept);
   RUN(test_real_meshes);
+  RUN(test_dragon);
   FINISH();
 }
