@@ -46,10 +46,12 @@ static const char usage_text[] =
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
-    "          [--clusters CLUSTERS.ply] [--faces-per-cluster S] [--threads T] [--json]\n"
+    "          [--relax R] [--clusters CLUSTERS.ply] [--faces-per-cluster S] [--threads T]\n"
+    "          [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
-    "      oriented like the input; --clusters also writes the clustered input with\n"
-    "      each face's cluster and a colour per cluster\n"
+    "      oriented like the input; --relax: rounds of relaxation of the vertices on\n"
+    "      their clusters' faces (default 1, 0 none); --clusters also writes the\n"
+    "      clustered input with each face's cluster and a colour per cluster\n"
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
     "      the reference's diagonal, self-intersections, topology of both\n"
@@ -452,9 +454,13 @@ static void json_options(json_writer *j, const mco_coarsen_options *o, const cha
   json_kuint(j, "seed", o->seed);
   json_kstring(j, "init", o->init == MCO_INIT_GROW ? "grow" : "hfc");
   json_kstring(j, "place",
-               o->placement == MCO_PLACE_SURFACE ? "surface"
-               : o->placement == MCO_PLACE_QEM   ? "qem"
-                                                 : "vertex");
+               o->placement == MCO_PLACE_VERTEX ? "vertex"
+               : o->placement == MCO_PLACE_QEM  ? "qem"
+                                                : "surface");
+  json_kuint(j, "relax",
+             o->relax_rounds == 0  ? 1
+             : o->relax_rounds < 0 ? 0
+                                   : (uint64_t)o->relax_rounds);
   json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
   json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
   json_end_object(j);
@@ -515,6 +521,10 @@ static int command_coarsen(int argc, char **argv) {
     } else if (strcmp(a, "--clusters") == 0) {
       if (i + 1 >= argc) return usage_error("--clusters takes a .ply file%s", "");
       clusters_path = argv[++i];
+    } else if (strcmp(a, "--relax") == 0) {
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
+        return usage_error("--relax takes a whole number of rounds from 0 (none) to 100%s", "");
+      o.relax_rounds = v == 0 ? -1 : (int)v;
     } else if (strcmp(a, "--faces-per-cluster") == 0) {
       if (i + 1 >= argc || !parse_double(argv[++i], &o.faces_per_cluster) ||
           !(o.faces_per_cluster >= 1 && o.faces_per_cluster <= 1000))

@@ -286,8 +286,13 @@ typedef struct mco_coarsen_options {
   double share;             /* with n == 0: this share (0, 1] of the cleaned input's referenced
                                vertices, rounded half up */
   uint64_t seed;            /* for MCO_INIT_GROW's seeds */
-  mco_init init;            /* 0: the default (MCO_INIT_GROW) */
-  mco_placement placement;  /* 0: the default */
+  mco_init init;            /* 0: the default (MCO_INIT_HIERARCHICAL) */
+  mco_placement placement;  /* 0: the default (MCO_PLACE_SURFACE) */
+  int relax_rounds;         /* rounds of relaxation of the placed vertices (surface and QEM
+                               placement): each vertex off the input boundary moves a quarter
+                               of the way to the mean of its neighbours, then to the nearest
+                               point of its own cluster's faces; 0: the default (1),
+                               negative: none; at most 100 */
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
                                component's area per cluster; 0: the default (8) */
   uint32_t max_passes;      /* of the minimisation; 0: 200 */

@@ -252,20 +252,6 @@ static int keeps_topology(const mco_cluster_input *in, const uint32_t *cluster, 
   return meets_along_one_arc(in, cluster, f, q, 0) && meets_along_one_arc(in, cluster, f, p, 1);
 }
 
-/* Each cluster's stretches of input boundary edges (see runs_change). */
-static uint32_t *count_runs(const mco_cluster_input *in, const uint32_t *cluster,
-                            uint32_t cluster_count) {
-  uint32_t *runs = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  if (!runs) return NULL;
-  const uint32_t *opposite = in->topology->opposite;
-  for (size_t h = 0; h < 3 * (size_t)in->face_count; ++h) {
-    uint32_t r = cluster[h / 3];
-    if (opposite[h] != MCO_NONE || r == MCO_NONE) continue;
-    runs[r] += cluster[boundary_prev(in, (uint32_t)h) / 3] != r;
-  }
-  return runs;
-}
-
 /* 1 when face f (of no cluster) may join cluster q: q stays a disk and
    holds one stretch of input boundary at most; *delta gets the change of
    q's stretches. */
@@ -277,13 +263,28 @@ static int joins_cleanly(const mco_cluster_input *in, const uint32_t *cluster, c
   return !(*delta > 0 && (int64_t)runs[q] + *delta > 1);
 }
 
+/* ---- contacts between clusters ----
+   How many mesh edges each pair of clusters shares (an open-addressing
+   table keyed by the pair), each cluster's number of neighbours and of
+   input boundary edges. The minimisation refuses a move that would leave a
+   cluster fewer than three neighbours (two where it touches the input
+   boundary): such a cluster makes a repeated or a folded dual triangle. */
 typedef struct contacts contacts;
+struct contacts {
+  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
+  uint32_t *count;
+  uint32_t *ends; /* the pair's stretch ends: see vertex_ends */
+  size_t size;    /* a power of two */
+  size_t used;
+  uint32_t *neighbours, *boundary; /* per cluster */
+  uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
+};
 typedef struct end_changes end_changes;
 static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
                                  uint32_t cluster_count, contacts *ct);
 static void contacts_free(contacts *ct);
-static int joins_keeping_stretches(const mco_cluster_input *in, const uint32_t *cluster,
-                                   contacts *ct, uint32_t f, uint32_t q, int apply);
+static int join_stretches(const mco_cluster_input *in, const uint32_t *cluster, contacts *ct,
+                          uint32_t f, uint32_t q, int test, int apply);
 static contacts *contacts_new(void);
 
 /* Faces that no region could take as a disk (around a handle or a hole,
@@ -291,7 +292,8 @@ static contacts *contacts_new(void);
    meets it along one arc where there is one, the nearest by centroid among
    those (then among all neighbours, should none), until none is left. */
 static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *budget,
-                                   uint32_t *face_cluster, uint32_t cluster_count) {
+                                   uint32_t *face_cluster, uint32_t cluster_count,
+                                   contacts *shared) {
   const mco_topology *t = in->topology;
   mco_vec_u32 left;
   memset(&left, 0, sizeof left);
@@ -314,17 +316,17 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
     left.data[left.size++] = f;
   }
   free(held);
-  uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
-  contacts *ct = in->keep_topology ? contacts_new() : NULL;
+  contacts *own = in->keep_topology && !shared ? contacts_new() : NULL;
+  contacts *ct = in->keep_topology ? (shared ? shared : own) : NULL;
   mco_result r = MCO_OK;
-  if (in->keep_topology && (!runs || !ct)) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
+  if (in->keep_topology && !ct) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && own) r = contacts_build(in, face_cluster, cluster_count, own);
   if (r != MCO_OK) {
     free(left.data);
-    free(runs);
-    free(ct);
+    free(own);
     return r;
   }
+  uint32_t *runs = ct ? ct->runs : NULL;
   /* force 0: a join that keeps every pair of clusters to one stretch; 1:
      one that keeps the cluster a disk; 2: any (recorded as forced) */
   int force = 0;
@@ -341,7 +343,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         int delta = 0;
         if (force < 2 && in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, q, &delta))
           continue;
-        if (force < 1 && ct && !joins_keeping_stretches(in, face_cluster, ct, f, q, 0)) continue;
+        if (force < 1 && ct && !join_stretches(in, face_cluster, ct, f, q, 1, 0)) continue;
         double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
         if (best == MCO_NONE || d < best_d) best = q, best_d = d;
       }
@@ -353,7 +355,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
           runs_change(in, face_cluster, f, MCO_NONE, best, &dp, &dq);
           runs[best] = (uint32_t)((int64_t)runs[best] + dq);
         }
-        if (ct && !joins_keeping_stretches(in, face_cluster, ct, f, best, 1)) {
+        if (ct && join_stretches(in, face_cluster, ct, f, best, 0, 1) < 0) {
           r = MCO_ERROR_OUT_OF_MEMORY;
           break;
         }
@@ -371,9 +373,8 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   }
   if (r == MCO_OK && left.size) r = MCO_ERROR_INVALID_ARGUMENT;
   free(left.data);
-  free(runs);
-  if (ct) contacts_free(ct);
-  free(ct);
+  if (own) contacts_free(own);
+  free(own);
   return r;
 }
 
@@ -384,26 +385,29 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
    region meets it along one arc (it stays a disk; a face refused now is
    offered again by the region's next faces). */
 static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_cluster,
-                               uint32_t cluster_count, heap *h) {
+                               uint32_t cluster_count, heap *h, contacts *shared) {
   const mco_topology *t = in->topology;
   uint8_t *done = (uint8_t *)mco_calloc_array((size_t)in->face_count + 1, 1);
-  uint32_t *runs = in->keep_topology ? count_runs(in, face_cluster, cluster_count) : NULL;
-  contacts *ct = in->keep_topology ? contacts_new() : NULL;
+  contacts *own = in->keep_topology && !shared ? contacts_new() : NULL;
+  contacts *ct = in->keep_topology ? (shared ? shared : own) : NULL;
   mco_result r = MCO_OK;
-  if (!done || (in->keep_topology && (!runs || !ct))) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
+  if (!done || (in->keep_topology && !ct)) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && own) r = contacts_build(in, face_cluster, cluster_count, own);
+  uint32_t *runs = ct && r == MCO_OK ? ct->runs : NULL;
   while (r == MCO_OK && h->size) {
     heap_item item = heap_pop(h);
     uint32_t f = item.face;
     if (done[f]) continue;
     if (face_cluster[f] == MCO_NONE) {
       int delta = 0;
-      if (in->keep_topology && (!joins_cleanly(in, face_cluster, runs, f, item.cluster, &delta) ||
-                                !joins_keeping_stretches(in, face_cluster, ct, f, item.cluster, 0)))
-        continue;
-      if (ct && !joins_keeping_stretches(in, face_cluster, ct, f, item.cluster, 1)) {
-        r = MCO_ERROR_OUT_OF_MEMORY;
-        break;
+      if (in->keep_topology) {
+        if (!joins_cleanly(in, face_cluster, runs, f, item.cluster, &delta)) continue;
+        int joined = join_stretches(in, face_cluster, ct, f, item.cluster, 1, 1);
+        if (joined < 0) {
+          r = MCO_ERROR_OUT_OF_MEMORY;
+          break;
+        }
+        if (!joined) continue;
       }
       face_cluster[f] = item.cluster;
       if (runs) runs[item.cluster] = (uint32_t)((int64_t)runs[item.cluster] + delta);
@@ -421,10 +425,22 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
       if (!heap_push(h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
     }
   }
+  if (own) contacts_free(own);
+  free(own);
+  free(done);
+  return r;
+}
+
+/* grow_regions, then assign_leftovers, over one table of contacts. */
+static mco_result grow_and_finish(const mco_cluster_input *in, uint32_t *face_cluster,
+                                  uint32_t cluster_count, heap *h) {
+  contacts *ct = in->keep_topology ? contacts_new() : NULL;
+  mco_result r = ct || !in->keep_topology ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, h, ct);
+  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
   if (ct) contacts_free(ct);
   free(ct);
-  free(done);
-  free(runs);
   return r;
 }
 
@@ -465,8 +481,7 @@ mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluste
     heap_item item = {0.0, seed[c], c};
     if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h);
-  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count);
+  if (r == MCO_OK) r = grow_and_finish(in, face_cluster, cluster_count, &h);
   free(h.items);
   free(z);
   free(seed);
@@ -509,8 +524,7 @@ mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluste
     heap_item item = {0.0, f, c};
     if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h);
-  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count);
+  if (r == MCO_OK) r = grow_and_finish(in, face_cluster, cluster_count, &h);
   free(h.items);
   free(faces.data);
   free(used);
@@ -599,11 +613,11 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
     }
     next += n;
   }
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, next, &h);
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, next, &h, NULL);
   free(h.items);
   free(start);
   free(faces);
-  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster, next);
+  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster, next, NULL);
   if (r != MCO_OK) return r;
   *cluster_count = next;
   return MCO_OK;
@@ -761,22 +775,6 @@ static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster,
   return 1;
 }
 
-/* ---- contacts between clusters ----
-   How many mesh edges each pair of clusters shares (an open-addressing
-   table keyed by the pair), each cluster's number of neighbours and of
-   input boundary edges. The minimisation refuses a move that would leave a
-   cluster fewer than three neighbours (two where it touches the input
-   boundary): such a cluster makes a repeated or a folded dual triangle. */
-struct contacts {
-  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
-  uint32_t *count;
-  uint32_t *ends; /* the pair's stretch ends: see vertex_ends */
-  size_t size;    /* a power of two */
-  size_t used;
-  uint32_t *neighbours, *boundary; /* per cluster */
-  uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
-};
-
 static void contacts_free(contacts *ct) {
   free(ct->keys);
   free(ct->count);
@@ -892,7 +890,8 @@ static uint32_t vertex_ends(const mco_cluster_input *in, const uint32_t *cluster
 
 /* How moving f to q changes the stretch ends of each pair (only f's
    vertices can change): keys[i] gains delta[i]. 0 when a vertex has too
-   many clusters around it to follow. */
+   many clusters around it to follow (it counts for nothing, as in
+   contacts_build: the change is still right to apply, not to trust). */
 struct end_changes {
   uint64_t keys[6 * MAX_ENDS];
   int delta[6 * MAX_ENDS];
@@ -902,12 +901,30 @@ struct end_changes {
 static int stretch_ends_change(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
                                uint32_t q, end_changes *ch) {
   uint64_t keys[MAX_ENDS];
+  int followed = 1;
   ch->count = 0;
+  if (cluster[f] == MCO_NONE) {
+    /* a face joining where only q and unassigned faces meet: no pair of
+       clusters changes (pairs with unassigned faces are not counted) */
+    const mco_topology *t = in->topology;
+    int other = 0;
+    for (uint32_t k = 0; k < 3 && !other; ++k) {
+      uint32_t v = in->indices[3 * (size_t)f + k];
+      for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1] && !other; ++i) {
+        uint32_t c = cluster[t->fan_faces[i]];
+        other = c != MCO_NONE && c != q;
+      }
+    }
+    if (!other) return 1;
+  }
   for (uint32_t k = 0; k < 3; ++k) {
     uint32_t v = in->indices[3 * (size_t)f + k];
     for (int after = 0; after < 2; ++after) {
       uint32_t n = vertex_ends(in, cluster, v, after ? f : MCO_NONE, q, keys);
-      if (n > MAX_ENDS) return 0;
+      if (n > MAX_ENDS) {
+        n = 0; /* as contacts_build counts it: nothing */
+        followed = 0;
+      }
       for (uint32_t i = 0; i < n; ++i) {
         uint32_t j = 0;
         while (j < ch->count && ch->keys[j] != keys[i]) ++j;
@@ -916,7 +933,7 @@ static int stretch_ends_change(const mco_cluster_input *in, const uint32_t *clus
       }
     }
   }
-  return 1;
+  return followed;
 }
 
 /* 1 when no pair gains a stretch end beyond two (a pair that has more, from
@@ -935,21 +952,43 @@ static int apply_stretch_ends(contacts *ct, const end_changes *ch) {
 
 static contacts *contacts_new(void) { return (contacts *)mco_calloc_array(1, sizeof(contacts)); }
 
-/* For the growth: 1 when face f (of no cluster) may join q without giving
-   a pair a second stretch; with apply, records the join (edges and ends;
-   0 when out of memory). */
-static int joins_keeping_stretches(const mco_cluster_input *in, const uint32_t *cluster,
-                                   contacts *ct, uint32_t f, uint32_t q, int apply) {
+/* For the growth: face f (of no cluster) joining q. With `test`, 0 when
+   the join would give a pair a second stretch; with `apply`, the join is
+   recorded (edges and ends; -1 when out of memory). 1 otherwise. */
+static int join_stretches(const mco_cluster_input *in, const uint32_t *cluster, contacts *ct,
+                          uint32_t f, uint32_t q, int test, int apply) {
   end_changes ch;
-  if (!stretch_ends_change(in, cluster, f, q, &ch)) return apply ? 1 : 0;
-  if (!apply) return keeps_stretches(ct, &ch);
+  int followed = stretch_ends_change(in, cluster, f, q, &ch);
+  if (test && !(followed && keeps_stretches(ct, &ch))) return 0;
+  if (!apply) return 1;
   for (uint32_t j = 0; j < 3; ++j) {
     uint32_t o = in->topology->opposite[3 * (size_t)f + j];
     if (o == MCO_NONE) continue;
     uint32_t y = cluster[o / 3];
-    if (y != MCO_NONE && y != q && !contact_add(ct, q, y, 1)) return 0;
+    if (y != MCO_NONE && y != q && !contact_add(ct, q, y, 1)) return -1;
   }
-  return apply_stretch_ends(ct, &ch);
+  return apply_stretch_ends(ct, &ch) ? 1 : -1;
+}
+
+/* Records that face f leaves its cluster for none (before cluster[f]
+   changes); 0 when out of memory. */
+static int contacts_unassign(contacts *ct, const mco_cluster_input *in, const uint32_t *cluster,
+                             uint32_t f) {
+  uint32_t p = cluster[f];
+  if (p == MCO_NONE) return 1;
+  int dp, dq;
+  runs_change(in, cluster, f, p, MCO_NONE, &dp, &dq);
+  ct->runs[p] = (uint32_t)((int64_t)ct->runs[p] + dp);
+  end_changes ch;
+  (void)stretch_ends_change(in, cluster, f, MCO_NONE, &ch);
+  if (!apply_stretch_ends(ct, &ch)) return 0;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = in->topology->opposite[3 * (size_t)f + j];
+    if (o == MCO_NONE) continue;
+    uint32_t y = cluster[o / 3];
+    if (y != MCO_NONE && y != p && !contact_add(ct, p, y, -1)) return 0;
+  }
+  return 1;
 }
 
 static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
@@ -1166,6 +1205,14 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   return r;
 }
 
+/* Face f leaves its cluster for none, the contacts (when kept) following. */
+static mco_result unassign(const mco_cluster_input *in, uint32_t *face_cluster, contacts *ct,
+                           uint32_t f) {
+  if (ct && !contacts_unassign(ct, in, face_cluster, f)) return MCO_ERROR_OUT_OF_MEMORY;
+  face_cluster[f] = MCO_NONE;
+  return MCO_OK;
+}
+
 mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
                                 uint32_t cluster_count, const uint8_t *move) {
   const uint32_t F = in->face_count;
@@ -1176,7 +1223,12 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
   uint8_t *taken = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
   heap h;
   memset(&h, 0, sizeof h);
-  mco_result r = have_sums && component && taken ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  /* one table of contacts for all the moves (kept up to date face by face) */
+  contacts *ct = in->keep_topology ? contacts_new() : NULL;
+  mco_result r = have_sums && component && taken && (ct || !in->keep_topology)
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
   if (r == MCO_OK) {
     sums_add_all(in, face_cluster, &c);
     for (uint32_t f = 0; f < F; ++f)
@@ -1205,9 +1257,9 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
     if (big == MCO_NONE) continue; /* nowhere to go: stays */
     taken[big] = 1;
     /* m's faces go to its neighbours */
-    for (uint32_t f = 0; f < F; ++f)
-      if (face_cluster[f] == m) face_cluster[f] = MCO_NONE;
-    r = assign_leftovers(in, NULL, face_cluster, cluster_count);
+    for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
+      if (face_cluster[f] == m) r = unassign(in, face_cluster, ct, f);
+    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
     if (r != MCO_OK) break;
     /* big splits in two: its face farthest from its centroid, and the face
        farthest from that one, grown again together */
@@ -1225,26 +1277,25 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
       double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)a);
       if (d > db) b = f, db = d;
     }
-    for (uint32_t f = 0; f < F; ++f)
-      if (face_cluster[f] == big && f != a && f != b) face_cluster[f] = MCO_NONE;
+    for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
+      if (face_cluster[f] == big && f != a) r = unassign(in, face_cluster, ct, f);
+    if (r == MCO_OK && ct && join_stretches(in, face_cluster, ct, b, m, 0, 1) < 0)
+      r = MCO_ERROR_OUT_OF_MEMORY;
     face_cluster[b] = m;
     heap_item ia = {0.0, a, big}, ib = {0.0, b, m};
     if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
-    if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h);
-    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count);
+    if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h, ct);
+    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
     h.size = 0;
-    if (r == MCO_OK) {
-      memset(c.w, 0, sizeof(double) * cluster_count);
-      memset(c.s, 0, 3 * sizeof(double) * cluster_count);
-      memset(c.q, 0, sizeof(double) * cluster_count);
-      memset(c.faces, 0, sizeof(uint32_t) * cluster_count);
-      sums_add_all(in, face_cluster, &c);
-    }
+    /* the sums change only for m, big and m's neighbours, all taken now:
+       those of the clusters still to choose from hold */
   }
   free(h.items);
   sums_free(&c);
   free(component);
   free(taken);
+  if (ct) contacts_free(ct);
+  free(ct);
   return r;
 }
 

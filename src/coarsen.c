@@ -878,6 +878,9 @@ static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, 
                                  position);
   if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
     r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, position);
+  if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
+    r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, w->centroid_uncentred, n,
+                        position);
   double t1 = seconds_now();
   mco_dual_defects defects;
   if (r == MCO_OK)
@@ -899,8 +902,12 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   const mco_coarsen_options *o = options ? options : &default_options;
   double s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
   uint32_t max_passes = o->max_passes ? o->max_passes : 200;
+  uint32_t relax_rounds = o->relax_rounds == 0  ? 1
+                          : o->relax_rounds < 0 ? 0
+                                                : (uint32_t)o->relax_rounds;
   if (o->init > MCO_INIT_HIERARCHICAL || o->placement > MCO_PLACE_QEM || !(s <= 1000) ||
-      (o->n == 0 && !(o->share > 0 && o->share <= 1)) || o->faces_per_cluster < 0)
+      o->relax_rounds > 100 || (o->n == 0 && !(o->share > 0 && o->share <= 1)) ||
+      o->faces_per_cluster < 0)
     return MCO_ERROR_INVALID_ARGUMENT;
   run state = {o, rep, seconds_now(), "minimise", 0.3, 0.8};
   rep->faces_per_cluster = s;
@@ -1232,6 +1239,15 @@ restart:
     free(rep->energy_per_pass);
     rep->energy_per_pass = NULL;
     goto restart;
+  }
+  /* the placed vertices relaxed on their clusters' faces (README, Quality) */
+  if (r == MCO_OK && placement != MCO_PLACE_VERTEX && relax_rounds) {
+    double t1 = seconds_now();
+    r = mco_relax_on_clusters(&w.mesh, &w.topo, w.cluster, n, triangles.data,
+                              (uint32_t)(triangles.size / 3), relax_rounds, position);
+    if (r == MCO_OK)
+      r = mco_place_apart(&w.mesh, &w.topo, w.cluster, w.weight, w.centroid_uncentred, n, position);
+    rep->seconds_place += seconds_now() - t1;
   }
   if (r == MCO_OK) {
     output->positions = position;

@@ -3,13 +3,13 @@
  * 6): one vertex per cluster; for each input vertex, the clusters met
  * walking its fan counter-clockwise (consecutive repeats removed, cyclically
  * for an interior vertex) give a polygon: three clusters a triangle, m >= 4
- * an m-gon split into m - 2 triangles by the triangulation that maximises
- * the smallest angle (dynamic programming over the polygon). An open fan
+ * an m-gon split into m - 2 triangles by the triangulation that repeats the
+ * fewest edges the dual has already, then maximises the smallest angle
+ * (dynamic programming over the polygon). An open fan
  * (boundary vertex) of m >= 3 clusters gives an m-gon whose closing edge is
  * an output boundary edge. Each triangle keeps the input's orientation.
- *
- * In progress (issue 3): the conditions under which this dual is manifold
- * are not enforced yet; mco_dual_build counts what breaks them.
+ * Where it is not manifold, coarsen.c's repairs move faces between
+ * clusters (repair.c checks).
  */
 #include "internal.h"
 
@@ -36,21 +36,66 @@ static double worst_cos(const double *P, uint32_t a, uint32_t b, uint32_t c) {
 
 enum { MAX_POLYGON = 64 };
 
-/* Triangulates polygon p[0..m) maximising the smallest angle; appends. */
-static int triangulate(const double *P, const uint32_t *p, int m, mco_vec_u32 *out) {
+/* A set of cluster pairs (open addressing): the dual's edges so far. */
+typedef struct pair_set {
+  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
+  size_t size, used;
+} pair_set;
+
+static uint64_t pair_key(uint32_t a, uint32_t b) {
+  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
+}
+
+static size_t pair_slot(const pair_set *s, uint64_t key) {
+  uint64_t h = key * 0x9e3779b97f4a7c15ull;
+  size_t slot = (size_t)(h >> 20) & (s->size - 1);
+  while (s->keys[slot] && s->keys[slot] != key) slot = (slot + 1) & (s->size - 1);
+  return slot;
+}
+
+static int pair_has(const pair_set *s, uint32_t a, uint32_t b) {
+  return s->keys[pair_slot(s, pair_key(a, b))] != 0;
+}
+
+static int pair_add(pair_set *s, uint32_t a, uint32_t b) {
+  if (2 * (s->used + 1) > s->size) {
+    pair_set bigger = {(uint64_t *)mco_calloc_array(2 * s->size, sizeof(uint64_t)), 2 * s->size, 0};
+    if (!bigger.keys) return 0;
+    for (size_t i = 0; i < s->size; ++i)
+      if (s->keys[i]) bigger.keys[pair_slot(&bigger, s->keys[i])] = s->keys[i], bigger.used++;
+    free(s->keys);
+    *s = bigger;
+  }
+  uint64_t key = pair_key(a, b);
+  size_t slot = pair_slot(s, key);
+  if (!s->keys[slot]) s->keys[slot] = key, s->used++;
+  return 1;
+}
+
+/* Triangulates polygon p[0..m): first with the fewest diagonals that repeat
+   an edge the dual has already (two clusters in contact elsewhere, or a
+   diagonal of another polygon: METHOD.md section 6), then maximising the
+   smallest angle; appends, and adds the diagonals to `edges`. */
+static int triangulate(const double *P, const uint32_t *p, int m, pair_set *edges,
+                       mco_vec_u32 *out) {
   static const double none = 2;
   double best[MAX_POLYGON][MAX_POLYGON];
+  int repeats[MAX_POLYGON][MAX_POLYGON];
   int split[MAX_POLYGON][MAX_POLYGON];
   for (int len = 1; len < m; ++len)
     for (int i = 0; i + len < m; ++i) {
       int j = i + len;
       best[i][j] = len == 1 ? -2 : none; /* an edge has no triangle: the best possible */
+      repeats[i][j] = 0;
       split[i][j] = -1;
       for (int k = i + 1; k < j; ++k) {
         double w = worst_cos(P, p[i], p[k], p[j]);
         if (best[i][k] > w) w = best[i][k];
         if (best[k][j] > w) w = best[k][j];
-        if (w < best[i][j] || split[i][j] < 0) best[i][j] = w, split[i][j] = k;
+        int rep = repeats[i][k] + repeats[k][j] + (k - i >= 2 && pair_has(edges, p[i], p[k])) +
+                  (j - k >= 2 && pair_has(edges, p[k], p[j]));
+        if (split[i][j] < 0 || rep < repeats[i][j] || (rep == repeats[i][j] && w < best[i][j]))
+          best[i][j] = w, repeats[i][j] = rep, split[i][j] = k;
       }
     }
   /* emit by an explicit stack */
@@ -62,6 +107,9 @@ static int triangulate(const double *P, const uint32_t *p, int m, mco_vec_u32 *o
     int k = split[i][j];
     if (!mco_vec_u32_grow(out, 3)) return 0;
     out->data[out->size++] = p[i], out->data[out->size++] = p[k], out->data[out->size++] = p[j];
+    if ((k - i >= 2 && !pair_add(edges, p[i], p[k])) ||
+        (j - k >= 2 && !pair_add(edges, p[k], p[j])))
+      return 0;
     stack[top++] = i, stack[top++] = k, stack[top++] = k, stack[top++] = j;
   }
   return 1;
@@ -72,6 +120,21 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
                           mco_vec_u32 *triangles, mco_dual_defects *defects, uint8_t *skipped) {
   memset(defects, 0, sizeof *defects);
   uint32_t polygon[MAX_POLYGON];
+  /* the dual's edges from contacts: every two clusters that share an edge */
+  pair_set edges = {NULL, 1024, 0};
+  while (edges.size < 8 * (size_t)cluster_count) edges.size <<= 1;
+  edges.keys = (uint64_t *)mco_calloc_array(edges.size, sizeof(uint64_t));
+  if (!edges.keys) return MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h) {
+    uint32_t o = t->opposite[h];
+    if (o == MCO_NONE || o < h) continue;
+    uint32_t a = cluster[h / 3], b = cluster[o / 3];
+    if (a == b || a >= cluster_count || b >= cluster_count) continue;
+    if (!pair_add(&edges, a, b)) {
+      free(edges.keys);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
   for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
     uint32_t begin = t->fan_offsets[v], end = t->fan_offsets[v + 1];
     if (begin == end) continue;
@@ -105,8 +168,12 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
       continue;
     }
     if (m > 3) defects->polygons++;
-    if (!triangulate(cluster_position, polygon, m, triangles)) return MCO_ERROR_OUT_OF_MEMORY;
+    if (!triangulate(cluster_position, polygon, m, &edges, triangles)) {
+      free(edges.keys);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
   }
+  free(edges.keys);
   return MCO_OK;
 }
 
@@ -208,6 +275,78 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
   free(z);
   free(best);
   return MCO_OK;
+}
+
+typedef struct placed {
+  double p[3];
+  uint32_t cluster;
+} placed;
+
+static int compare_placed(const void *a, const void *b) {
+  const placed *x = (const placed *)a, *y = (const placed *)b;
+  for (int k = 0; k < 3; ++k)
+    if (x->p[k] != y->p[k]) return x->p[k] < y->p[k] ? -1 : 1;
+  return x->cluster < y->cluster ? -1 : x->cluster > y->cluster;
+}
+
+mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                           const double *weight, const double *centroid_uncentred,
+                           uint32_t cluster_count, double *position) {
+  placed *order = (placed *)mco_alloc_array((size_t)cluster_count + 1, sizeof(placed));
+  uint8_t *moving = (uint8_t *)mco_alloc_array((size_t)cluster_count + 1, 1);
+  uint8_t *edge = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
+  double *z = (double *)mco_alloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  mco_result r = order && moving && edge && z && best ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t h = 0; r == MCO_OK && h < 3 * (size_t)mesh->face_count; ++h)
+    if (t->opposite[h] == MCO_NONE && cluster[h / 3] != MCO_NONE) edge[cluster[h / 3]] = 1;
+  /* a few rounds: a moved vertex could (in theory) land on another */
+  for (int round = 0; r == MCO_OK && round < 4; ++round) {
+    for (uint32_t c = 0; c < cluster_count; ++c) {
+      memcpy(order[c].p, position + 3 * (size_t)c, sizeof order[c].p);
+      order[c].cluster = c;
+    }
+    qsort(order, cluster_count, sizeof(placed), compare_placed);
+    memset(moving, 0, cluster_count);
+    uint32_t count = 0;
+    for (uint32_t i = 1; i < cluster_count; ++i)
+      if (memcmp(order[i].p, order[i - 1].p, sizeof order[i].p) == 0)
+        moving[order[i].cluster] = 1, ++count;
+    if (!count) break;
+    memset(z, 0, sizeof(double) * 4 * cluster_count);
+    cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
+    for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
+    for (uint32_t f = 0; f < mesh->face_count; ++f) {
+      uint32_t c = cluster[f];
+      if (c == MCO_NONE || !moving[c]) continue;
+      const uint32_t *v = mesh->indices + 3 * (size_t)f;
+      for (uint32_t k = 0; k < (edge[c] ? 3u : 1u); ++k) {
+        double q[3];
+        if (edge[c]) {
+          /* on the input boundary: the midpoint of one of its boundary edges */
+          if (t->opposite[3 * (size_t)f + k] != MCO_NONE) continue;
+          const double *a = mesh->positions + 3 * (size_t)v[k],
+                       *b = mesh->positions + 3 * (size_t)v[(k + 1) % 3];
+          for (int j = 0; j < 3; ++j) q[j] = 0.5 * (a[j] + b[j]);
+        } else {
+          memcpy(q, centroid_uncentred + 3 * (size_t)f, sizeof q);
+        }
+        const double *zc = z + 4 * (size_t)c;
+        double d = (q[0] - zc[0]) * (q[0] - zc[0]) + (q[1] - zc[1]) * (q[1] - zc[1]) +
+                   (q[2] - zc[2]) * (q[2] - zc[2]);
+        if (d < best[c]) {
+          best[c] = d;
+          memcpy(position + 3 * (size_t)c, q, sizeof q);
+        }
+      }
+    }
+  }
+  free(order);
+  free(moving);
+  free(edge);
+  free(z);
+  free(best);
+  return r;
 }
 
 mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
@@ -356,5 +495,74 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
   free(q);
   free(z);
   free(radius);
+  return r;
+}
+
+mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
+                                 const uint32_t *cluster, uint32_t cluster_count,
+                                 const uint32_t *triangles, uint32_t triangle_count,
+                                 uint32_t rounds, double *position) {
+  const uint32_t F = mesh->face_count, n = cluster_count;
+  uint32_t *face_start = (uint32_t *)mco_calloc_array((size_t)n + 2, sizeof(uint32_t));
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *nb_start = (uint32_t *)mco_calloc_array((size_t)n + 2, sizeof(uint32_t));
+  uint32_t *nb = (uint32_t *)mco_alloc_array(6 * (size_t)triangle_count + 1, sizeof(uint32_t));
+  uint8_t *fixed = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  double *next = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+  mco_result r =
+      face_start && faces && nb_start && nb && fixed && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < F; ++f)
+      if (cluster[f] != MCO_NONE) face_start[cluster[f] + 1]++;
+    for (uint32_t c = 0; c < n; ++c) face_start[c + 1] += face_start[c];
+    for (uint32_t f = 0; f < F; ++f)
+      if (cluster[f] != MCO_NONE) faces[face_start[cluster[f]]++] = f;
+    for (uint32_t c = n; c > 0; --c) face_start[c] = face_start[c - 1];
+    face_start[0] = 0;
+    for (size_t h = 0; h < 3 * (size_t)F; ++h)
+      if (t->opposite[h] == MCO_NONE && cluster[h / 3] != MCO_NONE) fixed[cluster[h / 3]] = 1;
+    /* neighbours: both other corners of every triangle (repeats weigh an
+       edge twice, as its two triangles do) */
+    for (uint32_t i = 0; i < triangle_count; ++i)
+      for (int k = 0; k < 3; ++k) nb_start[triangles[3 * (size_t)i + k] + 1] += 2;
+    for (uint32_t c = 0; c < n; ++c) nb_start[c + 1] += nb_start[c];
+    for (uint32_t i = 0; i < triangle_count; ++i)
+      for (int k = 0; k < 3; ++k) {
+        uint32_t c = triangles[3 * (size_t)i + k];
+        nb[nb_start[c]++] = triangles[3 * (size_t)i + (k + 1) % 3];
+        nb[nb_start[c]++] = triangles[3 * (size_t)i + (k + 2) % 3];
+      }
+    for (uint32_t c = n; c > 0; --c) nb_start[c] = nb_start[c - 1];
+    nb_start[0] = 0;
+  }
+  for (uint32_t round = 0; r == MCO_OK && round < rounds; ++round) {
+    for (uint32_t c = 0; c < n; ++c) {
+      double *p = next + 3 * (size_t)c;
+      memcpy(p, position + 3 * (size_t)c, 3 * sizeof(double));
+      uint32_t b = nb_start[c], e = nb_start[c + 1];
+      if (fixed[c] || b == e) continue;
+      double avg[3] = {0, 0, 0};
+      for (uint32_t i = b; i < e; ++i)
+        for (int k = 0; k < 3; ++k) avg[k] += position[3 * (size_t)nb[i] + k];
+      double target[3];
+      for (int k = 0; k < 3; ++k) target[k] = p[k] + 0.25 * (avg[k] / (e - b) - p[k]);
+      double best = INFINITY;
+      for (uint32_t i = face_start[c]; i < face_start[c + 1]; ++i) {
+        const uint32_t *v = mesh->indices + 3 * (size_t)faces[i];
+        double q[3];
+        double d = mco_triangle_closest(target, mesh->positions + 3 * (size_t)v[0],
+                                        mesh->positions + 3 * (size_t)v[1],
+                                        mesh->positions + 3 * (size_t)v[2], q);
+        if (d < best) best = d, memcpy(p, q, sizeof q);
+      }
+    }
+    memcpy(position, next, 3 * sizeof(double) * n);
+  }
+  free(face_start);
+  free(faces);
+  free(nb_start);
+  free(nb);
+  free(fixed);
+  free(next);
   return r;
 }

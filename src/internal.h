@@ -405,6 +405,22 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
    the constrained centroid. */
 mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
                          const double *centroid, uint32_t cluster_count, double *position);
+/* No two clusters' vertices at one position (two clusters whose faces meet
+   at the point nearest both centroids): each but the first by index moves
+   to the centroid of its own face nearest its mass centroid (on the input
+   boundary: the midpoint of its own boundary edge nearest), points no other
+   cluster has (METHOD.md section 7). */
+mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                           const double *weight, const double *centroid_uncentred,
+                           uint32_t cluster_count, double *position);
+/* `rounds` of relaxation of the dual's vertices: each vertex of a cluster
+   off the input boundary moves a quarter of the way to the mean of its
+   neighbours in the dual's triangles (measured: README, Quality), then to
+   the nearest point of its own cluster's faces. */
+mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
+                                 const uint32_t *cluster, uint32_t cluster_count,
+                                 const uint32_t *triangles, uint32_t triangle_count,
+                                 uint32_t rounds, double *position);
 /* Moves the vertex of each cluster that holds input boundary edges onto
    them: the point of its boundary edges nearest where it was placed
    (METHOD.md section 7: the output boundary follows the input's). */
