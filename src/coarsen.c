@@ -1028,7 +1028,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
      (a ring of faces around it removed, the two loops closed by fans) and
      the growth starts again */
   uint32_t restarts = 0;
-  int scanned = 0;
+  int scanned = 0, restart_cut = 0;
 restart:
   t0 = seconds_now();
   if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
@@ -1076,10 +1076,11 @@ restart:
       if (!w.cluster) r = MCO_ERROR_OUT_OF_MEMORY;
     }
     /* hierarchical by default (measured: lower energy, better triangles;
-       README); growth from seeds when asked, and for the restarts, which
-       need other starting points */
+       README), also after a restart that cut the mesh (it is another mesh
+       then); growth from seeds when asked, and for the restarts that cut
+       nothing, which need other starting points */
     if (r == MCO_OK)
-      r = o->init != MCO_INIT_GROW && restarts == 0
+      r = o->init != MCO_INIT_GROW && (restarts == 0 || restart_cut)
               ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
               : mco_cluster_init_grow(&in, w.budget, o->seed + 0x9e3779b97f4a7c15ull * restarts,
                                       w.cluster, &clusters);
@@ -1165,6 +1166,7 @@ restart:
         rep->handles_cut_before += cut;
         ++restarts;
         restart_now = 1;
+        restart_cut = cut || necks;
         uint32_t rounds = 0;
         if (cut || necks) r = mco_refine(&w.mesh, &w.group, limit, &rounds);
       } else if (r == MCO_OK) {
