@@ -1,18 +1,21 @@
 /*
  * Face clustering by discrete constrained centroidal Voronoi tessellation:
  * "3D Mesh Coarsening via Uniform Clustering" (../shared/paper/), restated in
- * ../shared/METHOD.md sections 2 to 5. Per edge-connected component: the
+ * ../shared/METHOD.md sections 2 to 6. Per edge-connected component: the
  * budget of clusters (largest remainder over areas, 4 for a closed
- * component and 3 with boundary at least), an initial clustering by growing
- * regions from seeds spread over the component (a geodesic Voronoi
- * partition: every cluster connected, exactly n_c of them), then the
- * minimisation of F = sum_i sum_{k in V_i} |T_k| |x_k - z_i|^2 by moving
- * faces across cluster edges, each move accepted only when its exact
- * energy change is below -eps and it keeps the old cluster connected, sums
+ * component and 3 with boundary at least); an initial clustering, either
+ * hierarchical (Garland, Willmott and Heckbert's face clustering with
+ * Ward's cost) or regions grown from seeds; the minimisation of
+ * F = sum_i sum_{k in V_i} |T_k| |x_k - z_i|^2 by moving faces across
+ * cluster edges, each move accepted only when its exact energy change is
+ * below -eps and it keeps what makes the dual manifold (section 6): both
+ * clusters topological disks, three neighbours at least, one stretch of
+ * input boundary per cluster, one stretch of common boundary per pair
+ * (stretch ends counted at the vertices where three clusters meet), sums
  * updated at once so that F decreases strictly at every pass that moves.
- *
- * Not yet here (issue 3): refinement of faces larger than a cluster's share,
- * hierarchical initialisation, the repairs of section 6, the dual.
+ * Also the repairs' moves (regrowth, reseeding, relocation of clusters) and
+ * the scan for handles too thin for the clusters (disks that close on
+ * themselves).
  */
 #include "internal.h"
 

@@ -2,7 +2,9 @@
 """Tests of the meshcoarsen program as a user runs it: help and version,
 exit codes, `info --json` printing exactly one JSON object (and nothing
 else) on stdout, `convert` between every format and back, gzip output, the
-built-in demo mesh, and that failed runs leave no output file behind."""
+built-in demo mesh, that failed runs leave no output file behind, and
+`coarsen` / `compare` as issue 3 asks: exact n, the JSON keys, exit codes 2
+and 5, determinism, `-n P%`, `--clusters`."""
 import gzip, json, os, subprocess, sys, tempfile
 
 exe = sys.argv[1]
@@ -105,6 +107,53 @@ with tempfile.TemporaryDirectory() as tmp:
         # text mode
         p = run("info", bunny)
         check("info text mode", p.returncode == 0 and "after clean-up" in p.stdout and "genus" in p.stdout)
+
+    # coarsen and compare (issue 3), on the demo mesh
+    coarse = os.path.join(tmp, "coarse.ply")
+    p = run("coarsen", demo, coarse, "-n", "200", "--json")
+    d = json.loads(p.stdout) if p.returncode == 0 else None
+    ok = d is not None and d["n"] == 200 and d["output"]["vertices"] == 200
+    ok = ok and d["output"]["nonmanifold_edges"] == 0 and d["output"]["referenced_vertices"] == 200
+    check("coarsen -n 200 writes 200 vertices, manifold", ok, p.stderr)
+    keys = ("input", "output", "n", "options", "energy_initial", "energy_final", "energy_per_pass",
+            "passes", "moves", "seconds", "topology_changes")
+    ok = d is not None and all(k in d for k in keys)
+    ok = ok and all(k in d["seconds"] for k in ("read", "clean", "refine", "init", "minimise", "repair",
+                                                  "dual", "place", "write", "total"))
+    ok = ok and all(k in d["topology_changes"] for k in ("holes_closed", "handles_cut", "components_dropped"))
+    ok = ok and d["options"]["place"] == "surface" and d["options"]["init"] == "hfc" and d["options"]["relax"] == 1
+    check("coarsen --json has every key, defaults named", ok)
+    ok = d is not None and all(b < a for a, b in zip(d["energy_per_pass"], d["energy_per_pass"][1:-1]))
+    check("coarsen energy falls at every pass that moves", ok)
+    again = os.path.join(tmp, "again.ply")
+    p = run("coarsen", demo, again, "-n", "200")
+    check("coarsen twice gives the same bytes", p.returncode == 0 and open(coarse, "rb").read() == open(again, "rb").read())
+    p = run("coarsen", demo, again, "-n", "200", "--relax", "0", "--json")
+    d0 = json.loads(p.stdout) if p.returncode == 0 else None
+    check("coarsen --relax 0", d0 is not None and d0["options"]["relax"] == 0 and d0["output"]["vertices"] == 200)
+    check("coarsen --relax 101 is a usage error", run("coarsen", demo, again, "-n", "200", "--relax", "101").returncode == 2)
+    check("coarsen --place bogus is a usage error", run("coarsen", demo, again, "-n", "200", "--place", "x").returncode == 2)
+    below = os.path.join(tmp, "below.ply")
+    p = run("coarsen", demo, below, "-n", "3")
+    check("coarsen below the minimum exits 5, writes nothing", p.returncode == 5 and not os.path.exists(below), p.stderr)
+    code, di, _ = info(demo)
+    p = run("coarsen", demo, below, "-n", "10%", "--json")
+    d = json.loads(p.stdout) if p.returncode == 0 else None
+    want = int(0.1 * di["clean"]["referenced_vertices"] + 0.5)
+    check("coarsen -n 10% is 10% of the cleaned vertices", d is not None and d["output"]["vertices"] == want)
+    clusters = os.path.join(tmp, "clusters.ply")
+    p = run("coarsen", demo, again, "-n", "200", "--clusters", clusters)
+    ok = p.returncode == 0 and os.path.exists(clusters) and b"property uint cluster" in open(clusters, "rb").read(600)
+    check("coarsen --clusters writes a per-face cluster", ok, p.stderr)
+    p = run("compare", demo, coarse, "--json")
+    c = json.loads(p.stdout) if p.returncode == 0 else None
+    keys = ("q_min", "q_mean", "min_angle_min", "min_angle_mean", "pct_angle_below_30",
+            "pct_valence6_interior", "pct_valence5to7_interior", "hausdorff_pct", "rms_pct", "self_intersections")
+    ok = c is not None and all(k in c for k in keys) and 0 < c["q_mean"] <= 1 and c["hausdorff_pct"] > 0
+    check("compare --json has every measure", ok, p.stderr)
+    p = run("compare", demo, demo, "--json")
+    c = json.loads(p.stdout) if p.returncode == 0 else None
+    check("compare of a mesh with itself: distance 0 (to rounding)", c is not None and c["hausdorff_pct"] < 1e-9)
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
