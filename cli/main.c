@@ -662,6 +662,7 @@ static int command_coarsen(int argc, char **argv) {
     json_end_array(&j);
     json_kuint(&j, "passes", report.passes);
     json_kuint(&j, "moves", report.moves);
+    json_kuint(&j, "attempts", report.attempts);
     json_key(&j, "repair");
     json_begin_object(&j);
     json_kuint(&j, "rounds", report.repair_rounds);
@@ -686,6 +687,7 @@ static int command_coarsen(int argc, char **argv) {
     json_kdouble(&j, "repair", report.seconds_repair);
     json_kdouble(&j, "dual", report.seconds_dual);
     json_kdouble(&j, "place", report.seconds_place);
+    json_kdouble(&j, "failed_attempts", report.seconds_failed_attempts);
     json_kdouble(&j, "write", t3 - t2);
     json_kdouble(&j, "total", t3 - t0);
     json_end_object(&j);

@@ -324,9 +324,12 @@ typedef struct mco_coarsen_report {
   uint32_t loops_capped;      /* input boundary loops closed before clustering (shorter than 2 D) */
   uint32_t handles_cut_before; /* handles too thin for the clusters, cut before clustering */
   uint32_t necks_cut; /* parts too thin for three clusters around them, cut off (and closed) */
-  /* seconds per stage */
+  /* seconds per stage (of the run that gave the output) */
   double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
       seconds_dual, seconds_place;
+  uint32_t attempts;              /* runs of the pipeline: 1, or more where the repairs of one
+                                     did not succeed and the next cut more thin handles */
+  double seconds_failed_attempts; /* the time of those that did not succeed */
   /* with keep_clusters: the mesh that was clustered and each face's cluster */
   mco_mesh clusters;
   uint32_t *face_cluster;

@@ -474,10 +474,48 @@ static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32
   return taken;
 }
 
-/* Cuts, before clustering, the handles around which a disk of two
+/* Marks the working components of genus above 0 (has[c] = 1): V - E + F
+   and the boundary loops (union-find over the boundary edges' ends) of
+   each. 0 when out of memory. */
+static int components_with_handles(const work *w, uint8_t *has) {
+  const mco_topology *t = &w->topo;
+  uint32_t F = w->mesh.face_count, V = w->mesh.vertex_count, K = t->component_count;
+  int64_t *chi2 = (int64_t *)mco_calloc_array((size_t)K + 1, sizeof(int64_t)); /* 2 chi */
+  int64_t *loops = (int64_t *)mco_calloc_array((size_t)K + 1, sizeof(int64_t));
+  uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  int ok = chi2 && loops && parent;
+  if (ok) {
+    for (uint32_t v = 0; v < V; ++v) parent[v] = v;
+    for (uint32_t f = 0; f < F; ++f) {
+      uint32_t c = t->face_component[f];
+      chi2[c] += 2 - 3; /* a face, and half of each of its three edges */
+      for (uint32_t k = 0; k < 3; ++k) {
+        if (t->opposite[3 * (size_t)f + k] != MCO_NONE) continue;
+        chi2[c] -= 1; /* a boundary edge counts whole: the other half */
+        mco_uf_union(parent, w->mesh.indices[3 * (size_t)f + k],
+                     w->mesh.indices[3 * (size_t)f + (k + 1) % 3]);
+      }
+    }
+    for (uint32_t v = 0; v < V; ++v) {
+      if (t->fan_offsets[v] == t->fan_offsets[v + 1]) continue;
+      uint32_t c = t->face_component[t->fan_faces[t->fan_offsets[v]]];
+      chi2[c] += 2;
+      if ((t->vertex_flags[v] & MCO_VERTEX_BOUNDARY) && mco_uf_find(parent, v) == v) loops[c]++;
+    }
+    /* genus = (2 - chi - loops) / 2 */
+    for (uint32_t c = 0; c < K; ++c) has[c] = 4 - chi2[c] - 2 * loops[c] > 0;
+  }
+  free(chi2);
+  free(loops);
+  free(parent);
+  return ok;
+}
+
+/* Cuts, before clustering, the handles around which a disk of `clusters`
    clusters' area closes on itself (thinner than the clusters could go
    around as disks): see mco_cluster_scan_handles. */
-static mco_result cut_thin_handles(work *w, const mco_cluster_input *in, uint32_t *cut) {
+static mco_result cut_thin_handles(work *w, const mco_cluster_input *in, double clusters,
+                                   uint32_t *cut) {
   uint32_t F = w->mesh.face_count, K = w->topo.component_count;
   scan_state st;
   memset(&st, 0, sizeof st);
@@ -488,15 +526,22 @@ static mco_result cut_thin_handles(work *w, const mco_cluster_input *in, uint32_
   st.queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   st.from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   double *limit = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
-  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit
+  uint8_t *handles = (uint8_t *)mco_alloc_array((size_t)K + 1, 1);
+  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit && handles
                      ? MCO_OK
                      : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && !components_with_handles(w, handles)) r = MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
+    int any = 0;
     for (uint32_t f = 0; f < F; ++f) limit[w->topo.face_component[f]] += w->weight[f];
-    for (uint32_t c = 0; c < K; ++c)
-      limit[c] = w->budget[c] ? 2 * limit[c] / w->budget[c] : 0; /* two clusters' area */
-    r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
+    for (uint32_t c = 0; c < K; ++c) {
+      /* none where there is no handle to find */
+      limit[c] = w->budget[c] && handles[c] ? clusters * limit[c] / w->budget[c] : 0;
+      any |= limit[c] > 0;
+    }
+    if (any) r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
   }
+  free(handles);
   *cut = st.cut;
   if (r == MCO_OK && st.cut) r = remove_rings(w, st.removed);
   free(st.removed);
@@ -892,8 +937,10 @@ static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, 
 
 static const mco_coarsen_options default_options;
 
-mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
-                       mco_coarsen_report *report) {
+/* One run of the pipeline; the scan for thin handles uses disks of
+   `scan_clusters` clusters' area. */
+static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options *options,
+                               double scan_clusters, mco_mesh *output, mco_coarsen_report *report) {
   mco_coarsen_report local;
   mco_coarsen_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
@@ -1063,7 +1110,7 @@ restart:
       /* handles too thin for the clusters go first (then the mesh again) */
       uint32_t cut = 0, rounds = 0;
       scanned = 1;
-      r = cut_thin_handles(&w, &in, &cut);
+      r = cut_thin_handles(&w, &in, scan_clusters, &cut);
       if (r == MCO_OK && cut) {
         rep->handles_cut_before += cut;
         r = mco_refine(&w.mesh, &w.group, limit, &rounds);
@@ -1315,5 +1362,30 @@ restart:
     }
   }
   if (!report) mco_coarsen_report_free(&local);
+  return r;
+}
+
+/* The pipeline with the smallest scan for thin handles first (disks of one
+   cluster's area: the fewest handles cut); where its repairs do not
+   succeed, again with disks of 2 and then 4 clusters' area, which cut the
+   handles that are thin for the clusters the first one left (measured:
+   README, Coarsening). */
+mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
+                       mco_coarsen_report *report) {
+  static const double scans[] = {1, 2, 4};
+  mco_result r = MCO_ERROR_INTERNAL;
+  double failed = 0;
+  uint32_t attempts = 0;
+  for (int i = 0; i < 3 && r == MCO_ERROR_INTERNAL; ++i) {
+    if (i && report) mco_coarsen_report_free(report);
+    double t0 = seconds_now();
+    r = coarsen_once(input, options, scans[i], output, report);
+    ++attempts;
+    if (r == MCO_ERROR_INTERNAL) failed += seconds_now() - t0;
+  }
+  if (report) {
+    report->attempts = attempts;
+    report->seconds_failed_attempts = r == MCO_OK ? failed : 0;
+  }
   return r;
 }
