@@ -457,10 +457,12 @@ static void json_options(json_writer *j, const mco_coarsen_options *o, const cha
                o->placement == MCO_PLACE_VERTEX ? "vertex"
                : o->placement == MCO_PLACE_QEM  ? "qem"
                                                 : "surface");
+  /* rounds run: none with vertex placement */
   json_kuint(j, "relax",
-             o->relax_rounds == 0  ? 1
-             : o->relax_rounds < 0 ? 0
-                                   : (uint64_t)o->relax_rounds);
+             o->placement == MCO_PLACE_VERTEX ? 0
+             : o->relax_rounds == 0           ? 1
+             : o->relax_rounds < 0            ? 0
+                                              : (uint64_t)o->relax_rounds);
   json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
   json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
   json_end_object(j);

@@ -279,7 +279,7 @@ struct contacts {
   uint32_t *ends; /* the pair's stretch ends: see vertex_ends */
   size_t size;    /* a power of two */
   size_t used;
-  uint32_t *neighbours, *boundary; /* per cluster */
+  uint32_t *neighbours, *boundary; /* per cluster (boundary: kept by the minimiser's moves only) */
   uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
 };
 typedef struct end_changes end_changes;
@@ -364,7 +364,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         }
         face_cluster[f] = best;
         ++taken;
-        if (force && in->forced && mco_vec_u32_grow(in->forced, 1))
+        if (force == 2 && in->forced && mco_vec_u32_grow(in->forced, 1))
           in->forced->data[in->forced->size++] = f;
         force = 0; /* one face forced at a time: it may let others join cleanly */
       }
@@ -1282,16 +1282,27 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
     }
     for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
       if (face_cluster[f] == big && f != a) r = unassign(in, face_cluster, ct, f);
-    if (r == MCO_OK && ct && join_stretches(in, face_cluster, ct, b, m, 0, 1) < 0)
-      r = MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK && ct) {
+      int dp, dq;
+      runs_change(in, face_cluster, b, MCO_NONE, m, &dp, &dq);
+      ct->runs[m] = (uint32_t)((int64_t)ct->runs[m] + dq);
+      if (join_stretches(in, face_cluster, ct, b, m, 0, 1) < 0) r = MCO_ERROR_OUT_OF_MEMORY;
+    }
     face_cluster[b] = m;
     heap_item ia = {0.0, a, big}, ib = {0.0, b, m};
     if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h, ct);
     if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
     h.size = 0;
-    /* the sums change only for m, big and m's neighbours, all taken now:
-       those of the clusters still to choose from hold */
+    /* the sums again: the leftovers of big's region may have gone to
+       clusters not taken */
+    if (r == MCO_OK) {
+      memset(c.w, 0, sizeof(double) * cluster_count);
+      memset(c.s, 0, 3 * sizeof(double) * cluster_count);
+      memset(c.q, 0, sizeof(double) * cluster_count);
+      memset(c.faces, 0, sizeof(uint32_t) * cluster_count);
+      sums_add_all(in, face_cluster, &c);
+    }
   }
   free(h.items);
   sums_free(&c);

@@ -310,7 +310,8 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
     memset(moving, 0, cluster_count);
     uint32_t count = 0;
     for (uint32_t i = 1; i < cluster_count; ++i)
-      if (memcmp(order[i].p, order[i - 1].p, sizeof order[i].p) == 0)
+      if (order[i].p[0] == order[i - 1].p[0] && order[i].p[1] == order[i - 1].p[1] &&
+          order[i].p[2] == order[i - 1].p[2])
         moving[order[i].cluster] = 1, ++count;
     if (!count) break;
     memset(z, 0, sizeof(double) * 4 * cluster_count);

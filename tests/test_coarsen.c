@@ -56,8 +56,8 @@ static void check_output(const char *what, const mco_mesh *out, uint32_t n,
 /* The cases the repairs do not solve yet (measured; see README): every
    other case must give a valid mesh, so that a regression fails here. */
 static int may_refuse(const char *name, const char *level) {
-  static const char *const list[] = {"cheese 1%",          "cheese 5%", "elephant_holes 5%",
-                                     "elephant_holes 20%", "ogre min",  "ogre 5%"};
+  static const char *const list[] = {"cheese 5%", "elephant_holes 5%", "elephant_holes 20%",
+                                     "ogre min", "ogre 5%"};
   char key[128];
   snprintf(key, sizeof key, "%s %s", name, level);
   for (size_t i = 0; i < sizeof list / sizeof list[0]; ++i)
