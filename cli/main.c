@@ -447,7 +447,8 @@ static int show_progress(void *user, const char *stage, double done) {
   return interrupted != 0;
 }
 
-static void json_options(json_writer *j, const mco_coarsen_options *o, const char *n_text) {
+static void json_options(json_writer *j, const mco_coarsen_options *o, const char *n_text,
+                         uint32_t relax_rounds) {
   json_key(j, "options");
   json_begin_object(j);
   json_kstring(j, "n", n_text);
@@ -457,12 +458,7 @@ static void json_options(json_writer *j, const mco_coarsen_options *o, const cha
                o->placement == MCO_PLACE_VERTEX ? "vertex"
                : o->placement == MCO_PLACE_QEM  ? "qem"
                                                 : "surface");
-  /* rounds run: none with vertex placement */
-  json_kuint(j, "relax",
-             o->placement == MCO_PLACE_VERTEX ? 0
-             : o->relax_rounds == 0           ? 1
-             : o->relax_rounds < 0            ? 0
-                                              : (uint64_t)o->relax_rounds);
+  json_kuint(j, "relax", relax_rounds); /* as run (the report's) */
   json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
   json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
   json_end_object(j);
@@ -638,7 +634,7 @@ static int command_coarsen(int argc, char **argv) {
     json_kuint(&j, "n", report.n);
     json_kuint(&j, "n_min", report.n_min);
     json_kuint(&j, "n_max", report.n_max);
-    json_options(&j, &o, n_text);
+    json_options(&j, &o, n_text, report.relax_rounds);
     json_kuint(&j, "components", report.clean.component_count);
     json_kuint(&j, "vertex_components", report.clean.result.components);
     json_kuint(&j, "components_kept", report.components_kept);

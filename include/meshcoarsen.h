@@ -327,6 +327,7 @@ typedef struct mco_coarsen_report {
   /* seconds per stage (of the run that gave the output) */
   double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
       seconds_dual, seconds_place;
+  uint32_t relax_rounds;          /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
   uint32_t attempts;              /* runs of the pipeline: 1, or more where the repairs of one
                                      did not succeed and the next cut more thin handles */
   double seconds_failed_attempts; /* the time of those that did not succeed */

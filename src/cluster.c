@@ -295,8 +295,7 @@ static contacts *contacts_new(void);
    meets it along one arc where there is one, the nearest by centroid among
    those (then among all neighbours, should none), until none is left. */
 static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *budget,
-                                   uint32_t *face_cluster, uint32_t cluster_count,
-                                   contacts *shared) {
+                                   uint32_t *face_cluster, contacts *ct) {
   const mco_topology *t = in->topology;
   mco_vec_u32 left;
   memset(&left, 0, sizeof left);
@@ -319,16 +318,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
     left.data[left.size++] = f;
   }
   free(held);
-  contacts *own = in->keep_topology && !shared ? contacts_new() : NULL;
-  contacts *ct = in->keep_topology ? (shared ? shared : own) : NULL;
   mco_result r = MCO_OK;
-  if (in->keep_topology && !ct) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && own) r = contacts_build(in, face_cluster, cluster_count, own);
-  if (r != MCO_OK) {
-    free(left.data);
-    free(own);
-    return r;
-  }
   uint32_t *runs = ct ? ct->runs : NULL;
   /* force 0: a join that keeps every pair of clusters to one stretch; 1:
      one that keeps the cluster a disk; 2: any (recorded as forced) */
@@ -353,11 +343,6 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
       if (best == MCO_NONE) {
         left.data[kept++] = f;
       } else {
-        if (runs) {
-          int dp, dq;
-          runs_change(in, face_cluster, f, MCO_NONE, best, &dp, &dq);
-          runs[best] = (uint32_t)((int64_t)runs[best] + dq);
-        }
         if (ct && join_stretches(in, face_cluster, ct, f, best, 0, 1) < 0) {
           r = MCO_ERROR_OUT_OF_MEMORY;
           break;
@@ -376,8 +361,6 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
   }
   if (r == MCO_OK && left.size) r = MCO_ERROR_INVALID_ARGUMENT;
   free(left.data);
-  if (own) contacts_free(own);
-  free(own);
   return r;
 }
 
@@ -387,16 +370,12 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
    (every region stays connected), and with keep_topology only when the
    region meets it along one arc (it stays a disk; a face refused now is
    offered again by the region's next faces). */
-static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_cluster,
-                               uint32_t cluster_count, heap *h, contacts *shared) {
+static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_cluster, heap *h,
+                               contacts *ct) {
   const mco_topology *t = in->topology;
   uint8_t *done = (uint8_t *)mco_calloc_array((size_t)in->face_count + 1, 1);
-  contacts *own = in->keep_topology && !shared ? contacts_new() : NULL;
-  contacts *ct = in->keep_topology ? (shared ? shared : own) : NULL;
-  mco_result r = MCO_OK;
-  if (!done || (in->keep_topology && !ct)) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && own) r = contacts_build(in, face_cluster, cluster_count, own);
-  uint32_t *runs = ct && r == MCO_OK ? ct->runs : NULL;
+  mco_result r = done ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t *runs = ct ? ct->runs : NULL;
   while (r == MCO_OK && h->size) {
     heap_item item = heap_pop(h);
     uint32_t f = item.face;
@@ -413,7 +392,6 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
         if (!joined) continue;
       }
       face_cluster[f] = item.cluster;
-      if (runs) runs[item.cluster] = (uint32_t)((int64_t)runs[item.cluster] + delta);
     }
     if (face_cluster[f] != item.cluster) continue;
     done[f] = 1;
@@ -428,20 +406,19 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
       if (!heap_push(h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
     }
   }
-  if (own) contacts_free(own);
-  free(own);
   free(done);
   return r;
 }
 
-/* grow_regions, then assign_leftovers, over one table of contacts. */
-static mco_result grow_and_finish(const mco_cluster_input *in, uint32_t *face_cluster,
-                                  uint32_t cluster_count, heap *h) {
+/* grow_regions, then assign_leftovers (budget: as there), over one table
+   of contacts built here when topology is kept. */
+static mco_result grow_and_finish(const mco_cluster_input *in, const uint32_t *budget,
+                                  uint32_t *face_cluster, uint32_t cluster_count, heap *h) {
   contacts *ct = in->keep_topology ? contacts_new() : NULL;
   mco_result r = ct || !in->keep_topology ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, h, ct);
-  if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
+  if (r == MCO_OK) r = grow_regions(in, face_cluster, h, ct);
+  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster, ct);
   if (ct) contacts_free(ct);
   free(ct);
   return r;
@@ -484,7 +461,7 @@ mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluste
     heap_item item = {0.0, seed[c], c};
     if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK) r = grow_and_finish(in, face_cluster, cluster_count, &h);
+  if (r == MCO_OK) r = grow_and_finish(in, NULL, face_cluster, cluster_count, &h);
   free(h.items);
   free(z);
   free(seed);
@@ -527,7 +504,7 @@ mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluste
     heap_item item = {0.0, f, c};
     if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK) r = grow_and_finish(in, face_cluster, cluster_count, &h);
+  if (r == MCO_OK) r = grow_and_finish(in, NULL, face_cluster, cluster_count, &h);
   free(h.items);
   free(faces.data);
   free(used);
@@ -616,11 +593,10 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
     }
     next += n;
   }
-  if (r == MCO_OK) r = grow_regions(in, face_cluster, next, &h, NULL);
+  if (r == MCO_OK) r = grow_and_finish(in, budget, face_cluster, next, &h);
   free(h.items);
   free(start);
   free(faces);
-  if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster, next, NULL);
   if (r != MCO_OK) return r;
   *cluster_count = next;
   return MCO_OK;
@@ -794,12 +770,8 @@ static size_t contact_slot(const contacts *ct, uint64_t key) {
   return slot;
 }
 
-static uint64_t contact_key(uint32_t a, uint32_t b) {
-  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
-}
-
 static uint32_t contact_count(const contacts *ct, uint32_t a, uint32_t b) {
-  size_t slot = contact_slot(ct, contact_key(a, b));
+  size_t slot = contact_slot(ct, mco_pair_key(a, b));
   return ct->keys[slot] ? ct->count[slot] : 0;
 }
 
@@ -808,7 +780,7 @@ static int contacts_grow(contacts *ct);
 /* Adds delta (+-1) to the pair's edge count, keeping the neighbour counts. */
 static int contact_add(contacts *ct, uint32_t a, uint32_t b, int delta) {
   if (2 * (ct->used + 1) > ct->size && !contacts_grow(ct)) return 0;
-  uint64_t key = contact_key(a, b);
+  uint64_t key = mco_pair_key(a, b);
   size_t slot = contact_slot(ct, key);
   if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = ct->ends[slot] = 0, ct->used++;
   uint32_t before = ct->count[slot];
@@ -886,7 +858,7 @@ static uint32_t vertex_ends(const mco_cluster_input *in, const uint32_t *cluster
   uint32_t count = 0;
   for (uint32_t i = 0; i < (open ? m - 1 : m); ++i) {
     uint32_t a = run[i], b = run[(i + 1) % m];
-    if (a != MCO_NONE && b != MCO_NONE && a != b) keys[count++] = contact_key(a, b);
+    if (a != MCO_NONE && b != MCO_NONE && a != b) keys[count++] = mco_pair_key(a, b);
   }
   return count;
 }
@@ -957,13 +929,17 @@ static contacts *contacts_new(void) { return (contacts *)mco_calloc_array(1, siz
 
 /* For the growth: face f (of no cluster) joining q. With `test`, 0 when
    the join would give a pair a second stretch; with `apply`, the join is
-   recorded (edges and ends; -1 when out of memory). 1 otherwise. */
+   recorded (edges, ends and q's stretches of input boundary; -1 when out of
+   memory), as contacts_unassign records a face leaving. 1 otherwise. */
 static int join_stretches(const mco_cluster_input *in, const uint32_t *cluster, contacts *ct,
                           uint32_t f, uint32_t q, int test, int apply) {
   end_changes ch;
   int followed = stretch_ends_change(in, cluster, f, q, &ch);
   if (test && !(followed && keeps_stretches(ct, &ch))) return 0;
   if (!apply) return 1;
+  int dp, dq;
+  runs_change(in, cluster, f, MCO_NONE, q, &dp, &dq);
+  ct->runs[q] = (uint32_t)((int64_t)ct->runs[q] + dq);
   for (uint32_t j = 0; j < 3; ++j) {
     uint32_t o = in->topology->opposite[3 * (size_t)f + j];
     if (o == MCO_NONE) continue;
@@ -1262,7 +1238,7 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
     /* m's faces go to its neighbours */
     for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
       if (face_cluster[f] == m) r = unassign(in, face_cluster, ct, f);
-    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
+    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, ct);
     if (r != MCO_OK) break;
     /* big splits in two: its face farthest from its centroid, and the face
        farthest from that one, grown again together */
@@ -1282,17 +1258,13 @@ mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_clus
     }
     for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
       if (face_cluster[f] == big && f != a) r = unassign(in, face_cluster, ct, f);
-    if (r == MCO_OK && ct) {
-      int dp, dq;
-      runs_change(in, face_cluster, b, MCO_NONE, m, &dp, &dq);
-      ct->runs[m] = (uint32_t)((int64_t)ct->runs[m] + dq);
-      if (join_stretches(in, face_cluster, ct, b, m, 0, 1) < 0) r = MCO_ERROR_OUT_OF_MEMORY;
-    }
+    if (r == MCO_OK && ct && join_stretches(in, face_cluster, ct, b, m, 0, 1) < 0)
+      r = MCO_ERROR_OUT_OF_MEMORY;
     face_cluster[b] = m;
     heap_item ia = {0.0, a, big}, ib = {0.0, b, m};
     if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
-    if (r == MCO_OK) r = grow_regions(in, face_cluster, cluster_count, &h, ct);
-    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, cluster_count, ct);
+    if (r == MCO_OK) r = grow_regions(in, face_cluster, &h, ct);
+    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, ct);
     h.size = 0;
     /* the sums again: the leftovers of big's region may have gone to
        clusters not taken */

@@ -474,43 +474,6 @@ static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32
   return taken;
 }
 
-/* Marks the working components of genus above 0 (has[c] = 1): V - E + F
-   and the boundary loops (union-find over the boundary edges' ends) of
-   each. 0 when out of memory. */
-static int components_with_handles(const work *w, uint8_t *has) {
-  const mco_topology *t = &w->topo;
-  uint32_t F = w->mesh.face_count, V = w->mesh.vertex_count, K = t->component_count;
-  int64_t *chi2 = (int64_t *)mco_calloc_array((size_t)K + 1, sizeof(int64_t)); /* 2 chi */
-  int64_t *loops = (int64_t *)mco_calloc_array((size_t)K + 1, sizeof(int64_t));
-  uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
-  int ok = chi2 && loops && parent;
-  if (ok) {
-    for (uint32_t v = 0; v < V; ++v) parent[v] = v;
-    for (uint32_t f = 0; f < F; ++f) {
-      uint32_t c = t->face_component[f];
-      chi2[c] += 2 - 3; /* a face, and half of each of its three edges */
-      for (uint32_t k = 0; k < 3; ++k) {
-        if (t->opposite[3 * (size_t)f + k] != MCO_NONE) continue;
-        chi2[c] -= 1; /* a boundary edge counts whole: the other half */
-        mco_uf_union(parent, w->mesh.indices[3 * (size_t)f + k],
-                     w->mesh.indices[3 * (size_t)f + (k + 1) % 3]);
-      }
-    }
-    for (uint32_t v = 0; v < V; ++v) {
-      if (t->fan_offsets[v] == t->fan_offsets[v + 1]) continue;
-      uint32_t c = t->face_component[t->fan_faces[t->fan_offsets[v]]];
-      chi2[c] += 2;
-      if ((t->vertex_flags[v] & MCO_VERTEX_BOUNDARY) && mco_uf_find(parent, v) == v) loops[c]++;
-    }
-    /* genus = (2 - chi - loops) / 2 */
-    for (uint32_t c = 0; c < K; ++c) has[c] = 4 - chi2[c] - 2 * loops[c] > 0;
-  }
-  free(chi2);
-  free(loops);
-  free(parent);
-  return ok;
-}
-
 /* Cuts, before clustering, the handles around which a disk of `clusters`
    clusters' area closes on itself (thinner than the clusters could go
    around as disks): see mco_cluster_scan_handles. */
@@ -526,22 +489,24 @@ static mco_result cut_thin_handles(work *w, const mco_cluster_input *in, double 
   st.queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   st.from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   double *limit = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
-  uint8_t *handles = (uint8_t *)mco_alloc_array((size_t)K + 1, 1);
-  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit && handles
+  mco_component *components = NULL; /* for their genus */
+  uint32_t component_count = 0;
+  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit
                      ? MCO_OK
                      : MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && !components_with_handles(w, handles)) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK)
+    r = mco_topology_describe(&w->mesh, &w->topo, NULL, &components, &component_count);
   if (r == MCO_OK) {
     int any = 0;
     for (uint32_t f = 0; f < F; ++f) limit[w->topo.face_component[f]] += w->weight[f];
     for (uint32_t c = 0; c < K; ++c) {
       /* none where there is no handle to find */
-      limit[c] = w->budget[c] && handles[c] ? clusters * limit[c] / w->budget[c] : 0;
+      limit[c] = w->budget[c] && components[c].genus > 0 ? clusters * limit[c] / w->budget[c] : 0;
       any |= limit[c] > 0;
     }
     if (any) r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
   }
-  free(handles);
+  free(components);
   *cut = st.cut;
   if (r == MCO_OK && st.cut) r = remove_rings(w, st.removed);
   free(st.removed);
@@ -778,27 +743,22 @@ static mco_result split_budgets(work *w, const uint32_t *budget, uint32_t C) {
   uint32_t K = w->topo.component_count;
   uint32_t *group_of = (uint32_t *)mco_alloc_array((size_t)K + 1, sizeof(uint32_t));
   uint32_t *pieces = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
-  double *area = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
-  uint8_t *closed = (uint8_t *)mco_alloc_array((size_t)K + 1, 1);
   uint32_t *list = (uint32_t *)mco_alloc_array((size_t)K + 1, sizeof(uint32_t));
   double *list_area = (double *)mco_alloc_array((size_t)K + 1, sizeof(double));
   uint8_t *list_closed = (uint8_t *)mco_alloc_array((size_t)K + 1, 1);
   uint32_t *share = (uint32_t *)mco_alloc_array((size_t)K + 1, sizeof(uint32_t));
-  mco_result r = group_of && pieces && area && closed && list && list_area && list_closed && share
+  mco_component *components = NULL; /* area and boundary of each piece */
+  uint32_t component_count = 0;
+  mco_result r = group_of && pieces && list && list_area && list_closed && share
                      ? MCO_OK
                      : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK)
+    r = mco_topology_describe(&w->mesh, &w->topo, NULL, &components, &component_count);
   if (r == MCO_OK) {
     memset(group_of, 0xff, sizeof(uint32_t) * K);
-    memset(closed, 1, K);
     for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
       uint32_t k = w->topo.face_component[f];
-      const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
       if (group_of[k] == MCO_NONE) group_of[k] = w->group[f], pieces[w->group[f]]++;
-      area[k] += mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
-                                   w->mesh.positions + 3 * (size_t)t[1],
-                                   w->mesh.positions + 3 * (size_t)t[2]);
-      for (int j = 0; j < 3; ++j)
-        if (w->topo.opposite[3 * (size_t)f + (size_t)j] == MCO_NONE) closed[k] = 0;
     }
     for (uint32_t k = 0; k < K; ++k)
       w->budget[k] = pieces[group_of[k]] == 1 ? budget[group_of[k]] : 0;
@@ -807,15 +767,16 @@ static mco_result split_budgets(work *w, const uint32_t *budget, uint32_t C) {
     if (pieces[g] < 2) continue;
     uint32_t m = 0;
     for (uint32_t k = 0; k < K; ++k)
-      if (group_of[k] == g) list[m] = k, list_area[m] = area[k], list_closed[m] = closed[k], ++m;
+      if (group_of[k] == g)
+        list[m] = k, list_area[m] = components[k].area,
+        list_closed[m] = components[k].boundary_edges == 0, ++m;
     r = mco_cluster_budget(list_area, list_closed, m, budget[g], share);
     if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_INTERNAL;
     for (uint32_t i = 0; r == MCO_OK && i < m; ++i) w->budget[list[i]] = share[i];
   }
   free(group_of);
   free(pieces);
-  free(area);
-  free(closed);
+  free(components);
   free(list);
   free(list_area);
   free(list_closed);
@@ -1290,7 +1251,9 @@ restart:
     goto restart;
   }
   /* the placed vertices relaxed on their clusters' faces (README, Quality) */
-  if (r == MCO_OK && placement != MCO_PLACE_VERTEX && relax_rounds) {
+  if (placement == MCO_PLACE_VERTEX) relax_rounds = 0;
+  rep->relax_rounds = relax_rounds;
+  if (r == MCO_OK && relax_rounds) {
     double t1 = seconds_now();
     r = mco_relax_on_clusters(&w.mesh, &w.topo, w.cluster, n, triangles.data,
                               (uint32_t)(triangles.size / 3), relax_rounds, position);

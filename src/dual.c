@@ -34,6 +34,18 @@ static double worst_cos(const double *P, uint32_t a, uint32_t b, uint32_t c) {
   return x > y ? (x > z ? x : z) : (y > z ? y : z);
 }
 
+static double distance2(const double *a, const double *b) {
+  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
+/* on_edge[c] = 1 for every cluster that holds an input boundary edge. */
+static void mark_boundary_clusters(const mco_mesh *mesh, const mco_topology *t,
+                                   const uint32_t *cluster, uint8_t *on_edge) {
+  for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h)
+    if (t->opposite[h] == MCO_NONE && cluster[h / 3] != MCO_NONE) on_edge[cluster[h / 3]] = 1;
+}
+
 enum { MAX_POLYGON = 64 };
 
 /* A set of cluster pairs (open addressing): the dual's edges so far. */
@@ -41,10 +53,6 @@ typedef struct pair_set {
   uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
   size_t size, used;
 } pair_set;
-
-static uint64_t pair_key(uint32_t a, uint32_t b) {
-  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
-}
 
 static size_t pair_slot(const pair_set *s, uint64_t key) {
   uint64_t h = key * 0x9e3779b97f4a7c15ull;
@@ -54,7 +62,7 @@ static size_t pair_slot(const pair_set *s, uint64_t key) {
 }
 
 static int pair_has(const pair_set *s, uint32_t a, uint32_t b) {
-  return s->keys[pair_slot(s, pair_key(a, b))] != 0;
+  return s->keys[pair_slot(s, mco_pair_key(a, b))] != 0;
 }
 
 static int pair_add(pair_set *s, uint32_t a, uint32_t b) {
@@ -66,7 +74,7 @@ static int pair_add(pair_set *s, uint32_t a, uint32_t b) {
     free(s->keys);
     *s = bigger;
   }
-  uint64_t key = pair_key(a, b);
+  uint64_t key = mco_pair_key(a, b);
   size_t slot = pair_slot(s, key);
   if (!s->keys[slot]) s->keys[slot] = key, s->used++;
   return 1;
@@ -220,8 +228,7 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
         uint32_t u = mesh->indices[3 * (size_t)f + (size_t)k];
         if (taken[u]) continue;
         const double *p = mesh->positions + 3 * (size_t)u, *q = z + 4 * (size_t)c;
-        double d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                   (p[2] - q[2]) * (p[2] - q[2]);
+        double d = distance2(p, q);
         if (best[c] == MCO_NONE || d < best_d[c] || (d == best_d[c] && u < best[c]))
           best[c] = u, best_d[c] = d;
       }
@@ -298,8 +305,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
   double *z = (double *)mco_alloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
   double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
   mco_result r = order && moving && edge && z && best ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  for (size_t h = 0; r == MCO_OK && h < 3 * (size_t)mesh->face_count; ++h)
-    if (t->opposite[h] == MCO_NONE && cluster[h / 3] != MCO_NONE) edge[cluster[h / 3]] = 1;
+  if (r == MCO_OK) mark_boundary_clusters(mesh, t, cluster, edge);
   /* a few rounds: a moved vertex could (in theory) land on another */
   for (int round = 0; r == MCO_OK && round < 4; ++round) {
     for (uint32_t c = 0; c < cluster_count; ++c) {
@@ -332,9 +338,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
         } else {
           memcpy(q, centroid_uncentred + 3 * (size_t)f, sizeof q);
         }
-        const double *zc = z + 4 * (size_t)c;
-        double d = (q[0] - zc[0]) * (q[0] - zc[0]) + (q[1] - zc[1]) * (q[1] - zc[1]) +
-                   (q[2] - zc[2]) * (q[2] - zc[2]);
+        double d = distance2(q, z + 4 * (size_t)c);
         if (d < best[c]) {
           best[c] = d;
           memcpy(position + 3 * (size_t)c, q, sizeof q);
@@ -375,8 +379,7 @@ mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
     double u = len2 > 0 ? (ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / len2 : 0;
     u = u < 0 ? 0 : u > 1 ? 1 : u;
     double q[3] = {a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]};
-    double d = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
-               (q[2] - p[2]) * (q[2] - p[2]);
+    double d = distance2(q, p);
     if (d < best[c]) {
       best[c] = d;
       memcpy(moved + 3 * (size_t)c, q, sizeof q);
@@ -452,9 +455,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
     double len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     /* how far the cluster reaches from its centroid: for the fallback */
     for (int k = 0; k < 3; ++k) {
-      const double *p = mesh->positions + 3 * (size_t)t[k], *zc = z + 4 * (size_t)c;
-      double e = (p[0] - zc[0]) * (p[0] - zc[0]) + (p[1] - zc[1]) * (p[1] - zc[1]) +
-                 (p[2] - zc[2]) * (p[2] - zc[2]);
+      double e = distance2(mesh->positions + 3 * (size_t)t[k], z + 4 * (size_t)c);
       if (e > radius[c]) radius[c] = e;
     }
     if (!(len > 0)) continue;
@@ -489,9 +490,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
       for (int k = 0; k < 3; ++k) x[k] += V[k][i] * proj / lambda;
     }
     /* within half the cluster's reach of its centroid, else the constrained centroid stays */
-    double dx[3] = {x[0] - zc[0], x[1] - zc[1], x[2] - zc[2]};
-    if (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] <= 0.25 * radius[c])
-      memcpy(position + 3 * (size_t)c, x, sizeof x);
+    if (distance2(x, zc) <= 0.25 * radius[c]) memcpy(position + 3 * (size_t)c, x, sizeof x);
   }
   free(q);
   free(z);
@@ -520,8 +519,7 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
       if (cluster[f] != MCO_NONE) faces[face_start[cluster[f]]++] = f;
     for (uint32_t c = n; c > 0; --c) face_start[c] = face_start[c - 1];
     face_start[0] = 0;
-    for (size_t h = 0; h < 3 * (size_t)F; ++h)
-      if (t->opposite[h] == MCO_NONE && cluster[h / 3] != MCO_NONE) fixed[cluster[h / 3]] = 1;
+    mark_boundary_clusters(mesh, t, cluster, fixed);
     /* neighbours: both other corners of every triangle (repeats weigh an
        edge twice, as its two triangles do) */
     for (uint32_t i = 0; i < triangle_count; ++i)

@@ -167,6 +167,12 @@ uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_
 /* qsort's comparison of uint64_t values. */
 int mco_compare_u64(const void *a, const void *b);
 
+/* An unordered pair of indices as one nonzero key: (low << 32 | high) + 1
+   (0 marks an empty slot in the pair tables of cluster.c and dual.c). */
+static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
+  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
+}
+
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */

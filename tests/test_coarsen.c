@@ -159,11 +159,6 @@ static void test_real_meshes(void) {
   printf("  %d coarsened, %d refused\n", successes, refusals);
 }
 
-static int compare_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 /* Every cluster has one outer curve: the edges between its faces and other
    clusters' (or the input boundary) form one connected curve, counted as
    the pieces of the graph of those edges, cluster by cluster. */
@@ -191,7 +186,7 @@ static void check_one_outer_curve(const char *what, const mco_coarsen_report *re
     CHECK(sorted != NULL);
     if (sorted) {
       memcpy(sorted, keys, sizeof(uint64_t) * count);
-      qsort(sorted, count, sizeof(uint64_t), compare_u64);
+      qsort(sorted, count, sizeof(uint64_t), mco_compare_u64);
       size_t unique = 0;
       for (size_t i = 0; i < count; ++i)
         if (i == 0 || sorted[i] != sorted[i - 1]) sorted[unique++] = sorted[i];
@@ -199,8 +194,8 @@ static void check_one_outer_curve(const char *what, const mco_coarsen_report *re
       CHECK(parent != NULL);
       for (size_t i = 0; parent && i < unique; ++i) parent[i] = (uint32_t)i;
       for (size_t e = 0; parent && e < edges; ++e) {
-        uint64_t *x = (uint64_t *)bsearch(&keys[2 * e], sorted, unique, 8, compare_u64),
-                 *y = (uint64_t *)bsearch(&keys[2 * e + 1], sorted, unique, 8, compare_u64);
+        uint64_t *x = (uint64_t *)bsearch(&keys[2 * e], sorted, unique, 8, mco_compare_u64),
+                 *y = (uint64_t *)bsearch(&keys[2 * e + 1], sorted, unique, 8, mco_compare_u64);
         uint32_t a = mco_uf_find(parent, (uint32_t)(x - sorted)),
                  b = mco_uf_find(parent, (uint32_t)(y - sorted));
         if (a != b) parent[a > b ? a : b] = a < b ? a : b;
