@@ -46,12 +46,15 @@ static const char usage_text[] =
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
-    "          [--relax R] [--clusters CLUSTERS.ply] [--faces-per-cluster S] [--threads T]\n"
-    "          [--json]\n"
+    "          [--relax R] [--min-handle X] [--clusters CLUSTERS.ply]\n"
+    "          [--faces-per-cluster S] [--threads T] [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
     "      oriented like the input; --relax: rounds of relaxation of the vertices on\n"
-    "      their clusters' faces (default 1, 0 none); --clusters also writes the\n"
-    "      clustered input with each face's cluster and a colour per cluster\n"
+    "      their clusters' faces (default 1, 0 none); --min-handle: handles whose\n"
+    "      shortest loop is shorter than X cluster diameters are cut before\n"
+    "      clustering (default 1; 0 keeps every handle the vertex count allows);\n"
+    "      --clusters also writes the clustered input with each face's cluster and a\n"
+    "      colour per cluster\n"
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
     "      the reference's diagonal, self-intersections, topology of both\n"
@@ -64,7 +67,7 @@ static const char usage_text[] =
     "                       diagonal (default 0: bit-identical positions only)\n"
     "  -q, --quiet          no messages but errors\n"
     "  -h, --help           this text;  --version  the version\n"
-    "exit codes: 0 success, 1 internal failure (nothing written), 2 usage error,\n"
+    "exit codes: 0 success, 1 internal error (a bug; nothing written), 2 usage error,\n"
     "            3 unreadable or invalid input (or nothing left after clean-up),\n"
     "            4 output not written, 5 n out of range, 6 out of memory,\n"
     "            130 interrupted (nothing written)\n";
@@ -460,8 +463,37 @@ static void json_options(json_writer *j, const mco_coarsen_options *o, const cha
                                                 : "surface");
   json_kuint(j, "relax", relax_rounds); /* as run (the report's) */
   json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
+  json_kdouble(j, "min_handle", o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle);
   json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
   json_end_object(j);
+}
+
+/* A failed coarsening: the message on stderr and, with --json, one object
+   on stdout that says what failed, where and with which exit code. */
+static int coarsen_failure(int json, const char *in, mco_result r, int code, const char *stage,
+                           const char *message, const mco_coarsen_report *report) {
+  fprintf(stderr, "meshcoarsen: %s\n", message);
+  if (json) {
+    json_writer j;
+    json_init(&j, stdout);
+    json_begin_object(&j);
+    json_kstring(&j, "file", in);
+    json_key(&j, "error");
+    json_begin_object(&j);
+    json_kstring(&j, "code", mco_result_name(r));
+    json_kuint(&j, "exit_code", (uint64_t)code);
+    json_kstring(&j, "message", message);
+    json_kstring(&j, "stage", stage ? stage : "coarsen");
+    json_end_object(&j);
+    if (report && report->n_max) {
+      json_kuint(&j, "n_asked", report->n_asked);
+      json_kuint(&j, "n_min", report->n_min);
+      json_kuint(&j, "n_max", report->n_max);
+    }
+    json_end_object(&j);
+    fputc('\n', stdout);
+  }
+  return code;
 }
 
 static int command_coarsen(int argc, char **argv) {
@@ -523,6 +555,14 @@ static int command_coarsen(int argc, char **argv) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
         return usage_error("--relax takes a whole number of rounds from 0 (none) to 100%s", "");
       o.relax_rounds = v == 0 ? -1 : (int)v;
+    } else if (strcmp(a, "--min-handle") == 0) {
+      double x = -1;
+      if (i + 1 >= argc || !parse_double(argv[++i], &x) || !(x >= 0 && x <= 100))
+        return usage_error(
+            "--min-handle takes a number of cluster diameters from 0 (keep every "
+            "handle) to 100%s",
+            "");
+      o.min_handle = x == 0 ? -1 : x;
     } else if (strcmp(a, "--faces-per-cluster") == 0) {
       if (i + 1 >= argc || !parse_double(argv[++i], &o.faces_per_cluster) ||
           !(o.faces_per_cluster >= 1 && o.faces_per_cluster <= 1000))
@@ -562,9 +602,13 @@ static int command_coarsen(int argc, char **argv) {
   double t0 = now_seconds();
   mco_mesh mesh;
   mco_error error;
-  int code = read_or_report(in, &mesh);
-  if (code != EXIT_OK) return code;
-  mco_result r = MCO_OK;
+  char message[1400];
+  mco_result r = mco_read(in, &mesh, &error);
+  if (r != MCO_OK) {
+    mco_error_format(&error, message, sizeof message);
+    return coarsen_failure(json, in, r, exit_code_for(r, 1), "read", message, NULL);
+  }
+  int code = EXIT_OK;
   double t1 = now_seconds();
   mco_mesh_stats input_stats;
   memset(&input_stats, 0, sizeof input_stats);
@@ -579,19 +623,22 @@ static int command_coarsen(int argc, char **argv) {
   if (r != MCO_OK) {
     code = exit_code_for(r, 1);
     if (r == MCO_ERROR_RANGE) {
-      fprintf(stderr, "meshcoarsen: %s: -n %s is out of range: this mesh takes %u to %u vertices\n",
-              in, n_text, report.n_min, report.n_max);
+      snprintf(message, sizeof message,
+               "%s: -n %u is out of range: this mesh takes %u to %u vertices", in, report.n_asked,
+               report.n_min, report.n_max);
       code = EXIT_RANGE;
     } else if (r == MCO_ERROR_CANCELLED) {
-      fprintf(stderr, "meshcoarsen: interrupted, nothing written\n");
+      snprintf(message, sizeof message, "interrupted, nothing written");
       code = EXIT_INTERRUPTED;
     } else if (r == MCO_ERROR_INTERNAL) {
-      fprintf(stderr, "meshcoarsen: %s: could not make a manifold mesh of %s vertices (%s)\n", in,
-              n_text, mco_result_string(r));
+      snprintf(message, sizeof message,
+               "%s: internal error in stage %s making %u vertices (a bug: please report it)", in,
+               report.stage ? report.stage : "coarsen", report.n_asked);
       code = EXIT_INTERNAL;
     } else {
-      fprintf(stderr, "meshcoarsen: %s: %s\n", in, mco_result_string(r));
+      snprintf(message, sizeof message, "%s: %s", in, mco_result_string(r));
     }
+    code = coarsen_failure(json, in, r, code, report.stage, message, &report);
     mco_coarsen_report_free(&report);
     return code;
   }
@@ -606,10 +653,11 @@ static int command_coarsen(int argc, char **argv) {
   }
   double t3 = now_seconds();
   if (r != MCO_OK) {
-    report_error(&error);
+    mco_error_format(&error, message, sizeof message);
+    code = coarsen_failure(json, in, r, exit_code_for(r, 0), "write", message, &report);
     mco_mesh_free(&coarse);
     mco_coarsen_report_free(&report);
-    return exit_code_for(r, 0);
+    return code;
   }
   mco_mesh_stats output_stats;
   r = mco_mesh_stats_compute(&coarse, &output_stats);
@@ -660,12 +708,15 @@ static int command_coarsen(int argc, char **argv) {
     json_end_array(&j);
     json_kuint(&j, "passes", report.passes);
     json_kuint(&j, "moves", report.moves);
-    json_kuint(&j, "attempts", report.attempts);
     json_key(&j, "repair");
     json_begin_object(&j);
     json_kuint(&j, "rounds", report.repair_rounds);
+    json_kuint(&j, "clusters_added", report.clusters_added);
     json_kuint(&j, "moves", report.repair_moves);
     json_kdouble(&j, "energy", report.energy_repaired);
+    json_kuint(&j, "collapses", report.collapses);
+    json_kuint(&j, "collapses_folding", report.collapses_folding);
+    json_kuint(&j, "edge_splits", report.edge_splits);
     json_end_object(&j);
     json_key(&j, "topology_changes");
     json_begin_object(&j);
@@ -673,7 +724,10 @@ static int command_coarsen(int argc, char **argv) {
     json_kuint(&j, "handles_cut", report.handles_cut);
     json_kuint(&j, "components_dropped", report.components_dropped);
     json_kuint(&j, "handles_cut_before_clustering", report.handles_cut_before);
-    json_kuint(&j, "thin_parts_cut", report.necks_cut);
+    json_kuint(&j, "handles_cut_on_coarse_mesh", report.handles_cut_coarse);
+    json_kuint(&j, "holes_closed_on_coarse_mesh", report.holes_closed_coarse);
+    json_kuint(&j, "holes_opened_on_coarse_mesh", report.holes_opened_coarse);
+    json_kuint(&j, "necks_cut_on_coarse_mesh", report.necks_cut);
     json_end_object(&j);
     json_key(&j, "seconds");
     json_begin_object(&j);
@@ -685,7 +739,7 @@ static int command_coarsen(int argc, char **argv) {
     json_kdouble(&j, "repair", report.seconds_repair);
     json_kdouble(&j, "dual", report.seconds_dual);
     json_kdouble(&j, "place", report.seconds_place);
-    json_kdouble(&j, "failed_attempts", report.seconds_failed_attempts);
+    json_kdouble(&j, "collapse", report.seconds_collapse);
     json_kdouble(&j, "write", t3 - t2);
     json_kdouble(&j, "total", t3 - t0);
     json_end_object(&j);

@@ -60,6 +60,8 @@ typedef enum mco_result {
 
 /* A short, constant, lowercase description of a result ("parse error", ...). */
 const char *mco_result_string(mco_result result);
+/* The result's name as in this header ("MCO_ERROR_RANGE"), for reports. */
+const char *mco_result_name(mco_result result);
 
 /* Details of a failure, filled by the functions that take one (optional). */
 typedef struct mco_error {
@@ -296,6 +298,10 @@ typedef struct mco_coarsen_options {
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
                                component's area per cluster; 0: the default (8) */
   uint32_t max_passes;      /* of the minimisation; 0: 200 */
+  double min_handle;        /* handles whose shortest loop is shorter than this many cluster
+                               diameters D = 2 sqrt(A_c / (pi n_c)) are cut before clustering
+                               and capped; 0: the default (1); negative: none (every handle
+                               and component kept while the vertex budget allows) */
   mco_clean_options clean;  /* for the input's clean-up */
   mco_progress_callback progress; /* optional */
   void *progress_user;
@@ -305,7 +311,11 @@ typedef struct mco_coarsen_options {
 typedef struct mco_coarsen_report {
   mco_clean_report clean;   /* the input's clean-up (its `result`: the cleaned input) */
   uint32_t n;               /* vertices made */
-  uint32_t n_min, n_max;    /* the range of n for this input */
+  uint32_t n_asked;         /* the n asked for (a share turned into a count); also on failure */
+  uint32_t n_min, n_max;    /* the range of n for this input (also on failure, once known) */
+  const char *stage;        /* the stage running when the coarsening stopped: "clean",
+                               "budget", "refine", "init", "minimise", "repair", "collapse",
+                               "place" (a static string; NULL before the first) */
   uint32_t components_kept; /* edge-connected components of the cleaned input coarsened */
   uint32_t *dropped;        /* indices (into clean.components) of the components dropped */
   uint32_t dropped_count;
@@ -315,22 +325,29 @@ typedef struct mco_coarsen_report {
   double energy_initial, energy_final; /* F after the initial clustering and at the end */
   double *energy_per_pass;             /* F after each minimisation pass (`passes` values) */
   uint32_t passes;
-  uint64_t moves;         /* faces moved by the minimisation */
-  uint32_t repair_rounds; /* rounds of the repairs of METHOD.md section 6 */
-  uint64_t repair_moves;  /* faces handed to another cluster by them */
-  double energy_repaired; /* F after the repairs and the minimisation that follows them */
+  uint64_t moves;             /* faces moved by the minimisation */
+  uint32_t repair_rounds;     /* rounds of the repairs of METHOD.md section 6 */
+  uint32_t clusters_added;    /* clusters split in two by them */
+  uint64_t repair_moves;      /* faces moved by the minimisation after the splits */
+  double energy_repaired;     /* F after the repairs and the minimisation that follows them */
+  uint32_t collapses;         /* edge collapses back to n vertices (link condition kept) */
+  uint32_t collapses_folding; /* of these, collapses that turn a triangle over (taken only
+                                 where no other was left) */
+  uint32_t edge_splits;       /* edges split where a dropped component left fewer than n */
   uint32_t holes_closed, handles_cut, components_dropped; /* topology changes */
   uint32_t output_components; /* edge-connected components of the output */
   uint32_t loops_capped;      /* input boundary loops closed before clustering (shorter than 2 D) */
-  uint32_t handles_cut_before; /* handles too thin for the clusters, cut before clustering */
-  uint32_t necks_cut; /* parts too thin for three clusters around them, cut off (and closed) */
+  uint32_t handles_cut_before;  /* handles too thin for the clusters, cut before clustering */
+  uint32_t necks_cut;           /* parts cut off (and closed) where no collapse was left */
+  uint32_t handles_cut_coarse;  /* handles cut on the coarse mesh where no collapse was left */
+  uint32_t holes_closed_coarse; /* holes of three edges closed there */
+  uint32_t holes_opened_coarse; /* a closed mesh opened by one triangle (n = 3) */
   /* seconds per stage (of the run that gave the output) */
   double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
       seconds_dual, seconds_place;
-  uint32_t relax_rounds;          /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
-  uint32_t attempts;              /* runs of the pipeline: 1, or more where the repairs of one
-                                     did not succeed and the next cut more thin handles */
-  double seconds_failed_attempts; /* the time of those that did not succeed */
+  double seconds_collapse;
+  uint32_t relax_rounds; /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
+  double min_handle;     /* as used, in cluster diameters (0: none cut) */
   /* with keep_clusters: the mesh that was clustered and each face's cluster */
   mco_mesh clusters;
   uint32_t *face_cluster;

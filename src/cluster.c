@@ -1376,3 +1376,90 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
   *cluster_count = next;
   return MCO_OK;
 }
+
+/* ---- splitting clusters (the local repair of the dual) ---- */
+
+mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster,
+                             uint32_t cluster_count, const uint8_t *selected, uint32_t *new_count) {
+  const uint32_t F = in->face_count;
+  const mco_topology *t = in->topology;
+  uint32_t *offsets = (uint32_t *)mco_calloc_array((size_t)cluster_count + 2, sizeof(uint32_t));
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint8_t *settled = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  heap h;
+  memset(&h, 0, sizeof h);
+  mco_result r = offsets && faces && settled ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t count = cluster_count;
+  if (r == MCO_OK) {
+    /* the faces of each selected cluster, in face order */
+    for (uint32_t f = 0; f < F; ++f) {
+      uint32_t c = face_cluster[f];
+      if (c != MCO_NONE && selected[c]) offsets[c + 1]++;
+    }
+    for (uint32_t c = 0; c < cluster_count; ++c) offsets[c + 1] += offsets[c];
+    for (uint32_t f = 0; f < F; ++f) {
+      uint32_t c = face_cluster[f];
+      if (c != MCO_NONE && selected[c]) faces[offsets[c]++] = f;
+    }
+    for (uint32_t c = cluster_count; c > 0; --c) offsets[c] = offsets[c - 1];
+    offsets[0] = 0;
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
+    uint32_t begin = offsets[c], end = offsets[c + 1];
+    if (!selected[c] || end - begin < 2) continue;
+    if (count == MCO_MAX_ELEMENTS) {
+      r = MCO_ERROR_TOO_LARGE;
+      break;
+    }
+    /* two seeds far apart: the face farthest from the centroid, and the
+       face farthest from that one */
+    double z[3] = {0, 0, 0}, total = 0;
+    for (uint32_t i = begin; i < end; ++i) {
+      const double *x = in->centroid + 3 * (size_t)faces[i];
+      double w = in->weight[faces[i]];
+      for (int k = 0; k < 3; ++k) z[k] += w * x[k];
+      total += w;
+    }
+    for (int k = 0; k < 3; ++k) z[k] /= total;
+    uint32_t a = faces[begin], b = MCO_NONE;
+    double da = -1, db = -1;
+    for (uint32_t i = begin; i < end; ++i) {
+      double d = distance2(in->centroid + 3 * (size_t)faces[i], z);
+      if (d > da) a = faces[i], da = d;
+    }
+    for (uint32_t i = begin; i < end; ++i) {
+      if (faces[i] == a) continue;
+      double d = distance2(in->centroid + 3 * (size_t)faces[i], in->centroid + 3 * (size_t)a);
+      if (d > db) b = faces[i], db = d;
+    }
+    /* the two halves grown together by shortest paths inside the cluster:
+       each face joins the seed it is nearest through the cluster's own
+       faces, so both halves are connected */
+    uint32_t fresh = count++;
+    h.size = 0;
+    heap_item ia = {0.0, a, c}, ib = {0.0, b, fresh};
+    if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
+    while (r == MCO_OK && h.size) {
+      heap_item top = heap_pop(&h);
+      uint32_t f = top.face;
+      if (settled[f]) continue;
+      settled[f] = 1;
+      face_cluster[f] = top.cluster;
+      for (uint32_t j = 0; j < 3; ++j) {
+        uint32_t o = t->opposite[3 * (size_t)f + j];
+        if (o == MCO_NONE || settled[o / 3] || face_cluster[o / 3] != c) continue;
+        heap_item next = {top.key + sqrt(distance2(in->centroid + 3 * (size_t)f,
+                                                   in->centroid + 3 * (size_t)(o / 3))),
+                          o / 3, top.cluster};
+        if (!heap_push(&h, next)) r = MCO_ERROR_OUT_OF_MEMORY;
+      }
+    }
+    for (uint32_t i = begin; i < end; ++i) settled[faces[i]] = 0;
+  }
+  free(h.items);
+  free(offsets);
+  free(faces);
+  free(settled);
+  *new_count = count;
+  return r;
+}

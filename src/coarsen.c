@@ -622,121 +622,6 @@ static mco_result remove_rings(work *w, const uint8_t *removed) {
   return r;
 }
 
-/* Where the repairs do not succeed, the clusters involved sit on a handle
-   too thin for them (two clusters meeting on both sides of a tube, three
-   around a tube too short for them): in each group of bad clusters, the
-   shortest cycles of faces through them (a breadth-first tree over their
-   faces closed by one more adjacency) are tried, shortest first, and the
-   first that goes around a handle (see take_ring) is cut. *cut counts them. */
-static mco_result cut_bad_handles(work *w, const uint8_t *bad, uint32_t *cut, uint32_t *necks) {
-  uint32_t F = w->mesh.face_count;
-  const mco_topology *t = &w->topo;
-  *cut = *necks = 0;
-  uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  uint8_t *seen = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  uint32_t *scratch = alloc_labels(F);
-  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  uint32_t *depth = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  uint32_t *other = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  uint32_t *queue2 = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  mco_vec_u32 ring;
-  memset(&ring, 0, sizeof ring);
-  uint64_t *closing = NULL; /* (depth sum << 40 | edge << 32 | face), per group */
-  mco_result r = removed && seen && scratch && queue && parent && depth && other && queue2
-                     ? MCO_OK
-                     : MCO_ERROR_OUT_OF_MEMORY;
-  for (uint32_t f0 = 0; r == MCO_OK && f0 < F; ++f0) {
-    if (seen[f0] || w->cluster[f0] == MCO_NONE || !bad[w->cluster[f0]]) continue;
-    /* the group: faces of bad clusters joined through edges */
-    uint32_t head = 0, tail = 0;
-    queue[tail++] = f0;
-    seen[f0] = 1;
-    parent[f0] = MCO_NONE;
-    depth[f0] = 0;
-    size_t closings = 0, capacity = 0;
-    while (head < tail && r == MCO_OK) {
-      uint32_t g = queue[head++];
-      for (uint32_t j = 0; j < 3; ++j) {
-        uint32_t o = t->opposite[3 * (size_t)g + j];
-        if (o == MCO_NONE) continue;
-        uint32_t h = o / 3;
-        if (w->cluster[h] == MCO_NONE || !bad[w->cluster[h]]) continue;
-        if (!seen[h]) {
-          seen[h] = 1;
-          parent[h] = g;
-          depth[h] = depth[g] + 1;
-          queue[tail++] = h;
-        } else if (h > g && parent[g] != h && parent[h] != g) {
-          if (closings == capacity) {
-            size_t grown = capacity ? 2 * capacity : 64;
-            uint64_t *p = (uint64_t *)mco_realloc_array(closing, grown, sizeof(uint64_t));
-            if (!p) {
-              r = MCO_ERROR_OUT_OF_MEMORY;
-              break;
-            }
-            closing = p;
-            capacity = grown;
-          }
-          /* the pair by its first face; its partner is found again below */
-          closing[closings++] = ((uint64_t)(depth[g] + depth[h]) << 40) | ((uint64_t)j << 32) | g;
-        }
-      }
-    }
-    if (r != MCO_OK) break;
-    qsort(closing, closings, sizeof(uint64_t), mco_compare_u64);
-    /* a handle first; failing one, a neck: a ring around a part too thin
-       for three clusters, which the cut parts from the rest */
-    int taken = 0;
-    for (size_t i = 0; i < 2 * closings && !taken; ++i) {
-      int neck = i >= closings;
-      uint64_t key = closing[neck ? i - closings : i];
-      uint32_t g = (uint32_t)key, j = (uint32_t)(key >> 32) & 0xff;
-      uint32_t h = t->opposite[3 * (size_t)g + j] / 3;
-      /* the cycle: g and h up to their lowest common ancestor */
-      ring.size = 0;
-      uint32_t a = g, b = h;
-      size_t bside = 0;
-      while (depth[a] > depth[b]) {
-        if (!mco_vec_u32_grow(&ring, 1)) r = MCO_ERROR_OUT_OF_MEMORY;
-        if (r != MCO_OK) break;
-        ring.data[ring.size++] = a, a = parent[a];
-      }
-      while (r == MCO_OK && depth[b] > depth[a]) other[bside++] = b, b = parent[b];
-      while (r == MCO_OK && a != b) {
-        if (!mco_vec_u32_grow(&ring, 1)) {
-          r = MCO_ERROR_OUT_OF_MEMORY;
-          break;
-        }
-        ring.data[ring.size++] = a, a = parent[a];
-        other[bside++] = b, b = parent[b];
-      }
-      if (r != MCO_OK || !mco_vec_u32_grow(&ring, bside + 1)) {
-        r = MCO_ERROR_OUT_OF_MEMORY;
-        break;
-      }
-      ring.data[ring.size++] = a;
-      while (bside) ring.data[ring.size++] = other[--bside];
-      if (take_ring(w, ring.data, ring.size, removed, scratch, queue2, neck)) {
-        ++*(neck ? necks : cut);
-        taken = 1;
-      }
-    }
-  }
-  free(closing);
-  free(seen);
-  free(scratch);
-  free(parent);
-  free(depth);
-  free(other);
-  free(queue2);
-  free(ring.data);
-  if (r == MCO_OK && (*cut || *necks)) r = remove_rings(w, removed);
-  free(queue);
-  free(removed);
-  return r;
-}
-
 /* Each working component's budget: its cleaned component's, shared by
    area (mco_cluster_budget) where a neck cut made pieces of it. */
 static mco_result split_budgets(work *w, const uint32_t *budget, uint32_t C) {
@@ -870,11 +755,8 @@ static mco_result repair_minimise(const mco_cluster_input *in, work *w, uint32_t
   return r;
 }
 
-/* The dual of the working clustering with its vertices placed. */
-static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, double *position,
-                            mco_vec_u32 *triangles, uint8_t *skipped, mco_coarsen_report *rep) {
-  triangles->size = 0;
-  double t0 = seconds_now();
+/* Each cluster's vertex by the placement asked for. */
+static mco_result place(const work *w, uint32_t n, mco_placement placement, double *position) {
   mco_result r =
       placement == MCO_PLACE_VERTEX ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight,
                                                             w->centroid_uncentred, n, position)
@@ -887,6 +769,15 @@ static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, 
   if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
     r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, w->centroid_uncentred, n,
                         position);
+  return r;
+}
+
+/* The dual of the working clustering with its vertices placed. */
+static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, double *position,
+                            mco_vec_u32 *triangles, uint8_t *skipped, mco_coarsen_report *rep) {
+  triangles->size = 0;
+  double t0 = seconds_now();
+  mco_result r = place(w, n, placement, position);
   double t1 = seconds_now();
   mco_dual_defects defects;
   if (r == MCO_OK)
@@ -896,12 +787,138 @@ static mco_result make_dual(const work *w, uint32_t n, mco_placement placement, 
   return r;
 }
 
+/* Rounds of repair after which the splits are no longer followed by the
+   minimisation: from then on clusters only halve, so the repairs end within
+   a few rounds more. */
+enum { REPAIR_MINIMISE_ROUNDS = 3 };
+
+/* The clusters to split this round: the bad ones of two faces or more;
+   where every bad one is a single face, those of two faces or more that
+   share an input vertex with one, ring after ring (a dual whose clusters
+   are all single faces is manifold: the refined input's own dual).
+   Returns how many were selected. */
+static mco_result select_splits(const work *w, uint32_t count, uint8_t *bad, uint8_t *selected,
+                                uint32_t *selected_count) {
+  const uint32_t F = w->mesh.face_count;
+  uint32_t *faces = (uint32_t *)mco_calloc_array((size_t)count + 1, sizeof(uint32_t));
+  if (!faces) return MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f = 0; f < F; ++f)
+    if (w->cluster[f] != MCO_NONE) faces[w->cluster[f]]++;
+  uint32_t chosen = 0;
+  for (;;) {
+    uint32_t grew = 0;
+    for (uint32_t c = 0; c < count; ++c) {
+      selected[c] = bad[c] && faces[c] > 1;
+      chosen += selected[c];
+    }
+    if (chosen) break;
+    /* one ring more: clusters sharing an input vertex with a bad one */
+    const mco_topology *t = &w->topo;
+    for (uint32_t v = 0; v < w->mesh.vertex_count; ++v) {
+      uint32_t b = t->fan_offsets[v], e = t->fan_offsets[v + 1], touches = 0;
+      for (uint32_t i = b; i < e && !touches; ++i) {
+        uint32_t c = w->cluster[t->fan_faces[i]];
+        touches = c != MCO_NONE && bad[c] == 1;
+      }
+      if (!touches) continue;
+      for (uint32_t i = b; i < e; ++i) {
+        uint32_t c = w->cluster[t->fan_faces[i]];
+        if (c != MCO_NONE && !bad[c]) bad[c] = 2, ++grew;
+      }
+    }
+    for (uint32_t c = 0; c < count; ++c) bad[c] = bad[c] ? 1 : 0;
+    if (!grew) break; /* nothing left to split: cannot happen (see above) */
+  }
+  free(faces);
+  *selected_count = chosen;
+  return MCO_OK;
+}
+
+/* The dual of the clustering, and where it is not manifold (mco_dual_check,
+   or a polygon the dual had to leave out) the clusters involved split in
+   two and the minimisation run again around them, until it is; *count: the
+   clusters then, *position and *triangles the dual. */
+static mco_result repair_by_splits(const mco_cluster_input *in, work *w, uint32_t n,
+                                   uint32_t max_passes, mco_placement placement, run *state,
+                                   double **position, mco_vec_u32 *triangles, uint32_t *count) {
+  const uint32_t F = w->mesh.face_count;
+  uint8_t *bad = NULL, *skipped = NULL, *active = NULL;
+  uint32_t *previous = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1);
+  mco_result r = previous && active ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t clusters = n;
+  for (uint32_t round = 0; r == MCO_OK; ++round) {
+    if (cancelled(state, "repair", 0.8)) {
+      r = MCO_ERROR_CANCELLED;
+      break;
+    }
+    double *p = (double *)mco_realloc_array(*position, 3 * (size_t)clusters + 1, sizeof(double));
+    uint8_t *b = (uint8_t *)mco_realloc_array(bad, (size_t)clusters + 1, 1);
+    if (p) *position = p;
+    if (b) bad = b;
+    free(skipped);
+    skipped = (uint8_t *)mco_calloc_array((size_t)clusters + 1, 1);
+    if (!p || !b || !skipped) {
+      r = MCO_ERROR_OUT_OF_MEMORY;
+      break;
+    }
+    r = make_dual(w, clusters, placement, *position, triangles, skipped, state->report);
+    uint32_t bad_count = 0;
+    if (r == MCO_OK)
+      r = mco_dual_check(triangles->data, (uint32_t)(triangles->size / 3), clusters, bad,
+                         &bad_count);
+    for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
+      if (skipped[c] && !bad[c]) bad[c] = 1, ++bad_count;
+    if (r != MCO_OK || bad_count == 0) break;
+    uint32_t chosen = 0, after = clusters;
+    r = select_splits(w, clusters, bad, skipped, &chosen);
+    if (r == MCO_OK && chosen == 0) r = MCO_ERROR_INTERNAL; /* a bug: see select_splits */
+    if (r == MCO_OK) {
+      memcpy(previous, w->cluster, sizeof(uint32_t) * F);
+      r = mco_cluster_split(in, w->cluster, clusters, skipped, &after);
+    }
+    clusters = after;
+    if (r == MCO_OK && round < REPAIR_MINIMISE_ROUNDS)
+      r = repair_minimise(in, w, clusters, max_passes, previous, active, state, round);
+    state->report->repair_rounds = round + 1;
+  }
+  free(bad);
+  free(skipped);
+  free(active);
+  free(previous);
+  *count = clusters;
+  return r;
+}
+
+/* After the collapses (w->cluster relabelled to the n vertices): each
+   vertex that stands for clusters placed again on their faces; the others
+   keep their position in `coarse`. */
+static mco_result place_merged(const work *w, uint32_t n, mco_placement placement, mco_mesh *coarse,
+                               mco_coarsen_report *rep) {
+  double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+  uint8_t *has_faces = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  mco_result r = position && has_faces ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  double t0 = seconds_now();
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f)
+      if (w->cluster[f] != MCO_NONE) has_faces[w->cluster[f]] = 1;
+    r = place(w, n, placement, position);
+  }
+  if (r == MCO_OK) {
+    for (uint32_t v = 0; v < n; ++v)
+      if (has_faces[v])
+        memcpy(coarse->positions + 3 * (size_t)v, position + 3 * (size_t)v, 3 * sizeof(double));
+  }
+  rep->seconds_place += seconds_now() - t0;
+  free(position);
+  free(has_faces);
+  return r;
+}
+
 static const mco_coarsen_options default_options;
 
-/* One run of the pipeline; the scan for thin handles uses disks of
-   `scan_clusters` clusters' area. */
 static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options *options,
-                               double scan_clusters, mco_mesh *output, mco_coarsen_report *report) {
+                               mco_mesh *output, mco_coarsen_report *report) {
   mco_coarsen_report local;
   mco_coarsen_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
@@ -917,7 +934,12 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
       o->relax_rounds > 100 || (o->n == 0 && !(o->share > 0 && o->share <= 1)) ||
       o->faces_per_cluster < 0)
     return MCO_ERROR_INVALID_ARGUMENT;
+  /* handles shorter than X D: found by disks of X^2 clusters' area (a disk
+     of diameter X D) */
+  double min_handle = o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle;
+  if (!(min_handle <= 100)) return MCO_ERROR_INVALID_ARGUMENT;
   run state = {o, rep, seconds_now(), "minimise", 0.3, 0.8};
+  rep->min_handle = min_handle;
   rep->faces_per_cluster = s;
   /* the default placement, by measurement (README, Quality) */
   mco_placement placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
@@ -927,6 +949,7 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
   if (cancelled(&state, "clean", 0)) return MCO_ERROR_CANCELLED;
   mco_mesh clean;
   mco_topology topo;
+  rep->stage = "clean";
   mco_result r = mco_clean_topology(input, &o->clean, &clean, &rep->clean, &topo);
   if (r != MCO_OK) {
     if (!report) mco_coarsen_report_free(&local);
@@ -939,6 +962,8 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
     double want = o->share * rep->clean.result.referenced_vertices + 0.5;
     n = want >= 4294967295.0 ? MCO_NONE : (uint32_t)want;
   }
+  rep->n_asked = n;
+  rep->stage = "budget";
   work w;
   memset(&w, 0, sizeof w);
   mco_vec_u32 loop_halfedges;
@@ -1016,6 +1041,7 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
 
   /* 1. refinement */
   t0 = seconds_now();
+  if (r == MCO_OK) rep->stage = "refine";
   if (r == MCO_OK && cancelled(&state, "refine", 0.05)) r = MCO_ERROR_CANCELLED;
   if (r == MCO_OK) {
     for (uint32_t c = 0; c < C; ++c) area[c] = 0;
@@ -1035,10 +1061,9 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
      that wraps around a handle too thin for the clusters, the handle is cut
      (a ring of faces around it removed, the two loops closed by fans) and
      the growth starts again */
-  uint32_t restarts = 0;
-  int scanned = 0, restart_cut = 0;
-restart:
+  int scanned = 0;
   t0 = seconds_now();
+  if (r == MCO_OK) rep->stage = "init";
   if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
   mco_cluster_input in;
   memset(&in, 0, sizeof in);
@@ -1067,11 +1092,11 @@ restart:
     in.forced = &forced;
     forced.size = 0;
     uint32_t clusters = 0;
-    if (r == MCO_OK && !scanned) {
+    if (r == MCO_OK && !scanned && min_handle > 0) {
       /* handles too thin for the clusters go first (then the mesh again) */
       uint32_t cut = 0, rounds = 0;
       scanned = 1;
-      r = cut_thin_handles(&w, &in, scan_clusters, &cut);
+      r = cut_thin_handles(&w, &in, min_handle * min_handle, &cut);
       if (r == MCO_OK && cut) {
         rep->handles_cut_before += cut;
         r = mco_refine(&w.mesh, &w.group, limit, &rounds);
@@ -1088,10 +1113,9 @@ restart:
        then); growth from seeds when asked, and for the restarts that cut
        nothing, which need other starting points */
     if (r == MCO_OK)
-      r = o->init != MCO_INIT_GROW && (restarts == 0 || restart_cut)
+      r = o->init != MCO_INIT_GROW
               ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
-              : mco_cluster_init_grow(&in, w.budget, o->seed + 0x9e3779b97f4a7c15ull * restarts,
-                                      w.cluster, &clusters);
+              : mco_cluster_init_grow(&in, w.budget, o->seed, w.cluster, &clusters);
     if (r == MCO_ERROR_INVALID_ARGUMENT && attempt < 8) {
       /* a piece cut off with fewer faces than clusters: finer faces */
       uint32_t rounds = 0;
@@ -1100,7 +1124,7 @@ restart:
       continue;
     }
     if (r == MCO_OK && clusters != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
-    if (r != MCO_OK || forced.size == 0 || attempt == 8) break;
+    if (r != MCO_OK || forced.size == 0 || attempt == 8 || min_handle == 0) break;
     uint32_t cut = 0, rounds = 0;
     r = cut_handles(&w, &forced, &cut);
     if (r != MCO_OK || cut == 0) break;
@@ -1113,6 +1137,7 @@ restart:
 
   /* 5. minimisation */
   t0 = seconds_now();
+  if (r == MCO_OK) rep->stage = "minimise";
   if (r == MCO_OK && cancelled(&state, "minimise", 0.3)) r = MCO_ERROR_CANCELLED;
   mco_cluster_progress progress;
   memset(&progress, 0, sizeof progress);
@@ -1131,125 +1156,52 @@ restart:
   rep->moves = progress.moves;
   rep->seconds_minimise += seconds_now() - t0;
 
-  /* 6. the dual; where it is not manifold, the clusters involved (and
-     their neighbours, more of them each round) grow again and the
-     minimisation goes on */
+  /* 6. the dual; where it is not manifold, clusters are split (repair.c)
+     until it is, then collapses bring it back to n vertices */
   t0 = seconds_now();
   double *position = NULL;
   mco_vec_u32 triangles;
   memset(&triangles, 0, sizeof triangles);
-  double dual_before = rep->seconds_dual + rep->seconds_place;
-  uint8_t *bad = NULL, *grown = NULL, *active = NULL;
-  uint32_t *previous = NULL;
-  int restart_now = 0;
+  uint32_t count = n;
+  if (r == MCO_OK) rep->stage = "repair";
+  if (r == MCO_OK)
+    r = repair_by_splits(&in, &w, n, max_passes, placement, &state, &position, &triangles, &count);
+  rep->clusters_added = count - n;
+  rep->seconds_repair += seconds_now() - t0;
+  t0 = seconds_now();
+  mco_mesh coarse = {count, (uint32_t)(triangles.size / 3), position, triangles.data};
+  position = NULL, triangles.data = NULL;
+  uint32_t *vertex_map = NULL, *origin = NULL;
   if (r == MCO_OK) {
-    position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
-    bad = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
-    grown = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
-    active = (uint8_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, 1);
-    previous = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
-    if (!position || !bad || !grown || !active || !previous) r = MCO_ERROR_OUT_OF_MEMORY;
+    vertex_map = (uint32_t *)mco_alloc_array((size_t)count + 1, sizeof(uint32_t));
+    if (!vertex_map) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  for (uint32_t round = 0; r == MCO_OK; ++round) {
-    if (cancelled(&state, "repair", 0.8)) {
-      r = MCO_ERROR_CANCELLED;
-      break;
-    }
-    memset(grown, 0, n);
-    r = make_dual(&w, n, placement, position, &triangles, grown, rep);
-    uint32_t bad_count = 0;
-    if (r == MCO_OK)
-      r = mco_dual_check(triangles.data, (uint32_t)(triangles.size / 3), n, bad, &bad_count);
-    for (uint32_t c = 0; r == MCO_OK && c < n; ++c)
-      if (grown[c] && !bad[c]) bad[c] = 1, ++bad_count;
-    if (r != MCO_OK || bad_count == 0) break;
-    if (round == 12) {
-      /* not repaired: a handle too thin for the clusters is cut, and all
-         starts again; else refused rather than written */
-      uint32_t cut = 0, necks = 0;
-      if (restarts < 12 && (r = cut_bad_handles(&w, bad, &cut, &necks)) == MCO_OK) {
-        rep->necks_cut += necks;
-        /* with a handle cut or without, the growth starts again from
-           other seeds (the same ones for the same input and options) */
-        rep->handles_cut_before += cut;
-        ++restarts;
-        restart_now = 1;
-        restart_cut = cut || necks;
-        uint32_t rounds = 0;
-        if (cut || necks) r = mco_refine(&w.mesh, &w.group, limit, &rounds);
-      } else if (r == MCO_OK) {
-        r = MCO_ERROR_INTERNAL;
-      }
-      break;
-    }
-    /* a component of few clusters with a bad one starts again from other
-       seeds; elsewhere a bad cluster in fewer than three triangles (two
-       neighbours only) moves elsewhere; the rest grow again, with
-       `round / 2` rings of neighbours around them; from round 4 on, every
-       bad cluster moves */
-    memcpy(previous, w.cluster, sizeof(uint32_t) * w.mesh.face_count);
-    int reseeded = 0;
-    memset(grown, 0, n);
-    for (uint32_t f = 0; r == MCO_OK && f < w.mesh.face_count; ++f) {
-      uint32_t c = w.cluster[f], comp = w.topo.face_component[f];
-      if (c == MCO_NONE || !bad[c] || w.budget[comp] > 64 || grown[c]) continue;
-      r = mco_cluster_reseed(&in, w.cluster, n, comp,
-                             o->seed ^ ((uint64_t)(round + 1) << 40) ^ ((uint64_t)comp << 8));
-      for (uint32_t g = 0; g < w.mesh.face_count; ++g)
-        if (w.topo.face_component[g] == comp && w.cluster[g] != MCO_NONE)
-          grown[w.cluster[g]] = 1, bad[w.cluster[g]] = 0;
-      reseeded = 1;
-    }
-    if (r != MCO_OK) break;
-    if (reseeded) {
-      uint32_t still = 0;
-      for (uint32_t c = 0; c < n; ++c) still += bad[c];
-      if (!still) {
-        r = repair_minimise(&in, &w, n, max_passes, previous, active, &state, round);
-        continue;
-      }
-    }
-    memset(grown, 0, n);
-    for (size_t i = 0; i < triangles.size; ++i)
-      if (grown[triangles.data[i]] < 3) grown[triangles.data[i]]++;
-    uint32_t moving = 0;
-    for (uint32_t c = 0; c < n; ++c) {
-      grown[c] = bad[c] && (grown[c] < 3 || round >= 4);
-      moving += grown[c];
-    }
-    if (moving) {
-      r = mco_cluster_relocate(&in, w.cluster, n, grown);
-      if (r == MCO_OK) r = repair_minimise(&in, &w, n, max_passes, previous, active, &state, round);
-      continue;
-    }
-    for (uint32_t ring = 0; ring < round / 2 + (round > 0); ++ring) {
-      memcpy(grown, bad, n);
-      for (uint32_t f = 0; f < w.mesh.face_count; ++f) {
-        if (w.cluster[f] == MCO_NONE || !bad[w.cluster[f]]) continue;
-        for (uint32_t k = 0; k < 3; ++k) {
-          uint32_t opp = w.topo.opposite[3 * (size_t)f + k];
-          if (opp != MCO_NONE && w.cluster[opp / 3] != MCO_NONE) grown[w.cluster[opp / 3]] = 1;
-        }
-      }
-      memcpy(bad, grown, n);
-    }
-    r = mco_cluster_regrow(&in, w.cluster, n, bad);
-    if (r == MCO_OK) r = repair_minimise(&in, &w, n, max_passes, previous, active, &state, round);
+  mco_collapse_report collapsed;
+  memset(&collapsed, 0, sizeof collapsed);
+  if (r == MCO_OK) rep->stage = "collapse";
+  if (r == MCO_OK) r = mco_collapse_to(&coarse, n, vertex_map, &origin, &collapsed);
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < w.mesh.face_count; ++f)
+      if (w.cluster[f] != MCO_NONE) w.cluster[f] = vertex_map[w.cluster[f]];
+    rep->collapses = collapsed.collapses + collapsed.collapses_folding;
+    rep->collapses_folding = collapsed.collapses_folding;
+    rep->edge_splits = collapsed.edge_splits;
+    rep->necks_cut = collapsed.necks_cut;
+    rep->handles_cut_coarse = collapsed.handles_cut;
+    rep->holes_closed_coarse = collapsed.holes_closed;
+    rep->holes_opened_coarse = collapsed.holes_opened;
   }
-  free(bad);
-  free(grown);
-  free(active);
-  free(previous);
-  /* the loop's time less the duals it built, counted apart */
-  rep->seconds_repair +=
-      seconds_now() - t0 - (rep->seconds_dual + rep->seconds_place - dual_before);
-  if (restart_now) {
-    free(position);
-    free(triangles.data);
-    free(rep->energy_per_pass);
-    rep->energy_per_pass = NULL;
-    goto restart;
-  }
+  rep->seconds_collapse = seconds_now() - t0;
+  /* the merged clusters' vertices placed again; vertices made by the
+     collapse stage (no faces of their own) keep where it put them */
+  if (r == MCO_OK) rep->stage = "place";
+  if (r == MCO_OK) r = place_merged(&w, n, placement, &coarse, rep);
+  free(vertex_map);
+  free(origin);
+  position = coarse.positions;
+  triangles.data = coarse.indices;
+  triangles.size = 3 * (size_t)coarse.face_count;
+  memset(&coarse, 0, sizeof coarse);
   /* the placed vertices relaxed on their clusters' faces (README, Quality) */
   if (placement == MCO_PLACE_VERTEX) relax_rounds = 0;
   rep->relax_rounds = relax_rounds;
@@ -1316,39 +1268,20 @@ restart:
     mco_mesh_free(output);
     if (report) {
       /* keep what tells why: the clean-up and the range */
-      uint32_t n_min = rep->n_min, n_max = rep->n_max;
+      uint32_t n_min = rep->n_min, n_max = rep->n_max, n_asked = rep->n_asked;
+      const char *stage = rep->stage;
       mco_clean_report clean_report = rep->clean;
       memset(&rep->clean, 0, sizeof rep->clean);
       mco_coarsen_report_free(rep);
       rep->clean = clean_report;
-      rep->n_min = n_min, rep->n_max = n_max;
+      rep->n_min = n_min, rep->n_max = n_max, rep->n_asked = n_asked, rep->stage = stage;
     }
   }
   if (!report) mco_coarsen_report_free(&local);
   return r;
 }
 
-/* The pipeline with the smallest scan for thin handles first (disks of one
-   cluster's area: the fewest handles cut); where its repairs do not
-   succeed, again with disks of 2 and then 4 clusters' area, which cut the
-   handles that are thin for the clusters the first one left (measured:
-   README, Coarsening). */
 mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
                        mco_coarsen_report *report) {
-  static const double scans[] = {1, 2, 4};
-  mco_result r = MCO_ERROR_INTERNAL;
-  double failed = 0;
-  uint32_t attempts = 0;
-  for (int i = 0; i < 3 && r == MCO_ERROR_INTERNAL; ++i) {
-    if (i && report) mco_coarsen_report_free(report);
-    double t0 = seconds_now();
-    r = coarsen_once(input, options, scans[i], output, report);
-    ++attempts;
-    if (r == MCO_ERROR_INTERNAL) failed += seconds_now() - t0;
-  }
-  if (report) {
-    report->attempts = attempts;
-    report->seconds_failed_attempts = r == MCO_OK ? failed : 0;
-  }
-  return r;
+  return coarsen_once(input, options, output, report);
 }

@@ -123,27 +123,47 @@ static int triangulate(const double *P, const uint32_t *p, int m, pair_set *edge
   return 1;
 }
 
+/* A polygon of more than MAX_POLYGON clusters: a zigzag between its two
+   ends (no dynamic programming; the clusters are distinct). */
+static int triangulate_zigzag(const uint32_t *p, int m, pair_set *edges, mco_vec_u32 *out) {
+  int i = 0, j = m - 1, side = 0;
+  while (j - i >= 2) {
+    if (!mco_vec_u32_grow(out, 3)) return 0;
+    uint32_t *tri = out->data + out->size;
+    if (side == 0)
+      tri[0] = p[i], tri[1] = p[i + 1], tri[2] = p[j], ++i;
+    else
+      tri[0] = p[i], tri[1] = p[j - 1], tri[2] = p[j], --j;
+    out->size += 3;
+    if (j - i >= 1 && !pair_add(edges, p[i], p[j])) return 0;
+    side ^= 1;
+  }
+  return 1;
+}
+
 mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
                           const double *cluster_position, uint32_t cluster_count,
                           mco_vec_u32 *triangles, mco_dual_defects *defects, uint8_t *skipped) {
   memset(defects, 0, sizeof *defects);
-  uint32_t polygon[MAX_POLYGON];
+  uint32_t longest = 0;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v)
+    if (t->fan_offsets[v + 1] - t->fan_offsets[v] > longest)
+      longest = t->fan_offsets[v + 1] - t->fan_offsets[v];
+  uint32_t *polygon = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
+  uint32_t *seen_at = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   /* the dual's edges from contacts: every two clusters that share an edge */
   pair_set edges = {NULL, 1024, 0};
   while (edges.size < 8 * (size_t)cluster_count) edges.size <<= 1;
   edges.keys = (uint64_t *)mco_calloc_array(edges.size, sizeof(uint64_t));
-  if (!edges.keys) return MCO_ERROR_OUT_OF_MEMORY;
-  for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h) {
+  mco_result r = polygon && seen_at && edges.keys ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t h = 0; r == MCO_OK && h < 3 * (size_t)mesh->face_count; ++h) {
     uint32_t o = t->opposite[h];
     if (o == MCO_NONE || o < h) continue;
     uint32_t a = cluster[h / 3], b = cluster[o / 3];
     if (a == b || a >= cluster_count || b >= cluster_count) continue;
-    if (!pair_add(&edges, a, b)) {
-      free(edges.keys);
-      return MCO_ERROR_OUT_OF_MEMORY;
-    }
+    if (!pair_add(&edges, a, b)) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+  for (uint32_t v = 0; r == MCO_OK && v < mesh->vertex_count; ++v) {
     uint32_t begin = t->fan_offsets[v], end = t->fan_offsets[v + 1];
     if (begin == end) continue;
     int m = 0, skip = 0;
@@ -154,12 +174,6 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
         break;
       }
       if (m > 0 && polygon[m - 1] == c) continue;
-      if (m == MAX_POLYGON) {
-        skip = 1;
-        defects->oversized_polygons++;
-        for (int a = 0; skipped && a < m; ++a) skipped[polygon[a]] = 1;
-        break;
-      }
       polygon[m++] = c;
     }
     if (skip) continue;
@@ -168,21 +182,25 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
     if (m < 3) continue;
     /* a cluster twice around one vertex: the dual cannot be manifold here */
     int repeated = 0;
-    for (int a = 0; a < m && !repeated; ++a)
-      for (int b = a + 1; b < m; ++b) repeated |= polygon[a] == polygon[b];
+    for (int a = 0; a < m; ++a) {
+      repeated |= seen_at[polygon[a]] == v + 1;
+      seen_at[polygon[a]] = v + 1;
+    }
     if (repeated) {
       defects->repeated_cluster_vertices++;
       for (int a = 0; skipped && a < m; ++a) skipped[polygon[a]] = 1;
       continue;
     }
     if (m > 3) defects->polygons++;
-    if (!triangulate(cluster_position, polygon, m, &edges, triangles)) {
-      free(edges.keys);
-      return MCO_ERROR_OUT_OF_MEMORY;
-    }
+    if (m > MAX_POLYGON) defects->oversized_polygons++;
+    if (!(m > MAX_POLYGON ? triangulate_zigzag(polygon, m, &edges, triangles)
+                          : triangulate(cluster_position, polygon, m, &edges, triangles)))
+      r = MCO_ERROR_OUT_OF_MEMORY;
   }
   free(edges.keys);
-  return MCO_OK;
+  free(polygon);
+  free(seen_at);
+  return r;
 }
 
 /* z[4 c .. 4 c + 2]: the mass centroid of cluster c, z[4 c + 3] its weight. */

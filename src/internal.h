@@ -358,6 +358,30 @@ mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluste
    not a neighbour of one that moves) is split in two, one half becoming m. */
 mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
                                 uint32_t cluster_count, const uint8_t *move);
+/* What mco_collapse_to did. */
+typedef struct mco_collapse_report {
+  uint32_t collapses, collapses_folding, holes_closed, holes_opened, handles_cut, necks_cut,
+      components_dropped, edge_splits;
+} mco_collapse_report;
+/* Brings a manifold, consistently oriented triangle mesh to exactly n
+   vertices (src/collapse.c): edge collapses under the link condition,
+   shortest first; where none is legal, a hole of three edges closed, a
+   handle or neck of three edges cut, the smallest component dropped (then
+   edges split), or the last component, closed, opened by one triangle. *mesh is replaced by the
+   result; vertex_map[v] (one per vertex given) is the vertex v went to (MCO_NONE: dropped); *origin
+   (n entries, release with free) the given vertex each vertex of the result stands for (MCO_NONE:
+   made by a split). */
+mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uint32_t **origin,
+                           mco_collapse_report *report);
+
+/* Splits each selected cluster of two faces or more in two connected
+   halves: its face farthest from its centroid keeps the cluster, the face
+   farthest from that one starts a new cluster (numbered from cluster_count
+   on, in the order of the clusters split), and every face goes to the seed
+   nearest it along paths through the cluster's faces. *new_count: the
+   clusters after. */
+mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster,
+                             uint32_t cluster_count, const uint8_t *selected, uint32_t *new_count);
 /* Grows disks of faces of at most area_limit[c] (per component; 0: none)
    from seeds spread over the mesh and offers each face where a disk's front
    met itself to `candidate` with the disk's faces (region[g] == id); a
@@ -391,7 +415,7 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
 /* What keeps a dual from being manifold (src/dual.c, in progress). */
 typedef struct mco_dual_defects {
   uint32_t repeated_cluster_vertices; /* a cluster twice around an input vertex (polygon skipped) */
-  uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (skipped) */
+  uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (zigzag) */
   uint32_t polygons;                  /* m-gons (m >= 4) split into triangles */
 } mco_dual_defects;
 /* Appends the dual's triangles (3 cluster indices each) to `triangles`;

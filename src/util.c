@@ -35,6 +35,24 @@ const char *mco_result_string(mco_result result) {
   return names[result];
 }
 
+const char *mco_result_name(mco_result result) {
+  static const char *const names[MCO_RESULT_COUNT] = {"MCO_OK",
+                                                      "MCO_ERROR_INVALID_ARGUMENT",
+                                                      "MCO_ERROR_UNKNOWN_FORMAT",
+                                                      "MCO_ERROR_OPEN",
+                                                      "MCO_ERROR_READ",
+                                                      "MCO_ERROR_PARSE",
+                                                      "MCO_ERROR_OUT_OF_MEMORY",
+                                                      "MCO_ERROR_WRITE",
+                                                      "MCO_ERROR_EMPTY",
+                                                      "MCO_ERROR_TOO_LARGE",
+                                                      "MCO_ERROR_RANGE",
+                                                      "MCO_ERROR_CANCELLED",
+                                                      "MCO_ERROR_INTERNAL"};
+  if ((unsigned)result >= MCO_RESULT_COUNT) return "MCO_ERROR_UNKNOWN";
+  return names[result];
+}
+
 void mco_error_clear(mco_error *error, const char *file) {
   if (!error) return;
   memset(error, 0, sizeof *error);

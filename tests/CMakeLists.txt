@@ -41,3 +41,10 @@ add_executable(test_coarsen test_coarsen.c)
 target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
 target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
 add_test(NAME coarsen COMMAND test_coarsen ${MCO_SHARED_DIR})
+# the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
+# vertices, one test per mesh so that they run in parallel
+foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes
+        fandisk hinge_cad igea nefertiti ogre pig_stl rotor spider_dirty suzanne_lowpoly demo)
+  add_test(NAME sweep_${mesh} COMMAND test_coarsen ${MCO_SHARED_DIR} --sweep ${mesh})
+  set_tests_properties(sweep_${mesh} PROPERTIES LABELS slow)
+endforeach()

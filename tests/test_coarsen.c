@@ -20,7 +20,7 @@
 #include <string.h>
 
 static const char *shared;
-static int refusals = 0, successes = 0;
+static int successes = 0;
 
 /* The output is what mco_coarsen promises. */
 static void check_output(const char *what, const mco_mesh *out, uint32_t n,
@@ -53,18 +53,6 @@ static void check_output(const char *what, const mco_mesh *out, uint32_t n,
   CHECK(rep->energy_final <= rep->energy_initial);
 }
 
-/* The cases the repairs do not solve yet (measured; see README): every
-   other case must give a valid mesh, so that a regression fails here. */
-static int may_refuse(const char *name, const char *level) {
-  static const char *const list[] = {"cheese 5%", "elephant_holes 5%", "elephant_holes 20%",
-                                     "ogre min", "ogre 5%"};
-  char key[128];
-  snprintf(key, sizeof key, "%s %s", name, level);
-  for (size_t i = 0; i < sizeof list / sizeof list[0]; ++i)
-    if (strcmp(list[i], key) == 0) return 1;
-  return 0;
-}
-
 /* Reads shared/meshes/NAME.ply; a missing mesh fails loudly. */
 static int read_mesh(const char *name, mco_mesh *m) {
   char path[1024];
@@ -76,66 +64,79 @@ static int read_mesh(const char *name, mco_mesh *m) {
   return 0;
 }
 
-static void coarsen_mesh(const char *name) {
-  mco_mesh m;
-  if (!read_mesh(name, &m)) return;
+/* No output vertex farther from the input surface than one cluster
+   diameter D = 2 sqrt(A / (pi n)) (the input's area shared by the n
+   vertices). */
+static void check_near_input(const char *what, const mco_mesh *input, const mco_mesh *out,
+                             uint32_t n, double area) {
+  mco_compare_result c;
+  CHECK(mco_compare(input, out, 2000, 1, &c) == MCO_OK);
+  double D = 2 * sqrt(area / (3.14159265358979323846 * n));
+  double far = c.hausdorff_mesh_to_reference_pct / 100 * c.diagonal;
+  if (!(far <= D)) fprintf(stderr, "%s: a vertex %g from the input, D = %g\n", what, far, D);
+  CHECK(far <= D);
+}
+
+/* One mesh of the sweep at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
+   vertices (those in range): every case valid, none refused. */
+static void coarsen_sweep(const char *name, const mco_mesh *m) {
   uint32_t n_min = 0, n_max = 0;
-  CHECK(mco_coarsen_range(&m, NULL, &n_min, &n_max) == MCO_OK);
-  mco_mesh_stats raw;
-  CHECK(mco_mesh_stats_compute(&m, &raw) == MCO_OK);
+  CHECK(mco_coarsen_range(m, NULL, &n_min, &n_max) == MCO_OK);
   /* out of range: refused, with the range in the report */
   mco_coarsen_options o;
   memset(&o, 0, sizeof o);
   mco_mesh out;
   mco_coarsen_report rep;
   o.n = n_min - 1;
-  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_RANGE);
+  CHECK(mco_coarsen(m, &o, &out, &rep) == MCO_ERROR_RANGE);
   CHECK_EQ_U(rep.n_min, n_min);
   mco_coarsen_report_free(&rep);
   o.n = n_max + 1;
-  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_RANGE);
+  CHECK(mco_coarsen(m, &o, &out, &rep) == MCO_ERROR_RANGE);
   mco_coarsen_report_free(&rep);
-  static const char *const levels[] = {"min", "1%", "5%", "20%"};
-  static const double shares[] = {0, 0.01, 0.05, 0.2};
-  for (int l = 0; l < 4; ++l) {
+  mco_mesh cleaned;
+  mco_clean_report cr;
+  CHECK(mco_clean(m, NULL, &cleaned, &cr) == MCO_OK);
+  uint32_t referenced = cr.result.referenced_vertices;
+  double area = cr.result.area;
+  mco_clean_report_free(&cr);
+  mco_mesh_free(&cleaned);
+  static const char *const levels[] = {"min", "1%", "5%", "20%", "200", "1000", "3000"};
+  static const double shares[] = {0, 0.01, 0.05, 0.2, 0, 0, 0};
+  static const uint32_t counts[] = {0, 0, 0, 0, 200, 1000, 3000};
+  for (int l = 0; l < 7; ++l) {
     memset(&o, 0, sizeof o);
-    if (l == 0) {
-      o.n = n_min;
-    } else {
-      o.share = shares[l];
-      /* raised to the minimum where needed: the share first, as mco_coarsen rounds it */
-      mco_mesh cleaned;
-      mco_clean_report cr;
-      CHECK(mco_clean(&m, NULL, &cleaned, &cr) == MCO_OK);
-      uint32_t n = (uint32_t)(shares[l] * cr.result.referenced_vertices + 0.5);
-      mco_clean_report_free(&cr);
-      mco_mesh_free(&cleaned);
-      if (n < n_min) o.share = 0, o.n = n_min;
-    }
+    uint32_t n = l == 0 ? n_min : counts[l] ? counts[l] : (uint32_t)(shares[l] * referenced + 0.5);
+    if (counts[l] && n > n_max) continue;
+    if (n < n_min) n = n_min; /* a share below the minimum: the minimum */
+    if (shares[l] > 0 && n > n_min)
+      o.share = shares[l]; /* as mco_coarsen rounds it */
+    else
+      o.n = n;
     char what[256];
     snprintf(what, sizeof what, "%s at %s", name, levels[l]);
-    mco_result r = mco_coarsen(&m, &o, &out, &rep);
-    if (r == MCO_ERROR_INTERNAL) {
-      ++refusals;
-      printf("  %-28s refused (repairs did not succeed)\n", what);
-      CHECK(may_refuse(name, levels[l]));
+    mco_result r = mco_coarsen(m, &o, &out, &rep);
+    if (r != MCO_OK) printf("  %-28s %s\n", what, mco_result_string(r));
+    CHECK(r == MCO_OK);
+    if (r != MCO_OK) {
       CHECK(out.vertex_count == 0 && out.positions == NULL);
       mco_coarsen_report_free(&rep);
       continue;
     }
-    if (r != MCO_OK) printf("  %-28s %s\n", what, mco_result_string(r));
-    CHECK(r == MCO_OK);
-    if (r != MCO_OK) continue;
     ++successes;
-    uint32_t n = rep.n;
-    printf("  %-28s n=%u faces=%u passes=%u repair rounds=%u genus cut=%u holes closed=%u\n", what,
-           n, out.face_count, rep.passes, rep.repair_rounds, rep.handles_cut, rep.holes_closed);
+    CHECK_EQ_U(rep.n, n);
+    printf(
+        "  %-28s n=%u faces=%u passes=%u repair rounds=%u clusters added=%u genus cut=%u "
+        "holes closed=%u\n",
+        what, rep.n, out.face_count, rep.passes, rep.repair_rounds, rep.clusters_added,
+        rep.handles_cut, rep.holes_closed);
     check_output(what, &out, n, &rep);
+    check_near_input(what, m, &out, n, area);
     if (l == 2) {
       /* the same run again: the same mesh, bit for bit */
       mco_mesh twice;
       mco_coarsen_report rep2;
-      CHECK(mco_coarsen(&m, &o, &twice, &rep2) == MCO_OK);
+      CHECK(mco_coarsen(m, &o, &twice, &rep2) == MCO_OK);
       CHECK(twice.vertex_count == out.vertex_count && twice.face_count == out.face_count);
       if (twice.face_count == out.face_count && twice.vertex_count == out.vertex_count) {
         CHECK(memcmp(twice.indices, out.indices, 12 * (size_t)out.face_count) == 0);
@@ -147,16 +148,52 @@ static void coarsen_mesh(const char *name) {
     mco_mesh_free(&out);
     mco_coarsen_report_free(&rep);
   }
+}
+
+static void coarsen_mesh(const char *name) {
+  mco_mesh m;
+  if (!read_mesh(name, &m)) return;
+  coarsen_sweep(name, &m);
   mco_mesh_free(&m);
 }
 
-static void test_real_meshes(void) {
-  static const char *const names[] = {
-      "armadillo_26k",  "blobby_3cc", "bunny",        "bunny_lowpoly",  "cheese",    "eight",
-      "elephant_holes", "fandisk",    "hinge_cad",    "igea",           "nefertiti", "ogre",
-      "pig_stl",        "rotor",      "spider_dirty", "suzanne_lowpoly"};
-  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) coarsen_mesh(names[i]);
-  printf("  %d coarsened, %d refused\n", successes, refusals);
+/* the sweep on the meshes named on the command line (all of shared/meshes
+   and the demo mesh when none is) */
+static const char *const *sweep_names;
+static int sweep_count;
+
+static void test_sweep(void) {
+  static const char *const all[] = {"armadillo_26k",
+                                    "blobby_3cc",
+                                    "bunny",
+                                    "bunny_lowpoly",
+                                    "cheese",
+                                    "dragon",
+                                    "eight",
+                                    "elephant_holes",
+                                    "fandisk",
+                                    "hinge_cad",
+                                    "igea",
+                                    "nefertiti",
+                                    "ogre",
+                                    "pig_stl",
+                                    "rotor",
+                                    "spider_dirty",
+                                    "suzanne_lowpoly",
+                                    "demo"};
+  const char *const *names = sweep_count ? sweep_names : all;
+  int count = sweep_count ? sweep_count : (int)(sizeof all / sizeof all[0]);
+  for (int i = 0; i < count; ++i) {
+    if (strcmp(names[i], "demo") == 0) {
+      mco_mesh demo;
+      CHECK(mco_demo_mesh(NULL, &demo) == MCO_OK);
+      coarsen_sweep("demo", &demo);
+      mco_mesh_free(&demo);
+    } else {
+      coarsen_mesh(names[i]);
+    }
+  }
+  printf("  %d coarsened\n", successes);
 }
 
 /* Every cluster has one outer curve: the edges between its faces and other
@@ -396,14 +433,20 @@ static void test_compare(void) {
 
 int main(int argc, char **argv) {
   if (argc < 2) {
-    printf("usage: test_coarsen SHARED_DIR\n0 passed, 1 failed\n");
+    printf("usage: test_coarsen SHARED_DIR [--sweep MESH...]\n0 passed, 1 failed\n");
     return 1;
   }
   shared = argv[1];
+  if (argc > 2 && strcmp(argv[2], "--sweep") == 0) {
+    /* only the sweep, on the meshes named */
+    sweep_names = (const char *const *)(argv + 3);
+    sweep_count = argc - 3;
+    RUN(test_sweep);
+    FINISH();
+  }
   RUN(test_compare);
   RUN(test_bunny_sizes);
   RUN(test_topology_kept);
-  RUN(test_real_meshes);
   RUN(test_dragon);
   FINISH();
 }
