@@ -608,6 +608,9 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
    where its front meets itself around a tube: the face is offered to
    `candidate`, which looks for a ring through it (coarsen.c). Seeds are
    spread so that every face lies within half the radius of a disk. */
+/* Faces offered per disk of the scan for handles. */
+enum { SCAN_CANDIDATES = 4 };
+
 mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *area_limit,
                                     int (*candidate)(void *user, uint32_t f, const uint32_t *region,
                                                      uint32_t id),
@@ -651,10 +654,14 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
         if (!heap_push(&h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
       }
     }
-    /* faces refused and never taken since: where the front met itself */
-    for (size_t i = 0; r == MCO_OK && i < refused.size; ++i) {
+    /* faces refused and never taken since: where the front met itself
+       (the first few: the shortest loops; later ones around the same
+       handle would cost a search each for nothing) */
+    uint32_t offered = 0;
+    for (size_t i = 0; r == MCO_OK && i < refused.size && offered < SCAN_CANDIDATES; ++i) {
       uint32_t f = refused.data[i];
       if (region[f] == id) continue;
+      ++offered;
       int res = candidate(user, f, region, id);
       if (res < 0) r = MCO_ERROR_OUT_OF_MEMORY;
       if (res) break;

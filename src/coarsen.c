@@ -208,7 +208,8 @@ static mco_result build_work_mesh(const mco_mesh *clean, const mco_topology *t,
    of cluster a (cluster[g] == a) that wraps around it, from one of f's neighbours in
    that cluster to another face of it beside f (across an edge, or around
    the vertex of f that the cluster also touches). Appended to `ring`; 0 when
-   there is none. `mark` (per face, zero) and `queue`, `from` are scratch. */
+   there is none, -1 out of memory. `mark` (per face, zero) and `queue`,
+   `from` are scratch. */
 static int find_ring(const work *w, const uint32_t *cluster, uint32_t a, uint32_t f,
                      mco_vec_u32 *ring, uint8_t *mark, uint32_t *queue, uint32_t *from) {
   const mco_topology *t = &w->topo;
@@ -258,12 +259,12 @@ static int find_ring(const work *w, const uint32_t *cluster, uint32_t a, uint32_
   int ok = found != MCO_NONE;
   if (ok) {
     if (!mco_vec_u32_grow(ring, 1))
-      ok = 0;
+      ok = -1;
     else
       ring->data[ring->size++] = f;
-    for (uint32_t g = found; ok && g != MCO_NONE; g = from[g]) {
+    for (uint32_t g = found; ok > 0 && g != MCO_NONE; g = from[g]) {
       if (!mco_vec_u32_grow(ring, 1))
-        ok = 0;
+        ok = -1;
       else
         ring->data[ring->size++] = g;
     }
@@ -289,8 +290,8 @@ static int find_ring(const work *w, const uint32_t *cluster, uint32_t a, uint32_
    exactly when all the ring's neighbours are: a search from all of them at
    once, each with its own label joined where two meet, ends when one label
    is left (connected) or when a label runs out of faces while others
-   remain (a piece cut off), so it costs about the smaller side. `label`
-   (per face, MCO_NONE) and `queue` are scratch, restored. */
+   remain (a piece cut off), so it costs about the smaller side; -1 out of
+   memory. `label` (per face, MCO_NONE) and `queue` are scratch, restored. */
 static int leaves_connected(const work *w, const uint32_t *ring, size_t count,
                             const uint8_t *removed, uint32_t *label, uint32_t *queue) {
   const mco_topology *t = &w->topo;
@@ -299,7 +300,7 @@ static int leaves_connected(const work *w, const uint32_t *ring, size_t count,
   if (!parent || !pending) {
     free(parent);
     free(pending);
-    return 0;
+    return -1;
   }
   uint32_t head = 0, tail = 0, groups = 0, labels = 0;
   for (size_t k = 0; k < count; ++k)
@@ -384,11 +385,11 @@ static int compare_u32(const void *a, const void *b) {
 }
 
 /* 1 when the faces ring[0..count) form an annulus: V - E + F = 0 over their
-   closure (a ring around a vertex is a disk: 1). */
+   closure (a ring around a vertex is a disk: 1); -1 out of memory. */
 static int ring_is_annulus(const work *w, const uint32_t *ring, size_t count) {
   uint64_t *edges = (uint64_t *)mco_alloc_array(3 * count + 1, sizeof(uint64_t));
   uint32_t *vertices = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
-  int annulus = 0;
+  int annulus = -1;
   if (edges && vertices) {
     for (size_t k = 0; k < count; ++k) {
       const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
@@ -413,15 +414,18 @@ static int ring_is_annulus(const work *w, const uint32_t *ring, size_t count) {
 }
 
 /* Marks ring[0..count) removed when it is an annulus whose removal leaves
-   its component connected (it goes around a handle); 1 when it did. */
+   its component connected (it goes around a handle); 1 when it did, -1
+   out of memory. */
 static int take_ring(const work *w, const uint32_t *ring, size_t count, uint8_t *removed,
-                     uint32_t *label, uint32_t *queue, int neck) {
-  if (!count || !ring_is_free(w, ring, count, removed) || !ring_is_annulus(w, ring, count))
-    return 0;
+                     uint32_t *label, uint32_t *queue) {
+  if (!count || !ring_is_free(w, ring, count, removed)) return 0;
+  int annulus = ring_is_annulus(w, ring, count);
+  if (annulus <= 0) return annulus;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
-  if (neck || leaves_connected(w, ring, count, removed, label, queue)) return 1;
+  int connected = leaves_connected(w, ring, count, removed, label, queue);
+  if (connected > 0) return 1;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
-  return 0;
+  return connected;
 }
 
 /* Cuts the handles that the forced faces sit on: each ring that leaves its
@@ -443,8 +447,10 @@ static mco_result cut_handles(work *w, const mco_vec_u32 *forced, uint32_t *cut)
     uint32_t f = forced->data[i];
     if (removed[f]) continue;
     ring.size = 0;
-    if (!find_ring(w, w->cluster, w->cluster[f], f, &ring, mark, queue, from)) continue;
-    *cut += (uint32_t)take_ring(w, ring.data, ring.size, removed, label, queue, 0);
+    int found = find_ring(w, w->cluster, w->cluster[f], f, &ring, mark, queue, from);
+    int taken = found > 0 ? take_ring(w, ring.data, ring.size, removed, label, queue) : found;
+    if (taken < 0) r = MCO_ERROR_OUT_OF_MEMORY;
+    if (taken > 0) ++*cut;
   }
   free(label);
   free(mark);
@@ -468,9 +474,10 @@ static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32
   scan_state *st = (scan_state *)user;
   if (st->removed[f]) return 0;
   st->ring.size = 0;
-  if (!find_ring(st->w, region, id, f, &st->ring, st->mark, st->queue, st->from)) return 0;
-  int taken = take_ring(st->w, st->ring.data, st->ring.size, st->removed, st->label, st->queue, 0);
-  st->cut += (uint32_t)taken;
+  int found = find_ring(st->w, region, id, f, &st->ring, st->mark, st->queue, st->from);
+  if (found <= 0) return found;
+  int taken = take_ring(st->w, st->ring.data, st->ring.size, st->removed, st->label, st->queue);
+  if (taken > 0) st->cut++;
   return taken;
 }
 
@@ -934,10 +941,13 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
       o->relax_rounds > 100 || (o->n == 0 && !(o->share > 0 && o->share <= 1)) ||
       o->faces_per_cluster < 0)
     return MCO_ERROR_INVALID_ARGUMENT;
-  /* handles shorter than X D: found by disks of X^2 clusters' area (a disk
-     of diameter X D) */
+  /* handles whose shortest loop is shorter than X D: a loop around a handle
+     meets itself in a disk whose perimeter is as long, of diameter X D / pi
+     and so (X / pi)^2 clusters' area */
   double min_handle = o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle;
   if (!(min_handle <= 100)) return MCO_ERROR_INVALID_ARGUMENT;
+  const double pi = 3.14159265358979323846;
+  double scan_area = (min_handle / pi) * (min_handle / pi);
   run state = {o, rep, seconds_now(), "minimise", 0.3, 0.8};
   rep->min_handle = min_handle;
   rep->faces_per_cluster = s;
@@ -1096,7 +1106,7 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
       /* handles too thin for the clusters go first (then the mesh again) */
       uint32_t cut = 0, rounds = 0;
       scanned = 1;
-      r = cut_thin_handles(&w, &in, min_handle * min_handle, &cut);
+      r = cut_thin_handles(&w, &in, scan_area, &cut);
       if (r == MCO_OK && cut) {
         rep->handles_cut_before += cut;
         r = mco_refine(&w.mesh, &w.group, limit, &rounds);

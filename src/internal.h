@@ -173,6 +173,11 @@ static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
   return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
 }
 
+/* For tests: counts the library's allocations from now on and makes the
+   k-th fail (0: none fails); mco_alloc_count() tells how many were made. */
+void mco_alloc_failure_after(uint64_t k);
+uint64_t mco_alloc_count(void);
+
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */

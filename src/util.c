@@ -103,7 +103,23 @@ static void advise_huge(void *p, size_t bytes) {
 #endif
 }
 
+/* Allocations counted, and the k-th from the start made to fail (tests). */
+static uint64_t allocations_made = 0, allocation_to_fail = 0;
+
+void mco_alloc_failure_after(uint64_t k) {
+  __atomic_store_n(&allocations_made, 0, __ATOMIC_SEQ_CST);
+  __atomic_store_n(&allocation_to_fail, k, __ATOMIC_SEQ_CST);
+}
+
+uint64_t mco_alloc_count(void) { return __atomic_load_n(&allocations_made, __ATOMIC_SEQ_CST); }
+
+static int allocation_fails(void) {
+  uint64_t made = __atomic_add_fetch(&allocations_made, 1, __ATOMIC_SEQ_CST);
+  return made == __atomic_load_n(&allocation_to_fail, __ATOMIC_SEQ_CST);
+}
+
 void *mco_alloc_array(size_t count, size_t size) {
+  if (allocation_fails()) return NULL;
   if (size && count > SIZE_MAX / size) return NULL;
   size_t bytes = count * size;
   const size_t huge = (size_t)2 << 20;
@@ -126,6 +142,7 @@ void *mco_calloc_array(size_t count, size_t size) {
 
 void *mco_realloc_array(void *p, size_t count, size_t size) {
   if (!p) return mco_alloc_array(count, size); /* a first reservation: huge-page aligned too */
+  if (allocation_fails()) return NULL;
   if (size && count > SIZE_MAX / size) return NULL;
   size_t bytes = count * size;
   void *q = realloc(p, bytes ? bytes : 1);

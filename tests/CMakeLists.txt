@@ -41,6 +41,7 @@ add_executable(test_coarsen test_coarsen.c)
 target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
 target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
 add_test(NAME coarsen COMMAND test_coarsen ${MCO_SHARED_DIR})
+add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_SHARED_DIR} --out-of-memory)
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
 foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes

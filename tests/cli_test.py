@@ -122,6 +122,7 @@ with tempfile.TemporaryDirectory() as tmp:
                                                   "dual", "place", "write", "total"))
     ok = ok and all(k in d["topology_changes"] for k in ("holes_closed", "handles_cut", "components_dropped"))
     ok = ok and d["options"]["place"] == "surface" and d["options"]["init"] == "hfc" and d["options"]["relax"] == 1
+    ok = ok and d["options"]["min_handle"] == 1
     check("coarsen --json has every key, defaults named", ok)
     ok = d is not None and all(b < a for a, b in zip(d["energy_per_pass"], d["energy_per_pass"][1:-1]))
     check("coarsen energy falls at every pass that moves", ok)
@@ -136,6 +137,31 @@ with tempfile.TemporaryDirectory() as tmp:
     below = os.path.join(tmp, "below.ply")
     p = run("coarsen", demo, below, "-n", "3")
     check("coarsen below the minimum exits 5, writes nothing", p.returncode == 5 and not os.path.exists(below), p.stderr)
+    check("coarsen out of range says the range", "-n 3 is out of range: this mesh takes 4 to" in p.stderr, p.stderr)
+    p = run("coarsen", demo, below, "-n", "3", "--json")
+    try:
+        e = json.loads(p.stdout)
+    except ValueError:
+        e = None
+    ok = e is not None and e["error"]["code"] == "MCO_ERROR_RANGE" and e["error"]["exit_code"] == 5
+    ok = ok and e["n_min"] == 4 and e["n_asked"] == 3 and "out of range" in e["error"]["message"]
+    ok = ok and e["error"]["stage"] == "budget" and p.returncode == 5
+    check("coarsen --json out of range prints one error object", ok, p.stdout + p.stderr)
+    p = run("coarsen", os.path.join(tmp, "missing.ply"), below, "-n", "30", "--json")
+    try:
+        e = json.loads(p.stdout)
+    except ValueError:
+        e = None
+    ok = e is not None and e["error"]["code"] == "MCO_ERROR_OPEN" and e["error"]["exit_code"] == 3
+    ok = ok and e["error"]["stage"] == "read" and "missing.ply" in e["error"]["message"] and p.returncode == 3
+    check("coarsen --json of a missing file prints one error object", ok, p.stdout + p.stderr)
+    p = run("coarsen", demo, again, "-n", "200", "--min-handle", "0", "--json")
+    d0 = json.loads(p.stdout) if p.returncode == 0 else None
+    ok = d0 is not None and d0["options"]["min_handle"] == 0 and d0["output"]["vertices"] == 200
+    ok = ok and d0["topology_changes"]["handles_cut_before_clustering"] == 0
+    check("coarsen --min-handle 0 cuts nothing before clustering", ok, p.stderr)
+    check("coarsen --min-handle -1 is a usage error",
+          run("coarsen", demo, again, "-n", "200", "--min-handle", "-1").returncode == 2)
     code, di, _ = info(demo)
     p = run("coarsen", demo, below, "-n", "10%", "--json")
     d = json.loads(p.stdout) if p.returncode == 0 else None

@@ -329,6 +329,91 @@ static void test_topology_kept(void) {
   }
 }
 
+/* The genus of the output (all components). */
+static int64_t output_genus(const mco_mesh *out) {
+  mco_component *comps = NULL;
+  uint32_t count = 0;
+  int64_t genus = 0;
+  CHECK(mco_mesh_components(out, &comps, &count) == MCO_OK);
+  for (uint32_t c = 0; c < count; ++c) genus += comps[c].genus;
+  free(comps);
+  return genus;
+}
+
+/* With --min-handle 0, every closed one-component mesh of genus 11 at most
+   keeps its genus at n = 80; cheese (genus 133) keeps 90% of its handles
+   at 5% with it, and all of them at 20% with the default. */
+static void test_topology_min_handle(void) {
+  static const char *const names[] = {
+      "armadillo_26k", "blobby_3cc", "bunny",     "bunny_lowpoly", "eight", "fandisk",
+      "hinge_cad",     "igea",       "nefertiti", "pig_stl",       "rotor", "suzanne_lowpoly"};
+  int tried = 0;
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+    mco_mesh m;
+    if (!read_mesh(names[i], &m)) continue;
+    mco_mesh cleaned;
+    mco_clean_report cr;
+    CHECK(mco_clean(&m, NULL, &cleaned, &cr) == MCO_OK);
+    int eligible = cr.component_count == 1 && cr.components[0].boundary_loops == 0 &&
+                   cr.components[0].genus <= 11;
+    int64_t genus_in = cr.component_count ? cr.components[0].genus : 0;
+    mco_clean_report_free(&cr);
+    mco_mesh_free(&cleaned);
+    if (eligible) {
+      mco_coarsen_options o;
+      memset(&o, 0, sizeof o);
+      o.n = 80;
+      o.min_handle = -1;
+      mco_mesh out;
+      mco_coarsen_report rep;
+      mco_result r = mco_coarsen(&m, &o, &out, &rep);
+      CHECK(r == MCO_OK);
+      if (r == MCO_OK) {
+        int64_t genus_out = output_genus(&out);
+        printf("  %-14s n=80 --min-handle 0: genus %lld -> %lld\n", names[i], (long long)genus_in,
+               (long long)genus_out);
+        CHECK_EQ_I(genus_out, genus_in);
+        CHECK_EQ_U(rep.handles_cut_before, 0);
+        check_output(names[i], &out, 80, &rep);
+        mco_mesh_free(&out);
+      }
+      mco_coarsen_report_free(&rep);
+      ++tried;
+    }
+    mco_mesh_free(&m);
+  }
+  CHECK(tried >= 8); /* the closed meshes of shared/meshes */
+  mco_mesh cheese;
+  if (!read_mesh("cheese", &cheese)) return;
+  static const struct {
+    double share, min_handle;
+    int64_t at_least;
+  } cases[] = {{0.05, -1, 120}, {0.2, 0, 133}};
+  for (int i = 0; i < 2; ++i) {
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.share = cases[i].share;
+    o.min_handle = cases[i].min_handle;
+    mco_mesh out;
+    mco_coarsen_report rep;
+    mco_result r = mco_coarsen(&cheese, &o, &out, &rep);
+    CHECK(r == MCO_OK);
+    if (r == MCO_OK) {
+      int64_t genus_out = output_genus(&out);
+      printf("  cheese at %g%% --min-handle %g: genus 133 -> %lld\n", 100 * cases[i].share,
+             cases[i].min_handle < 0 ? 0
+             : cases[i].min_handle   ? cases[i].min_handle
+                                     : 1,
+             (long long)genus_out);
+      CHECK(genus_out >= cases[i].at_least);
+      check_output("cheese", &out, rep.n, &rep);
+      mco_mesh_free(&out);
+    }
+    mco_coarsen_report_free(&rep);
+  }
+  mco_mesh_free(&cheese);
+}
+
 /* the dragon at 20,000 (the benchmark's largest case) */
 static void test_dragon(void) {
   mco_mesh m;
@@ -346,6 +431,63 @@ static void test_dragon(void) {
   mco_mesh_free(&out);
   mco_coarsen_report_free(&rep);
   mco_mesh_free(&m);
+}
+
+/* Out of memory at any allocation: MCO_ERROR_OUT_OF_MEMORY, no output, and
+   nothing leaked (LeakSanitizer says so in the sanitizer build). The k-th
+   allocation of a run fails, for every k up to the run's count; where a
+   failure costs nothing (a shrinking reallocation kept at its old size) the
+   run succeeds with the same bytes as without it, else it must report
+   the lack of memory. */
+static void out_of_memory_case(const char *name, uint32_t n, double min_handle) {
+  mco_mesh m;
+  if (!read_mesh(name, &m)) return;
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = n;
+  o.min_handle = min_handle;
+  o.clean.threads = 1;
+  mco_mesh base, out;
+  mco_coarsen_report rep;
+  mco_alloc_failure_after(0);
+  CHECK(mco_coarsen(&m, &o, &base, &rep) == MCO_OK);
+  uint64_t total = mco_alloc_count();
+  mco_coarsen_report_free(&rep);
+  uint64_t wrong = 0, harmless = 0;
+  for (uint64_t k = 1; k <= total; ++k) {
+    mco_alloc_failure_after(k);
+    mco_result r = mco_coarsen(&m, &o, &out, &rep);
+    int ok = r == MCO_ERROR_OUT_OF_MEMORY && !out.positions && !out.indices;
+    if (r == MCO_OK) {
+      ok = out.vertex_count == base.vertex_count && out.face_count == base.face_count &&
+           memcmp(out.positions, base.positions, 24 * (size_t)base.vertex_count) == 0 &&
+           memcmp(out.indices, base.indices, 12 * (size_t)base.face_count) == 0;
+      harmless += ok;
+      mco_mesh_free(&out);
+    }
+    if (!ok && !wrong)
+      fprintf(stderr, "%s: allocation %llu of %llu failed: %s\n", name, (unsigned long long)k,
+              (unsigned long long)total, mco_result_string(r));
+    wrong += !ok;
+    mco_coarsen_report_free(&rep);
+  }
+  mco_alloc_failure_after(0);
+  printf(
+      "  %s at %u: %llu allocations failed in turn: %llu out of memory, %llu harmless, "
+      "%llu wrong\n",
+      name, n, (unsigned long long)total, (unsigned long long)(total - harmless - wrong),
+      (unsigned long long)harmless, (unsigned long long)wrong);
+  CHECK_EQ_U(wrong, 0);
+  CHECK(harmless < total / 4);
+  mco_mesh_free(&base);
+  mco_mesh_free(&m);
+}
+
+static void test_out_of_memory(void) {
+  out_of_memory_case("eight", 30, -1);         /* splits and collapses, every handle kept */
+  out_of_memory_case("eight", 6, 0);           /* handles cut before clustering */
+  out_of_memory_case("rotor", 8, 0);           /* a handle cut on the coarse mesh */
+  out_of_memory_case("suzanne_lowpoly", 3, 0); /* components dropped, the last one opened */
 }
 
 /* ---- compare ---- */
@@ -444,9 +586,14 @@ int main(int argc, char **argv) {
     RUN(test_sweep);
     FINISH();
   }
+  if (argc > 2 && strcmp(argv[2], "--out-of-memory") == 0) {
+    RUN(test_out_of_memory);
+    FINISH();
+  }
   RUN(test_compare);
   RUN(test_bunny_sizes);
   RUN(test_topology_kept);
+  RUN(test_topology_min_handle);
   RUN(test_dragon);
   FINISH();
 }
