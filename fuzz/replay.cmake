@@ -14,3 +14,7 @@ foreach(fmt ply obj off stl gz)
   add_test(NAME fuzz_replay_${fmt}
     COMMAND fuzz_replay_${fmt} ${MCO_FUZZ_DIR}/corpus/${fmt})
 endforeach()
+add_executable(fuzz_replay_coarsen ${MCO_FUZZ_DIR}/fuzz_coarsen.c ${MCO_FUZZ_DIR}/replay.c)
+target_compile_options(fuzz_replay_coarsen PRIVATE ${MCO_WARNINGS})
+target_link_libraries(fuzz_replay_coarsen PRIVATE meshcoarsen_static)
+add_test(NAME fuzz_replay_coarsen COMMAND fuzz_replay_coarsen ${MCO_FUZZ_DIR}/corpus/coarsen)

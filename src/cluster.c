@@ -13,8 +13,8 @@
  * input boundary per cluster, one stretch of common boundary per pair
  * (stretch ends counted at the vertices where three clusters meet), sums
  * updated at once so that F decreases strictly at every pass that moves.
- * Also the repairs' moves (regrowth, reseeding, relocation of clusters) and
- * the scan for handles too thin for the clusters (disks that close on
+ * Also the repairs' split of a cluster in two connected halves, and the
+ * scan for handles too thin for the clusters (disks that close on
  * themselves).
  */
 #include "internal.h"
@@ -102,56 +102,11 @@ mco_result mco_cluster_budget(const double *component_area, const uint8_t *compo
   return MCO_OK;
 }
 
-/* ---- a binary heap of (key, face) for the region growing ---- */
-
-typedef struct heap_item {
-  double key;
-  uint32_t face, cluster;
-} heap_item;
-
-typedef struct heap {
-  heap_item *items;
-  size_t size, capacity;
-} heap;
-
-static int heap_less(const heap_item *a, const heap_item *b) {
-  if (a->key != b->key) return a->key < b->key;
-  return a->face < b->face; /* deterministic ties */
-}
-
-static int heap_push(heap *h, heap_item item) {
-  if (h->size == h->capacity) {
-    size_t grown = h->capacity ? h->capacity * 2 : 1024;
-    heap_item *p = (heap_item *)mco_realloc_array(h->items, grown, sizeof(heap_item));
-    if (!p) return 0;
-    h->items = p;
-    h->capacity = grown;
-  }
-  size_t i = h->size++;
-  while (i > 0) {
-    size_t parent = (i - 1) / 2;
-    if (!heap_less(&item, &h->items[parent])) break;
-    h->items[i] = h->items[parent];
-    i = parent;
-  }
-  h->items[i] = item;
-  return 1;
-}
-
-static heap_item heap_pop(heap *h) {
-  heap_item top = h->items[0], last = h->items[--h->size];
-  size_t i = 0;
-  for (;;) {
-    size_t child = 2 * i + 1;
-    if (child >= h->size) break;
-    if (child + 1 < h->size && heap_less(&h->items[child + 1], &h->items[child])) ++child;
-    if (!heap_less(&h->items[child], &last)) break;
-    h->items[i] = h->items[child];
-    i = child;
-  }
-  if (h->size) h->items[i] = last;
-  return top;
-}
+/* the region growing's heap: key, face, cluster (ties by face) */
+typedef mco_heap_item heap_item;
+typedef mco_heap heap;
+#define heap_push mco_heap_push
+#define heap_pop mco_heap_pop
 
 static double distance2(const double *a, const double *b) {
   double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
@@ -378,22 +333,22 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
   uint32_t *runs = ct ? ct->runs : NULL;
   while (r == MCO_OK && h->size) {
     heap_item item = heap_pop(h);
-    uint32_t f = item.face;
+    uint32_t f = item.a;
     if (done[f]) continue;
     if (face_cluster[f] == MCO_NONE) {
       int delta = 0;
       if (in->keep_topology) {
-        if (!joins_cleanly(in, face_cluster, runs, f, item.cluster, &delta)) continue;
-        int joined = join_stretches(in, face_cluster, ct, f, item.cluster, 1, 1);
+        if (!joins_cleanly(in, face_cluster, runs, f, item.b, &delta)) continue;
+        int joined = join_stretches(in, face_cluster, ct, f, item.b, 1, 1);
         if (joined < 0) {
           r = MCO_ERROR_OUT_OF_MEMORY;
           break;
         }
         if (!joined) continue;
       }
-      face_cluster[f] = item.cluster;
+      face_cluster[f] = item.b;
     }
-    if (face_cluster[f] != item.cluster) continue;
+    if (face_cluster[f] != item.b) continue;
     done[f] = 1;
     for (uint32_t j = 0; j < 3; ++j) {
       uint32_t o = t->opposite[3 * (size_t)f + j];
@@ -402,7 +357,7 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
       if (face_cluster[g] != MCO_NONE) continue;
       heap_item push = {
           item.key + sqrt(distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)g)), g,
-          item.cluster};
+          item.b};
       if (!heap_push(h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
     }
   }
@@ -421,93 +376,6 @@ static mco_result grow_and_finish(const mco_cluster_input *in, const uint32_t *b
   if (r == MCO_OK) r = assign_leftovers(in, budget, face_cluster, ct);
   if (ct) contacts_free(ct);
   free(ct);
-  return r;
-}
-
-mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluster,
-                              uint32_t cluster_count, const uint8_t *selected) {
-  const uint32_t F = in->face_count;
-  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
-  uint32_t *seed = (uint32_t *)mco_alloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  double *seed_d = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
-  heap h;
-  memset(&h, 0, sizeof h);
-  mco_result r = z && seed && seed_d ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
-    uint32_t c = face_cluster[f];
-    if (c == MCO_NONE || !selected[c]) continue;
-    double *a = z + 4 * (size_t)c, w = in->weight[f];
-    for (int k = 0; k < 3; ++k) a[k] += w * in->centroid[3 * (size_t)f + (size_t)k];
-    a[3] += w;
-  }
-  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
-    seed[c] = MCO_NONE;
-    if (!selected[c]) continue;
-    for (int k = 0; k < 3; ++k) z[4 * (size_t)c + (size_t)k] /= z[4 * (size_t)c + 3];
-  }
-  /* seeds: each selected cluster's face nearest its centroid */
-  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
-    uint32_t c = face_cluster[f];
-    if (c == MCO_NONE || !selected[c]) continue;
-    double d = distance2(in->centroid + 3 * (size_t)f, z + 4 * (size_t)c);
-    if (seed[c] == MCO_NONE || d < seed_d[c]) seed[c] = f, seed_d[c] = d;
-  }
-  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
-    uint32_t c = face_cluster[f];
-    if (c != MCO_NONE && selected[c] && seed[c] != f) face_cluster[f] = MCO_NONE;
-  }
-  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
-    if (seed[c] == MCO_NONE) continue;
-    heap_item item = {0.0, seed[c], c};
-    if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
-  }
-  if (r == MCO_OK) r = grow_and_finish(in, NULL, face_cluster, cluster_count, &h);
-  free(h.items);
-  free(z);
-  free(seed);
-  free(seed_d);
-  return r;
-}
-
-mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluster,
-                              uint32_t cluster_count, uint32_t component, uint64_t seed) {
-  const uint32_t F = in->face_count;
-  const mco_topology *t = in->topology;
-  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
-  mco_vec_u32 faces;
-  memset(&faces, 0, sizeof faces);
-  heap h;
-  memset(&h, 0, sizeof h);
-  mco_result r = used ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
-    if (t->face_component[f] != component || face_cluster[f] == MCO_NONE) continue;
-    used[face_cluster[f]] = 1;
-    face_cluster[f] = MCO_NONE;
-    if (!mco_vec_u32_grow(&faces, 1))
-      r = MCO_ERROR_OUT_OF_MEMORY;
-    else
-      faces.data[faces.size++] = f;
-  }
-  /* one seed per cluster of the component, at faces drawn at random */
-  size_t drawn = 0;
-  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
-    if (!used[c]) continue;
-    if (drawn == faces.size) {
-      r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces: cannot happen */
-      break;
-    }
-    size_t j = drawn + (size_t)(splitmix(seed + c) % (uint64_t)(faces.size - drawn));
-    uint32_t f = faces.data[j];
-    faces.data[j] = faces.data[drawn];
-    faces.data[drawn++] = f;
-    face_cluster[f] = c;
-    heap_item item = {0.0, f, c};
-    if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
-  }
-  if (r == MCO_OK) r = grow_and_finish(in, NULL, face_cluster, cluster_count, &h);
-  free(h.items);
-  free(faces.data);
-  free(used);
   return r;
 }
 
@@ -635,7 +503,7 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
     if (!heap_push(&h, first)) r = MCO_ERROR_OUT_OF_MEMORY;
     while (r == MCO_OK && h.size && area < limit) {
       heap_item item = heap_pop(&h);
-      uint32_t f = item.face;
+      uint32_t f = item.a;
       if (region[f] == id) continue;
       if (f != seed && !meets_along_one_arc(in, region, f, id, 0)) {
         if (!mco_vec_u32_grow(&refused, 1)) r = MCO_ERROR_OUT_OF_MEMORY;
@@ -937,7 +805,7 @@ static contacts *contacts_new(void) { return (contacts *)mco_calloc_array(1, siz
 /* For the growth: face f (of no cluster) joining q. With `test`, 0 when
    the join would give a pair a second stretch; with `apply`, the join is
    recorded (edges, ends and q's stretches of input boundary; -1 when out of
-   memory), as contacts_unassign records a face leaving. 1 otherwise. */
+   memory). 1 otherwise. */
 static int join_stretches(const mco_cluster_input *in, const uint32_t *cluster, contacts *ct,
                           uint32_t f, uint32_t q, int test, int apply) {
   end_changes ch;
@@ -954,27 +822,6 @@ static int join_stretches(const mco_cluster_input *in, const uint32_t *cluster, 
     if (y != MCO_NONE && y != q && !contact_add(ct, q, y, 1)) return -1;
   }
   return apply_stretch_ends(ct, &ch) ? 1 : -1;
-}
-
-/* Records that face f leaves its cluster for none (before cluster[f]
-   changes); 0 when out of memory. */
-static int contacts_unassign(contacts *ct, const mco_cluster_input *in, const uint32_t *cluster,
-                             uint32_t f) {
-  uint32_t p = cluster[f];
-  if (p == MCO_NONE) return 1;
-  int dp, dq;
-  runs_change(in, cluster, f, p, MCO_NONE, &dp, &dq);
-  ct->runs[p] = (uint32_t)((int64_t)ct->runs[p] + dp);
-  end_changes ch;
-  (void)stretch_ends_change(in, cluster, f, MCO_NONE, &ch);
-  if (!apply_stretch_ends(ct, &ch)) return 0;
-  for (uint32_t j = 0; j < 3; ++j) {
-    uint32_t o = in->topology->opposite[3 * (size_t)f + j];
-    if (o == MCO_NONE) continue;
-    uint32_t y = cluster[o / 3];
-    if (y != MCO_NONE && y != p && !contact_add(ct, p, y, -1)) return 0;
-  }
-  return 1;
 }
 
 static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
@@ -1191,107 +1038,6 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   return r;
 }
 
-/* Face f leaves its cluster for none, the contacts (when kept) following. */
-static mco_result unassign(const mco_cluster_input *in, uint32_t *face_cluster, contacts *ct,
-                           uint32_t f) {
-  if (ct && !contacts_unassign(ct, in, face_cluster, f)) return MCO_ERROR_OUT_OF_MEMORY;
-  face_cluster[f] = MCO_NONE;
-  return MCO_OK;
-}
-
-mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
-                                uint32_t cluster_count, const uint8_t *move) {
-  const uint32_t F = in->face_count;
-  const mco_topology *t = in->topology;
-  cluster_sums c;
-  int have_sums = sums_alloc(&c, cluster_count);
-  uint32_t *component = (uint32_t *)mco_alloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  uint8_t *taken = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
-  heap h;
-  memset(&h, 0, sizeof h);
-  /* one table of contacts for all the moves (kept up to date face by face) */
-  contacts *ct = in->keep_topology ? contacts_new() : NULL;
-  mco_result r = have_sums && component && taken && (ct || !in->keep_topology)
-                     ? MCO_OK
-                     : MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && ct) r = contacts_build(in, face_cluster, cluster_count, ct);
-  if (r == MCO_OK) {
-    sums_add_all(in, face_cluster, &c);
-    for (uint32_t f = 0; f < F; ++f)
-      if (face_cluster[f] != MCO_NONE) component[face_cluster[f]] = t->face_component[f];
-    /* the clusters that move, and their neighbours, are not split */
-    for (uint32_t f = 0; f < F; ++f) {
-      uint32_t p = face_cluster[f];
-      if (p == MCO_NONE || !move[p]) continue;
-      taken[p] = 1;
-      for (uint32_t j = 0; j < 3; ++j) {
-        uint32_t o = t->opposite[3 * (size_t)f + j];
-        if (o != MCO_NONE && face_cluster[o / 3] != MCO_NONE) taken[face_cluster[o / 3]] = 1;
-      }
-    }
-  }
-  for (uint32_t m = 0; r == MCO_OK && m < cluster_count; ++m) {
-    if (!move[m]) continue;
-    /* the cluster of most energy in m's component, not taken */
-    uint32_t big = MCO_NONE;
-    double big_e = -1;
-    for (uint32_t i = 0; i < cluster_count; ++i) {
-      if (taken[i] || component[i] != component[m] || c.faces[i] < 2) continue;
-      double e = cluster_energy(&c, i);
-      if (e > big_e) big = i, big_e = e;
-    }
-    if (big == MCO_NONE) continue; /* nowhere to go: stays */
-    taken[big] = 1;
-    /* m's faces go to its neighbours */
-    for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
-      if (face_cluster[f] == m) r = unassign(in, face_cluster, ct, f);
-    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, ct);
-    if (r != MCO_OK) break;
-    /* big splits in two: its face farthest from its centroid, and the face
-       farthest from that one, grown again together */
-    const double *sb = c.s + 3 * (size_t)big;
-    double z[3] = {sb[0] / c.w[big], sb[1] / c.w[big], sb[2] / c.w[big]};
-    uint32_t a = MCO_NONE, b = MCO_NONE;
-    double da = -1, db = -1;
-    for (uint32_t f = 0; f < F; ++f) {
-      if (face_cluster[f] != big) continue;
-      double d = distance2(in->centroid + 3 * (size_t)f, z);
-      if (d > da) a = f, da = d;
-    }
-    for (uint32_t f = 0; f < F; ++f) {
-      if (face_cluster[f] != big || f == a) continue;
-      double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)a);
-      if (d > db) b = f, db = d;
-    }
-    for (uint32_t f = 0; f < F && r == MCO_OK; ++f)
-      if (face_cluster[f] == big && f != a) r = unassign(in, face_cluster, ct, f);
-    if (r == MCO_OK && ct && join_stretches(in, face_cluster, ct, b, m, 0, 1) < 0)
-      r = MCO_ERROR_OUT_OF_MEMORY;
-    face_cluster[b] = m;
-    heap_item ia = {0.0, a, big}, ib = {0.0, b, m};
-    if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
-    if (r == MCO_OK) r = grow_regions(in, face_cluster, &h, ct);
-    if (r == MCO_OK) r = assign_leftovers(in, NULL, face_cluster, ct);
-    h.size = 0;
-    /* the sums again: the leftovers of big's region may have gone to
-       clusters not taken */
-    if (r == MCO_OK) {
-      memset(c.w, 0, sizeof(double) * cluster_count);
-      memset(c.s, 0, 3 * sizeof(double) * cluster_count);
-      memset(c.q, 0, sizeof(double) * cluster_count);
-      memset(c.faces, 0, sizeof(uint32_t) * cluster_count);
-      sums_add_all(in, face_cluster, &c);
-    }
-  }
-  free(h.items);
-  sums_free(&c);
-  free(component);
-  free(taken);
-  if (ct) contacts_free(ct);
-  free(ct);
-  return r;
-}
-
 /* ---- hierarchical face clustering (Garland, Willmott, Heckbert 2001) ---- */
 
 static double ward_cost(const double *w, const double *s, uint32_t a, uint32_t b) {
@@ -1336,7 +1082,7 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
      cheapest current pair is still found) */
   while (r == MCO_OK && h.size) {
     heap_item item = heap_pop(&h);
-    uint32_t a = mco_uf_find(face_cluster, item.face), b = mco_uf_find(face_cluster, item.cluster);
+    uint32_t a = mco_uf_find(face_cluster, item.a), b = mco_uf_find(face_cluster, item.b);
     if (a == b) continue;
     uint32_t c = t->face_component[a];
     if (left[c] <= budget[c]) continue;
@@ -1448,16 +1194,16 @@ mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster
     if (!heap_push(&h, ia) || !heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
     while (r == MCO_OK && h.size) {
       heap_item top = heap_pop(&h);
-      uint32_t f = top.face;
+      uint32_t f = top.a;
       if (settled[f]) continue;
       settled[f] = 1;
-      face_cluster[f] = top.cluster;
+      face_cluster[f] = top.b;
       for (uint32_t j = 0; j < 3; ++j) {
         uint32_t o = t->opposite[3 * (size_t)f + j];
         if (o == MCO_NONE || settled[o / 3] || face_cluster[o / 3] != c) continue;
         heap_item next = {top.key + sqrt(distance2(in->centroid + 3 * (size_t)f,
                                                    in->centroid + 3 * (size_t)(o / 3))),
-                          o / 3, top.cluster};
+                          o / 3, top.b};
         if (!heap_push(&h, next)) r = MCO_ERROR_OUT_OF_MEMORY;
       }
     }

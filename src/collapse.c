@@ -15,10 +15,12 @@
  * Where no collapse is legal and the mesh still has too many vertices, the
  * topology gives, one change at a time, each counted: a boundary loop of
  * three edges is closed by a triangle; else the mesh is cut along a cycle
- * of three edges that bounds no triangle (a handle whose shortest loop is
- * three edges long; where only separating cycles are left, a neck), each
- * side closed by a triangle; else the component of fewest vertices is
- * dropped, and the longest edges are split until n is reached again.
+ * of three edges through inner vertices that bounds no triangle (a handle
+ * whose shortest loop is three edges long; where only separating cycles
+ * are left, a neck), each side closed by a triangle; else the shortest
+ * boundary loop is closed by a fan; else the component of fewest vertices
+ * is dropped, and the longest edges are split until n is reached again;
+ * else the last component, closed, is opened by removing a triangle.
  */
 #include "internal.h"
 
@@ -46,55 +48,11 @@ typedef struct coarse {
   uint32_t *stamp, *count, clock;
 } coarse;
 
-typedef struct edge_item {
-  double key;
-  uint32_t a, b;
-} edge_item;
-
-typedef struct edge_heap {
-  edge_item *items;
-  size_t size, capacity;
-} edge_heap;
-
-static int edge_less(const edge_item *x, const edge_item *y) {
-  if (x->key != y->key) return x->key < y->key;
-  if (x->a != y->a) return x->a < y->a;
-  return x->b < y->b;
-}
-
-static int edge_push(edge_heap *h, edge_item item) {
-  if (h->size == h->capacity) {
-    size_t grown = h->capacity ? 2 * h->capacity : 1024;
-    edge_item *p = (edge_item *)mco_realloc_array(h->items, grown, sizeof(edge_item));
-    if (!p) return 0;
-    h->items = p;
-    h->capacity = grown;
-  }
-  size_t i = h->size++;
-  while (i > 0) {
-    size_t parent = (i - 1) / 2;
-    if (!edge_less(&item, &h->items[parent])) break;
-    h->items[i] = h->items[parent];
-    i = parent;
-  }
-  h->items[i] = item;
-  return 1;
-}
-
-static edge_item edge_pop(edge_heap *h) {
-  edge_item top = h->items[0], last = h->items[--h->size];
-  size_t i = 0;
-  for (;;) {
-    size_t child = 2 * i + 1;
-    if (child >= h->size) break;
-    if (child + 1 < h->size && edge_less(&h->items[child + 1], &h->items[child])) ++child;
-    if (!edge_less(&h->items[child], &last)) break;
-    h->items[i] = h->items[child];
-    i = child;
-  }
-  if (h->size) h->items[i] = last;
-  return top;
-}
+/* the collapses' heap: squared length, the edge's two vertices */
+typedef mco_heap_item edge_item;
+typedef mco_heap edge_heap;
+#define edge_push mco_heap_push
+#define edge_pop mco_heap_pop
 
 static double length2(const coarse *m, uint32_t a, uint32_t b) {
   const double *p = m->pos + 3 * (size_t)a, *q = m->pos + 3 * (size_t)b;
@@ -384,6 +342,44 @@ static int close_triangle_hole(coarse *m) {
     return 1;
   }
   return 0;
+}
+
+static mco_result recount_components(coarse *m);
+
+/* Closes the shortest boundary loop by a fan around a new vertex at the
+   mean of its vertices (a hole whose edges all refuse to collapse: the
+   vertices around it become inner ones, which the cuts can then reach).
+   1 if one was closed, -1 out of memory. */
+static int close_shortest_loop(coarse *m) {
+  uint32_t best = MCO_NONE, best_length = 0;
+  for (uint32_t a = 0; a < m->V; ++a) {
+    if (!m->alive[a] || m->comp_vertices[m->component[a]] <= 3) continue;
+    uint32_t length = 0, v = a, lowest = a;
+    do {
+      v = boundary_after(m, v);
+      ++length;
+      if (v != MCO_NONE && v < lowest) lowest = v;
+    } while (v != MCO_NONE && v != a && length <= m->V);
+    if (v != a || lowest != a) continue; /* inside, or met from its lowest vertex */
+    if (best == MCO_NONE || length < best_length) best = a, best_length = length;
+  }
+  if (best == MCO_NONE) return 0;
+  if (!coarse_reserve(m, 1, best_length)) return -1;
+  double centre[3] = {0, 0, 0};
+  uint32_t v = best;
+  do {
+    for (int k = 0; k < 3; ++k) centre[k] += m->pos[3 * (size_t)v + k] / best_length;
+    v = boundary_after(m, v);
+  } while (v != best);
+  uint32_t c = add_vertex(m, centre, MCO_NONE, m->component[best]);
+  /* each boundary edge a -> b lies in a triangle: the fan takes b -> a */
+  uint32_t a = best;
+  do {
+    uint32_t b = boundary_after(m, a);
+    add_triangle(m, b, a, c);
+    a = b;
+  } while (a != best);
+  return recount_components(m) == MCO_OK ? 1 : -1;
 }
 
 /* Components (by vertices joined through triangles) and whether each has a
@@ -688,6 +684,11 @@ mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uin
         report->handles_cut++;
       else
         report->necks_cut++;
+      continue;
+    }
+    if (done == 0) done = close_shortest_loop(&m);
+    if (done > 0) {
+      report->holes_closed++;
       continue;
     }
     if (done < 0)

@@ -302,6 +302,8 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
   return MCO_OK;
 }
 
+/* A vertex's position and its cluster (or vertex), ordered by position,
+   then cluster. */
 typedef struct placed {
   double p[3];
   uint32_t cluster;
@@ -582,4 +584,49 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
   free(fixed);
   free(next);
   return r;
+}
+
+mco_result mco_mesh_positions_apart(mco_mesh *mesh) {
+  const uint32_t n = mesh->vertex_count, T = mesh->face_count;
+  placed *order = (placed *)mco_alloc_array((size_t)n + 1, sizeof(placed));
+  double *mean = (double *)mco_calloc_array(4 * (size_t)n + 1, sizeof(double));
+  if (!order || !mean) {
+    free(order);
+    free(mean);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  double *P = mesh->positions;
+  /* each vertex's neighbours' mean (both other corners of its triangles) */
+  for (uint32_t t = 0; t < T; ++t)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t v = mesh->indices[3 * (size_t)t + k];
+      for (int j = 1; j < 3; ++j) {
+        const double *q = P + 3 * (size_t)mesh->indices[3 * (size_t)t + (k + j) % 3];
+        for (int c = 0; c < 3; ++c) mean[4 * (size_t)v + c] += q[c];
+        mean[4 * (size_t)v + 3] += 1;
+      }
+    }
+  for (int round = 0; round < 16; ++round) {
+    for (uint32_t v = 0; v < n; ++v) {
+      memcpy(order[v].p, P + 3 * (size_t)v, sizeof order[v].p);
+      order[v].cluster = v;
+    }
+    qsort(order, n, sizeof *order, compare_placed);
+    uint32_t moved = 0;
+    for (uint32_t i = 1; i < n; ++i) {
+      uint32_t v = order[i].cluster;
+      double *p = P + 3 * (size_t)v;
+      const double *q = order[i - 1].p, *m = mean + 4 * (size_t)v;
+      if (p[0] != q[0] || p[1] != q[1] || p[2] != q[2] || !(m[3] > 0)) continue;
+      /* a tenth of the way towards its neighbours' mean (halved each round
+         it stays on another vertex) */
+      double share = 0.1 / (double)(1u << (round < 8 ? 0 : round - 8));
+      for (int c = 0; c < 3; ++c) p[c] += share * (m[c] / m[3] - p[c]);
+      ++moved;
+    }
+    if (!moved) break;
+  }
+  free(order);
+  free(mean);
+  return MCO_OK;
 }

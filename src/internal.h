@@ -178,6 +178,18 @@ static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
 void mco_alloc_failure_after(uint64_t k);
 uint64_t mco_alloc_count(void);
 
+/* ---- a binary min-heap of (key, a, b), ties by a then b ---- */
+typedef struct mco_heap_item {
+  double key;
+  uint32_t a, b;
+} mco_heap_item;
+typedef struct mco_heap {
+  mco_heap_item *items;
+  size_t size, capacity;
+} mco_heap;
+int mco_heap_push(mco_heap *h, mco_heap_item item); /* 0 when out of memory */
+mco_heap_item mco_heap_pop(mco_heap *h);            /* h->size > 0 */
+
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */
@@ -348,21 +360,46 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
    budget. Deterministic; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
-/* Grows the selected clusters again over the faces they hold, from their
-   faces nearest their centroids (as disks where that is possible): the
-   repair of METHOD.md section 6. */
-mco_result mco_cluster_regrow(const mco_cluster_input *in, uint32_t *face_cluster,
-                              uint32_t cluster_count, const uint8_t *selected);
-/* Starts the clusters of one component again from seeds drawn (with
-   `seed`) among its faces: for components of few clusters, where moving
-   one cluster has nowhere to go. */
-mco_result mco_cluster_reseed(const mco_cluster_input *in, uint32_t *face_cluster,
-                              uint32_t cluster_count, uint32_t component, uint64_t seed);
-/* Moves each cluster m with move[m] elsewhere in its component: its faces
-   go to its neighbours, and the cluster of most energy there (not moving,
-   not a neighbour of one that moves) is split in two, one half becoming m. */
-mco_result mco_cluster_relocate(const mco_cluster_input *in, uint32_t *face_cluster,
-                                uint32_t cluster_count, const uint8_t *move);
+/* ---- surgery on the working mesh (src/surgery.c) ---- */
+
+/* A boundary loop of a cleaned mesh. */
+typedef struct mco_boundary_loop {
+  uint32_t first;     /* index of its first half-edge in the list of loop half-edges */
+  uint32_t count;     /* half-edges */
+  uint32_t component; /* of the cleaned mesh */
+  double length;
+  int keep; /* stays a boundary loop (else it is closed by a fan) */
+} mco_boundary_loop;
+
+/* The mesh the coarsening works on, with what each stage adds. */
+typedef struct mco_work {
+  mco_mesh mesh;     /* kept components, short loops closed, refined */
+  uint32_t *group;   /* per face: its component in the cleaned mesh */
+  mco_topology topo; /* of mesh */
+  uint32_t *budget;  /* per component of topo */
+  double *weight, *centroid, *centroid_uncentred;
+  uint32_t *cluster;
+} mco_work;
+void mco_work_free(mco_work *w);
+/* Lists the boundary loops of a cleaned mesh: *halfedges holds each loop's
+   half-edges in order, loop after loop. */
+mco_result mco_find_loops(const mco_mesh *mesh, const mco_topology *t, mco_vec_u32 *halfedges,
+                          mco_boundary_loop **loops, uint32_t *loop_count);
+/* qsort order of loop pointers: longest first, then by first half-edge. */
+int mco_compare_loops_longest_first(const void *a, const void *b);
+/* w->mesh and w->group: the faces of the components with a budget, and a
+   fan over every loop not kept (*capped counts them). */
+mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, const uint32_t *budget,
+                               const mco_boundary_loop *loops, uint32_t loop_count,
+                               const mco_vec_u32 *loop_halfedges, mco_work *w, uint32_t *capped);
+/* Cuts the handles that the forced faces (growth wrapped a cluster around
+   them) sit on; *cut counts the rings removed. */
+mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut);
+/* Cuts the handles found by disks of `clusters` clusters' area that meet
+   themselves (on components of genus above 0); *cut counts them. */
+mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double clusters,
+                                uint32_t *cut);
+
 /* What mco_collapse_to did. */
 typedef struct mco_collapse_report {
   uint32_t collapses, collapses_folding, holes_closed, holes_opened, handles_cut, necks_cut,
@@ -411,7 +448,8 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_clus
                                 mco_cluster_progress *progress);
 
 /* Splits the faces of `mesh` conformingly until no face has more area than
-   group_limit[(*face_group)[f]] (src/refine.c). *face_group (one group per
+   group_limit[(*face_group)[f]] (src/refine.c); a negative limit splits
+   every face of its group once. *face_group (one group per
    face, e.g. its component) is replaced and follows the faces; new vertices
    are appended. *rounds counts the rounds of splits. */
 mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group_limit,
@@ -456,6 +494,10 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
+/* No two vertices of a mesh at one position: each vertex at the position
+   of one earlier in position order moves a tenth of the way towards the
+   mean of its neighbours, rounds repeated until none shares one. */
+mco_result mco_mesh_positions_apart(mco_mesh *mesh);
 /* Moves the vertex of each cluster that holds input boundary edges onto
    them: the point of its boundary edges nearest where it was placed
    (METHOD.md section 7: the output boundary follows the input's). */

@@ -53,7 +53,8 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
       const uint32_t *t = idx + 3 * (size_t)f;
       double area =
           mco_triangle_area(P + 3 * (size_t)t[0], P + 3 * (size_t)t[1], P + 3 * (size_t)t[2]);
-      if (!(area > group_limit[group[f]])) continue;
+      double limit = group_limit[group[f]];
+      if (!(area > limit) || (limit < 0 && *rounds > 0)) continue; /* negative: once */
       if (!mco_vec_u32_grow(&marked, 1)) {
         free(marked.data);
         return MCO_ERROR_OUT_OF_MEMORY;
@@ -161,6 +162,6 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
     mesh->face_count = out;
     *face_group = groups;
     ++*rounds;
-    if (*rounds > 200) return MCO_ERROR_INVALID_ARGUMENT; /* cannot happen: areas halve */
+    if (*rounds > 200) return MCO_ERROR_INTERNAL; /* cannot happen: areas halve */
   }
 }

@@ -254,6 +254,8 @@ static size_t local_uses(const uint32_t *idx, const mco_incidence *inc, uint32_t
                          size_t *high) {
   const uint32_t *corners = inc->corners + inc->offsets[v];
   uint32_t count = inc->offsets[v + 1] - inc->offsets[v];
+  *high = 0;
+  if (count == 0) return 0; /* an unused vertex: no uses */
   if (!local_fans_reserve(l, count)) return SIZE_MAX;
   if (inc->ends) {
     l->ends = inc->ends + 2 * (size_t)inc->offsets[v];
@@ -293,6 +295,7 @@ static uint32_t local_walk(const uint32_t *corners, uint32_t count, local_fans *
   uint8_t *seen = l->seen;
   uint32_t fans = 0, ordered = 0;
   *open = 0;
+  if (count == 0) return 0; /* an unused vertex: no fan */
   memset(seen, 0, count);
   for (uint32_t s = 0; s < count; ++s) {
     if (seen[s]) continue;

@@ -17,40 +17,28 @@
 
 const char *mco_version(void) { return MCO_VERSION_STRING; }
 
+/* each result's name and its text */
+static const char *const result_names[MCO_RESULT_COUNT][2] = {
+    {"MCO_OK", "success"},
+    {"MCO_ERROR_INVALID_ARGUMENT", "invalid argument"},
+    {"MCO_ERROR_UNKNOWN_FORMAT", "unknown format"},
+    {"MCO_ERROR_OPEN", "cannot open file"},
+    {"MCO_ERROR_READ", "read error"},
+    {"MCO_ERROR_PARSE", "invalid data"},
+    {"MCO_ERROR_OUT_OF_MEMORY", "out of memory"},
+    {"MCO_ERROR_WRITE", "write error"},
+    {"MCO_ERROR_EMPTY", "empty mesh"},
+    {"MCO_ERROR_TOO_LARGE", "mesh too large"},
+    {"MCO_ERROR_RANGE", "vertex count out of range"},
+    {"MCO_ERROR_CANCELLED", "cancelled"},
+    {"MCO_ERROR_INTERNAL", "internal error"}};
+
 const char *mco_result_string(mco_result result) {
-  static const char *const names[MCO_RESULT_COUNT] = {"success",
-                                                      "invalid argument",
-                                                      "unknown format",
-                                                      "cannot open file",
-                                                      "read error",
-                                                      "invalid data",
-                                                      "out of memory",
-                                                      "write error",
-                                                      "empty mesh",
-                                                      "mesh too large",
-                                                      "vertex count out of range",
-                                                      "cancelled",
-                                                      "internal error"};
-  if ((unsigned)result >= MCO_RESULT_COUNT) return "unknown result";
-  return names[result];
+  return (unsigned)result < MCO_RESULT_COUNT ? result_names[result][1] : "unknown result";
 }
 
 const char *mco_result_name(mco_result result) {
-  static const char *const names[MCO_RESULT_COUNT] = {"MCO_OK",
-                                                      "MCO_ERROR_INVALID_ARGUMENT",
-                                                      "MCO_ERROR_UNKNOWN_FORMAT",
-                                                      "MCO_ERROR_OPEN",
-                                                      "MCO_ERROR_READ",
-                                                      "MCO_ERROR_PARSE",
-                                                      "MCO_ERROR_OUT_OF_MEMORY",
-                                                      "MCO_ERROR_WRITE",
-                                                      "MCO_ERROR_EMPTY",
-                                                      "MCO_ERROR_TOO_LARGE",
-                                                      "MCO_ERROR_RANGE",
-                                                      "MCO_ERROR_CANCELLED",
-                                                      "MCO_ERROR_INTERNAL"};
-  if ((unsigned)result >= MCO_RESULT_COUNT) return "MCO_ERROR_UNKNOWN";
-  return names[result];
+  return (unsigned)result < MCO_RESULT_COUNT ? result_names[result][0] : "MCO_ERROR_UNKNOWN";
 }
 
 void mco_error_clear(mco_error *error, const char *file) {
@@ -151,6 +139,48 @@ void *mco_realloc_array(void *p, size_t count, size_t size) {
 }
 
 void mco_free(void *pointer) { free(pointer); }
+
+/* ---- a binary min-heap ---- */
+
+static int heap_less(const mco_heap_item *x, const mco_heap_item *y) {
+  if (x->key != y->key) return x->key < y->key;
+  if (x->a != y->a) return x->a < y->a;
+  return x->b < y->b; /* deterministic ties */
+}
+
+int mco_heap_push(mco_heap *h, mco_heap_item item) {
+  if (h->size == h->capacity) {
+    size_t grown = h->capacity ? 2 * h->capacity : 1024;
+    mco_heap_item *p = (mco_heap_item *)mco_realloc_array(h->items, grown, sizeof(mco_heap_item));
+    if (!p) return 0;
+    h->items = p;
+    h->capacity = grown;
+  }
+  size_t i = h->size++;
+  while (i > 0) {
+    size_t parent = (i - 1) / 2;
+    if (!heap_less(&item, &h->items[parent])) break;
+    h->items[i] = h->items[parent];
+    i = parent;
+  }
+  h->items[i] = item;
+  return 1;
+}
+
+mco_heap_item mco_heap_pop(mco_heap *h) {
+  mco_heap_item top = h->items[0], last = h->items[--h->size];
+  size_t i = 0;
+  for (;;) {
+    size_t child = 2 * i + 1;
+    if (child >= h->size) break;
+    if (child + 1 < h->size && heap_less(&h->items[child + 1], &h->items[child])) ++child;
+    if (!heap_less(&h->items[child], &last)) break;
+    h->items[i] = h->items[child];
+    i = child;
+  }
+  if (h->size) h->items[i] = last;
+  return top;
+}
 
 #define MCO_VEC_IMPL(NAME, TYPE)                                             \
   int NAME##_reserve(NAME *v, size_t capacity) {                             \

@@ -70,7 +70,7 @@ static int read_mesh(const char *name, mco_mesh *m) {
 static void check_near_input(const char *what, const mco_mesh *input, const mco_mesh *out,
                              uint32_t n, double area) {
   mco_compare_result c;
-  CHECK(mco_compare(input, out, 2000, 1, &c) == MCO_OK);
+  CHECK(mco_compare(input, out, 0, 1, &c) == MCO_OK); /* the vertices only */
   double D = 2 * sqrt(area / (3.14159265358979323846 * n));
   double far = c.hausdorff_mesh_to_reference_pct / 100 * c.diagonal;
   if (!(far <= D)) fprintf(stderr, "%s: a vertex %g from the input, D = %g\n", what, far, D);

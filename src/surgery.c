@@ -1,0 +1,570 @@
+/*
+ * Surgery on the working mesh before clustering (../shared/METHOD.md
+ * sections 1 and 2): its boundary loops, the mesh of the kept components
+ * with the loops to close capped by fans, and the cuts of handles too thin
+ * for the clusters: a ring of faces around such a handle (found where a
+ * disk grown over the surface meets itself, or where the growth of a
+ * cluster had to wrap around one) is removed when it is an annulus whose
+ * removal leaves its component connected, the mesh is cleaned again and
+ * the two loops are closed by fans. Each face keeps a group (its cleaned
+ * component), which the cuts and caps carry along.
+ */
+#include "internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- boundary loops ---- */
+
+mco_result mco_find_loops(const mco_mesh *mesh, const mco_topology *t, mco_vec_u32 *halfedges,
+                          mco_boundary_loop **loops, uint32_t *loop_count) {
+  size_t H = 3 * (size_t)mesh->face_count;
+  uint8_t *seen = (uint8_t *)mco_calloc_array(H + 1, 1);
+  if (!seen) return MCO_ERROR_OUT_OF_MEMORY;
+  mco_boundary_loop *list = NULL;
+  uint32_t count = 0, capacity = 0;
+  const uint32_t *idx = mesh->indices;
+  for (size_t h0 = 0; h0 < H; ++h0) {
+    if (t->opposite[h0] != MCO_NONE || seen[h0]) continue;
+    if (count == capacity) {
+      uint32_t grown = capacity ? 2 * capacity : 16;
+      mco_boundary_loop *p =
+          (mco_boundary_loop *)mco_realloc_array(list, grown, sizeof(mco_boundary_loop));
+      if (!p) goto oom;
+      list = p;
+      capacity = grown;
+    }
+    mco_boundary_loop *loop = &list[count++];
+    loop->first = (uint32_t)halfedges->size;
+    loop->count = 0;
+    loop->component = t->face_component[h0 / 3];
+    loop->length = 0;
+    loop->keep = 0;
+    uint32_t h = (uint32_t)h0;
+    while (!seen[h]) {
+      seen[h] = 1;
+      if (!mco_vec_u32_grow(halfedges, 1)) goto oom;
+      halfedges->data[halfedges->size++] = h;
+      loop->count++;
+      uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+      const double *pa = mesh->positions + 3 * (size_t)a, *pb = mesh->positions + 3 * (size_t)b;
+      double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+      loop->length += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      /* the next half-edge leaves b: b's open fan starts at its face */
+      uint32_t g = t->fan_faces[t->fan_offsets[b]], k = 0;
+      while (k < 3 && idx[3 * (size_t)g + k] != b) ++k;
+      uint32_t next = 3 * g + k;
+      if (k == 3 || t->opposite[next] != MCO_NONE) break; /* cannot happen on a cleaned mesh */
+      h = next;
+    }
+  }
+  free(seen);
+  *loops = list;
+  *loop_count = count;
+  return MCO_OK;
+oom:
+  free(seen);
+  free(list);
+  return MCO_ERROR_OUT_OF_MEMORY;
+}
+
+int mco_compare_loops_longest_first(const void *a, const void *b) {
+  const mco_boundary_loop *x = *(const mco_boundary_loop *const *)a,
+                          *y = *(const mco_boundary_loop *const *)b;
+  if (x->length != y->length) return x->length > y->length ? -1 : 1;
+  return x->first < y->first ? -1 : x->first > y->first;
+}
+
+/* ---- the working mesh ---- */
+
+void mco_work_free(mco_work *w) {
+  mco_mesh_free(&w->mesh);
+  free(w->group);
+  mco_topology_free(&w->topo);
+  free(w->budget);
+  free(w->weight);
+  free(w->centroid);
+  free(w->centroid_uncentred);
+  free(w->cluster);
+  memset(w, 0, sizeof *w);
+}
+
+mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, const uint32_t *budget,
+                               const mco_boundary_loop *loops, uint32_t loop_count,
+                               const mco_vec_u32 *loop_halfedges, mco_work *w, uint32_t *capped) {
+  uint32_t faces = 0, extra_vertices = 0;
+  size_t extra_faces = 0;
+  *capped = 0;
+  for (uint32_t f = 0; f < clean->face_count; ++f) faces += budget[t->face_component[f]] > 0;
+  for (uint32_t i = 0; i < loop_count; ++i)
+    if (!loops[i].keep && budget[loops[i].component] > 0)
+      extra_vertices++, extra_faces += loops[i].count;
+  uint64_t V = (uint64_t)clean->vertex_count + extra_vertices, F = (uint64_t)faces + extra_faces;
+  if (V > MCO_MAX_ELEMENTS || F > MCO_MAX_ELEMENTS) return MCO_ERROR_TOO_LARGE;
+  w->mesh.positions = (double *)mco_alloc_array((size_t)V * 3 + 1, sizeof(double));
+  w->mesh.indices = (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
+  w->group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!w->mesh.positions || !w->mesh.indices || !w->group) return MCO_ERROR_OUT_OF_MEMORY;
+  memcpy(w->mesh.positions, clean->positions, (size_t)clean->vertex_count * 3 * sizeof(double));
+  uint32_t nf = 0, nv = clean->vertex_count;
+  for (uint32_t f = 0; f < clean->face_count; ++f) {
+    uint32_t c = t->face_component[f];
+    if (!budget[c]) continue;
+    memcpy(w->mesh.indices + 3 * (size_t)nf, clean->indices + 3 * (size_t)f, 3 * sizeof(uint32_t));
+    w->group[nf++] = c;
+  }
+  const uint32_t *idx = clean->indices;
+  for (uint32_t i = 0; i < loop_count; ++i) {
+    const mco_boundary_loop *loop = &loops[i];
+    if (loop->keep || !budget[loop->component]) continue;
+    /* the centre: the mean of the loop's vertices */
+    double centre[3] = {0, 0, 0};
+    for (uint32_t j = 0; j < loop->count; ++j) {
+      uint32_t h = loop_halfedges->data[loop->first + j];
+      for (int k = 0; k < 3; ++k) centre[k] += clean->positions[3 * (size_t)idx[h] + (size_t)k];
+    }
+    for (int k = 0; k < 3; ++k)
+      w->mesh.positions[3 * (size_t)nv + (size_t)k] = centre[k] / loop->count;
+    for (uint32_t j = 0; j < loop->count; ++j) {
+      uint32_t h = loop_halfedges->data[loop->first + j];
+      uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+      uint32_t *tri = w->mesh.indices + 3 * (size_t)nf;
+      tri[0] = b, tri[1] = a, tri[2] = nv; /* against the loop: the face's orientation */
+      w->group[nf++] = loop->component;
+    }
+    ++nv;
+    ++*capped;
+  }
+  w->mesh.vertex_count = nv;
+  w->mesh.face_count = nf;
+  return MCO_OK;
+}
+
+/* ---- cutting handles thinner than the clusters ---- */
+
+/* A ring of faces through face f: f and a shortest path, through the faces
+   of cluster a (cluster[g] == a) that wraps around it, from one of f's neighbours in
+   that cluster to another face of it beside f (across an edge, or around
+   the vertex of f that the cluster also touches). Appended to `ring`; 0 when
+   there is none, -1 out of memory. `mark` (per face, zero) and `queue`,
+   `from` are scratch. */
+static int find_ring(const mco_work *w, const uint32_t *cluster, uint32_t a, uint32_t f,
+                     mco_vec_u32 *ring, uint8_t *mark, uint32_t *queue, uint32_t *from) {
+  const mco_topology *t = &w->topo;
+  uint32_t start = MCO_NONE;
+  for (uint32_t j = 0; j < 3 && start == MCO_NONE; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE && cluster[o / 3] == a) start = o / 3;
+  }
+  if (start == MCO_NONE) return 0;
+  /* targets: a's faces beside f, other than start and its own neighbours
+     around f's vertices that start shares */
+  for (uint32_t k = 0; k < 3; ++k) {
+    uint32_t v = w->mesh.indices[3 * (size_t)f + k];
+    int shared = 0;
+    for (uint32_t i = 0; i < 3; ++i) shared |= w->mesh.indices[3 * (size_t)start + i] == v;
+    if (shared) continue;
+    for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) {
+      uint32_t g = t->fan_faces[i];
+      if (g != f && cluster[g] == a) mark[g] = 2;
+    }
+  }
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE && o / 3 != start && cluster[o / 3] == a) mark[o / 3] = 2;
+  }
+  uint32_t head = 0, tail = 0, found = MCO_NONE;
+  queue[tail++] = start;
+  from[start] = MCO_NONE;
+  mark[start] = 1;
+  mark[f] = 1;
+  while (head < tail && found == MCO_NONE) {
+    uint32_t g = queue[head++];
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)g + j];
+      if (o == MCO_NONE) continue;
+      uint32_t h = o / 3;
+      if (cluster[h] != a || mark[h] == 1) continue;
+      from[h] = g;
+      if (mark[h] == 2) {
+        found = h;
+        break;
+      }
+      mark[h] = 1;
+      queue[tail++] = h;
+    }
+  }
+  int ok = found != MCO_NONE;
+  if (ok) {
+    if (!mco_vec_u32_grow(ring, 1))
+      ok = -1;
+    else
+      ring->data[ring->size++] = f;
+    for (uint32_t g = found; ok > 0 && g != MCO_NONE; g = from[g]) {
+      if (!mco_vec_u32_grow(ring, 1))
+        ok = -1;
+      else
+        ring->data[ring->size++] = g;
+    }
+  }
+  /* clear the scratch marks: what the search touched and the targets */
+  for (uint32_t i = 0; i < tail; ++i) mark[queue[i]] = 0;
+  mark[f] = 0;
+  if (found != MCO_NONE) mark[found] = 0;
+  for (uint32_t k = 0; k < 3; ++k) {
+    uint32_t v = w->mesh.indices[3 * (size_t)f + k];
+    for (uint32_t i = t->fan_offsets[v]; i < t->fan_offsets[v + 1]; ++i) mark[t->fan_faces[i]] = 0;
+  }
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o != MCO_NONE) mark[o / 3] = 0;
+  }
+  return ok;
+}
+
+/* 1 when taking the faces with removed[] != 0 (ring[0..count) among them)
+   out of the mesh leaves the ring's component connected (the ring goes
+   around a handle, it does not cut a piece off). The rest is connected
+   exactly when all the ring's neighbours are: a search from all of them at
+   once, each with its own label joined where two meet, ends when one label
+   is left (connected) or when a label runs out of faces while others
+   remain (a piece cut off), so it costs about the smaller side; -1 out of
+   memory. `label` (per face, MCO_NONE) and `queue` are scratch, restored. */
+static int leaves_connected(const mco_work *w, const uint32_t *ring, size_t count,
+                            const uint8_t *removed, uint32_t *label, uint32_t *queue) {
+  const mco_topology *t = &w->topo;
+  uint32_t *parent = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
+  uint32_t *pending = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
+  if (!parent || !pending) {
+    free(parent);
+    free(pending);
+    return -1;
+  }
+  uint32_t head = 0, tail = 0, groups = 0, labels = 0;
+  for (size_t k = 0; k < count; ++k)
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)ring[k] + j];
+      if (o == MCO_NONE || removed[o / 3] || label[o / 3] != MCO_NONE) continue;
+      label[o / 3] = labels;
+      parent[labels] = labels;
+      pending[labels++] = 1;
+      ++groups;
+      queue[tail++] = o / 3;
+    }
+  int connected = groups == 1;
+  while (head < tail && groups > 1) {
+    uint32_t g = queue[head++];
+    uint32_t root = mco_uf_find(parent, label[g]);
+    pending[root]--;
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)g + j];
+      if (o == MCO_NONE || removed[o / 3]) continue;
+      uint32_t h = o / 3;
+      if (label[h] == MCO_NONE) {
+        label[h] = root;
+        pending[root]++;
+        queue[tail++] = h;
+        continue;
+      }
+      uint32_t other = mco_uf_find(parent, label[h]);
+      if (other == root) continue;
+      uint32_t low = root < other ? root : other, high = root < other ? other : root;
+      parent[high] = low;
+      pending[low] += pending[high];
+      root = low;
+      --groups;
+    }
+    if (groups == 1)
+      connected = 1;
+    else if (pending[mco_uf_find(parent, root)] == 0)
+      break; /* a piece with no way out */
+  }
+  for (uint32_t i = 0; i < tail; ++i) label[queue[i]] = MCO_NONE;
+  free(parent);
+  free(pending);
+  return connected;
+}
+
+/* F + 1 labels, all MCO_NONE (leaves_connected's scratch); NULL when out of memory. */
+static uint32_t *alloc_labels(uint32_t F) {
+  uint32_t *label = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (label) memset(label, 0xff, sizeof(uint32_t) * ((size_t)F + 1));
+  return label;
+}
+
+static int compare_positions(const void *a, const void *b) {
+  const double *x = (const double *)a, *y = (const double *)b;
+  for (int k = 0; k < 3; ++k)
+    if (x[k] != y[k]) return x[k] < y[k] ? -1 : 1;
+  return 0;
+}
+
+static mco_result remove_rings(mco_work *w, const uint8_t *removed);
+
+/* 1 when none of the faces of ring[0..count) is removed already or touches
+   the input boundary (a cluster around a hole is not around a handle). */
+static int ring_is_free(const mco_work *w, const uint32_t *ring, size_t count,
+                        const uint8_t *removed) {
+  for (size_t k = 0; k < count; ++k) {
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
+    if (removed[ring[k]]) return 0;
+    for (int j = 0; j < 3; ++j) {
+      uint32_t o = w->topo.opposite[3 * (size_t)ring[k] + (size_t)j];
+      if (o != MCO_NONE && removed[o / 3]) return 0; /* beside another ring: the same handle */
+    }
+    for (int c = 0; c < 3; ++c)
+      if (w->topo.vertex_flags[t[c]] & MCO_VERTEX_BOUNDARY) return 0;
+  }
+  return 1;
+}
+
+static int compare_u32(const void *a, const void *b) {
+  uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* 1 when the faces ring[0..count) form an annulus: V - E + F = 0 over their
+   closure (a ring around a vertex is a disk: 1); -1 out of memory. */
+static int ring_is_annulus(const mco_work *w, const uint32_t *ring, size_t count) {
+  uint64_t *edges = (uint64_t *)mco_alloc_array(3 * count + 1, sizeof(uint64_t));
+  uint32_t *vertices = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
+  int annulus = -1;
+  if (edges && vertices) {
+    for (size_t k = 0; k < count; ++k) {
+      const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[k];
+      for (int c = 0; c < 3; ++c) {
+        uint32_t a = t[c], b = t[(c + 1) % 3];
+        vertices[3 * k + (size_t)c] = a;
+        edges[3 * k + (size_t)c] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
+      }
+    }
+    qsort(vertices, 3 * count, sizeof(uint32_t), compare_u32);
+    qsort(edges, 3 * count, sizeof(uint64_t), mco_compare_u64);
+    size_t V = 0, E = 0;
+    for (size_t i = 0; i < 3 * count; ++i) {
+      V += i == 0 || vertices[i] != vertices[i - 1];
+      E += i == 0 || edges[i] != edges[i - 1];
+    }
+    annulus = (int64_t)V - (int64_t)E + (int64_t)count == 0;
+  }
+  free(edges);
+  free(vertices);
+  return annulus;
+}
+
+/* Marks ring[0..count) removed when it is an annulus whose removal leaves
+   its component connected (it goes around a handle); 1 when it did, -1
+   out of memory. */
+static int take_ring(const mco_work *w, const uint32_t *ring, size_t count, uint8_t *removed,
+                     uint32_t *label, uint32_t *queue) {
+  if (!count || !ring_is_free(w, ring, count, removed)) return 0;
+  int annulus = ring_is_annulus(w, ring, count);
+  if (annulus <= 0) return annulus;
+  for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
+  int connected = leaves_connected(w, ring, count, removed, label, queue);
+  if (connected > 0) return 1;
+  for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
+  return connected;
+}
+
+/* Cuts the handles that the forced faces sit on: each ring that leaves its
+   component connected is removed, the mesh is cleaned again (vertices where
+   two rings met are split) and every boundary loop all of whose vertices
+   were on removed faces is closed by a fan. *cut counts the rings. */
+mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut) {
+  uint32_t F = w->mesh.face_count;
+  *cut = 0;
+  uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint8_t *mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *label = alloc_labels(F);
+  mco_vec_u32 ring;
+  memset(&ring, 0, sizeof ring);
+  mco_result r = removed && mark && queue && from && label ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t i = 0; r == MCO_OK && i < forced->size; ++i) {
+    uint32_t f = forced->data[i];
+    if (removed[f]) continue;
+    ring.size = 0;
+    int found = find_ring(w, w->cluster, w->cluster[f], f, &ring, mark, queue, from);
+    int taken = found > 0 ? take_ring(w, ring.data, ring.size, removed, label, queue) : found;
+    if (taken < 0) r = MCO_ERROR_OUT_OF_MEMORY;
+    if (taken > 0) ++*cut;
+  }
+  free(label);
+  free(mark);
+  free(queue);
+  free(from);
+  free(ring.data);
+  if (r == MCO_OK && *cut) r = remove_rings(w, removed);
+  free(removed);
+  return r;
+}
+
+typedef struct scan_state {
+  mco_work *w;
+  uint8_t *removed, *mark;
+  uint32_t *label, *queue, *from;
+  mco_vec_u32 ring;
+  uint32_t cut;
+} scan_state;
+
+static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32_t id) {
+  scan_state *st = (scan_state *)user;
+  if (st->removed[f]) return 0;
+  st->ring.size = 0;
+  int found = find_ring(st->w, region, id, f, &st->ring, st->mark, st->queue, st->from);
+  if (found <= 0) return found;
+  int taken = take_ring(st->w, st->ring.data, st->ring.size, st->removed, st->label, st->queue);
+  if (taken > 0) st->cut++;
+  return taken;
+}
+
+/* Cuts, before clustering, the handles around which a disk of `clusters`
+   clusters' area closes on itself (thinner than the clusters could go
+   around as disks): see mco_cluster_scan_handles. */
+mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double clusters,
+                                uint32_t *cut) {
+  uint32_t F = w->mesh.face_count, K = w->topo.component_count;
+  scan_state st;
+  memset(&st, 0, sizeof st);
+  st.w = w;
+  st.removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  st.mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  st.label = alloc_labels(F);
+  st.queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  st.from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  double *limit = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
+  mco_component *components = NULL; /* for their genus */
+  uint32_t component_count = 0;
+  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK)
+    r = mco_topology_describe(&w->mesh, &w->topo, NULL, &components, &component_count);
+  if (r == MCO_OK) {
+    int any = 0;
+    for (uint32_t f = 0; f < F; ++f) limit[w->topo.face_component[f]] += w->weight[f];
+    for (uint32_t c = 0; c < K; ++c) {
+      /* none where there is no handle to find */
+      limit[c] = w->budget[c] && components[c].genus > 0 ? clusters * limit[c] / w->budget[c] : 0;
+      any |= limit[c] > 0;
+    }
+    if (any) r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
+  }
+  free(components);
+  *cut = st.cut;
+  if (r == MCO_OK && st.cut) r = remove_rings(w, st.removed);
+  free(st.removed);
+  free(st.mark);
+  free(st.label);
+  free(st.queue);
+  free(st.from);
+  free(st.ring.data);
+  free(limit);
+  return r;
+}
+
+/* Removes the faces with removed[] != 0, cleans the mesh again (the order of
+   faces stays; vertices where two rings met are split) and closes by a fan
+   every boundary loop all of whose vertices were on removed faces. */
+static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
+  uint32_t F = w->mesh.face_count;
+  mco_result r = MCO_OK;
+  /* positions of the vertices of removed faces, sorted */
+  size_t cut_count = 0;
+  double *cut_positions = (double *)mco_alloc_array(9 * (size_t)F + 1, sizeof(double));
+  mco_mesh kept;
+  memset(&kept, 0, sizeof kept);
+  kept.positions = (double *)mco_alloc_array(3 * (size_t)w->mesh.vertex_count + 1, sizeof(double));
+  kept.indices = (uint32_t *)mco_alloc_array(3 * (size_t)F + 1, sizeof(uint32_t));
+  uint32_t *group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!cut_positions || !kept.positions || !kept.indices || !group) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memcpy(kept.positions, w->mesh.positions, 3 * sizeof(double) * w->mesh.vertex_count);
+    kept.vertex_count = w->mesh.vertex_count;
+    for (uint32_t f = 0; f < F; ++f) {
+      const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+      if (removed[f]) {
+        for (int k = 0; k < 3; ++k)
+          memcpy(cut_positions + 3 * cut_count++, w->mesh.positions + 3 * (size_t)t[k],
+                 3 * sizeof(double));
+        continue;
+      }
+      memcpy(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
+      group[kept.face_count++] = w->group[f];
+    }
+    qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
+  }
+  /* clean again: the order of faces stays, vertices where rings met split */
+  mco_topology topo;
+  memset(&topo, 0, sizeof topo);
+  uint32_t faces_kept = kept.face_count;
+  if (r == MCO_OK) r = mco_clean_topology_in_place(&kept, NULL, NULL, &topo);
+  /* the groups follow the faces: the clean-up must have kept them all, in order */
+  if (r == MCO_OK && kept.face_count != faces_kept) r = MCO_ERROR_INTERNAL;
+  if (r == MCO_OK) {
+    /* the loops to close: every vertex on a removed face */
+    mco_vec_u32 halfedges;
+    memset(&halfedges, 0, sizeof halfedges);
+    mco_boundary_loop *loops = NULL;
+    uint32_t loop_count = 0;
+    r = mco_find_loops(&kept, &topo, &halfedges, &loops, &loop_count);
+    for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
+      loops[i].keep = 1;
+      int all = 1;
+      for (uint32_t j = 0; j < loops[i].count && all; ++j) {
+        uint32_t h = halfedges.data[loops[i].first + j];
+        all = bsearch(kept.positions + 3 * (size_t)kept.indices[h], cut_positions, cut_count,
+                      3 * sizeof(double), compare_positions) != NULL;
+      }
+      loops[i].keep = !all;
+      loops[i].component = 0;
+    }
+    /* close them: the kept mesh with fans, as mco_build_work_mesh does */
+    if (r == MCO_OK) {
+      uint32_t one = 1, capped = 0;
+      mco_work closed;
+      memset(&closed, 0, sizeof closed);
+      /* every face in component 0 of a budget of one: mco_build_work_mesh keeps them all */
+      uint32_t *zero = (uint32_t *)mco_calloc_array((size_t)kept.face_count + 1, sizeof(uint32_t));
+      uint32_t *saved = topo.face_component;
+      if (!zero) r = MCO_ERROR_OUT_OF_MEMORY;
+      if (r == MCO_OK) {
+        topo.face_component = zero;
+        r = mco_build_work_mesh(&kept, &topo, &one, loops, loop_count, &halfedges, &closed,
+                                &capped);
+        topo.face_component = saved;
+      }
+      free(zero);
+      if (r == MCO_OK) {
+        /* the groups: kept faces keep theirs, each fan takes its loop's face's */
+        uint32_t *g =
+            (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
+        if (!g) r = MCO_ERROR_OUT_OF_MEMORY;
+        for (uint32_t f = 0; r == MCO_OK && f < kept.face_count; ++f) g[f] = group[f];
+        uint32_t next = kept.face_count;
+        for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
+          if (loops[i].keep) continue;
+          uint32_t face = halfedges.data[loops[i].first] / 3;
+          for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
+        }
+        if (r == MCO_OK) {
+          mco_mesh_free(&w->mesh);
+          free(w->group);
+          w->mesh = closed.mesh;
+          w->group = g;
+          memset(&closed.mesh, 0, sizeof closed.mesh);
+        }
+      }
+      mco_work_free(&closed);
+    }
+    free(loops);
+    free(halfedges.data);
+  }
+  mco_topology_free(&topo);
+  mco_mesh_free(&kept);
+  free(group);
+  free(cut_positions);
+  return r;
+}
