@@ -728,6 +728,20 @@ static int command_coarsen(int argc, char **argv) {
     json_kuint(&j, "holes_closed_on_coarse_mesh", report.holes_closed_coarse);
     json_kuint(&j, "holes_opened_on_coarse_mesh", report.holes_opened_coarse);
     json_kuint(&j, "necks_cut_on_coarse_mesh", report.necks_cut);
+    json_key(&j, "where");
+    json_begin_array(&j);
+    for (uint32_t i = 0; i < report.change_count; ++i) {
+      const mco_topology_change *c = &report.changes[i];
+      json_begin_object(&j);
+      json_kstring(&j, "kind", mco_topology_change_name(c->kind));
+      json_key(&j, "point");
+      json_begin_array(&j);
+      for (int k = 0; k < 3; ++k) json_double(&j, c->point[k]);
+      json_end_array(&j);
+      if (c->component != 0xffffffffu) json_kuint(&j, "component", c->component);
+      json_end_object(&j);
+    }
+    json_end_array(&j);
     json_end_object(&j);
     json_key(&j, "seconds");
     json_begin_object(&j);

@@ -308,6 +308,28 @@ typedef struct mco_coarsen_options {
   int keep_clusters; /* 1: report->clusters gets the refined input and each face's cluster */
 } mco_coarsen_options;
 
+/* A change of topology the coarsening made, and where. */
+typedef enum mco_topology_change_kind {
+  MCO_CHANGE_HOLE_CLOSED,        /* a boundary loop shorter than 2 D closed by a fan */
+  MCO_CHANGE_HANDLE_CUT,         /* a handle shorter than --min-handle cut before clustering */
+  MCO_CHANGE_COMPONENT_DROPPED,  /* a component too small for the vertex budget */
+  MCO_CHANGE_HOLE_CLOSED_COARSE, /* on the coarse mesh, where no collapse was left */
+  MCO_CHANGE_HANDLE_CUT_COARSE,
+  MCO_CHANGE_NECK_CUT_COARSE,
+  MCO_CHANGE_HOLE_OPENED_COARSE, /* the last component, closed, opened for n = 3 */
+  MCO_CHANGE_KIND_COUNT
+} mco_topology_change_kind;
+
+typedef struct mco_topology_change {
+  mco_topology_change_kind kind;
+  double point[3];    /* a point of the input (or of the coarse mesh) where it happened */
+  uint32_t component; /* the edge-connected component of the cleaned input (an index into
+                         report.clean.components); 0xffffffff where none is known */
+} mco_topology_change;
+
+/* The change's name in reports: "hole_closed", "handle_cut", ... */
+const char *mco_topology_change_name(mco_topology_change_kind kind);
+
 typedef struct mco_coarsen_report {
   mco_clean_report clean;   /* the input's clean-up (its `result`: the cleaned input) */
   uint32_t n;               /* vertices made */
@@ -346,8 +368,10 @@ typedef struct mco_coarsen_report {
   double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
       seconds_dual, seconds_place;
   double seconds_collapse;
-  uint32_t relax_rounds; /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
-  double min_handle;     /* as used, in cluster diameters (0: none cut) */
+  uint32_t relax_rounds;        /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
+  double min_handle;            /* as used, in cluster diameters (0: none cut) */
+  mco_topology_change *changes; /* every change of topology, in the order made */
+  uint32_t change_count;
   /* with keep_clusters: the mesh that was clustered and each face's cluster */
   mco_mesh clusters;
   uint32_t *face_cluster;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Everything the tests need, then every test: the Release build (warnings as
-# errors) with unit, real-mesh, CLI, bad-input, fuzz-corpus and install
-# tests; the libFuzzer targets built with clang and run for 15 seconds each;
+# errors) with unit, real-mesh, CLI, bad-input, fuzz-corpus, install,
+# out-of-memory and coarsening-sweep tests; the libFuzzer targets built with
+# clang and run for 15 seconds each (the coarsening's for 60);
 # then the whole suite again under AddressSanitizer and
 # UndefinedBehaviorSanitizer. The real-mesh tests read ../shared/meshes
 # (override with MCO_SHARED_DIR=...); they fail, loudly, when it is missing.
@@ -13,13 +14,16 @@ cmake -S . -B build -DMCO_SHARED_DIR="$shared" >/dev/null
 cmake --build build -j "$(nproc)"
 (cd build && ctest --output-on-failure -j 2)
 
-# The fuzz targets still build with clang and find nothing in 15 seconds each.
+# The fuzz targets still build with clang and find nothing in their time.
 CC=clang cmake -S . -B build-fuzz-ci -DCMAKE_BUILD_TYPE=Debug -DMCO_FUZZ=ON -DMCO_WERROR=ON \
   -DMCO_SHARED_DIR="$shared" >/dev/null
-cmake --build build-fuzz-ci -j "$(nproc)" --target fuzz_ply fuzz_obj fuzz_off fuzz_stl fuzz_gz
+cmake --build build-fuzz-ci -j "$(nproc)" --target fuzz_ply fuzz_obj fuzz_off fuzz_stl fuzz_gz \
+  fuzz_coarsen
 work="$(mktemp -d)"
-for fmt in ply obj off stl gz; do
-  if ! fuzz/run_fuzz.sh build-fuzz-ci "$fmt" 15 "$work"; then
+for fmt in ply obj off stl gz coarsen; do
+  seconds=15
+  [ "$fmt" = coarsen ] && seconds=60
+  if ! fuzz/run_fuzz.sh build-fuzz-ci "$fmt" "$seconds" "$work"; then
     tail -n 40 "$work/$fmt.log"
     echo "fuzz_$fmt found a failure (input in $work/artifacts-$fmt)"
     exit 1

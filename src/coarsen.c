@@ -27,6 +27,7 @@ void mco_coarsen_report_free(mco_coarsen_report *report) {
   if (!report) return;
   mco_clean_report_free(&report->clean);
   free(report->dropped);
+  free(report->changes);
   free(report->energy_per_pass);
   mco_mesh_free(&report->clusters);
   free(report->face_cluster);
@@ -125,6 +126,43 @@ static mco_result refine_short_pieces(mco_work *w, uint32_t C, int *refined) {
   }
   free(faces);
   free(limit);
+  return r;
+}
+
+/* The components without a budget, each at its first face's first vertex. */
+static mco_result record_dropped(const mco_mesh *clean, const mco_topology *t,
+                                 const uint32_t *budget, mco_change_list *changes) {
+  uint32_t C = t->component_count;
+  uint32_t *first = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  if (!first) return MCO_ERROR_OUT_OF_MEMORY;
+  memset(first, 0xff, sizeof(uint32_t) * C);
+  for (uint32_t f = clean->face_count; f-- > 0;) first[t->face_component[f]] = f;
+  mco_result r = MCO_OK;
+  for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
+    if (!budget[c] && first[c] != MCO_NONE &&
+        !mco_change_add(changes, MCO_CHANGE_COMPONENT_DROPPED,
+                        clean->positions + 3 * (size_t)clean->indices[3 * (size_t)first[c]], c))
+      r = MCO_ERROR_OUT_OF_MEMORY;
+  free(first);
+  return r;
+}
+
+/* The collapse stage's changes, their clusters turned into the cleaned
+   input's components (before w->cluster is relabelled). */
+static mco_result record_collapse_changes(const mco_work *w, uint32_t clusters,
+                                          const mco_change_list *made, mco_change_list *changes) {
+  uint32_t *group = (uint32_t *)mco_alloc_array((size_t)clusters + 1, sizeof(uint32_t));
+  if (!group) return MCO_ERROR_OUT_OF_MEMORY;
+  memset(group, 0xff, sizeof(uint32_t) * clusters);
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f)
+    if (w->cluster[f] != MCO_NONE) group[w->cluster[f]] = w->group[f];
+  mco_result r = MCO_OK;
+  for (uint32_t i = 0; r == MCO_OK && i < made->count; ++i) {
+    const mco_topology_change *c = &made->items[i];
+    uint32_t component = c->component < clusters ? group[c->component] : MCO_NONE;
+    if (!mco_change_add(changes, c->kind, c->point, component)) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  free(group);
   return r;
 }
 
@@ -327,6 +365,8 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
     if (r == MCO_OK)
       r = mco_dual_check(triangles->data, (uint32_t)(triangles->size / 3), clusters, bad,
                          &bad_count);
+    if (r == MCO_OK)
+      r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, bad, &bad_count);
     for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
       if (skipped[c] && !bad[c]) bad[c] = 1, ++bad_count;
     if (r != MCO_OK || bad_count == 0) break;
@@ -429,6 +469,9 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
   rep->stage = "budget";
   mco_work w;
   memset(&w, 0, sizeof w);
+  mco_change_list changes; /* every change of topology, where it was made */
+  memset(&changes, 0, sizeof changes);
+  w.changes = &changes;
   mco_vec_u32 loop_halfedges;
   memset(&loop_halfedges, 0, sizeof loop_halfedges);
   mco_boundary_loop *loops = NULL, **by_length = NULL;
@@ -468,6 +511,7 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
     }
     rep->components_dropped = rep->dropped_count;
   }
+  if (r == MCO_OK && rep->dropped_count) r = record_dropped(&clean, &topo, budget, &changes);
 
   /* loops: the longest of at least 2 D stay, floor(n_c / 3) at most (one
      at least where the budget cannot close the component: 3 clusters) */
@@ -645,6 +689,8 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
   memset(&collapsed, 0, sizeof collapsed);
   if (r == MCO_OK) rep->stage = "collapse";
   if (r == MCO_OK) r = mco_collapse_to(&coarse, n, vertex_map, &origin, &collapsed);
+  if (r == MCO_OK) r = record_collapse_changes(&w, count, &collapsed.changes, &changes);
+  free(collapsed.changes.items);
   if (r == MCO_OK) {
     for (uint32_t f = 0; f < w.mesh.face_count; ++f)
       if (w.cluster[f] != MCO_NONE) w.cluster[f] = vertex_map[w.cluster[f]];
@@ -726,7 +772,13 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
     memset(&w.mesh, 0, sizeof w.mesh);
     w.cluster = NULL;
   }
-  if (r == MCO_OK) rep->energy_per_pass = progress.energy_per_pass;
+  if (r == MCO_OK) {
+    rep->energy_per_pass = progress.energy_per_pass;
+    rep->changes = changes.items;
+    rep->change_count = changes.count;
+    changes.items = NULL;
+  }
+  free(changes.items);
   free(area);
   free(closed);
   free(budget);

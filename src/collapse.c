@@ -44,6 +44,7 @@ typedef struct coarse {
   uint8_t *comp_boundary;
   uint32_t *queue; /* scratch, per vertex */
   uint32_t live;   /* vertices alive */
+  uint32_t at;     /* the vertex where the last change of topology was made */
   /* scratch: stamps and counts per vertex */
   uint32_t *stamp, *count, clock;
 } coarse;
@@ -339,6 +340,7 @@ static int close_triangle_hole(coarse *m) {
     /* the loop a -> b -> x -> a has the triangles on its left: against it */
     if (!coarse_reserve(m, 0, 1)) return -1;
     add_triangle(m, a, x, b);
+    m->at = a;
     return 1;
   }
   return 0;
@@ -365,6 +367,7 @@ static int close_shortest_loop(coarse *m) {
   }
   if (best == MCO_NONE) return 0;
   if (!coarse_reserve(m, 1, best_length)) return -1;
+  m->at = best;
   double centre[3] = {0, 0, 0};
   uint32_t v = best;
   do {
@@ -555,6 +558,7 @@ static int cut_three_cycle(coarse *m, int separating, int *was_handle) {
        a' c' b'; the right one b -> a: closed by a b c */
     add_triangle(m, copy[0], copy[2], copy[1]);
     add_triangle(m, cyc[0], cyc[1], cyc[2]);
+    m->at = cyc[0];
     result = recount_components(m) == MCO_OK ? 1 : -1;
   }
   free(queue);
@@ -577,9 +581,13 @@ static int drop_smallest_component(coarse *m) {
   if (alive_components < 2) return 0;
   for (uint32_t t = 0; t < m->T; ++t)
     if (m->component[m->tri[3 * (size_t)t]] == smallest) m->dead[t] = 1;
+  m->at = MCO_NONE;
   for (uint32_t v = 0; v < m->V; ++v)
-    if (m->alive[v] && m->component[v] == smallest)
+    if (m->alive[v] && m->component[v] == smallest) {
+      if (m->at == MCO_NONE || (m->origin[m->at] == MCO_NONE && m->origin[v] != MCO_NONE))
+        m->at = v;
       m->alive[v] = 0, m->head[v] = MCO_NONE, m->merged[v] = MCO_NONE, m->live--;
+    }
   m->comp_vertices[smallest] = 0;
   return 1;
 }
@@ -599,6 +607,7 @@ static int open_closed_component(coarse *m) {
     if (!m->dead[t] && m->component[m->tri[3 * (size_t)t]] == closed) {
       m->dead[t] = 1;
       m->comp_boundary[closed] = 1;
+      m->at = m->tri[3 * (size_t)t];
       return 1;
     }
   return 0;
@@ -644,9 +653,17 @@ static int split_longest(coarse *m) {
   return 1;
 }
 
+/* The last change of topology, at m->at: its position, and the given
+   vertex it stands for in place of a component (mapped by the caller). */
+static mco_result record(const coarse *m, mco_topology_change_kind kind, mco_change_list *list) {
+  uint32_t v = m->at;
+  return mco_change_add(list, kind, m->pos + 3 * (size_t)v, m->origin[v]) ? MCO_OK
+                                                                          : MCO_ERROR_OUT_OF_MEMORY;
+}
+
 mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uint32_t **origin,
                            mco_collapse_report *report) {
-  memset(report, 0, sizeof *report);
+  memset(report, 0, sizeof *report); /* report->changes: the caller frees it, also on failure */
   *origin = NULL;
   coarse m;
   memset(&m, 0, sizeof m);
@@ -675,6 +692,7 @@ mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uin
     if (done > 0) {
       report->holes_closed++;
       r = recount_components(&m);
+      if (r == MCO_OK) r = record(&m, MCO_CHANGE_HOLE_CLOSED_COARSE, &report->changes);
       continue;
     }
     if (done == 0) done = cut_three_cycle(&m, 0, &handle);
@@ -684,19 +702,22 @@ mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uin
         report->handles_cut++;
       else
         report->necks_cut++;
+      r = record(&m, handle ? MCO_CHANGE_HANDLE_CUT_COARSE : MCO_CHANGE_NECK_CUT_COARSE,
+                 &report->changes);
       continue;
     }
     if (done == 0) done = close_shortest_loop(&m);
     if (done > 0) {
       report->holes_closed++;
+      r = record(&m, MCO_CHANGE_HOLE_CLOSED_COARSE, &report->changes);
       continue;
     }
     if (done < 0)
       r = MCO_ERROR_OUT_OF_MEMORY;
     else if (drop_smallest_component(&m))
-      report->components_dropped++;
+      report->components_dropped++, r = record(&m, MCO_CHANGE_COMPONENT_DROPPED, &report->changes);
     else if (open_closed_component(&m))
-      report->holes_opened++;
+      report->holes_opened++, r = record(&m, MCO_CHANGE_HOLE_OPENED_COARSE, &report->changes);
     else
       r = MCO_ERROR_INTERNAL; /* a manifold with no legal collapse and no such cycle: a bug */
   }

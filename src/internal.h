@@ -360,6 +360,15 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
    budget. Deterministic; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
+/* ---- changes of topology, as they are made ---- */
+typedef struct mco_change_list {
+  mco_topology_change *items;
+  uint32_t count, capacity;
+} mco_change_list;
+/* Appends one; 0 when out of memory. */
+int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const double *point,
+                   uint32_t component);
+
 /* ---- surgery on the working mesh (src/surgery.c) ---- */
 
 /* A boundary loop of a cleaned mesh. */
@@ -379,6 +388,7 @@ typedef struct mco_work {
   uint32_t *budget;  /* per component of topo */
   double *weight, *centroid, *centroid_uncentred;
   uint32_t *cluster;
+  mco_change_list *changes; /* optional: where the surgery records what it changed */
 } mco_work;
 void mco_work_free(mco_work *w);
 /* Lists the boundary loops of a cleaned mesh: *halfedges holds each loop's
@@ -404,6 +414,7 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
 typedef struct mco_collapse_report {
   uint32_t collapses, collapses_folding, holes_closed, holes_opened, handles_cut, necks_cut,
       components_dropped, edge_splits;
+  mco_change_list changes; /* each with the given vertex it happened at as its component */
 } mco_collapse_report;
 /* Brings a manifold, consistently oriented triangle mesh to exactly n
    vertices (src/collapse.c): edge collapses under the link condition,
@@ -438,6 +449,12 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
    *bad_count counts them. */
 mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
                           uint8_t *bad, uint32_t *bad_count);
+/* Marks (bad[c] = 1, counted into *bad_count) every cluster whose faces
+   are not a topological disk (V - E + F != 1), that shares more than one
+   stretch of boundary with another, or that has more than one stretch of
+   input boundary. */
+mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                             uint32_t cluster_count, uint8_t *bad, uint32_t *bad_count);
 /* The energy F of a clustering, from scratch. */
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
                           uint32_t cluster_count);

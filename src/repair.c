@@ -1,16 +1,16 @@
 /*
- * What keeps the dual manifold (../shared/METHOD.md section 6), checked on
- * the dual itself and repaired by moving faces between clusters, never by
- * adding or removing a vertex. The check builds the dual's triangles and
- * marks every cluster (dual vertex) that is unused, on an edge of three or
- * more triangles, on a triangle repeated, or whose triangles do not form one
- * fan (a cluster twice around a vertex, two clusters sharing two stretches
- * of boundary, a cluster with fewer than three neighbours, a diagonal that
- * repeats an edge: each shows as one of these). The repair takes the marked
- * clusters (and, in later rounds, their neighbours too) and grows them
- * again from seeds at their centroids over the faces they held, as disks
- * where possible (cluster.c's growth), then minimises again; rounds repeat
- * until the dual is manifold.
+ * What keeps the dual manifold and of the input's topology (../shared/
+ * METHOD.md section 6), checked for the repairs of src/coarsen.c, which
+ * split every cluster marked here. The check builds the dual's triangles
+ * and marks every cluster (dual vertex) that is unused, on an edge of three
+ * or more triangles, on a triangle repeated, or whose triangles do not form
+ * one fan (a cluster twice around a vertex, two clusters sharing two
+ * stretches of boundary, a cluster with fewer than three neighbours, a
+ * diagonal that repeats an edge: each shows as one of these); and, on the
+ * clusters themselves, every cluster that is not a topological disk (its
+ * faces' Euler characteristic is not 1) and every two clusters that share
+ * more than one stretch of boundary (or a cluster with more than one
+ * stretch of input boundary), whose dual can be a manifold of lower genus.
  */
 #include "internal.h"
 
@@ -144,4 +144,141 @@ done:
   free(sorted);
   free(degree);
   return r;
+}
+
+/* The stretches of each pair of clusters (and of each cluster with the
+   input boundary, as a pair with MCO_NONE): the edges between them, joined
+   where they share a vertex; more than one marks both. */
+static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology *t,
+                                       const uint32_t *cluster, uint32_t cluster_count,
+                                       uint8_t *bad, uint32_t *bad_count) {
+  const size_t H = 3 * (size_t)mesh->face_count;
+  size_t count = 0;
+  for (size_t h = 0; h < H; ++h) {
+    uint32_t o = t->opposite[h], c = cluster[h / 3];
+    if (c >= cluster_count) continue;
+    if (o == MCO_NONE || (o > h && cluster[o / 3] != c)) ++count;
+  }
+  /* (pair key, edge index) sorted by pair; ends per edge */
+  uint64_t *pairs = (uint64_t *)mco_alloc_array(2 * count + 1, sizeof(uint64_t));
+  uint32_t *ends = (uint32_t *)mco_alloc_array(2 * count + 1, sizeof(uint32_t));
+  uint32_t *parent = (uint32_t *)mco_alloc_array(2 * count + 1, sizeof(uint32_t));
+  uint32_t *degree = (uint32_t *)mco_alloc_array(2 * count + 1, sizeof(uint32_t));
+  uint32_t *vertex_at =
+      (uint32_t *)mco_alloc_array((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
+  uint32_t *stamp = (uint32_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, sizeof(uint32_t));
+  mco_result r =
+      pairs && ends && parent && degree && vertex_at && stamp ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    size_t e = 0;
+    for (size_t h = 0; h < H; ++h) {
+      uint32_t o = t->opposite[h], c = cluster[h / 3];
+      if (c >= cluster_count) continue;
+      uint32_t d;
+      if (o == MCO_NONE)
+        d = MCO_NONE;
+      else if (o > h && cluster[o / 3] != c)
+        d = cluster[o / 3];
+      else
+        continue;
+      uint32_t lo = c < d ? c : d, hi = c < d ? d : c;
+      pairs[2 * e] = ((uint64_t)lo << 32 | hi);
+      pairs[2 * e + 1] = e;
+      ends[2 * e] = mesh->indices[h];
+      ends[2 * e + 1] = mesh->indices[h - h % 3 + (h % 3 + 1) % 3];
+      ++e;
+    }
+    /* sort (key, edge) pairs: keys in the even slots, edges in the odd ones */
+    qsort(pairs, count, 2 * sizeof(uint64_t), mco_compare_u64);
+    uint32_t clock = 0;
+    for (size_t i = 0; i < count;) {
+      size_t j = i;
+      while (j < count && pairs[2 * j] == pairs[2 * i]) ++j;
+      /* union-find over the ends of the edges i..j: their vertices, numbered */
+      ++clock;
+      uint32_t nodes = 0;
+      for (size_t k = i; k < j; ++k)
+        for (int s = 0; s < 2; ++s) {
+          uint32_t v = ends[2 * pairs[2 * k + 1] + (size_t)s];
+          if (stamp[v] != clock)
+            stamp[v] = clock, vertex_at[v] = nodes, parent[nodes] = nodes, ++nodes;
+        }
+      uint32_t pieces = nodes;
+      for (size_t k = i; k < j; ++k) {
+        uint32_t x = mco_uf_find(parent, vertex_at[ends[2 * pairs[2 * k + 1]]]),
+                 y = mco_uf_find(parent, vertex_at[ends[2 * pairs[2 * k + 1] + 1]]);
+        if (x != y) parent[x > y ? x : y] = x < y ? x : y, --pieces;
+      }
+      /* one stretch is a path (its ends: vertices of one of its edges); a
+         closed one meets no third cluster, and the dual has no edge for it */
+      uint32_t path_ends = 0;
+      for (uint32_t k = 0; k < nodes; ++k) degree[k] = 0;
+      for (size_t k = i; k < j; ++k)
+        for (int s = 0; s < 2; ++s) degree[vertex_at[ends[2 * pairs[2 * k + 1] + (size_t)s]]]++;
+      for (uint32_t k = 0; k < nodes; ++k) path_ends += degree[k] == 1;
+      if (pieces > 1 || path_ends == 0) {
+        uint32_t lo = (uint32_t)(pairs[2 * i] >> 32), hi = (uint32_t)pairs[2 * i];
+        if (lo < cluster_count && !bad[lo]) bad[lo] = 1, ++*bad_count;
+        if (hi < cluster_count && !bad[hi]) bad[hi] = 1, ++*bad_count;
+      }
+      i = j;
+    }
+  }
+  free(pairs);
+  free(ends);
+  free(parent);
+  free(degree);
+  free(vertex_at);
+  free(stamp);
+  return r;
+}
+
+mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                             uint32_t cluster_count, uint8_t *bad, uint32_t *bad_count) {
+  /* chi = V - E + F of each cluster's faces: 1 exactly for a disk (a
+     cluster is never a whole closed component) */
+  int64_t *chi = (int64_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(int64_t));
+  uint32_t *seen_at = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  if (!chi || !seen_at) {
+    free(chi);
+    free(seen_at);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t f = 0; f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c >= cluster_count) continue;
+    chi[c] += 2; /* F, doubled: E is counted by half-edges below */
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t o = t->opposite[3 * (size_t)f + k];
+      chi[c] -= o != MCO_NONE && cluster[o / 3] == c ? 1 : 2; /* inner edges twice, once each */
+    }
+  }
+  /* each cluster's runs of faces around each vertex: one run adds the
+     vertex to its V; a second run is a pinch (a cluster touching itself at
+     a point, which V - E + F does not see): not a disk */
+  uint32_t count = 0;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    uint32_t b = t->fan_offsets[v], m = t->fan_offsets[v + 1] - b, start = 0;
+    if (m == 0) continue;
+    const uint32_t *fan = t->fan_faces + b;
+    if (!(t->vertex_flags[v] & MCO_VERTEX_BOUNDARY)) /* a closed fan: from a change of cluster */
+      while (start < m && cluster[fan[start]] == cluster[fan[(start + m - 1) % m]]) ++start;
+    if (start == m) start = 0; /* one cluster all around */
+    for (uint32_t k = 0; k < m; ++k) {
+      uint32_t i = (start + k) % m, c = cluster[fan[i]];
+      if (c >= cluster_count || (k > 0 && cluster[fan[(i + m - 1) % m]] == c)) continue;
+      if (seen_at[c] == v + 1) {
+        if (!bad[c]) bad[c] = 1, ++count;
+        continue;
+      }
+      seen_at[c] = v + 1;
+      chi[c] += 2;
+    }
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c)
+    if (chi[c] != 2 && chi[c] != 0 && !bad[c]) bad[c] = 1, ++count; /* chi 0: an empty cluster */
+  *bad_count += count;
+  free(chi);
+  free(seen_at);
+  return mark_split_stretches(mesh, t, cluster, cluster_count, bad, bad_count);
 }

@@ -132,6 +132,9 @@ mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, con
       tri[0] = b, tri[1] = a, tri[2] = nv; /* against the loop: the face's orientation */
       w->group[nf++] = loop->component;
     }
+    if (w->changes && !mco_change_add(w->changes, MCO_CHANGE_HOLE_CLOSED,
+                                      w->mesh.positions + 3 * (size_t)nv, loop->component))
+      return MCO_ERROR_OUT_OF_MEMORY;
     ++nv;
     ++*capped;
   }
@@ -362,7 +365,18 @@ static int take_ring(const mco_work *w, const uint32_t *ring, size_t count, uint
   if (annulus <= 0) return annulus;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
   int connected = leaves_connected(w, ring, count, removed, label, queue);
-  if (connected > 0) return 1;
+  if (connected > 0) {
+    /* where: the centroid of the ring's first face */
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[0];
+    double at[3];
+    for (int k = 0; k < 3; ++k)
+      at[k] = (w->mesh.positions[3 * (size_t)t[0] + k] + w->mesh.positions[3 * (size_t)t[1] + k] +
+               w->mesh.positions[3 * (size_t)t[2] + k]) /
+              3;
+    if (w->changes && !mco_change_add(w->changes, MCO_CHANGE_HANDLE_CUT, at, w->group[ring[0]]))
+      return -1;
+    return 1;
+  }
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
   return connected;
 }
