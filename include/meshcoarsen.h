@@ -356,6 +356,7 @@ typedef struct mco_coarsen_report {
   uint32_t collapses_folding; /* of these, collapses that turn a triangle over (taken only
                                  where no other was left) */
   uint32_t edge_splits;       /* edges split where a dropped component left fewer than n */
+  uint32_t angle_flips;       /* edges of triangles with an angle below 30 degrees flipped */
   uint32_t holes_closed, handles_cut, components_dropped; /* topology changes */
   uint32_t output_components; /* edge-connected components of the output */
   uint32_t loops_capped;      /* input boundary loops closed before clustering (shorter than 2 D) */

@@ -390,6 +390,112 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
   return r;
 }
 
+/* After the collapses, which merge clusters: the minimisation again over
+   the n clusters, and where the dual of its result passes every check,
+   that dual in place of the collapsed mesh (*taken; its clusters even in
+   size); else w->cluster is the minimised clustering, for the repair to
+   start from. */
+static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint32_t n,
+                                  uint32_t max_passes, mco_placement placement, run *state,
+                                  mco_mesh *coarse, int *taken) {
+  double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+  uint8_t *bad = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  uint8_t *skipped = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  mco_vec_u32 triangles;
+  memset(&triangles, 0, sizeof triangles);
+  mco_result r = position && bad && skipped ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  *taken = 0;
+  if (r == MCO_OK) {
+    mco_cluster_progress again;
+    memset(&again, 0, sizeof again);
+    again.tick = pass_tick;
+    again.tick_user = state;
+    r = mco_cluster_minimize(in, w->cluster, n, max_passes, &again);
+  }
+  uint32_t bad_count = 0;
+  if (r == MCO_OK) r = make_dual(w, n, placement, position, &triangles, skipped, state->report);
+  if (r == MCO_OK)
+    r = mco_dual_check(triangles.data, (uint32_t)(triangles.size / 3), n, bad, &bad_count);
+  if (r == MCO_OK) r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, n, bad, &bad_count);
+  for (uint32_t c = 0; r == MCO_OK && c < n; ++c) bad_count += skipped[c];
+  if (r == MCO_OK && bad_count == 0) {
+    *taken = 1;
+    free(coarse->positions);
+    free(coarse->indices);
+    coarse->positions = position;
+    coarse->indices = triangles.data;
+    coarse->face_count = (uint32_t)(triangles.size / 3);
+    position = NULL, triangles.data = NULL;
+  }
+  free(position);
+  free(bad);
+  free(skipped);
+  free(triangles.data);
+  return r;
+}
+
+/* Rounds of the minimisation after the collapses (each followed, where
+   its dual does not pass, by the repair and the collapses again). */
+enum { EVEN_ROUNDS = 2 };
+
+/* The repair by splits, then the collapses back to n: *coarse (replaced)
+   is the mesh, w->cluster relabelled to its vertices, *merges the
+   collapses made. */
+static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, uint32_t n,
+                                      uint32_t max_passes, mco_placement placement, run *state,
+                                      mco_change_list *changes, mco_mesh *coarse,
+                                      uint32_t *merges) {
+  mco_coarsen_report *rep = state->report;
+  double t0 = seconds_now();
+  double *position = NULL;
+  mco_vec_u32 triangles;
+  memset(&triangles, 0, sizeof triangles);
+  uint32_t count = n;
+  rep->stage = "repair";
+  mco_result r =
+      repair_by_splits(in, w, n, max_passes, placement, state, &position, &triangles, &count);
+  rep->clusters_added += count - n;
+  rep->seconds_repair += seconds_now() - t0;
+  t0 = seconds_now();
+  mco_mesh_free(coarse);
+  coarse->vertex_count = count;
+  coarse->face_count = (uint32_t)(triangles.size / 3);
+  coarse->positions = position;
+  coarse->indices = triangles.data;
+  uint32_t *vertex_map = NULL, *origin = NULL;
+  double *cluster_area = NULL;
+  if (r == MCO_OK) {
+    vertex_map = (uint32_t *)mco_alloc_array((size_t)count + 1, sizeof(uint32_t));
+    cluster_area = (double *)mco_calloc_array((size_t)count + 1, sizeof(double));
+    if (!vertex_map || !cluster_area) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t f = 0; r == MCO_OK && f < w->mesh.face_count; ++f)
+    if (w->cluster[f] != MCO_NONE) cluster_area[w->cluster[f]] += w->weight[f];
+  mco_collapse_report collapsed;
+  memset(&collapsed, 0, sizeof collapsed);
+  if (r == MCO_OK) rep->stage = "collapse";
+  if (r == MCO_OK) r = mco_collapse_to(coarse, cluster_area, n, vertex_map, &origin, &collapsed);
+  if (r == MCO_OK) r = record_collapse_changes(w, count, &collapsed.changes, changes);
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f)
+      if (w->cluster[f] != MCO_NONE) w->cluster[f] = vertex_map[w->cluster[f]];
+    *merges = collapsed.collapses + collapsed.collapses_folding;
+    rep->collapses += *merges;
+    rep->collapses_folding += collapsed.collapses_folding;
+    rep->edge_splits += collapsed.edge_splits;
+    rep->necks_cut += collapsed.necks_cut;
+    rep->handles_cut_coarse += collapsed.handles_cut;
+    rep->holes_closed_coarse += collapsed.holes_closed;
+    rep->holes_opened_coarse += collapsed.holes_opened;
+  }
+  free(collapsed.changes.items);
+  free(cluster_area);
+  free(vertex_map);
+  free(origin);
+  rep->seconds_collapse += seconds_now() - t0;
+  return r;
+}
+
 /* After the collapses (w->cluster relabelled to the n vertices): each
    vertex that stands for clusters placed again on their faces; the others
    keep their position in `coarse`. */
@@ -666,50 +772,27 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
   rep->seconds_minimise += seconds_now() - t0;
 
   /* 6. the dual; where it is not manifold, clusters are split (repair.c)
-     until it is, then collapses bring it back to n vertices */
-  t0 = seconds_now();
-  double *position = NULL;
-  mco_vec_u32 triangles;
-  memset(&triangles, 0, sizeof triangles);
-  uint32_t count = n;
-  if (r == MCO_OK) rep->stage = "repair";
-  if (r == MCO_OK)
-    r = repair_by_splits(&in, &w, n, max_passes, placement, &state, &position, &triangles, &count);
-  rep->clusters_added = count - n;
-  rep->seconds_repair += seconds_now() - t0;
-  t0 = seconds_now();
-  mco_mesh coarse = {count, (uint32_t)(triangles.size / 3), position, triangles.data};
-  position = NULL, triangles.data = NULL;
-  uint32_t *vertex_map = NULL, *origin = NULL;
-  if (r == MCO_OK) {
-    vertex_map = (uint32_t *)mco_alloc_array((size_t)count + 1, sizeof(uint32_t));
-    if (!vertex_map) r = MCO_ERROR_OUT_OF_MEMORY;
+     until it is, then collapses bring it back to n vertices; where they
+     merged clusters, the minimisation runs again over the n clusters and
+     their dual is taken when it passes every check, else the repair and
+     the collapses run once more from there (valid either way) */
+  mco_mesh coarse;
+  memset(&coarse, 0, sizeof coarse);
+  for (uint32_t round = 0; r == MCO_OK; ++round) {
+    uint32_t merges = 0;
+    int taken = 0;
+    r = repair_and_collapse(&in, &w, n, max_passes, placement, &state, &changes, &coarse, &merges);
+    if (r != MCO_OK || merges == 0 || round == EVEN_ROUNDS) break;
+    double t1 = seconds_now();
+    r = minimise_merged(&in, &w, n, max_passes, placement, &state, &coarse, &taken);
+    rep->seconds_repair += seconds_now() - t1;
+    if (taken) break;
   }
-  mco_collapse_report collapsed;
-  memset(&collapsed, 0, sizeof collapsed);
-  if (r == MCO_OK) rep->stage = "collapse";
-  if (r == MCO_OK) r = mco_collapse_to(&coarse, n, vertex_map, &origin, &collapsed);
-  if (r == MCO_OK) r = record_collapse_changes(&w, count, &collapsed.changes, &changes);
-  free(collapsed.changes.items);
-  if (r == MCO_OK) {
-    for (uint32_t f = 0; f < w.mesh.face_count; ++f)
-      if (w.cluster[f] != MCO_NONE) w.cluster[f] = vertex_map[w.cluster[f]];
-    rep->collapses = collapsed.collapses + collapsed.collapses_folding;
-    rep->collapses_folding = collapsed.collapses_folding;
-    rep->edge_splits = collapsed.edge_splits;
-    rep->necks_cut = collapsed.necks_cut;
-    rep->handles_cut_coarse = collapsed.handles_cut;
-    rep->holes_closed_coarse = collapsed.holes_closed;
-    rep->holes_opened_coarse = collapsed.holes_opened;
-  }
-  rep->seconds_collapse = seconds_now() - t0;
-  /* the merged clusters' vertices placed again; vertices made by the
-     collapse stage (no faces of their own) keep where it put them */
   if (r == MCO_OK) rep->stage = "place";
   if (r == MCO_OK) r = place_merged(&w, n, placement, &coarse, rep);
-  free(vertex_map);
-  free(origin);
-  position = coarse.positions;
+  double *position = coarse.positions;
+  mco_vec_u32 triangles;
+  memset(&triangles, 0, sizeof triangles);
   triangles.data = coarse.indices;
   triangles.size = 3 * (size_t)coarse.face_count;
   memset(&coarse, 0, sizeof coarse);
@@ -735,6 +818,10 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
     /* vertices the collapse stage made (copies along a cut, fan centres)
        may sit on another: moved apart */
     r = mco_mesh_positions_apart(output);
+    /* triangles with a small angle: their edges flipped where that helps */
+    uint32_t flips = 0;
+    if (r == MCO_OK) r = mco_flip_small_angles(output, &flips);
+    rep->angle_flips = flips;
   }
   free(position);
   free(triangles.data);

@@ -36,15 +36,17 @@ typedef struct coarse {
   uint8_t *alive; /* per vertex */
   uint32_t *head, *next;
   double *pos;
+  double *area;        /* per vertex: the area it stands for (0 for the vertices made here) */
   uint32_t *origin;    /* per vertex: the input vertex it stands for, MCO_NONE if made here */
   uint32_t *merged;    /* per vertex: itself while alive, else the vertex it went to
                           (MCO_NONE: dropped) */
   uint32_t *component; /* per vertex */
   uint32_t *comp_vertices, comp_count;
   uint8_t *comp_boundary;
-  uint32_t *queue; /* scratch, per vertex */
-  uint32_t live;   /* vertices alive */
-  uint32_t at;     /* the vertex where the last change of topology was made */
+  uint32_t *queue;  /* scratch, per vertex */
+  uint8_t *touched; /* per vertex: kept by a collapse, or beside one */
+  uint32_t live;    /* vertices alive */
+  uint32_t at;      /* the vertex where the last change of topology was made */
   /* scratch: stamps and counts per vertex */
   uint32_t *stamp, *count, clock;
 } coarse;
@@ -54,6 +56,11 @@ typedef mco_heap_item edge_item;
 typedef mco_heap edge_heap;
 #define edge_push mco_heap_push
 #define edge_pop mco_heap_pop
+
+/* The order of the collapses: the pair that stands for the least area
+   first (the two smallest clusters merge: sizes even out), then the
+   shortest edge. */
+static double collapse_key(const coarse *m, uint32_t a, uint32_t b);
 
 static double length2(const coarse *m, uint32_t a, uint32_t b) {
   const double *p = m->pos + 3 * (size_t)a, *q = m->pos + 3 * (size_t)b;
@@ -68,9 +75,11 @@ static void coarse_free(coarse *m) {
   free(m->head);
   free(m->next);
   free(m->pos);
+  free(m->area);
   free(m->origin);
   free(m->merged);
   free(m->queue);
+  free(m->touched);
   free(m->component);
   free(m->comp_vertices);
   free(m->comp_boundary);
@@ -91,6 +100,8 @@ static int coarse_reserve(coarse *m, uint32_t vertices, uint32_t triangles) {
     if (alive) m->alive = alive;
     double *pos = (double *)mco_realloc_array(m->pos, 3 * cap, sizeof(double));
     if (pos) m->pos = pos;
+    double *area = (double *)mco_realloc_array(m->area, cap, sizeof(double));
+    if (area) m->area = area;
     uint32_t *origin = (uint32_t *)mco_realloc_array(m->origin, cap, sizeof(uint32_t));
     if (origin) m->origin = origin;
     uint32_t *component = (uint32_t *)mco_realloc_array(m->component, cap, sizeof(uint32_t));
@@ -99,11 +110,14 @@ static int coarse_reserve(coarse *m, uint32_t vertices, uint32_t triangles) {
     if (merged) m->merged = merged;
     uint32_t *queue = (uint32_t *)mco_realloc_array(m->queue, cap, sizeof(uint32_t));
     if (queue) m->queue = queue;
+    uint8_t *touched = (uint8_t *)mco_realloc_array(m->touched, cap, 1);
+    if (touched) m->touched = touched;
     uint32_t *stamp = (uint32_t *)mco_realloc_array(m->stamp, cap, sizeof(uint32_t));
     if (stamp) m->stamp = stamp;
     uint32_t *count = (uint32_t *)mco_realloc_array(m->count, cap, sizeof(uint32_t));
     if (count) m->count = count;
-    if (!head || !alive || !pos || !origin || !component || !merged || !queue || !stamp || !count)
+    if (!head || !alive || !pos || !area || !origin || !component || !merged || !queue ||
+        !touched || !stamp || !count)
       return 0;
     for (size_t v = m->vertex_capacity; v < cap; ++v) m->stamp[v] = 0, m->count[v] = 0;
     m->vertex_capacity = (uint32_t)cap;
@@ -141,10 +155,12 @@ static uint32_t add_triangle(coarse *m, uint32_t a, uint32_t b, uint32_t c) {
 static uint32_t add_vertex(coarse *m, const double *p, uint32_t origin, uint32_t component) {
   uint32_t v = m->V++;
   memcpy(m->pos + 3 * (size_t)v, p, 3 * sizeof(double));
+  m->area[v] = 0;
   m->head[v] = MCO_NONE;
   m->alive[v] = 1;
   m->origin[v] = origin;
   m->merged[v] = v;
+  m->touched[v] = 0;
   m->component[v] = component;
   m->live++;
   return v;
@@ -272,15 +288,21 @@ static void collapse(coarse *m, uint32_t a, uint32_t b, const double *p) {
   m->head[b] = MCO_NONE;
   m->alive[b] = 0;
   m->merged[b] = a;
+  m->area[a] += m->area[b];
   memcpy(m->pos + 3 * (size_t)a, p, 3 * sizeof(double));
   m->comp_vertices[m->component[a]]--;
   m->live--;
 }
 
+static double collapse_key(const coarse *m, uint32_t a, uint32_t b) {
+  double area = m->area[a] + m->area[b];
+  return area > 0 ? area : length2(m, a, b);
+}
+
 static int push_edges(coarse *m, edge_heap *h, uint32_t v) {
   FOR_CORNERS(m, v, c) {
     uint32_t x = corner_next(m, c);
-    edge_item e = {length2(m, v, x), v < x ? v : x, v < x ? x : v};
+    edge_item e = {collapse_key(m, v, x), v < x ? v : x, v < x ? x : v};
     if (!edge_push(h, e)) return 0;
   }
   return 1;
@@ -299,13 +321,15 @@ static mco_result collapse_shortest(coarse *m, uint32_t target, int check_orient
   mco_result r = MCO_OK;
   while (m->live > target && h.size) {
     edge_item e = edge_pop(&h);
-    if (!m->alive[e.a] || !m->alive[e.b] || length2(m, e.a, e.b) != e.key) continue;
+    if (!m->alive[e.a] || !m->alive[e.b] || collapse_key(m, e.a, e.b) != e.key) continue;
     double p[3];
     uint32_t keep;
     if (!can_collapse(m, e.a, e.b, check_orientation, p, &keep)) continue;
     uint32_t gone = keep == e.a ? e.b : e.a;
     collapse(m, keep, gone, p);
     ++*collapses;
+    m->touched[keep] = 1;
+    FOR_CORNERS(m, keep, c) { m->touched[corner_next(m, c)] = 1; }
     if (!push_edges(m, &h, keep)) {
       r = MCO_ERROR_OUT_OF_MEMORY;
       break;
@@ -313,6 +337,108 @@ static mco_result collapse_shortest(coarse *m, uint32_t target, int check_orient
   }
   free(h.items);
   return r;
+}
+
+/* ---- valence flips around the collapses ---- */
+
+/* The smallest angle of triangle a b c, in radians. */
+static double smallest_angle(const double *a, const double *b, const double *c) {
+  const double *p[3] = {a, b, c};
+  double best = 4;
+  for (int k = 0; k < 3; ++k) {
+    const double *o = p[k], *x = p[(k + 1) % 3], *y = p[(k + 2) % 3];
+    double u[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]},
+           w[3] = {y[0] - o[0], y[1] - o[1], y[2] - o[2]};
+    double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2],
+           ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    if (!(uu > 0) || !(ww > 0)) return 0;
+    double cosine = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) / sqrt(uu * ww);
+    double angle = acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
+    if (angle < best) best = angle;
+  }
+  return best;
+}
+
+/* Live triangles at v, and whether v is on the boundary. */
+static uint32_t valence(coarse *m, uint32_t v, int *boundary) {
+  *boundary = stamp_ring(m, v);
+  uint32_t count = 0;
+  FOR_CORNERS(m, v, c) { ++count; }
+  return count + (uint32_t)*boundary; /* edges at v: triangles, one more on the boundary */
+}
+
+/* Flips the edges at touched vertices that lower the valence excess
+   (sum of (valence - 6)^2, 4 on the boundary), where the flip makes no
+   edge twice, turns no triangle over and keeps the smallest angle of the
+   two triangles above VALENCE_FLIP_ANGLE of what it was; rounds until none
+   flips (VALENCE_FLIP_ROUNDS at most). *flips counts them. */
+enum { VALENCE_FLIP_ROUNDS = 8 };
+static const double VALENCE_FLIP_ANGLE = 0.6;
+
+/* angles: 0 flips for valence (above), 1 for angles: an edge of a
+   triangle with an angle below SMALL_ANGLE flips where the smallest angle
+   of its two triangles grows and no vertex falls below valence 4. */
+static const double SMALL_ANGLE = 0.5235987755982988; /* 30 degrees */
+
+static mco_result flip_edges(coarse *m, int angles, uint32_t *flips) {
+  for (int round = 0; round < VALENCE_FLIP_ROUNDS; ++round) {
+    uint32_t flipped = 0;
+    for (uint32_t t = 0; t < m->T; ++t) {
+      if (angles && !m->dead[t] &&
+          !(smallest_angle(m->pos + 3 * (size_t)m->tri[3 * (size_t)t],
+                           m->pos + 3 * (size_t)m->tri[3 * (size_t)t + 1],
+                           m->pos + 3 * (size_t)m->tri[3 * (size_t)t + 2]) < SMALL_ANGLE))
+        continue;
+      for (uint32_t k = 0; k < 3 && !m->dead[t]; ++k) {
+        uint32_t u = m->tri[3 * (size_t)t + k], v = m->tri[3 * (size_t)t + (k + 1) % 3],
+                 x = m->tri[3 * (size_t)t + (k + 2) % 3];
+        if (!angles && !m->touched[u] && !m->touched[v]) continue;
+        /* the other triangle on u v: v -> u in it */
+        uint32_t other = MCO_NONE, y = MCO_NONE;
+        FOR_CORNERS(m, v, c) {
+          if (corner_next(m, c) == u) other = c / 3, y = corner_prev(m, c);
+        }
+        if (other == MCO_NONE || y == x) continue;
+        int bu, bv, bx, by, exists = 0;
+        uint32_t du = valence(m, u, &bu), dv = valence(m, v, &bv), dx = valence(m, x, &bx),
+                 dy = valence(m, y, &by);
+        FOR_CORNERS(m, x, c) { exists |= corner_next(m, c) == y || corner_prev(m, c) == y; }
+        if (exists || du <= (angles ? 4u : 3u) || dv <= (angles ? 4u : 3u)) continue;
+        int tu = bu ? 4 : 6, tv = bv ? 4 : 6, tx = bx ? 4 : 6, ty = by ? 4 : 6;
+#define SQ(a) ((a) * (a))
+        int before = SQ((int)du - tu) + SQ((int)dv - tv) + SQ((int)dx - tx) + SQ((int)dy - ty);
+        int after = SQ((int)du - 1 - tu) + SQ((int)dv - 1 - tv) + SQ((int)dx + 1 - tx) +
+                    SQ((int)dy + 1 - ty);
+#undef SQ
+        if (!angles && after >= before) continue;
+        const double *pu = m->pos + 3 * (size_t)u, *pv = m->pos + 3 * (size_t)v,
+                     *px = m->pos + 3 * (size_t)x, *py = m->pos + 3 * (size_t)y;
+        double n1[3], n2[3], n3[3], n4[3];
+        triangle_normal(pu, pv, px, n1);
+        triangle_normal(pv, pu, py, n2);
+        triangle_normal(pu, py, px, n3);
+        triangle_normal(py, pv, px, n4);
+        double quad[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
+        if (!(n3[0] * quad[0] + n3[1] * quad[1] + n3[2] * quad[2] > 0) ||
+            !(n4[0] * quad[0] + n4[1] * quad[1] + n4[2] * quad[2] > 0))
+          continue;
+        double old_angle = fmin(smallest_angle(pu, pv, px), smallest_angle(pv, pu, py));
+        double new_angle = fmin(smallest_angle(pu, py, px), smallest_angle(py, pv, px));
+        if (angles ? !(new_angle > old_angle) : !(new_angle >= VALENCE_FLIP_ANGLE * old_angle))
+          continue;
+        /* (u, v, x) and (v, u, y) become (u, y, x) and (y, v, x) */
+        if (!coarse_reserve(m, 0, 2)) return MCO_ERROR_OUT_OF_MEMORY;
+        m->dead[t] = m->dead[other] = 1;
+        add_triangle(m, u, y, x);
+        add_triangle(m, y, v, x);
+        m->touched[x] = m->touched[y] = 1;
+        ++flipped;
+      }
+    }
+    *flips += flipped;
+    if (!flipped) break;
+  }
+  return MCO_OK;
 }
 
 /* ---- changes of topology, where no collapse is legal ---- */
@@ -661,8 +787,8 @@ static mco_result record(const coarse *m, mco_topology_change_kind kind, mco_cha
                                                                           : MCO_ERROR_OUT_OF_MEMORY;
 }
 
-mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uint32_t **origin,
-                           mco_collapse_report *report) {
+mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint32_t *vertex_map,
+                           uint32_t **origin, mco_collapse_report *report) {
   memset(report, 0, sizeof *report); /* report->changes: the caller frees it, also on failure */
   *origin = NULL;
   coarse m;
@@ -670,7 +796,10 @@ mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uin
   const uint32_t V0 = mesh->vertex_count, T0 = mesh->face_count;
   mco_result r = coarse_reserve(&m, V0, T0) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
-    for (uint32_t v = 0; v < V0; ++v) add_vertex(&m, mesh->positions + 3 * (size_t)v, v, 0);
+    for (uint32_t v = 0; v < V0; ++v) {
+      add_vertex(&m, mesh->positions + 3 * (size_t)v, v, 0);
+      m.area[v] = area ? area[v] : 0;
+    }
     for (uint32_t t = 0; t < T0; ++t)
       add_triangle(&m, mesh->indices[3 * (size_t)t], mesh->indices[3 * (size_t)t + 1],
                    mesh->indices[3 * (size_t)t + 2]);
@@ -721,6 +850,9 @@ mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uin
     else
       r = MCO_ERROR_INTERNAL; /* a manifold with no legal collapse and no such cycle: a bug */
   }
+  /* the collapses' neighbourhoods: valences evened by flips */
+  if (r == MCO_OK && report->collapses + report->collapses_folding > 0)
+    r = flip_edges(&m, 0, &report->flips);
   /* compact: live vertices in index order */
   uint32_t live_triangles = 0;
   for (uint32_t t = 0; r == MCO_OK && t < m.T; ++t) live_triangles += !m.dead[t];
@@ -771,6 +903,30 @@ mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uin
   free(positions);
   free(indices);
   free(from);
+  coarse_free(&m);
+  return r;
+}
+
+mco_result mco_flip_small_angles(mco_mesh *mesh, uint32_t *flips) {
+  coarse m;
+  memset(&m, 0, sizeof m);
+  *flips = 0;
+  const uint32_t V = mesh->vertex_count, T = mesh->face_count;
+  mco_result r = coarse_reserve(&m, V, T) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    for (uint32_t v = 0; v < V; ++v) add_vertex(&m, mesh->positions + 3 * (size_t)v, v, 0);
+    for (uint32_t t = 0; t < T; ++t)
+      add_triangle(&m, mesh->indices[3 * (size_t)t], mesh->indices[3 * (size_t)t + 1],
+                   mesh->indices[3 * (size_t)t + 2]);
+    r = flip_edges(&m, 1, flips);
+  }
+  if (r == MCO_OK && *flips) {
+    /* the live triangles back, in order (as many as before) */
+    uint32_t out = 0;
+    for (uint32_t t = 0; t < m.T; ++t)
+      if (!m.dead[t]) memcpy(mesh->indices + 3 * (size_t)out++, m.tri + 3 * (size_t)t, 12);
+    if (out != T) r = MCO_ERROR_INTERNAL; /* a flip keeps the count */
+  }
   coarse_free(&m);
   return r;
 }

@@ -413,19 +413,26 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
 /* What mco_collapse_to did. */
 typedef struct mco_collapse_report {
   uint32_t collapses, collapses_folding, holes_closed, holes_opened, handles_cut, necks_cut,
-      components_dropped, edge_splits;
+      components_dropped, edge_splits, flips;
   mco_change_list changes; /* each with the given vertex it happened at as its component */
 } mco_collapse_report;
 /* Brings a manifold, consistently oriented triangle mesh to exactly n
-   vertices (src/collapse.c): edge collapses under the link condition,
-   shortest first; where none is legal, a hole of three edges closed, a
+   vertices (src/collapse.c): edge collapses under the link condition, the
+   pair of least area (area[v] per vertex, optional) first, then the
+   shortest; where none is legal, a hole of three edges closed, a
    handle or neck of three edges cut, the smallest component dropped (then
    edges split), or the last component, closed, opened by one triangle. *mesh is replaced by the
    result; vertex_map[v] (one per vertex given) is the vertex v went to (MCO_NONE: dropped); *origin
    (n entries, release with free) the given vertex each vertex of the result stands for (MCO_NONE:
    made by a split). */
-mco_result mco_collapse_to(mco_mesh *mesh, uint32_t n, uint32_t *vertex_map, uint32_t **origin,
-                           mco_collapse_report *report);
+mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint32_t *vertex_map,
+                           uint32_t **origin, mco_collapse_report *report);
+
+/* Flips the edges of triangles with an angle below 30 degrees where that
+   raises the smallest angle of the two triangles (no edge made twice, no
+   triangle turned over, no vertex below valence 4): vertices and counts
+   stay. */
+mco_result mco_flip_small_angles(mco_mesh *mesh, uint32_t *flips);
 
 /* Splits each selected cluster of two faces or more in two connected
    halves: its face farthest from its centroid keeps the cluster, the face
