@@ -434,6 +434,19 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
   return r;
 }
 
+/* *all: whether each of the n clusters holds a face. */
+static mco_result every_vertex_has_faces(const mco_work *w, uint32_t n, int *all) {
+  uint8_t *has = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  if (!has) return MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f)
+    if (w->cluster[f] != MCO_NONE) has[w->cluster[f]] = 1;
+  uint32_t c = 0;
+  while (c < n && has[c]) ++c;
+  free(has);
+  *all = c == n;
+  return MCO_OK;
+}
+
 /* Rounds of the minimisation after the collapses (each followed, where
    its dual does not pass, by the repair and the collapses again). */
 enum { EVEN_ROUNDS = 2 };
@@ -782,7 +795,9 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
     uint32_t merges = 0;
     int taken = 0;
     r = repair_and_collapse(&in, &w, n, max_passes, placement, &state, &changes, &coarse, &merges);
-    if (r != MCO_OK || merges == 0 || round == EVEN_ROUNDS) break;
+    int all = 0;
+    if (r == MCO_OK && merges && round < EVEN_ROUNDS) r = every_vertex_has_faces(&w, n, &all);
+    if (r != MCO_OK || !all) break; /* vertices the collapse stage made have no cluster */
     double t1 = seconds_now();
     r = minimise_merged(&in, &w, n, max_passes, placement, &state, &coarse, &taken);
     rep->seconds_repair += seconds_now() - t1;
