@@ -4,8 +4,9 @@
 # out-of-memory and coarsening-sweep tests; the libFuzzer targets built with
 # clang and run for 15 seconds each (the coarsening's for 60);
 # then the whole suite again under AddressSanitizer and
-# UndefinedBehaviorSanitizer. The real-mesh tests read ../shared/meshes
-# (override with MCO_SHARED_DIR=...); they fail, loudly, when it is missing.
+# UndefinedBehaviorSanitizer (but the dragon's sweep). The real-mesh tests
+# read ../shared/meshes (override with MCO_SHARED_DIR=...); they fail,
+# loudly, when it is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 shared="${MCO_SHARED_DIR:-$(cd .. && pwd)/shared}"
@@ -37,4 +38,6 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCO_SANITIZE=ON
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd build-sanitize && ctest --output-on-failure -j 2)
+# (the dragon's sweep, 871,000 faces at seven sizes, runs in the Release
+# build above only: under the sanitizers it alone would take most of CI's time)
+(cd build-sanitize && ctest --output-on-failure -j 2 -E '^sweep_dragon$')
