@@ -447,9 +447,12 @@ static mco_result every_vertex_has_faces(const mco_work *w, uint32_t n, int *all
   return MCO_OK;
 }
 
+/* Rounds of cuts of the handles the growth had to wrap a cluster around. */
+enum { MAX_FORCED_CUTS = 8 };
+
 /* Rounds of the minimisation after the collapses (each followed, where
    its dual does not pass, by the repair and the collapses again). */
-enum { EVEN_ROUNDS = 2 };
+enum { EVEN_ROUNDS = 4 };
 
 /* The repair by splits, then the collapses back to n: *coarse (replaced)
    is the mesh, w->cluster relabelled to its vertices, *merges the
@@ -536,20 +539,47 @@ static mco_result place_merged(const mco_work *w, uint32_t n, mco_placement plac
 
 static const mco_coarsen_options default_options;
 
-static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options *options,
-                               mco_mesh *output, mco_coarsen_report *report) {
-  mco_coarsen_report local;
-  mco_coarsen_report *rep = report ? report : &local;
-  memset(rep, 0, sizeof *rep);
-  if (!input || !output) return MCO_ERROR_INVALID_ARGUMENT;
-  memset(output, 0, sizeof *output);
+/* The state the stages hand on: options as used, the cleaned input (until
+   the working mesh replaces it), the budget, the working mesh and its
+   clusters, the changes of topology, the coarse mesh. */
+typedef struct pipeline {
+  const mco_coarsen_options *o;
+  mco_coarsen_report *rep;
+  run state;
+  double s, scan_area;
+  uint32_t n, C, max_passes, relax_rounds;
+  mco_placement placement;
+  mco_mesh clean;
+  mco_topology topo;
+  double *area, *limit; /* per cleaned component */
+  uint8_t *closed;
+  uint32_t *budget;
+  mco_work w;
+  mco_change_list changes;
+  mco_cluster_input in;
+  mco_mesh coarse;
+} pipeline;
+
+static void pipeline_free(pipeline *p) {
+  mco_mesh_free(&p->clean);
+  mco_topology_free(&p->topo);
+  free(p->area);
+  free(p->limit);
+  free(p->closed);
+  free(p->budget);
+  mco_work_free(&p->w);
+  free(p->changes.items);
+  mco_mesh_free(&p->coarse);
+}
+
+/* Options as used (their defaults filled in), or MCO_ERROR_INVALID_ARGUMENT. */
+static mco_result stage_options(pipeline *p, const mco_coarsen_options *options) {
   const mco_coarsen_options *o = options ? options : &default_options;
-  double s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
-  uint32_t max_passes = o->max_passes ? o->max_passes : 200;
-  uint32_t relax_rounds = o->relax_rounds == 0  ? 1
-                          : o->relax_rounds < 0 ? 0
-                                                : (uint32_t)o->relax_rounds;
-  if (o->init > MCO_INIT_HIERARCHICAL || o->placement > MCO_PLACE_QEM || !(s <= 1000) ||
+  p->o = o;
+  p->s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
+  p->max_passes = o->max_passes ? o->max_passes : 200;
+  p->relax_rounds = o->relax_rounds == 0 ? 1 : o->relax_rounds < 0 ? 0 : (uint32_t)o->relax_rounds;
+  if (o->init > MCO_INIT_HIERARCHICAL || o->placement > MCO_PLACE_QEM || !(p->s <= 1000) ||
       o->relax_rounds > 100 || (o->n == 0 && !(o->share > 0 && o->share <= 1)) ||
       o->faces_per_cluster < 0)
     return MCO_ERROR_INVALID_ARGUMENT;
@@ -559,82 +589,81 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
   double min_handle = o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle;
   if (!(min_handle <= 100)) return MCO_ERROR_INVALID_ARGUMENT;
   const double pi = 3.14159265358979323846;
-  double scan_area = (min_handle / pi) * (min_handle / pi);
-  run state = {o, rep, seconds_now(), "minimise", 0.3, 0.8};
-  rep->min_handle = min_handle;
-  rep->faces_per_cluster = s;
+  p->scan_area = (min_handle / pi) * (min_handle / pi);
+  p->rep->min_handle = min_handle;
+  p->rep->faces_per_cluster = p->s;
   /* the default placement, by measurement (README, Quality) */
-  mco_placement placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
+  p->placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
+  if (p->placement == MCO_PLACE_VERTEX) p->relax_rounds = 0;
+  p->rep->relax_rounds = p->relax_rounds;
+  return MCO_OK;
+}
 
-  /* 0. clean-up */
+/* 0. clean-up, the range and n as a count */
+static mco_result stage_clean(pipeline *p, const mco_mesh *input) {
+  mco_coarsen_report *rep = p->rep;
   double t0 = seconds_now();
-  if (cancelled(&state, "clean", 0)) return MCO_ERROR_CANCELLED;
-  mco_mesh clean;
-  mco_topology topo;
+  if (cancelled(&p->state, "clean", 0)) return MCO_ERROR_CANCELLED;
   rep->stage = "clean";
-  mco_result r = mco_clean_topology(input, &o->clean, &clean, &rep->clean, &topo);
-  if (r != MCO_OK) {
-    if (!report) mco_coarsen_report_free(&local);
-    return r;
-  }
+  mco_result r = mco_clean_topology(input, &p->o->clean, &p->clean, &rep->clean, &p->topo);
+  if (r != MCO_OK) return r;
   rep->seconds_clean = seconds_now() - t0;
   range_of(&rep->clean, &rep->n_min, &rep->n_max);
-  uint32_t n = o->n;
+  uint32_t n = p->o->n;
   if (n == 0) {
-    double want = o->share * rep->clean.result.referenced_vertices + 0.5;
+    double want = p->o->share * rep->clean.result.referenced_vertices + 0.5;
     n = want >= 4294967295.0 ? MCO_NONE : (uint32_t)want;
   }
-  rep->n_asked = n;
+  p->n = rep->n_asked = n;
+  return MCO_OK;
+}
+
+/* 2. the budget per component; components without one are dropped */
+static mco_result stage_budget(pipeline *p) {
+  mco_coarsen_report *rep = p->rep;
+  uint32_t C = p->C = p->topo.component_count;
   rep->stage = "budget";
-  mco_work w;
-  memset(&w, 0, sizeof w);
-  mco_change_list changes; /* every change of topology, where it was made */
-  memset(&changes, 0, sizeof changes);
-  w.changes = &changes;
-  mco_vec_u32 loop_halfedges;
-  memset(&loop_halfedges, 0, sizeof loop_halfedges);
+  p->area = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  p->closed = (uint8_t *)mco_alloc_array((size_t)C + 1, 1);
+  p->budget = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  p->limit = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  if (!p->area || !p->closed || !p->budget || !p->limit) return MCO_ERROR_OUT_OF_MEMORY;
+  if (p->n < rep->n_min || p->n > rep->n_max) return MCO_ERROR_RANGE;
+  for (uint32_t c = 0; c < C; ++c) {
+    p->area[c] = rep->clean.components[c].area;
+    p->closed[c] = rep->clean.components[c].boundary_loops == 0;
+  }
+  mco_result r = mco_cluster_budget(p->area, p->closed, C, p->n, p->budget);
+  if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_RANGE;
+  for (uint32_t c = 0; r == MCO_OK && c < C; ++c) {
+    if (p->budget[c]) {
+      rep->components_kept++;
+      continue;
+    }
+    uint32_t *d = (uint32_t *)mco_realloc_array(rep->dropped, (size_t)rep->dropped_count + 1,
+                                                sizeof(uint32_t));
+    if (!d) return MCO_ERROR_OUT_OF_MEMORY;
+    rep->dropped = d;
+    rep->dropped[rep->dropped_count++] = c;
+  }
+  rep->components_dropped = rep->dropped_count;
+  if (r == MCO_OK && rep->dropped_count)
+    r = record_dropped(&p->clean, &p->topo, p->budget, &p->changes);
+  return r;
+}
+
+/* Boundary loops: the longest of at least 2 D stay, floor(n_c / 3) at most
+   (one at least where the budget cannot close the component: 3 clusters);
+   the others are capped in the working mesh, which replaces the cleaned
+   input. */
+static mco_result stage_loops(pipeline *p) {
+  mco_vec_u32 halfedges;
+  memset(&halfedges, 0, sizeof halfedges);
   mco_boundary_loop *loops = NULL, **by_length = NULL;
-  uint32_t loop_count = 0;
-  uint32_t C = topo.component_count;
-  double *area = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
-  uint8_t *closed = (uint8_t *)mco_alloc_array((size_t)C + 1, 1);
-  uint32_t *budget = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
-  double *limit = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
-  uint32_t *kept_loops = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
-  if (!area || !closed || !budget || !limit || !kept_loops) r = MCO_ERROR_OUT_OF_MEMORY;
-
-  /* 2. the budget per component; components of no area weigh nothing */
-  if (r == MCO_OK && (n < rep->n_min || n > rep->n_max)) r = MCO_ERROR_RANGE;
-  if (r == MCO_OK) {
-    for (uint32_t c = 0; c < C; ++c) {
-      area[c] = rep->clean.components[c].area;
-      closed[c] = rep->clean.components[c].boundary_loops == 0;
-    }
-    r = mco_cluster_budget(area, closed, C, n, budget);
-    if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_RANGE;
-  }
-  if (r == MCO_OK) {
-    for (uint32_t c = 0; c < C; ++c) {
-      if (budget[c]) {
-        rep->components_kept++;
-        continue;
-      }
-      uint32_t *p = (uint32_t *)mco_realloc_array(rep->dropped, (size_t)rep->dropped_count + 1,
-                                                  sizeof(uint32_t));
-      if (!p) {
-        r = MCO_ERROR_OUT_OF_MEMORY;
-        break;
-      }
-      rep->dropped = p;
-      rep->dropped[rep->dropped_count++] = c;
-    }
-    rep->components_dropped = rep->dropped_count;
-  }
-  if (r == MCO_OK && rep->dropped_count) r = record_dropped(&clean, &topo, budget, &changes);
-
-  /* loops: the longest of at least 2 D stay, floor(n_c / 3) at most (one
-     at least where the budget cannot close the component: 3 clusters) */
-  if (r == MCO_OK) r = mco_find_loops(&clean, &topo, &loop_halfedges, &loops, &loop_count);
+  uint32_t loop_count = 0, capped = 0;
+  uint32_t *kept = (uint32_t *)mco_calloc_array((size_t)p->C + 1, sizeof(uint32_t));
+  mco_result r = kept ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) r = mco_find_loops(&p->clean, &p->topo, &halfedges, &loops, &loop_count);
   if (r == MCO_OK && loop_count) {
     by_length = (mco_boundary_loop **)mco_alloc_array(loop_count, sizeof(mco_boundary_loop *));
     if (!by_length) r = MCO_ERROR_OUT_OF_MEMORY;
@@ -644,266 +673,282 @@ static mco_result coarsen_once(const mco_mesh *input, const mco_coarsen_options 
     qsort(by_length, loop_count, sizeof *by_length, mco_compare_loops_longest_first);
     for (uint32_t i = 0; i < loop_count; ++i) {
       mco_boundary_loop *loop = by_length[i];
-      uint32_t c = loop->component;
-      if (!budget[c]) continue;
-      double D = 2 * sqrt(area[c] / (3.14159265358979323846 * budget[c]));
-      int room = kept_loops[c] < budget[c] / 3;
-      if ((loop->length >= 2 * D && room) || (kept_loops[c] == 0 && budget[c] < 4)) {
-        loop->keep = 1;
-        kept_loops[c]++;
-      }
+      uint32_t c = loop->component, b = p->budget[c];
+      if (!b) continue;
+      double D = 2 * sqrt(p->area[c] / (3.14159265358979323846 * b));
+      int room = kept[c] < b / 3;
+      if ((loop->length >= 2 * D && room) || (kept[c] == 0 && b < 4)) loop->keep = 1, kept[c]++;
     }
   }
-  uint32_t capped = 0;
+  p->w.changes = &p->changes;
   if (r == MCO_OK)
-    r = mco_build_work_mesh(&clean, &topo, budget, loops, loop_count, &loop_halfedges, &w, &capped);
-  rep->loops_capped = capped;
-  mco_topology_free(&topo);
-  mco_mesh_free(&clean);
+    r = mco_build_work_mesh(&p->clean, &p->topo, p->budget, loops, loop_count, &halfedges, &p->w,
+                            &capped);
+  p->rep->loops_capped = capped;
+  mco_topology_free(&p->topo);
+  mco_mesh_free(&p->clean);
   free(loops);
   free(by_length);
-  free(loop_halfedges.data);
-  free(kept_loops);
+  free(halfedges.data);
+  free(kept);
+  return r;
+}
 
-  /* 1. refinement */
-  t0 = seconds_now();
-  if (r == MCO_OK) rep->stage = "refine";
-  if (r == MCO_OK && cancelled(&state, "refine", 0.05)) r = MCO_ERROR_CANCELLED;
-  if (r == MCO_OK) {
-    for (uint32_t c = 0; c < C; ++c) area[c] = 0;
-    for (uint32_t f = 0; f < w.mesh.face_count; ++f) {
-      const uint32_t *t = w.mesh.indices + 3 * (size_t)f;
-      area[w.group[f]] += mco_triangle_area(w.mesh.positions + 3 * (size_t)t[0],
-                                            w.mesh.positions + 3 * (size_t)t[1],
-                                            w.mesh.positions + 3 * (size_t)t[2]);
-    }
-    for (uint32_t c = 0; c < C; ++c) limit[c] = budget[c] ? area[c] / (s * budget[c]) : INFINITY;
-    r = mco_refine(&w.mesh, &w.group, limit, &rep->refine_rounds);
+/* 1. refinement until no face has more than A_c / (s n_c) of area */
+static mco_result stage_refine(pipeline *p) {
+  mco_coarsen_report *rep = p->rep;
+  mco_work *w = &p->w;
+  double t0 = seconds_now();
+  rep->stage = "refine";
+  if (cancelled(&p->state, "refine", 0.05)) return MCO_ERROR_CANCELLED;
+  for (uint32_t c = 0; c < p->C; ++c) p->area[c] = 0;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    p->area[w->group[f]] += mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                              w->mesh.positions + 3 * (size_t)t[1],
+                                              w->mesh.positions + 3 * (size_t)t[2]);
   }
-  rep->refined_faces = w.mesh.face_count;
+  for (uint32_t c = 0; c < p->C; ++c)
+    p->limit[c] = p->budget[c] ? p->area[c] / (p->s * p->budget[c]) : INFINITY;
+  mco_result r = mco_refine(&w->mesh, &w->group, p->limit, &rep->refine_rounds);
+  rep->refined_faces = w->mesh.face_count;
   rep->seconds_refine = seconds_now() - t0;
+  return r;
+}
 
-  /* 4. initial clusters; where the growth had to force a face on a cluster
-     that wraps around a handle too thin for the clusters, the handle is cut
-     (a ring of faces around it removed, the two loops closed by fans) and
-     the growth starts again */
-  int scanned = 0;
-  t0 = seconds_now();
-  if (r == MCO_OK) rep->stage = "init";
-  if (r == MCO_OK && cancelled(&state, "init", 0.15)) r = MCO_ERROR_CANCELLED;
-  mco_cluster_input in;
-  memset(&in, 0, sizeof in);
+/* 4. initial clusters, on the working mesh with its thin handles cut (and
+   those the growth had to wrap a cluster around), every piece with as many
+   faces as clusters at least */
+static mco_result stage_init(pipeline *p) {
+  mco_coarsen_report *rep = p->rep;
+  mco_work *w = &p->w;
+  mco_cluster_input *in = &p->in;
+  double t0 = seconds_now();
+  rep->stage = "init";
+  if (cancelled(&p->state, "init", 0.15)) return MCO_ERROR_CANCELLED;
   mco_vec_u32 forced;
   memset(&forced, 0, sizeof forced);
+  int scanned = 0;
+  mco_result r = MCO_OK;
   for (uint32_t attempt = 0; r == MCO_OK; ++attempt) {
-    mco_topology_free(&w.topo);
-    r = mco_topology_build(&w.mesh, &w.topo);
+    mco_topology_free(&w->topo);
+    r = mco_topology_build(&w->mesh, &w->topo);
     if (r == MCO_OK) {
       /* each working component carries its cleaned component's budget */
-      free(w.budget);
-      w.budget = (uint32_t *)mco_calloc_array((size_t)w.topo.component_count + 1, sizeof(uint32_t));
-      if (!w.budget) r = MCO_ERROR_OUT_OF_MEMORY;
-      if (r == MCO_OK) r = split_budgets(&w, budget, C);
+      free(w->budget);
+      w->budget =
+          (uint32_t *)mco_calloc_array((size_t)w->topo.component_count + 1, sizeof(uint32_t));
+      if (!w->budget) r = MCO_ERROR_OUT_OF_MEMORY;
+      if (r == MCO_OK) r = split_budgets(w, p->budget, p->C);
       uint64_t sum = 0;
-      for (uint32_t c = 0; r == MCO_OK && c < w.topo.component_count; ++c) sum += w.budget[c];
-      if (r == MCO_OK && sum != n) r = MCO_ERROR_INTERNAL; /* cannot happen */
+      for (uint32_t c = 0; r == MCO_OK && c < w->topo.component_count; ++c) sum += w->budget[c];
+      if (r == MCO_OK && sum != p->n) r = MCO_ERROR_INTERNAL; /* cannot happen */
     }
     if (r == MCO_OK) {
       /* a piece with fewer faces than clusters (faces of no area, which
          refinement by area leaves, or a piece a cut left small): every face
          of its group split until there are enough */
       int refined = 0;
-      r = refine_short_pieces(&w, C, &refined);
+      r = refine_short_pieces(w, p->C, &refined);
       if (r == MCO_OK && refined) continue;
     }
-    if (r == MCO_OK) r = face_data(&w);
-    in.face_count = w.mesh.face_count;
-    in.indices = w.mesh.indices;
-    in.topology = &w.topo;
-    in.weight = w.weight;
-    in.centroid = w.centroid;
-    in.keep_topology = 1;
-    in.forced = &forced;
+    if (r == MCO_OK) r = face_data(w);
+    in->face_count = w->mesh.face_count;
+    in->indices = w->mesh.indices;
+    in->topology = &w->topo;
+    in->weight = w->weight;
+    in->centroid = w->centroid;
+    in->keep_topology = 1;
+    in->forced = &forced;
     forced.size = 0;
     uint32_t clusters = 0;
-    if (r == MCO_OK && !scanned && min_handle > 0) {
+    if (r == MCO_OK && !scanned && p->scan_area > 0) {
       /* handles too thin for the clusters go first (then the mesh again) */
       uint32_t cut = 0, rounds = 0;
       scanned = 1;
-      r = mco_cut_thin_handles(&w, &in, scan_area, &cut);
+      r = mco_cut_thin_handles(w, in, p->scan_area, &cut);
       if (r == MCO_OK && cut) {
         rep->handles_cut_before += cut;
-        r = mco_refine(&w.mesh, &w.group, limit, &rounds);
+        r = mco_refine(&w->mesh, &w->group, p->limit, &rounds);
         continue;
       }
     }
     if (r == MCO_OK) {
-      free(w.cluster);
-      w.cluster = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
-      if (!w.cluster) r = MCO_ERROR_OUT_OF_MEMORY;
+      free(w->cluster);
+      w->cluster = (uint32_t *)mco_alloc_array((size_t)w->mesh.face_count + 1, sizeof(uint32_t));
+      if (!w->cluster) r = MCO_ERROR_OUT_OF_MEMORY;
     }
     /* hierarchical by default (measured: lower energy, better triangles;
-       README), also after a restart that cut the mesh (it is another mesh
-       then); growth from seeds when asked, and for the restarts that cut
-       nothing, which need other starting points */
+       README); growth from seeds when asked */
     if (r == MCO_OK)
-      r = o->init != MCO_INIT_GROW
-              ? mco_cluster_init_hierarchical(&in, w.budget, w.cluster, &clusters)
-              : mco_cluster_init_grow(&in, w.budget, o->seed, w.cluster, &clusters);
+      r = p->o->init != MCO_INIT_GROW
+              ? mco_cluster_init_hierarchical(in, w->budget, w->cluster, &clusters)
+              : mco_cluster_init_grow(in, w->budget, p->o->seed, w->cluster, &clusters);
     if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_INTERNAL; /* enough faces: see above */
-    if (r == MCO_OK && clusters != n) r = MCO_ERROR_INTERNAL;    /* cannot happen */
-    if (r != MCO_OK || forced.size == 0 || attempt == 8 || min_handle == 0) break;
+    if (r == MCO_OK && clusters != p->n) r = MCO_ERROR_INTERNAL; /* cannot happen */
+    if (r != MCO_OK || forced.size == 0 || attempt == MAX_FORCED_CUTS || p->scan_area == 0) break;
     uint32_t cut = 0, rounds = 0;
-    r = mco_cut_handles(&w, &forced, &cut);
+    r = mco_cut_handles(w, &forced, &cut);
     if (r != MCO_OK || cut == 0) break;
-    r = mco_refine(&w.mesh, &w.group, limit, &rounds); /* the fans closing the cuts */
+    r = mco_refine(&w->mesh, &w->group, p->limit, &rounds); /* the caps of the cuts */
     rep->handles_cut_before += cut;
   }
-  in.forced = NULL;
+  in->forced = NULL;
   free(forced.data);
   rep->seconds_init += seconds_now() - t0;
+  return r;
+}
 
-  /* 5. minimisation */
-  t0 = seconds_now();
-  if (r == MCO_OK) rep->stage = "minimise";
-  if (r == MCO_OK && cancelled(&state, "minimise", 0.3)) r = MCO_ERROR_CANCELLED;
+/* 5. the minimisation of the energy */
+static mco_result stage_minimise(pipeline *p) {
+  mco_coarsen_report *rep = p->rep;
+  double t0 = seconds_now();
+  rep->stage = "minimise";
+  if (cancelled(&p->state, "minimise", 0.3)) return MCO_ERROR_CANCELLED;
   mco_cluster_progress progress;
   memset(&progress, 0, sizeof progress);
-  if (r == MCO_OK) {
-    progress.energy_per_pass = (double *)mco_alloc_array(max_passes + 1, sizeof(double));
-    progress.energy_capacity = max_passes;
-    if (!progress.energy_per_pass) r = MCO_ERROR_OUT_OF_MEMORY;
-  }
+  progress.energy_per_pass = (double *)mco_alloc_array(p->max_passes + 1, sizeof(double));
+  progress.energy_capacity = p->max_passes;
+  if (!progress.energy_per_pass) return MCO_ERROR_OUT_OF_MEMORY;
   progress.tick = pass_tick;
-  progress.tick_user = &state;
-  if (r == MCO_OK) r = mco_cluster_minimize(&in, w.cluster, n, max_passes, &progress);
+  progress.tick_user = &p->state;
+  mco_result r = mco_cluster_minimize(&p->in, p->w.cluster, p->n, p->max_passes, &progress);
   rep->energy_initial = progress.energy_initial;
   rep->energy_final = rep->energy_repaired = progress.energy_final;
-  rep->energy_per_pass = progress.energy_per_pass;
+  rep->energy_per_pass = progress.energy_per_pass; /* the report's now */
   rep->passes = progress.passes;
   rep->moves = progress.moves;
   rep->seconds_minimise += seconds_now() - t0;
+  return r;
+}
 
-  /* 6. the dual; where it is not manifold, clusters are split (repair.c)
-     until it is, then collapses bring it back to n vertices; where they
-     merged clusters, the minimisation runs again over the n clusters and
-     their dual is taken when it passes every check, else the repair and
-     the collapses run once more from there (valid either way) */
-  mco_mesh coarse;
-  memset(&coarse, 0, sizeof coarse);
+/* 6. the dual; where it is not manifold, clusters are split (repair.c)
+   until it is, then collapses bring it back to n vertices; where they
+   merged clusters, the minimisation runs again over the n clusters and
+   their dual is taken when it passes every check, else the repair and the
+   collapses run once more from there (valid either way) */
+static mco_result stage_repair(pipeline *p) {
+  mco_result r = MCO_OK;
   for (uint32_t round = 0; r == MCO_OK; ++round) {
     uint32_t merges = 0;
-    int taken = 0;
-    r = repair_and_collapse(&in, &w, n, max_passes, placement, &state, &changes, &coarse, &merges);
-    int all = 0;
-    if (r == MCO_OK && merges && round < EVEN_ROUNDS) r = every_vertex_has_faces(&w, n, &all);
+    int taken = 0, all = 0;
+    r = repair_and_collapse(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state,
+                            &p->changes, &p->coarse, &merges);
+    if (r == MCO_OK && merges && round < EVEN_ROUNDS) r = every_vertex_has_faces(&p->w, p->n, &all);
     if (r != MCO_OK || !all) break; /* vertices the collapse stage made have no cluster */
     double t1 = seconds_now();
-    r = minimise_merged(&in, &w, n, max_passes, placement, &state, &coarse, &taken);
-    rep->seconds_repair += seconds_now() - t1;
+    r = minimise_merged(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
+                        &taken);
+    p->rep->seconds_repair += seconds_now() - t1;
     if (taken) break;
   }
-  if (r == MCO_OK) rep->stage = "place";
-  if (r == MCO_OK) r = place_merged(&w, n, placement, &coarse, rep);
-  double *position = coarse.positions;
-  mco_vec_u32 triangles;
-  memset(&triangles, 0, sizeof triangles);
-  triangles.data = coarse.indices;
-  triangles.size = 3 * (size_t)coarse.face_count;
-  memset(&coarse, 0, sizeof coarse);
-  /* the placed vertices relaxed on their clusters' faces (README, Quality) */
-  if (placement == MCO_PLACE_VERTEX) relax_rounds = 0;
-  rep->relax_rounds = relax_rounds;
-  if (r == MCO_OK && relax_rounds) {
-    double t1 = seconds_now();
-    r = mco_relax_on_clusters(&w.mesh, &w.topo, w.cluster, n, triangles.data,
-                              (uint32_t)(triangles.size / 3), relax_rounds, position);
+  return r;
+}
+
+/* 7. placement: the merged clusters' vertices placed again (those the
+   collapse stage made keep where it put them), relaxed on their clusters'
+   faces (README, Quality), apart; small angles flipped away; the output */
+static mco_result stage_place(pipeline *p, mco_mesh *output) {
+  mco_coarsen_report *rep = p->rep;
+  mco_work *w = &p->w;
+  rep->stage = "place";
+  mco_result r = place_merged(w, p->n, p->placement, &p->coarse, rep);
+  double t1 = seconds_now();
+  if (r == MCO_OK && p->relax_rounds) {
+    r = mco_relax_on_clusters(&w->mesh, &w->topo, w->cluster, p->n, p->coarse.indices,
+                              p->coarse.face_count, p->relax_rounds, p->coarse.positions);
     if (r == MCO_OK)
-      r = mco_place_apart(&w.mesh, &w.topo, w.cluster, w.weight, w.centroid_uncentred, n, position);
-    rep->seconds_place += seconds_now() - t1;
+      r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, w->centroid_uncentred, p->n,
+                          p->coarse.positions);
   }
+  rep->seconds_place += seconds_now() - t1;
+  if (r != MCO_OK) return r;
+  *output = p->coarse;
+  memset(&p->coarse, 0, sizeof p->coarse);
+  rep->n = p->n;
+  /* vertices the collapse stage made (copies along a cut, fan centres)
+     may sit on another: moved apart */
+  r = mco_mesh_positions_apart(output);
+  /* triangles with a small angle: their edges flipped where that helps */
+  if (r == MCO_OK) r = mco_flip_small_angles(output, &rep->angle_flips);
+  return r;
+}
+
+/* What changed: handles cut, holes closed, components lost, counted on the
+   kept components of the cleaned input against the output; and the list
+   of changes, the clusters, into the report. */
+static mco_result stage_report(pipeline *p, const mco_mesh *output) {
+  mco_coarsen_report *rep = p->rep;
+  mco_component *out_components = NULL;
+  uint32_t out_count = 0;
+  mco_result r = mco_mesh_components(output, &out_components, &out_count);
   if (r == MCO_OK) {
-    output->positions = position;
-    output->vertex_count = n;
-    output->indices = triangles.data;
-    output->face_count = (uint32_t)(triangles.size / 3);
-    position = NULL;
-    triangles.data = NULL;
-    rep->n = n;
-    /* vertices the collapse stage made (copies along a cut, fan centres)
-       may sit on another: moved apart */
-    r = mco_mesh_positions_apart(output);
-    /* triangles with a small angle: their edges flipped where that helps */
-    uint32_t flips = 0;
-    if (r == MCO_OK) r = mco_flip_small_angles(output, &flips);
-    rep->angle_flips = flips;
-  }
-  free(position);
-  free(triangles.data);
-  if (r == MCO_OK) {
-    /* what changed: handles cut, holes closed, components lost, counted on
-       the kept components of the cleaned input against the output */
-    mco_component *out_components = NULL;
-    uint32_t out_count = 0;
-    r = mco_mesh_components(output, &out_components, &out_count);
-    if (r == MCO_OK) {
-      int64_t genus_in = 0, genus_out = 0, loops_in = 0, loops_out = 0;
-      for (uint32_t c = 0; c < rep->clean.component_count; ++c) {
-        int dropped = 0;
-        for (uint32_t i = 0; i < rep->dropped_count; ++i) dropped |= rep->dropped[i] == c;
-        if (dropped) continue;
-        genus_in += rep->clean.components[c].genus;
-        loops_in += rep->clean.components[c].boundary_loops;
-      }
-      for (uint32_t c = 0; c < out_count; ++c) {
-        genus_out += out_components[c].genus;
-        loops_out += out_components[c].boundary_loops;
-      }
-      rep->handles_cut = genus_in > genus_out ? (uint32_t)(genus_in - genus_out) : 0;
-      rep->holes_closed = loops_in > loops_out ? (uint32_t)(loops_in - loops_out) : 0;
-      rep->components_dropped =
-          rep->dropped_count +
-          (rep->components_kept > out_count ? rep->components_kept - out_count : 0);
-      rep->output_components = out_count;
+    int64_t genus_in = 0, genus_out = 0, loops_in = 0, loops_out = 0;
+    for (uint32_t c = 0; c < rep->clean.component_count; ++c) {
+      if (!p->budget[c]) continue; /* dropped */
+      genus_in += rep->clean.components[c].genus;
+      loops_in += rep->clean.components[c].boundary_loops;
     }
-    free(out_components);
+    for (uint32_t c = 0; c < out_count; ++c) {
+      genus_out += out_components[c].genus;
+      loops_out += out_components[c].boundary_loops;
+    }
+    rep->handles_cut = genus_in > genus_out ? (uint32_t)(genus_in - genus_out) : 0;
+    rep->holes_closed = loops_in > loops_out ? (uint32_t)(loops_in - loops_out) : 0;
+    rep->components_dropped =
+        rep->dropped_count +
+        (rep->components_kept > out_count ? rep->components_kept - out_count : 0);
+    rep->output_components = out_count;
   }
-  if (r == MCO_OK && o->keep_clusters) {
-    rep->clusters = w.mesh;
-    rep->face_cluster = w.cluster;
-    memset(&w.mesh, 0, sizeof w.mesh);
-    w.cluster = NULL;
+  free(out_components);
+  if (r == MCO_OK && p->o->keep_clusters) {
+    rep->clusters = p->w.mesh;
+    rep->face_cluster = p->w.cluster;
+    memset(&p->w.mesh, 0, sizeof p->w.mesh);
+    p->w.cluster = NULL;
   }
   if (r == MCO_OK) {
-    rep->energy_per_pass = progress.energy_per_pass;
-    rep->changes = changes.items;
-    rep->change_count = changes.count;
-    changes.items = NULL;
+    rep->changes = p->changes.items;
+    rep->change_count = p->changes.count;
+    p->changes.items = NULL;
   }
-  free(changes.items);
-  free(area);
-  free(closed);
-  free(budget);
-  free(limit);
-  mco_work_free(&w);
-  if (r != MCO_OK) {
-    mco_mesh_free(output);
-    if (report) {
-      /* keep what tells why: the clean-up and the range */
-      uint32_t n_min = rep->n_min, n_max = rep->n_max, n_asked = rep->n_asked;
-      const char *stage = rep->stage;
-      mco_clean_report clean_report = rep->clean;
-      memset(&rep->clean, 0, sizeof rep->clean);
-      mco_coarsen_report_free(rep);
-      rep->clean = clean_report;
-      rep->n_min = n_min, rep->n_max = n_max, rep->n_asked = n_asked, rep->stage = stage;
-    }
-  }
-  if (!report) mco_coarsen_report_free(&local);
   return r;
 }
 
 mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
                        mco_coarsen_report *report) {
-  return coarsen_once(input, options, output, report);
+  mco_coarsen_report local;
+  mco_coarsen_report *rep = report ? report : &local;
+  memset(rep, 0, sizeof *rep);
+  if (!input || !output) return MCO_ERROR_INVALID_ARGUMENT;
+  memset(output, 0, sizeof *output);
+  pipeline p;
+  memset(&p, 0, sizeof p);
+  p.rep = rep;
+  mco_result r = stage_options(&p, options);
+  run state = {p.o, rep, seconds_now(), "minimise", 0.3, 0.8};
+  p.state = state;
+  if (r == MCO_OK) r = stage_clean(&p, input);
+  if (r == MCO_OK) r = stage_budget(&p);
+  if (r == MCO_OK) r = stage_loops(&p);
+  if (r == MCO_OK) r = stage_refine(&p);
+  if (r == MCO_OK) r = stage_init(&p);
+  if (r == MCO_OK) r = stage_minimise(&p);
+  if (r == MCO_OK) r = stage_repair(&p);
+  if (r == MCO_OK) r = stage_place(&p, output);
+  if (r == MCO_OK) r = stage_report(&p, output);
+  pipeline_free(&p);
+  if (r != MCO_OK) {
+    mco_mesh_free(output);
+    /* keep what tells why: the clean-up, the range and the stage */
+    uint32_t n_min = rep->n_min, n_max = rep->n_max, n_asked = rep->n_asked;
+    const char *stage = rep->stage;
+    mco_clean_report clean_report = rep->clean;
+    memset(&rep->clean, 0, sizeof rep->clean);
+    mco_coarsen_report_free(rep);
+    rep->clean = clean_report;
+    rep->n_min = n_min, rep->n_max = n_max, rep->n_asked = n_asked, rep->stage = stage;
+  }
+  if (!report) mco_coarsen_report_free(&local);
+  return r;
 }
