@@ -717,6 +717,7 @@ static int command_coarsen(int argc, char **argv) {
     json_kuint(&j, "collapses", report.collapses);
     json_kuint(&j, "collapses_folding", report.collapses_folding);
     json_kuint(&j, "edge_splits", report.edge_splits);
+    json_kuint(&j, "angle_flips", report.angle_flips);
     json_end_object(&j);
     json_key(&j, "topology_changes");
     json_begin_object(&j);
