@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bench_coarsen.sh: issue 3's quality and speed benchmark. For each case
+# bench_coarsen.sh: the coarsening's quality and speed benchmark. For each case
 # (mesh, n) it runs, taking turns, the whole process `meshcoarsen coarsen
 # MESH OUT -n N --threads 1 --json` and `meshopt_driver MESH OUT N`
 # (meshoptimizer's meshopt_simplify, target 6 n indices, error FLT_MAX, no
@@ -12,7 +12,7 @@
 #
 # Default cases: bunny:2000 bunny:10000 igea:5000 armadillo_26k:5000
 # dragon:20000, meshes from ../shared/meshes beside the source tree.
-# BENCH_RUNS (default 3) runs of each. A case meshcoarsen refuses (exit 1)
+# BENCH_RUNS (default 3) runs of each. A case meshcoarsen fails (exit 1, a bug)
 # is reported as refused, and the run goes on. Exit status 0 when every
 # case ran, 1 on a setup error.
 set -uo pipefail

@@ -1,6 +1,6 @@
 /*
- * meshopt_driver: the peer of issue 3's quality and speed benchmark, as the
- * issue describes it. Reads a mesh (meshcoarsen's reader: PLY, OBJ, OFF,
+ * meshopt_driver: the peer of the coarsening's quality and speed benchmark
+ * (bench_coarsen.sh). Reads a mesh (meshcoarsen's reader: PLY, OBJ, OFF,
  * STL), calls meshoptimizer's meshopt_simplify with a target index count of
  * 6 n, a target error of FLT_MAX and no options, drops the vertices no
  * triangle uses any more, and writes a binary PLY (meshcoarsen's writer).

@@ -319,7 +319,7 @@ mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *topol
 mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *topology);
 void mco_topology_free(mco_topology *topology);
 
-/* ---- clustering (src/cluster.c; the coarsening of issue 3, in progress) ---- */
+/* ---- clustering (src/cluster.c) ---- */
 
 typedef struct mco_cluster_input {
   uint32_t face_count;
@@ -479,7 +479,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_clus
 mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group_limit,
                       uint32_t *rounds);
 
-/* What keeps a dual from being manifold (src/dual.c, in progress). */
+/* What the dual met (src/dual.c). */
 typedef struct mco_dual_defects {
   uint32_t repeated_cluster_vertices; /* a cluster twice around an input vertex (polygon skipped) */
   uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (zigzag) */

@@ -3,7 +3,7 @@
 exit codes, `info --json` printing exactly one JSON object (and nothing
 else) on stdout, `convert` between every format and back, gzip output, the
 built-in demo mesh, that failed runs leave no output file behind, and
-`coarsen` / `compare` as issue 3 asks: exact n, the JSON keys, exit codes 2
+`coarsen` / `compare`: exact n, the JSON keys (also of a failure), exit codes 2
 and 5, determinism, `-n P%`, `--clusters`."""
 import gzip, json, os, subprocess, sys, tempfile
 
@@ -108,7 +108,7 @@ with tempfile.TemporaryDirectory() as tmp:
         p = run("info", bunny)
         check("info text mode", p.returncode == 0 and "after clean-up" in p.stdout and "genus" in p.stdout)
 
-    # coarsen and compare (issue 3), on the demo mesh
+    # coarsen and compare, on the demo mesh
     coarse = os.path.join(tmp, "coarse.ply")
     p = run("coarsen", demo, coarse, "-n", "200", "--json")
     d = json.loads(p.stdout) if p.returncode == 0 else None

@@ -1,5 +1,5 @@
 /*
- * Tests of the face clustering (src/cluster.c, issue 3 in progress) on tiny
+ * Tests of the face clustering (src/cluster.c) on tiny
  * inputs and on real meshes (path from the command line): budgets that sum
  * to n with every kept component at its minimum, exactly n connected
  * non-empty clusters after the initial growth, an energy that decreases

@@ -1,18 +1,21 @@
 /*
- * Tests of the coarsening (mco_coarsen, issue 3) and of the measures
- * (mco_compare). On every mesh of shared/meshes at its minimum and at 1%, 5%
- * and 20% of its cleaned vertices: either a mesh of exactly n vertices, every
- * one used, without non-manifold edge or vertex, degenerate or duplicate
- * face, consistently oriented (a clean-up flips nothing), with an energy that
- * fell strictly at every pass that moved; or the refusal MCO_ERROR_INTERNAL
- * (the repairs of METHOD.md section 6 did not succeed: nothing is returned).
- * Only the cases listed in may_refuse may be refused; they are counted. The
- * same run twice gives the same bytes; n out of range is MCO_ERROR_RANGE.
- * compare: an icosahedron against itself (distance 0, Q = 1), a sphere
- * against a copy scaled by 1.1 (about 10% of the radius), two crossing
- * triangles (one self-intersection). The closed meshes at n = 80 (and 200)
- * keep their genus and components; on the bunny every cluster has one outer
- * curve; the dragon at 20,000 is valid.
+ * Tests of the coarsening (mco_coarsen) and of the measures (mco_compare).
+ * The sweep (--sweep MESH...): every mesh of shared/meshes and the demo mesh
+ * at its minimum, 1%, 5%, 20%, 200, 1000 and 3000 vertices (those in
+ * range) gives a mesh of exactly n vertices, every one used, without
+ * non-manifold edge or vertex, degenerate or duplicate face, consistently
+ * oriented, no two vertices at one position (a clean-up flips and welds
+ * nothing), no vertex farther from the input than one cluster diameter,
+ * with an energy that fell strictly at every pass that moved; no case may
+ * fail. The same run twice gives the same bytes; n out of range is
+ * MCO_ERROR_RANGE. --out-of-memory: every allocation of a run failed in
+ * turn gives MCO_ERROR_OUT_OF_MEMORY (or, where the failure costs nothing,
+ * the same bytes). compare: an icosahedron against itself (distance 0,
+ * Q = 1), a sphere against a copy scaled by 1.1 (about 10% of the radius),
+ * two crossing triangles (one self-intersection). The closed meshes at
+ * n = 80 (and 200) keep their genus and components, with the default and
+ * with every handle kept; cheese keeps its handles; on the bunny every
+ * cluster has one outer curve; the dragon at 20,000 is valid.
  */
 #include "check.h"
 #include "../src/internal.h"
@@ -280,7 +283,7 @@ static void test_bunny_sizes(void) {
   mco_mesh_free(&m);
 }
 
-/* Topology kept where the resolution allows (issue 3, point 4): on the
+/* Topology kept where the resolution allows: on the
    closed manifold meshes at n = 80 (eight and rotor at 80 and 200 too), the
    output has the cleaned input's genus and component count, component by
    component in sum, and no change is reported. */
