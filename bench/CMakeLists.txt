@@ -38,7 +38,8 @@ add_custom_target(bench_info
   USES_TERMINAL
   COMMENT "bench_info.sh: meshcoarsen info vs assimp info")
 
-# meshopt_driver: meshoptimizer's meshopt_simplify, the coarsening benchmark's peer (Debian's libmeshoptimizer-dev; linked as C++).
+# meshopt_driver: meshoptimizer's meshopt_simplify, the coarsening benchmark's
+# peer (Debian's libmeshoptimizer-dev; linked as C++).
 find_library(MCO_MESHOPT_LIBRARY meshoptimizer REQUIRED)
 add_executable(meshopt_driver meshopt_driver.c)
 target_compile_options(meshopt_driver PRIVATE ${MCO_WARNINGS})
