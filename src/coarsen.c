@@ -455,12 +455,12 @@ enum { MAX_FORCED_CUTS = 8 };
 enum { EVEN_ROUNDS = 4 };
 
 /* The repair by splits, then the collapses back to n: *coarse (replaced)
-   is the mesh, w->cluster relabelled to its vertices, *merges the
-   collapses made. */
+   is the mesh, w->cluster relabelled to its vertices, *made what the
+   collapse stage did (its changes' components those of the cleaned input;
+   the caller frees made->changes.items). */
 static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, uint32_t n,
                                       uint32_t max_passes, mco_placement placement, run *state,
-                                      mco_change_list *changes, mco_mesh *coarse,
-                                      uint32_t *merges) {
+                                      mco_mesh *coarse, mco_collapse_report *made) {
   mco_coarsen_report *rep = state->report;
   double t0 = seconds_now();
   double *position = NULL;
@@ -491,19 +491,12 @@ static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, 
   memset(&collapsed, 0, sizeof collapsed);
   if (r == MCO_OK) rep->stage = "collapse";
   if (r == MCO_OK) r = mco_collapse_to(coarse, cluster_area, n, vertex_map, &origin, &collapsed);
-  if (r == MCO_OK) r = record_collapse_changes(w, count, &collapsed.changes, changes);
-  if (r == MCO_OK) {
+  *made = collapsed;
+  memset(&made->changes, 0, sizeof made->changes);
+  if (r == MCO_OK) r = record_collapse_changes(w, count, &collapsed.changes, &made->changes);
+  if (r == MCO_OK)
     for (uint32_t f = 0; f < w->mesh.face_count; ++f)
       if (w->cluster[f] != MCO_NONE) w->cluster[f] = vertex_map[w->cluster[f]];
-    *merges = collapsed.collapses + collapsed.collapses_folding;
-    rep->collapses += *merges;
-    rep->collapses_folding += collapsed.collapses_folding;
-    rep->edge_splits += collapsed.edge_splits;
-    rep->necks_cut += collapsed.necks_cut;
-    rep->handles_cut_coarse += collapsed.handles_cut;
-    rep->holes_closed_coarse += collapsed.holes_closed;
-    rep->holes_opened_coarse += collapsed.holes_opened;
-  }
   free(collapsed.changes.items);
   free(cluster_area);
   free(vertex_map);
@@ -828,20 +821,43 @@ static mco_result stage_minimise(pipeline *p) {
    their dual is taken when it passes every check, else the repair and the
    collapses run once more from there (valid either way) */
 static mco_result stage_repair(pipeline *p) {
+  mco_coarsen_report *rep = p->rep;
+  mco_collapse_report made; /* of the last round: the one whose mesh stays */
+  memset(&made, 0, sizeof made);
   mco_result r = MCO_OK;
+  int taken = 0;
   for (uint32_t round = 0; r == MCO_OK; ++round) {
-    uint32_t merges = 0;
-    int taken = 0, all = 0;
-    r = repair_and_collapse(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state,
-                            &p->changes, &p->coarse, &merges);
+    int all = 0;
+    free(made.changes.items);
+    memset(&made, 0, sizeof made);
+    r = repair_and_collapse(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
+                            &made);
+    uint32_t merges = made.collapses + made.collapses_folding;
     if (r == MCO_OK && merges && round < EVEN_ROUNDS) r = every_vertex_has_faces(&p->w, p->n, &all);
     if (r != MCO_OK || !all) break; /* vertices the collapse stage made have no cluster */
     double t1 = seconds_now();
     r = minimise_merged(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
                         &taken);
-    p->rep->seconds_repair += seconds_now() - t1;
+    rep->seconds_repair += seconds_now() - t1;
     if (taken) break;
   }
+  /* the collapse stage as it made the output (none of its changes of
+     topology where the minimised clusters' dual was taken) */
+  rep->collapses = made.collapses + made.collapses_folding;
+  rep->collapses_folding = made.collapses_folding;
+  rep->edge_splits = made.edge_splits;
+  if (r == MCO_OK && !taken) {
+    rep->necks_cut = made.necks_cut;
+    rep->handles_cut_coarse = made.handles_cut;
+    rep->holes_closed_coarse = made.holes_closed;
+    rep->holes_opened_coarse = made.holes_opened;
+    for (uint32_t i = 0; r == MCO_OK && i < made.changes.count; ++i) {
+      const mco_topology_change *c = &made.changes.items[i];
+      if (!mco_change_add(&p->changes, c->kind, c->point, c->component))
+        r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
+  free(made.changes.items);
   return r;
 }
 

@@ -752,7 +752,7 @@ static int split_longest(coarse *m) {
     }
   }
   if (best_a == MCO_NONE) return 0;
-  if (!coarse_reserve(m, 1, 2)) return -1;
+  if (!coarse_reserve(m, 1, 4)) return -1; /* two triangles for each of the two on the edge */
   double mid[3];
   for (int k = 0; k < 3; ++k)
     mid[k] = 0.5 * (m->pos[3 * (size_t)best_a + k] + m->pos[3 * (size_t)best_b + k]);

@@ -239,14 +239,17 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
      cluster is never a whole closed component) */
   int64_t *chi = (int64_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(int64_t));
   uint32_t *seen_at = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  if (!chi || !seen_at) {
+  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
+  if (!chi || !seen_at || !used) {
     free(chi);
     free(seen_at);
+    free(used);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
     if (c >= cluster_count) continue;
+    used[c] = 1;
     chi[c] += 2; /* F, doubled: E is counted by half-edges below */
     for (uint32_t k = 0; k < 3; ++k) {
       uint32_t o = t->opposite[3 * (size_t)f + k];
@@ -276,9 +279,11 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
     }
   }
   for (uint32_t c = 0; c < cluster_count; ++c)
-    if (chi[c] != 2 && chi[c] != 0 && !bad[c]) bad[c] = 1, ++count; /* chi 0: an empty cluster */
+    if (used[c] && chi[c] != 2 && !bad[c])
+      bad[c] = 1, ++count; /* (an empty one: the dual's check) */
   *bad_count += count;
   free(chi);
   free(seen_at);
+  free(used);
   return mark_split_stretches(mesh, t, cluster, cluster_count, bad, bad_count);
 }

@@ -265,6 +265,53 @@ static void check_refine(const char *name, uint32_t n, double s_factor) {
   mco_mesh_free(&raw);
 }
 
+/* mco_cluster_check on a 6 x 6 grid of squares (two triangles each): a ring
+   cluster A around a 2 x 2 block held by B1 and B2, with C and D outside,
+   is no disk (an annulus: V - E + F = 0) and is marked; so is a cluster
+   that touches itself at a vertex only; two halves are not. */
+static void test_cluster_check(void) {
+  enum { W = 6 };
+  mco_mesh m;
+  CHECK(mco_mesh_alloc(&m, (W + 1) * (W + 1), 2 * W * W) == MCO_OK);
+  for (uint32_t i = 0; i <= W; ++i)
+    for (uint32_t j = 0; j <= W; ++j) {
+      double *p = m.positions + 3 * (size_t)(i * (W + 1) + j);
+      p[0] = j, p[1] = i, p[2] = 0;
+    }
+  uint32_t cluster[2 * W * W], pinch[2 * W * W];
+  for (uint32_t i = 0; i < W; ++i)
+    for (uint32_t j = 0; j < W; ++j) {
+      uint32_t a = i * (W + 1) + j, b = a + 1, c = a + W + 1, d = c + 1, f = 2 * (i * W + j);
+      uint32_t tri[6] = {a, b, d, a, d, c};
+      memcpy(m.indices + 3 * (size_t)f, tri, sizeof tri);
+      int inner = i >= 2 && i <= 3 && j >= 2 && j <= 3, ring = i >= 1 && i <= 4 && j >= 1 && j <= 4;
+      uint32_t k = inner ? (i == 2 ? 1u : 2u) : ring ? 0u : i < 3 ? 3u : 4u;
+      cluster[f] = cluster[f + 1] = k;
+      /* two squares of cluster 1 meeting at one corner only, in cluster 0 */
+      pinch[f] = pinch[f + 1] = (i == 1 && j == 1) || (i == 2 && j == 2) ? 1u : 0u;
+    }
+  mco_topology t;
+  CHECK(mco_topology_build(&m, &t) == MCO_OK);
+  uint8_t bad[5] = {0, 0, 0, 0, 0};
+  uint32_t count = 0;
+  CHECK(mco_cluster_check(&m, &t, cluster, 5, bad, &count) == MCO_OK);
+  CHECK(bad[0] == 1); /* the annulus */
+  CHECK(count >= 1);
+  uint8_t bad2[2] = {0, 0};
+  count = 0;
+  CHECK(mco_cluster_check(&m, &t, pinch, 2, bad2, &count) == MCO_OK);
+  CHECK(bad2[1] == 1); /* touches itself at a vertex */
+  /* a clustering of disks, one stretch per pair: nothing marked */
+  uint32_t halves[2 * W * W];
+  for (uint32_t f = 0; f < 2 * W * W; ++f) halves[f] = (f / 2) % W < W / 2 ? 0u : 1u;
+  uint8_t bad3[2] = {0, 0};
+  count = 0;
+  CHECK(mco_cluster_check(&m, &t, halves, 2, bad3, &count) == MCO_OK);
+  CHECK_EQ_U(count, 0);
+  mco_topology_free(&t);
+  mco_mesh_free(&m);
+}
+
 static void test_refine(void) {
   check_refine("hinge_cad", 500, 10);
   check_refine("fandisk", 2000, 10);
@@ -293,5 +340,6 @@ int main(int argc, char **argv) {
   RUN(test_budget);
   RUN(test_real_meshes);
   RUN(test_refine);
+  RUN(test_cluster_check);
   FINISH();
 }
