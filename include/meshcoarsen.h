@@ -390,10 +390,14 @@ mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *cle
 /* Coarsens `input` to exactly n vertices by clustering its faces
    (../shared/METHOD.md): every vertex used by a face, no non-manifold edge
    or vertex, no degenerate or duplicate face, every component oriented like
-   the input. MCO_ERROR_RANGE when n is below n_min or above n_max,
-   MCO_ERROR_EMPTY when nothing is left after clean-up. `report` may be
-   NULL; release it with mco_coarsen_report_free. The result depends only on
-   the input and the options (not on threads). */
+   the input, no two vertices at one position, none farther from the input
+   than one cluster diameter. It does not refuse: MCO_ERROR_RANGE when n is
+   below n_min or above n_max, MCO_ERROR_EMPTY when nothing is left after
+   clean-up, MCO_ERROR_OUT_OF_MEMORY, MCO_ERROR_CANCELLED, and
+   MCO_ERROR_INTERNAL only for a bug (report->stage says where). Every change
+   of topology it makes is in report->changes. `report` may be NULL;
+   release it with mco_coarsen_report_free. The result depends only on the
+   input and the options (not on threads). */
 mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
                        mco_coarsen_report *report);
 
