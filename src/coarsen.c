@@ -285,6 +285,31 @@ static mco_result make_dual(const mco_work *w, uint32_t n, mco_placement placeme
   return r;
 }
 
+/* The dual of the clustering (placed) and what the checks mark in it: bad
+   (cleared here) gets every cluster of the dual's defects (mco_dual_check),
+   of the clusters' own (mco_cluster_check) and of a polygon the dual had to
+   leave out (skipped, cleared here); *bad_count counts them. */
+static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_placement placement,
+                                  double *position, mco_vec_u32 *triangles, uint8_t *bad,
+                                  uint8_t *skipped, mco_coarsen_report *rep, uint32_t *bad_count) {
+  memset(skipped, 0, clusters);
+  *bad_count = 0;
+  mco_result r = make_dual(w, clusters, placement, position, triangles, skipped, rep);
+  if (r == MCO_OK)
+    r = mco_dual_check(triangles->data, (uint32_t)(triangles->size / 3), clusters, bad, bad_count);
+  if (r == MCO_OK) r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, bad, bad_count);
+  for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
+    if (skipped[c] && !bad[c]) bad[c] = 1, ++*bad_count;
+  return r;
+}
+
+/* has[c] = 1 for each of the n clusters that holds a face (has: n bytes,
+   zeroed by the caller). */
+static void mark_clusters_with_faces(const mco_work *w, uint32_t n, uint8_t *has) {
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f)
+    if (w->cluster[f] < n) has[w->cluster[f]] = 1;
+}
+
 /* Rounds of repair after which the splits are no longer followed by the
    minimisation: from then on clusters only halve, so the repairs end within
    a few rounds more. */
@@ -354,21 +379,15 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
     uint8_t *b = (uint8_t *)mco_realloc_array(bad, (size_t)clusters + 1, 1);
     if (p) *position = p;
     if (b) bad = b;
-    free(skipped);
-    skipped = (uint8_t *)mco_calloc_array((size_t)clusters + 1, 1);
-    if (!p || !b || !skipped) {
+    uint8_t *k = (uint8_t *)mco_realloc_array(skipped, (size_t)clusters + 1, 1);
+    if (k) skipped = k;
+    if (!p || !b || !k) {
       r = MCO_ERROR_OUT_OF_MEMORY;
       break;
     }
-    r = make_dual(w, clusters, placement, *position, triangles, skipped, state->report);
     uint32_t bad_count = 0;
-    if (r == MCO_OK)
-      r = mco_dual_check(triangles->data, (uint32_t)(triangles->size / 3), clusters, bad,
-                         &bad_count);
-    if (r == MCO_OK)
-      r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, bad, &bad_count);
-    for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
-      if (skipped[c] && !bad[c]) bad[c] = 1, ++bad_count;
+    r = dual_and_checks(w, clusters, placement, *position, triangles, bad, skipped, state->report,
+                        &bad_count);
     if (r != MCO_OK || bad_count == 0) break;
     uint32_t chosen = 0, after = clusters;
     r = select_splits(w, clusters, bad, skipped, &chosen);
@@ -413,11 +432,9 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
     r = mco_cluster_minimize(in, w->cluster, n, max_passes, &again);
   }
   uint32_t bad_count = 0;
-  if (r == MCO_OK) r = make_dual(w, n, placement, position, &triangles, skipped, state->report);
   if (r == MCO_OK)
-    r = mco_dual_check(triangles.data, (uint32_t)(triangles.size / 3), n, bad, &bad_count);
-  if (r == MCO_OK) r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, n, bad, &bad_count);
-  for (uint32_t c = 0; r == MCO_OK && c < n; ++c) bad_count += skipped[c];
+    r = dual_and_checks(w, n, placement, position, &triangles, bad, skipped, state->report,
+                        &bad_count);
   if (r == MCO_OK && bad_count == 0) {
     *taken = 1;
     free(coarse->positions);
@@ -438,8 +455,7 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
 static mco_result every_vertex_has_faces(const mco_work *w, uint32_t n, int *all) {
   uint8_t *has = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
   if (!has) return MCO_ERROR_OUT_OF_MEMORY;
-  for (uint32_t f = 0; f < w->mesh.face_count; ++f)
-    if (w->cluster[f] != MCO_NONE) has[w->cluster[f]] = 1;
+  mark_clusters_with_faces(w, n, has);
   uint32_t c = 0;
   while (c < n && has[c]) ++c;
   free(has);
@@ -515,8 +531,7 @@ static mco_result place_merged(const mco_work *w, uint32_t n, mco_placement plac
   mco_result r = position && has_faces ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   double t0 = seconds_now();
   if (r == MCO_OK) {
-    for (uint32_t f = 0; f < w->mesh.face_count; ++f)
-      if (w->cluster[f] != MCO_NONE) has_faces[w->cluster[f]] = 1;
+    mark_clusters_with_faces(w, n, has_faces);
     r = place(w, n, placement, position);
   }
   if (r == MCO_OK) {

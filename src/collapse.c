@@ -779,6 +779,21 @@ static int split_longest(coarse *m) {
   return 1;
 }
 
+/* The coarse structure of a mesh (each vertex its own origin; area per
+   vertex optional); m is freed by coarse_free, also on failure. */
+static mco_result coarse_from_mesh(coarse *m, const mco_mesh *mesh, const double *area) {
+  memset(m, 0, sizeof *m);
+  if (!coarse_reserve(m, mesh->vertex_count, mesh->face_count)) return MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    add_vertex(m, mesh->positions + 3 * (size_t)v, v, 0);
+    m->area[v] = area ? area[v] : 0;
+  }
+  for (uint32_t t = 0; t < mesh->face_count; ++t)
+    add_triangle(m, mesh->indices[3 * (size_t)t], mesh->indices[3 * (size_t)t + 1],
+                 mesh->indices[3 * (size_t)t + 2]);
+  return MCO_OK;
+}
+
 /* The last change of topology, at m->at: its position, and the given
    vertex it stands for in place of a component (mapped by the caller). */
 static mco_result record(const coarse *m, mco_topology_change_kind kind, mco_change_list *list) {
@@ -792,19 +807,9 @@ mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint3
   memset(report, 0, sizeof *report); /* report->changes: the caller frees it, also on failure */
   *origin = NULL;
   coarse m;
-  memset(&m, 0, sizeof m);
-  const uint32_t V0 = mesh->vertex_count, T0 = mesh->face_count;
-  mco_result r = coarse_reserve(&m, V0, T0) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK) {
-    for (uint32_t v = 0; v < V0; ++v) {
-      add_vertex(&m, mesh->positions + 3 * (size_t)v, v, 0);
-      m.area[v] = area ? area[v] : 0;
-    }
-    for (uint32_t t = 0; t < T0; ++t)
-      add_triangle(&m, mesh->indices[3 * (size_t)t], mesh->indices[3 * (size_t)t + 1],
-                   mesh->indices[3 * (size_t)t + 2]);
-    r = recount_components(&m);
-  }
+  const uint32_t V0 = mesh->vertex_count;
+  mco_result r = coarse_from_mesh(&m, mesh, area);
+  if (r == MCO_OK) r = recount_components(&m);
   /* collapses; where none is legal, one change of topology, then again */
   while (r == MCO_OK && m.live != n) {
     if (m.live < n) {
@@ -909,17 +914,10 @@ mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint3
 
 mco_result mco_flip_small_angles(mco_mesh *mesh, uint32_t *flips) {
   coarse m;
-  memset(&m, 0, sizeof m);
   *flips = 0;
-  const uint32_t V = mesh->vertex_count, T = mesh->face_count;
-  mco_result r = coarse_reserve(&m, V, T) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK) {
-    for (uint32_t v = 0; v < V; ++v) add_vertex(&m, mesh->positions + 3 * (size_t)v, v, 0);
-    for (uint32_t t = 0; t < T; ++t)
-      add_triangle(&m, mesh->indices[3 * (size_t)t], mesh->indices[3 * (size_t)t + 1],
-                   mesh->indices[3 * (size_t)t + 2]);
-    r = flip_edges(&m, 1, flips);
-  }
+  const uint32_t T = mesh->face_count;
+  mco_result r = coarse_from_mesh(&m, mesh, NULL);
+  if (r == MCO_OK) r = flip_edges(&m, 1, flips);
   if (r == MCO_OK && *flips) {
     /* the live triangles back, in order (as many as before) */
     uint32_t out = 0;
