@@ -467,7 +467,8 @@ static mco_result every_vertex_has_faces(const mco_work *w, uint32_t n, int *all
 enum { MAX_FORCED_CUTS = 8 };
 
 /* Rounds of the minimisation after the collapses (each followed, where
-   its dual does not pass, by the repair and the collapses again). */
+   its dual does not pass, by the repair and the collapses again, as long
+   as each round needs fewer collapses than the one before). */
 enum { EVEN_ROUNDS = 4 };
 
 /* The repair by splits, then the collapses back to n: *coarse (replaced)
@@ -841,6 +842,7 @@ static mco_result stage_repair(pipeline *p) {
   memset(&made, 0, sizeof made);
   mco_result r = MCO_OK;
   int taken = 0;
+  uint32_t merges_before = UINT32_MAX;
   for (uint32_t round = 0; r == MCO_OK; ++round) {
     int all = 0;
     free(made.changes.items);
@@ -848,8 +850,11 @@ static mco_result stage_repair(pipeline *p) {
     r = repair_and_collapse(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
                             &made);
     uint32_t merges = made.collapses + made.collapses_folding;
-    if (r == MCO_OK && merges && round < EVEN_ROUNDS) r = every_vertex_has_faces(&p->w, p->n, &all);
-    if (r != MCO_OK || !all) break; /* vertices the collapse stage made have no cluster */
+    /* not converging: the rounds would cost as much as the first for nothing */
+    if (r == MCO_OK && merges && round < EVEN_ROUNDS && merges < merges_before)
+      r = every_vertex_has_faces(&p->w, p->n, &all);
+    if (r != MCO_OK || !all) break; /* or vertices the collapse stage made have no cluster */
+    merges_before = merges;
     double t1 = seconds_now();
     r = minimise_merged(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
                         &taken);
