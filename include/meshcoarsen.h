@@ -298,8 +298,9 @@ typedef struct mco_coarsen_options {
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
                                component's area per cluster; 0: the default (8) */
   uint32_t max_passes;      /* of the minimisation; 0: 200 */
-  double min_handle;        /* handles whose shortest loop is shorter than this many cluster
-                               diameters D = 2 sqrt(A_c / (pi n_c)) are cut before clustering
+  double min_handle;        /* handles around which a disk of a perimeter of this many
+                               cluster diameters D = 2 sqrt(A_c / (pi n_c)) closes (tubes less
+                               than about min_handle D / pi around) are cut before clustering
                                and capped; 0: the default (1); negative: none (every handle
                                and component kept while the vertex budget allows) */
   mco_clean_options clean;  /* for the input's clean-up */

@@ -226,15 +226,18 @@ static int find_ring(const mco_work *w, const uint32_t *cluster, uint32_t a, uin
 }
 
 /* 1 when taking the faces with removed[] != 0 (ring[0..count) among them)
-   out of the mesh leaves the ring's component connected (the ring goes
-   around a handle, it does not cut a piece off). The rest is connected
-   exactly when all the ring's neighbours are: a search from all of them at
+   out of the mesh cuts a piece off the ring's component, found within
+   `budget` faces searched: a search from all the ring's neighbours at
    once, each with its own label joined where two meet, ends when one label
    is left (connected) or when a label runs out of faces while others
-   remain (a piece cut off), so it costs about the smaller side; -1 out of
-   memory. `label` (per face, MCO_NONE) and `queue` are scratch, restored. */
-static int leaves_connected(const mco_work *w, const uint32_t *ring, size_t count,
-                            const uint8_t *removed, uint32_t *label, uint32_t *queue) {
+   remain (a piece cut off), so it costs about the smaller side; 0 when
+   connected or undecided, -1 out of memory. A ring around a thin spike is
+   thrown out here for the cost of the spike; what stays undecided is left
+   to select_cuts. `label` (per face, MCO_NONE) and `queue` are scratch,
+   restored. */
+static int ring_separates(const mco_work *w, const uint32_t *ring, size_t count,
+                          const uint8_t *removed, uint32_t *label, uint32_t *queue,
+                          uint32_t budget) {
   const mco_topology *t = &w->topo;
   uint32_t *parent = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
   uint32_t *pending = (uint32_t *)mco_alloc_array(3 * count + 1, sizeof(uint32_t));
@@ -254,8 +257,8 @@ static int leaves_connected(const mco_work *w, const uint32_t *ring, size_t coun
       ++groups;
       queue[tail++] = o / 3;
     }
-  int connected = groups == 1;
-  while (head < tail && groups > 1) {
+  int separates = 0;
+  while (head < tail && groups > 1 && tail < budget) {
     uint32_t g = queue[head++];
     uint32_t root = mco_uf_find(parent, label[g]);
     pending[root]--;
@@ -277,18 +280,18 @@ static int leaves_connected(const mco_work *w, const uint32_t *ring, size_t coun
       root = low;
       --groups;
     }
-    if (groups == 1)
-      connected = 1;
-    else if (pending[mco_uf_find(parent, root)] == 0)
-      break; /* a piece with no way out */
+    if (groups > 1 && pending[mco_uf_find(parent, root)] == 0) {
+      separates = 1; /* a piece with no way out */
+      break;
+    }
   }
   for (uint32_t i = 0; i < tail; ++i) label[queue[i]] = MCO_NONE;
   free(parent);
   free(pending);
-  return connected;
+  return separates;
 }
 
-/* F + 1 labels, all MCO_NONE (leaves_connected's scratch); NULL when out of memory. */
+/* F + 1 labels, all MCO_NONE (ring_separates' scratch); NULL when out of memory. */
 static uint32_t *alloc_labels(uint32_t F) {
   uint32_t *label = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   if (label) memset(label, 0xff, sizeof(uint32_t) * ((size_t)F + 1));
@@ -355,36 +358,114 @@ static int ring_is_annulus(const mco_work *w, const uint32_t *ring, size_t count
   return annulus;
 }
 
-/* Marks ring[0..count) removed when it is an annulus whose removal leaves
-   its component connected (it goes around a handle); 1 when it did, -1
-   out of memory. */
-static int take_ring(const mco_work *w, const uint32_t *ring, size_t count, uint8_t *removed,
-                     uint32_t *label, uint32_t *queue) {
+/* The rings offered for a cut, one after another: their faces, and where
+   each starts. */
+typedef struct ring_list {
+  mco_vec_u32 faces, start;
+} ring_list;
+
+/* Marks ring[0..count) removed and appends it to `rings` when it is free,
+   an annulus and not found to cut a piece off; 1 when it did, -1 out of
+   memory. */
+enum { SEPARATES_SEARCH = 16 };
+static int offer_ring(const mco_work *w, const uint32_t *ring, size_t count, uint8_t *removed,
+                      ring_list *rings, uint32_t *label, uint32_t *queue) {
   if (!count || !ring_is_free(w, ring, count, removed)) return 0;
   int annulus = ring_is_annulus(w, ring, count);
   if (annulus <= 0) return annulus;
   for (size_t k = 0; k < count; ++k) removed[ring[k]] = 1;
-  int connected = leaves_connected(w, ring, count, removed, label, queue);
-  if (connected > 0) {
+  /* a search of SEPARATES_SEARCH times the ring's faces squared: a piece
+     about as long as the ring goes around it */
+  uint64_t budget = SEPARATES_SEARCH * (uint64_t)count * count;
+  int separates = ring_separates(w, ring, count, removed, label, queue,
+                                 budget < UINT32_MAX ? (uint32_t)budget : UINT32_MAX);
+  if (separates == 0) {
+    if (!mco_vec_u32_grow(&rings->start, 1) || !mco_vec_u32_grow(&rings->faces, count)) return -1;
+    rings->start.data[rings->start.size++] = (uint32_t)rings->faces.size;
+    memcpy(rings->faces.data + rings->faces.size, ring, count * sizeof(uint32_t));
+    rings->faces.size += count;
+    return 1;
+  }
+  for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
+  return separates < 0 ? -1 : 0;
+}
+
+/* Of the offered rings (all marked removed), the ones cut: taken in the
+   order offered, each when its removal, with the ones taken before it,
+   leaves its component connected; the others are put back (removed
+   cleared). That greedy choice is the complement of a spanning forest
+   grown over the rest of the mesh with the rings added last one first
+   (the cut sets of a graph form a matroid, whose greedy bases are the
+   complements of the greedy bases of its dual), so one union-find over
+   the faces decides them all: a ring is cut where every face beside it is
+   already joined to the others, else it joins them. The cuts are recorded
+   as changes; *cut counts them. */
+static mco_result select_cuts(mco_work *w, const ring_list *rings, uint8_t *removed,
+                              uint32_t *cut) {
+  const uint32_t F = w->mesh.face_count, count = (uint32_t)rings->start.size;
+  const uint32_t *opposite = w->topo.opposite;
+  *cut = 0;
+  if (!count) return MCO_OK;
+  uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint8_t *taken = (uint8_t *)mco_calloc_array((size_t)count + 1, 1);
+  mco_result r = parent && taken ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < F; ++f) parent[f] = f;
+    for (uint32_t f = 0; f < F; ++f)
+      for (uint32_t j = 0; j < 3 && !removed[f]; ++j) {
+        uint32_t o = opposite[3 * (size_t)f + j];
+        if (o != MCO_NONE && o / 3 > f && !removed[o / 3]) mco_uf_union(parent, f, o / 3);
+      }
+  }
+  for (uint32_t i = count; r == MCO_OK && i-- > 0;) {
+    uint32_t b = rings->start.data[i];
+    uint32_t e = i + 1 < count ? rings->start.data[i + 1] : (uint32_t)rings->faces.size;
+    /* the faces beside the ring (none is on another ring: ring_is_free) */
+    uint32_t first = MCO_NONE;
+    int joined = 1;
+    for (uint32_t k = b; k < e; ++k)
+      for (uint32_t j = 0; j < 3; ++j) {
+        uint32_t o = opposite[3 * (size_t)rings->faces.data[k] + j];
+        if (o == MCO_NONE || removed[o / 3]) continue;
+        uint32_t root = mco_uf_find(parent, o / 3);
+        if (first == MCO_NONE) first = root;
+        joined &= root == first;
+      }
+    if (first != MCO_NONE && joined) {
+      taken[i] = 1;
+      continue;
+    }
+    for (uint32_t k = b; k < e; ++k) removed[rings->faces.data[k]] = 0;
+    for (uint32_t k = b; k < e; ++k)
+      for (uint32_t j = 0; j < 3; ++j) {
+        uint32_t f = rings->faces.data[k], o = opposite[3 * (size_t)f + j];
+        if (o != MCO_NONE && !removed[o / 3]) mco_uf_union(parent, f, o / 3);
+      }
+  }
+  for (uint32_t i = 0; r == MCO_OK && i < count; ++i) {
+    if (!taken[i]) continue;
+    ++*cut;
     /* where: the centroid of the ring's first face */
-    const uint32_t *t = w->mesh.indices + 3 * (size_t)ring[0];
+    uint32_t f = rings->faces.data[rings->start.data[i]];
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
     double at[3];
     for (int k = 0; k < 3; ++k)
       at[k] = (w->mesh.positions[3 * (size_t)t[0] + k] + w->mesh.positions[3 * (size_t)t[1] + k] +
                w->mesh.positions[3 * (size_t)t[2] + k]) /
               3;
-    if (w->changes && !mco_change_add(w->changes, MCO_CHANGE_HANDLE_CUT, at, w->group[ring[0]]))
-      return -1;
-    return 1;
+    if (w->changes && !mco_change_add(w->changes, MCO_CHANGE_HANDLE_CUT, at, w->group[f]))
+      r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  for (size_t k = 0; k < count; ++k) removed[ring[k]] = 0;
-  return connected;
+  free(parent);
+  free(taken);
+  return r;
 }
 
-/* Cuts the handles that the forced faces sit on: each ring that leaves its
-   component connected is removed, the mesh is cleaned again (vertices where
-   two rings met are split) and every boundary loop all of whose vertices
-   were on removed faces is closed by a fan. *cut counts the rings. */
+/* Cuts the handles that the forced faces sit on: of the rings found
+   through them, those that select_cuts takes are removed, the mesh is
+   cleaned again (vertices where two rings met are split) and every
+   boundary loop all of whose vertices were on removed faces is closed by a
+   fan. *cut counts the rings. */
 mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut) {
   uint32_t F = w->mesh.face_count;
   *cut = 0;
@@ -394,23 +475,27 @@ mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut
   uint32_t *from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   uint32_t *label = alloc_labels(F);
   mco_vec_u32 ring;
+  ring_list rings;
   memset(&ring, 0, sizeof ring);
+  memset(&rings, 0, sizeof rings);
   mco_result r = removed && mark && queue && from && label ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   for (size_t i = 0; r == MCO_OK && i < forced->size; ++i) {
     uint32_t f = forced->data[i];
     if (removed[f]) continue;
     ring.size = 0;
     int found = find_ring(w, w->cluster, w->cluster[f], f, &ring, mark, queue, from);
-    int taken = found > 0 ? take_ring(w, ring.data, ring.size, removed, label, queue) : found;
-    if (taken < 0) r = MCO_ERROR_OUT_OF_MEMORY;
-    if (taken > 0) ++*cut;
+    if (found > 0) found = offer_ring(w, ring.data, ring.size, removed, &rings, label, queue);
+    if (found < 0) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  free(label);
   free(mark);
   free(queue);
   free(from);
+  free(label);
   free(ring.data);
+  if (r == MCO_OK) r = select_cuts(w, &rings, removed, cut);
   if (r == MCO_OK && *cut) r = remove_rings(w, removed);
+  free(rings.faces.data);
+  free(rings.start.data);
   free(removed);
   return r;
 }
@@ -420,7 +505,7 @@ typedef struct scan_state {
   uint8_t *removed, *mark;
   uint32_t *label, *queue, *from;
   mco_vec_u32 ring;
-  uint32_t cut;
+  ring_list rings;
 } scan_state;
 
 static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32_t id) {
@@ -429,14 +514,14 @@ static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32
   st->ring.size = 0;
   int found = find_ring(st->w, region, id, f, &st->ring, st->mark, st->queue, st->from);
   if (found <= 0) return found;
-  int taken = take_ring(st->w, st->ring.data, st->ring.size, st->removed, st->label, st->queue);
-  if (taken > 0) st->cut++;
-  return taken;
+  return offer_ring(st->w, st->ring.data, st->ring.size, st->removed, &st->rings, st->label,
+                    st->queue);
 }
 
 /* Cuts, before clustering, the handles around which a disk of `clusters`
    clusters' area closes on itself (thinner than the clusters could go
-   around as disks): see mco_cluster_scan_handles. */
+   around as disks): see mco_cluster_scan_handles; of the rings found
+   there, those that select_cuts takes. */
 mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double clusters,
                                 uint32_t *cut) {
   uint32_t F = w->mesh.face_count, K = w->topo.component_count;
@@ -467,15 +552,18 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
     if (any) r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
   }
   free(components);
-  *cut = st.cut;
-  if (r == MCO_OK && st.cut) r = remove_rings(w, st.removed);
-  free(st.removed);
   free(st.mark);
   free(st.label);
   free(st.queue);
   free(st.from);
   free(st.ring.data);
   free(limit);
+  *cut = 0;
+  if (r == MCO_OK) r = select_cuts(w, &st.rings, st.removed, cut);
+  if (r == MCO_OK && *cut) r = remove_rings(w, st.removed);
+  free(st.rings.faces.data);
+  free(st.rings.start.data);
+  free(st.removed);
   return r;
 }
 

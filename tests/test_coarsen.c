@@ -15,7 +15,8 @@
  * two crossing triangles (one self-intersection). The closed meshes at
  * n = 80 (and 200) keep their genus and components, with the default and
  * with every handle kept; cheese keeps its handles; on the bunny every
- * cluster has one outer curve; the dragon at 20,000 is valid.
+ * cluster has one outer curve; a torus thinner than the clusters has its
+ * handle cut once, a thick one keeps it; the dragon at 20,000 is valid.
  */
 #include "check.h"
 #include "../src/internal.h"
@@ -417,6 +418,63 @@ static void test_topology_min_handle(void) {
   mco_mesh_free(&cheese);
 }
 
+/* A torus of radii R and r, nu by nv vertices, faces outward. */
+static void torus(double R, double r, uint32_t nu, uint32_t nv, mco_mesh *m) {
+  CHECK(mco_mesh_alloc(m, nu * nv, 2 * nu * nv) == MCO_OK);
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      double u = 6.283185307179586 * i / nu, v = 6.283185307179586 * j / nv;
+      double *p = m->positions + 3 * (size_t)(i * nv + j);
+      p[0] = (R + r * cos(v)) * cos(u), p[1] = (R + r * cos(v)) * sin(u), p[2] = r * sin(v);
+    }
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      uint32_t a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
+               d = i * nv + (j + 1) % nv, *t = m->indices + 6 * (size_t)a;
+      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
+    }
+}
+
+/* The cuts of thin handles: with --min-handle 3 (disks of perimeter 3 D,
+   which close around loops up to about 3 D / pi), a torus whose tube is
+   0.8 D around has it cut once (the scan finds rings all along the tube;
+   any two of them would cut it in pieces), so the output is one sphere; a
+   thick torus keeps its handle, and so does the thin one with every
+   handle kept. */
+static void test_handle_cuts(void) {
+  static const struct {
+    double r, min_handle;
+    uint32_t nu, nv, cut;
+    int64_t genus;
+  } cases[] = {{0.04, 3, 1600, 12, 1, 0}, {0.35, 3, 64, 24, 0, 1}, {0.04, -1, 1600, 12, 0, 1}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    mco_mesh m, out;
+    torus(1, cases[i].r, cases[i].nu, cases[i].nv, &m);
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = 20;
+    o.min_handle = cases[i].min_handle;
+    mco_coarsen_report rep;
+    mco_result r = mco_coarsen(&m, &o, &out, &rep);
+    CHECK(r == MCO_OK);
+    if (r == MCO_OK) {
+      mco_component *comps = NULL;
+      uint32_t count = 0;
+      CHECK(mco_mesh_components(&out, &comps, &count) == MCO_OK);
+      printf("  torus r=%g at 20: %u rings cut, %u components, genus %lld\n", cases[i].r,
+             rep.handles_cut_before, count, count ? (long long)comps[0].genus : -1LL);
+      CHECK_EQ_U(rep.handles_cut_before, cases[i].cut);
+      CHECK_EQ_U(count, 1);
+      if (count == 1) CHECK_EQ_I(comps[0].genus, cases[i].genus);
+      free(comps);
+      check_output("torus", &out, 20, &rep);
+      mco_mesh_free(&out);
+    }
+    mco_coarsen_report_free(&rep);
+    mco_mesh_free(&m);
+  }
+}
+
 /* the dragon at 20,000 (the benchmark's largest case) */
 static void test_dragon(void) {
   mco_mesh m;
@@ -691,6 +749,7 @@ int main(int argc, char **argv) {
   RUN(test_bunny_sizes);
   RUN(test_topology_kept);
   RUN(test_topology_min_handle);
+  RUN(test_handle_cuts);
   RUN(test_dragon);
   FINISH();
 }
