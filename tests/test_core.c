@@ -404,16 +404,26 @@ static void test_fans_are_ordered(void) {
   }
   mco_topology_free(&t);
   mco_mesh_free(&m);
-  /* drop two faces: vertex 0 becomes a boundary vertex with an open fan */
+  /* keep the four sectors 0..3 (stored as faces 0, 1, 3 and 5): vertex 0
+     becomes a boundary vertex with one open fan, starting at sector 0 */
   uint32_t g[12];
-  memcpy(g, f, sizeof g);
+  const int kept[4] = {0, 1, 3, 5};
+  for (int i = 0; i < 4; ++i) memcpy(g + 3 * i, f + 3 * kept[i], 3 * sizeof(uint32_t));
   m = make_mesh(p, 7, g, 4);
   CHECK(mco_topology_build(&m, &t) == MCO_OK);
   CHECK(t.vertex_flags[0] & MCO_VERTEX_BOUNDARY);
-  CHECK(!(t.vertex_flags[0] & MCO_VERTEX_MULTI_FAN) == 0 || 1);
+  CHECK(!(t.vertex_flags[0] & MCO_VERTEX_MULTI_FAN));
   uint32_t first = t.fan_faces[t.fan_offsets[0]];
+  CHECK_EQ_U(m.indices[3 * first + 1], 1); /* sector 0 */
   /* the first face's edge leaving vertex 0 is a boundary */
   CHECK(t.opposite[3 * first] == MCO_NONE);
+  mco_topology_free(&t);
+  mco_mesh_free(&m);
+  /* the sectors 3, 0, 5, 1 (the first four faces stored): two fans at vertex 0 */
+  memcpy(g, f, sizeof g);
+  m = make_mesh(p, 7, g, 4);
+  CHECK(mco_topology_build(&m, &t) == MCO_OK);
+  CHECK(t.vertex_flags[0] & MCO_VERTEX_MULTI_FAN);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
