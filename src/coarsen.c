@@ -357,13 +357,32 @@ static mco_result select_splits(const mco_work *w, uint32_t count, uint8_t *bad,
   return MCO_OK;
 }
 
+/* A clustering's dual and what dual_and_checks marked in it, handed from
+   the minimisation after the collapses (where its dual does not pass) to
+   the repair that starts from the same clusters. clusters == 0: none. */
+typedef struct checked_dual {
+  double *position;
+  mco_vec_u32 triangles;
+  uint8_t *bad, *skipped;
+  uint32_t clusters, bad_count;
+} checked_dual;
+
+static void checked_dual_free(checked_dual *d) {
+  free(d->position);
+  free(d->triangles.data);
+  free(d->bad);
+  free(d->skipped);
+  memset(d, 0, sizeof *d);
+}
+
 /* The dual of the clustering, and where it is not manifold (mco_dual_check,
    or a polygon the dual had to leave out) the clusters involved split in
    two and the minimisation run again around them, until it is; *count: the
    clusters then, *position and *triangles the dual. */
 static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uint32_t n,
                                    uint32_t max_passes, mco_placement placement, run *state,
-                                   double **position, mco_vec_u32 *triangles, uint32_t *count) {
+                                   checked_dual *checked, double **position, mco_vec_u32 *triangles,
+                                   uint32_t *count) {
   const uint32_t F = w->mesh.face_count;
   uint8_t *bad = NULL, *skipped = NULL, *active = NULL;
   uint32_t *previous = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
@@ -375,19 +394,28 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
       r = MCO_ERROR_CANCELLED;
       break;
     }
-    double *p = (double *)mco_realloc_array(*position, 3 * (size_t)clusters + 1, sizeof(double));
-    uint8_t *b = (uint8_t *)mco_realloc_array(bad, (size_t)clusters + 1, 1);
-    if (p) *position = p;
-    if (b) bad = b;
-    uint8_t *k = (uint8_t *)mco_realloc_array(skipped, (size_t)clusters + 1, 1);
-    if (k) skipped = k;
-    if (!p || !b || !k) {
-      r = MCO_ERROR_OUT_OF_MEMORY;
-      break;
-    }
     uint32_t bad_count = 0;
-    r = dual_and_checks(w, clusters, placement, *position, triangles, bad, skipped, state->report,
-                        &bad_count);
+    if (round == 0 && checked->clusters == clusters) {
+      /* these clusters checked already */
+      free(*position);
+      free(triangles->data);
+      *position = checked->position, *triangles = checked->triangles;
+      bad = checked->bad, skipped = checked->skipped, bad_count = checked->bad_count;
+      memset(checked, 0, sizeof *checked);
+    } else {
+      double *p = (double *)mco_realloc_array(*position, 3 * (size_t)clusters + 1, sizeof(double));
+      uint8_t *b = (uint8_t *)mco_realloc_array(bad, (size_t)clusters + 1, 1);
+      if (p) *position = p;
+      if (b) bad = b;
+      uint8_t *k = (uint8_t *)mco_realloc_array(skipped, (size_t)clusters + 1, 1);
+      if (k) skipped = k;
+      if (!p || !b || !k) {
+        r = MCO_ERROR_OUT_OF_MEMORY;
+        break;
+      }
+      r = dual_and_checks(w, clusters, placement, *position, triangles, bad, skipped, state->report,
+                          &bad_count);
+    }
     if (r != MCO_OK || bad_count == 0) break;
     uint32_t chosen = 0, after = clusters;
     r = select_splits(w, clusters, bad, skipped, &chosen);
@@ -416,7 +444,7 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
    start from. */
 static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint32_t n,
                                   uint32_t max_passes, mco_placement placement, run *state,
-                                  mco_mesh *coarse, int *taken) {
+                                  mco_mesh *coarse, int *taken, checked_dual *checked) {
   double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
   uint8_t *bad = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
   uint8_t *skipped = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
@@ -443,6 +471,13 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
     coarse->indices = triangles.data;
     coarse->face_count = (uint32_t)(triangles.size / 3);
     position = NULL, triangles.data = NULL;
+  } else if (r == MCO_OK) {
+    /* for the repair, which starts from these clusters */
+    checked_dual_free(checked);
+    checked->position = position, checked->triangles = triangles;
+    checked->bad = bad, checked->skipped = skipped;
+    checked->clusters = n, checked->bad_count = bad_count;
+    position = NULL, triangles.data = NULL, bad = skipped = NULL;
   }
   free(position);
   free(bad);
@@ -477,7 +512,8 @@ enum { EVEN_ROUNDS = 4 };
    the caller frees made->changes.items). */
 static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, uint32_t n,
                                       uint32_t max_passes, mco_placement placement, run *state,
-                                      mco_mesh *coarse, mco_collapse_report *made) {
+                                      checked_dual *checked, mco_mesh *coarse,
+                                      mco_collapse_report *made) {
   mco_coarsen_report *rep = state->report;
   double t0 = seconds_now();
   double *position = NULL;
@@ -485,8 +521,8 @@ static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, 
   memset(&triangles, 0, sizeof triangles);
   uint32_t count = n;
   rep->stage = "repair";
-  mco_result r =
-      repair_by_splits(in, w, n, max_passes, placement, state, &position, &triangles, &count);
+  mco_result r = repair_by_splits(in, w, n, max_passes, placement, state, checked, &position,
+                                  &triangles, &count);
   rep->clusters_added += count - n;
   rep->seconds_repair += seconds_now() - t0;
   t0 = seconds_now();
@@ -843,12 +879,14 @@ static mco_result stage_repair(pipeline *p) {
   mco_result r = MCO_OK;
   int taken = 0;
   uint32_t merges_before = UINT32_MAX;
+  checked_dual checked; /* from one round's minimisation to the next round's repair */
+  memset(&checked, 0, sizeof checked);
   for (uint32_t round = 0; r == MCO_OK; ++round) {
     int all = 0;
     free(made.changes.items);
     memset(&made, 0, sizeof made);
-    r = repair_and_collapse(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
-                            &made);
+    r = repair_and_collapse(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &checked,
+                            &p->coarse, &made);
     uint32_t merges = made.collapses + made.collapses_folding;
     /* not converging: the rounds would cost as much as the first for nothing */
     if (r == MCO_OK && merges && round < EVEN_ROUNDS && merges < merges_before)
@@ -857,7 +895,7 @@ static mco_result stage_repair(pipeline *p) {
     merges_before = merges;
     double t1 = seconds_now();
     r = minimise_merged(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
-                        &taken);
+                        &taken, &checked);
     rep->seconds_repair += seconds_now() - t1;
     if (taken) break;
   }
@@ -878,6 +916,7 @@ static mco_result stage_repair(pipeline *p) {
     }
   }
   free(made.changes.items);
+  checked_dual_free(&checked);
   return r;
 }
 
