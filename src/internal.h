@@ -166,6 +166,10 @@ uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_
 
 /* qsort's comparison of uint64_t values. */
 int mco_compare_u64(const void *a, const void *b);
+/* Sorts n records of `words` uint64_t each by their word `key`, ascending
+   and stable (radix sort, one pass per byte in which the keys differ); 0
+   out of memory (records unchanged). */
+int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key);
 
 /* An unordered pair of indices as one nonzero key: (low << 32 | high) + 1
    (0 marks an empty slot in the pair tables of cluster.c and dual.c). */

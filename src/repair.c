@@ -24,35 +24,32 @@ static void sort3(uint32_t *t) {
   if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
 }
 
-static int compare_triple(const void *a, const void *b) {
-  const uint32_t *x = (const uint32_t *)a, *y = (const uint32_t *)b;
-  for (int k = 0; k < 3; ++k)
-    if (x[k] != y[k]) return x[k] < y[k] ? -1 : 1;
-  return 0;
-}
-
 mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
                           uint8_t *bad, uint32_t *bad_count) {
   memset(bad, 0, vertex_count);
   size_t T = triangle_count;
   uint64_t *edges = (uint64_t *)mco_alloc_array(3 * T + 1, sizeof(uint64_t));
-  uint32_t *sorted = (uint32_t *)mco_alloc_array(4 * T + 1, sizeof(uint32_t));
+  uint64_t *sorted = (uint64_t *)mco_alloc_array(2 * T + 1, sizeof(uint64_t));
   uint32_t *degree = (uint32_t *)mco_calloc_array((size_t)vertex_count + 1, sizeof(uint32_t));
   uint32_t *offsets = NULL, *far = NULL, *id = NULL, *parent = NULL, *uses = NULL;
   mco_result r = MCO_ERROR_OUT_OF_MEMORY;
   if (!edges || !sorted || !degree) goto done;
-  /* triangles repeated (as vertex sets), and degenerate ones */
+  /* triangles repeated (as vertex sets), and degenerate ones: each as its
+     sorted indices in two words, sorted by the second then the first */
   for (size_t i = 0; i < T; ++i) {
-    uint32_t *s = sorted + 4 * i;
-    memcpy(s, triangles + 3 * i, 3 * sizeof(uint32_t));
-    sort3(s);
-    s[3] = 0;
-    if (s[0] == s[1] || s[1] == s[2]) bad[s[0]] = bad[s[1]] = bad[s[2]] = 1;
+    uint32_t t[3];
+    memcpy(t, triangles + 3 * i, sizeof t);
+    sort3(t);
+    sorted[2 * i] = (uint64_t)t[0] << 32 | t[1];
+    sorted[2 * i + 1] = t[2];
+    if (t[0] == t[1] || t[1] == t[2]) bad[t[0]] = bad[t[1]] = bad[t[2]] = 1;
   }
-  qsort(sorted, T, 4 * sizeof(uint32_t), compare_triple);
+  if (!mco_radix_sort(sorted, T, 2, 1) || !mco_radix_sort(sorted, T, 2, 0)) goto done;
   for (size_t i = 1; i < T; ++i)
-    if (compare_triple(sorted + 4 * i, sorted + 4 * (i - 1)) == 0)
-      for (int k = 0; k < 3; ++k) bad[sorted[4 * i + (size_t)k]] = 1;
+    if (sorted[2 * i] == sorted[2 * i - 2] && sorted[2 * i + 1] == sorted[2 * i - 1]) {
+      bad[sorted[2 * i] >> 32] = bad[(uint32_t)sorted[2 * i]] = 1;
+      bad[sorted[2 * i + 1]] = 1;
+    }
   /* edges of three or more triangles, and directed edges used twice (two
      triangles on one side: the orientation cannot hold) */
   for (size_t i = 0; i < T; ++i)
@@ -61,7 +58,7 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
       edges[3 * i + (size_t)k] = ((uint64_t)a << 32) | b;
       degree[a]++;
     }
-  qsort(edges, 3 * T, sizeof(uint64_t), mco_compare_u64);
+  if (!mco_radix_sort(edges, 3 * T, 1, 0)) goto done;
   for (size_t i = 1; i < 3 * T; ++i)
     if (edges[i] == edges[i - 1]) bad[edges[i] >> 32] = bad[(uint32_t)edges[i]] = 1;
   for (size_t i = 0; i < 3 * T; ++i) {
@@ -69,7 +66,7 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
     uint64_t key = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
     edges[i] = key;
   }
-  qsort(edges, 3 * T, sizeof(uint64_t), mco_compare_u64);
+  if (!mco_radix_sort(edges, 3 * T, 1, 0)) goto done;
   for (size_t i = 0; i < 3 * T;) {
     size_t j = i + 1;
     while (j < 3 * T && edges[j] == edges[i]) ++j;
@@ -189,9 +186,9 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
       ++e;
     }
     /* sort (key, edge) pairs: keys in the even slots, edges in the odd ones */
-    qsort(pairs, count, 2 * sizeof(uint64_t), mco_compare_u64);
+    if (!mco_radix_sort(pairs, count, 2, 0)) r = MCO_ERROR_OUT_OF_MEMORY;
     uint32_t clock = 0;
-    for (size_t i = 0; i < count;) {
+    for (size_t i = 0; r == MCO_OK && i < count;) {
       size_t j = i;
       while (j < count && pairs[2 * j] == pairs[2 * i]) ++j;
       /* union-find over the ends of the edges i..j: their vertices, numbered */

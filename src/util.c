@@ -603,6 +603,35 @@ int mco_compare_u64(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key) {
+  if (n < 2) return 1;
+  uint64_t *scratch = (uint64_t *)mco_alloc_array(n * words, sizeof(uint64_t));
+  if (!scratch) return 0;
+  uint64_t any = 0, all = ~(uint64_t)0;
+  for (size_t i = 0; i < n; ++i) any |= records[i * words + key], all &= records[i * words + key];
+  uint64_t *from = records, *to = scratch;
+  for (unsigned shift = 0; shift < 64; shift += 8) {
+    if ((((any ^ all) >> shift) & 0xff) == 0) continue; /* the same byte in every key */
+    size_t start[256] = {0};
+    for (size_t i = 0; i < n; ++i) start[(from[i * words + key] >> shift) & 0xff]++;
+    size_t sum = 0;
+    for (int b = 0; b < 256; ++b) {
+      size_t c = start[b];
+      start[b] = sum;
+      sum += c;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      size_t at = start[(from[i * words + key] >> shift) & 0xff]++;
+      memcpy(to + at * words, from + i * words, words * sizeof(uint64_t));
+    }
+    uint64_t *t = from;
+    from = to, to = t;
+  }
+  if (from != records) memcpy(records, from, n * words * sizeof(uint64_t));
+  free(scratch);
+  return 1;
+}
+
 /* ---- union-find ---- */
 
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x) {
