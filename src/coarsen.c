@@ -287,20 +287,46 @@ static mco_result make_dual(const mco_work *w, uint32_t n, mco_placement placeme
 
 /* The dual of the clustering (placed) and what the checks mark in it: bad
    (cleared here) gets every cluster of the dual's defects (mco_dual_check),
-   of the clusters' own (mco_cluster_check) and of a polygon the dual had to
-   leave out (skipped, cleared here); *bad_count counts them. */
+   of the clusters' own (mco_cluster_check, kept in cluster_bad) and of a
+   polygon the dual had to leave out (skipped, cleared here); *bad_count
+   counts them. With recheck (per cluster), cluster_bad holds the clusters'
+   own defects from before and only those marked in recheck are looked at
+   again (the others have the same faces and neighbours); NULL: all. */
 static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_placement placement,
                                   double *position, mco_vec_u32 *triangles, uint8_t *bad,
-                                  uint8_t *skipped, mco_coarsen_report *rep, uint32_t *bad_count) {
+                                  uint8_t *skipped, uint8_t *cluster_bad, const uint8_t *recheck,
+                                  mco_coarsen_report *rep, uint32_t *bad_count) {
   memset(skipped, 0, clusters);
   *bad_count = 0;
   mco_result r = make_dual(w, clusters, placement, position, triangles, skipped, rep);
   if (r == MCO_OK)
     r = mco_dual_check(triangles->data, (uint32_t)(triangles->size / 3), clusters, bad, bad_count);
-  if (r == MCO_OK) r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, bad, bad_count);
+  for (uint32_t c = 0; c < clusters; ++c)
+    if (!recheck || recheck[c]) cluster_bad[c] = 0;
+  uint32_t own = 0;
+  if (r == MCO_OK)
+    r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, recheck, cluster_bad, &own);
   for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
-    if (skipped[c] && !bad[c]) bad[c] = 1, ++*bad_count;
+    if ((skipped[c] || cluster_bad[c]) && !bad[c]) bad[c] = 1, ++*bad_count;
   return r;
+}
+
+/* recheck[c] = 1 for every cluster that has a face whose cluster changed
+   from `previous` (under its old label or its new one), or a face beside
+   one: those whose own defects may have changed. */
+static void mark_recheck(const mco_work *w, const uint32_t *previous, uint32_t clusters,
+                         uint8_t *recheck) {
+  memset(recheck, 0, clusters);
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    uint32_t c = w->cluster[f];
+    if (c == previous[f]) continue;
+    if (c < clusters) recheck[c] = 1;
+    if (previous[f] < clusters) recheck[previous[f]] = 1;
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t o = w->topo.opposite[3 * (size_t)f + k];
+      if (o != MCO_NONE && w->cluster[o / 3] < clusters) recheck[w->cluster[o / 3]] = 1;
+    }
+  }
 }
 
 /* has[c] = 1 for each of the n clusters that holds a face (has: n bytes,
@@ -363,7 +389,7 @@ static mco_result select_splits(const mco_work *w, uint32_t count, uint8_t *bad,
 typedef struct checked_dual {
   double *position;
   mco_vec_u32 triangles;
-  uint8_t *bad, *skipped;
+  uint8_t *bad, *skipped, *cluster_bad;
   uint32_t clusters, bad_count;
 } checked_dual;
 
@@ -372,6 +398,7 @@ static void checked_dual_free(checked_dual *d) {
   free(d->triangles.data);
   free(d->bad);
   free(d->skipped);
+  free(d->cluster_bad);
   memset(d, 0, sizeof *d);
 }
 
@@ -384,7 +411,7 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
                                    checked_dual *checked, double **position, mco_vec_u32 *triangles,
                                    uint32_t *count) {
   const uint32_t F = w->mesh.face_count;
-  uint8_t *bad = NULL, *skipped = NULL, *active = NULL;
+  uint8_t *bad = NULL, *skipped = NULL, *active = NULL, *cluster_bad = NULL, *recheck = NULL;
   uint32_t *previous = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1);
   mco_result r = previous && active ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
@@ -400,7 +427,8 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
       free(*position);
       free(triangles->data);
       *position = checked->position, *triangles = checked->triangles;
-      bad = checked->bad, skipped = checked->skipped, bad_count = checked->bad_count;
+      bad = checked->bad, skipped = checked->skipped, cluster_bad = checked->cluster_bad;
+      bad_count = checked->bad_count;
       memset(checked, 0, sizeof *checked);
     } else {
       double *p = (double *)mco_realloc_array(*position, 3 * (size_t)clusters + 1, sizeof(double));
@@ -409,12 +437,19 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
       if (b) bad = b;
       uint8_t *k = (uint8_t *)mco_realloc_array(skipped, (size_t)clusters + 1, 1);
       if (k) skipped = k;
-      if (!p || !b || !k) {
+      uint8_t *o = (uint8_t *)mco_realloc_array(cluster_bad, (size_t)clusters + 1, 1);
+      if (o) cluster_bad = o;
+      uint8_t *e = (uint8_t *)mco_realloc_array(recheck, (size_t)clusters + 1, 1);
+      if (e) recheck = e;
+      if (!p || !b || !k || !o || !e) {
         r = MCO_ERROR_OUT_OF_MEMORY;
         break;
       }
-      r = dual_and_checks(w, clusters, placement, *position, triangles, bad, skipped, state->report,
-                          &bad_count);
+      /* after the first round, only the clusters the splits (and their
+         minimisation) touched are checked again */
+      if (round > 0) mark_recheck(w, previous, clusters, recheck);
+      r = dual_and_checks(w, clusters, placement, *position, triangles, bad, skipped, cluster_bad,
+                          round > 0 ? recheck : NULL, state->report, &bad_count);
     }
     if (r != MCO_OK || bad_count == 0) break;
     uint32_t chosen = 0, after = clusters;
@@ -431,6 +466,8 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
   }
   free(bad);
   free(skipped);
+  free(cluster_bad);
+  free(recheck);
   free(active);
   free(previous);
   *count = clusters;
@@ -448,9 +485,10 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
   double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
   uint8_t *bad = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
   uint8_t *skipped = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  uint8_t *cluster_bad = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
   mco_vec_u32 triangles;
   memset(&triangles, 0, sizeof triangles);
-  mco_result r = position && bad && skipped ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = position && bad && skipped && cluster_bad ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   *taken = 0;
   if (r == MCO_OK) {
     mco_cluster_progress again;
@@ -461,8 +499,8 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
   }
   uint32_t bad_count = 0;
   if (r == MCO_OK)
-    r = dual_and_checks(w, n, placement, position, &triangles, bad, skipped, state->report,
-                        &bad_count);
+    r = dual_and_checks(w, n, placement, position, &triangles, bad, skipped, cluster_bad, NULL,
+                        state->report, &bad_count);
   if (r == MCO_OK && bad_count == 0) {
     *taken = 1;
     free(coarse->positions);
@@ -475,13 +513,14 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
     /* for the repair, which starts from these clusters */
     checked_dual_free(checked);
     checked->position = position, checked->triangles = triangles;
-    checked->bad = bad, checked->skipped = skipped;
+    checked->bad = bad, checked->skipped = skipped, checked->cluster_bad = cluster_bad;
     checked->clusters = n, checked->bad_count = bad_count;
-    position = NULL, triangles.data = NULL, bad = skipped = NULL;
+    position = NULL, triangles.data = NULL, bad = skipped = cluster_bad = NULL;
   }
   free(position);
   free(bad);
   free(skipped);
+  free(cluster_bad);
   free(triangles.data);
   return r;
 }

@@ -463,9 +463,12 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
 /* Marks (bad[c] = 1, counted into *bad_count) every cluster whose faces
    are not a topological disk (V - E + F != 1), that shares more than one
    stretch of boundary with another, or that has more than one stretch of
-   input boundary. */
+   input boundary. With recheck (per cluster), only the clusters marked
+   there are looked at (a pair with one of them may still mark the other);
+   NULL: all. */
 mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                             uint32_t cluster_count, uint8_t *bad, uint32_t *bad_count);
+                             uint32_t cluster_count, const uint8_t *recheck, uint8_t *bad,
+                             uint32_t *bad_count);
 /* The energy F of a clustering, from scratch. */
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
                           uint32_t cluster_count);

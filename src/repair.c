@@ -146,15 +146,31 @@ done:
 /* The stretches of each pair of clusters (and of each cluster with the
    input boundary, as a pair with MCO_NONE): the edges between them, joined
    where they share a vertex; more than one marks both. */
+/* The half-edge h of cluster c (in range) stands for its stretch edge:
+   on the input boundary, or toward another cluster taken once (from the
+   higher half-edge where both clusters are checked, else from the checked
+   one's side); the other cluster in *d (MCO_NONE: the input boundary). */
+static int stretch_edge(const mco_topology *t, const uint32_t *cluster, const uint8_t *recheck,
+                        size_t h, uint32_t c, uint32_t *d) {
+  uint32_t o = t->opposite[h];
+  if (o == MCO_NONE) {
+    *d = MCO_NONE;
+    return 1;
+  }
+  *d = cluster[o / 3];
+  if (*d == c) return 0;
+  return o > h || (recheck && !recheck[*d]);
+}
+
 static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology *t,
                                        const uint32_t *cluster, uint32_t cluster_count,
-                                       uint8_t *bad, uint32_t *bad_count) {
+                                       const uint8_t *recheck, uint8_t *bad, uint32_t *bad_count) {
   const size_t H = 3 * (size_t)mesh->face_count;
   size_t count = 0;
   for (size_t h = 0; h < H; ++h) {
-    uint32_t o = t->opposite[h], c = cluster[h / 3];
-    if (c >= cluster_count) continue;
-    if (o == MCO_NONE || (o > h && cluster[o / 3] != c)) ++count;
+    uint32_t c = cluster[h / 3], d;
+    if (c >= cluster_count || (recheck && !recheck[c])) continue;
+    count += (size_t)stretch_edge(t, cluster, recheck, h, c, &d);
   }
   /* (pair key, edge index) sorted by pair; ends per edge */
   uint64_t *pairs = (uint64_t *)mco_alloc_array(2 * count + 1, sizeof(uint64_t));
@@ -169,15 +185,9 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
   if (r == MCO_OK) {
     size_t e = 0;
     for (size_t h = 0; h < H; ++h) {
-      uint32_t o = t->opposite[h], c = cluster[h / 3];
-      if (c >= cluster_count) continue;
-      uint32_t d;
-      if (o == MCO_NONE)
-        d = MCO_NONE;
-      else if (o > h && cluster[o / 3] != c)
-        d = cluster[o / 3];
-      else
-        continue;
+      uint32_t c = cluster[h / 3], d;
+      if (c >= cluster_count || (recheck && !recheck[c])) continue;
+      if (!stretch_edge(t, cluster, recheck, h, c, &d)) continue;
       uint32_t lo = c < d ? c : d, hi = c < d ? d : c;
       pairs[2 * e] = ((uint64_t)lo << 32 | hi);
       pairs[2 * e + 1] = e;
@@ -230,22 +240,53 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
   return r;
 }
 
+/* The runs of each cluster's faces around vertex v (those with recheck
+   set, or all): each adds v to the cluster's V (chi += 2, doubled), a
+   second one marks the cluster bad (a pinch); the clusters newly marked. */
+static uint32_t vertex_runs(const mco_topology *t, const uint32_t *cluster, uint32_t cluster_count,
+                            const uint8_t *recheck, uint32_t v, int64_t *chi, uint32_t *seen_at,
+                            uint8_t *bad) {
+  uint32_t b = t->fan_offsets[v], m = t->fan_offsets[v + 1] - b, start = 0, count = 0;
+  if (m == 0) return 0;
+  const uint32_t *fan = t->fan_faces + b;
+  if (!(t->vertex_flags[v] & MCO_VERTEX_BOUNDARY)) /* a closed fan: from a change of cluster */
+    while (start < m && cluster[fan[start]] == cluster[fan[(start + m - 1) % m]]) ++start;
+  if (start == m) start = 0; /* one cluster all around */
+  for (uint32_t k = 0; k < m; ++k) {
+    uint32_t i = (start + k) % m, c = cluster[fan[i]];
+    if (c >= cluster_count || (k > 0 && cluster[fan[(i + m - 1) % m]] == c)) continue;
+    if (recheck && !recheck[c]) continue;
+    if (seen_at[c] == v + 1) {
+      if (!bad[c]) bad[c] = 1, ++count;
+      continue;
+    }
+    seen_at[c] = v + 1;
+    chi[c] += 2;
+  }
+  return count;
+}
+
 mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                             uint32_t cluster_count, uint8_t *bad, uint32_t *bad_count) {
+                             uint32_t cluster_count, const uint8_t *recheck, uint8_t *bad,
+                             uint32_t *bad_count) {
   /* chi = V - E + F of each cluster's faces: 1 exactly for a disk (a
      cluster is never a whole closed component) */
   int64_t *chi = (int64_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(int64_t));
   uint32_t *seen_at = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   uint8_t *used = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
-  if (!chi || !seen_at || !used) {
+  /* with recheck: the vertices of the checked clusters' faces, each once */
+  uint8_t *vertex_seen =
+      recheck ? (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1) : NULL;
+  if (!chi || !seen_at || !used || (recheck && !vertex_seen)) {
     free(chi);
     free(seen_at);
     free(used);
+    free(vertex_seen);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
-    if (c >= cluster_count) continue;
+    if (c >= cluster_count || (recheck && !recheck[c])) continue;
     used[c] = 1;
     chi[c] += 2; /* F, doubled: E is counted by half-edges below */
     for (uint32_t k = 0; k < 3; ++k) {
@@ -255,26 +296,23 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
   }
   /* each cluster's runs of faces around each vertex: one run adds the
      vertex to its V; a second run is a pinch (a cluster touching itself at
-     a point, which V - E + F does not see): not a disk */
+     a point, which V - E + F does not see): not a disk. Every vertex, or
+     with recheck each vertex of the checked clusters' faces once. */
   uint32_t count = 0;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    uint32_t b = t->fan_offsets[v], m = t->fan_offsets[v + 1] - b, start = 0;
-    if (m == 0) continue;
-    const uint32_t *fan = t->fan_faces + b;
-    if (!(t->vertex_flags[v] & MCO_VERTEX_BOUNDARY)) /* a closed fan: from a change of cluster */
-      while (start < m && cluster[fan[start]] == cluster[fan[(start + m - 1) % m]]) ++start;
-    if (start == m) start = 0; /* one cluster all around */
-    for (uint32_t k = 0; k < m; ++k) {
-      uint32_t i = (start + k) % m, c = cluster[fan[i]];
-      if (c >= cluster_count || (k > 0 && cluster[fan[(i + m - 1) % m]] == c)) continue;
-      if (seen_at[c] == v + 1) {
-        if (!bad[c]) bad[c] = 1, ++count;
-        continue;
+  if (!recheck)
+    for (uint32_t v = 0; v < mesh->vertex_count; ++v)
+      count += vertex_runs(t, cluster, cluster_count, NULL, v, chi, seen_at, bad);
+  else
+    for (uint32_t f = 0; f < mesh->face_count; ++f) {
+      uint32_t c = cluster[f];
+      if (c >= cluster_count || !recheck[c]) continue;
+      for (uint32_t k = 0; k < 3; ++k) {
+        uint32_t v = mesh->indices[3 * (size_t)f + k];
+        if (vertex_seen[v]) continue;
+        vertex_seen[v] = 1;
+        count += vertex_runs(t, cluster, cluster_count, recheck, v, chi, seen_at, bad);
       }
-      seen_at[c] = v + 1;
-      chi[c] += 2;
     }
-  }
   for (uint32_t c = 0; c < cluster_count; ++c)
     if (used[c] && chi[c] != 2 && !bad[c])
       bad[c] = 1, ++count; /* (an empty one: the dual's check) */
@@ -282,5 +320,6 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
   free(chi);
   free(seen_at);
   free(used);
-  return mark_split_stretches(mesh, t, cluster, cluster_count, bad, bad_count);
+  free(vertex_seen);
+  return mark_split_stretches(mesh, t, cluster, cluster_count, recheck, bad, bad_count);
 }

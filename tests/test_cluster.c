@@ -294,19 +294,19 @@ static void test_cluster_check(void) {
   CHECK(mco_topology_build(&m, &t) == MCO_OK);
   uint8_t bad[5] = {0, 0, 0, 0, 0};
   uint32_t count = 0;
-  CHECK(mco_cluster_check(&m, &t, cluster, 5, bad, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, cluster, 5, NULL, bad, &count) == MCO_OK);
   CHECK(bad[0] == 1); /* the annulus */
   CHECK(count >= 1);
   uint8_t bad2[2] = {0, 0};
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, pinch, 2, bad2, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, pinch, 2, NULL, bad2, &count) == MCO_OK);
   CHECK(bad2[1] == 1); /* touches itself at a vertex */
   /* a clustering of disks, one stretch per pair: nothing marked */
   uint32_t halves[2 * W * W];
   for (uint32_t f = 0; f < 2 * W * W; ++f) halves[f] = (f / 2) % W < W / 2 ? 0u : 1u;
   uint8_t bad3[2] = {0, 0};
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, halves, 2, bad3, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, halves, 2, NULL, bad3, &count) == MCO_OK);
   CHECK_EQ_U(count, 0);
   mco_topology_free(&t);
   mco_mesh_free(&m);
