@@ -268,7 +268,8 @@ static void check_refine(const char *name, uint32_t n, double s_factor) {
 /* mco_cluster_check on a 6 x 6 grid of squares (two triangles each): a ring
    cluster A around a 2 x 2 block held by B1 and B2, with C and D outside,
    is no disk (an annulus: V - E + F = 0) and is marked; so is a cluster
-   that touches itself at a vertex only; two halves are not. */
+   that touches itself at a vertex only; two halves are not. Checked
+   again where it changed, it marks what the whole check marks. */
 static void test_cluster_check(void) {
   enum { W = 6 };
   mco_mesh m;
@@ -308,6 +309,41 @@ static void test_cluster_check(void) {
   count = 0;
   CHECK(mco_cluster_check(&m, &t, halves, 2, NULL, bad3, &count) == MCO_OK);
   CHECK_EQ_U(count, 0);
+  /* checking again only the clusters of the faces that changed (old and
+     new label) and of their neighbours gives what the whole check gives:
+     random faces take a neighbour's cluster, 300 times over */
+  uint32_t now[2 * W * W], before[2 * W * W];
+  for (uint32_t f = 0; f < 2 * W * W; ++f) now[f] = ((f / 2) % W) / 3 + 2 * ((f / 2) / W / 3);
+  uint8_t own[4] = {0, 0, 0, 0}, full[4], recheck[4];
+  count = 0;
+  CHECK(mco_cluster_check(&m, &t, now, 4, NULL, own, &count) == MCO_OK);
+  uint64_t x = 0x9e3779b97f4a7c15ull;
+  uint32_t differ = 0, marked = 0;
+  for (int round = 0; round < 300; ++round) {
+    memcpy(before, now, sizeof now);
+    for (int k = 0; k < 3; ++k) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      uint32_t f = (uint32_t)(x % (2 * W * W)), o = t.opposite[3 * f + (uint32_t)(x >> 40) % 3];
+      if (o != MCO_NONE) now[f] = now[o / 3];
+    }
+    memset(recheck, 0, sizeof recheck);
+    for (uint32_t f = 0; f < 2 * W * W; ++f) {
+      if (now[f] == before[f]) continue;
+      recheck[now[f]] = recheck[before[f]] = 1;
+      for (uint32_t j = 0; j < 3; ++j)
+        if (t.opposite[3 * f + j] != MCO_NONE) recheck[now[t.opposite[3 * f + j] / 3]] = 1;
+    }
+    for (int c = 0; c < 4; ++c)
+      if (recheck[c]) own[c] = 0;
+    count = 0;
+    CHECK(mco_cluster_check(&m, &t, now, 4, recheck, own, &count) == MCO_OK);
+    memset(full, 0, sizeof full);
+    count = 0;
+    CHECK(mco_cluster_check(&m, &t, now, 4, NULL, full, &count) == MCO_OK);
+    for (int c = 0; c < 4; ++c) differ += own[c] != full[c], marked += full[c];
+  }
+  CHECK_EQ_U(differ, 0);
+  CHECK(marked > 0); /* the changes made bad clusters too */
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
