@@ -18,6 +18,10 @@ include(GNUInstallDirs)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
+# the same bytes from gcc and clang: arithmetic as written, no fused
+# multiply-add contraction (and no fast-math anywhere)
+add_compile_options(-ffp-contract=off)
+
 set(MCO_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla)
 if(MCO_WERROR)
   list(APPEND MCO_WARNINGS -Werror)

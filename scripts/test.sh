@@ -2,7 +2,8 @@
 # Everything the tests need, then every test: the Release build (warnings as
 # errors) with unit, real-mesh, CLI, bad-input, fuzz-corpus, install,
 # out-of-memory and coarsening-sweep tests; the libFuzzer targets built with
-# clang and run for 15 seconds each (the coarsening's for 60);
+# clang and run for 15 seconds each (the coarsening's for 60); the same
+# output bytes from a clang build and from 1, 2 and 4 threads;
 # then the whole suite again under AddressSanitizer and
 # UndefinedBehaviorSanitizer (but the dragon's sweep). The real-mesh tests
 # read ../shared/meshes (override with MCO_SHARED_DIR=...); they fail,
@@ -32,6 +33,13 @@ for fmt in ply obj off stl gz coarsen; do
   echo "fuzz_$fmt: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$work/$fmt.log" || true)"
 done
 rm -rf "$work"
+
+# The same bytes from a clang build as from the gcc one, and from 1, 2 and 4
+# threads.
+CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DMCO_WERROR=ON \
+  -DMCO_SHARED_DIR="$shared" >/dev/null
+cmake --build build-clang -j "$(nproc)" --target meshcoarsen
+tests/same_bytes.sh build/meshcoarsen build-clang/meshcoarsen "$shared"
 
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCO_SANITIZE=ON -DMCO_WERROR=ON \
   -DMCO_SHARED_DIR="$shared"

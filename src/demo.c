@@ -145,8 +145,11 @@ static int march_tet(demo_state *s, const uint32_t *node) {
     uint32_t apex = ni == 1 ? in[0] : out[0];
     const uint32_t *others = ni == 1 ? out : in;
     uint32_t inside = ni == 1 ? apex : others[0], outside = ni == 1 ? others[0] : apex;
-    return emit(s, edge_vertex(s, apex, others[0]), edge_vertex(s, apex, others[1]),
-                edge_vertex(s, apex, others[2]), inside, outside);
+    /* one after the other (the order of a call's arguments is the
+       compiler's): the vertices numbered the same by every build */
+    uint32_t c = edge_vertex(s, apex, others[2]), b = edge_vertex(s, apex, others[1]);
+    uint32_t a = edge_vertex(s, apex, others[0]);
+    return emit(s, a, b, c, inside, outside);
   }
   /* two inside, two outside: the quad ac, ad, bd, bc */
   uint32_t ac = edge_vertex(s, in[0], out[0]), ad = edge_vertex(s, in[0], out[1]);
