@@ -617,7 +617,7 @@ static int command_coarsen(int argc, char **argv) {
   mco_mesh coarse;
   mco_coarsen_report report;
   memset(&report, 0, sizeof report);
-  if (r == MCO_OK) r = mco_coarsen(&mesh, &o, &coarse, &report);
+  if (r == MCO_OK) r = mco_coarsen_consume(&mesh, &o, &coarse, &report);
   mco_mesh_free(&mesh);
   if (progress.shown) fputc('\n', stderr);
   double t2 = now_seconds();

@@ -401,6 +401,11 @@ mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *cle
    input and the options (not on threads). */
 mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
                        mco_coarsen_report *report);
+/* mco_coarsen on a mesh it takes over: `input` is freed (left empty) as
+   soon as its cleaned copy is made, so that the peak of memory holds one
+   copy of the mesh fewer. The result is the same. */
+mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_options *options,
+                               mco_mesh *output, mco_coarsen_report *report);
 
 /* ------------------------------------------------------------------------ */
 /* Measures (../shared/METHOD.md section 8)                                   */

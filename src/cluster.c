@@ -1068,7 +1068,15 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
   for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
     if (budget[c] > left[c])
       r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces: refine first */
-  /* one entry per dual edge; the heap's `cluster` field holds the second face */
+  /* one entry per dual edge, a and b its two faces
+     (a merge takes one out and puts none back, a stale entry goes back
+     at its cost: the heap never holds more than the dual edges) */
+  size_t dual_edges = 0;
+  for (size_t he = 0; he < 3 * (size_t)F; ++he) {
+    uint32_t o = t->opposite[he];
+    dual_edges += o != MCO_NONE && o > he && budget[t->face_component[he / 3]] != 0;
+  }
+  if (r == MCO_OK && !mco_heap_reserve(&h, dual_edges + 1)) r = MCO_ERROR_OUT_OF_MEMORY;
   for (size_t he = 0; r == MCO_OK && he < 3 * (size_t)F; ++he) {
     uint32_t o = t->opposite[he];
     if (o == MCO_NONE || o < he) continue;

@@ -172,11 +172,9 @@ static mco_result face_data(mco_work *w) {
   uint32_t F = m->face_count;
   free(w->weight);
   free(w->centroid);
-  free(w->centroid_uncentred);
   w->weight = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
   w->centroid = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
-  w->centroid_uncentred = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
-  if (!w->weight || !w->centroid || !w->centroid_uncentred) return MCO_ERROR_OUT_OF_MEMORY;
+  if (!w->weight || !w->centroid) return MCO_ERROR_OUT_OF_MEMORY;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   double total = 0;
   for (uint32_t f = 0; f < F; ++f) {
@@ -187,7 +185,7 @@ static mco_result face_data(mco_work *w) {
     total += w->weight[f];
     for (int k = 0; k < 3; ++k) {
       double x = (a[k] + b[k] + c[k]) / 3;
-      w->centroid_uncentred[3 * (size_t)f + (size_t)k] = x;
+      w->centroid[3 * (size_t)f + (size_t)k] = x;
       lo[k] = x < lo[k] ? x : lo[k];
       hi[k] = x > hi[k] ? x : hi[k];
     }
@@ -196,9 +194,7 @@ static mco_result face_data(mco_work *w) {
   if (!(floor_weight > 0)) floor_weight = 1e-300;
   for (uint32_t f = 0; f < F; ++f) {
     if (!(w->weight[f] > floor_weight)) w->weight[f] = floor_weight;
-    for (int k = 0; k < 3; ++k)
-      w->centroid[3 * (size_t)f + (size_t)k] =
-          w->centroid_uncentred[3 * (size_t)f + (size_t)k] - 0.5 * (lo[k] + hi[k]);
+    for (int k = 0; k < 3; ++k) w->centroid[3 * (size_t)f + (size_t)k] -= 0.5 * (lo[k] + hi[k]);
   }
   return MCO_OK;
 }
@@ -252,62 +248,105 @@ static mco_result repair_minimise(const mco_cluster_input *in, mco_work *w, uint
   return r;
 }
 
-/* Each cluster's vertex by the placement asked for. */
-static mco_result place(const mco_work *w, uint32_t n, mco_placement placement, double *position) {
-  mco_result r =
-      placement == MCO_PLACE_VERTEX ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight,
-                                                            w->centroid_uncentred, n, position)
-      : placement == MCO_PLACE_QEM
-          ? mco_place_qem(&w->mesh, w->cluster, w->weight, w->centroid_uncentred, n, position)
-          : mco_place_on_surface(&w->mesh, w->cluster, w->weight, w->centroid_uncentred, n,
-                                 position);
+/* Each cluster's vertex by the placement asked for. With raw (the default
+   placement only), raw holds each cluster's vertex from its own faces
+   (before mco_place_apart), made again for the clusters marked in `only`
+   (all where NULL) and kept for the others. */
+static mco_result place(const mco_work *w, uint32_t n, mco_placement placement, const uint8_t *only,
+                        double *raw, double *position) {
+  if (placement == MCO_PLACE_SURFACE && raw) {
+    mco_result r = mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, only, raw);
+    if (r == MCO_OK) r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, only, raw);
+    if (r == MCO_OK) memcpy(position, raw, 3 * sizeof(double) * n);
+    if (r == MCO_OK) r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
+    return r;
+  }
+  mco_result r = placement == MCO_PLACE_VERTEX
+                     ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, n, position)
+                 : placement == MCO_PLACE_QEM
+                     ? mco_place_qem(&w->mesh, w->cluster, w->weight, n, position)
+                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, NULL, position);
   if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
-    r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, position);
+    r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, NULL, position);
   if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
-    r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, w->centroid_uncentred, n,
-                        position);
+    r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
   return r;
 }
 
-/* The dual of the working clustering with its vertices placed. */
-static mco_result make_dual(const mco_work *w, uint32_t n, mco_placement placement,
-                            double *position, mco_vec_u32 *triangles, uint8_t *skipped,
-                            mco_coarsen_report *rep) {
-  triangles->size = 0;
+/* A clustering's dual and what dual_and_checks marked in it; also handed
+   from the minimisation after the collapses (where its dual does not
+   pass) to the repair that starts from the same clusters. clusters == 0:
+   none. */
+typedef struct checked_dual {
+  double *position; /* the dual's vertices */
+  double *raw;      /* each from its cluster's own faces (see place) */
+  mco_vec_u32 triangles;
+  uint8_t *bad, *skipped, *cluster_bad;
+  uint32_t clusters, bad_count;
+} checked_dual;
+
+static void checked_dual_free(checked_dual *d) {
+  free(d->position);
+  free(d->raw);
+  free(d->triangles.data);
+  free(d->bad);
+  free(d->skipped);
+  free(d->cluster_bad);
+  memset(d, 0, sizeof *d);
+}
+
+/* Room for `clusters` in each per-cluster array (kept: what is there); 0
+   out of memory. */
+static int checked_dual_reserve(checked_dual *d, uint32_t clusters) {
+  size_t n = (size_t)clusters + 1;
+  double *p = (double *)mco_realloc_array(d->position, 3 * n, sizeof(double));
+  if (p) d->position = p;
+  double *q = (double *)mco_realloc_array(d->raw, 3 * n, sizeof(double));
+  if (q) d->raw = q;
+  uint8_t *b = (uint8_t *)mco_realloc_array(d->bad, n, 1);
+  if (b) d->bad = b;
+  uint8_t *k = (uint8_t *)mco_realloc_array(d->skipped, n, 1);
+  if (k) d->skipped = k;
+  uint8_t *o = (uint8_t *)mco_realloc_array(d->cluster_bad, n, 1);
+  if (o) d->cluster_bad = o;
+  return p && q && b && k && o;
+}
+
+/* The dual of the working clustering into d (room for `clusters`), its
+   vertices placed (with recheck: those of the clusters marked there
+   placed again, see place), and what the checks mark in it: d->bad gets
+   every cluster of the dual's defects (mco_dual_check), of the clusters'
+   own (mco_cluster_check, kept in d->cluster_bad) and of a polygon the
+   dual had to leave out (d->skipped); d->bad_count counts them. With
+   recheck (per cluster), d->cluster_bad holds the clusters' own defects
+   from before and only those marked in recheck are looked at again (the
+   others have the same faces and neighbours); NULL: all. */
+static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_placement placement,
+                                  const uint8_t *recheck, checked_dual *d,
+                                  mco_coarsen_report *rep) {
+  memset(d->skipped, 0, clusters);
+  d->clusters = clusters;
+  d->bad_count = 0;
+  d->triangles.size = 0;
   double t0 = seconds_now();
-  mco_result r = place(w, n, placement, position);
+  mco_result r = place(w, clusters, placement, recheck, d->raw, d->position);
   double t1 = seconds_now();
   mco_dual_defects defects;
   if (r == MCO_OK)
-    r = mco_dual_build(&w->mesh, &w->topo, w->cluster, position, n, triangles, &defects, skipped);
+    r = mco_dual_build(&w->mesh, &w->topo, w->cluster, d->position, clusters, &d->triangles,
+                       &defects, d->skipped);
   rep->seconds_place += t1 - t0;
   rep->seconds_dual += seconds_now() - t1;
-  return r;
-}
-
-/* The dual of the clustering (placed) and what the checks mark in it: bad
-   (cleared here) gets every cluster of the dual's defects (mco_dual_check),
-   of the clusters' own (mco_cluster_check, kept in cluster_bad) and of a
-   polygon the dual had to leave out (skipped, cleared here); *bad_count
-   counts them. With recheck (per cluster), cluster_bad holds the clusters'
-   own defects from before and only those marked in recheck are looked at
-   again (the others have the same faces and neighbours); NULL: all. */
-static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_placement placement,
-                                  double *position, mco_vec_u32 *triangles, uint8_t *bad,
-                                  uint8_t *skipped, uint8_t *cluster_bad, const uint8_t *recheck,
-                                  mco_coarsen_report *rep, uint32_t *bad_count) {
-  memset(skipped, 0, clusters);
-  *bad_count = 0;
-  mco_result r = make_dual(w, clusters, placement, position, triangles, skipped, rep);
   if (r == MCO_OK)
-    r = mco_dual_check(triangles->data, (uint32_t)(triangles->size / 3), clusters, bad, bad_count);
+    r = mco_dual_check(d->triangles.data, (uint32_t)(d->triangles.size / 3), clusters, d->bad,
+                       &d->bad_count);
   for (uint32_t c = 0; c < clusters; ++c)
-    if (!recheck || recheck[c]) cluster_bad[c] = 0;
+    if (!recheck || recheck[c]) d->cluster_bad[c] = 0;
   uint32_t own = 0;
   if (r == MCO_OK)
-    r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, recheck, cluster_bad, &own);
+    r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, recheck, d->cluster_bad, &own);
   for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
-    if ((skipped[c] || cluster_bad[c]) && !bad[c]) bad[c] = 1, ++*bad_count;
+    if ((d->skipped[c] || d->cluster_bad[c]) && !d->bad[c]) d->bad[c] = 1, ++d->bad_count;
   return r;
 }
 
@@ -383,37 +422,21 @@ static mco_result select_splits(const mco_work *w, uint32_t count, uint8_t *bad,
   return MCO_OK;
 }
 
-/* A clustering's dual and what dual_and_checks marked in it, handed from
-   the minimisation after the collapses (where its dual does not pass) to
-   the repair that starts from the same clusters. clusters == 0: none. */
-typedef struct checked_dual {
-  double *position;
-  mco_vec_u32 triangles;
-  uint8_t *bad, *skipped, *cluster_bad;
-  uint32_t clusters, bad_count;
-} checked_dual;
-
-static void checked_dual_free(checked_dual *d) {
-  free(d->position);
-  free(d->triangles.data);
-  free(d->bad);
-  free(d->skipped);
-  free(d->cluster_bad);
-  memset(d, 0, sizeof *d);
-}
-
 /* The dual of the clustering, and where it is not manifold (mco_dual_check,
    or a polygon the dual had to leave out) the clusters involved split in
    two and the minimisation run again around them, until it is; *count: the
-   clusters then, *position and *triangles the dual. */
+   clusters then, *position and *triangles the dual (replaced). Starts from
+   `checked` (taken over) where it holds these clusters. */
 static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uint32_t n,
                                    uint32_t max_passes, mco_placement placement, run *state,
                                    checked_dual *checked, double **position, mco_vec_u32 *triangles,
                                    uint32_t *count) {
   const uint32_t F = w->mesh.face_count;
-  uint8_t *bad = NULL, *skipped = NULL, *active = NULL, *cluster_bad = NULL, *recheck = NULL;
+  checked_dual d;
+  memset(&d, 0, sizeof d);
+  uint8_t *recheck = NULL;
   uint32_t *previous = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1);
+  uint8_t *active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1);
   mco_result r = previous && active ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   uint32_t clusters = n;
   for (uint32_t round = 0; r == MCO_OK; ++round) {
@@ -421,52 +444,39 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
       r = MCO_ERROR_CANCELLED;
       break;
     }
-    uint32_t bad_count = 0;
     if (round == 0 && checked->clusters == clusters) {
-      /* these clusters checked already */
-      free(*position);
-      free(triangles->data);
-      *position = checked->position, *triangles = checked->triangles;
-      bad = checked->bad, skipped = checked->skipped, cluster_bad = checked->cluster_bad;
-      bad_count = checked->bad_count;
+      d = *checked; /* these clusters checked already */
       memset(checked, 0, sizeof *checked);
     } else {
-      double *p = (double *)mco_realloc_array(*position, 3 * (size_t)clusters + 1, sizeof(double));
-      uint8_t *b = (uint8_t *)mco_realloc_array(bad, (size_t)clusters + 1, 1);
-      if (p) *position = p;
-      if (b) bad = b;
-      uint8_t *k = (uint8_t *)mco_realloc_array(skipped, (size_t)clusters + 1, 1);
-      if (k) skipped = k;
-      uint8_t *o = (uint8_t *)mco_realloc_array(cluster_bad, (size_t)clusters + 1, 1);
-      if (o) cluster_bad = o;
       uint8_t *e = (uint8_t *)mco_realloc_array(recheck, (size_t)clusters + 1, 1);
       if (e) recheck = e;
-      if (!p || !b || !k || !o || !e) {
+      if (!e || !checked_dual_reserve(&d, clusters)) {
         r = MCO_ERROR_OUT_OF_MEMORY;
         break;
       }
       /* after the first round, only the clusters the splits (and their
-         minimisation) touched are checked again */
+         minimisation) touched are placed and checked again */
       if (round > 0) mark_recheck(w, previous, clusters, recheck);
-      r = dual_and_checks(w, clusters, placement, *position, triangles, bad, skipped, cluster_bad,
-                          round > 0 ? recheck : NULL, state->report, &bad_count);
+      r = dual_and_checks(w, clusters, placement, round > 0 ? recheck : NULL, &d, state->report);
     }
-    if (r != MCO_OK || bad_count == 0) break;
+    if (r != MCO_OK || d.bad_count == 0) break;
     uint32_t chosen = 0, after = clusters;
-    r = select_splits(w, clusters, bad, skipped, &chosen);
+    r = select_splits(w, clusters, d.bad, d.skipped, &chosen);
     if (r == MCO_OK && chosen == 0) r = MCO_ERROR_INTERNAL; /* a bug: see select_splits */
     if (r == MCO_OK) {
       memcpy(previous, w->cluster, sizeof(uint32_t) * F);
-      r = mco_cluster_split(in, w->cluster, clusters, skipped, &after);
+      r = mco_cluster_split(in, w->cluster, clusters, d.skipped, &after);
     }
     clusters = after;
     if (r == MCO_OK && round < REPAIR_MINIMISE_ROUNDS)
       r = repair_minimise(in, w, clusters, max_passes, previous, active, state, round);
     state->report->repair_rounds = round + 1;
   }
-  free(bad);
-  free(skipped);
-  free(cluster_bad);
+  free(*position);
+  free(triangles->data);
+  *position = d.position, *triangles = d.triangles;
+  d.position = NULL, d.triangles.data = NULL;
+  checked_dual_free(&d);
   free(recheck);
   free(active);
   free(previous);
@@ -478,17 +488,13 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
    the n clusters, and where the dual of its result passes every check,
    that dual in place of the collapsed mesh (*taken; its clusters even in
    size); else w->cluster is the minimised clustering, for the repair to
-   start from. */
+   start from, and `checked` its dual and checks. */
 static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint32_t n,
                                   uint32_t max_passes, mco_placement placement, run *state,
                                   mco_mesh *coarse, int *taken, checked_dual *checked) {
-  double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
-  uint8_t *bad = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
-  uint8_t *skipped = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
-  uint8_t *cluster_bad = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
-  mco_vec_u32 triangles;
-  memset(&triangles, 0, sizeof triangles);
-  mco_result r = position && bad && skipped && cluster_bad ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  checked_dual d;
+  memset(&d, 0, sizeof d);
+  mco_result r = checked_dual_reserve(&d, n) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   *taken = 0;
   if (r == MCO_OK) {
     mco_cluster_progress again;
@@ -497,31 +503,22 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
     again.tick_user = state;
     r = mco_cluster_minimize(in, w->cluster, n, max_passes, &again);
   }
-  uint32_t bad_count = 0;
-  if (r == MCO_OK)
-    r = dual_and_checks(w, n, placement, position, &triangles, bad, skipped, cluster_bad, NULL,
-                        state->report, &bad_count);
-  if (r == MCO_OK && bad_count == 0) {
+  if (r == MCO_OK) r = dual_and_checks(w, n, placement, NULL, &d, state->report);
+  if (r == MCO_OK && d.bad_count == 0) {
     *taken = 1;
     free(coarse->positions);
     free(coarse->indices);
-    coarse->positions = position;
-    coarse->indices = triangles.data;
-    coarse->face_count = (uint32_t)(triangles.size / 3);
-    position = NULL, triangles.data = NULL;
+    coarse->positions = d.position;
+    coarse->indices = d.triangles.data;
+    coarse->face_count = (uint32_t)(d.triangles.size / 3);
+    d.position = NULL, d.triangles.data = NULL;
   } else if (r == MCO_OK) {
     /* for the repair, which starts from these clusters */
     checked_dual_free(checked);
-    checked->position = position, checked->triangles = triangles;
-    checked->bad = bad, checked->skipped = skipped, checked->cluster_bad = cluster_bad;
-    checked->clusters = n, checked->bad_count = bad_count;
-    position = NULL, triangles.data = NULL, bad = skipped = cluster_bad = NULL;
+    *checked = d;
+    memset(&d, 0, sizeof d);
   }
-  free(position);
-  free(bad);
-  free(skipped);
-  free(cluster_bad);
-  free(triangles.data);
+  checked_dual_free(&d);
   return r;
 }
 
@@ -608,7 +605,7 @@ static mco_result place_merged(const mco_work *w, uint32_t n, mco_placement plac
   double t0 = seconds_now();
   if (r == MCO_OK) {
     mark_clusters_with_faces(w, n, has_faces);
-    r = place(w, n, placement, position);
+    r = place(w, n, placement, NULL, NULL, position);
   }
   if (r == MCO_OK) {
     for (uint32_t v = 0; v < n; ++v)
@@ -684,12 +681,13 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
 }
 
 /* 0. clean-up, the range and n as a count */
-static mco_result stage_clean(pipeline *p, const mco_mesh *input) {
+static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owned) {
   mco_coarsen_report *rep = p->rep;
   double t0 = seconds_now();
   if (cancelled(&p->state, "clean", 0)) return MCO_ERROR_CANCELLED;
   rep->stage = "clean";
   mco_result r = mco_clean_topology(input, &p->o->clean, &p->clean, &rep->clean, &p->topo);
+  if (owned) mco_mesh_free(owned); /* the cleaned copy is all that is used from here */
   if (r != MCO_OK) return r;
   rep->seconds_clean = seconds_now() - t0;
   range_of(&rep->clean, &rep->n_min, &rep->n_max);
@@ -972,8 +970,7 @@ static mco_result stage_place(pipeline *p, mco_mesh *output) {
     r = mco_relax_on_clusters(&w->mesh, &w->topo, w->cluster, p->n, p->coarse.indices,
                               p->coarse.face_count, p->relax_rounds, p->coarse.positions);
     if (r == MCO_OK)
-      r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, w->centroid_uncentred, p->n,
-                          p->coarse.positions);
+      r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, p->n, p->coarse.positions);
   }
   rep->seconds_place += seconds_now() - t1;
   if (r != MCO_OK) return r;
@@ -1029,8 +1026,10 @@ static mco_result stage_report(pipeline *p, const mco_mesh *output) {
   return r;
 }
 
-mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
-                       mco_coarsen_report *report) {
+/* mco_coarsen, and with `owned` (the input) that mesh freed once cleaned. */
+static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
+                          const mco_coarsen_options *options, mco_mesh *output,
+                          mco_coarsen_report *report) {
   mco_coarsen_report local;
   mco_coarsen_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
@@ -1042,7 +1041,7 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
   mco_result r = stage_options(&p, options);
   run state = {p.o, rep, seconds_now(), "minimise", 0.3, 0.8};
   p.state = state;
-  if (r == MCO_OK) r = stage_clean(&p, input);
+  if (r == MCO_OK) r = stage_clean(&p, input, owned);
   if (r == MCO_OK) r = stage_budget(&p);
   if (r == MCO_OK) r = stage_loops(&p);
   if (r == MCO_OK) r = stage_refine(&p);
@@ -1064,5 +1063,17 @@ mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options
     rep->n_min = n_min, rep->n_max = n_max, rep->n_asked = n_asked, rep->stage = stage;
   }
   if (!report) mco_coarsen_report_free(&local);
+  return r;
+}
+
+mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
+                       mco_coarsen_report *report) {
+  return coarsen(input, NULL, options, output, report);
+}
+
+mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_options *options,
+                               mco_mesh *output, mco_coarsen_report *report) {
+  mco_result r = coarsen(input, input, options, output, report);
+  mco_mesh_free(input);
   return r;
 }

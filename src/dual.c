@@ -203,14 +203,25 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
   return r;
 }
 
-/* z[4 c .. 4 c + 2]: the mass centroid of cluster c, z[4 c + 3] its weight. */
+/* The centroid of face f, the mean of its corners. */
+static void face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
+  const uint32_t *t = mesh->indices + 3 * (size_t)f;
+  const double *a = mesh->positions + 3 * (size_t)t[0], *b = mesh->positions + 3 * (size_t)t[1],
+               *c = mesh->positions + 3 * (size_t)t[2];
+  for (int k = 0; k < 3; ++k) x[k] = (a[k] + b[k] + c[k]) / 3;
+}
+
+/* z[4 c .. 4 c + 2]: the mass centroid of cluster c, z[4 c + 3] its weight
+   (of the clusters marked in `only`, or all). */
 static void cluster_centroids(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                              const double *centroid, uint32_t cluster_count, double *z) {
+                              uint32_t cluster_count, const uint8_t *only, double *z) {
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
-    if (c == MCO_NONE) continue;
+    if (c == MCO_NONE || (only && !only[c])) continue;
     double *a = z + 4 * (size_t)c;
-    for (int k = 0; k < 3; ++k) a[k] += weight[f] * centroid[3 * (size_t)f + k];
+    double x[3];
+    face_centroid(mesh, f, x);
+    for (int k = 0; k < 3; ++k) a[k] += weight[f] * x[k];
     a[3] += weight[f];
   }
   for (uint32_t c = 0; c < cluster_count; ++c)
@@ -219,8 +230,7 @@ static void cluster_centroids(const mco_mesh *mesh, const uint32_t *cluster, con
 }
 
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
-                                 const double *weight, const double *centroid_uncentred,
-                                 uint32_t cluster_count, double *position) {
+                                 const double *weight, uint32_t cluster_count, double *position) {
   /* z_i, then the input vertex of the cluster's faces nearest to it that no
      other cluster has taken (clusters in index order) */
   double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
@@ -234,7 +244,7 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
     free(taken);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
+  cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
   mco_result r = MCO_OK;
   for (int round = 0; round < 8; ++round) {
     uint32_t unplaced = 0;
@@ -273,8 +283,7 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
 }
 
 mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                                const double *centroid_uncentred, uint32_t cluster_count,
-                                double *position) {
+                                uint32_t cluster_count, const uint8_t *only, double *position) {
   double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
   double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
   if (!z || !best) {
@@ -282,11 +291,11 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
     free(best);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
+  cluster_centroids(mesh, cluster, weight, cluster_count, only, z);
   for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
   for (uint32_t f = 0; f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
-    if (c == MCO_NONE) continue;
+    if (c == MCO_NONE || (only && !only[c])) continue;
     const uint32_t *t = mesh->indices + 3 * (size_t)f;
     double q[3];
     double d = mco_triangle_closest(z + 4 * (size_t)c, mesh->positions + 3 * (size_t)t[0],
@@ -317,8 +326,7 @@ static int compare_placed(const void *a, const void *b) {
 }
 
 mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                           const double *weight, const double *centroid_uncentred,
-                           uint32_t cluster_count, double *position) {
+                           const double *weight, uint32_t cluster_count, double *position) {
   placed *order = (placed *)mco_alloc_array((size_t)cluster_count + 1, sizeof(placed));
   uint8_t *moving = (uint8_t *)mco_alloc_array((size_t)cluster_count + 1, 1);
   uint8_t *edge = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
@@ -341,7 +349,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
         moving[order[i].cluster] = 1, ++count;
     if (!count) break;
     memset(z, 0, sizeof(double) * 4 * cluster_count);
-    cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
+    cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
     for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
     for (uint32_t f = 0; f < mesh->face_count; ++f) {
       uint32_t c = cluster[f];
@@ -356,7 +364,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
                        *b = mesh->positions + 3 * (size_t)v[(k + 1) % 3];
           for (int j = 0; j < 3; ++j) q[j] = 0.5 * (a[j] + b[j]);
         } else {
-          memcpy(q, centroid_uncentred + 3 * (size_t)f, sizeof q);
+          face_centroid(mesh, f, q);
         }
         double d = distance2(q, z + 4 * (size_t)c);
         if (d < best[c]) {
@@ -376,7 +384,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
 
 mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
-                                 double *position) {
+                                 const uint8_t *only, double *position) {
   double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
   double *moved = (double *)mco_alloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
   if (!best || !moved) {
@@ -388,7 +396,7 @@ mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
   const uint32_t *idx = mesh->indices;
   for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h) {
     uint32_t c = cluster[h / 3];
-    if (t->opposite[h] != MCO_NONE || c == MCO_NONE) continue;
+    if (t->opposite[h] != MCO_NONE || c == MCO_NONE || (only && !only[c])) continue;
     const double *a = mesh->positions + 3 * (size_t)idx[h],
                  *b = mesh->positions + 3 * (size_t)idx[h - h % 3 + (h % 3 + 1) % 3];
     const double *p = position + 3 * (size_t)c;
@@ -445,8 +453,7 @@ static void jacobi3(double a[3][3], double v[3][3]) {
 }
 
 mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                         const double *centroid_uncentred, uint32_t cluster_count,
-                         double *position) {
+                         uint32_t cluster_count, double *position) {
   /* per cluster: A = sum w n n^T, b = sum w (n . x) n, and the mass
      centroid z; the placement x = z + A^+ (b - A z) with the singular
      values below 1e-3 of the largest dropped (METHOD.md section 7) */
@@ -459,9 +466,8 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
     free(radius);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  cluster_centroids(mesh, cluster, weight, centroid_uncentred, cluster_count, z);
-  mco_result r =
-      mco_place_on_surface(mesh, cluster, weight, centroid_uncentred, cluster_count, position);
+  cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
+  mco_result r = mco_place_on_surface(mesh, cluster, weight, cluster_count, NULL, position);
   for (uint32_t f = 0; r == MCO_OK && f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
     if (c == MCO_NONE) continue;

@@ -192,6 +192,7 @@ typedef struct mco_heap {
   size_t size, capacity;
 } mco_heap;
 int mco_heap_push(mco_heap *h, mco_heap_item item); /* 0 when out of memory */
+int mco_heap_reserve(mco_heap *h, size_t capacity); /* room for that many; 0 out of memory */
 mco_heap_item mco_heap_pop(mco_heap *h);            /* h->size > 0 */
 
 /* ---- union-find over 32-bit ids ---- */
@@ -390,7 +391,7 @@ typedef struct mco_work {
   uint32_t *group;   /* per face: its component in the cleaned mesh */
   mco_topology topo; /* of mesh */
   uint32_t *budget;  /* per component of topo */
-  double *weight, *centroid, *centroid_uncentred;
+  double *weight, *centroid;
   uint32_t *cluster;
   mco_change_list *changes; /* optional: where the surgery records what it changed */
 } mco_work;
@@ -500,23 +501,23 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
                           uint32_t cluster_count, mco_vec_u32 *triangles, mco_dual_defects *defects,
                           uint8_t *skipped);
 /* Each cluster's vertex at the point of its own faces nearest its mass
-   centroid (the constrained centroid). */
+   centroid (the constrained centroid); with `only` (per cluster), the
+   vertices of the clusters marked there, the others left as they are. */
 mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                                const double *centroid, uint32_t cluster_count, double *position);
+                                uint32_t cluster_count, const uint8_t *only, double *position);
 /* Each cluster's vertex where the sum of its faces' plane quadrics is least
    (ACVD's QEM placement: singular values below 1e-3 of the largest
    dropped), kept within half the cluster's reach of its centroid, else at
    the constrained centroid. */
 mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                         const double *centroid, uint32_t cluster_count, double *position);
+                         uint32_t cluster_count, double *position);
 /* No two clusters' vertices at one position (two clusters whose faces meet
    at the point nearest both centroids): each but the first by index moves
    to the centroid of its own face nearest its mass centroid (on the input
    boundary: the midpoint of its own boundary edge nearest), points no other
    cluster has (METHOD.md section 7). */
 mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                           const double *weight, const double *centroid_uncentred,
-                           uint32_t cluster_count, double *position);
+                           const double *weight, uint32_t cluster_count, double *position);
 /* `rounds` of relaxation of the dual's vertices: each vertex of a cluster
    off the input boundary moves a quarter of the way to the mean of its
    neighbours in the dual's triangles (measured: README, Quality), then to
@@ -531,14 +532,15 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
 mco_result mco_mesh_positions_apart(mco_mesh *mesh);
 /* Moves the vertex of each cluster that holds input boundary edges onto
    them: the point of its boundary edges nearest where it was placed
-   (METHOD.md section 7: the output boundary follows the input's). */
+   (METHOD.md section 7: the output boundary follows the input's); with
+   `only`, those of the clusters marked there. */
 mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *topology,
-                                 const uint32_t *cluster, uint32_t cluster_count, double *position);
+                                 const uint32_t *cluster, uint32_t cluster_count,
+                                 const uint8_t *only, double *position);
 /* Each cluster's vertex: the input vertex of its faces nearest to its mass
    centroid that no earlier cluster has taken (the paper's placement). */
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
-                                 const double *weight, const double *centroid,
-                                 uint32_t cluster_count, double *position);
+                                 const double *weight, uint32_t cluster_count, double *position);
 
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */
 mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,

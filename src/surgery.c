@@ -84,7 +84,6 @@ void mco_work_free(mco_work *w) {
   free(w->budget);
   free(w->weight);
   free(w->centroid);
-  free(w->centroid_uncentred);
   free(w->cluster);
   memset(w, 0, sizeof *w);
 }
@@ -569,32 +568,44 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
 
 /* Removes the faces with removed[] != 0, cleans the mesh again (the order of
    faces stays; vertices where two rings met are split) and closes by a fan
-   every boundary loop all of whose vertices were on removed faces. */
+   every boundary loop all of whose vertices were on removed faces. The
+   working mesh's topology, face data and clusters are freed (they are the
+   old mesh's); on failure the mesh too. */
 static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   uint32_t F = w->mesh.face_count;
   mco_result r = MCO_OK;
+  /* what was built on the mesh goes now (the caller builds it again for the
+     new one): one mesh's worth of memory at a time */
+  mco_topology_free(&w->topo);
+  free(w->weight);
+  free(w->centroid);
+  free(w->cluster);
+  w->weight = w->centroid = NULL;
+  w->cluster = NULL;
   /* positions of the vertices of removed faces, sorted */
   size_t cut_count = 0;
-  double *cut_positions = (double *)mco_alloc_array(9 * (size_t)F + 1, sizeof(double));
-  mco_mesh kept;
-  memset(&kept, 0, sizeof kept);
-  kept.positions = (double *)mco_alloc_array(3 * (size_t)w->mesh.vertex_count + 1, sizeof(double));
-  kept.indices = (uint32_t *)mco_alloc_array(3 * (size_t)F + 1, sizeof(uint32_t));
-  uint32_t *group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  if (!cut_positions || !kept.positions || !kept.indices || !group) r = MCO_ERROR_OUT_OF_MEMORY;
+  size_t removed_count = 0;
+  for (uint32_t f = 0; f < F; ++f) removed_count += removed[f] != 0;
+  double *cut_positions = (double *)mco_alloc_array(9 * removed_count + 1, sizeof(double));
+  /* the kept faces: the mesh itself, its faces (and their groups) moved up
+     over the removed ones */
+  mco_mesh kept = w->mesh;
+  uint32_t *group = w->group;
+  memset(&w->mesh, 0, sizeof w->mesh);
+  w->group = NULL;
+  if (!cut_positions) r = MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
-    memcpy(kept.positions, w->mesh.positions, 3 * sizeof(double) * w->mesh.vertex_count);
-    kept.vertex_count = w->mesh.vertex_count;
+    kept.face_count = 0;
     for (uint32_t f = 0; f < F; ++f) {
-      const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+      const uint32_t *t = kept.indices + 3 * (size_t)f;
       if (removed[f]) {
         for (int k = 0; k < 3; ++k)
-          memcpy(cut_positions + 3 * cut_count++, w->mesh.positions + 3 * (size_t)t[k],
+          memcpy(cut_positions + 3 * cut_count++, kept.positions + 3 * (size_t)t[k],
                  3 * sizeof(double));
         continue;
       }
-      memcpy(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
-      group[kept.face_count++] = w->group[f];
+      memmove(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
+      group[kept.face_count++] = group[f];
     }
     qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
   }
@@ -652,8 +663,6 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
           for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
         }
         if (r == MCO_OK) {
-          mco_mesh_free(&w->mesh);
-          free(w->group);
           w->mesh = closed.mesh;
           w->group = g;
           memset(&closed.mesh, 0, sizeof closed.mesh);

@@ -174,6 +174,15 @@ static int heap_less(const mco_heap_item *x, const mco_heap_item *y) {
   return x->b < y->b; /* deterministic ties */
 }
 
+int mco_heap_reserve(mco_heap *h, size_t capacity) {
+  if (capacity <= h->capacity) return 1;
+  mco_heap_item *p = (mco_heap_item *)mco_realloc_array(h->items, capacity, sizeof(mco_heap_item));
+  if (!p) return 0;
+  h->items = p;
+  h->capacity = capacity;
+  return 1;
+}
+
 int mco_heap_push(mco_heap *h, mco_heap_item item) {
   if (h->size == h->capacity) {
     size_t grown = h->capacity ? 2 * h->capacity : 1024;

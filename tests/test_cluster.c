@@ -151,11 +151,8 @@ static void check_mesh(const char *path, uint32_t n) {
          progress.energy_initial, progress.energy_final, progress.passes,
          (unsigned long long)progress.moves);
   /* the dual, as far as it goes (section 6 repairs are still to come) */
-  double *uncentred = (double *)malloc(sizeof(double) * 3 * F),
-         *position = (double *)malloc(sizeof(double) * 3 * n);
-  for (uint32_t f = 0; f < F; ++f)
-    for (int k = 0; k < 3; ++k) uncentred[3 * f + k] = centroid[3 * f + k] + centre[k];
-  CHECK(mco_place_at_vertices(&m, cluster, weight, uncentred, count, position) == MCO_OK);
+  double *position = (double *)malloc(sizeof(double) * 3 * n);
+  CHECK(mco_place_at_vertices(&m, cluster, weight, count, position) == MCO_OK);
   mco_vec_u32 tris;
   memset(&tris, 0, sizeof tris);
   mco_dual_defects defects;
@@ -188,7 +185,6 @@ static void check_mesh(const char *path, uint32_t n) {
     CHECK_EQ_I(ds.euler_characteristic, rep.result.euler_characteristic);
   mco_mesh_free(&dual);
   free(tris.data);
-  free(uncentred);
   free(position);
   free(weight);
   free(centroid);
