@@ -15,8 +15,9 @@
  * two crossing triangles (one self-intersection). The closed meshes at
  * n = 80 (and 200) keep their genus and components, with the default and
  * with every handle kept; cheese keeps its handles; on the bunny every
- * cluster has one outer curve; a torus thinner than the clusters has its
- * handle cut once, a thick one keeps it; the dragon at 20,000 is valid.
+ * cluster has one outer curve, and mco_coarsen_consume gives the same
+ * mesh; a torus thinner than the clusters has its handle cut once, a
+ * thick one keeps it; the dragon at 20,000 is valid.
  */
 #include "check.h"
 #include "../src/internal.h"
@@ -281,6 +282,24 @@ static void test_bunny_sizes(void) {
     mco_mesh_free(&out);
     mco_coarsen_report_free(&rep);
   }
+  /* mco_coarsen_consume: the same mesh, the input freed (left empty) */
+  mco_mesh copy, a, b;
+  CHECK(mco_mesh_alloc(&copy, m.vertex_count, m.face_count) == MCO_OK);
+  memcpy(copy.positions, m.positions, 24 * (size_t)m.vertex_count);
+  memcpy(copy.indices, m.indices, 12 * (size_t)m.face_count);
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = 500;
+  CHECK(mco_coarsen(&m, &o, &a, NULL) == MCO_OK);
+  CHECK(mco_coarsen_consume(&copy, &o, &b, NULL) == MCO_OK);
+  CHECK(copy.positions == NULL && copy.indices == NULL && copy.face_count == 0);
+  CHECK(a.vertex_count == b.vertex_count && a.face_count == b.face_count);
+  if (a.vertex_count == b.vertex_count && a.face_count == b.face_count) {
+    CHECK(memcmp(a.positions, b.positions, 24 * (size_t)a.vertex_count) == 0);
+    CHECK(memcmp(a.indices, b.indices, 12 * (size_t)a.face_count) == 0);
+  }
+  mco_mesh_free(&a);
+  mco_mesh_free(&b);
   mco_mesh_free(&m);
 }
 
