@@ -349,7 +349,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
         moving[order[i].cluster] = 1, ++count;
     if (!count) break;
     memset(z, 0, sizeof(double) * 4 * cluster_count);
-    cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
+    cluster_centroids(mesh, cluster, weight, cluster_count, moving, z);
     for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
     for (uint32_t f = 0; f < mesh->face_count; ++f) {
       uint32_t c = cluster[f];
