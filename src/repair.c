@@ -150,8 +150,8 @@ done:
    on the input boundary, or toward another cluster taken once (from the
    higher half-edge where both clusters are checked, else from the checked
    one's side); the other cluster in *d (MCO_NONE: the input boundary). */
-static int stretch_edge(const mco_topology *t, const uint32_t *cluster, const uint8_t *recheck,
-                        size_t h, uint32_t c, uint32_t *d) {
+static int stretch_edge(const mco_topology *t, const uint32_t *cluster, uint32_t cluster_count,
+                        const uint8_t *recheck, size_t h, uint32_t c, uint32_t *d) {
   uint32_t o = t->opposite[h];
   if (o == MCO_NONE) {
     *d = MCO_NONE;
@@ -159,7 +159,8 @@ static int stretch_edge(const mco_topology *t, const uint32_t *cluster, const ui
   }
   *d = cluster[o / 3];
   if (*d == c) return 0;
-  return o > h || (recheck && !recheck[*d]);
+  /* (a face of no cluster is never looked from: its side counts as checked) */
+  return o > h || (recheck && *d < cluster_count && !recheck[*d]);
 }
 
 static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology *t,
@@ -170,7 +171,7 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
   for (size_t h = 0; h < H; ++h) {
     uint32_t c = cluster[h / 3], d;
     if (c >= cluster_count || (recheck && !recheck[c])) continue;
-    count += (size_t)stretch_edge(t, cluster, recheck, h, c, &d);
+    count += (size_t)stretch_edge(t, cluster, cluster_count, recheck, h, c, &d);
   }
   /* (pair key, edge index) sorted by pair; ends per edge */
   uint64_t *pairs = (uint64_t *)mco_alloc_array(2 * count + 1, sizeof(uint64_t));
@@ -187,7 +188,7 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
     for (size_t h = 0; h < H; ++h) {
       uint32_t c = cluster[h / 3], d;
       if (c >= cluster_count || (recheck && !recheck[c])) continue;
-      if (!stretch_edge(t, cluster, recheck, h, c, &d)) continue;
+      if (!stretch_edge(t, cluster, cluster_count, recheck, h, c, &d)) continue;
       uint32_t lo = c < d ? c : d, hi = c < d ? d : c;
       pairs[2 * e] = ((uint64_t)lo << 32 | hi);
       pairs[2 * e + 1] = e;

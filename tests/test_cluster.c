@@ -340,6 +340,18 @@ static void test_cluster_check(void) {
   }
   CHECK_EQ_U(differ, 0);
   CHECK(marked > 0); /* the changes made bad clusters too */
+  /* faces of no cluster beside checked ones (a dropped component's): the
+     same marks as the whole check */
+  for (uint32_t f = 0; f < 2 * W * W; ++f)
+    now[f] = (f / 2) % W < 2 ? MCO_NONE : ((f / 2) % W < 4 ? 0u : 1u) + 2 * ((f / 2) / W / 3);
+  memset(recheck, 1, sizeof recheck);
+  memset(own, 0, sizeof own);
+  memset(full, 0, sizeof full);
+  count = 0;
+  CHECK(mco_cluster_check(&m, &t, now, 4, recheck, own, &count) == MCO_OK);
+  count = 0;
+  CHECK(mco_cluster_check(&m, &t, now, 4, NULL, full, &count) == MCO_OK);
+  CHECK(memcmp(own, full, sizeof own) == 0);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
