@@ -3,7 +3,8 @@
  * allocation, growable arrays, a text cursor that counts lines, correctly
  * rounded number parsing (Clinger's fast path, else strtod_l in the C locale)
  * and shortest round-trip number formatting, the polygon builder the readers
- * share, union-find, and the vertex -> corner incidence built by counting sort.
+ * share, union-find, a binary heap, a stable radix sort of 64-bit keys, and
+ * the vertex -> corner incidence built by counting sort.
  */
 #define _GNU_SOURCE
 #include "internal.h"
