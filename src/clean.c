@@ -64,8 +64,12 @@ static mco_result weld_and_filter(mco_mesh *in, int consume, double tolerance, w
     for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
     distance = tolerance * sqrt(d2);
   }
-  mco_result r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
-                              : mco_weld_exact_threads(in->positions, V, used, map, threads);
+  mco_result r = MCO_OK;
+  if (tolerance < 0) /* no welding: each vertex its own */
+    for (uint32_t v = 0; v < V; ++v) map[v] = v;
+  else
+    r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
+                     : mco_weld_exact_threads(in->positions, V, used, map, threads);
   if (r != MCO_OK) {
     free(used);
     free(map);
@@ -355,8 +359,9 @@ void mco_clean_report_free(mco_clean_report *report) {
 
 /* mco_clean_topology; with `consume`, input's arrays are taken over (and
    input emptied) once the checks have passed. */
-static mco_result clean_run(mco_mesh *input, int consume, const mco_clean_options *options,
-                            mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
+static mco_result clean_run(mco_mesh *input, int consume, int weld,
+                            const mco_clean_options *options, mco_mesh *output,
+                            mco_clean_report *report, mco_topology *topology) {
   mco_clean_report local;
   mco_clean_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
@@ -375,7 +380,7 @@ static mco_result clean_run(mco_mesh *input, int consume, const mco_clean_option
   memset(&w, 0, sizeof w);
   uint32_t *component = NULL, component_count = 0;
   w.threads = threads;
-  mco_result r = weld_and_filter(input, consume, tolerance, &w, rep);
+  mco_result r = weld_and_filter(input, consume, weld ? tolerance : -1, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
   for (int round = 0; r == MCO_OK; ++round) {
     mco_edge_counts counts;
@@ -461,18 +466,28 @@ static mco_result clean_run(mco_mesh *input, int consume, const mco_clean_option
 
 mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
                               mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
-  return clean_run((mco_mesh *)input, 0, options, output, report, topology);
+  return clean_run((mco_mesh *)input, 0, 1, options, output, report, topology);
 }
 
-mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
-                                       mco_clean_report *report, mco_topology *topology) {
+/* mco_clean_topology_in_place, welding or not. */
+static mco_result clean_in_place(mco_mesh *mesh, int weld, const mco_clean_options *options,
+                                 mco_clean_report *report, mco_topology *topology) {
   if (!mesh) return MCO_ERROR_INVALID_ARGUMENT;
   mco_mesh output;
-  mco_result r = clean_run(mesh, 1, options, &output, report, topology);
+  mco_result r = clean_run(mesh, 1, weld, options, &output, report, topology);
   if (r == MCO_ERROR_INVALID_ARGUMENT) return r; /* refused before anything was taken */
   mco_mesh_free(mesh);                           /* what the clean-up did not take over */
   if (r == MCO_OK) *mesh = output;
   return r;
+}
+
+mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
+                                       mco_clean_report *report, mco_topology *topology) {
+  return clean_in_place(mesh, 1, options, report, topology);
+}
+
+mco_result mco_clean_again_in_place(mco_mesh *mesh, mco_topology *topology) {
+  return clean_in_place(mesh, 0, NULL, NULL, topology);
 }
 
 mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,

@@ -548,6 +548,10 @@ mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *op
 /* The same in place, as mco_clean_in_place. */
 mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
                                        mco_clean_report *report, mco_topology *topology);
+/* The clean-up again of a cleaned mesh whose faces changed, without the
+   welding (vertices at one position stay apart, as the first clean-up made
+   them): no face is dropped, faces keep their order. */
+mco_result mco_clean_again_in_place(mco_mesh *mesh, mco_topology *topology);
 
 /* ---- welding ---- */
 

@@ -613,7 +613,7 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   mco_topology topo;
   memset(&topo, 0, sizeof topo);
   uint32_t faces_kept = kept.face_count;
-  if (r == MCO_OK) r = mco_clean_topology_in_place(&kept, NULL, NULL, &topo);
+  if (r == MCO_OK) r = mco_clean_again_in_place(&kept, &topo);
   /* the groups follow the faces: the clean-up must have kept them all, in order */
   if (r == MCO_OK && kept.face_count != faces_kept) r = MCO_ERROR_INTERNAL;
   if (r == MCO_OK) {
