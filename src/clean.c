@@ -33,11 +33,12 @@ static void work_free(work_mesh *w) {
   memset(w, 0, sizeof *w);
 }
 
-/* Welds, drops bad faces, compacts vertices: the first working mesh. With
-   `consume`, in's arrays become the working mesh's, rewritten in place (a
-   vertex or face only ever moves to a lower place), and `in` is emptied. */
-static mco_result weld_and_filter(mco_mesh *in, int consume, double tolerance, work_mesh *w,
-                                  mco_clean_report *rep) {
+/* Welds (with `weld`), drops bad faces, compacts vertices: the first
+   working mesh. With `consume`, in's arrays become the working mesh's,
+   rewritten in place (a vertex or face only ever moves to a lower place),
+   and `in` is emptied. */
+static mco_result weld_and_filter(mco_mesh *in, int consume, int weld, double tolerance,
+                                  work_mesh *w, mco_clean_report *rep) {
   int threads = w->threads;
   const uint32_t V = in->vertex_count, F = in->face_count;
   const uint32_t *idx = in->indices;
@@ -50,7 +51,7 @@ static mco_result weld_and_filter(mco_mesh *in, int consume, double tolerance, w
   }
   for (size_t i = 0; i < (size_t)F * 3; ++i) used[idx[i]] = 1;
   double distance = 0;
-  if (tolerance > 0) {
+  if (weld && tolerance > 0) {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (uint32_t v = 0; v < V; ++v) {
       if (!used[v]) continue;
@@ -65,7 +66,7 @@ static mco_result weld_and_filter(mco_mesh *in, int consume, double tolerance, w
     distance = tolerance * sqrt(d2);
   }
   mco_result r = MCO_OK;
-  if (tolerance < 0) /* no welding: each vertex its own */
+  if (!weld) /* each vertex its own */
     for (uint32_t v = 0; v < V; ++v) map[v] = v;
   else
     r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
@@ -380,7 +381,7 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
   memset(&w, 0, sizeof w);
   uint32_t *component = NULL, component_count = 0;
   w.threads = threads;
-  mco_result r = weld_and_filter(input, consume, weld ? tolerance : -1, &w, rep);
+  mco_result r = weld_and_filter(input, consume, weld, tolerance, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
   for (int round = 0; r == MCO_OK; ++round) {
     mco_edge_counts counts;

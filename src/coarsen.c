@@ -256,22 +256,18 @@ static mco_result repair_minimise(const mco_cluster_input *in, mco_work *w, uint
    (all where NULL) and kept for the others. */
 static mco_result place(const mco_work *w, uint32_t n, mco_placement placement, const uint8_t *only,
                         double *raw, double *position) {
-  if (placement == MCO_PLACE_SURFACE && raw) {
-    mco_result r = mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, only, raw);
-    if (r == MCO_OK) r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, only, raw);
-    if (r == MCO_OK) memcpy(position, raw, 3 * sizeof(double) * n);
-    if (r == MCO_OK) r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
-    return r;
-  }
+  /* where the vertices from the clusters' own faces go, and which */
+  double *own = placement == MCO_PLACE_SURFACE && raw ? raw : position;
+  const uint8_t *which = own == raw ? only : NULL;
   mco_result r = placement == MCO_PLACE_VERTEX
                      ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, n, position)
                  : placement == MCO_PLACE_QEM
                      ? mco_place_qem(&w->mesh, w->cluster, w->weight, n, position)
-                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, NULL, position);
-  if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
-    r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, NULL, position);
-  if (r == MCO_OK && placement != MCO_PLACE_VERTEX)
-    r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
+                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, which, own);
+  if (placement == MCO_PLACE_VERTEX) return r;
+  if (r == MCO_OK) r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, which, own);
+  if (r == MCO_OK && own != position) memcpy(position, own, 3 * sizeof(double) * n);
+  if (r == MCO_OK) r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
   return r;
 }
 

@@ -66,9 +66,7 @@ static mco_result bvh_build(const mco_mesh *m, bvh *b) {
   }
   for (uint32_t f = 0; f < F; ++f) {
     b->order[f] = f;
-    for (int k = 0; k < 3; ++k)
-      b->centre[3 * (size_t)f + (size_t)k] =
-          (vertex_of(m, f, 0)[k] + vertex_of(m, f, 1)[k] + vertex_of(m, f, 2)[k]) / 3;
+    mco_face_centroid(m, f, b->centre + 3 * (size_t)f);
   }
   b->node_count = 1;
   b->nodes[0].first = 0;

@@ -203,14 +203,6 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
   return r;
 }
 
-/* The centroid of face f, the mean of its corners. */
-static void face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
-  const uint32_t *t = mesh->indices + 3 * (size_t)f;
-  const double *a = mesh->positions + 3 * (size_t)t[0], *b = mesh->positions + 3 * (size_t)t[1],
-               *c = mesh->positions + 3 * (size_t)t[2];
-  for (int k = 0; k < 3; ++k) x[k] = (a[k] + b[k] + c[k]) / 3;
-}
-
 /* z[4 c .. 4 c + 2]: the mass centroid of cluster c, z[4 c + 3] its weight
    (of the clusters marked in `only`, or all). */
 static void cluster_centroids(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
@@ -220,7 +212,7 @@ static void cluster_centroids(const mco_mesh *mesh, const uint32_t *cluster, con
     if (c == MCO_NONE || (only && !only[c])) continue;
     double *a = z + 4 * (size_t)c;
     double x[3];
-    face_centroid(mesh, f, x);
+    mco_face_centroid(mesh, f, x);
     for (int k = 0; k < 3; ++k) a[k] += weight[f] * x[k];
     a[3] += weight[f];
   }
@@ -364,7 +356,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
                        *b = mesh->positions + 3 * (size_t)v[(k + 1) % 3];
           for (int j = 0; j < 3; ++j) q[j] = 0.5 * (a[j] + b[j]);
         } else {
-          face_centroid(mesh, f, q);
+          mco_face_centroid(mesh, f, q);
         }
         double d = distance2(q, z + 4 * (size_t)c);
         if (d < best[c]) {

@@ -137,6 +137,14 @@ static inline double mco_triangle_area(const double *a, const double *b, const d
   return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
+/* The centroid of face f of mesh, the mean of its corners. */
+static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
+  const uint32_t *t = mesh->indices + 3 * (size_t)f;
+  const double *a = mesh->positions + 3 * (size_t)t[0], *b = mesh->positions + 3 * (size_t)t[1],
+               *c = mesh->positions + 3 * (size_t)t[2];
+  for (int k = 0; k < 3; ++k) x[k] = (a[k] + b[k] + c[k]) / 3;
+}
+
 /* The point q of triangle abc closest to p (Ericson, Real-Time Collision
    Detection, 5.1.5); returns |p - q|^2. */
 double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,

@@ -446,17 +446,66 @@ static mco_result select_cuts(mco_work *w, const ring_list *rings, uint8_t *remo
     ++*cut;
     /* where: the centroid of the ring's first face */
     uint32_t f = rings->faces.data[rings->start.data[i]];
-    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
     double at[3];
-    for (int k = 0; k < 3; ++k)
-      at[k] = (w->mesh.positions[3 * (size_t)t[0] + k] + w->mesh.positions[3 * (size_t)t[1] + k] +
-               w->mesh.positions[3 * (size_t)t[2] + k]) /
-              3;
+    mco_face_centroid(&w->mesh, f, at);
     if (w->changes && !mco_change_add(w->changes, MCO_CHANGE_HANDLE_CUT, at, w->group[f]))
       r = MCO_ERROR_OUT_OF_MEMORY;
   }
   free(parent);
   free(taken);
+  return r;
+}
+
+/* A round of cuts: the faces taken out so far, the rings offered, and the
+   searches' scratch. */
+typedef struct cut_state {
+  mco_work *w;
+  uint8_t *removed, *mark;
+  uint32_t *label, *queue, *from;
+  mco_vec_u32 ring;
+  ring_list rings;
+} cut_state;
+
+/* 0 out of memory (cut_finish frees what was made). */
+static int cut_begin(cut_state *st, mco_work *w) {
+  uint32_t F = w->mesh.face_count;
+  memset(st, 0, sizeof *st);
+  st->w = w;
+  st->removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  st->mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
+  st->label = alloc_labels(F);
+  st->queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  st->from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  return st->removed && st->mark && st->label && st->queue && st->from;
+}
+
+/* The ring through face f around the faces of `cluster` labelled id,
+   offered for a cut: 1 when it was, 0 when there is none or it is not to
+   cut, -1 out of memory. */
+static int cut_offer(cut_state *st, const uint32_t *cluster, uint32_t id, uint32_t f) {
+  if (st->removed[f]) return 0;
+  st->ring.size = 0;
+  int found = find_ring(st->w, cluster, id, f, &st->ring, st->mark, st->queue, st->from);
+  if (found <= 0) return found;
+  return offer_ring(st->w, st->ring.data, st->ring.size, st->removed, &st->rings, st->label,
+                    st->queue);
+}
+
+/* Ends the round (r: how it went so far): the rings that select_cuts takes
+   are removed (remove_rings); *cut counts them. */
+static mco_result cut_finish(cut_state *st, mco_result r, uint32_t *cut) {
+  free(st->mark);
+  free(st->label);
+  free(st->queue);
+  free(st->from);
+  free(st->ring.data);
+  *cut = 0;
+  if (r == MCO_OK) r = select_cuts(st->w, &st->rings, st->removed, cut);
+  if (r == MCO_OK && *cut) r = remove_rings(st->w, st->removed);
+  free(st->rings.faces.data);
+  free(st->rings.start.data);
+  free(st->removed);
+  memset(st, 0, sizeof *st);
   return r;
 }
 
@@ -466,55 +515,17 @@ static mco_result select_cuts(mco_work *w, const ring_list *rings, uint8_t *remo
    boundary loop all of whose vertices were on removed faces is closed by a
    fan. *cut counts the rings. */
 mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut) {
-  uint32_t F = w->mesh.face_count;
-  *cut = 0;
-  uint8_t *removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  uint8_t *mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  uint32_t *from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  uint32_t *label = alloc_labels(F);
-  mco_vec_u32 ring;
-  ring_list rings;
-  memset(&ring, 0, sizeof ring);
-  memset(&rings, 0, sizeof rings);
-  mco_result r = removed && mark && queue && from && label ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  cut_state st;
+  mco_result r = cut_begin(&st, w) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   for (size_t i = 0; r == MCO_OK && i < forced->size; ++i) {
     uint32_t f = forced->data[i];
-    if (removed[f]) continue;
-    ring.size = 0;
-    int found = find_ring(w, w->cluster, w->cluster[f], f, &ring, mark, queue, from);
-    if (found > 0) found = offer_ring(w, ring.data, ring.size, removed, &rings, label, queue);
-    if (found < 0) r = MCO_ERROR_OUT_OF_MEMORY;
+    if (cut_offer(&st, w->cluster, w->cluster[f], f) < 0) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  free(mark);
-  free(queue);
-  free(from);
-  free(label);
-  free(ring.data);
-  if (r == MCO_OK) r = select_cuts(w, &rings, removed, cut);
-  if (r == MCO_OK && *cut) r = remove_rings(w, removed);
-  free(rings.faces.data);
-  free(rings.start.data);
-  free(removed);
-  return r;
+  return cut_finish(&st, r, cut);
 }
 
-typedef struct scan_state {
-  mco_work *w;
-  uint8_t *removed, *mark;
-  uint32_t *label, *queue, *from;
-  mco_vec_u32 ring;
-  ring_list rings;
-} scan_state;
-
 static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32_t id) {
-  scan_state *st = (scan_state *)user;
-  if (st->removed[f]) return 0;
-  st->ring.size = 0;
-  int found = find_ring(st->w, region, id, f, &st->ring, st->mark, st->queue, st->from);
-  if (found <= 0) return found;
-  return offer_ring(st->w, st->ring.data, st->ring.size, st->removed, &st->rings, st->label,
-                    st->queue);
+  return cut_offer((cut_state *)user, region, id, f);
 }
 
 /* Cuts, before clustering, the handles around which a disk of `clusters`
@@ -524,20 +535,12 @@ static int scan_candidate(void *user, uint32_t f, const uint32_t *region, uint32
 mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double clusters,
                                 uint32_t *cut) {
   uint32_t F = w->mesh.face_count, K = w->topo.component_count;
-  scan_state st;
-  memset(&st, 0, sizeof st);
-  st.w = w;
-  st.removed = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  st.mark = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
-  st.label = alloc_labels(F);
-  st.queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  st.from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  cut_state st;
+  int ready = cut_begin(&st, w);
   double *limit = (double *)mco_calloc_array((size_t)K + 1, sizeof(double));
   mco_component *components = NULL; /* for their genus */
   uint32_t component_count = 0;
-  mco_result r = st.removed && st.mark && st.label && st.queue && st.from && limit
-                     ? MCO_OK
-                     : MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = ready && limit ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK)
     r = mco_topology_describe(&w->mesh, &w->topo, NULL, &components, &component_count);
   if (r == MCO_OK) {
@@ -551,19 +554,8 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
     if (any) r = mco_cluster_scan_handles(in, limit, scan_candidate, &st);
   }
   free(components);
-  free(st.mark);
-  free(st.label);
-  free(st.queue);
-  free(st.from);
-  free(st.ring.data);
   free(limit);
-  *cut = 0;
-  if (r == MCO_OK) r = select_cuts(w, &st.rings, st.removed, cut);
-  if (r == MCO_OK && *cut) r = remove_rings(w, st.removed);
-  free(st.rings.faces.data);
-  free(st.rings.start.data);
-  free(st.removed);
-  return r;
+  return cut_finish(&st, r, cut);
 }
 
 /* Removes the faces with removed[] != 0, cleans the mesh again (the order of

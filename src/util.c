@@ -185,13 +185,8 @@ int mco_heap_reserve(mco_heap *h, size_t capacity) {
 }
 
 int mco_heap_push(mco_heap *h, mco_heap_item item) {
-  if (h->size == h->capacity) {
-    size_t grown = h->capacity ? 2 * h->capacity : 1024;
-    mco_heap_item *p = (mco_heap_item *)mco_realloc_array(h->items, grown, sizeof(mco_heap_item));
-    if (!p) return 0;
-    h->items = p;
-    h->capacity = grown;
-  }
+  if (h->size == h->capacity && !mco_heap_reserve(h, h->capacity ? 2 * h->capacity : 1024))
+    return 0;
   size_t i = h->size++;
   while (i > 0) {
     size_t parent = (i - 1) / 2;

@@ -58,6 +58,13 @@ static void check_output(const char *what, const mco_mesh *out, uint32_t n,
   CHECK(rep->energy_final <= rep->energy_initial);
 }
 
+/* 1 when a and b are the same mesh, bit for bit. */
+static int same_mesh(const mco_mesh *a, const mco_mesh *b) {
+  return a->vertex_count == b->vertex_count && a->face_count == b->face_count &&
+         memcmp(a->positions, b->positions, 24 * (size_t)a->vertex_count) == 0 &&
+         memcmp(a->indices, b->indices, 12 * (size_t)a->face_count) == 0;
+}
+
 /* Reads shared/meshes/NAME.ply; a missing mesh fails loudly. */
 static int read_mesh(const char *name, mco_mesh *m) {
   char path[1024];
@@ -142,11 +149,7 @@ static void coarsen_sweep(const char *name, const mco_mesh *m) {
       mco_mesh twice;
       mco_coarsen_report rep2;
       CHECK(mco_coarsen(m, &o, &twice, &rep2) == MCO_OK);
-      CHECK(twice.vertex_count == out.vertex_count && twice.face_count == out.face_count);
-      if (twice.face_count == out.face_count && twice.vertex_count == out.vertex_count) {
-        CHECK(memcmp(twice.indices, out.indices, 12 * (size_t)out.face_count) == 0);
-        CHECK(memcmp(twice.positions, out.positions, 24 * (size_t)out.vertex_count) == 0);
-      }
+      CHECK(same_mesh(&twice, &out));
       mco_mesh_free(&twice);
       mco_coarsen_report_free(&rep2);
     }
@@ -293,11 +296,7 @@ static void test_bunny_sizes(void) {
   CHECK(mco_coarsen(&m, &o, &a, NULL) == MCO_OK);
   CHECK(mco_coarsen_consume(&copy, &o, &b, NULL) == MCO_OK);
   CHECK(copy.positions == NULL && copy.indices == NULL && copy.face_count == 0);
-  CHECK(a.vertex_count == b.vertex_count && a.face_count == b.face_count);
-  if (a.vertex_count == b.vertex_count && a.face_count == b.face_count) {
-    CHECK(memcmp(a.positions, b.positions, 24 * (size_t)a.vertex_count) == 0);
-    CHECK(memcmp(a.indices, b.indices, 12 * (size_t)a.face_count) == 0);
-  }
+  CHECK(same_mesh(&a, &b));
   mco_mesh_free(&a);
   mco_mesh_free(&b);
   mco_mesh_free(&m);
@@ -539,9 +538,7 @@ static void out_of_memory_case(const char *name, uint32_t n, double min_handle) 
     mco_result r = mco_coarsen(&m, &o, &out, &rep);
     int ok = r == MCO_ERROR_OUT_OF_MEMORY && !out.positions && !out.indices;
     if (r == MCO_OK) {
-      ok = out.vertex_count == base.vertex_count && out.face_count == base.face_count &&
-           memcmp(out.positions, base.positions, 24 * (size_t)base.vertex_count) == 0 &&
-           memcmp(out.indices, base.indices, 12 * (size_t)base.face_count) == 0;
+      ok = same_mesh(&out, &base);
       harmless += ok;
       mco_mesh_free(&out);
     }
