@@ -34,11 +34,11 @@ endif()
 set(MCO_SOURCES
   src/util.c src/io.c src/io_ply.c src/io_obj.c src/io_off.c src/io_stl.c
   src/stats.c src/clean.c src/topology.c src/demo.c src/cluster.c src/refine.c src/dual.c
-  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/compare.c)
+  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/compare.c src/json.c src/report.c)
 
 # one set of objects, built position-independent, for both libraries
 add_library(mco_objects OBJECT ${MCO_SOURCES})
-set_target_properties(mco_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET default)
+set_target_properties(mco_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_include_directories(mco_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(mco_objects PRIVATE ${MCO_WARNINGS})
 target_link_libraries(mco_objects PUBLIC ZLIB::ZLIB Threads::Threads m)
@@ -56,7 +56,8 @@ target_include_directories(meshcoarsen_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(meshcoarsen_shared PUBLIC ZLIB::ZLIB Threads::Threads m)
 
-add_executable(meshcoarsen cli/main.c cli/json.c)
+add_executable(meshcoarsen cli/main.c)
+target_include_directories(meshcoarsen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(meshcoarsen PRIVATE ${MCO_WARNINGS})
 target_link_libraries(meshcoarsen PRIVATE meshcoarsen_static)
 

@@ -10,7 +10,7 @@
  */
 #define _GNU_SOURCE
 #include "meshcoarsen.h"
-#include "json.h"
+#include "json.h" /* the library's writer, for the failure objects */
 
 #include <errno.h>
 #include <malloc.h>
@@ -126,40 +126,6 @@ static int parse_u64(const char *s, uint64_t *out) {
 
 /* ---- info ---- */
 
-static void json_stats(json_writer *j, const mco_mesh_stats *s) {
-  json_kuint(j, "vertices", s->vertices);
-  json_kuint(j, "faces", s->faces);
-  json_kuint(j, "referenced_vertices", s->referenced_vertices);
-  json_kuint(j, "components", s->components);
-  json_kuint(j, "edge_components", s->edge_components);
-  json_kuint(j, "edges", s->edges);
-  json_kuint(j, "boundary_edges", s->boundary_edges);
-  json_kuint(j, "boundary_loops", s->boundary_loops);
-  json_kuint(j, "nonmanifold_edges", s->nonmanifold_edges);
-  json_kuint(j, "nonmanifold_vertices", s->nonmanifold_vertices);
-  json_kuint(j, "duplicate_positions", s->duplicate_positions);
-  json_kuint(j, "degenerate_faces", s->degenerate_faces);
-  json_kuint(j, "duplicate_faces", s->duplicate_faces);
-  json_kuint(j, "zero_area_faces", s->zero_area_faces);
-  json_kint(j, "euler_characteristic", s->euler_characteristic);
-  json_key(j, "bounding_box");
-  json_begin_object(j);
-  json_key(j, "min");
-  json_begin_array(j);
-  for (int k = 0; k < 3; ++k) json_double(j, s->bbox_min[k]);
-  json_end_array(j);
-  json_key(j, "max");
-  json_begin_array(j);
-  for (int k = 0; k < 3; ++k) json_double(j, s->bbox_max[k]);
-  json_end_array(j);
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k)
-    d2 += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
-  json_kdouble(j, "diagonal", sqrt(d2));
-  json_end_object(j);
-  json_kdouble(j, "area", s->area);
-}
-
 static void print_stats(const char *title, const mco_mesh_stats *s) {
   printf("%s\n", title);
   printf("  vertices              %u (%u referenced)\n", s->vertices, s->referenced_vertices);
@@ -209,17 +175,31 @@ static int command_info(int argc, char **argv) {
     return exit_code_for(r, 1);
   }
   double t1 = now_seconds();
+  if (json) {
+    mco_result jr = MCO_OK;
+    char *text = mco_info_json(&mesh, path, &clean_options, t1 - t0, &jr);
+    mco_mesh_free(&mesh);
+    if (!text) {
+      fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(jr));
+      return exit_code_for(jr, 1);
+    }
+    printf("%s\n", text);
+    mco_free(text);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+      fprintf(stderr, "meshcoarsen: cannot write to standard output\n");
+      return EXIT_OUTPUT;
+    }
+    return EXIT_OK;
+  }
   mco_mesh_stats raw, clean;
   memset(&clean, 0, sizeof clean);
   r = mco_mesh_stats_compute(&mesh, &raw);
-  double t2 = now_seconds();
   mco_clean_report report;
   memset(&report, 0, sizeof report);
   if (r == MCO_OK) r = mco_clean_in_place(&mesh, &clean_options, &report);
   int empty = r == MCO_ERROR_EMPTY;
   if (empty) r = MCO_OK;
   mco_mesh_free(&mesh);
-  double t3 = now_seconds();
   if (r != MCO_OK) {
     fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(r));
     return exit_code_for(r, 1);
@@ -232,83 +212,27 @@ static int command_info(int argc, char **argv) {
   mco_format format = mco_format_from_path(path, &gzipped);
   int64_t total_genus = 0;
   for (uint32_t i = 0; i < component_count; ++i) total_genus += components[i].genus;
-  if (json) {
-    json_writer j;
-    json_init(&j, stdout);
-    json_begin_object(&j);
-    json_kstring(&j, "file", path);
-    json_kstring(&j, "format", mco_format_name(format));
-    json_kbool(&j, "gzip", gzipped);
-    json_stats(&j, &raw);
-    json_key(&j, "clean");
-    json_begin_object(&j);
-    json_stats(&j, &clean);
-    json_kint(&j, "genus", total_genus);
-    json_kbool(&j, "orientable", report.orientation_cuts == 0);
-    json_key(&j, "component_list");
-    json_begin_array(&j);
-    for (uint32_t i = 0; i < component_count; ++i) {
-      const mco_component *c = &components[i];
-      json_begin_object(&j);
-      json_kuint(&j, "faces", c->faces);
-      json_kuint(&j, "vertices", c->vertices);
-      json_kuint(&j, "edges", c->edges);
-      json_kuint(&j, "boundary_edges", c->boundary_edges);
-      json_kuint(&j, "boundary_loops", c->boundary_loops);
-      json_kint(&j, "euler_characteristic", c->euler_characteristic);
-      json_kint(&j, "genus", c->genus);
-      json_kdouble(&j, "area", c->area);
-      json_end_object(&j);
-    }
-    json_end_array(&j);
-    json_end_object(&j);
-    json_key(&j, "cleanup");
-    json_begin_object(&j);
-    json_kuint(&j, "welded_vertices", report.welded_vertices);
-    json_kuint(&j, "unreferenced_vertices", report.unreferenced_vertices);
-    json_kuint(&j, "degenerate_faces_removed", report.degenerate_faces);
-    json_kuint(&j, "duplicate_faces_removed", report.duplicate_faces);
-    json_kuint(&j, "zero_area_faces_kept", report.zero_area_faces);
-    json_kuint(&j, "nonmanifold_edges_cut", report.nonmanifold_edges);
-    json_kuint(&j, "nonmanifold_vertices_split", report.nonmanifold_vertices);
-    json_kuint(&j, "vertex_copies_added", report.vertex_copies);
-    json_kuint(&j, "faces_flipped", report.flipped_faces);
-    json_kuint(&j, "orientation_cuts", report.orientation_cuts);
-    json_kdouble(&j, "weld_tolerance", clean_options.weld_tolerance);
-    json_end_object(&j);
-    json_key(&j, "seconds");
-    json_begin_object(&j);
-    json_kdouble(&j, "read", t1 - t0);
-    json_kdouble(&j, "stats", t2 - t1);
-    json_kdouble(&j, "clean", t3 - t2);
-    json_kdouble(&j, "total", t3 - t0);
-    json_end_object(&j);
-    json_end_object(&j);
-    fputc('\n', stdout);
-  } else {
-    printf("%s (%s%s)\n", path, mco_format_name(format), gzipped ? ", gzip" : "");
-    print_stats("as read:", &raw);
-    print_stats("after clean-up:", &clean);
-    printf("  genus                 %lld (sum over components)%s\n", (long long)total_genus,
-           report.orientation_cuts ? ", not orientable" : "");
-    printf(
-        "clean-up: %u vertices welded, %u unreferenced, %u degenerate and %u duplicate faces "
-        "dropped,\n"
-        "  %u zero-area faces kept, %llu non-manifold edges cut, %u vertices split (%u copies),\n"
-        "  %u faces flipped, %llu orientation cuts\n",
-        report.welded_vertices, report.unreferenced_vertices, report.degenerate_faces,
-        report.duplicate_faces, report.zero_area_faces,
-        (unsigned long long)report.nonmanifold_edges, report.nonmanifold_vertices,
-        report.vertex_copies, report.flipped_faces, (unsigned long long)report.orientation_cuts);
-    uint32_t shown = component_count < 20 ? component_count : 20;
-    printf("components (edge-connected, after clean-up): %u\n", component_count);
-    for (uint32_t i = 0; i < shown; ++i)
-      printf("  #%u: %u faces, %u vertices, %u boundary loops, chi %lld, genus %d, area %g\n", i,
-             components[i].faces, components[i].vertices, components[i].boundary_loops,
-             (long long)components[i].euler_characteristic, components[i].genus,
-             components[i].area);
-    if (shown < component_count) printf("  ... %u more\n", component_count - shown);
-  }
+  printf("%s (%s%s)\n", path, mco_format_name(format), gzipped ? ", gzip" : "");
+  print_stats("as read:", &raw);
+  print_stats("after clean-up:", &clean);
+  printf("  genus                 %lld (sum over components)%s\n", (long long)total_genus,
+         report.orientation_cuts ? ", not orientable" : "");
+  printf(
+      "clean-up: %u vertices welded, %u unreferenced, %u degenerate and %u duplicate faces "
+      "dropped,\n"
+      "  %u zero-area faces kept, %llu non-manifold edges cut, %u vertices split (%u copies),\n"
+      "  %u faces flipped, %llu orientation cuts\n",
+      report.welded_vertices, report.unreferenced_vertices, report.degenerate_faces,
+      report.duplicate_faces, report.zero_area_faces, (unsigned long long)report.nonmanifold_edges,
+      report.nonmanifold_vertices, report.vertex_copies, report.flipped_faces,
+      (unsigned long long)report.orientation_cuts);
+  uint32_t shown = component_count < 20 ? component_count : 20;
+  printf("components (edge-connected, after clean-up): %u\n", component_count);
+  for (uint32_t i = 0; i < shown; ++i)
+    printf("  #%u: %u faces, %u vertices, %u boundary loops, chi %lld, genus %d, area %g\n", i,
+           components[i].faces, components[i].vertices, components[i].boundary_loops,
+           (long long)components[i].euler_characteristic, components[i].genus, components[i].area);
+  if (shown < component_count) printf("  ... %u more\n", component_count - shown);
   mco_clean_report_free(&report);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     fprintf(stderr, "meshcoarsen: cannot write to standard output\n");
@@ -451,47 +375,30 @@ static int show_progress(void *user, const char *stage, double done) {
   return interrupted != 0;
 }
 
-static void json_options(json_writer *j, const mco_coarsen_options *o, const char *n_text,
-                         uint32_t relax_rounds) {
-  json_key(j, "options");
-  json_begin_object(j);
-  json_kstring(j, "n", n_text);
-  json_kuint(j, "seed", o->seed);
-  json_kstring(j, "init", o->init == MCO_INIT_GROW ? "grow" : "hfc");
-  json_kstring(j, "place",
-               o->placement == MCO_PLACE_VERTEX ? "vertex"
-               : o->placement == MCO_PLACE_QEM  ? "qem"
-                                                : "surface");
-  json_kuint(j, "relax", relax_rounds); /* as run (the report's) */
-  json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
-  json_kdouble(j, "min_handle", o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle);
-  json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
-  json_end_object(j);
-}
-
 /* A failed coarsening: the message on stderr and, with --json, one object
    on stdout that says what failed, where and with which exit code. */
 static int coarsen_failure(int json, const char *in, mco_result r, int code, const char *stage,
                            const char *message, const mco_coarsen_report *report) {
   fprintf(stderr, "meshcoarsen: %s\n", message);
   if (json) {
-    json_writer j;
-    json_init(&j, stdout);
-    json_begin_object(&j);
-    json_kstring(&j, "file", in);
-    json_key(&j, "error");
-    json_begin_object(&j);
-    json_kstring(&j, "code", mco_result_name(r));
-    json_kuint(&j, "exit_code", (uint64_t)code);
-    json_kstring(&j, "message", message);
-    json_kstring(&j, "stage", stage ? stage : "coarsen");
-    json_end_object(&j);
+    mco_json_writer j;
+    mco_json_init(&j, stdout);
+    mco_json_begin_object(&j);
+    mco_json_kuint(&j, "json_version", MCO_JSON_VERSION);
+    mco_json_kstring(&j, "file", in);
+    mco_json_key(&j, "error");
+    mco_json_begin_object(&j);
+    mco_json_kstring(&j, "code", mco_result_name(r));
+    mco_json_kuint(&j, "exit_code", (uint64_t)code);
+    mco_json_kstring(&j, "message", message);
+    mco_json_kstring(&j, "stage", stage ? stage : "coarsen");
+    mco_json_end_object(&j);
     if (report && report->n_max) {
-      json_kuint(&j, "n_asked", report->n_asked);
-      json_kuint(&j, "n_min", report->n_min);
-      json_kuint(&j, "n_max", report->n_max);
+      mco_json_kuint(&j, "n_asked", report->n_asked);
+      mco_json_kuint(&j, "n_min", report->n_min);
+      mco_json_kuint(&j, "n_max", report->n_max);
     }
-    json_end_object(&j);
+    mco_json_end_object(&j);
     fputc('\n', stdout);
   }
   return code;
@@ -660,107 +567,14 @@ static int command_coarsen(int argc, char **argv) {
     mco_coarsen_report_free(&report);
     return code;
   }
-  mco_mesh_stats output_stats;
-  r = mco_mesh_stats_compute(&coarse, &output_stats);
-  if (json && r == MCO_OK) {
-    json_writer j;
-    json_init(&j, stdout);
-    json_begin_object(&j);
-    json_kstring(&j, "file", in);
-    json_kstring(&j, "output_file", out);
-    json_key(&j, "input");
-    json_begin_object(&j);
-    json_stats(&j, &input_stats);
-    json_key(&j, "clean");
-    json_begin_object(&j);
-    json_stats(&j, &report.clean.result);
-    json_end_object(&j);
-    json_end_object(&j);
-    json_key(&j, "output");
-    json_begin_object(&j);
-    json_stats(&j, &output_stats);
-    json_end_object(&j);
-    json_kuint(&j, "n", report.n);
-    json_kuint(&j, "n_min", report.n_min);
-    json_kuint(&j, "n_max", report.n_max);
-    json_options(&j, &o, n_text, report.relax_rounds);
-    json_kuint(&j, "components", report.clean.component_count);
-    json_kuint(&j, "vertex_components", report.clean.result.components);
-    json_kuint(&j, "components_kept", report.components_kept);
-    json_key(&j, "components_dropped_list");
-    json_begin_array(&j);
-    for (uint32_t i = 0; i < report.dropped_count; ++i) {
-      const mco_component *c = &report.clean.components[report.dropped[i]];
-      json_begin_object(&j);
-      json_kuint(&j, "component", report.dropped[i]);
-      json_kuint(&j, "faces", c->faces);
-      json_kdouble(&j, "area", c->area);
-      json_end_object(&j);
-    }
-    json_end_array(&j);
-    json_kuint(&j, "refined_faces", report.refined_faces);
-    json_kuint(&j, "refine_rounds", report.refine_rounds);
-    json_kuint(&j, "loops_closed_before_clustering", report.loops_capped);
-    json_kdouble(&j, "energy_initial", report.energy_initial);
-    json_kdouble(&j, "energy_final", report.energy_final);
-    json_key(&j, "energy_per_pass");
-    json_begin_array(&j);
-    for (uint32_t i = 0; i < report.passes; ++i) json_double(&j, report.energy_per_pass[i]);
-    json_end_array(&j);
-    json_kuint(&j, "passes", report.passes);
-    json_kuint(&j, "moves", report.moves);
-    json_key(&j, "repair");
-    json_begin_object(&j);
-    json_kuint(&j, "rounds", report.repair_rounds);
-    json_kuint(&j, "clusters_added", report.clusters_added);
-    json_kuint(&j, "moves", report.repair_moves);
-    json_kdouble(&j, "energy", report.energy_repaired);
-    json_kuint(&j, "collapses", report.collapses);
-    json_kuint(&j, "collapses_folding", report.collapses_folding);
-    json_kuint(&j, "edge_splits", report.edge_splits);
-    json_kuint(&j, "angle_flips", report.angle_flips);
-    json_end_object(&j);
-    json_key(&j, "topology_changes");
-    json_begin_object(&j);
-    json_kuint(&j, "holes_closed", report.holes_closed);
-    json_kuint(&j, "handles_cut", report.handles_cut);
-    json_kuint(&j, "components_dropped", report.components_dropped);
-    json_kuint(&j, "handles_cut_before_clustering", report.handles_cut_before);
-    json_kuint(&j, "handles_cut_on_coarse_mesh", report.handles_cut_coarse);
-    json_kuint(&j, "holes_closed_on_coarse_mesh", report.holes_closed_coarse);
-    json_kuint(&j, "holes_opened_on_coarse_mesh", report.holes_opened_coarse);
-    json_kuint(&j, "necks_cut_on_coarse_mesh", report.necks_cut);
-    json_key(&j, "where");
-    json_begin_array(&j);
-    for (uint32_t i = 0; i < report.change_count; ++i) {
-      const mco_topology_change *c = &report.changes[i];
-      json_begin_object(&j);
-      json_kstring(&j, "kind", mco_topology_change_name(c->kind));
-      json_key(&j, "point");
-      json_begin_array(&j);
-      for (int k = 0; k < 3; ++k) json_double(&j, c->point[k]);
-      json_end_array(&j);
-      if (c->component != 0xffffffffu) json_kuint(&j, "component", c->component);
-      json_end_object(&j);
-    }
-    json_end_array(&j);
-    json_end_object(&j);
-    json_key(&j, "seconds");
-    json_begin_object(&j);
-    json_kdouble(&j, "read", t1 - t0);
-    json_kdouble(&j, "clean", report.seconds_clean);
-    json_kdouble(&j, "refine", report.seconds_refine);
-    json_kdouble(&j, "init", report.seconds_init);
-    json_kdouble(&j, "minimise", report.seconds_minimise);
-    json_kdouble(&j, "repair", report.seconds_repair);
-    json_kdouble(&j, "dual", report.seconds_dual);
-    json_kdouble(&j, "place", report.seconds_place);
-    json_kdouble(&j, "collapse", report.seconds_collapse);
-    json_kdouble(&j, "write", t3 - t2);
-    json_kdouble(&j, "total", t3 - t0);
-    json_end_object(&j);
-    json_end_object(&j);
-    fputc('\n', stdout);
+  if (json) {
+    mco_coarsen_json_extras extras = {in, out, &input_stats, n_text, t1 - t0, t3 - t2, t3 - t0};
+    char *text = mco_coarsen_json(&report, &o, &coarse, &extras);
+    if (text)
+      printf("%s\n", text);
+    else
+      r = MCO_ERROR_OUT_OF_MEMORY;
+    mco_free(text);
   }
   if (!quiet)
     fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces (%.2f s)\n", out,
@@ -776,25 +590,6 @@ static int command_coarsen(int argc, char **argv) {
 }
 
 /* ---- compare ---- */
-
-/* Statistics, and genus after clean-up, of one side of a comparison. */
-static void json_side(json_writer *j, const char *key, const mco_mesh *m) {
-  mco_mesh_stats s;
-  mco_mesh cleaned;
-  mco_clean_report report;
-  json_key(j, key);
-  json_begin_object(j);
-  if (mco_mesh_stats_compute(m, &s) == MCO_OK) json_stats(j, &s);
-  if (mco_clean(m, NULL, &cleaned, &report) == MCO_OK) {
-    int64_t genus = 0;
-    for (uint32_t i = 0; i < report.component_count; ++i) genus += report.components[i].genus;
-    json_kint(j, "genus", genus);
-    json_kuint(j, "clean_components", report.component_count);
-    mco_clean_report_free(&report);
-    mco_mesh_free(&cleaned);
-  }
-  json_end_object(j);
-}
 
 static int command_compare(int argc, char **argv) {
   const char *paths[2] = {NULL, NULL};
@@ -836,34 +631,12 @@ static int command_compare(int argc, char **argv) {
     return exit_code_for(r, 1);
   }
   if (json) {
-    json_writer j;
-    json_init(&j, stdout);
-    json_begin_object(&j);
-    json_kstring(&j, "reference_file", paths[0]);
-    json_kstring(&j, "mesh_file", paths[1]);
-    json_kdouble(&j, "q_min", c.q_min);
-    json_kdouble(&j, "q_mean", c.q_mean);
-    json_kdouble(&j, "min_angle_min", c.min_angle_min);
-    json_kdouble(&j, "min_angle_mean", c.min_angle_mean);
-    json_kdouble(&j, "pct_angle_below_30", c.pct_angle_below_30);
-    json_kuint(&j, "interior_vertices", c.interior_vertices);
-    json_kdouble(&j, "pct_valence6_interior", c.pct_valence6_interior);
-    json_kdouble(&j, "pct_valence5to7_interior", c.pct_valence5to7_interior);
-    json_kdouble(&j, "hausdorff_pct", c.hausdorff_pct);
-    json_kdouble(&j, "hausdorff_mesh_to_reference_pct", c.hausdorff_mesh_to_reference_pct);
-    json_kdouble(&j, "hausdorff_reference_to_mesh_pct", c.hausdorff_reference_to_mesh_pct);
-    json_kdouble(&j, "rms_pct", c.rms_pct);
-    json_kdouble(&j, "reference_diagonal", c.diagonal);
-    json_kuint(&j, "samples_per_side", c.samples_per_side);
-    json_kuint(&j, "self_intersections", c.self_intersections);
-    json_key(&j, "topology");
-    json_begin_object(&j);
-    json_side(&j, "reference", &meshes[0]);
-    json_side(&j, "mesh", &meshes[1]);
-    json_end_object(&j);
-    json_kdouble(&j, "seconds", t1 - t0);
-    json_end_object(&j);
-    fputc('\n', stdout);
+    char *text = mco_compare_json(&c, &meshes[0], &meshes[1], paths[0], paths[1], t1 - t0);
+    if (text)
+      printf("%s\n", text);
+    else
+      r = MCO_ERROR_OUT_OF_MEMORY;
+    mco_free(text);
   } else {
     printf("%s against %s\n", paths[1], paths[0]);
     printf("  quality Q            min %.4f  mean %.4f\n", c.q_min, c.q_mean);

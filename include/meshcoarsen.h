@@ -29,13 +29,21 @@
 extern "C" {
 #endif
 
+/* Marks the library's public functions: the shared library exports these
+   and nothing else. */
+#if defined(__GNUC__)
+#define MCO_API __attribute__((visibility("default")))
+#else
+#define MCO_API
+#endif
+
 #define MCO_VERSION_MAJOR 0
 #define MCO_VERSION_MINOR 1
 #define MCO_VERSION_PATCH 0
 #define MCO_VERSION_STRING "0.1.0"
 
 /* Version of the library actually linked, as "MAJOR.MINOR.PATCH". */
-const char *mco_version(void);
+MCO_API const char *mco_version(void);
 
 /* ------------------------------------------------------------------------ */
 /* Results and errors                                                        */
@@ -59,9 +67,9 @@ typedef enum mco_result {
 } mco_result;
 
 /* A short, constant, lowercase description of a result ("parse error", ...). */
-const char *mco_result_string(mco_result result);
+MCO_API const char *mco_result_string(mco_result result);
 /* The result's name as in this header ("MCO_ERROR_RANGE"), for reports. */
-const char *mco_result_name(mco_result result);
+MCO_API const char *mco_result_name(mco_result result);
 
 /* Details of a failure, filled by the functions that take one (optional). */
 typedef struct mco_error {
@@ -75,7 +83,7 @@ typedef struct mco_error {
 /* Formats `error` as "file:line: message", "file: byte N: message" or
    "file: message" into buf (always NUL-terminated when size > 0).
    Returns the length the full text would have, as snprintf does. */
-int mco_error_format(const mco_error *error, char *buf, size_t size);
+MCO_API int mco_error_format(const mco_error *error, char *buf, size_t size);
 
 /* ------------------------------------------------------------------------ */
 /* Meshes                                                                    */
@@ -92,10 +100,10 @@ typedef struct mco_mesh {
 } mco_mesh;
 
 /* Allocates a mesh of the given size with uninitialised arrays. */
-mco_result mco_mesh_alloc(mco_mesh *mesh, uint32_t vertex_count, uint32_t face_count);
+MCO_API mco_result mco_mesh_alloc(mco_mesh *mesh, uint32_t vertex_count, uint32_t face_count);
 
 /* Releases the arrays of `mesh` and zeroes it. */
-void mco_mesh_free(mco_mesh *mesh);
+MCO_API void mco_mesh_free(mco_mesh *mesh);
 
 /* ------------------------------------------------------------------------ */
 /* Files                                                                     */
@@ -111,10 +119,10 @@ typedef enum mco_format {
 
 /* The format named by a path's extension, case-insensitively, after removing
    a trailing ".gz" (and then *gzipped is set to 1, when gzipped is not NULL). */
-mco_format mco_format_from_path(const char *path, int *gzipped);
+MCO_API mco_format mco_format_from_path(const char *path, int *gzipped);
 
 /* Lowercase name of a format ("ply", "obj", "off", "stl", "unknown"). */
-const char *mco_format_name(mco_format format);
+MCO_API const char *mco_format_name(mco_format format);
 
 /* Reads a triangle mesh from `path`: PLY (ascii, binary little and big
    endian, faces or triangle strips), OBJ, OFF, STL (ascii or binary, told by
@@ -122,12 +130,12 @@ const char *mco_format_name(mco_format format);
    triangulated as fans. Every value read is validated: indices in range,
    finite coordinates, counts that agree with the data. On failure `mesh` is
    left zeroed and `error` (optional) says where and what. */
-mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error);
+MCO_API mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error);
 
 /* Reads a mesh of a known format from memory. `gzipped` non-zero means the
    bytes are a gzip stream. `name` is used in error messages (may be NULL). */
-mco_result mco_read_memory(const void *data, size_t size, mco_format format, int gzipped,
-                           const char *name, mco_mesh *mesh, mco_error *error);
+MCO_API mco_result mco_read_memory(const void *data, size_t size, mco_format format, int gzipped,
+                                   const char *name, mco_mesh *mesh, mco_error *error);
 
 typedef struct mco_write_options {
   mco_format format;           /* 0: from the path's extension */
@@ -143,8 +151,8 @@ typedef struct mco_write_options {
    so a failure never leaves a partial file nor damages an existing one.
    Text formats write each coordinate with the fewest digits that read back
    to exactly the same value. `options` may be NULL. */
-mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
-                     mco_error *error);
+MCO_API mco_result mco_write(const char *path, const mco_mesh *mesh,
+                             const mco_write_options *options, mco_error *error);
 
 /* ------------------------------------------------------------------------ */
 /* Statistics of a mesh as it is                                             */
@@ -177,7 +185,7 @@ typedef struct mco_mesh_stats {
 
 /* Computes the statistics of `mesh` as it is (on the machine's cores, at
    most 8; the result does not depend on their number). */
-mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *stats);
+MCO_API mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *stats);
 
 /* ------------------------------------------------------------------------ */
 /* Clean-up                                                                  */
@@ -224,7 +232,7 @@ typedef struct mco_clean_report {
 } mco_clean_report;
 
 /* Releases report->components and zeroes the report. */
-void mco_clean_report_free(mco_clean_report *report);
+MCO_API void mco_clean_report_free(mco_clean_report *report);
 
 /* Makes a mesh the algorithms can trust: welds positions, drops faces with a
    repeated index and duplicate faces (keeping the first), keeps zero-area
@@ -235,16 +243,16 @@ void mco_clean_report_free(mco_clean_report *report);
    order (copies made by splits come last). `options` and `report` may be
    NULL; a report is released with mco_clean_report_free. MCO_ERROR_EMPTY
    when no face is left. */
-mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
-                     mco_clean_report *report);
+MCO_API mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options,
+                             mco_mesh *output, mco_clean_report *report);
 
 /* mco_clean in place: the mesh is replaced by its cleaned version, which
    reuses its arrays (no second copy of the mesh is ever held, so the peak
    memory is lower). MCO_ERROR_INVALID_ARGUMENT (a refusal of the mesh or
    the options) leaves the mesh untouched; on any other failure it is
    released (an empty mesh). */
-mco_result mco_clean_in_place(mco_mesh *mesh, const mco_clean_options *options,
-                              mco_clean_report *report);
+MCO_API mco_result mco_clean_in_place(mco_mesh *mesh, const mco_clean_options *options,
+                                      mco_clean_report *report);
 
 /* ------------------------------------------------------------------------ */
 /* Components                                                                */
@@ -253,10 +261,11 @@ mco_result mco_clean_in_place(mco_mesh *mesh, const mco_clean_options *options,
 /* Splits a cleaned mesh (see mco_clean) into its edge-connected components,
    ordered by their lowest face index. *components is allocated (release with
    mco_free) and *count set. */
-mco_result mco_mesh_components(const mco_mesh *mesh, mco_component **components, uint32_t *count);
+MCO_API mco_result mco_mesh_components(const mco_mesh *mesh, mco_component **components,
+                                       uint32_t *count);
 
 /* Releases memory the library returned through a plain pointer. */
-void mco_free(void *pointer);
+MCO_API void mco_free(void *pointer);
 
 /* ------------------------------------------------------------------------ */
 /* Coarsening                                                                */
@@ -329,7 +338,7 @@ typedef struct mco_topology_change {
 } mco_topology_change;
 
 /* The change's name in reports: "hole_closed", "handle_cut", ... */
-const char *mco_topology_change_name(mco_topology_change_kind kind);
+MCO_API const char *mco_topology_change_name(mco_topology_change_kind kind);
 
 typedef struct mco_coarsen_report {
   mco_clean_report clean;   /* the input's clean-up (its `result`: the cleaned input) */
@@ -380,13 +389,13 @@ typedef struct mco_coarsen_report {
 } mco_coarsen_report;
 
 /* Releases what a report holds and zeroes it. */
-void mco_coarsen_report_free(mco_coarsen_report *report);
+MCO_API void mco_coarsen_report_free(mco_coarsen_report *report);
 
 /* The range of n for a mesh: n_min is the minimum of its component of
    largest area (4 when closed, 3 with boundary), n_max twice its
    referenced vertices, both after clean-up (as mco_coarsen does it). */
-mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *clean, uint32_t *n_min,
-                             uint32_t *n_max);
+MCO_API mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *clean,
+                                     uint32_t *n_min, uint32_t *n_max);
 
 /* Coarsens `input` to exactly n vertices by clustering its faces
    (../shared/METHOD.md): every vertex used by a face, no non-manifold edge
@@ -399,13 +408,13 @@ mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_options *cle
    of topology it makes is in report->changes. `report` may be NULL;
    release it with mco_coarsen_report_free. The result depends only on the
    input and the options (not on threads). */
-mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options, mco_mesh *output,
-                       mco_coarsen_report *report);
+MCO_API mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options *options,
+                               mco_mesh *output, mco_coarsen_report *report);
 /* mco_coarsen on a mesh it takes over: `input` is freed (left empty) as
    soon as its cleaned copy is made, so that the peak of memory holds one
    copy of the mesh fewer. The result is the same. */
-mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_options *options,
-                               mco_mesh *output, mco_coarsen_report *report);
+MCO_API mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_options *options,
+                                       mco_mesh *output, mco_coarsen_report *report);
 
 /* ------------------------------------------------------------------------ */
 /* Measures (../shared/METHOD.md section 8)                                   */
@@ -432,8 +441,50 @@ typedef struct mco_compare_result {
    self-intersections of `mesh`, distances between the two surfaces (each
    sampled with `samples` points chosen uniformly by area from `seed`, plus
    all its vertices, with exact closest points). */
-mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
-                       uint64_t seed, mco_compare_result *result);
+MCO_API mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
+                               uint64_t seed, mco_compare_result *result);
+
+/* ------------------------------------------------------------------------ */
+/* Reports as JSON (the program's --json output; docs/json.md, key by key)   */
+/* ------------------------------------------------------------------------ */
+
+/* The version of the JSON reports' layout, their "json_version" key: it
+   grows when a key changes meaning or goes away (new keys may appear
+   without it). */
+#define MCO_JSON_VERSION 1
+
+/* What a coarsening report says beyond the library's report. */
+typedef struct mco_coarsen_json_extras {
+  const char *input_path, *output_path; /* "file", "output_file"; NULL: null */
+  const mco_mesh_stats *input_stats;    /* "input": the mesh as read; NULL: the cleaned
+                                           input's statistics stand in */
+  const char *n_text;                   /* "options.n" as asked ("2000", "5%"); NULL: the
+                                           count made */
+  double seconds_read, seconds_write;   /* "seconds.read", "seconds.write" */
+  double seconds_total;                 /* "seconds.total"; 0: read + the stages + write */
+} mco_coarsen_json_extras;
+
+/* One JSON object (no newline) describing a successful coarsening: its
+   input, output (the statistics of `output`), options as used, clustering,
+   repairs, changes of topology and seconds per stage. `extras` may be
+   NULL. NULL when out of memory; release with mco_free. */
+MCO_API char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_options *options,
+                               const mco_mesh *output, const mco_coarsen_json_extras *extras);
+
+/* One JSON object describing `mesh` as read and after clean-up (the
+   program's `info --json`): statistics, components, what the clean-up
+   did. `path` (may be NULL) names the file and its format. *result gets
+   MCO_OK or why it failed (then NULL). Release with mco_free. */
+MCO_API char *mco_info_json(const mco_mesh *mesh, const char *path,
+                            const mco_clean_options *options, double seconds_read,
+                            mco_result *result);
+
+/* One JSON object with the measures of mco_compare and the topology of
+   both meshes (the program's `compare --json`); the paths may be NULL.
+   NULL when out of memory; release with mco_free. */
+MCO_API char *mco_compare_json(const mco_compare_result *result, const mco_mesh *reference,
+                               const mco_mesh *mesh, const char *reference_path,
+                               const char *mesh_path, double seconds);
 
 /* ------------------------------------------------------------------------ */
 /* Built-in test surface                                                     */
@@ -450,7 +501,7 @@ typedef struct mco_demo_options {
    spacing varies sevenfold), so its triangles vary strongly in size and
    shape. About 8.7 * resolution^2 faces (222,000 at the default). `options`
    may be NULL. */
-mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh);
+MCO_API mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh);
 
 #ifdef __cplusplus
 }

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix and builds a program against
-# the installed header and library through pkg-config, static and shared.
+# the installed header and library through pkg-config, static and shared;
+# checks that the shared library exports exactly the header's MCO_API
+# functions and carries its versioned SONAME.
 set -euo pipefail
 build="$1"
 prefix="$(mktemp -d)"
@@ -33,4 +35,19 @@ cc -std=c11 ${MCO_TEST_CFLAGS:-} "$prefix/use.c" -o "$prefix/use_static" $(pkg-c
 cc -std=c11 ${MCO_TEST_CFLAGS:-} "$prefix/use.c" -o "$prefix/use_shared" $(pkg-config --cflags --libs meshcoarsen)
 LD_LIBRARY_PATH="$libdir" "$prefix/use_shared"
 "$prefix/bin/meshcoarsen" --version
+# exports: the functions the header marks MCO_API, nothing more, nothing less
+so=$(ls "$libdir"/libmeshcoarsen.so.*.*.* | head -n 1)
+declared=$(sed -n 's/^MCO_API [^(]*[ *]\(mco_[a-z0-9_]*\)(.*/\1/p' "$prefix/include/meshcoarsen.h" | sort)
+exported=$(nm -D --defined-only "$so" | awk '$2 == "T" {print $3}' | sort)
+if [ "$declared" != "$exported" ] || [ -z "$declared" ]; then
+  echo "exports differ from the header's MCO_API functions:" >&2
+  diff <(echo "$declared") <(echo "$exported") >&2 || true
+  exit 1
+fi
+unmarked=$(grep -E '^(const |unsigned )?[a-z_0-9]+ \**mco_[a-z0-9_]*\(' "$prefix/include/meshcoarsen.h" || true)
+[ -z "$unmarked" ] || { echo "public functions without MCO_API: $unmarked" >&2; exit 1; }
+soname=$(objdump -p "$so" | awk '$1 == "SONAME" {print $2}')
+major=$(sed -n 's/^#define MCO_VERSION_MAJOR \([0-9]*\)/\1/p' "$prefix/include/meshcoarsen.h")
+[ "$soname" = "libmeshcoarsen.so.$major" ] || { echo "SONAME $soname, expected libmeshcoarsen.so.$major" >&2; exit 1; }
+echo "$(echo "$declared" | wc -l) functions exported, SONAME $soname"
 echo "1 passed, 0 failed"

@@ -817,6 +817,75 @@ static void test_demo_mesh_is_a_closed_genus_two_manifold(void) {
   mco_mesh_free(&m);
 }
 
+/* The JSON reports: versioned, paths null when not given, the figures of
+   the structs they describe, and valid JSON brackets. */
+static int brackets_balance(const char *text) {
+  int depth = 0, in_string = 0;
+  for (const char *c = text; *c; ++c) {
+    if (in_string) {
+      if (*c == '\\' && c[1])
+        ++c;
+      else if (*c == '"')
+        in_string = 0;
+      continue;
+    }
+    if (*c == '"')
+      in_string = 1;
+    else if (*c == '{' || *c == '[')
+      ++depth;
+    else if (*c == '}' || *c == ']') {
+      if (--depth < 0) return 0;
+      if (depth == 0 && c[1]) return 0; /* one object, nothing after it */
+    }
+  }
+  return depth == 0 && !in_string;
+}
+
+static void test_json_reports(void) {
+  mco_mesh demo;
+  mco_demo_options d = {24, 1};
+  CHECK(mco_demo_mesh(&d, &demo) == MCO_OK);
+  mco_result r = MCO_ERROR_INTERNAL;
+  char *info = mco_info_json(&demo, NULL, NULL, 0, &r);
+  CHECK(r == MCO_OK && info);
+  if (info) {
+    CHECK(brackets_balance(info));
+    CHECK(strncmp(info, "{\"json_version\":1,\"file\":null,", 30) == 0);
+    CHECK(strstr(info, "\"genus\":2") != NULL);
+    char faces[64];
+    snprintf(faces, sizeof faces, "\"faces\":%u,", demo.face_count);
+    CHECK(strstr(info, faces) != NULL);
+  }
+  mco_free(info);
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = 40;
+  mco_mesh coarse;
+  mco_coarsen_report report;
+  CHECK(mco_coarsen(&demo, &o, &coarse, &report) == MCO_OK);
+  mco_coarsen_json_extras extras = {"in \"x\".ply", NULL, NULL, NULL, 0.5, 0.25, 0};
+  char *text = mco_coarsen_json(&report, &o, &coarse, &extras);
+  CHECK(text != NULL);
+  if (text) {
+    CHECK(brackets_balance(text));
+    CHECK(strstr(text, "\"file\":\"in \\\"x\\\".ply\",\"output_file\":null") != NULL);
+    CHECK(strstr(text, "\"n\":40,") != NULL);
+    CHECK(strstr(text, "\"options\":{\"n\":\"40\"") != NULL);
+    CHECK(strstr(text, "\"read\":0.5,") != NULL);
+  }
+  mco_free(text);
+  mco_compare_result c;
+  CHECK(mco_compare(&demo, &coarse, 1000, 1, &c) == MCO_OK);
+  text = mco_compare_json(&c, &demo, &coarse, NULL, "b.ply", 1);
+  CHECK(text && brackets_balance(text));
+  CHECK(text && strstr(text, "\"reference_file\":null,\"mesh_file\":\"b.ply\"") != NULL);
+  CHECK(text && strstr(text, "\"referenced_vertices\":40,") != NULL);
+  mco_free(text);
+  mco_mesh_free(&coarse);
+  mco_coarsen_report_free(&report);
+  mco_mesh_free(&demo);
+}
+
 int main(void) {
   RUN(test_tetrahedron_stats);
   RUN(test_single_triangle);
@@ -844,5 +913,6 @@ int main(void) {
   RUN(test_writers_round_trip_and_replace_atomically);
   RUN(test_demo_mesh_is_a_closed_genus_two_manifold);
   RUN(test_radix_sort);
+  RUN(test_json_reports);
   FINISH();
 }

@@ -1,16 +1,16 @@
-/* The command-line tool's JSON writer (see json.h). */
+/* The JSON writer of the reports and the program (see json.h). */
 #include "json.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-void json_init(json_writer *j, FILE *out) {
+void mco_json_init(mco_json_writer *j, FILE *out) {
   memset(j, 0, sizeof *j);
   j->out = out;
 }
 
-static void before_value(json_writer *j) {
+static void before_value(mco_json_writer *j) {
   if (j->after_key) {
     j->after_key = 0;
     return;
@@ -19,24 +19,24 @@ static void before_value(json_writer *j) {
   j->need_comma[j->depth] = 1;
 }
 
-void json_begin_object(json_writer *j) {
+void mco_json_begin_object(mco_json_writer *j) {
   before_value(j);
   fputc('{', j->out);
   if (j->depth < 31) j->need_comma[++j->depth] = 0;
 }
 
-void json_end_object(json_writer *j) {
+void mco_json_end_object(mco_json_writer *j) {
   fputc('}', j->out);
   if (j->depth > 0) --j->depth;
 }
 
-void json_begin_array(json_writer *j) {
+void mco_json_begin_array(mco_json_writer *j) {
   before_value(j);
   fputc('[', j->out);
   if (j->depth < 31) j->need_comma[++j->depth] = 0;
 }
 
-void json_end_array(json_writer *j) {
+void mco_json_end_array(mco_json_writer *j) {
   fputc(']', j->out);
   if (j->depth > 0) --j->depth;
 }
@@ -58,29 +58,29 @@ static void write_string(FILE *out, const char *s) {
   fputc('"', out);
 }
 
-void json_key(json_writer *j, const char *key) {
+void mco_json_key(mco_json_writer *j, const char *key) {
   before_value(j);
   write_string(j->out, key);
   fputc(':', j->out);
   j->after_key = 1;
 }
 
-void json_string(json_writer *j, const char *value) {
+void mco_json_string(mco_json_writer *j, const char *value) {
   before_value(j);
   write_string(j->out, value);
 }
 
-void json_int(json_writer *j, int64_t value) {
+void mco_json_int(mco_json_writer *j, int64_t value) {
   before_value(j);
   fprintf(j->out, "%lld", (long long)value);
 }
 
-void json_uint(json_writer *j, uint64_t value) {
+void mco_json_uint(mco_json_writer *j, uint64_t value) {
   before_value(j);
   fprintf(j->out, "%llu", (unsigned long long)value);
 }
 
-void json_double(json_writer *j, double value) {
+void mco_json_double(mco_json_writer *j, double value) {
   before_value(j);
   if (!isfinite(value)) {
     fputs("null", j->out);
@@ -94,33 +94,33 @@ void json_double(json_writer *j, double value) {
   fputs(buf, j->out);
 }
 
-void json_bool(json_writer *j, int value) {
+void mco_json_bool(mco_json_writer *j, int value) {
   before_value(j);
   fputs(value ? "true" : "false", j->out);
 }
 
-void json_null(json_writer *j) {
+void mco_json_null(mco_json_writer *j) {
   before_value(j);
   fputs("null", j->out);
 }
 
-void json_kint(json_writer *j, const char *key, int64_t value) {
-  json_key(j, key);
-  json_int(j, value);
+void mco_json_kint(mco_json_writer *j, const char *key, int64_t value) {
+  mco_json_key(j, key);
+  mco_json_int(j, value);
 }
-void json_kuint(json_writer *j, const char *key, uint64_t value) {
-  json_key(j, key);
-  json_uint(j, value);
+void mco_json_kuint(mco_json_writer *j, const char *key, uint64_t value) {
+  mco_json_key(j, key);
+  mco_json_uint(j, value);
 }
-void json_kdouble(json_writer *j, const char *key, double value) {
-  json_key(j, key);
-  json_double(j, value);
+void mco_json_kdouble(mco_json_writer *j, const char *key, double value) {
+  mco_json_key(j, key);
+  mco_json_double(j, value);
 }
-void json_kstring(json_writer *j, const char *key, const char *value) {
-  json_key(j, key);
-  json_string(j, value);
+void mco_json_kstring(mco_json_writer *j, const char *key, const char *value) {
+  mco_json_key(j, key);
+  mco_json_string(j, value);
 }
-void json_kbool(json_writer *j, const char *key, int value) {
-  json_key(j, key);
-  json_bool(j, value);
+void mco_json_kbool(mco_json_writer *j, const char *key, int value) {
+  mco_json_key(j, key);
+  mco_json_bool(j, value);
 }
