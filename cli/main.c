@@ -657,9 +657,13 @@ static int command_compare(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-  /* Keep freed memory in the heap for the next stage: on virtual machines a
-     page touched for the first time costs far more than reused memory. */
-  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  /* Keep freed memory of small blocks in the heap for the next stage (on
+     virtual machines a page touched for the first time costs far more than
+     reused memory), but give arrays of 4 MiB and more their own mappings,
+     returned when freed: kept in the heap, they fragment it, and the peak
+     grows by a sixth on the dragon (measured: 139 against 156-181 MiB, for
+     4% more time). */
+  mallopt(M_MMAP_THRESHOLD, 4 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
   int first = 1;
   while (first < argc && argv[first][0] == '-') {

@@ -5,7 +5,8 @@
  * budget of clusters (largest remainder over areas, 4 for a closed
  * component and 3 with boundary at least); an initial clustering, either
  * hierarchical (Garland, Willmott and Heckbert's face clustering with
- * Ward's cost) or regions grown from seeds; the minimisation of
+ * Ward's cost, in two levels: patches within chunks of nearby faces, on
+ * threads, then the patches) or regions grown from seeds; the minimisation of
  * F = sum_i sum_{k in V_i} |T_k| |x_k - z_i|^2 by moving faces across
  * cluster edges, each move accepted only when its exact energy change is
  * below -eps and it keeps what makes the dual manifold (section 6): both
@@ -1038,7 +1039,20 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   return r;
 }
 
-/* ---- hierarchical face clustering (Garland, Willmott, Heckbert 2001) ---- */
+/* ---- hierarchical face clustering (Garland, Willmott, Heckbert 2001) ----
+
+   Greedy merging of the adjacent pair of least Ward cost, in two levels so
+   that the work stays in
+   the cache and runs on threads: the faces are put in Morton order of their
+   centroids and cut into chunks of HFC_CHUNK; within each chunk, on its own,
+   pairs merge while the merged cluster weighs at most an eighth of its
+   component's weight per cluster (a quarter measured the same speed with
+   slightly worse distances), each chunk keeping its share of each
+   component's budget; then all the patches together, adjacent pairs of patches in one
+   heap, merge until each component has its budget. Everything is indexed by
+   the faces' Morton positions. */
+
+#define HFC_CHUNK 4096u
 
 static double ward_cost(const double *w, const double *s, uint32_t a, uint32_t b) {
   const double *sa = s + 3 * (size_t)a, *sb = s + 3 * (size_t)b;
@@ -1047,93 +1061,267 @@ static double ward_cost(const double *w, const double *s, uint32_t a, uint32_t b
   return w[a] * w[b] / (w[a] + w[b]) * distance2(za, zb);
 }
 
+typedef struct hfc_state {
+  uint32_t F, C;
+  const uint32_t *budget, *faces; /* per component: its clusters, its faces */
+  const uint32_t *nb;             /* 3 per position: the positions across its edges (MCO_NONE) */
+  const uint32_t *component;      /* per position; MCO_NONE where its component has no budget */
+  const double *cap;              /* per component: the heaviest cluster of the first level */
+  uint32_t *parent;               /* union-find over positions; a root is its cluster's lowest */
+  double *w, *s;                  /* per root: weight, and weight times centroid */
+  mco_result *part_result;
+} hfc_state;
+
+static void hfc_merge(hfc_state *h, uint32_t a, uint32_t b) {
+  uint32_t root = a < b ? a : b, other = a < b ? b : a;
+  h->parent[other] = root;
+  h->w[root] += h->w[other];
+  for (int k = 0; k < 3; ++k)
+    h->s[3 * (size_t)root + (size_t)k] += h->s[3 * (size_t)other + (size_t)k];
+}
+
+/* The first level on the chunks part, part + parts, ...: each chunk alone.
+   A chunk holding n of the F faces of a component of budget b keeps at
+   least ceil(n b / F) of its clusters there (merges[] counts down what is
+   left), so that no component falls below its budget. */
+static void hfc_chunks(void *ctx, int part, int parts) {
+  hfc_state *h = (hfc_state *)ctx;
+  heap q;
+  memset(&q, 0, sizeof q);
+  uint32_t *merges = (uint32_t *)mco_alloc_array((size_t)h->C + 1, sizeof(uint32_t));
+  uint32_t *stamp = (uint32_t *)mco_calloc_array((size_t)h->C + 1, sizeof(uint32_t));
+  mco_result r = merges && stamp ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t chunks = (h->F + HFC_CHUNK - 1) / HFC_CHUNK;
+  for (uint32_t c = (uint32_t)part; r == MCO_OK && c < chunks; c += (uint32_t)parts) {
+    uint32_t begin = c * HFC_CHUNK, end = h->F - begin < HFC_CHUNK ? h->F : begin + HFC_CHUNK;
+    uint32_t counting = 2 * c + 1, counted = 2 * c + 2;
+    for (uint32_t p = begin; p < end; ++p) {
+      uint32_t k = h->component[p];
+      if (k == MCO_NONE) continue;
+      if (stamp[k] != counting) stamp[k] = counting, merges[k] = 0;
+      merges[k]++;
+    }
+    for (uint32_t p = begin; p < end; ++p) {
+      uint32_t k = h->component[p];
+      if (k == MCO_NONE || stamp[k] != counting) continue;
+      uint64_t keep = ((uint64_t)merges[k] * h->budget[k] + h->faces[k] - 1) / h->faces[k];
+      merges[k] -= (uint32_t)keep;
+      stamp[k] = counted;
+    }
+    q.size = 0;
+    for (uint32_t p = begin; r == MCO_OK && p < end; ++p) {
+      if (h->component[p] == MCO_NONE) continue;
+      for (int k = 0; k < 3; ++k) {
+        uint32_t o = h->nb[3 * (size_t)p + (size_t)k];
+        if (o == MCO_NONE || o <= p || o >= end) continue;
+        heap_item item = {ward_cost(h->w, h->s, p, o), p, o};
+        if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+      }
+    }
+    while (r == MCO_OK && q.size) {
+      heap_item item = heap_pop(&q);
+      uint32_t a = mco_uf_find(h->parent, item.a), b = mco_uf_find(h->parent, item.b);
+      uint32_t k = h->component[a];
+      if (a == b || merges[k] == 0 || h->w[a] + h->w[b] > h->cap[k]) continue; /* for good */
+      double cost = ward_cost(h->w, h->s, a, b);
+      if (cost > item.key) {
+        item.key = cost;
+        if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+        continue;
+      }
+      hfc_merge(h, a, b);
+      merges[k]--;
+    }
+  }
+  free(q.items);
+  free(merges);
+  free(stamp);
+  h->part_result[part] = r;
+}
+
+/* Positions in Morton order of the centroids on a grid of 1024 cells an
+   axis, ties by face (records of one word: code, face); 0 when out of
+   memory. */
+static int morton_order(const mco_cluster_input *in, uint32_t *order) {
+  const uint32_t F = in->face_count;
+  uint64_t *rec = (uint64_t *)mco_alloc_array((size_t)F + 1, sizeof(uint64_t));
+  if (!rec) return 0;
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (uint32_t f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) {
+      double x = in->centroid[3 * (size_t)f + (size_t)k];
+      if (x < lo[k]) lo[k] = x;
+      if (x > hi[k]) hi[k] = x;
+    }
+  double extent = 0;
+  for (int k = 0; k < 3; ++k)
+    if (hi[k] - lo[k] > extent) extent = hi[k] - lo[k];
+  double scale = extent > 0 ? 1023.0 / extent : 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    uint64_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+      double x = (in->centroid[3 * (size_t)f + (size_t)k] - lo[k]) * scale;
+      uint64_t v = x > 0 ? (uint64_t)(x < 1023.0 ? x : 1023.0) : 0;
+      for (int bit = 0; bit < 10; ++bit) code |= ((v >> bit) & 1u) << (3 * bit + k);
+    }
+    rec[f] = code << 32 | f;
+  }
+  int ok = mco_radix_sort(rec, F, 1, 0);
+  for (uint32_t p = 0; ok && p < F; ++p) order[p] = (uint32_t)rec[p];
+  free(rec);
+  return ok;
+}
+
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count) {
   const uint32_t F = in->face_count;
   const mco_topology *t = in->topology;
   const uint32_t C = t->component_count;
+  /* the order first, so that its sort's records are gone before the rest */
+  uint32_t *order = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!order || !morton_order(in, order)) {
+    free(order);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  uint32_t *nb = (uint32_t *)mco_alloc_array(3 * (size_t)F + 1, sizeof(uint32_t));
+  uint32_t *component = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *parent = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   double *w = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
   double *s = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
+  double *cap = (double *)mco_calloc_array((size_t)C + 1, sizeof(double));
   uint32_t *left = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
-  heap h;
-  memset(&h, 0, sizeof h);
-  mco_result r = w && s && left ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
-    face_cluster[f] = f; /* union-find parent: every face its own cluster */
-    w[f] = in->weight[f];
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  uint64_t *pairs = NULL;
+  heap q;
+  memset(&q, 0, sizeof q);
+  mco_result part_result[64];
+  mco_result r = nb && component && parent && w && s && cap && left && faces
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  /* face_cluster holds each face's position until the labels */
+  for (uint32_t p = 0; r == MCO_OK && p < F; ++p) face_cluster[order[p]] = p;
+  for (uint32_t p = 0; r == MCO_OK && p < F; ++p) {
+    uint32_t f = order[p], c = t->face_component[f];
+    parent[p] = p;
+    w[p] = in->weight[f];
     for (int k = 0; k < 3; ++k)
-      s[3 * (size_t)f + (size_t)k] = in->weight[f] * in->centroid[3 * (size_t)f + (size_t)k];
-    left[t->face_component[f]]++;
+      s[3 * (size_t)p + (size_t)k] = in->weight[f] * in->centroid[3 * (size_t)f + (size_t)k];
+    component[p] = budget[c] ? c : MCO_NONE;
+    left[c]++;
+    cap[c] += in->weight[f];
+    for (int k = 0; k < 3; ++k) {
+      uint32_t o = t->opposite[3 * (size_t)f + (size_t)k];
+      nb[3 * (size_t)p + (size_t)k] = o == MCO_NONE ? MCO_NONE : face_cluster[o / 3];
+    }
   }
-  for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
-    if (budget[c] > left[c])
-      r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces: refine first */
-  /* one entry per dual edge, a and b its two faces
-     (a merge takes one out and puts none back, a stale entry goes back
-     at its cost: the heap never holds more than the dual edges) */
-  size_t dual_edges = 0;
-  for (size_t he = 0; he < 3 * (size_t)F; ++he) {
-    uint32_t o = t->opposite[he];
-    dual_edges += o != MCO_NONE && o > he && budget[t->face_component[he / 3]] != 0;
+  free(order);
+  for (uint32_t c = 0; r == MCO_OK && c < C; ++c) {
+    if (budget[c] > left[c]) r = MCO_ERROR_INVALID_ARGUMENT; /* more clusters than faces */
+    cap[c] = budget[c] ? cap[c] / (8.0 * budget[c]) : 0;
   }
-  if (r == MCO_OK && !mco_heap_reserve(&h, dual_edges + 1)) r = MCO_ERROR_OUT_OF_MEMORY;
-  for (size_t he = 0; r == MCO_OK && he < 3 * (size_t)F; ++he) {
-    uint32_t o = t->opposite[he];
-    if (o == MCO_NONE || o < he) continue;
-    uint32_t f = (uint32_t)(he / 3), g = o / 3;
-    if (budget[t->face_component[f]] == 0) continue;
-    heap_item item = {ward_cost(w, s, f, g), f, g};
-    if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memcpy(faces, left, sizeof(uint32_t) * (size_t)C);
+    hfc_state h = {F, C, budget, faces, nb, component, cap, parent, w, s, part_result};
+    uint32_t chunks = (F + HFC_CHUNK - 1) / HFC_CHUNK;
+    int parts = mco_thread_count(in->threads);
+    if (parts > (int)chunks) parts = (int)chunks;
+    if (parts > 64) parts = 64;
+    if (parts < 1) parts = 1;
+    mco_parallel(parts, hfc_chunks, &h);
+    for (int i = 0; i < parts; ++i)
+      if (part_result[i] != MCO_OK) r = part_result[i];
   }
+  free(cap);
+  free(faces);
+  /* the second level: one entry per adjacent pair of patches */
+  size_t pair_count = 0;
+  if (r == MCO_OK) {
+    memset(left, 0, sizeof(uint32_t) * ((size_t)C + 1));
+    for (uint32_t p = 0; p < F; ++p) {
+      uint32_t root = mco_uf_find(parent, p);
+      if (root == p && component[p] != MCO_NONE) left[component[p]]++;
+      for (int k = 0; k < 3; ++k) {
+        uint32_t o = nb[3 * (size_t)p + (size_t)k];
+        pair_count +=
+            o != MCO_NONE && o > p && component[p] != MCO_NONE && mco_uf_find(parent, o) != root;
+      }
+    }
+    pairs = (uint64_t *)mco_alloc_array(pair_count + 1, sizeof(uint64_t));
+    if (!pairs) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK) {
+    size_t n = 0;
+    for (uint32_t p = 0; p < F; ++p) {
+      if (component[p] == MCO_NONE) continue;
+      uint32_t a = parent[p]; /* a root: every path was compressed above */
+      for (int k = 0; k < 3; ++k) {
+        uint32_t o = nb[3 * (size_t)p + (size_t)k];
+        if (o == MCO_NONE || o <= p || parent[o] == a) continue;
+        uint32_t b = parent[o];
+        pairs[n++] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
+      }
+    }
+    if (!mco_radix_sort(pairs, n, 1, 0)) r = MCO_ERROR_OUT_OF_MEMORY;
+    size_t unique = 0;
+    for (size_t i = 0; r == MCO_OK && i < n; ++i)
+      if (i == 0 || pairs[i] != pairs[i - 1]) pairs[unique++] = pairs[i];
+    if (r == MCO_OK && !mco_heap_reserve(&q, unique + 1)) r = MCO_ERROR_OUT_OF_MEMORY;
+    for (size_t i = 0; r == MCO_OK && i < unique; ++i) {
+      uint32_t a = (uint32_t)(pairs[i] >> 32), b = (uint32_t)pairs[i];
+      heap_item item = {ward_cost(w, s, a, b), a, b};
+      heap_push(&q, item); /* reserved */
+    }
+  }
+  free(pairs);
+  free(nb);
+  nb = NULL;
   /* merge the cheapest pair of clusters; an entry whose clusters have grown
      is put back at its current cost (Ward's cost is reducible, so the
      cheapest current pair is still found) */
-  while (r == MCO_OK && h.size) {
-    heap_item item = heap_pop(&h);
-    uint32_t a = mco_uf_find(face_cluster, item.a), b = mco_uf_find(face_cluster, item.b);
+  hfc_state h = {F, C, budget, NULL, NULL, component, NULL, parent, w, s, NULL};
+  while (r == MCO_OK && q.size) {
+    heap_item item = heap_pop(&q);
+    uint32_t a = mco_uf_find(parent, item.a), b = mco_uf_find(parent, item.b);
     if (a == b) continue;
-    uint32_t c = t->face_component[a];
+    uint32_t c = component[a];
     if (left[c] <= budget[c]) continue;
     double cost = ward_cost(w, s, a, b);
     if (cost > item.key) {
       item.key = cost;
-      if (!heap_push(&h, item)) r = MCO_ERROR_OUT_OF_MEMORY;
+      if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
       continue;
     }
-    uint32_t root = a < b ? a : b, other = a < b ? b : a;
-    face_cluster[other] = root;
-    w[root] += w[other];
-    for (int k = 0; k < 3; ++k) s[3 * (size_t)root + (size_t)k] += s[3 * (size_t)other + (size_t)k];
+    hfc_merge(&h, a, b);
     left[c]--;
   }
-  free(h.items);
+  free(q.items);
   free(w);
   free(s);
-  if (r != MCO_OK) {
-    free(left);
-    return r;
-  }
+  free(left);
   /* clusters numbered in order of their lowest face; dropped components none */
-  uint32_t labels = mco_uf_label(face_cluster, F);
-  (void)labels;
-  uint32_t *remap = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  if (!remap) {
-    free(left);
-    return MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t *remap =
+      r == MCO_OK ? (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t)) : NULL;
+  if (r == MCO_OK && !remap) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r != MCO_OK) {
+    free(component);
+    free(parent);
+    return r;
   }
   memset(remap, 0xff, sizeof(uint32_t) * ((size_t)F + 1));
   uint32_t next = 0;
   for (uint32_t f = 0; f < F; ++f) {
-    if (budget[t->face_component[f]] == 0) {
+    uint32_t p = face_cluster[f];
+    if (component[p] == MCO_NONE) {
       face_cluster[f] = MCO_NONE;
       continue;
     }
-    uint32_t l = face_cluster[f];
-    if (remap[l] == MCO_NONE) remap[l] = next++;
-    face_cluster[f] = remap[l];
+    uint32_t root = mco_uf_find(parent, p);
+    if (remap[root] == MCO_NONE) remap[root] = next++;
+    face_cluster[f] = remap[root];
   }
   free(remap);
-  free(left);
+  free(component);
+  free(parent);
   *cluster_count = next;
   return MCO_OK;
 }

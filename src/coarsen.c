@@ -839,6 +839,7 @@ static mco_result stage_init(pipeline *p) {
     in->weight = w->weight;
     in->centroid = w->centroid;
     in->keep_topology = 1;
+    in->threads = p->o->clean.threads;
     in->forced = &forced;
     forced.size = 0;
     uint32_t clusters = 0;

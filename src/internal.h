@@ -344,6 +344,8 @@ typedef struct mco_cluster_input {
                                    not only its connectivity */
   mco_vec_u32 *forced;          /* optional: faces the growth had to give a cluster that
                                    could not take them as a disk (around a handle) */
+  int threads;                  /* for the hierarchical clustering's first level (0: the
+                                   machine's cores); the result does not depend on it */
 } mco_cluster_input;
 
 typedef struct mco_cluster_progress {
@@ -370,7 +372,9 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
                                  uint32_t *face_cluster, uint32_t *cluster_count);
 /* The same by hierarchical face clustering: every face a cluster, then the
    adjacent pair of least Ward cost merged until each component has its
-   budget. Deterministic; no seed. */
+   budget; in two levels (patches a quarter of a cluster's weight within
+   chunks of nearby faces, then the patches). Deterministic for any thread
+   count; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
 /* ---- changes of topology, as they are made ---- */

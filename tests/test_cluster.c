@@ -96,7 +96,7 @@ static void check_mesh(const char *path, uint32_t n) {
   uint64_t sum = 0;
   for (uint32_t c = 0; c < C; ++c) sum += budget[c];
   CHECK_EQ_U(sum, n);
-  mco_cluster_input in = {F, m.indices, &t, weight, centroid, 0, NULL};
+  mco_cluster_input in = {F, m.indices, &t, weight, centroid, 0, NULL, 1};
   uint32_t *cluster = (uint32_t *)malloc(sizeof(uint32_t) * F),
            *again = (uint32_t *)malloc(sizeof(uint32_t) * F);
   uint32_t count = 0;
@@ -130,6 +130,23 @@ static void check_mesh(const char *path, uint32_t n) {
     CHECK(mco_cluster_init_hierarchical(&in, budget, hfc, &hcount) == MCO_OK);
     CHECK_EQ_U(hcount, n);
     CHECK(clusters_connected(&t, hfc, F, hcount));
+    /* each component its budget, and the same labels on three threads */
+    uint32_t *of = (uint32_t *)malloc(sizeof(uint32_t) * hcount), *per = (uint32_t *)calloc(C, 4);
+    memset(of, 0xff, sizeof(uint32_t) * hcount);
+    for (uint32_t f = 0; f < F; ++f)
+      if (hfc[f] != MCO_NONE && of[hfc[f]] == MCO_NONE) of[hfc[f]] = t.face_component[f];
+    for (uint32_t i = 0; i < hcount; ++i) per[of[i]]++;
+    int budgets_met = 1;
+    for (uint32_t c = 0; c < C; ++c) budgets_met &= per[c] == budget[c];
+    CHECK(budgets_met);
+    free(of);
+    free(per);
+    mco_cluster_input threaded = in;
+    threaded.threads = 3;
+    uint32_t *hfc3 = (uint32_t *)malloc(sizeof(uint32_t) * F), count3 = 0;
+    CHECK(mco_cluster_init_hierarchical(&threaded, budget, hfc3, &count3) == MCO_OK);
+    CHECK(count3 == hcount && memcmp(hfc, hfc3, sizeof(uint32_t) * F) == 0);
+    free(hfc3);
     double h0 = mco_cluster_energy(&in, hfc, hcount);
     mco_cluster_progress hp;
     memset(&hp, 0, sizeof hp);
