@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Installs what meshcoarsen needs from Debian's packages (when they are
-# missing) and builds it in build/ (Release, warnings as errors).
+# missing), builds it in build/ (Release, warnings as errors) and installs
+# it under /usr/local: the program on PATH, the library, its header and
+# pkg-config file, and the Python package where Debian's /usr/bin/python3
+# imports it from any directory (found through pkg-config).
 # Usage: scripts/setup.sh [--bench]   (--bench also builds the benchmarks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config zlib1g-dev python3 clang libclang-rt-14-dev)
+packages=(build-essential cmake pkg-config zlib1g-dev python3 clang libclang-rt-14-dev
+  python3-numpy python3-cffi python3-pytest python3-meshio)
 for arg in "$@"; do
   [ "$arg" = "--bench" ] && packages+=(g++ libassimp-dev assimp-utils libmeshoptimizer-dev)
 done
@@ -25,3 +29,11 @@ bench=OFF
 for arg in "$@"; do [ "$arg" = "--bench" ] && bench=ON; done
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMCO_WERROR=ON -DMCO_BENCH=$bench
 cmake --build build -j "$(nproc)"
+
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+$sudo cmake --install build --prefix /usr/local >/dev/null
+$sudo ldconfig
+site=$(/usr/bin/python3 -c 'import sysconfig; print(sysconfig.get_path("purelib", "posix_local"))')
+$sudo mkdir -p "$site"
+$sudo /usr/bin/python3 python/stage.py "$site" --pkg-config

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Everything the tests need, then every test: the Release build (warnings as
 # errors) with unit, real-mesh, CLI, bad-input, fuzz-corpus, install,
-# out-of-memory and coarsening-sweep tests; the libFuzzer targets built with
+# out-of-memory, coarsening-sweep and Python package tests; the installed
+# package's tests from another directory; the libFuzzer targets built with
 # clang and run for 15 seconds each (the coarsening's for 60); the same
 # output bytes from a clang build and from 1, 2 and 4 threads;
 # then the whole suite again under AddressSanitizer and
@@ -15,6 +16,18 @@ scripts/setup.sh --bench
 cmake -S . -B build -DMCO_SHARED_DIR="$shared" >/dev/null
 cmake --build build -j "$(nproc)"
 (cd build && ctest --output-on-failure -j 2)
+
+# The installed package and program (scripts/setup.sh), as a user has them:
+# Debian's python3 from another directory, no PYTHONPATH, the program on PATH.
+repo=$(pwd)
+(
+  cd /
+  unset PYTHONPATH
+  [ "$(command -v meshcoarsen)" = /usr/local/bin/meshcoarsen ]
+  /usr/bin/python3 -c 'import meshcoarsen, sys; print("installed package", meshcoarsen.__file__, meshcoarsen.__version__)'
+  MCO_SHARED_DIR="$shared" MESHCOARSEN_PROGRAM=/usr/local/bin/meshcoarsen \
+    /usr/bin/python3 -m pytest -q -p no:cacheprovider "$repo/tests/python"
+)
 
 # The fuzz targets still build with clang and find nothing in their time.
 CC=clang cmake -S . -B build-fuzz-ci -DCMAKE_BUILD_TYPE=Debug -DMCO_FUZZ=ON -DMCO_WERROR=ON \

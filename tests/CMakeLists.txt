@@ -49,3 +49,21 @@ foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight el
   add_test(NAME sweep_${mesh} COMMAND test_coarsen ${MCO_SHARED_DIR} --sweep ${mesh})
   set_tests_properties(sweep_${mesh} PROPERTIES LABELS slow)
 endforeach()
+
+# The Python package (python/), staged in the build tree over the build's
+# shared library, tested with pytest by Debian's python3 (python3-cffi,
+# python3-numpy, python3-pytest, python3-meshio: scripts/setup.sh). Not
+# under the sanitizers: their library cannot be loaded into an
+# uninstrumented interpreter.
+set(MCO_PYTHON /usr/bin/python3 CACHE FILEPATH "The interpreter of the Python package's tests")
+if(NOT MCO_SANITIZE)
+  add_custom_target(python_package ALL
+    COMMAND ${MCO_PYTHON} ${CMAKE_SOURCE_DIR}/python/stage.py ${CMAKE_BINARY_DIR}/python
+            $<TARGET_FILE:meshcoarsen_shared> ${CMAKE_SOURCE_DIR}/include/meshcoarsen.h
+    DEPENDS meshcoarsen_shared ${CMAKE_SOURCE_DIR}/python/stage.py
+    COMMENT "Staging the Python package in ${CMAKE_BINARY_DIR}/python" VERBATIM)
+  add_test(NAME python COMMAND ${MCO_PYTHON} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MCO_SHARED_DIR=${MCO_SHARED_DIR};MESHCOARSEN_PROGRAM=$<TARGET_FILE:meshcoarsen>")
+endif()

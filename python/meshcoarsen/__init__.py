@@ -1,0 +1,428 @@
+"""meshcoarsen: a uniform triangle mesh of exactly n vertices from a dense,
+irregular one, by discrete constrained centroidal Voronoi tessellation of its
+faces (the C library libmeshcoarsen, through cffi).
+
+    import meshcoarsen
+    vertices, faces = meshcoarsen.read("scan.ply")
+    v, f, report = meshcoarsen.coarsen(vertices, faces, 2000)
+    meshcoarsen.write("scan_2000.ply", v, f)
+    print(meshcoarsen.compare((vertices, faces), (v, f))["q_mean"])
+
+Arrays in: any (N, 3) real array of vertices and (M, 3) integer array of
+faces, of any dtype and memory layout. Arrays out: float64 vertices and
+int32 faces. Reports are the program's JSON objects as dictionaries
+(docs/json.md). Bad arrays raise ValueError naming what and where; files
+that cannot be read raise OSError or ValueError with the file, the line or
+byte offset and what was wrong.
+"""
+
+import json
+import numbers
+import os
+import threading
+import time
+
+import numpy as np
+
+from ._binding import ffi, json_version, lib, version
+
+__version__ = version
+__all__ = [
+    "MeshcoarsenError",
+    "coarsen",
+    "compare",
+    "demo",
+    "from_meshio",
+    "info",
+    "read",
+    "to_meshio",
+    "write",
+    "json_version",
+]
+
+
+class MeshcoarsenError(RuntimeError):
+    """The library could not reach what it guarantees (a bug: please report
+    it with the input)."""
+
+
+def _result_name(r):
+    return ffi.string(lib.mco_result_name(r)).decode()
+
+
+def _raise_for(r, message):
+    if r == lib.MCO_ERROR_OUT_OF_MEMORY:
+        raise MemoryError(message)
+    if r in (lib.MCO_ERROR_OPEN, lib.MCO_ERROR_READ, lib.MCO_ERROR_WRITE):
+        raise OSError(message)
+    if r == lib.MCO_ERROR_CANCELLED:
+        raise KeyboardInterrupt(message)
+    if r == lib.MCO_ERROR_INTERNAL:
+        raise MeshcoarsenError(message)
+    raise ValueError(message)
+
+
+def _file_error(r, error):
+    buf = ffi.new("char[]", 1600)
+    lib.mco_error_format(error, buf, len(buf))
+    _raise_for(r, ffi.string(buf).decode("utf-8", "replace"))
+
+
+def _path(path):
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise TypeError("a path (str, bytes or os.PathLike) is needed, not %s" % type(path).__name__)
+    return os.fsencode(path)
+
+
+# ---- arrays <-> the library's meshes ----
+
+
+class _Mesh:
+    """An mco_mesh over numpy arrays (kept alive with it)."""
+
+    def __init__(self, vertices, faces, what="mesh"):
+        v = np.asarray(vertices)
+        f = np.asarray(faces)
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise ValueError("%s: vertices must be an (N, 3) array, not of shape %s" % (what, v.shape))
+        if f.ndim != 2 or f.shape[1] != 3:
+            raise ValueError("%s: faces must be an (M, 3) array, not of shape %s" % (what, f.shape))
+        if v.dtype == np.bool_ or not (np.issubdtype(v.dtype, np.integer) or np.issubdtype(v.dtype, np.floating)):
+            raise ValueError("%s: vertices must be real numbers, not %s" % (what, v.dtype))
+        if f.dtype == np.bool_ or not np.issubdtype(f.dtype, np.integer):
+            raise ValueError("%s: faces must be integers, not %s" % (what, f.dtype))
+        if len(v) == 0 or len(f) == 0:
+            raise ValueError("%s: %s" % (what, "no vertices" if len(v) == 0 else "no faces"))
+        if len(v) >= 0xFFFFFFFF or len(f) >= 0xFFFFFFFF:
+            raise ValueError("%s: more than 2^32 - 2 vertices or faces" % what)
+        v = np.ascontiguousarray(v, dtype=np.float64)
+        bad = ~np.isfinite(v)
+        if bad.any():
+            row, col = np.argwhere(bad)[0]
+            raise ValueError(
+                "%s: vertex %d has a coordinate that is not finite (%s in column %d)"
+                % (what, row, v[row, col], col)
+            )
+        low, high = f.min(), f.max()
+        if low < 0 or high >= len(v):
+            wrong = np.argwhere((f < 0) | (f >= len(v)))[0]
+            raise ValueError(
+                "%s: face %d refers to vertex %d, but the vertices are 0 to %d"
+                % (what, wrong[0], f[wrong[0], wrong[1]], len(v) - 1)
+            )
+        f = np.ascontiguousarray(f, dtype=np.uint32)
+        self.vertices, self.faces = v, f
+        self.c = ffi.new("mco_mesh *")
+        self.c.vertex_count = len(v)
+        self.c.face_count = len(f)
+        self.c.positions = ffi.cast("double *", ffi.from_buffer(v))
+        self.c.indices = ffi.cast("uint32_t *", ffi.from_buffer(f))
+
+
+def _arrays(mesh):
+    """Copies of a library-owned mesh's arrays; frees the mesh."""
+    try:
+        nv, nf = mesh.vertex_count, mesh.face_count
+        v = np.frombuffer(ffi.buffer(mesh.positions, 8 * 3 * nv), dtype=np.float64).reshape(nv, 3).copy()
+        f = np.frombuffer(ffi.buffer(mesh.indices, 4 * 3 * nf), dtype=np.uint32).reshape(nf, 3)
+        f = f.astype(np.int32 if nv < 2**31 else np.int64)
+        return v, f
+    finally:
+        lib.mco_mesh_free(mesh)
+
+
+def _as_mesh(source, what):
+    """A _Mesh from a (vertices, faces) pair or a file."""
+    if isinstance(source, (str, bytes, os.PathLike)):
+        return _Mesh(*read(source), what=what)
+    try:
+        vertices, faces = source
+    except (TypeError, ValueError):
+        raise TypeError("%s: a (vertices, faces) pair or a path is needed" % what) from None
+    return _Mesh(vertices, faces, what=what)
+
+
+def _take_string(pointer):
+    if pointer == ffi.NULL:
+        raise MemoryError("out of memory")
+    try:
+        return ffi.string(pointer).decode("utf-8")
+    finally:
+        lib.mco_free(pointer)
+
+
+# ---- files ----
+
+
+def read(path):
+    """The mesh in `path` (PLY, OBJ, OFF or STL, each possibly .gz) as
+    (vertices float64 (N, 3), faces int32 (M, 3)), polygons as fans."""
+    mesh = ffi.new("mco_mesh *")
+    error = ffi.new("mco_error *")
+    r = lib.mco_read(_path(path), mesh, error)
+    if r != lib.MCO_OK:
+        _file_error(r, error)
+    return _arrays(mesh)
+
+
+def write(path, vertices, faces, ascii=False):
+    """Writes the mesh to `path` in the format of its extension (.ply, .obj,
+    .off, .stl, each possibly .gz), through a temporary file renamed into
+    place: a failure leaves no partial file and never damages an old one."""
+    m = _Mesh(vertices, faces)
+    options = ffi.new("mco_write_options *")
+    options.ascii = 1 if ascii else 0
+    error = ffi.new("mco_error *")
+    r = lib.mco_write(_path(path), m.c, options, error)
+    if r != lib.MCO_OK:
+        _file_error(r, error)
+
+
+def demo(resolution=160, seed=0):
+    """The built-in test surface: closed, genus 2, triangulated like a scan
+    (about 8.7 resolution^2 faces; resolution 16 to 800)."""
+    if not isinstance(resolution, numbers.Integral) or not 16 <= resolution <= 800:
+        raise ValueError("resolution must be a whole number from 16 to 800, not %r" % (resolution,))
+    options = ffi.new("mco_demo_options *")
+    options.resolution = int(resolution)
+    options.seed = _unsigned(seed, "seed")
+    mesh = ffi.new("mco_mesh *")
+    r = lib.mco_demo_mesh(options, mesh)
+    if r != lib.MCO_OK:
+        _raise_for(r, "demo: %s" % ffi.string(lib.mco_result_string(r)).decode())
+    return _arrays(mesh)
+
+
+# ---- reports ----
+
+
+def info(source, weld_tolerance=0.0):
+    """Statistics of a mesh as read and after clean-up, its components and
+    what the clean-up did: the dict of `meshcoarsen info --json`. `source`
+    is a path or a (vertices, faces) pair."""
+    clean = ffi.new("mco_clean_options *")
+    clean.weld_tolerance = _ranged(weld_tolerance, "weld_tolerance", 0.0, 0.1)
+    path, seconds = ffi.NULL, 0.0
+    if isinstance(source, (str, bytes, os.PathLike)):
+        start = time.monotonic()
+        m = _Mesh(*read(source))
+        seconds = time.monotonic() - start
+        path = _path(source)
+    else:
+        m = _as_mesh(source, "info")
+    result = ffi.new("mco_result *")
+    text = lib.mco_info_json(m.c, path, clean, seconds, result)
+    if text == ffi.NULL:
+        _raise_for(result[0], "info: %s" % ffi.string(lib.mco_result_string(result[0])).decode())
+    return json.loads(_take_string(text))
+
+
+def compare(reference, mesh, samples=200000, seed=1):
+    """Quality of `mesh` (Q, angles, valence, self-intersections), two-sided
+    Hausdorff and RMS distances to `reference` in % of its diagonal, and the
+    topology of both: the dict of `meshcoarsen compare --json`. Each is a
+    (vertices, faces) pair or a path."""
+    if not isinstance(samples, numbers.Integral) or not 1000 <= samples <= 100000000:
+        raise ValueError("samples must be a whole number from 1000 to 100000000, not %r" % (samples,))
+    a, b = _as_mesh(reference, "reference"), _as_mesh(mesh, "mesh")
+    result = ffi.new("mco_compare_result *")
+    start = time.monotonic()
+    r = lib.mco_compare(a.c, b.c, int(samples), _unsigned(seed, "seed"), result)
+    seconds = time.monotonic() - start
+    if r != lib.MCO_OK:
+        _raise_for(r, "compare: %s" % ffi.string(lib.mco_result_string(r)).decode())
+    names = [_path(x) if isinstance(x, (str, bytes, os.PathLike)) else ffi.NULL for x in (reference, mesh)]
+    return json.loads(_take_string(lib.mco_compare_json(result, a.c, b.c, names[0], names[1], seconds)))
+
+
+# ---- coarsening ----
+
+
+def _unsigned(value, name):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value < 2**64:
+        raise ValueError("%s must be a whole number from 0 to 2^64 - 1, not %r" % (name, value))
+    return int(value)
+
+
+def _ranged(value, name, low, high):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not low <= value <= high:
+        raise ValueError("%s must be a number from %g to %g, not %r" % (name, low, high, value))
+    return float(value)
+
+
+_INIT = {"hfc": "MCO_INIT_HIERARCHICAL", "grow": "MCO_INIT_GROW"}
+_PLACE = {"surface": "MCO_PLACE_SURFACE", "qem": "MCO_PLACE_QEM", "vertex": "MCO_PLACE_VERTEX"}
+
+
+def _choice(value, name, table):
+    if value not in table:
+        raise ValueError("%s must be one of %s, not %r" % (name, ", ".join(table), value))
+    return getattr(lib, table[value])
+
+
+def coarsen(
+    vertices,
+    faces,
+    n,
+    *,
+    seed=0,
+    init="hfc",
+    place="surface",
+    relax=1,
+    min_handle=1.0,
+    faces_per_cluster=8.0,
+    threads=0,
+    weld_tolerance=0.0,
+    clusters=None,
+):
+    """A mesh of exactly n vertices, manifold, oriented like the input:
+    (vertices float64 (n, 3), faces int32 (M, 3), report dict).
+
+    n: an int is the vertex count; a float in (0, 1] a share of the cleaned
+    input's vertices. The options are the program's (`meshcoarsen coarsen
+    --help`): seed, init ("hfc" or "grow"), place ("surface", "qem" or
+    "vertex"), relax (rounds, 0 to 100), min_handle (cluster diameters, 0
+    keeps every handle), faces_per_cluster (1 to 1000), threads (0: the
+    machine's cores; the result does not depend on it), weld_tolerance (0 to
+    0.1 of the diagonal), clusters (a .ply path: the clustered input with
+    each face's cluster). The report is the dict of `coarsen --json`
+    (docs/json.md), with file names None. A vertex count out of range raises
+    ValueError with the range; Ctrl-C cancels (KeyboardInterrupt). The
+    interpreter's lock is released while it runs."""
+    m = _Mesh(vertices, faces, what="coarsen")
+    o = ffi.new("mco_coarsen_options *")
+    if isinstance(n, bool) or not isinstance(n, numbers.Real):
+        raise ValueError("n must be a vertex count (int) or a share in (0, 1] (float), not %r" % (n,))
+    if isinstance(n, numbers.Integral):
+        if not 1 <= n <= 0xFFFFFFFE:
+            raise ValueError("n must be a positive vertex count, not %r" % (n,))
+        o.n, n_text = int(n), str(int(n))
+    else:
+        if not 0.0 < n <= 1.0:
+            raise ValueError("n as a share must be in (0, 1], not %r" % (n,))
+        o.share, n_text = float(n), "%.15g%%" % (100.0 * float(n))
+    o.seed = _unsigned(seed, "seed")
+    o.init = _choice(init, "init", _INIT)
+    o.placement = _choice(place, "place", _PLACE)
+    if isinstance(relax, bool) or not isinstance(relax, numbers.Integral) or not 0 <= relax <= 100:
+        raise ValueError("relax must be a whole number of rounds from 0 to 100, not %r" % (relax,))
+    o.relax_rounds = -1 if relax == 0 else int(relax)
+    handle = _ranged(min_handle, "min_handle", 0.0, 100.0)
+    o.min_handle = -1.0 if handle == 0 else handle
+    o.faces_per_cluster = _ranged(faces_per_cluster, "faces_per_cluster", 1.0, 1000.0)
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 0 <= threads <= 64:
+        raise ValueError("threads must be a whole number from 0 (all cores) to 64, not %r" % (threads,))
+    o.clean.threads = int(threads)
+    o.clean.weld_tolerance = _ranged(weld_tolerance, "weld_tolerance", 0.0, 0.1)
+    if clusters is not None:
+        clusters = _path(clusters)
+        if lib.mco_format_from_path(clusters, ffi.NULL) != lib.MCO_FORMAT_PLY:
+            raise ValueError("clusters writes a .ply file, not %r" % (os.fsdecode(clusters),))
+        o.keep_clusters = 1
+
+    cancel = threading.Event()
+
+    @ffi.callback("int(void *, const char *, double)")
+    def progress(user, stage, done):
+        return 1 if cancel.is_set() else 0
+
+    o.progress = progress
+    output = ffi.new("mco_mesh *")
+    report = ffi.new("mco_coarsen_report *")
+    outcome = {}
+    finished = threading.Event()
+
+    def run():
+        try:
+            start = time.monotonic()
+            outcome["result"] = lib.mco_coarsen(m.c, o, output, report)
+            outcome["seconds"] = time.monotonic() - start
+        finally:
+            finished.set()
+
+    # the run goes on in a thread of its own, so that this one can take
+    # Ctrl-C (KeyboardInterrupt) at any moment and cancel it; the arrays and
+    # structs it uses live until it has returned, whatever arrives meanwhile
+    # (its end is told by an event of its own: a join interrupted by Ctrl-C
+    # may later return before the thread has ended)
+    worker = threading.Thread(target=run, name="meshcoarsen", daemon=True)
+    try:
+        worker.start()
+        while not finished.wait(0.05):
+            pass
+    except BaseException:
+        cancel.set()
+        while worker.ident is not None and not finished.is_set():
+            try:
+                finished.wait(0.05)
+            except KeyboardInterrupt:
+                pass  # a second Ctrl-C: still waiting for the cancelled run
+        lib.mco_coarsen_report_free(report)
+        if outcome.get("result") == lib.MCO_OK:
+            lib.mco_mesh_free(output)
+        raise
+    r = outcome["result"]
+    try:
+        if r != lib.MCO_OK:
+            if r == lib.MCO_ERROR_RANGE:
+                raise ValueError(
+                    "n=%s is out of range: this mesh takes %d to %d vertices"
+                    % (n_text, report.n_min, report.n_max)
+                )
+            stage = ffi.string(report.stage).decode() if report.stage != ffi.NULL else "coarsen"
+            _raise_for(r, "coarsen: %s (stage %s)" % (ffi.string(lib.mco_result_string(r)).decode(), stage))
+        if clusters is not None:
+            options = ffi.new("mco_write_options *")
+            options.face_labels = report.face_cluster
+            error = ffi.new("mco_error *")
+            w = lib.mco_write(clusters, ffi.addressof(report, "clusters"), options, error)
+            if w != lib.MCO_OK:
+                lib.mco_mesh_free(output)
+                _file_error(w, error)
+        extras = ffi.new("mco_coarsen_json_extras *")
+        keep = ffi.new("char[]", n_text.encode())
+        extras.n_text = keep
+        extras.seconds_total = outcome["seconds"]
+        text = lib.mco_coarsen_json(report, o, output, extras)
+        if text == ffi.NULL:
+            lib.mco_mesh_free(output)
+            raise MemoryError("out of memory")
+        report_dict = json.loads(_take_string(text))
+        v, f = _arrays(output)
+        return v, f, report_dict
+    finally:
+        lib.mco_coarsen_report_free(report)
+
+
+# ---- meshio ----
+
+
+def to_meshio(vertices, faces):
+    """A meshio.Mesh of the triangles (meshio writes every format it knows)."""
+    import meshio
+
+    m = _Mesh(vertices, faces)
+    return meshio.Mesh(m.vertices.copy(), [("triangle", m.faces.astype(np.int64))])
+
+
+def from_meshio(mesh):
+    """(vertices, faces) of a meshio.Mesh: its triangles, and its quads and
+    polygons as fans (other cells are left out); ValueError when it has no
+    surface cell."""
+    vertices = np.asarray(mesh.points, dtype=np.float64)
+    if vertices.ndim != 2 or vertices.shape[1] not in (2, 3):
+        raise ValueError("from_meshio: points must be (N, 3), not of shape %s" % (vertices.shape,))
+    if vertices.shape[1] == 2:
+        vertices = np.hstack([vertices, np.zeros((len(vertices), 1))])
+    blocks = []
+    for block in mesh.cells:
+        data = np.asarray(block.data)
+        if block.type == "triangle" or block.type == "quad" or block.type.startswith("polygon"):
+            if data.ndim != 2 or data.shape[1] < 3:
+                continue
+            for k in range(1, data.shape[1] - 1):  # fans
+                blocks.append(np.stack([data[:, 0], data[:, k], data[:, k + 1]], axis=1))
+    if not blocks:
+        raise ValueError("from_meshio: the mesh has no triangles, quads or polygons")
+    faces = np.concatenate(blocks).astype(np.int64)
+    return vertices, faces

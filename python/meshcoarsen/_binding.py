@@ -1,0 +1,55 @@
+"""Loads libmeshcoarsen through cffi (ABI mode) with the declarations of its
+own public header, so that the structs' layout is the header's: the
+preprocessor lines, the export marks and the C++ guard are left out, and
+cffi lays the structs out as the C compiler does."""
+
+import os
+import re
+
+from cffi import FFI
+
+from . import _config
+
+
+def _declarations(header_text):
+    lines, skipping, depth = [], False, 0
+    for line in header_text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            directive = stripped[1:].strip()
+            if directive.startswith("ifdef __cplusplus"):
+                skipping, depth = True, 0
+            elif skipping and directive.startswith("if"):
+                depth += 1
+            elif skipping and directive.startswith("endif"):
+                if depth == 0:
+                    skipping = False
+                else:
+                    depth -= 1
+            continue
+        if not skipping:
+            lines.append(line)
+    text = "\n".join(lines)
+    return re.sub(r"\bMCO_API\s+", "", text)
+
+
+def _load():
+    library = os.environ.get("MESHCOARSEN_LIBRARY", _config.LIBRARY)
+    header = os.environ.get("MESHCOARSEN_HEADER", _config.HEADER)
+    with open(header, encoding="utf-8") as f:
+        text = f.read()
+    ffi = FFI()
+    ffi.cdef(_declarations(text))
+    lib = ffi.dlopen(library)
+    wanted = re.search(r'#define MCO_VERSION_STRING "([^"]*)"', text).group(1)
+    linked = ffi.string(lib.mco_version()).decode()
+    if linked != wanted:
+        raise ImportError(
+            "meshcoarsen: the library %s is version %s, its header %s says %s"
+            % (library, linked, header, wanted)
+        )
+    json_version = int(re.search(r"#define MCO_JSON_VERSION (\d+)", text).group(1))
+    return ffi, lib, linked, json_version
+
+
+ffi, lib, version, json_version = _load()

@@ -1,0 +1,259 @@
+"""Tests of the Python package: results against the program's (same bytes),
+arrays of any dtype and layout, bad arrays and files, reports, meshio,
+Ctrl-C, the interpreter's lock and worker processes.
+
+Run by ctest (PYTHONPATH: the build's staged package; MESHCOARSEN_PROGRAM:
+the build's program; MCO_SHARED_DIR: the real meshes) or, on an installed
+system, with `python3 -m pytest tests/python`."""
+
+import _thread
+import multiprocessing
+import os
+import shutil
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import meshcoarsen as mc
+
+SHARED = os.environ.get("MCO_SHARED_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared"))
+MESHES = os.path.join(SHARED, "meshes")
+PROGRAM = os.environ.get("MESHCOARSEN_PROGRAM") or shutil.which("meshcoarsen")
+
+
+def mesh_path(name):
+    path = os.path.join(MESHES, name + ".ply")
+    assert os.path.isfile(path), "missing real mesh %s (../shared/meshes)" % path
+    return path
+
+
+@pytest.fixture(scope="module")
+def bunny():
+    return mc.read(mesh_path("bunny"))
+
+
+@pytest.fixture(scope="module")
+def small():
+    return mc.demo(resolution=24, seed=3)
+
+
+def run_program(*args):
+    assert PROGRAM, "the meshcoarsen program is needed (MESHCOARSEN_PROGRAM or PATH)"
+    out = subprocess.run([PROGRAM, *args], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out
+
+
+@pytest.mark.parametrize("n, text", [(2000, "2000"), (0.05, "5%"), (37, "37")])
+def test_same_bytes_as_the_program(tmp_path, bunny, n, text):
+    v, f, report = mc.coarsen(*bunny, n, threads=1)
+    mine, theirs = tmp_path / "python.ply", tmp_path / "program.ply"
+    mc.write(mine, v, f)
+    run_program("coarsen", mesh_path("bunny"), str(theirs), "-n", text, "--threads", "1", "-q")
+    assert mine.read_bytes() == theirs.read_bytes()
+    assert report["json_version"] == mc.json_version == 1
+    assert report["n"] == len(v) and report["options"]["n"] == text
+    assert report["output"]["faces"] == len(f)
+    assert v.dtype == np.float64 and f.dtype == np.int32
+
+
+def test_options_reach_the_library(tmp_path, bunny):
+    v, f, report = mc.coarsen(*bunny, 500, seed=7, init="grow", place="qem", relax=0, min_handle=0, faces_per_cluster=4)
+    o = report["options"]
+    assert (o["seed"], o["init"], o["place"], o["relax"], o["min_handle"], o["faces_per_cluster"]) == (7, "grow", "qem", 0, 0, 4)
+    mine, theirs = tmp_path / "python.ply", tmp_path / "program.ply"
+    mc.write(mine, v, f)
+    run_program("coarsen", mesh_path("bunny"), str(theirs), "-n", "500", "--seed", "7", "--init", "grow",
+                "--place", "qem", "--relax", "0", "--min-handle", "0", "--faces-per-cluster", "4", "-q")
+    assert mine.read_bytes() == theirs.read_bytes()
+
+
+def test_any_dtype_and_layout(small):
+    v, f = small
+    want = mc.coarsen(v, f, 60)
+    variants = [
+        (np.asfortranarray(v), f.astype(np.int64)),
+        (v.copy(), f.astype(np.uint32)),
+        (np.repeat(v, 2, axis=0)[::2], np.asfortranarray(f.astype(np.int16))),
+        (v.tolist(), f.tolist()),
+    ]
+    for vv, ff in variants:
+        got = mc.coarsen(vv, ff, 60)
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+    # float32 input is read as its float64 values
+    v32 = v.astype(np.float32)
+    a = mc.coarsen(v32, f, 60)
+    b = mc.coarsen(v32.astype(np.float64), f, 60)
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_exactly_n_and_manifold(small):
+    for n in (4, 10, 100, 0.5):
+        v, f, report = mc.coarsen(*small, n)
+        if isinstance(n, int):
+            assert len(v) == n
+        s = mc.info((v, f))
+        assert s["referenced_vertices"] == len(v) == report["n"]
+        assert s["nonmanifold_edges"] == 0 and s["nonmanifold_vertices"] == 0
+        assert s["boundary_edges"] == 0
+        changes = report["topology_changes"]["where"]
+        if n in (100, 0.5):
+            assert not changes
+        if not changes:  # at 4 and 10 vertices the handles may have to go, each reported
+            assert s["clean"]["genus"] == 2
+        else:
+            assert s["clean"]["genus"] < 2
+
+
+@pytest.mark.parametrize(
+    "vertices, faces, words",
+    [
+        (np.zeros((4, 2)), [[0, 1, 2]], "(N, 3)"),
+        (np.zeros((4, 3)), [[0, 1]], "(M, 3)"),
+        (np.zeros((4, 3)), np.zeros((1, 3)), "integers"),
+        ([[0, 0, 0], [1, 0, 0], [0, np.nan, 0]], [[0, 1, 2]], "vertex 2"),
+        ([[0, 0, 0], [1, 0, np.inf], [0, 1, 0]], [[0, 1, 2]], "vertex 1"),
+        ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2], [0, 1, 3]], "face 1 refers to vertex 3"),
+        ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, -1, 2]], "face 0 refers to vertex -1"),
+        (np.zeros((0, 3)), np.zeros((0, 3), dtype=int), "no vertices"),
+        ([["a", "b", "c"]], [[0, 0, 0]], "real numbers"),
+    ],
+)
+def test_bad_arrays_raise_value_error(vertices, faces, words):
+    for call in (lambda: mc.coarsen(vertices, faces, 4), lambda: mc.info((vertices, faces)),
+                 lambda: mc.write("/tmp/never_written.ply", vertices, faces)):
+        with pytest.raises(ValueError, match=words.replace("(", r"\(").replace(")", r"\)")):
+            call()
+
+
+def test_n_out_of_range(small):
+    v, f = small
+    with pytest.raises(ValueError, match=r"out of range: this mesh takes 4 to \d+ vertices"):
+        mc.coarsen(v, f, 3)
+    with pytest.raises(ValueError, match="out of range"):
+        mc.coarsen(v, f, 10**9)
+    for bad in (0, -5, 1.5, 0.0, True, "10", None):
+        with pytest.raises(ValueError):
+            mc.coarsen(v, f, bad)
+    for option, value in [("init", "k-means"), ("place", "top"), ("relax", 101), ("threads", -1),
+                          ("min_handle", -1), ("faces_per_cluster", 0.5), ("weld_tolerance", 1), ("seed", -1)]:
+        with pytest.raises(ValueError, match=option):
+            mc.coarsen(v, f, 10, **{option: value})
+
+
+def test_file_errors_name_the_file_and_place(tmp_path):
+    missing = tmp_path / "missing.ply"
+    with pytest.raises(OSError, match="missing.ply"):
+        mc.read(missing)
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
+    with pytest.raises(ValueError, match=r"broken.obj:4: "):
+        mc.read(broken)
+    truncated = tmp_path / "truncated.ply"
+    truncated.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                          b"property float y\nproperty float z\nelement face 1\n"
+                          b"property list uchar int vertex_indices\nend_header\n" + b"\0" * 20)
+    with pytest.raises(ValueError, match=r"truncated.ply: byte \d+"):
+        mc.read(truncated)
+    with pytest.raises(ValueError, match="format"):
+        mc.write(tmp_path / "x.xyz", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    assert not (tmp_path / "x.xyz").exists()
+    with pytest.raises(OSError):
+        mc.write(tmp_path / "no_such_folder" / "x.ply", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+
+
+def test_read_write_round_trip(tmp_path, small):
+    v, f = small
+    for name in ("a.ply", "a.obj", "a.off", "a.stl", "a.ply.gz"):
+        mc.write(tmp_path / name, v, f)
+        v2, f2 = mc.read(tmp_path / name)
+        if name == "a.stl":  # no shared vertices in STL: welded by position on read
+            assert len(f2) == len(f)
+            continue
+        assert np.array_equal(v2, v) and np.array_equal(f2, f)
+
+
+def test_info_and_compare_are_the_programs_objects(tmp_path, bunny):
+    path = mesh_path("bunny")
+    a = mc.info(path)
+    b = __import__("json").loads(run_program("info", path, "--json").stdout)
+    for d in (a, b):
+        d.pop("seconds")
+    assert a == b
+    v, f, _ = mc.coarsen(*bunny, 300)
+    c = mc.compare(bunny, (v, f), samples=5000)
+    assert c["json_version"] == 1 and c["reference_file"] is None
+    assert 0.5 < c["q_mean"] <= 1 and c["hausdorff_pct"] > 0
+    assert c["topology"]["mesh"]["referenced_vertices"] == 300
+
+
+def test_meshio_round_trip(tmp_path, small):
+    meshio = pytest.importorskip("meshio", reason="python3-meshio is installed by scripts/setup.sh")
+    v, f = small
+    m = mc.to_meshio(v, f)
+    m.write(tmp_path / "m.vtk")
+    v2, f2 = mc.from_meshio(meshio.read(tmp_path / "m.vtk"))
+    assert np.array_equal(v2, v) and np.array_equal(f2, f)
+    quads = meshio.Mesh(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.0]]), [("quad", np.array([[0, 1, 2, 3]]))])
+    assert mc.from_meshio(quads)[1].tolist() == [[0, 1, 2], [0, 2, 3]]
+    with pytest.raises(ValueError):
+        mc.from_meshio(meshio.Mesh(np.zeros((2, 3)), [("line", np.array([[0, 1]]))]))
+
+
+def test_ctrl_c_cancels():
+    v, f = mc.demo(resolution=300)
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        mc.coarsen(v, f, 20000)
+    assert time.monotonic() - start < 5
+    # Ctrl-C twice: still one KeyboardInterrupt, after the run has stopped
+    timers = [threading.Timer(t, _thread.interrupt_main) for t in (0.3, 0.31)]
+    for t in timers:
+        t.start()
+    with pytest.raises(KeyboardInterrupt):
+        mc.coarsen(v, f, 20000)
+    for t in timers:
+        t.join()
+    assert len(mc.coarsen(*mc.demo(resolution=24), 20)[0]) == 20  # usable afterwards
+
+
+def test_lock_released_while_it_runs():
+    v, f = mc.demo(resolution=160)
+    done = threading.Event()
+    outcome = []
+    worker = threading.Thread(target=lambda: (outcome.append(mc.coarsen(v, f, 2000)), done.set()))
+    gaps, last = [], time.monotonic()
+    start = last
+    worker.start()
+    while not done.is_set():
+        now = time.monotonic()
+        gaps.append(now - last)
+        last = now
+    worker.join()
+    assert len(outcome[0][0]) == 2000
+    assert time.monotonic() - start > 0.3 and max(gaps) < 0.1, (time.monotonic() - start, max(gaps))
+
+
+def coarsen_in_worker(n):
+    import meshcoarsen
+
+    v, f = meshcoarsen.demo(resolution=24)
+    return len(meshcoarsen.coarsen(v, f, n)[0])
+
+
+def test_worker_processes():
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        assert pool.map(coarsen_in_worker, [10, 20, 30]) == [10, 20, 30]
+
+
+def test_clusters_file(tmp_path, small):
+    v, f, report = mc.coarsen(*small, 50, clusters=tmp_path / "c.ply")
+    cv, cf = mc.read(tmp_path / "c.ply")
+    assert len(cf) == report["refined_faces"] >= len(f)
+    with pytest.raises(ValueError, match="ply"):
+        mc.coarsen(*small, 50, clusters=tmp_path / "c.obj")
