@@ -181,6 +181,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   memset(&o, 0, sizeof o);
   o.n = n_min + pick % (top - n_min + 1);
   o.min_handle = (pick >> 12) % 3 == 0 ? -1 : 0; /* every handle kept, or the default */
+  const char *dump = getenv("MCO_FUZZ_DUMP");    /* to look at a failing input with the program */
+  if (dump) {
+    fprintf(stderr, "fuzz_coarsen: n %u, min_handle %g, mesh in %s\n", o.n, o.min_handle, dump);
+    mco_write(dump, &mesh, NULL, NULL);
+  }
   mco_mesh out;
   mco_coarsen_report report;
   mco_result res = mco_coarsen(&mesh, &o, &out, &report);

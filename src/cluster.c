@@ -1156,16 +1156,8 @@ static int morton_order(const mco_cluster_input *in, uint32_t *order) {
   double extent = 0;
   for (int k = 0; k < 3; ++k)
     if (hi[k] - lo[k] > extent) extent = hi[k] - lo[k];
-  double scale = extent > 0 ? 1023.0 / extent : 0;
-  for (uint32_t f = 0; f < F; ++f) {
-    uint64_t code = 0;
-    for (int k = 0; k < 3; ++k) {
-      double x = (in->centroid[3 * (size_t)f + (size_t)k] - lo[k]) * scale;
-      uint64_t v = x > 0 ? (uint64_t)(x < 1023.0 ? x : 1023.0) : 0;
-      for (int bit = 0; bit < 10; ++bit) code |= ((v >> bit) & 1u) << (3 * bit + k);
-    }
-    rec[f] = code << 32 | f;
-  }
+  for (uint32_t f = 0; f < F; ++f)
+    rec[f] = mco_morton_code(in->centroid + 3 * (size_t)f, lo, extent) << 32 | f;
   int ok = mco_radix_sort(rec, F, 1, 0);
   for (uint32_t p = 0; ok && p < F; ++p) order[p] = (uint32_t)rec[p];
   free(rec);

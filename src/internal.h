@@ -178,6 +178,9 @@ int mco_compare_u64(const void *a, const void *b);
    and stable (radix sort, one pass per byte in which the keys differ); 0
    out of memory (records unchanged). */
 int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key);
+/* Morton order of points on a grid of 1024 cells an axis over the box
+   [lo, lo + extent]: the 30-bit code of `point` (clamped into the box). */
+uint64_t mco_morton_code(const double point[3], const double lo[3], double extent);
 
 /* An unordered pair of indices as one nonzero key: (low << 32 | high) + 1
    (0 marks an empty slot in the pair tables of cluster.c and dual.c). */
@@ -419,6 +422,11 @@ int mco_compare_loops_longest_first(const void *a, const void *b);
 mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, const uint32_t *budget,
                                const mco_boundary_loop *loops, uint32_t loop_count,
                                const mco_vec_u32 *loop_halfedges, mco_work *w, uint32_t *capped);
+/* Puts w->mesh's faces (and w->group with them) in Morton order of their
+   centroids, ties in their order: the stages after it walk the faces of a
+   neighbourhood, which files may list anywhere (a subdivided mesh puts a
+   face's four children a quarter of the file apart). */
+mco_result mco_work_order_faces(mco_work *w);
 /* Cuts the handles that the forced faces (growth wrapped a cluster around
    them) sit on; *cut counts the rings removed. */
 mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut);

@@ -608,6 +608,17 @@ int mco_compare_u64(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+uint64_t mco_morton_code(const double point[3], const double lo[3], double extent) {
+  double scale = extent > 0 ? 1023.0 / extent : 0;
+  uint64_t code = 0;
+  for (int k = 0; k < 3; ++k) {
+    double x = (point[k] - lo[k]) * scale;
+    uint64_t v = x > 0 ? (uint64_t)(x < 1023.0 ? x : 1023.0) : 0;
+    for (int bit = 0; bit < 10; ++bit) code |= ((v >> bit) & 1u) << (3 * bit + k);
+  }
+  return code;
+}
+
 int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key) {
   if (n < 2) return 1;
   uint64_t *scratch = (uint64_t *)mco_alloc_array(n * words, sizeof(uint64_t));

@@ -64,6 +64,7 @@ if(NOT MCO_SANITIZE)
     COMMENT "Staging the Python package in ${CMAKE_BINARY_DIR}/python" VERBATIM)
   add_test(NAME python COMMAND ${MCO_PYTHON} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python PROPERTIES ENVIRONMENT
+  # alone: one of its tests times how long this thread waits for the library's
+  set_tests_properties(python PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MCO_SHARED_DIR=${MCO_SHARED_DIR};MESHCOARSEN_PROGRAM=$<TARGET_FILE:meshcoarsen>")
 endif()

@@ -236,7 +236,10 @@ def test_lock_released_while_it_runs():
         last = now
     worker.join()
     assert len(outcome[0][0]) == 2000
-    assert time.monotonic() - start > 0.3 and max(gaps) < 0.1, (time.monotonic() - start, max(gaps))
+    # with the lock held through the library's call, this thread would stand
+    # still for whole steps of it (the longest is about half the run)
+    duration = time.monotonic() - start
+    assert duration > 0.3 and max(gaps) < 0.25 * duration, (duration, max(gaps))
 
 
 def coarsen_in_worker(n):
