@@ -767,7 +767,6 @@ static mco_result stage_loops(pipeline *p) {
   p->rep->loops_capped = capped;
   mco_topology_free(&p->topo);
   mco_mesh_free(&p->clean);
-  if (r == MCO_OK) r = mco_work_order_faces(&p->w); /* with the cleaned copy gone */
   free(loops);
   free(by_length);
   free(halfedges.data);

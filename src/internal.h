@@ -422,11 +422,6 @@ int mco_compare_loops_longest_first(const void *a, const void *b);
 mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, const uint32_t *budget,
                                const mco_boundary_loop *loops, uint32_t loop_count,
                                const mco_vec_u32 *loop_halfedges, mco_work *w, uint32_t *capped);
-/* Puts w->mesh's faces (and w->group with them) in Morton order of their
-   centroids, ties in their order: the stages after it walk the faces of a
-   neighbourhood, which files may list anywhere (a subdivided mesh puts a
-   face's four children a quarter of the file apart). */
-mco_result mco_work_order_faces(mco_work *w);
 /* Cuts the handles that the forced faces (growth wrapped a cluster around
    them) sit on; *cut counts the rings removed. */
 mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut);

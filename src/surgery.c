@@ -11,7 +11,6 @@
  */
 #include "internal.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -140,52 +139,6 @@ mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, con
   }
   w->mesh.vertex_count = nv;
   w->mesh.face_count = nf;
-  return MCO_OK;
-}
-
-mco_result mco_work_order_faces(mco_work *w) {
-  mco_mesh *m = &w->mesh;
-  const uint32_t F = m->face_count;
-  const double *pos = m->positions;
-  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  for (size_t i = 0; i < 3 * (size_t)F; ++i)
-    for (int k = 0; k < 3; ++k) {
-      double x = pos[3 * (size_t)m->indices[i] + (size_t)k];
-      if (x < lo[k]) lo[k] = x;
-      if (x > hi[k]) hi[k] = x;
-    }
-  double extent = 0;
-  for (int k = 0; k < 3; ++k)
-    if (hi[k] - lo[k] > extent) extent = hi[k] - lo[k];
-  uint64_t *order = (uint64_t *)mco_alloc_array((size_t)F + 1, sizeof(uint64_t));
-  uint32_t *indices = (uint32_t *)mco_alloc_array(3 * (size_t)F + 1, sizeof(uint32_t));
-  uint32_t *group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  int ok = order && indices && group;
-  for (uint32_t f = 0; ok && f < F; ++f) {
-    const uint32_t *t = m->indices + 3 * (size_t)f;
-    double centroid[3];
-    for (int k = 0; k < 3; ++k)
-      centroid[k] = (pos[3 * (size_t)t[0] + (size_t)k] + pos[3 * (size_t)t[1] + (size_t)k] +
-                     pos[3 * (size_t)t[2] + (size_t)k]) /
-                    3;
-    order[f] = mco_morton_code(centroid, lo, extent) << 32 | f;
-  }
-  ok = ok && mco_radix_sort(order, F, 1, 0);
-  for (uint32_t i = 0; ok && i < F; ++i) {
-    uint32_t f = (uint32_t)order[i];
-    memcpy(indices + 3 * (size_t)i, m->indices + 3 * (size_t)f, 3 * sizeof(uint32_t));
-    group[i] = w->group[f];
-  }
-  free(order);
-  if (!ok) {
-    free(indices);
-    free(group);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
-  free(m->indices);
-  free(w->group);
-  m->indices = indices;
-  w->group = group;
   return MCO_OK;
 }
 
