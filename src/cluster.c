@@ -1225,59 +1225,85 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
   }
   free(cap);
   free(faces);
-  /* the second level: one entry per adjacent pair of patches */
-  size_t pair_count = 0;
+  /* the second level on the patches alone, numbered in order of their
+     roots (their lowest positions, so the ties fall as before): their
+     sums copied out, the per-position arrays freed but the union-find,
+     which then maps each position to its patch */
+  uint32_t R = 0;
+  double *w2 = NULL, *s2 = NULL;
+  uint32_t *component2 = NULL, *parent2 = NULL;
   if (r == MCO_OK) {
+    /* in place (the k-th root is at position k or later), then shrunk */
     memset(left, 0, sizeof(uint32_t) * ((size_t)C + 1));
     for (uint32_t p = 0; p < F; ++p) {
-      uint32_t root = mco_uf_find(parent, p);
-      if (root == p && component[p] != MCO_NONE) left[component[p]]++;
-      for (int k = 0; k < 3; ++k) {
-        uint32_t o = nb[3 * (size_t)p + (size_t)k];
-        pair_count +=
-            o != MCO_NONE && o > p && component[p] != MCO_NONE && mco_uf_find(parent, o) != root;
-      }
+      if (mco_uf_find(parent, p) != p) continue;
+      w[R] = w[p];
+      memmove(s + 3 * (size_t)R, s + 3 * (size_t)p, 3 * sizeof(double));
+      component[R] = component[p];
+      if (component[p] != MCO_NONE) left[component[p]]++;
+      ++R;
     }
+    mco_uf_label(parent, F); /* each position's patch */
+    w2 = (double *)mco_realloc_array(w, (size_t)R + 1, sizeof(double));
+    s2 = (double *)mco_realloc_array(s, 3 * (size_t)R + 1, sizeof(double));
+    component2 = (uint32_t *)mco_realloc_array(component, (size_t)R + 1, sizeof(uint32_t));
+    if (w2) w = NULL;
+    if (s2) s = NULL;
+    if (component2) component = NULL;
+    parent2 = (uint32_t *)mco_alloc_array((size_t)R + 1, sizeof(uint32_t));
+    if (!w2 || !s2 || !component2 || !parent2) r = MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t k = 0; r == MCO_OK && k < R; ++k) parent2[k] = k;
+  }
+  free(w);
+  free(s);
+  free(component);
+  w = s = NULL;
+  component = NULL;
+  size_t pair_count = 0;
+  for (uint32_t p = 0; r == MCO_OK && p < F; ++p)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t o = nb[3 * (size_t)p + (size_t)k];
+      pair_count += o != MCO_NONE && o > p && parent[o] != parent[p];
+    }
+  if (r == MCO_OK) {
     pairs = (uint64_t *)mco_alloc_array(pair_count + 1, sizeof(uint64_t));
     if (!pairs) r = MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK) {
-    size_t n = 0;
-    for (uint32_t p = 0; p < F; ++p) {
-      if (component[p] == MCO_NONE) continue;
-      uint32_t a = parent[p]; /* a root: every path was compressed above */
-      for (int k = 0; k < 3; ++k) {
-        uint32_t o = nb[3 * (size_t)p + (size_t)k];
-        if (o == MCO_NONE || o <= p || parent[o] == a) continue;
-        uint32_t b = parent[o];
-        pairs[n++] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
-      }
-    }
-    if (!mco_radix_sort(pairs, n, 1, 0)) r = MCO_ERROR_OUT_OF_MEMORY;
-    size_t unique = 0;
-    for (size_t i = 0; r == MCO_OK && i < n; ++i)
-      if (i == 0 || pairs[i] != pairs[i - 1]) pairs[unique++] = pairs[i];
-    if (r == MCO_OK && !mco_heap_reserve(&q, unique + 1)) r = MCO_ERROR_OUT_OF_MEMORY;
-    for (size_t i = 0; r == MCO_OK && i < unique; ++i) {
-      uint32_t a = (uint32_t)(pairs[i] >> 32), b = (uint32_t)pairs[i];
-      heap_item item = {ward_cost(w, s, a, b), a, b};
-      heap_push(&q, item); /* reserved */
+  size_t n = 0;
+  for (uint32_t p = 0; r == MCO_OK && p < F; ++p) {
+    uint32_t a = parent[p];
+    if (component2[a] == MCO_NONE) continue;
+    for (int k = 0; k < 3; ++k) {
+      uint32_t o = nb[3 * (size_t)p + (size_t)k];
+      if (o == MCO_NONE || o <= p || parent[o] == a) continue;
+      uint32_t b = parent[o];
+      pairs[n++] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
     }
   }
-  free(pairs);
   free(nb);
   nb = NULL;
+  if (r == MCO_OK && !mco_radix_sort(pairs, n, 1, 0)) r = MCO_ERROR_OUT_OF_MEMORY;
+  size_t unique = 0;
+  for (size_t i = 0; r == MCO_OK && i < n; ++i)
+    if (i == 0 || pairs[i] != pairs[i - 1]) pairs[unique++] = pairs[i];
+  if (r == MCO_OK && !mco_heap_reserve(&q, unique + 1)) r = MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t i = 0; r == MCO_OK && i < unique; ++i) {
+    uint32_t a = (uint32_t)(pairs[i] >> 32), b = (uint32_t)pairs[i];
+    heap_item item = {ward_cost(w2, s2, a, b), a, b};
+    heap_push(&q, item); /* reserved */
+  }
+  free(pairs);
   /* merge the cheapest pair of clusters; an entry whose clusters have grown
      is put back at its current cost (Ward's cost is reducible, so the
      cheapest current pair is still found) */
-  hfc_state h = {F, C, budget, NULL, NULL, component, NULL, parent, w, s, NULL};
+  hfc_state h = {R, C, budget, NULL, NULL, component2, NULL, parent2, w2, s2, NULL};
   while (r == MCO_OK && q.size) {
     heap_item item = heap_pop(&q);
-    uint32_t a = mco_uf_find(parent, item.a), b = mco_uf_find(parent, item.b);
+    uint32_t a = mco_uf_find(parent2, item.a), b = mco_uf_find(parent2, item.b);
     if (a == b) continue;
-    uint32_t c = component[a];
+    uint32_t c = component2[a];
     if (left[c] <= budget[c]) continue;
-    double cost = ward_cost(w, s, a, b);
+    double cost = ward_cost(w2, s2, a, b);
     if (cost > item.key) {
       item.key = cost;
       if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
@@ -1287,32 +1313,34 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
     left[c]--;
   }
   free(q.items);
-  free(w);
-  free(s);
+  free(w2);
+  free(s2);
   free(left);
   /* clusters numbered in order of their lowest face; dropped components none */
   uint32_t *remap =
-      r == MCO_OK ? (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t)) : NULL;
+      r == MCO_OK ? (uint32_t *)mco_alloc_array((size_t)R + 1, sizeof(uint32_t)) : NULL;
   if (r == MCO_OK && !remap) r = MCO_ERROR_OUT_OF_MEMORY;
   if (r != MCO_OK) {
-    free(component);
+    free(component2);
+    free(parent2);
     free(parent);
     return r;
   }
-  memset(remap, 0xff, sizeof(uint32_t) * ((size_t)F + 1));
+  memset(remap, 0xff, sizeof(uint32_t) * ((size_t)R + 1));
   uint32_t next = 0;
   for (uint32_t f = 0; f < F; ++f) {
-    uint32_t p = face_cluster[f];
-    if (component[p] == MCO_NONE) {
+    uint32_t patch = parent[face_cluster[f]];
+    if (component2[patch] == MCO_NONE) {
       face_cluster[f] = MCO_NONE;
       continue;
     }
-    uint32_t root = mco_uf_find(parent, p);
+    uint32_t root = mco_uf_find(parent2, patch);
     if (remap[root] == MCO_NONE) remap[root] = next++;
     face_cluster[f] = remap[root];
   }
   free(remap);
-  free(component);
+  free(component2);
+  free(parent2);
   free(parent);
   *cluster_count = next;
   return MCO_OK;
