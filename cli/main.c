@@ -59,6 +59,11 @@ static const char usage_text[] =
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
     "      the reference's diagonal, self-intersections, topology of both\n"
+    "  batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S] [coarsen's options]\n"
+    "      every IN to OUTDIR/<its name> on J processes (default: all cores), a\n"
+    "      JSON line per file in OUTDIR/batch.jsonl, files done before skipped, a\n"
+    "      file stopped after S seconds; exit code 0 only when all succeeded\n"
+    "      (needs the Python package)\n"
     "\n"
     "formats: .ply (ascii, binary; --ascii writes ascii), .obj, .off, .stl;\n"
     "         any of them gzip-compressed as .gz\n"
@@ -656,6 +661,36 @@ static int command_compare(int argc, char **argv) {
   return EXIT_OK;
 }
 
+/* ---- batch: the Python package's, run with this program as the worker ---- */
+
+static int command_batch(int argc, char **argv) {
+  static char self[4096];
+  ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (len > 0) {
+    self[len] = 0;
+    setenv("MESHCOARSEN_PROGRAM", self, 1);
+  }
+  const char *python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  char **args = (char **)calloc((size_t)argc + 6, sizeof(char *));
+  if (!args) {
+    fprintf(stderr, "meshcoarsen: out of memory\n");
+    return EXIT_MEMORY;
+  }
+  args[0] = (char *)python;
+  args[1] = (char *)"-m";
+  args[2] = (char *)"meshcoarsen";
+  args[3] = (char *)"batch";
+  for (int i = 0; i < argc; ++i) args[4 + i] = argv[i];
+  if (quiet) args[4 + argc++] = (char *)"-q";
+  execvp(python, args);
+  fprintf(stderr,
+          "meshcoarsen: batch needs Python 3 and the meshcoarsen package (scripts/setup.sh "
+          "installs both): %s\n",
+          strerror(errno));
+  free(args);
+  return EXIT_USAGE;
+}
+
 int main(int argc, char **argv) {
   /* Keep freed memory of small blocks in the heap for the next stage (on
      virtual machines a page touched for the first time costs far more than
@@ -707,5 +742,6 @@ int main(int argc, char **argv) {
   if (strcmp(command, "demo") == 0) return command_demo(rest, args);
   if (strcmp(command, "coarsen") == 0) return command_coarsen(rest, args);
   if (strcmp(command, "compare") == 0) return command_compare(rest, args);
+  if (strcmp(command, "batch") == 0) return command_batch(rest, args);
   return usage_error("unknown command '%s'", command);
 }

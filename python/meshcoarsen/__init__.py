@@ -25,10 +25,12 @@ import time
 import numpy as np
 
 from ._binding import ffi, json_version, lib, version
+from ._batch import batch
 
 __version__ = version
 __all__ = [
     "MeshcoarsenError",
+    "batch",
     "coarsen",
     "compare",
     "demo",

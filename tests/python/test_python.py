@@ -7,6 +7,7 @@ the build's program; MCO_SHARED_DIR: the real meshes) or, on an installed
 system, with `python3 -m pytest tests/python`."""
 
 import _thread
+import json
 import multiprocessing
 import os
 import shutil
@@ -191,7 +192,7 @@ def test_info_and_compare_are_the_programs_objects(tmp_path, bunny):
 
 
 def test_meshio_round_trip(tmp_path, small):
-    meshio = pytest.importorskip("meshio", reason="python3-meshio is installed by scripts/setup.sh")
+    import meshio  # python3-meshio, installed by scripts/setup.sh
     v, f = small
     m = mc.to_meshio(v, f)
     m.write(tmp_path / "m.vtk")
@@ -260,3 +261,62 @@ def test_clusters_file(tmp_path, small):
     assert len(cf) == report["refined_faces"] >= len(f)
     with pytest.raises(ValueError, match="ply"):
         mc.coarsen(*small, 50, clusters=tmp_path / "c.obj")
+
+
+@pytest.fixture(scope="module")
+def batch_inputs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("inputs")
+    shutil.copyfile(mesh_path("bunny"), folder / "bunny.ply")
+    shutil.copyfile(mesh_path("eight"), folder / "eight.ply")
+    v, f = mc.demo(resolution=40)
+    mc.write(folder / "demo.obj", v, f)
+    (folder / "broken.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n")
+    return [str(folder / name) for name in ("bunny.ply", "broken.ply", "eight.ply", "demo.obj")]
+
+
+def check_batch_lines(lines, inputs, outdir):
+    by_name = {os.path.basename(line["input"]): line for line in lines}
+    assert [line["input"] for line in lines] == inputs
+    assert by_name["broken.ply"]["status"] == "error" and "broken.ply:3:" in by_name["broken.ply"]["error"]
+    for name in ("bunny.ply", "eight.ply", "demo.obj"):
+        line = by_name[name]
+        assert line["status"] == "ok", line
+        v, f = mc.read(os.path.join(outdir, name))  # the input's format, under its name
+        assert len(v) == line["n"] and len(f) == line["faces"]
+    assert not os.path.exists(os.path.join(outdir, "broken.ply"))
+
+
+def test_batch_program_and_function(tmp_path, batch_inputs):
+    outdir = tmp_path / "out"
+    run = subprocess.run([PROGRAM, "batch", *batch_inputs, "-o", str(outdir), "-n", "5%", "--jobs", "2"],
+                         capture_output=True, text=True)
+    assert run.returncode == 1, run.stderr  # one bad file
+    assert "2 failed" not in run.stderr and "1 failed" in run.stderr
+    log = [json.loads(text) for text in (outdir / "batch.jsonl").read_text().splitlines()]
+    assert len(log) == 4
+    check_batch_lines(sorted(log, key=lambda line: batch_inputs.index(line["input"])), batch_inputs, str(outdir))
+    # resumable: the done files are skipped, the bad one tried again
+    lines = mc.batch(batch_inputs, outdir, 0.05)
+    assert [line["status"] for line in lines] == ["skipped", "error", "skipped", "skipped"]
+    good = [p for p in batch_inputs if "broken" not in p]
+    again = subprocess.run([PROGRAM, "batch", *good, "-o", str(outdir), "-n", "5%", "-q"], capture_output=True, text=True)
+    assert again.returncode == 0 and again.stderr == ""
+
+
+def test_batch_timeout(tmp_path):
+    big = tmp_path / "big.ply"
+    mc.write(big, *mc.demo(resolution=300))
+    start = time.monotonic()
+    lines = mc.batch([big], tmp_path / "out", 20000, timeout=0.5)
+    assert lines[0]["status"] == "timeout" and time.monotonic() - start < 10
+    assert not (tmp_path / "out" / "big.ply").exists()
+    with pytest.raises(ValueError, match="unknown option"):
+        mc.batch([big], tmp_path / "out", 10, colour="red")
+
+
+def test_batch_on_a_dask_cluster(tmp_path, batch_inputs):
+    import distributed  # python3-distributed, installed by scripts/setup.sh
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            lines = mc.batch(batch_inputs, tmp_path / "out", 0.05, client=client)
+    check_batch_lines(lines, batch_inputs, str(tmp_path / "out"))

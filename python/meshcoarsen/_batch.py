@@ -1,0 +1,273 @@
+"""Many files at once: `meshcoarsen batch IN... -o OUTDIR -n N|P% [--jobs J]
+[--timeout S] [coarsen options]` (the program runs `python3 -m meshcoarsen
+batch`), or `meshcoarsen.batch(paths, outdir, n)`.
+
+Each file is coarsened by the program in a process of its own (so that a
+file past its time can be stopped, and a bad file harms no other), on J
+processes at once (default: the machine's cores), or on a Dask distributed
+cluster when a Client is given. The output goes to OUTDIR/<input file name>
+(the input's format); OUTDIR/batch.jsonl gets one line per file: input,
+output, the report's figures, or the error. Files whose output is already
+there are skipped (outputs are written whole or not at all), so a stopped
+batch goes on where it was."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+
+_VALUE_OPTIONS = {
+    "seed": "--seed",
+    "init": "--init",
+    "place": "--place",
+    "relax": "--relax",
+    "min_handle": "--min-handle",
+    "faces_per_cluster": "--faces-per-cluster",
+    "threads": "--threads",
+    "weld_tolerance": "--weld-tolerance",
+}
+
+
+def _program():
+    program = os.environ.get("MESHCOARSEN_PROGRAM") or shutil.which("meshcoarsen")
+    if not program:
+        raise OSError("batch: the meshcoarsen program is not on PATH (scripts/setup.sh installs it)")
+    return program
+
+
+def _n_text(n):
+    if isinstance(n, str):
+        return n
+    if isinstance(n, bool):
+        raise ValueError("n must be a vertex count or a share, not %r" % (n,))
+    if isinstance(n, int):
+        return str(n)
+    if isinstance(n, float) and 0.0 < n <= 1.0:
+        return "%.15g%%" % (100.0 * n)
+    raise ValueError("n must be a vertex count (int), a share in (0, 1] (float) or 'P%%', not %r" % (n,))
+
+
+def _arguments(options):
+    args = []
+    for name, value in sorted(options.items()):
+        if name not in _VALUE_OPTIONS:
+            raise ValueError("batch: unknown option %r (known: %s)" % (name, ", ".join(sorted(_VALUE_OPTIONS))))
+        args += [_VALUE_OPTIONS[name], str(value)]
+    return args
+
+
+def coarsen_file(path, outdir, n_text, args, timeout=None, program=None):
+    """One file: the program run on it, its report as a dict (the log's
+    line). Never raises for a bad file."""
+    program = program or _program()
+    output = os.path.join(outdir, os.path.basename(path))
+    line = {"input": path, "output": output}
+    start = time.monotonic()
+    command = [program, "coarsen", path, output, "-n", n_text, "--json", "-q"] + list(args)
+    try:
+        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        line.update(status="timeout", error="stopped after %g s" % timeout, seconds=time.monotonic() - start)
+        return line
+    except OSError as e:
+        line.update(status="error", error=str(e), seconds=time.monotonic() - start)
+        return line
+    seconds = time.monotonic() - start
+    try:
+        report = json.loads(done.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        report = None
+    if done.returncode == 0 and report and "error" not in report:
+        line.update(
+            status="ok",
+            seconds=seconds,
+            n=report["n"],
+            faces=report["output"]["faces"],
+            input_faces=report["input"]["faces"],
+            topology_changes=len(report["topology_changes"]["where"]),
+            energy_final=report["energy_final"],
+        )
+    else:
+        error = (report or {}).get("error", {})
+        line.update(
+            status="error",
+            seconds=seconds,
+            exit_code=done.returncode,
+            error=error.get("message") or done.stderr.strip() or "exit code %d" % done.returncode,
+        )
+        if "n_min" in (report or {}):
+            line.update(n_min=report["n_min"], n_max=report["n_max"])
+    return line
+
+
+def _done(outdir):
+    """Outputs the log lists as made and that are still there."""
+    done = {}
+    log = os.path.join(outdir, "batch.jsonl")
+    if os.path.exists(log):
+        with open(log, encoding="utf-8") as f:
+            for text in f:
+                try:
+                    line = json.loads(text)
+                except ValueError:
+                    continue  # a line cut short by a stop
+                if line.get("status") == "ok" and os.path.exists(line.get("output", "")):
+                    done[os.path.abspath(line["input"])] = line
+    return done
+
+
+def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None, **options):
+    """Coarsens every file of `paths` into `outdir`: one dict per file (the
+    log's lines, in the order of `paths`), "status" "ok", "skipped" (done
+    before), "error" or "timeout". Never raises for a bad file. With a Dask
+    distributed `client`, the files run on its workers (each needs the
+    program installed); else on `jobs` processes of this machine (default:
+    its cores). `progress(done, total, line)` is called after each file."""
+    n_text = _n_text(n)
+    args = _arguments(options)
+    if timeout is not None and not timeout > 0:
+        raise ValueError("timeout must be a positive number of seconds, not %r" % (timeout,))
+    paths = [os.fspath(p) for p in paths]
+    names = {}
+    for p in paths:
+        name = os.path.basename(p)
+        if name in names and os.path.abspath(names[name]) != os.path.abspath(p):
+            raise ValueError("batch: %s and %s would both be written to %s" % (names[name], p, name))
+        names[name] = p
+    os.makedirs(outdir, exist_ok=True)
+    done_before = _done(outdir)
+    results = [None] * len(paths)
+    todo = []
+    for i, p in enumerate(paths):
+        if os.path.abspath(p) in done_before:
+            results[i] = dict(done_before[os.path.abspath(p)], status="skipped")
+        else:
+            todo.append(i)
+    log_lock = threading.Lock()
+    log = open(os.path.join(outdir, "batch.jsonl"), "a", encoding="utf-8")
+    finished = [len(paths) - len(todo)]
+
+    def record(i, line):
+        results[i] = line
+        with log_lock:
+            log.write(json.dumps(line) + "\n")
+            log.flush()
+            finished[0] += 1
+            if progress:
+                progress(finished[0], len(paths), line)
+
+    try:
+        if client is not None:
+            program = None  # each worker finds its own
+            futures = {
+                client.submit(coarsen_file, paths[i], outdir, n_text, args, timeout, program, pure=False): i
+                for i in todo
+            }
+            from distributed import as_completed as dask_completed
+
+            for future in dask_completed(list(futures)):
+                i = futures[future]
+                try:
+                    line = future.result()
+                except Exception as e:  # a worker lost: the file is reported, not raised
+                    line = {"input": paths[i], "output": os.path.join(outdir, os.path.basename(paths[i])),
+                            "status": "error", "error": "worker: %s" % e}
+                record(i, line)
+        else:
+            program = _program()
+            workers = jobs or os.cpu_count() or 1
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                futures = {pool.submit(coarsen_file, paths[i], outdir, n_text, args, timeout, program): i for i in todo}
+                for future in as_completed(futures):
+                    record(futures[future], future.result())
+    finally:
+        log.close()
+    return results
+
+
+def _bar(done, total, line):
+    width = 30
+    filled = width * done // max(total, 1)
+    status = line.get("status", "")
+    sys.stderr.write("\rmeshcoarsen batch [%s%s] %d/%d %s %-40.40s" % (
+        "#" * filled, "." * (width - filled), done, total, status, os.path.basename(line.get("input", ""))))
+    sys.stderr.flush()
+
+
+_USAGE = """usage: meshcoarsen batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S]
+                         [--seed S] [--init hfc|grow] [--place surface|qem|vertex] [--relax R]
+                         [--min-handle X] [--faces-per-cluster S] [--threads T] [--weld-tolerance T]
+each IN coarsened to OUTDIR/<its name> (its format), one line per file in OUTDIR/batch.jsonl;
+files already done are skipped; exit code 0 only when every file succeeded"""
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    inputs, outdir, n, jobs, timeout, options, quiet = [], None, None, None, None, {}, False
+    flags = {v: k for k, v in _VALUE_OPTIONS.items()}
+    i = 0
+    try:
+        while i < len(argv):
+            a = argv[i]
+            if a in ("-h", "--help"):
+                print(_USAGE)
+                return 0
+            if a in ("-q", "--quiet"):
+                quiet = True
+            elif a in ("-o", "-n", "--jobs", "--timeout") or a in flags:
+                if i + 1 >= len(argv):
+                    raise ValueError("%s needs a value" % a)
+                value = argv[i + 1]
+                i += 1
+                if a == "-o":
+                    outdir = value
+                elif a == "-n":
+                    n = value
+                elif a == "--jobs":
+                    jobs = int(value)
+                    if jobs < 1:
+                        raise ValueError("--jobs takes a positive whole number")
+                elif a == "--timeout":
+                    timeout = float(value)
+                    if not timeout > 0:
+                        raise ValueError("--timeout takes a positive number of seconds")
+                else:
+                    options[flags[a]] = value
+            elif a.startswith("-") and a != "-":
+                raise ValueError("unknown option %r" % a)
+            else:
+                inputs.append(a)
+            i += 1
+        if not inputs or outdir is None or n is None:
+            raise ValueError("needs input files, -o OUTDIR and -n N|P%")
+    except ValueError as e:
+        sys.stderr.write("meshcoarsen batch: %s\n%s\n" % (e, _USAGE))
+        return 2
+    show = not quiet and sys.stderr.isatty()
+    try:
+        lines = batch(inputs, outdir, n, jobs=jobs, timeout=timeout, progress=_bar if show else None, **options)
+    except (ValueError, OSError) as e:
+        sys.stderr.write("meshcoarsen batch: %s\n" % e)
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("\nmeshcoarsen batch: interrupted (what was done is in the log)\n")
+        return 130
+    if show:
+        sys.stderr.write("\n")
+    failed = [line for line in lines if line["status"] not in ("ok", "skipped")]
+    if not quiet:
+        ok = sum(line["status"] == "ok" for line in lines)
+        skipped = sum(line["status"] == "skipped" for line in lines)
+        sys.stderr.write("meshcoarsen batch: %d coarsened, %d already done, %d failed (log: %s)\n" % (
+            ok, skipped, len(failed), os.path.join(outdir, "batch.jsonl")))
+        for line in failed:
+            sys.stderr.write("  %s: %s: %s\n" % (line["input"], line["status"], line.get("error", "")))
+    return 0 if not failed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
