@@ -34,7 +34,7 @@ endif()
 set(MCO_SOURCES
   src/util.c src/io.c src/io_ply.c src/io_obj.c src/io_off.c src/io_stl.c
   src/stats.c src/clean.c src/topology.c src/demo.c src/cluster.c src/refine.c src/dual.c
-  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/compare.c src/json.c src/report.c)
+  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/compare.c src/json.c src/report.c src/render.c)
 
 # one set of objects, built position-independent, for both libraries
 add_library(mco_objects OBJECT ${MCO_SOURCES})
@@ -88,8 +88,3 @@ if(CLANG_FORMAT)
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${MCO_FORMAT_FILES})
 endif()
-
-# developer tools (not installed)
-add_executable(render_png tools/render_png.c)
-target_compile_options(render_png PRIVATE ${MCO_WARNINGS})
-target_link_libraries(render_png PRIVATE meshcoarsen_static)

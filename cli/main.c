@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -59,6 +60,9 @@ static const char usage_text[] =
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
     "      the reference's diagonal, self-intersections, topology of both\n"
+    "  render MESH OUT.png [--compare OTHER] [--size WxH] [--no-edges]\n"
+    "      a flat-shaded picture with the edges drawn, the camera fitted to the mesh\n"
+    "      (with --compare: both side by side, at one scale)\n"
     "  batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S] [coarsen's options]\n"
     "      every IN to OUTDIR/<its name> on J processes (default: all cores), a\n"
     "      JSON line per file in OUTDIR/batch.jsonl, files done before skipped, a\n"
@@ -661,6 +665,60 @@ static int command_compare(int argc, char **argv) {
   return EXIT_OK;
 }
 
+/* ---- render ---- */
+
+static int command_render(int argc, char **argv) {
+  const char *paths[2] = {NULL, NULL}, *out = NULL;
+  mco_render_options o;
+  memset(&o, 0, sizeof o);
+  for (int i = 0; i < argc; ++i) {
+    if (strcmp(argv[i], "--compare") == 0) {
+      if (i + 1 >= argc) return usage_error("--compare takes a mesh file%s", "");
+      paths[1] = argv[++i];
+    } else if (strcmp(argv[i], "--no-edges") == 0) {
+      o.no_edges = 1;
+    } else if (strcmp(argv[i], "--size") == 0) {
+      unsigned w = 0, h = 0;
+      char tail = 0;
+      if (i + 1 >= argc || sscanf(argv[++i], "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 ||
+          w > 8192 || h > 8192)
+        return usage_error("--size takes WIDTHxHEIGHT, each from 16 to 8192%s", "");
+      o.width = w, o.height = h;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      return usage_error("render: unknown option '%s'", argv[i]);
+    } else if (!paths[0]) {
+      paths[0] = argv[i];
+    } else if (!out) {
+      out = argv[i];
+    } else {
+      return usage_error("render: unexpected argument '%s'", argv[i]);
+    }
+  }
+  if (!paths[0] || !out) return usage_error("render: needs a mesh and an output .png%s", "");
+  size_t len = strlen(out);
+  if (len < 4 || strcasecmp(out + len - 4, ".png") != 0)
+    return usage_error("render: the output is a .png file, not '%s'", out);
+  mco_mesh meshes[2];
+  const mco_mesh *views[2] = {&meshes[0], &meshes[1]};
+  uint32_t count = paths[1] ? 2 : 1;
+  for (uint32_t k = 0; k < count; ++k) {
+    int code = read_or_report(paths[k], &meshes[k]);
+    if (code != EXIT_OK) {
+      if (k) mco_mesh_free(&meshes[0]);
+      return code;
+    }
+  }
+  mco_error error;
+  mco_result r = mco_render_png(out, views, NULL, count, &o, &error);
+  for (uint32_t k = 0; k < count; ++k) mco_mesh_free(&meshes[k]);
+  if (r != MCO_OK) {
+    report_error(&error);
+    return exit_code_for(r, 0);
+  }
+  if (!quiet) fprintf(stderr, "meshcoarsen: wrote %s\n", out);
+  return EXIT_OK;
+}
+
 /* ---- batch: the Python package's, run with this program as the worker ---- */
 
 static int command_batch(int argc, char **argv) {
@@ -743,5 +801,6 @@ int main(int argc, char **argv) {
   if (strcmp(command, "coarsen") == 0) return command_coarsen(rest, args);
   if (strcmp(command, "compare") == 0) return command_compare(rest, args);
   if (strcmp(command, "batch") == 0) return command_batch(rest, args);
+  if (strcmp(command, "render") == 0) return command_render(rest, args);
   return usage_error("unknown command '%s'", command);
 }

@@ -445,6 +445,26 @@ MCO_API mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, 
                                uint64_t seed, mco_compare_result *result);
 
 /* ------------------------------------------------------------------------ */
+/* Pictures                                                                  */
+/* ------------------------------------------------------------------------ */
+
+typedef struct mco_render_options {
+  uint32_t width, height; /* of each mesh's view, pixels; 0: 800 by 600; 16 to 8192, and
+                             2^26 pixels in all */
+  int no_edges;           /* 1: faces only; 0: the edges drawn dark over them */
+} mco_render_options;
+
+/* Draws `count` meshes side by side into one PNG at `path` (written like
+   mco_write: whole or not at all): flat-shaded, seen from the same
+   three-quarter view, the camera fitted to all of them together so that
+   their sizes compare. face_labels (NULL, or per mesh NULL or a label per
+   face) colours the faces by label (a cluster colouring). `options` may be
+   NULL. */
+MCO_API mco_result mco_render_png(const char *path, const mco_mesh *const *meshes,
+                                  const uint32_t *const *face_labels, uint32_t count,
+                                  const mco_render_options *options, mco_error *error);
+
+/* ------------------------------------------------------------------------ */
 /* Reports as JSON (the program's --json output; docs/json.md, key by key)   */
 /* ------------------------------------------------------------------------ */
 

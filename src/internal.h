@@ -120,6 +120,12 @@ void mco_out_real(mco_out *out, double value, int as_float); /* mco_format_real'
 /* Writes each vertex as `prefix` x y z on a line (text formats). */
 void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, int as_float);
 
+/* Writes `path` through a temporary file beside it, renamed into place only
+   when body() succeeded and everything reached the disk (gzip-compressed
+   when gzipped); on failure no file is left and `error` says why. */
+mco_result mco_write_atomically(const char *path, int gzipped,
+                                mco_result (*body)(mco_out *out, void *ctx), void *ctx,
+                                mco_error *error);
 mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const uint32_t *labels);
 mco_result mco_write_obj(mco_out *out, const mco_mesh *mesh);
 mco_result mco_write_off(mco_out *out, const mco_mesh *mesh);

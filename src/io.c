@@ -339,27 +339,9 @@ void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, i
   }
 }
 
-mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
-                     mco_error *error) {
-  mco_error_clear(error, path);
-  mco_write_options opts;
-  memset(&opts, 0, sizeof opts);
-  if (options) opts = *options;
-  if (!path || !mesh || (mesh->vertex_count && !mesh->positions) ||
-      (mesh->face_count && !mesh->indices))
-    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path or no mesh");
-  int gzipped = 0;
-  mco_format from_path = mco_format_from_path(path, &gzipped);
-  mco_format format = opts.format ? opts.format : from_path;
-  if (format == MCO_FORMAT_UNKNOWN || format > MCO_FORMAT_STL)
-    return mco_fail(error, MCO_ERROR_UNKNOWN_FORMAT, path, 0, -1,
-                    "unknown output format (expected .ply, .obj, .off or .stl, optionally .gz)");
-  if (opts.gzip) gzipped = opts.gzip > 0;
-  for (size_t i = 0; i < (size_t)mesh->face_count * 3; ++i)
-    if (mesh->indices[i] >= mesh->vertex_count)
-      return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
-                      "face %zu uses vertex %u of %u", i / 3, mesh->indices[i], mesh->vertex_count);
-
+mco_result mco_write_atomically(const char *path, int gzipped,
+                                mco_result (*body)(mco_out *out, void *ctx), void *ctx,
+                                mco_error *error) {
   size_t len = strlen(path);
   char *temp = (char *)malloc(len + 16);
   if (!temp) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
@@ -391,12 +373,7 @@ mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_opt
     }
   }
   if (r == MCO_OK) {
-    switch (format) {
-      case MCO_FORMAT_PLY: r = mco_write_ply(&out, mesh, opts.ascii, opts.face_labels); break;
-      case MCO_FORMAT_OBJ: r = mco_write_obj(&out, mesh); break;
-      case MCO_FORMAT_OFF: r = mco_write_off(&out, mesh); break;
-      default: r = mco_write_stl(&out, mesh); break;
-    }
+    r = body(&out, ctx);
     out_flush(&out);
     if (out.gz && gzclose(out.gz) != Z_OK && !out.failed) {
       out.failed = 1;
@@ -428,4 +405,45 @@ mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_opt
   free(out.buf);
   free(temp);
   return r;
+}
+
+typedef struct mesh_body {
+  const mco_mesh *mesh;
+  const mco_write_options *opts;
+  mco_format format;
+} mesh_body;
+
+static mco_result write_mesh_body(mco_out *out, void *ctx) {
+  const mesh_body *b = (const mesh_body *)ctx;
+  switch (b->format) {
+    case MCO_FORMAT_PLY: return mco_write_ply(out, b->mesh, b->opts->ascii, b->opts->face_labels);
+    case MCO_FORMAT_OBJ: return mco_write_obj(out, b->mesh);
+    case MCO_FORMAT_OFF: return mco_write_off(out, b->mesh);
+    default: return mco_write_stl(out, b->mesh);
+  }
+}
+
+mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
+                     mco_error *error) {
+  mco_error_clear(error, path);
+  mco_write_options opts;
+  memset(&opts, 0, sizeof opts);
+  if (options) opts = *options;
+  if (!path || !mesh || (mesh->vertex_count && !mesh->positions) ||
+      (mesh->face_count && !mesh->indices))
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path or no mesh");
+  int gzipped = 0;
+  mco_format from_path = mco_format_from_path(path, &gzipped);
+  mco_format format = opts.format ? opts.format : from_path;
+  if (format == MCO_FORMAT_UNKNOWN || format > MCO_FORMAT_STL)
+    return mco_fail(error, MCO_ERROR_UNKNOWN_FORMAT, path, 0, -1,
+                    "unknown output format (expected .ply, .obj, .off or .stl, optionally .gz)");
+  if (opts.gzip) gzipped = opts.gzip > 0;
+  for (size_t i = 0; i < (size_t)mesh->face_count * 3; ++i)
+    if (mesh->indices[i] >= mesh->vertex_count)
+      return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                      "face %zu uses vertex %u of %u", i / 3, mesh->indices[i], mesh->vertex_count);
+
+  mesh_body b = {mesh, &opts, format};
+  return mco_write_atomically(path, gzipped, write_mesh_body, &b, error);
 }

@@ -181,5 +181,50 @@ with tempfile.TemporaryDirectory() as tmp:
     c = json.loads(p.stdout) if p.returncode == 0 else None
     check("compare of a mesh with itself: distance 0 (to rounding)", c is not None and c["hausdorff_pct"] < 1e-9)
 
+    # render: a PNG of the right size, both views drawn, edges on the coarse one
+    import struct
+    import zlib
+
+    def png_pixels(path):
+        data = open(path, "rb").read()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        at, idat, width, height = 8, b"", 0, 0
+        while at < len(data):
+            size, kind = struct.unpack(">I4s", data[at:at + 8])
+            body = data[at + 8:at + 8 + size]
+            assert zlib.crc32(kind + body) == struct.unpack(">I", data[at + 8 + size:at + 12 + size])[0]
+            if kind == b"IHDR":
+                width, height = struct.unpack(">II", body[:8])
+            elif kind == b"IDAT":
+                idat += body
+            at += 12 + size
+        raw = zlib.decompress(idat)
+        rows = [raw[y * (3 * width + 1) + 1:(y + 1) * (3 * width + 1)] for y in range(height)]
+        return width, height, rows
+
+    picture = os.path.join(tmp, "pair.png")
+    p = run("render", demo, picture, "--compare", coarse, "--size", "300x200")
+    ok = p.returncode == 0
+    if ok:
+        width, height, rows = png_pixels(picture)
+        halves = [[0, 0], [0, 0]]  # drawn pixels, dark (edge) pixels
+        for row in rows:
+            for x in range(width):
+                r, g, b = row[3 * x:3 * x + 3]
+                half = halves[x >= width // 2]
+                half[0] += (r, g, b) != (255, 255, 255)
+                half[1] += r + g + b < 200
+        ok = (width, height) == (600, 200) and all(h[0] > 0.05 * 300 * 200 for h in halves)
+        ok = ok and halves[1][1] > 100 and halves[0][1] < halves[1][1]
+    check("render --compare draws both meshes side by side, edges where they show", ok, p.stderr)
+    missing_png = os.path.join(tmp, "never.png")
+    p = run("render", os.path.join(tmp, "missing.ply"), missing_png)
+    check("render of a missing file: exit 3, nothing written",
+          p.returncode == 3 and "missing.ply" in p.stderr and not os.path.exists(missing_png), p.stderr)
+    p = run("render", demo, os.path.join(tmp, "no_such_dir", "x.png"))
+    check("render into a missing folder: exit 4", p.returncode == 4, p.stderr)
+    check("render to a .jpg is a usage error", run("render", demo, os.path.join(tmp, "x.jpg")).returncode == 2)
+    check("render --size 8x8 is a usage error", run("render", demo, picture, "--size", "8x8").returncode == 2)
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -1,0 +1,207 @@
+/*
+ * Pictures of meshes (mco_render_png): each mesh flat-shaded with a z-buffer
+ * in an orthographic three-quarter view, the edges drawn dark, faces
+ * coloured by label when given, views side by side, written as an RGB PNG
+ * (zlib's deflate, one filter byte per row) through the atomic writer.
+ */
+#include "internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <zlib.h>
+
+typedef struct image {
+  uint32_t width, height;
+  uint8_t *rgb;
+  float *depth;
+} image;
+
+/* a colour per label, spread around the hue circle, light enough for edges */
+static void label_colour(uint32_t label, double rgb[3]) {
+  uint32_t h = label * 2654435761u;
+  double hue = (h >> 8) / 16777216.0 * 6.0;
+  int sector = (int)hue;
+  double f = hue - sector, lo = 0.45, hi = 0.95, mid = lo + (hi - lo) * f,
+         down = hi - (hi - lo) * f;
+  double table[6][3] = {{hi, mid, lo},  {down, hi, lo}, {lo, hi, mid},
+                        {lo, down, hi}, {mid, lo, hi},  {hi, lo, down}};
+  for (int k = 0; k < 3; ++k) rgb[k] = table[sector % 6][k];
+}
+
+/* The view: turned by yaw about y, then pitch about x, scaled to fit. */
+static void project(const double *p, const double centre[3], double scale, double x0, double y0,
+                    double out[3]) {
+  const double cy = 0.825336, sy = 0.564642, cp = 0.921061, sp = 0.389418; /* 0.6, 0.4 rad */
+  double x = p[0] - centre[0], y = p[1] - centre[1], z = p[2] - centre[2];
+  double x1 = cy * x + sy * z, z1 = -sy * x + cy * z;
+  double y1 = cp * y - sp * z1, z2 = sp * y + cp * z1;
+  out[0] = x0 + x1 * scale;
+  out[1] = y0 - y1 * scale;
+  out[2] = z2 * scale;
+}
+
+static void draw(image *im, const mco_mesh *m, const uint32_t *labels, uint32_t left,
+                 uint32_t view_width, const double centre[3], double scale, int edges) {
+  /* edges only where the triangles are large enough on screen to show them
+     (a mean of 40 square pixels): a dense mesh would be all edge */
+  double total = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    total += mco_triangle_area(m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
+                               m->positions + 3 * (size_t)t[2]);
+  }
+  if (m->face_count && total / m->face_count * scale * scale < 40) edges = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    double a[3], b[3], c[3];
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    project(m->positions + 3 * (size_t)t[0], centre, scale, left + view_width / 2.0,
+            im->height / 2.0, a);
+    project(m->positions + 3 * (size_t)t[1], centre, scale, left + view_width / 2.0,
+            im->height / 2.0, b);
+    project(m->positions + 3 * (size_t)t[2], centre, scale, left + view_width / 2.0,
+            im->height / 2.0, c);
+    double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+    double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+    double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    double length = sqrt(nx * nx + ny * ny + nz * nz), area = ux * vy - uy * vx;
+    if (!(length > 0) || area == 0) continue;
+    double shade = 0.3 + 0.7 * fabs(nz / length), base[3] = {0.78, 0.84, 0.94};
+    if (labels) label_colour(labels[f], base);
+    double lab = hypot(b[0] - c[0], b[1] - c[1]), lca = hypot(vx, vy), lbc = hypot(ux, uy);
+    double xmin = fmin(a[0], fmin(b[0], c[0])), xmax = fmax(a[0], fmax(b[0], c[0]));
+    double ymin = fmin(a[1], fmin(b[1], c[1])), ymax = fmax(a[1], fmax(b[1], c[1]));
+    long x0 = (long)floor(xmin), x1 = (long)ceil(xmax), y0 = (long)floor(ymin),
+         y1 = (long)ceil(ymax);
+    if (x0 < (long)left) x0 = (long)left;
+    if (y0 < 0) y0 = 0;
+    if (x1 >= (long)(left + view_width)) x1 = (long)(left + view_width) - 1;
+    if (y1 >= (long)im->height) y1 = (long)im->height - 1;
+    for (long y = y0; y <= y1; ++y)
+      for (long x = x0; x <= x1; ++x) {
+        double px = x + 0.5, py = y + 0.5;
+        double w1 = ((px - a[0]) * vy - (py - a[1]) * vx) / area;
+        double w2 = ((py - a[1]) * ux - (px - a[0]) * uy) / area, w0 = 1 - w1 - w2;
+        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+        size_t i = (size_t)y * im->width + (size_t)x;
+        float z = (float)(w0 * a[2] + w1 * b[2] + w2 * c[2]);
+        if (z <= im->depth[i]) continue;
+        im->depth[i] = z;
+        double s = shade;
+        if (edges) { /* distance to the nearest edge, in pixels */
+          double d = fmin(
+              w0 * fabs(area) / (lab > 0 ? lab : 1),
+              fmin(w1 * fabs(area) / (lca > 0 ? lca : 1), w2 * fabs(area) / (lbc > 0 ? lbc : 1)));
+          if (d < 0.6) s *= 0.35;
+        }
+        for (int k = 0; k < 3; ++k) im->rgb[3 * i + (size_t)k] = (uint8_t)(255 * s * base[k]);
+      }
+  }
+}
+
+static void put32(uint8_t *p, uint32_t v) {
+  p[0] = (uint8_t)(v >> 24), p[1] = (uint8_t)(v >> 16), p[2] = (uint8_t)(v >> 8), p[3] = (uint8_t)v;
+}
+
+static void png_chunk(mco_out *out, const char *type, const uint8_t *data, uint32_t size) {
+  uint8_t head[8];
+  put32(head, size);
+  memcpy(head + 4, type, 4);
+  mco_out_write(out, head, 8);
+  if (size) mco_out_write(out, data, size);
+  uLong crc = crc32(0, (const Bytef *)type, 4);
+  if (size) crc = crc32(crc, data, size); /* (a null buffer would restart the crc) */
+  put32(head, (uint32_t)crc);
+  mco_out_write(out, head, 4);
+}
+
+typedef struct png_body {
+  const image *im;
+  uint8_t *packed; /* the deflated rows */
+  uLongf packed_size;
+} png_body;
+
+static mco_result write_png_body(mco_out *out, void *ctx) {
+  const png_body *b = (const png_body *)ctx;
+  uint8_t header[13];
+  put32(header, b->im->width);
+  put32(header + 4, b->im->height);
+  header[8] = 8, header[9] = 2, header[10] = header[11] = header[12] = 0; /* 8-bit RGB */
+  mco_out_write(out, "\x89PNG\r\n\x1a\n", 8);
+  png_chunk(out, "IHDR", header, 13);
+  png_chunk(out, "IDAT", b->packed, (uint32_t)b->packed_size);
+  png_chunk(out, "IEND", NULL, 0);
+  return MCO_OK;
+}
+
+mco_result mco_render_png(const char *path, const mco_mesh *const *meshes,
+                          const uint32_t *const *face_labels, uint32_t count,
+                          const mco_render_options *options, mco_error *error) {
+  mco_render_options o;
+  memset(&o, 0, sizeof o);
+  if (options) o = *options;
+  uint32_t vw = o.width ? o.width : 800, vh = o.height ? o.height : 600;
+  if (!path || !meshes || count == 0 || count > 16 || vw > 8192 || vh > 8192 || vw < 16 ||
+      vh < 16 || (uint64_t)vw * vh * count > ((uint64_t)1 << 26))
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                    "render: 1 to 16 meshes, views of 16 to 8192 pixels a side, 2^26 pixels "
+                    "in all");
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (uint32_t k = 0; k < count; ++k) {
+    const mco_mesh *m = meshes[k];
+    if (!m || (m->face_count && (!m->indices || !m->positions)))
+      return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "render: no mesh %u", k);
+    for (size_t i = 0; i < 3 * (size_t)m->face_count; ++i) {
+      if (m->indices[i] >= m->vertex_count)
+        return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                        "render: face %zu of mesh %u uses vertex %u of %u", i / 3, k, m->indices[i],
+                        m->vertex_count);
+      const double *p = m->positions + 3 * (size_t)m->indices[i];
+      for (int j = 0; j < 3; ++j) {
+        if (!isfinite(p[j]))
+          return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                          "render: vertex %u of mesh %u is not finite", m->indices[i], k);
+        if (p[j] < lo[j]) lo[j] = p[j];
+        if (p[j] > hi[j]) hi[j] = p[j];
+      }
+    }
+  }
+  double centre[3], radius = 0;
+  for (int j = 0; j < 3; ++j) {
+    if (!(lo[j] <= hi[j])) lo[j] = hi[j] = 0; /* no face at all */
+    centre[j] = 0.5 * (lo[j] + hi[j]);
+    radius += (hi[j] - lo[j]) * (hi[j] - lo[j]);
+  }
+  radius = 0.5 * sqrt(radius);
+  double scale = radius > 0 ? 0.95 * fmin(vw, vh) / (2 * radius) : 1;
+  image im = {vw * count, vh, NULL, NULL};
+  size_t pixels = (size_t)im.width * im.height, row = 3 * (size_t)im.width + 1;
+  im.rgb = (uint8_t *)mco_alloc_array(3 * pixels, 1);
+  im.depth = (float *)mco_alloc_array(pixels, sizeof(float));
+  uint8_t *rows = (uint8_t *)mco_alloc_array(row * im.height, 1);
+  png_body body = {&im, NULL, compressBound((uLong)(row * im.height))};
+  body.packed = (uint8_t *)mco_alloc_array(body.packed_size, 1);
+  mco_result r = im.rgb && im.depth && rows && body.packed ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memset(im.rgb, 255, 3 * pixels);
+    for (size_t i = 0; i < pixels; ++i) im.depth[i] = -HUGE_VALF;
+    for (uint32_t k = 0; k < count; ++k)
+      draw(&im, meshes[k], face_labels ? face_labels[k] : NULL, k * vw, vw, centre, scale,
+           !o.no_edges);
+    for (uint32_t y = 0; y < im.height; ++y) {
+      rows[y * row] = 0; /* no filter */
+      memcpy(rows + y * row + 1, im.rgb + 3 * (size_t)y * im.width, 3 * (size_t)im.width);
+    }
+    if (compress2(body.packed, &body.packed_size, rows, (uLong)(row * im.height), 6) != Z_OK)
+      r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK)
+    r = mco_write_atomically(path, 0, write_png_body, &body, error);
+  else
+    mco_fail(error, r, path, 0, -1, "out of memory");
+  free(im.rgb);
+  free(im.depth);
+  free(rows);
+  free(body.packed);
+  return r;
+}
