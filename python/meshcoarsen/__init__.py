@@ -37,6 +37,7 @@ __all__ = [
     "from_meshio",
     "info",
     "read",
+    "render",
     "to_meshio",
     "write",
     "json_version",
@@ -394,6 +395,37 @@ def coarsen(
         return v, f, report_dict
     finally:
         lib.mco_coarsen_report_free(report)
+
+
+# ---- pictures ----
+
+
+def render(path, *meshes, labels=None, size=(800, 600), edges=True):
+    """Draws the meshes (each a (vertices, faces) pair or a path) side by
+    side into the PNG `path`, flat-shaded at one scale, as `meshcoarsen
+    render` does; `labels` (one per mesh, None or a label per face, such as
+    the clusters) colours the faces by label."""
+    if not meshes or len(meshes) > 16:
+        raise ValueError("render: 1 to 16 meshes, not %d" % len(meshes))
+    views = [_as_mesh(m, "render") for m in meshes]
+    width, height = size
+    options = ffi.new("mco_render_options *")
+    options.width, options.height, options.no_edges = int(width), int(height), 0 if edges else 1
+    pointers = ffi.new("mco_mesh *[]", [v.c for v in views])
+    kept, label_pointers = [], ffi.new("uint32_t *[]", len(views))
+    for i, view in enumerate(views):
+        if labels is None or labels[i] is None:
+            continue
+        face_labels = np.ascontiguousarray(labels[i], dtype=np.uint32)
+        if face_labels.shape != (len(view.faces),):
+            raise ValueError("render: labels of mesh %d must be one per face (%d), not of shape %s"
+                             % (i, len(view.faces), face_labels.shape))
+        kept.append(face_labels)
+        label_pointers[i] = ffi.cast("uint32_t *", ffi.from_buffer(face_labels))
+    error = ffi.new("mco_error *")
+    r = lib.mco_render_png(_path(path), pointers, label_pointers, len(views), options, error)
+    if r != lib.MCO_OK:
+        _file_error(r, error)
 
 
 # ---- meshio ----

@@ -320,3 +320,23 @@ def test_batch_on_a_dask_cluster(tmp_path, batch_inputs):
         with distributed.Client(cluster) as client:
             lines = mc.batch(batch_inputs, tmp_path / "out", 0.05, client=client)
     check_batch_lines(lines, batch_inputs, str(tmp_path / "out"))
+
+
+def test_render(tmp_path, small):
+    v, f = small
+    coarse = mc.coarsen(v, f, 100)
+    mc.render(tmp_path / "a.png", (v, f), coarse[:2], labels=[None, np.arange(len(coarse[1]))], size=(200, 150))
+    data = (tmp_path / "a.png").read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[16:24] == (400).to_bytes(4, "big") + (150).to_bytes(4, "big")
+    program = tmp_path / "b.png"
+    mc.write(tmp_path / "v.ply", v, f)
+    mc.write(tmp_path / "c.ply", *coarse[:2])
+    run_program("render", str(tmp_path / "v.ply"), str(program), "--compare", str(tmp_path / "c.ply"),
+                "--size", "200x150", "-q")
+    mc.render(tmp_path / "c.png", tmp_path / "v.ply", tmp_path / "c.ply", size=(200, 150))
+    assert (tmp_path / "c.png").read_bytes() == program.read_bytes()
+    with pytest.raises(ValueError, match="one per face"):
+        mc.render(tmp_path / "d.png", (v, f), labels=[np.arange(3)])
+    with pytest.raises(ValueError, match="16 to 8192"):
+        mc.render(tmp_path / "d.png", (v, f), size=(4, 4))
+    assert not (tmp_path / "d.png").exists()
