@@ -498,6 +498,10 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
   for (uint32_t seed = 0; r == MCO_OK && seed < F; ++seed) {
     double limit = area_limit[t->face_component[seed]];
     if (covered[seed] || !(limit > 0)) continue;
+    if ((id & 1023) == 1023 && in->cancel && in->cancel(in->cancel_user)) {
+      r = MCO_ERROR_CANCELLED;
+      break;
+    }
     double inner = 0.5 * sqrt(limit / 3.14159265358979323846), area = 0;
     h.size = refused.size = 0;
     heap_item first = {0.0, seed, 0};
@@ -1225,6 +1229,7 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
   }
   free(cap);
   free(faces);
+  if (r == MCO_OK && in->cancel && in->cancel(in->cancel_user)) r = MCO_ERROR_CANCELLED;
   /* the second level on the patches alone, numbered in order of their
      roots (their lowest positions, so the ties fall as before): their
      sums copied out, the per-position arrays freed but the union-find,
@@ -1297,7 +1302,11 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
      is put back at its current cost (Ward's cost is reducible, so the
      cheapest current pair is still found) */
   hfc_state h = {R, C, budget, NULL, NULL, component2, NULL, parent2, w2, s2, NULL};
-  while (r == MCO_OK && q.size) {
+  for (uint64_t pops = 1; r == MCO_OK && q.size; ++pops) {
+    if ((pops & 0x3ffff) == 0 && in->cancel && in->cancel(in->cancel_user)) {
+      r = MCO_ERROR_CANCELLED;
+      break;
+    }
     heap_item item = heap_pop(&q);
     uint32_t a = mco_uf_find(parent2, item.a), b = mco_uf_find(parent2, item.b);
     if (a == b) continue;

@@ -213,6 +213,9 @@ static int cancelled(run *r, const char *stage, double done) {
   return r->options->progress && r->options->progress(r->options->progress_user, stage, done);
 }
 
+/* During the initial clustering's long steps. */
+static int init_tick(void *user) { return cancelled((run *)user, "init", 0.15); }
+
 /* After each minimisation pass: progress through the passes, as far as
    they can be foreseen (the share grows towards the stage's end). */
 static int pass_tick(void *user, uint32_t pass) {
@@ -841,6 +844,8 @@ static mco_result stage_init(pipeline *p) {
     in->keep_topology = 1;
     in->threads = p->o->clean.threads;
     in->forced = &forced;
+    in->cancel = init_tick;
+    in->cancel_user = &p->state;
     forced.size = 0;
     uint32_t clusters = 0;
     if (r == MCO_OK && !scanned && p->scan_area > 0) {
@@ -875,6 +880,7 @@ static mco_result stage_init(pipeline *p) {
     rep->handles_cut_before += cut;
   }
   in->forced = NULL;
+  in->cancel = NULL;
   free(forced.data);
   rep->seconds_init += seconds_now() - t0;
   return r;

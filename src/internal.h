@@ -355,6 +355,10 @@ typedef struct mco_cluster_input {
                                    could not take them as a disk (around a handle) */
   int threads;                  /* for the hierarchical clustering's first level (0: the
                                    machine's cores); the result does not depend on it */
+  int (*cancel)(void *user);    /* optional: asked now and then during the long steps (the
+                                   scan for handles, the clustering); nonzero stops them with
+                                   MCO_ERROR_CANCELLED */
+  void *cancel_user;
 } mco_cluster_input;
 
 typedef struct mco_cluster_progress {

@@ -69,6 +69,11 @@ static void load_clean(const char *path, mco_mesh *raw, mco_mesh *m, mco_clean_r
   CHECK(mco_clean_topology(raw, NULL, m, rep, t) == MCO_OK);
 }
 
+static int always_cancel(void *user) {
+  (void)user;
+  return 1;
+}
+
 static void check_mesh(const char *path, uint32_t n) {
   mco_mesh raw, m;
   mco_clean_report rep;
@@ -96,7 +101,7 @@ static void check_mesh(const char *path, uint32_t n) {
   uint64_t sum = 0;
   for (uint32_t c = 0; c < C; ++c) sum += budget[c];
   CHECK_EQ_U(sum, n);
-  mco_cluster_input in = {F, m.indices, &t, weight, centroid, 0, NULL, 1};
+  mco_cluster_input in = {F, m.indices, &t, weight, centroid, 0, NULL, 1, NULL, NULL};
   uint32_t *cluster = (uint32_t *)malloc(sizeof(uint32_t) * F),
            *again = (uint32_t *)malloc(sizeof(uint32_t) * F);
   uint32_t count = 0;
@@ -146,6 +151,9 @@ static void check_mesh(const char *path, uint32_t n) {
     uint32_t *hfc3 = (uint32_t *)malloc(sizeof(uint32_t) * F), count3 = 0;
     CHECK(mco_cluster_init_hierarchical(&threaded, budget, hfc3, &count3) == MCO_OK);
     CHECK(count3 == hcount && memcmp(hfc, hfc3, sizeof(uint32_t) * F) == 0);
+    /* asked to stop, it stops */
+    threaded.cancel = always_cancel;
+    CHECK(mco_cluster_init_hierarchical(&threaded, budget, hfc3, &count3) == MCO_ERROR_CANCELLED);
     free(hfc3);
     double h0 = mco_cluster_energy(&in, hfc, hcount);
     mco_cluster_progress hp;
