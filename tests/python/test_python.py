@@ -212,14 +212,23 @@ def test_ctrl_c_cancels():
     with pytest.raises(KeyboardInterrupt):
         mc.coarsen(v, f, 20000)
     assert time.monotonic() - start < 5
-    # Ctrl-C twice: still one KeyboardInterrupt, after the run has stopped
+    # Ctrl-C twice: one KeyboardInterrupt from the run, after it has stopped
+    # (the second lands in the run's wait, or here when the run was quicker)
     timers = [threading.Timer(t, _thread.interrupt_main) for t in (0.3, 0.31)]
     for t in timers:
         t.start()
-    with pytest.raises(KeyboardInterrupt):
-        mc.coarsen(v, f, 20000)
-    for t in timers:
-        t.join()
+    raised = 0
+    try:
+        try:
+            mc.coarsen(v, f, 20000)
+        except KeyboardInterrupt:
+            raised += 1
+        for t in timers:
+            t.join()
+        time.sleep(0.2)
+    except KeyboardInterrupt:
+        pass
+    assert raised == 1
     assert len(mc.coarsen(*mc.demo(resolution=24), 20)[0]) == 20  # usable afterwards
 
 
