@@ -184,13 +184,28 @@ static int command_info(int argc, char **argv) {
     return exit_code_for(r, 1);
   }
   double t1 = now_seconds();
+  mco_mesh_stats raw, clean;
+  memset(&clean, 0, sizeof clean);
+  r = mco_mesh_stats_compute(&mesh, &raw);
+  double t2 = now_seconds();
+  mco_clean_report report;
+  memset(&report, 0, sizeof report);
+  if (r == MCO_OK) r = mco_clean_in_place(&mesh, &clean_options, &report);
+  int empty = r == MCO_ERROR_EMPTY;
+  if (empty) r = MCO_OK;
+  mco_mesh_free(&mesh);
+  double t3 = now_seconds();
+  if (r != MCO_OK) {
+    fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(r));
+    return exit_code_for(r, 1);
+  }
   if (json) {
-    mco_result jr = MCO_OK;
-    char *text = mco_info_json(&mesh, path, &clean_options, t1 - t0, &jr);
-    mco_mesh_free(&mesh);
+    mco_info_seconds seconds = {t1 - t0, t2 - t1, t3 - t2};
+    char *text = mco_info_json(path, &raw, &report, &clean_options, &seconds);
+    mco_clean_report_free(&report);
     if (!text) {
-      fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(jr));
-      return exit_code_for(jr, 1);
+      fprintf(stderr, "meshcoarsen: %s: out of memory\n", path);
+      return EXIT_MEMORY;
     }
     printf("%s\n", text);
     mco_free(text);
@@ -199,19 +214,6 @@ static int command_info(int argc, char **argv) {
       return EXIT_OUTPUT;
     }
     return EXIT_OK;
-  }
-  mco_mesh_stats raw, clean;
-  memset(&clean, 0, sizeof clean);
-  r = mco_mesh_stats_compute(&mesh, &raw);
-  mco_clean_report report;
-  memset(&report, 0, sizeof report);
-  if (r == MCO_OK) r = mco_clean_in_place(&mesh, &clean_options, &report);
-  int empty = r == MCO_ERROR_EMPTY;
-  if (empty) r = MCO_OK;
-  mco_mesh_free(&mesh);
-  if (r != MCO_OK) {
-    fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(r));
-    return exit_code_for(r, 1);
   }
   /* the report describes the cleaned mesh: its statistics and components */
   clean = report.result;

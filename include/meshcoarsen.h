@@ -491,13 +491,20 @@ typedef struct mco_coarsen_json_extras {
 MCO_API char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_options *options,
                                const mco_mesh *output, const mco_coarsen_json_extras *extras);
 
-/* One JSON object describing `mesh` as read and after clean-up (the
-   program's `info --json`): statistics, components, what the clean-up
-   did. `path` (may be NULL) names the file and its format. *result gets
-   MCO_OK or why it failed (then NULL). Release with mco_free. */
-MCO_API char *mco_info_json(const mco_mesh *mesh, const char *path,
-                            const mco_clean_options *options, double seconds_read,
-                            mco_result *result);
+/* How long each step of a mesh's description took, seconds. */
+typedef struct mco_info_seconds {
+  double read, stats, clean;
+} mco_info_seconds;
+
+/* One JSON object describing a mesh (the program's `info --json`): its
+   statistics as read (`as_read`, from mco_mesh_stats_compute), and what
+   its clean-up did and made (`clean`, from mco_clean or
+   mco_clean_in_place with `options`, which may be NULL). `path` (may be
+   NULL) names the file and its format; `seconds` may be NULL. NULL when
+   out of memory; release with mco_free. */
+MCO_API char *mco_info_json(const char *path, const mco_mesh_stats *as_read,
+                            const mco_clean_report *clean, const mco_clean_options *options,
+                            const mco_info_seconds *seconds);
 
 /* One JSON object with the measures of mco_compare and the topology of
    both meshes (the program's `compare --json`); the paths may be NULL.

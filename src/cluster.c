@@ -1084,6 +1084,55 @@ static void hfc_merge(hfc_state *h, uint32_t a, uint32_t b) {
     h->s[3 * (size_t)root + (size_t)k] += h->s[3 * (size_t)other + (size_t)k];
 }
 
+/* Pops q until the cheapest current pair of clusters that admit() takes:
+   1 with its roots in *a, *b, 0 when q is empty (or out of memory: *r).
+   Entries of merged clusters and those admit() refuses are dropped (for
+   good: clusters only grow); an entry whose clusters have grown goes back
+   at its current cost, which is higher (Ward's cost is reducible, so the
+   cheapest current pair is still found). */
+static int hfc_next_pair(heap *q, hfc_state *h,
+                         int (*admit)(const void *ctx, uint32_t a, uint32_t b), const void *ctx,
+                         uint32_t *a, uint32_t *b, mco_result *r) {
+  while (q->size) {
+    heap_item item = heap_pop(q);
+    *a = mco_uf_find(h->parent, item.a), *b = mco_uf_find(h->parent, item.b);
+    if (*a == *b || !admit(ctx, *a, *b)) continue;
+    double cost = ward_cost(h->w, h->s, *a, *b);
+    if (cost <= item.key) return 1;
+    item.key = cost;
+    if (!heap_push(q, item)) {
+      *r = MCO_ERROR_OUT_OF_MEMORY;
+      return 0;
+    }
+  }
+  return 0;
+}
+
+/* What the first level lets merge: within a chunk's share of the budget
+   and the weight cap. */
+typedef struct chunk_rule {
+  const hfc_state *h;
+  const uint32_t *merges;
+} chunk_rule;
+
+static int chunk_admits(const void *ctx, uint32_t a, uint32_t b) {
+  const chunk_rule *c = (const chunk_rule *)ctx;
+  uint32_t k = c->h->component[a];
+  return c->merges[k] > 0 && c->h->w[a] + c->h->w[b] <= c->h->cap[k];
+}
+
+/* What the second level lets merge: a component above its budget. */
+typedef struct budget_rule {
+  const uint32_t *component, *left, *budget;
+} budget_rule;
+
+static int budget_admits(const void *ctx, uint32_t a, uint32_t b) {
+  const budget_rule *c = (const budget_rule *)ctx;
+  (void)b;
+  uint32_t k = c->component[a];
+  return c->left[k] > c->budget[k];
+}
+
 /* The first level on the chunks part, part + parts, ...: each chunk alone.
    A chunk holding n of the F faces of a component of budget b keeps at
    least ceil(n b / F) of its clusters there (merges[] counts down what is
@@ -1122,19 +1171,11 @@ static void hfc_chunks(void *ctx, int part, int parts) {
         if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
       }
     }
-    while (r == MCO_OK && q.size) {
-      heap_item item = heap_pop(&q);
-      uint32_t a = mco_uf_find(h->parent, item.a), b = mco_uf_find(h->parent, item.b);
-      uint32_t k = h->component[a];
-      if (a == b || merges[k] == 0 || h->w[a] + h->w[b] > h->cap[k]) continue; /* for good */
-      double cost = ward_cost(h->w, h->s, a, b);
-      if (cost > item.key) {
-        item.key = cost;
-        if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
-        continue;
-      }
+    chunk_rule rule = {h, merges};
+    uint32_t a, b;
+    while (r == MCO_OK && hfc_next_pair(&q, h, chunk_admits, &rule, &a, &b, &r)) {
+      merges[h->component[a]]--;
       hfc_merge(h, a, b);
-      merges[k]--;
     }
   }
   free(q.items);
@@ -1298,28 +1339,16 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
     heap_push(&q, item); /* reserved */
   }
   free(pairs);
-  /* merge the cheapest pair of clusters; an entry whose clusters have grown
-     is put back at its current cost (Ward's cost is reducible, so the
-     cheapest current pair is still found) */
+  /* the cheapest pair of patches merges until each component has its budget */
   hfc_state h = {R, C, budget, NULL, NULL, component2, NULL, parent2, w2, s2, NULL};
-  for (uint64_t pops = 1; r == MCO_OK && q.size; ++pops) {
-    if ((pops & 0x3ffff) == 0 && in->cancel && in->cancel(in->cancel_user)) {
-      r = MCO_ERROR_CANCELLED;
-      break;
-    }
-    heap_item item = heap_pop(&q);
-    uint32_t a = mco_uf_find(parent2, item.a), b = mco_uf_find(parent2, item.b);
-    if (a == b) continue;
-    uint32_t c = component2[a];
-    if (left[c] <= budget[c]) continue;
-    double cost = ward_cost(w2, s2, a, b);
-    if (cost > item.key) {
-      item.key = cost;
-      if (!heap_push(&q, item)) r = MCO_ERROR_OUT_OF_MEMORY;
-      continue;
-    }
+  budget_rule rule = {component2, left, budget};
+  uint32_t a, b;
+  for (uint64_t merges = 1; r == MCO_OK && hfc_next_pair(&q, &h, budget_admits, &rule, &a, &b, &r);
+       ++merges) {
+    left[component2[a]]--;
     hfc_merge(&h, a, b);
-    left[c]--;
+    if ((merges & 0xffff) == 0 && in->cancel && in->cancel(in->cancel_user))
+      r = MCO_ERROR_CANCELLED;
   }
   free(q.items);
   free(w2);

@@ -385,8 +385,8 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
                                  uint32_t *face_cluster, uint32_t *cluster_count);
 /* The same by hierarchical face clustering: every face a cluster, then the
    adjacent pair of least Ward cost merged until each component has its
-   budget; in two levels (patches a quarter of a cluster's weight within
-   chunks of nearby faces, then the patches). Deterministic for any thread
+   budget; in two levels (patches of at most an eighth of a cluster's
+   weight within chunks of nearby faces, then the patches). Deterministic for any thread
    count; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);

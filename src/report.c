@@ -11,7 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 /* A writer into a growing string (open_memstream). */
 typedef struct json_text {
@@ -103,6 +102,13 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_end_object(j);
 }
 
+/* The sum of the components' genus. */
+static int64_t total_genus(const mco_clean_report *clean) {
+  int64_t genus = 0;
+  for (uint32_t i = 0; i < clean->component_count; ++i) genus += clean->components[i].genus;
+  return genus;
+}
+
 /* Statistics, and genus after clean-up, of one side of a comparison. */
 static void json_side(mco_json_writer *j, const char *key, const mco_mesh *m) {
   mco_mesh_stats s;
@@ -112,9 +118,7 @@ static void json_side(mco_json_writer *j, const char *key, const mco_mesh *m) {
   mco_json_begin_object(j);
   if (mco_mesh_stats_compute(m, &s) == MCO_OK) json_stats(j, &s);
   if (mco_clean(m, NULL, &cleaned, &report) == MCO_OK) {
-    int64_t genus = 0;
-    for (uint32_t i = 0; i < report.component_count; ++i) genus += report.components[i].genus;
-    mco_json_kint(j, "genus", genus);
+    mco_json_kint(j, "genus", total_genus(&report));
     mco_json_kuint(j, "clean_components", report.component_count);
     mco_clean_report_free(&report);
     mco_mesh_free(&cleaned);
@@ -235,54 +239,28 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   return text_close(&t);
 }
 
-static double seconds_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-char *mco_info_json(const mco_mesh *mesh, const char *path, const mco_clean_options *options,
-                    double seconds_read, mco_result *result) {
-  mco_clean_options defaults;
-  memset(&defaults, 0, sizeof defaults);
-  if (!options) options = &defaults;
-  double t1 = seconds_now();
-  mco_mesh_stats raw;
-  mco_result r = mco_mesh_stats_compute(mesh, &raw);
-  double t2 = seconds_now();
-  mco_clean_report report;
-  memset(&report, 0, sizeof report);
-  mco_mesh cleaned;
-  memset(&cleaned, 0, sizeof cleaned);
-  if (r == MCO_OK) r = mco_clean(mesh, options, &cleaned, &report);
-  if (r == MCO_ERROR_EMPTY) r = MCO_OK; /* described as empty */
-  mco_mesh_free(&cleaned);
-  double t3 = seconds_now();
+char *mco_info_json(const char *path, const mco_mesh_stats *as_read, const mco_clean_report *clean,
+                    const mco_clean_options *options, const mco_info_seconds *seconds) {
+  mco_info_seconds none = {0, 0, 0};
+  const mco_info_seconds *sec = seconds ? seconds : &none;
   json_text t;
-  if (r == MCO_OK && !text_open(&t)) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r != MCO_OK) {
-    mco_clean_report_free(&report);
-    if (result) *result = r;
-    return NULL;
-  }
+  if (!text_open(&t)) return NULL;
   mco_json_writer *j = &t.j;
   int gzipped = 0;
   mco_format format = path ? mco_format_from_path(path, &gzipped) : MCO_FORMAT_UNKNOWN;
-  int64_t total_genus = 0;
-  for (uint32_t i = 0; i < report.component_count; ++i) total_genus += report.components[i].genus;
   json_path(j, "file", path);
   json_path(j, "format", path ? mco_format_name(format) : NULL);
   mco_json_kbool(j, "gzip", gzipped);
-  json_stats(j, &raw);
+  json_stats(j, as_read);
   mco_json_key(j, "clean");
   mco_json_begin_object(j);
-  json_stats(j, &report.result);
-  mco_json_kint(j, "genus", total_genus);
-  mco_json_kbool(j, "orientable", report.orientation_cuts == 0);
+  json_stats(j, &clean->result);
+  mco_json_kint(j, "genus", total_genus(clean));
+  mco_json_kbool(j, "orientable", clean->orientation_cuts == 0);
   mco_json_key(j, "component_list");
   mco_json_begin_array(j);
-  for (uint32_t i = 0; i < report.component_count; ++i) {
-    const mco_component *c = &report.components[i];
+  for (uint32_t i = 0; i < clean->component_count; ++i) {
+    const mco_component *c = &clean->components[i];
     mco_json_begin_object(j);
     mco_json_kuint(j, "faces", c->faces);
     mco_json_kuint(j, "vertices", c->vertices);
@@ -298,29 +276,26 @@ char *mco_info_json(const mco_mesh *mesh, const char *path, const mco_clean_opti
   mco_json_end_object(j);
   mco_json_key(j, "cleanup");
   mco_json_begin_object(j);
-  mco_json_kuint(j, "welded_vertices", report.welded_vertices);
-  mco_json_kuint(j, "unreferenced_vertices", report.unreferenced_vertices);
-  mco_json_kuint(j, "degenerate_faces_removed", report.degenerate_faces);
-  mco_json_kuint(j, "duplicate_faces_removed", report.duplicate_faces);
-  mco_json_kuint(j, "zero_area_faces_kept", report.zero_area_faces);
-  mco_json_kuint(j, "nonmanifold_edges_cut", report.nonmanifold_edges);
-  mco_json_kuint(j, "nonmanifold_vertices_split", report.nonmanifold_vertices);
-  mco_json_kuint(j, "vertex_copies_added", report.vertex_copies);
-  mco_json_kuint(j, "faces_flipped", report.flipped_faces);
-  mco_json_kuint(j, "orientation_cuts", report.orientation_cuts);
-  mco_json_kdouble(j, "weld_tolerance", options->weld_tolerance);
+  mco_json_kuint(j, "welded_vertices", clean->welded_vertices);
+  mco_json_kuint(j, "unreferenced_vertices", clean->unreferenced_vertices);
+  mco_json_kuint(j, "degenerate_faces_removed", clean->degenerate_faces);
+  mco_json_kuint(j, "duplicate_faces_removed", clean->duplicate_faces);
+  mco_json_kuint(j, "zero_area_faces_kept", clean->zero_area_faces);
+  mco_json_kuint(j, "nonmanifold_edges_cut", clean->nonmanifold_edges);
+  mco_json_kuint(j, "nonmanifold_vertices_split", clean->nonmanifold_vertices);
+  mco_json_kuint(j, "vertex_copies_added", clean->vertex_copies);
+  mco_json_kuint(j, "faces_flipped", clean->flipped_faces);
+  mco_json_kuint(j, "orientation_cuts", clean->orientation_cuts);
+  mco_json_kdouble(j, "weld_tolerance", options ? options->weld_tolerance : 0);
   mco_json_end_object(j);
   mco_json_key(j, "seconds");
   mco_json_begin_object(j);
-  mco_json_kdouble(j, "read", seconds_read);
-  mco_json_kdouble(j, "stats", t2 - t1);
-  mco_json_kdouble(j, "clean", t3 - t2);
-  mco_json_kdouble(j, "total", seconds_read + (t3 - t1));
+  mco_json_kdouble(j, "read", sec->read);
+  mco_json_kdouble(j, "stats", sec->stats);
+  mco_json_kdouble(j, "clean", sec->clean);
+  mco_json_kdouble(j, "total", sec->read + sec->stats + sec->clean);
   mco_json_end_object(j);
-  mco_clean_report_free(&report);
-  char *text = text_close(&t);
-  if (result) *result = text ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  return text;
+  return text_close(&t);
 }
 
 char *mco_compare_json(const mco_compare_result *c, const mco_mesh *reference, const mco_mesh *mesh,

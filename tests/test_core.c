@@ -845,8 +845,16 @@ static void test_json_reports(void) {
   mco_mesh demo;
   mco_demo_options d = {24, 1};
   CHECK(mco_demo_mesh(&d, &demo) == MCO_OK);
-  mco_result r = MCO_ERROR_INTERNAL;
-  char *info = mco_info_json(&demo, NULL, NULL, 0, &r);
+  mco_mesh_stats as_read;
+  mco_mesh cleaned;
+  mco_clean_report clean;
+  mco_result r = mco_mesh_stats_compute(&demo, &as_read);
+  if (r == MCO_OK) r = mco_clean(&demo, NULL, &cleaned, &clean);
+  char *info = r == MCO_OK ? mco_info_json(NULL, &as_read, &clean, NULL, NULL) : NULL;
+  if (r == MCO_OK) {
+    mco_clean_report_free(&clean);
+    mco_mesh_free(&cleaned);
+  }
   CHECK(r == MCO_OK && info);
   if (info) {
     CHECK(brackets_balance(info));

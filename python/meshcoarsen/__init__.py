@@ -205,19 +205,32 @@ def info(source, weld_tolerance=0.0):
     is a path or a (vertices, faces) pair."""
     clean = ffi.new("mco_clean_options *")
     clean.weld_tolerance = _ranged(weld_tolerance, "weld_tolerance", 0.0, 0.1)
-    path, seconds = ffi.NULL, 0.0
+    seconds = ffi.new("mco_info_seconds *")
+    path = ffi.NULL
     if isinstance(source, (str, bytes, os.PathLike)):
         start = time.monotonic()
         m = _Mesh(*read(source))
-        seconds = time.monotonic() - start
+        seconds.read = time.monotonic() - start
         path = _path(source)
     else:
         m = _as_mesh(source, "info")
-    result = ffi.new("mco_result *")
-    text = lib.mco_info_json(m.c, path, clean, seconds, result)
-    if text == ffi.NULL:
-        _raise_for(result[0], "info: %s" % ffi.string(lib.mco_result_string(result[0])).decode())
-    return json.loads(_take_string(text))
+    as_read = ffi.new("mco_mesh_stats *")
+    start = time.monotonic()
+    r = lib.mco_mesh_stats_compute(m.c, as_read)
+    seconds.stats = time.monotonic() - start
+    cleaned = ffi.new("mco_mesh *")
+    report = ffi.new("mco_clean_report *")
+    start = time.monotonic()
+    if r == lib.MCO_OK:
+        r = lib.mco_clean(m.c, clean, cleaned, report)
+        lib.mco_mesh_free(cleaned)
+    seconds.clean = time.monotonic() - start
+    try:
+        if r not in (lib.MCO_OK, lib.MCO_ERROR_EMPTY):  # an empty result is described as such
+            _raise_for(r, "info: %s" % ffi.string(lib.mco_result_string(r)).decode())
+        return json.loads(_take_string(lib.mco_info_json(path, as_read, report, clean, seconds)))
+    finally:
+        lib.mco_clean_report_free(report)
 
 
 def compare(reference, mesh, samples=200000, seed=1):
