@@ -12,7 +12,8 @@ option(MCO_WERROR "Treat warnings as errors" OFF)
 option(MCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev)" OFF)
-set(MCO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with meshes/")
+# where scripts/meshes.py assembles the real meshes (DIR/meshes/) for the tests and benchmarks
+set(MCO_DATA_DIR "${CMAKE_BINARY_DIR}/data" CACHE PATH "The folder of the real meshes (meshes/)")
 
 include(GNUInstallDirs)
 find_package(ZLIB REQUIRED)

@@ -1,7 +1,7 @@
 # Benchmarks (built with -DMCO_BENCH=ON; needs libassimp-dev and a C++ compiler):
 # - bench_io: read, stats and clean+topology throughput and peak memory of the
 #   library beside Assimp's ReadFile, in one run (bench_io.c, assimp_import.cpp).
-#   Target `bench` runs it on the default meshes from MCO_SHARED_DIR.
+#   Target `bench` runs it on the default meshes from MCO_DATA_DIR.
 # - bench_info.sh: whole-process time and peak memory of `meshcoarsen info`
 #   beside `assimp info` (target `bench_info`, needs assimp-utils).
 enable_language(CXX)
@@ -20,7 +20,7 @@ set_target_properties(bench_io PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED 
   CXX_EXTENSIONS OFF)
 target_include_directories(bench_io PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bench_io PRIVATE
-  MCO_SHARED_DIR="${MCO_SHARED_DIR}"
+  MCO_DATA_DIR="${MCO_DATA_DIR}"
   MCO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_compile_options(bench_io PRIVATE
   $<$<COMPILE_LANGUAGE:C>:${MCO_WARNINGS}>

@@ -14,19 +14,19 @@
 #                                                     or FILE:n for a file of its own
 #
 # Default cases: bunny:2000 bunny:10000 igea:5000 armadillo_26k:5000
-# dragon:20000, meshes from ../shared/meshes beside the source tree.
+# dragon:20000, meshes from BUILD_DIR/data/meshes (scripts/meshes.py assembles
+# them; MCO_DATA_DIR overrides BUILD_DIR/data).
 # BENCH_RUNS (default 3) runs of each. A case meshcoarsen fails (exit 1, a bug)
 # is reported as refused, and the run goes on. Exit status 0 when every
 # case ran, 1 on a setup error.
 set -uo pipefail
 
-script_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 [[ $# -ge 1 ]] || { echo "usage: bench/bench_coarsen.sh BUILD_DIR [mesh:n ...]" >&2; exit 2; }
 build=$1
 shift
 cases=("$@")
 [[ ${#cases[@]} -gt 0 ]] || cases=(bunny:2000 bunny:10000 igea:5000 armadillo_26k:5000 dragon:20000)
-meshes=${MCO_SHARED_DIR:-$script_dir/../../shared}/meshes
+meshes=${MCO_DATA_DIR:-$build/data}/meshes
 runs=${BENCH_RUNS:-3}
 mco=$build/meshcoarsen
 driver=$build/bench/meshopt_driver

@@ -11,8 +11,9 @@
 # resident KB of the whole process). It prints the median seconds and the
 # median peak KB of each, their ratio, and meshcoarsen's peak bytes per input
 # face, with F taken from the "faces" key of meshcoarsen's JSON (the input
-# faces, the first "faces" key in it). Default MESH: the shared dragon.ply
-# (../shared/meshes/dragon.ply beside the source tree).
+# faces, the first "faces" key in it). Default MESH: the dragon,
+# BUILD_DIR/data/meshes/dragon.ply (scripts/meshes.py; MCO_DATA_DIR overrides
+# BUILD_DIR/data).
 # Exit status: 0 after a complete measurement, 1 on an error, 2 on bad usage.
 set -euo pipefail
 
@@ -26,9 +27,8 @@ if [[ $# -lt 1 || $# -gt 2 || $1 == -h || $1 == --help ]]; then
   exit 2
 fi
 
-script_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build_dir=$1
-mesh=${2:-$script_dir/../../shared/meshes/dragon.ply}
+mesh=${2:-${MCO_DATA_DIR:-$build_dir/data}/meshes/dragon.ply}
 runs=${BENCH_RUNS:-5}
 mco=$build_dir/meshcoarsen
 

@@ -4,8 +4,8 @@
  *
  *   bench_io [--repeat N] [--verbose] [FILE...]
  *
- * Default files: MCO_SHARED_DIR/meshes/dragon.ply and
- * MCO_SHARED_DIR/meshes/orig/dragon_vrip.ply.gz.
+ * Default files: MCO_DATA_DIR/meshes/dragon.ply and
+ * MCO_DATA_DIR/meshes/orig/dragon_vrip.ply.gz.
  *
  * How it measures, for each file:
  * - Time: N rounds (default 5), each one meshcoarsen run then one Assimp run,
@@ -57,8 +57,8 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#ifndef MCO_SHARED_DIR
-#define MCO_SHARED_DIR "../shared"
+#ifndef MCO_DATA_DIR
+#define MCO_DATA_DIR "build/data"
 #endif
 #ifndef MCO_BENCH_BUILD_TYPE
 #define MCO_BENCH_BUILD_TYPE "unknown"
@@ -483,7 +483,7 @@ static void usage(FILE *out) {
           "(JoinIdenticalVertices | Triangulate), alternating runs, and measures peak memory\n"
           "in forked children. N runs of each (default 5); --verbose prints every run.\n"
           "Default files: %s/meshes/dragon.ply %s/meshes/orig/dragon_vrip.ply.gz\n",
-          MCO_SHARED_DIR, MCO_SHARED_DIR);
+          MCO_DATA_DIR, MCO_DATA_DIR);
 }
 
 int main(int argc, char **argv) {
@@ -524,8 +524,8 @@ int main(int argc, char **argv) {
   }
   int defaults = count == 0;
   if (defaults) {
-    paths[count++] = MCO_SHARED_DIR "/meshes/dragon.ply";
-    paths[count++] = MCO_SHARED_DIR "/meshes/orig/dragon_vrip.ply.gz";
+    paths[count++] = MCO_DATA_DIR "/meshes/dragon.ply";
+    paths[count++] = MCO_DATA_DIR "/meshes/orig/dragon_vrip.ply.gz";
   }
 
   /* every file must be there before anything is measured */
@@ -548,8 +548,7 @@ int main(int argc, char **argv) {
   if (missing) {
     fprintf(stderr, "bench_io: ERROR: nothing measured\n");
     if (defaults)
-      fprintf(stderr, "bench_io: (the default files come from MCO_SHARED_DIR=%s)\n",
-              MCO_SHARED_DIR);
+      fprintf(stderr, "bench_io: (the default files come from MCO_DATA_DIR=%s)\n", MCO_DATA_DIR);
     return 1;
   }
 

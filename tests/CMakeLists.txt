@@ -1,7 +1,12 @@
-# Tests: unit tests on tiny meshes (C), property tests on ../shared/meshes,
-# CLI tests (Python, standard library only), the bad-input corpus and the
-# fuzz corpus replay.
+# Tests: unit tests on tiny meshes (C), property tests on the real meshes of
+# data/meshes (assembled in MCO_DATA_DIR by the fixture `meshes`, which
+# fetches the dragon), CLI tests (Python, standard library only), the
+# bad-input corpus and the fuzz corpus replay.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_test(NAME meshes COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/meshes.py
+         ${MCO_DATA_DIR} --program $<TARGET_FILE:meshcoarsen>)
+set_tests_properties(meshes PROPERTIES FIXTURES_SETUP meshes TIMEOUT 600)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
@@ -18,13 +23,13 @@ add_test(NAME core COMMAND test_core)
 add_executable(test_meshes test_meshes.c)
 target_link_libraries(test_meshes PRIVATE meshcoarsen_static)
 target_compile_options(test_meshes PRIVATE ${MCO_WARNINGS})
-add_test(NAME real_meshes COMMAND test_meshes ${MCO_SHARED_DIR})
+add_test(NAME real_meshes COMMAND test_meshes ${MCO_DATA_DIR})
 set_tests_properties(real_meshes PROPERTIES TIMEOUT 1800)
 add_test(NAME manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/manifest_check.py
-         $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
+         $<TARGET_FILE:meshcoarsen> ${MCO_DATA_DIR})
 
 add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
-         $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
+         $<TARGET_FILE:meshcoarsen> ${MCO_DATA_DIR})
 
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
 if(MCO_SANITIZE)
@@ -35,19 +40,21 @@ endif()
 add_executable(test_cluster test_cluster.c)
 target_link_libraries(test_cluster PRIVATE meshcoarsen_static)
 target_compile_options(test_cluster PRIVATE ${MCO_WARNINGS})
-add_test(NAME cluster COMMAND test_cluster ${MCO_SHARED_DIR})
+add_test(NAME cluster COMMAND test_cluster ${MCO_DATA_DIR})
 
 add_executable(test_coarsen test_coarsen.c)
 target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
 target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
-add_test(NAME coarsen COMMAND test_coarsen ${MCO_SHARED_DIR})
-add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_SHARED_DIR} --out-of-memory)
+add_test(NAME coarsen COMMAND test_coarsen ${MCO_DATA_DIR})
+add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_DATA_DIR} --out-of-memory)
+set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory
+                     PROPERTIES FIXTURES_REQUIRED meshes)
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
 foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes
         fandisk hinge_cad igea nefertiti ogre pig_stl rotor spider_dirty suzanne_lowpoly demo)
-  add_test(NAME sweep_${mesh} COMMAND test_coarsen ${MCO_SHARED_DIR} --sweep ${mesh})
-  set_tests_properties(sweep_${mesh} PROPERTIES LABELS slow)
+  add_test(NAME sweep_${mesh} COMMAND test_coarsen ${MCO_DATA_DIR} --sweep ${mesh})
+  set_tests_properties(sweep_${mesh} PROPERTIES LABELS slow FIXTURES_REQUIRED meshes)
 endforeach()
 
 # The Python package (python/), staged in the build tree over the build's
@@ -65,6 +72,6 @@ if(NOT MCO_SANITIZE)
   add_test(NAME python COMMAND ${MCO_PYTHON} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/python)
   # alone: one of its tests times how long this thread waits for the library's
-  set_tests_properties(python PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MCO_SHARED_DIR=${MCO_SHARED_DIR};MESHCOARSEN_PROGRAM=$<TARGET_FILE:meshcoarsen>")
+  set_tests_properties(python PROPERTIES RUN_SERIAL TRUE FIXTURES_REQUIRED meshes ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MCO_DATA_DIR=${MCO_DATA_DIR};MESHCOARSEN_PROGRAM=$<TARGET_FILE:meshcoarsen>")
 endif()

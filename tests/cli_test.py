@@ -8,7 +8,7 @@ and 5, determinism, `-n P%`, `--clusters`."""
 import gzip, json, os, subprocess, sys, tempfile
 
 exe = sys.argv[1]
-shared = sys.argv[2]
+data_dir = sys.argv[2]
 passed = failed = 0
 
 
@@ -64,9 +64,9 @@ with tempfile.TemporaryDirectory() as tmp:
     p = run("demo", os.path.join(tmp, "d.xyz"))
     check("demo to an unknown extension is a usage error", p.returncode == 2)
 
-    bunny = os.path.join(shared, "meshes", "bunny_lowpoly.ply")
+    bunny = os.path.join(data_dir, "meshes", "bunny_lowpoly.ply")
     if not os.path.exists(bunny):
-        check("shared meshes present", False, bunny)
+        check("real meshes present", False, bunny)
     else:
         code, ref, _ = info(bunny)
         for ext in ("ply", "obj", "off", "stl", "ply.gz", "OBJ", "off.gz", "STL"):
@@ -98,7 +98,7 @@ with tempfile.TemporaryDirectory() as tmp:
         check("no temporary files are left behind", not leftovers, str(leftovers))
         # --clean writes a manifest mesh
         out = os.path.join(tmp, "clean.ply")
-        spider = os.path.join(shared, "meshes", "spider_dirty.ply")
+        spider = os.path.join(data_dir, "meshes", "spider_dirty.ply")
         p = run("convert", spider, out, "--clean")
         code3, d, _ = info(out)
         ok = p.returncode == 0 and code3 == 0 and d["nonmanifold_edges"] == 0 and d["degenerate_faces"] == 0

@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
-"""Checks `meshcoarsen info --json` on every mesh of ../shared/meshes against
-the figures of its MANIFEST.md (as read, before clean-up). Fails loudly when
-the meshes are missing."""
+"""Checks `meshcoarsen info --json` on every mesh of DATA_DIR/meshes (the
+real meshes, assembled by scripts/meshes.py) against the figures of its
+MANIFEST.md (as read, before clean-up). Fails loudly when the meshes are
+missing."""
 import json, os, re, subprocess, sys
 
 def main():
-    exe, shared = sys.argv[1], sys.argv[2]
-    meshes = os.path.join(shared, "meshes")
+    exe, data_dir = sys.argv[1], sys.argv[2]
+    meshes = os.path.join(data_dir, "meshes")
     manifest = os.path.join(meshes, "MANIFEST.md")
     if not os.path.isfile(manifest):
-        print(f"FAIL: {manifest} is missing: the real-mesh tests need ../shared/meshes")
+        print(f"FAIL: {manifest} is missing: the real-mesh tests need the meshes of scripts/meshes.py")
         return 1
     rows = []
     for line in open(manifest, encoding="utf-8"):

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The same bytes whatever built or runs the coarsening: the outputs of two
 # builds of meshcoarsen (gcc's and clang's) compared on meshes of
-# ../shared/meshes and the built-in one, and those of 1, 2 and 4 threads.
-# Usage: tests/same_bytes.sh MESHCOARSEN_A MESHCOARSEN_B SHARED_DIR
+# DATA/meshes (scripts/meshes.py) and the built-in one, and those of 1, 2 and 4 threads.
+# Usage: tests/same_bytes.sh MESHCOARSEN_A MESHCOARSEN_B DATA_DIR
 set -euo pipefail
-a="$1" b="$2" shared="$3"
+a="$1" b="$2" data="$3"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-[ -f "$shared/meshes/bunny.ply" ] || { echo "same_bytes: $shared/meshes is missing"; exit 1; }
+[ -f "$data/meshes/bunny.ply" ] || { echo "same_bytes: $data/meshes is missing (scripts/meshes.py assembles it)"; exit 1; }
 "$a" demo "$work/demo.ply" >/dev/null 2>&1
 "$b" demo "$work/demo_b.ply" >/dev/null 2>&1
 cmp "$work/demo.ply" "$work/demo_b.ply"
@@ -15,7 +15,7 @@ fail=0
 cases="bunny:2000 cheese:5% elephant_holes:3 hinge_cad:20% spider_dirty:4 rotor:8 igea:1% demo:300"
 for c in $cases; do
   name="${c%%:*}" n="${c#*:}"
-  in="$shared/meshes/$name.ply"
+  in="$data/meshes/$name.ply"
   [ "$name" = demo ] && in="$work/demo.ply"
   "$a" coarsen "$in" "$work/a.ply" -n "$n" --threads 1 >/dev/null 2>&1
   "$b" coarsen "$in" "$work/b.ply" -n "$n" --threads 1 >/dev/null 2>&1

@@ -224,12 +224,12 @@ static void check_mesh(const char *path, uint32_t n) {
   mco_mesh_free(&raw);
 }
 
-static const char *shared;
+static const char *data_dir;
 
 /* refinement: conforming, exact, same topology and orientation, every face under its limit */
 static void check_refine(const char *name, uint32_t n, double s_factor) {
   char path[1024];
-  snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, name);
+  snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, name);
   mco_mesh raw, m;
   mco_clean_report rep;
   mco_topology t;
@@ -395,17 +395,17 @@ static void test_real_meshes(void) {
   const uint32_t sizes[] = {200, 1000, 80, 100, 2000, 60};
   for (int i = 0; i < 6; ++i) {
     char path[1024];
-    snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, names[i]);
+    snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, names[i]);
     check_mesh(path, sizes[i]);
   }
 }
 
 int main(int argc, char **argv) {
   if (argc < 2) {
-    printf("usage: test_cluster SHARED_DIR\\n0 passed, 1 failed\n");
+    printf("usage: test_cluster DATA_DIR\n0 passed, 1 failed\n");
     return 1;
   }
-  shared = argv[1];
+  data_dir = argv[1];
   RUN(test_budget);
   RUN(test_real_meshes);
   RUN(test_refine);

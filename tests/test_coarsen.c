@@ -1,6 +1,6 @@
 /*
  * Tests of the coarsening (mco_coarsen) and of the measures (mco_compare).
- * The sweep (--sweep MESH...): every mesh of shared/meshes and the demo mesh
+ * The sweep (--sweep MESH...): every mesh of DATA_DIR/meshes and the demo mesh
  * at its minimum, 1%, 5%, 20%, 200, 1000 and 3000 vertices (those in
  * range) gives a mesh of exactly n vertices, every one used, without
  * non-manifold edge or vertex, degenerate or duplicate face, consistently
@@ -24,7 +24,7 @@
 
 #include <string.h>
 
-static const char *shared;
+static const char *data_dir;
 static int successes = 0;
 
 /* The output is what mco_coarsen promises. */
@@ -65,10 +65,10 @@ static int same_mesh(const mco_mesh *a, const mco_mesh *b) {
          memcmp(a->indices, b->indices, 12 * (size_t)a->face_count) == 0;
 }
 
-/* Reads shared/meshes/NAME.ply; a missing mesh fails loudly. */
+/* Reads DATA_DIR/meshes/NAME.ply; a missing mesh fails loudly. */
 static int read_mesh(const char *name, mco_mesh *m) {
   char path[1024];
-  snprintf(path, sizeof path, "%s/meshes/%s.ply", shared, name);
+  snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, name);
   mco_error e;
   if (mco_read(path, m, &e) == MCO_OK) return 1;
   fprintf(stderr, "*** missing mesh %s ***\n", path);
@@ -165,7 +165,7 @@ static void coarsen_mesh(const char *name) {
   mco_mesh_free(&m);
 }
 
-/* the sweep on the meshes named on the command line (all of shared/meshes
+/* the sweep on the meshes named on the command line (all of DATA_DIR/meshes
    and the demo mesh when none is) */
 static const char *const *sweep_names;
 static int sweep_count;
@@ -404,7 +404,7 @@ static void test_topology_min_handle(void) {
     }
     mco_mesh_free(&m);
   }
-  CHECK(tried >= 8); /* the closed meshes of shared/meshes */
+  CHECK(tried >= 8); /* the closed meshes of DATA_DIR/meshes */
   mco_mesh cheese;
   if (!read_mesh("cheese", &cheese)) return;
   static const struct {
@@ -745,10 +745,10 @@ static void test_compare(void) {
 
 int main(int argc, char **argv) {
   if (argc < 2) {
-    printf("usage: test_coarsen SHARED_DIR [--sweep MESH...]\n0 passed, 1 failed\n");
+    printf("usage: test_coarsen DATA_DIR [--sweep MESH...]\n0 passed, 1 failed\n");
     return 1;
   }
-  shared = argv[1];
+  data_dir = argv[1];
   if (argc > 2 && strcmp(argv[2], "--sweep") == 0) {
     /* only the sweep, on the meshes named */
     sweep_names = (const char *const *)(argv + 3);

@@ -1,5 +1,5 @@
 /*
- * Property tests on the real meshes of ../shared/meshes (the path comes
+ * Property tests on the real meshes of DATA_DIR/meshes (the path comes
  * from the command line; a missing folder fails loudly). For every mesh:
  * its original in orig/ reads to the same triangles (as triples of
  * positions, at the float precision of the converted twin); clean-up
@@ -16,7 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char *shared_dir;
+static const char *data_dir;
 static char temp_dir[64];
 
 typedef struct tri {
@@ -107,7 +107,7 @@ static int same_way_edges(const mco_mesh *m) {
 
 static void check_mesh(const char *name, const char *original) {
   char path[1024];
-  snprintf(path, sizeof path, "%s/meshes/%s.ply", shared_dir, name);
+  snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, name);
   mco_mesh m;
   mco_error e;
   if (mco_read(path, &m, &e) != MCO_OK) {
@@ -121,7 +121,7 @@ static void check_mesh(const char *name, const char *original) {
   /* the original reads to the same triangles */
   if (original && original[0]) {
     char opath[1024];
-    snprintf(opath, sizeof opath, "%s/meshes/%s", shared_dir, original);
+    snprintf(opath, sizeof opath, "%s/meshes/%s", data_dir, original);
     mco_mesh o;
     CHECK(mco_read(opath, &o, &e) == MCO_OK);
     if (o.face_count) {
@@ -278,16 +278,18 @@ static void check_mesh(const char *name, const char *original) {
 
 int main(int argc, char **argv) {
   if (argc < 2) {
-    fprintf(stderr, "usage: test_meshes SHARED_DIR [NAME...]\n");
+    fprintf(stderr, "usage: test_meshes DATA_DIR [NAME...]\n");
     return 2;
   }
-  shared_dir = argv[1];
+  data_dir = argv[1];
   char manifest[1024];
-  snprintf(manifest, sizeof manifest, "%s/meshes/MANIFEST.md", shared_dir);
+  snprintf(manifest, sizeof manifest, "%s/meshes/MANIFEST.md", data_dir);
   FILE *f = fopen(manifest, "r");
   if (!f) {
-    printf("FAIL: %s is missing: the real-mesh tests need ../shared/meshes\n0 passed, 1 failed\n",
-           manifest);
+    printf(
+        "FAIL: %s is missing: the real-mesh tests need the meshes of scripts/meshes.py\n0 passed, "
+        "1 failed\n",
+        manifest);
     return 1;
   }
   snprintf(temp_dir, sizeof temp_dir, "/tmp/mco-meshes-XXXXXX");

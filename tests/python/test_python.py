@@ -3,7 +3,8 @@ arrays of any dtype and layout, bad arrays and files, reports, meshio,
 Ctrl-C, the interpreter's lock and worker processes.
 
 Run by ctest (PYTHONPATH: the build's staged package; MESHCOARSEN_PROGRAM:
-the build's program; MCO_SHARED_DIR: the real meshes) or, on an installed
+the build's program; MCO_DATA_DIR: the folder of the real meshes that
+scripts/meshes.py assembles, by default build/data of the repository) or, on an installed
 system, with `python3 -m pytest tests/python`."""
 
 import _thread
@@ -20,14 +21,14 @@ import pytest
 
 import meshcoarsen as mc
 
-SHARED = os.environ.get("MCO_SHARED_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared"))
-MESHES = os.path.join(SHARED, "meshes")
+DATA = os.environ.get("MCO_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "build", "data"))
+MESHES = os.path.join(DATA, "meshes")
 PROGRAM = os.environ.get("MESHCOARSEN_PROGRAM") or shutil.which("meshcoarsen")
 
 
 def mesh_path(name):
     path = os.path.join(MESHES, name + ".ply")
-    assert os.path.isfile(path), "missing real mesh %s (../shared/meshes)" % path
+    assert os.path.isfile(path), "missing real mesh %s (scripts/meshes.py assembles them)" % path
     return path
 
 
