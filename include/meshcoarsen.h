@@ -271,14 +271,14 @@ MCO_API void mco_free(void *pointer);
 /* Coarsening                                                                */
 /* ------------------------------------------------------------------------ */
 
-/* How the clusters start (../shared/METHOD.md section 4). */
+/* How the clusters start (docs/method.md section 4). */
 typedef enum mco_init {
   MCO_INIT_DEFAULT = 0,
   MCO_INIT_GROW,        /* regions grown from seeds spread by area (seeded) */
   MCO_INIT_HIERARCHICAL /* hierarchical face clustering, Ward's cost (no seed) */
 } mco_init;
 
-/* Where each cluster's vertex goes (../shared/METHOD.md section 7). */
+/* Where each cluster's vertex goes (docs/method.md section 7). */
 typedef enum mco_placement {
   MCO_PLACE_DEFAULT = 0,
   MCO_PLACE_VERTEX,  /* the input vertex nearest the cluster's centroid (the paper) */
@@ -358,7 +358,7 @@ typedef struct mco_coarsen_report {
   double *energy_per_pass;             /* F after each minimisation pass (`passes` values) */
   uint32_t passes;
   uint64_t moves;             /* faces moved by the minimisation */
-  uint32_t repair_rounds;     /* rounds of the repairs of METHOD.md section 6 */
+  uint32_t repair_rounds;     /* rounds of the repairs of docs/method.md section 6 */
   uint32_t clusters_added;    /* clusters split in two by them */
   uint64_t repair_moves;      /* faces moved by the minimisation after the splits */
   double energy_repaired;     /* F after the repairs and the minimisation that follows them */
@@ -398,7 +398,7 @@ MCO_API mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_opti
                                      uint32_t *n_min, uint32_t *n_max);
 
 /* Coarsens `input` to exactly n vertices by clustering its faces
-   (../shared/METHOD.md): every vertex used by a face, no non-manifold edge
+   (docs/method.md): every vertex used by a face, no non-manifold edge
    or vertex, no degenerate or duplicate face, every component oriented like
    the input, no two vertices at one position, none farther from the input
    than one cluster diameter. It does not refuse: MCO_ERROR_RANGE when n is
@@ -417,7 +417,7 @@ MCO_API mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_option
                                        mco_mesh *output, mco_coarsen_report *report);
 
 /* ------------------------------------------------------------------------ */
-/* Measures (../shared/METHOD.md section 8)                                   */
+/* Measures (docs/method.md section 8)                                        */
 /* ------------------------------------------------------------------------ */
 
 typedef struct mco_compare_result {

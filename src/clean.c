@@ -1,5 +1,5 @@
 /*
- * Clean-up into a mesh the algorithms can trust (../shared/METHOD.md section
+ * Clean-up into a mesh the algorithms can trust (docs/method.md section
  * 0): weld bit-identical positions (or, as an option, positions within a
  * tolerance), drop faces with a repeated index and duplicate faces, keep
  * zero-area faces, drop unreferenced vertices, orient every edge-connected

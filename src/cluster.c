@@ -1,7 +1,7 @@
 /*
  * Face clustering by discrete constrained centroidal Voronoi tessellation:
- * "3D Mesh Coarsening via Uniform Clustering" (../shared/paper/), restated in
- * ../shared/METHOD.md sections 2 to 6. Per edge-connected component: the
+ * "3D Mesh Coarsening via Uniform Clustering", as docs/method.md describes
+ * it, sections 2 to 6. Per edge-connected component: the
  * budget of clusters (largest remainder over areas, 4 for a closed
  * component and 3 with boundary at least); an initial clustering, either
  * hierarchical (Garland, Willmott and Heckbert's face clustering with
@@ -205,7 +205,7 @@ static int meets_along_one_arc(const mco_cluster_input *in, const uint32_t *clus
 }
 
 /* Moving face f from cluster p to cluster q keeps both of the same
-   topology (METHOD.md section 6: clusters stay topological disks). */
+   topology (docs/method.md section 6: clusters stay topological disks). */
 static int keeps_topology(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
                           uint32_t p, uint32_t q) {
   return meets_along_one_arc(in, cluster, f, q, 0) && meets_along_one_arc(in, cluster, f, p, 1);
@@ -617,7 +617,7 @@ double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_clus
 }
 
 /* Moving face f out of cluster p (towards the neighbour across its edge j)
-   keeps p connected: see METHOD.md section 5. */
+   keeps p connected: see docs/method.md section 5. */
 static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
                            uint32_t j, uint32_t p) {
   const mco_topology *t = in->topology;
@@ -717,7 +717,7 @@ static int contacts_grow(contacts *ct) {
    MCO_NONE: as things are). Where three or more clusters meet around v (two
    where v is on the input boundary), every two clusters next to each other
    around v share an edge there that ends a stretch of their common
-   boundary; one stretch per pair means two ends per pair (METHOD.md section
+   boundary; one stretch per pair means two ends per pair (docs/method.md section
    6). Writes the pairs' keys and returns their count, or MAX_ENDS + 1 when
    more than MAX_ENDS clusters meet at v (too many to follow: the caller
    refuses the move). */

@@ -1,6 +1,6 @@
 /*
  * The coarsening pipeline: "3D Mesh Coarsening via Uniform Clustering"
- * (../shared/paper/), in the steps of ../shared/METHOD.md. Clean-up
+ * in the steps of docs/method.md. Clean-up
  * (section 0), the budget per edge-connected component (section 2), boundary
  * loops shorter than two cluster diameters closed by a fan (they may close;
  * the longest loops of at least 2 D stay, as many as the budget allows),

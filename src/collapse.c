@@ -6,9 +6,11 @@
  * Nekhayev, "Topology preserving edge contraction", 1999): with the input
  * boundary closed by a virtual vertex, an edge ab may collapse when the
  * vertices adjacent to both a and b are exactly those opposite ab, which
- * keeps the mesh a manifold of the same topology. The shortest edge goes
- * first (where the coarse mesh is densest), at first only when no triangle
- * around it turns over, then without that test. A closed component keeps 4
+ * keeps the mesh a manifold of the same topology. The edge whose two
+ * vertices stand for the least area goes first (the two smallest clusters
+ * merge, so sizes even out; the shortest edge where neither stands for any),
+ * at first only when no triangle around it turns over, then without that
+ * test. A closed component keeps 4
  * vertices at least and one with boundary 3 (the tetrahedron and the
  * triangle admit no collapse).
  *
@@ -308,7 +310,7 @@ static int push_edges(coarse *m, edge_heap *h, uint32_t v) {
   return 1;
 }
 
-/* Collapses shortest edges first until `target` vertices are left or no
+/* Collapses edges in the order of collapse_key until `target` vertices are left or no
    legal collapse remains. */
 static mco_result collapse_shortest(coarse *m, uint32_t target, int check_orientation,
                                     uint32_t *collapses) {

@@ -1,5 +1,5 @@
 /*
- * The coarse mesh as the dual of a clustering (../shared/METHOD.md section
+ * The coarse mesh as the dual of a clustering (docs/method.md section
  * 6): one vertex per cluster; for each input vertex, the clusters met
  * walking its fan counter-clockwise (consecutive repeats removed, cyclically
  * for an interior vertex) give a polygon: three clusters a triangle, m >= 4
@@ -8,8 +8,8 @@
  * (dynamic programming over the polygon). An open fan
  * (boundary vertex) of m >= 3 clusters gives an m-gon whose closing edge is
  * an output boundary edge. Each triangle keeps the input's orientation.
- * Where it is not manifold, coarsen.c's repairs move faces between
- * clusters (repair.c checks).
+ * Where it is not manifold, coarsen.c's repairs split the clusters at
+ * fault (repair.c checks) and collapse.c brings the count back to n.
  */
 #include "internal.h"
 
@@ -82,7 +82,7 @@ static int pair_add(pair_set *s, uint32_t a, uint32_t b) {
 
 /* Triangulates polygon p[0..m): first with the fewest diagonals that repeat
    an edge the dual has already (two clusters in contact elsewhere, or a
-   diagonal of another polygon: METHOD.md section 6), then maximising the
+   diagonal of another polygon: docs/method.md section 6), then maximising the
    smallest angle; appends, and adds the diagonals to `edges`. */
 static int triangulate(const double *P, const uint32_t *p, int m, pair_set *edges,
                        mco_vec_u32 *out) {
@@ -448,7 +448,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
                          uint32_t cluster_count, double *position) {
   /* per cluster: A = sum w n n^T, b = sum w (n . x) n, and the mass
      centroid z; the placement x = z + A^+ (b - A z) with the singular
-     values below 1e-3 of the largest dropped (METHOD.md section 7) */
+     values below 1e-3 of the largest dropped (docs/method.md section 7) */
   double *q = (double *)mco_calloc_array(9 * (size_t)cluster_count + 1, sizeof(double));
   double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
   double *radius = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));

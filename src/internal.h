@@ -540,7 +540,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
    at the point nearest both centroids): each but the first by index moves
    to the centroid of its own face nearest its mass centroid (on the input
    boundary: the midpoint of its own boundary edge nearest), points no other
-   cluster has (METHOD.md section 7). */
+   cluster has (docs/method.md section 7). */
 mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
                            const double *weight, uint32_t cluster_count, double *position);
 /* `rounds` of relaxation of the dual's vertices: each vertex of a cluster
@@ -557,7 +557,7 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
 mco_result mco_mesh_positions_apart(mco_mesh *mesh);
 /* Moves the vertex of each cluster that holds input boundary edges onto
    them: the point of its boundary edges nearest where it was placed
-   (METHOD.md section 7: the output boundary follows the input's); with
+   (docs/method.md section 7: the output boundary follows the input's); with
    `only`, those of the clusters marked there. */
 mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *topology,
                                  const uint32_t *cluster, uint32_t cluster_count,

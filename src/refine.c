@@ -1,5 +1,5 @@
 /*
- * Refinement before clustering (../shared/METHOD.md section 1): split faces
+ * Refinement before clustering (docs/method.md section 1): split faces
  * until none has more area than the limit of its component (A_c / (s n_c)),
  * conformingly: each round marks the longest edge of every face over its
  * limit, splits every marked edge at its midpoint in all the faces that use

@@ -1,6 +1,6 @@
 /*
- * What keeps the dual manifold and of the input's topology (../shared/
- * METHOD.md section 6), checked for the repairs of src/coarsen.c, which
+ * What keeps the dual manifold and of the input's topology
+ * (docs/method.md section 6), checked for the repairs of src/coarsen.c, which
  * split every cluster marked here. The check builds the dual's triangles
  * and marks every cluster (dual vertex) that is unused, on an edge of three
  * or more triangles, on a triangle repeated, or whose triangles do not form

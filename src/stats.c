@@ -1,6 +1,6 @@
 /*
  * Statistics of a mesh as it is, with the definitions of the project's mesh
- * manifest (../shared/meshes/MANIFEST.md): edges, boundary edges and loops,
+ * manifest (data/meshes/MANIFEST.md): edges, boundary edges and loops,
  * non-manifold edges and vertices, vertex-connected and edge-connected
  * components, duplicate positions, degenerate, duplicate and zero-area
  * faces, Euler characteristic, bounding box and area. Edges are walked at

@@ -1,5 +1,5 @@
 /*
- * Surgery on the working mesh before clustering (../shared/METHOD.md
+ * Surgery on the working mesh before clustering (docs/method.md
  * sections 1 and 2): its boundary loops, the mesh of the kept components
  * with the loops to close capped by fans, and the cuts of handles too thin
  * for the clusters: a ring of faces around such a handle (found where a

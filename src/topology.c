@@ -1,5 +1,5 @@
 /*
- * Topology of a triangle mesh, after ../shared/METHOD.md section 0.
+ * Topology of a triangle mesh, after docs/method.md section 0.
  *
  * Edges are never stored in a table: they are walked vertex by vertex
  * through the vertex -> corner incidence, each undirected edge met once at
