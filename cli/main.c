@@ -6,7 +6,11 @@
  *   meshcoarsen convert IN OUT [--ascii] [--clean] [--weld-tolerance T]
  *   meshcoarsen demo OUT [--resolution R] [--seed S]
  *   meshcoarsen coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow]
- *                       [--place vertex|surface|qem] [--clusters C.ply] [--json]
+ *                       [--place vertex|surface|qem] [--clusters C.ply]
+ *                       [--report R.html] [--json]
+ *   meshcoarsen compare REFERENCE MESH [--json] [--samples N]
+ *   meshcoarsen render MESH OUT.png [--compare OTHER] [--size WxH] [--no-edges]
+ *                      [--clusters]
  */
 #define _GNU_SOURCE
 #include "meshcoarsen.h"
@@ -48,7 +52,7 @@ static const char usage_text[] =
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
     "          [--relax R] [--min-handle X] [--clusters CLUSTERS.ply]\n"
-    "          [--faces-per-cluster S] [--threads T] [--json]\n"
+    "          [--report REPORT.html] [--faces-per-cluster S] [--threads T] [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
     "      oriented like the input; --relax: rounds of relaxation of the vertices on\n"
     "      their clusters' faces (default 1, 0 none); --min-handle: handles around\n"
@@ -56,13 +60,18 @@ static const char usage_text[] =
     "      about X/pi diameters around) are cut before clustering (default 1; 0\n"
     "      keeps every handle the vertex count allows);\n"
     "      --clusters also writes the clustered input with each face's cluster and a\n"
-    "      colour per cluster\n"
+    "      colour per cluster; --report writes one self-contained web page about the\n"
+    "      run: pictures of the input, the clusters, the output and its distance to\n"
+    "      the input, histograms of angles, Q and valence, compare's measures and the\n"
+    "      run's figures\n"
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
     "      the reference's diagonal, self-intersections, topology of both\n"
-    "  render MESH OUT.png [--compare OTHER] [--size WxH] [--no-edges]\n"
+    "  render MESH OUT.png [--compare OTHER] [--size WxH] [--no-edges] [--clusters]\n"
     "      a flat-shaded picture with the edges drawn, the camera fitted to the mesh\n"
-    "      (with --compare: both side by side, at one scale)\n"
+    "      (with --compare: both side by side, at one scale); --clusters colours\n"
+    "      each face by its cluster, the PLY face property `cluster` that coarsen\n"
+    "      --clusters writes (with --compare, each side that has it)\n"
     "  batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S] [coarsen's options]\n"
     "      every IN to OUTDIR/<its name> on J processes (default: all cores), a\n"
     "      JSON line per file in OUTDIR/batch.jsonl, files done before skipped, a\n"
@@ -416,7 +425,7 @@ static int coarsen_failure(int json, const char *in, mco_result r, int code, con
 }
 
 static int command_coarsen(int argc, char **argv) {
-  const char *in = NULL, *out = NULL, *clusters_path = NULL, *n_text = NULL;
+  const char *in = NULL, *out = NULL, *clusters_path = NULL, *n_text = NULL, *report_path = NULL;
   int json = 0;
   mco_coarsen_options o;
   memset(&o, 0, sizeof o);
@@ -470,6 +479,9 @@ static int command_coarsen(int argc, char **argv) {
     } else if (strcmp(a, "--clusters") == 0) {
       if (i + 1 >= argc) return usage_error("--clusters takes a .ply file%s", "");
       clusters_path = argv[++i];
+    } else if (strcmp(a, "--report") == 0) {
+      if (i + 1 >= argc) return usage_error("--report takes an .html file%s", "");
+      report_path = argv[++i];
     } else if (strcmp(a, "--relax") == 0) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
         return usage_error("--relax takes a whole number of rounds from 0 (none) to 100%s", "");
@@ -512,7 +524,27 @@ static int command_coarsen(int argc, char **argv) {
         "coarsen: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
   if (clusters_path && mco_format_from_path(clusters_path, NULL) != MCO_FORMAT_PLY)
     return usage_error("--clusters writes a .ply file, not '%s'", clusters_path);
-  o.keep_clusters = clusters_path != NULL;
+  if (report_path) {
+    size_t len = strlen(report_path);
+    if (!((len > 5 && strcasecmp(report_path + len - 5, ".html") == 0) ||
+          (len > 4 && strcasecmp(report_path + len - 4, ".htm") == 0)))
+      return usage_error("--report writes an .html file, not '%s'", report_path);
+    /* a folder that is not there fails now, not after the run */
+    char folder[4096];
+    snprintf(folder, sizeof folder, "%s", report_path);
+    char *slash = strrchr(folder, '/');
+    if (!slash)
+      snprintf(folder, sizeof folder, ".");
+    else
+      slash[slash == folder] = 0; /* "/x.html": the root */
+    if (access(folder, W_OK | X_OK) != 0) {
+      char message[1400];
+      snprintf(message, sizeof message, "%.600s: cannot write: %s (in folder %.600s)", report_path,
+               strerror(errno), folder);
+      return coarsen_failure(json, in, MCO_ERROR_WRITE, EXIT_OUTPUT, "report", message, NULL);
+    }
+  }
+  o.keep_clusters = clusters_path != NULL || report_path != NULL;
   progress_state progress = {!quiet && isatty(2), 0};
   o.progress = show_progress;
   o.progress_user = &progress;
@@ -535,8 +567,11 @@ static int command_coarsen(int argc, char **argv) {
   mco_mesh coarse;
   mco_coarsen_report report;
   memset(&report, 0, sizeof report);
-  if (r == MCO_OK) r = mco_coarsen_consume(&mesh, &o, &coarse, &report);
-  mco_mesh_free(&mesh);
+  /* the report needs the input as read: only then is it kept */
+  if (r == MCO_OK)
+    r = report_path ? mco_coarsen(&mesh, &o, &coarse, &report)
+                    : mco_coarsen_consume(&mesh, &o, &coarse, &report);
+  if (!report_path) mco_mesh_free(&mesh);
   if (progress.shown) fputc('\n', stderr);
   double t2 = now_seconds();
   if (r != MCO_OK) {
@@ -559,6 +594,7 @@ static int command_coarsen(int argc, char **argv) {
     }
     code = coarsen_failure(json, in, r, code, report.stage, message, &report);
     mco_coarsen_report_free(&report);
+    mco_mesh_free(&mesh);
     return code;
   }
   mco_write_options write_options;
@@ -576,10 +612,27 @@ static int command_coarsen(int argc, char **argv) {
     code = coarsen_failure(json, in, r, exit_code_for(r, 0), "write", message, &report);
     mco_mesh_free(&coarse);
     mco_coarsen_report_free(&report);
+    mco_mesh_free(&mesh);
     return code;
   }
+  mco_coarsen_json_extras extras = {in, out, &input_stats, n_text, t1 - t0, t3 - t2, t3 - t0};
+  if (!quiet)
+    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces (%.2f s)\n", out,
+            coarse.vertex_count, coarse.face_count, t3 - t0);
+  if (report_path) {
+    r = mco_write_report_html(report_path, &mesh, &coarse, &report, &o, &extras, &error);
+    mco_mesh_free(&mesh);
+    if (r != MCO_OK) {
+      mco_error_format(&error, message, sizeof message);
+      code = coarsen_failure(json, in, r, exit_code_for(r, 0), "report", message, &report);
+      mco_mesh_free(&coarse);
+      mco_coarsen_report_free(&report);
+      return code;
+    }
+    if (!quiet)
+      fprintf(stderr, "meshcoarsen: wrote %s (%.2f s)\n", report_path, now_seconds() - t3);
+  }
   if (json) {
-    mco_coarsen_json_extras extras = {in, out, &input_stats, n_text, t1 - t0, t3 - t2, t3 - t0};
     char *text = mco_coarsen_json(&report, &o, &coarse, &extras);
     if (text)
       printf("%s\n", text);
@@ -587,9 +640,6 @@ static int command_coarsen(int argc, char **argv) {
       r = MCO_ERROR_OUT_OF_MEMORY;
     mco_free(text);
   }
-  if (!quiet)
-    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces (%.2f s)\n", out,
-            coarse.vertex_count, coarse.face_count, t3 - t0);
   mco_mesh_free(&coarse);
   mco_coarsen_report_free(&report);
   if (r != MCO_OK) return exit_code_for(r, 1);
@@ -671,6 +721,7 @@ static int command_compare(int argc, char **argv) {
 
 static int command_render(int argc, char **argv) {
   const char *paths[2] = {NULL, NULL}, *out = NULL;
+  int clusters = 0;
   mco_render_options o;
   memset(&o, 0, sizeof o);
   for (int i = 0; i < argc; ++i) {
@@ -679,6 +730,8 @@ static int command_render(int argc, char **argv) {
       paths[1] = argv[++i];
     } else if (strcmp(argv[i], "--no-edges") == 0) {
       o.no_edges = 1;
+    } else if (strcmp(argv[i], "--clusters") == 0) {
+      clusters = 1;
     } else if (strcmp(argv[i], "--size") == 0) {
       unsigned w = 0, h = 0;
       char tail = 0;
@@ -711,8 +764,52 @@ static int command_render(int argc, char **argv) {
     }
   }
   mco_error error;
-  mco_result r = mco_render_png(out, views, NULL, count, &o, &error);
-  for (uint32_t k = 0; k < count; ++k) mco_mesh_free(&meshes[k]);
+  uint32_t *labels[2] = {NULL, NULL};
+  if (clusters) {
+    /* each side its own clusters; with --compare a side without them is
+       drawn plain, but one side at least has them */
+    mco_error first, other;
+    int found = 0, missing = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+      uint32_t n = 0;
+      mco_result lr = mco_read_face_property(paths[k], "cluster", &labels[k], &n, &error);
+      if (lr == MCO_OK && n != meshes[k].face_count) {
+        mco_free(labels[k]);
+        labels[k] = NULL;
+        lr = MCO_ERROR_INTERNAL;
+      }
+      if (lr == MCO_OK) {
+        ++found;
+        continue;
+      }
+      if (!missing++) first = error;
+      other = error;
+    }
+    if (found && missing && !quiet) {
+      char text[1200];
+      mco_error_format(&other, text, sizeof text);
+      fprintf(stderr, "meshcoarsen: %s; drawn without clusters\n", text);
+    }
+    if (!found) {
+      char text[1200];
+      mco_error_format(&first, text, sizeof text);
+      if (count == 1)
+        fprintf(stderr, "meshcoarsen: %s (meshcoarsen coarsen --clusters writes it)\n", text);
+      else
+        fprintf(stderr,
+                "meshcoarsen: render --clusters: neither %s nor %s has a face property "
+                "'cluster' (meshcoarsen coarsen --clusters writes it)\n",
+                paths[0], paths[1]);
+      for (uint32_t k = 0; k < count; ++k) mco_mesh_free(&meshes[k]);
+      return EXIT_INPUT;
+    }
+  }
+  const uint32_t *label_views[2] = {labels[0], labels[1]};
+  mco_result r = mco_render_png(out, views, clusters ? label_views : NULL, count, &o, &error);
+  for (uint32_t k = 0; k < count; ++k) {
+    mco_mesh_free(&meshes[k]);
+    mco_free(labels[k]);
+  }
   if (r != MCO_OK) {
     report_error(&error);
     return exit_code_for(r, 0);

@@ -137,6 +137,19 @@ MCO_API mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error);
 MCO_API mco_result mco_read_memory(const void *data, size_t size, mco_format format, int gzipped,
                                    const char *name, mco_mesh *mesh, mco_error *error);
 
+/* Reads the integer face property `name` of a PLY file (gzip-compressed or
+   not), such as the `cluster` that mco_write's face_labels and
+   `meshcoarsen coarsen --clusters` write: *values gets one value per
+   triangle of the mesh mco_read gives for the same file (a polygon's value
+   repeated for each triangle of its fan), *count their number (that mesh's
+   face_count); release *values with mco_free. A file without it (a PLY file
+   whose face element has no such property, or has it as a list or of a real
+   type; any OBJ, OFF or STL file) fails with MCO_ERROR_PARSE and an error
+   naming the file and the property, as does a value outside 0..2^32 - 1;
+   every other failure is mco_read's. On failure *values is NULL. */
+MCO_API mco_result mco_read_face_property(const char *path, const char *name, uint32_t **values,
+                                          uint32_t *count, mco_error *error);
+
 typedef struct mco_write_options {
   mco_format format;           /* 0: from the path's extension */
   int ascii;                   /* PLY only: 0 binary little-endian (default), 1 ascii */
@@ -444,14 +457,38 @@ typedef struct mco_compare_result {
 MCO_API mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
                                uint64_t seed, mco_compare_result *result);
 
+/* The distance from each of `count` points (x, y, z each, in `points`) to
+   the surface of `surface` (its nearest point on any triangle, exact,
+   through the bounding-volume hierarchy of mco_compare) into distances[i],
+   in the mesh's units. MCO_ERROR_EMPTY when the surface has no face,
+   MCO_ERROR_INVALID_ARGUMENT for an index out of range or a point that is
+   not finite. */
+MCO_API mco_result mco_point_distances(const mco_mesh *surface, const double *points, size_t count,
+                                       double *distances);
+
+/* Each triangle's quality Q = 6 / sqrt(3) * area / (half-perimeter *
+   longest edge) and smallest angle in degrees (as mco_compare measures
+   them) into q[f] and min_angle[f] (either may be NULL), for the
+   face_count faces of `mesh`; and the valence of each vertex off any
+   boundary with one closed fan into valence[v] (0 for the others, as
+   mco_compare's interior vertices; may be NULL). */
+MCO_API mco_result mco_mesh_quality(const mco_mesh *mesh, double *q, double *min_angle,
+                                    uint32_t *valence);
+
 /* ------------------------------------------------------------------------ */
 /* Pictures                                                                  */
 /* ------------------------------------------------------------------------ */
 
 typedef struct mco_render_options {
-  uint32_t width, height; /* of each mesh's view, pixels; 0: 800 by 600; 16 to 8192, and
-                             2^26 pixels in all */
-  int no_edges;           /* 1: faces only; 0: the edges drawn dark over them */
+  uint32_t width, height;             /* of each mesh's view, pixels; 0: 800 by 600; 16 to 8192, and
+                                         2^26 pixels in all */
+  int no_edges;                       /* 1: faces only; 0: the edges drawn dark over them */
+  const uint8_t *const *face_colours; /* NULL, or per mesh NULL or 3 bytes (red, green,
+                                         blue) per face: its colour before shading, in
+                                         place of its label's */
+  const double *frame; /* NULL: the camera is fitted to the meshes; else a box (6 values:
+                          the low x, y, z, then the high) it is fitted to, so that
+                          pictures made apart share one view */
 } mco_render_options;
 
 /* Draws `count` meshes side by side into one PNG at `path` (written like
@@ -463,6 +500,13 @@ typedef struct mco_render_options {
 MCO_API mco_result mco_render_png(const char *path, const mco_mesh *const *meshes,
                                   const uint32_t *const *face_labels, uint32_t count,
                                   const mco_render_options *options, mco_error *error);
+
+/* The picture of mco_render_png in memory: *png gets the bytes of the PNG
+   file (release with mco_free), *size their count. */
+MCO_API mco_result mco_render_png_memory(const mco_mesh *const *meshes,
+                                         const uint32_t *const *face_labels, uint32_t count,
+                                         const mco_render_options *options, uint8_t **png,
+                                         size_t *size, mco_error *error);
 
 /* ------------------------------------------------------------------------ */
 /* Reports as JSON (the program's --json output; docs/json.md, key by key)   */
@@ -512,6 +556,32 @@ MCO_API char *mco_info_json(const char *path, const mco_mesh_stats *as_read,
 MCO_API char *mco_compare_json(const mco_compare_result *result, const mco_mesh *reference,
                                const mco_mesh *mesh, const char *reference_path,
                                const char *mesh_path, double seconds);
+
+/* ------------------------------------------------------------------------ */
+/* A coarsening's report as a web page                                       */
+/* ------------------------------------------------------------------------ */
+
+/* Writes to `path` (like mco_write: whole or not at all) one self-contained
+   HTML page (no script, nothing fetched: the pictures are PNG data URIs,
+   the charts inline SVG) about a coarsening of `input` (the mesh as read)
+   into `output`: the title (the input's file name and n); pictures of the
+   input, of the clusters (report->clusters coloured by
+   report->face_cluster: the run needs options.keep_clusters) and of the
+   output, in one view; the output coloured by each triangle's distance to
+   the input (the largest of 7 points on it: centroid, edge midpoints and
+   the points halfway from the centroid to the corners; exact closest
+   points), with a legend in % of the input's bounding-box diagonal;
+   histograms of the output triangles' smallest angle and Q and of the
+   valence of its interior vertices; the table of mco_compare (200,000
+   samples a side, seed 1: the figures of `meshcoarsen compare IN OUT`);
+   and the run's figures (n, seconds per stage, passes, energies, repairs,
+   changes of topology). `extras` (may be NULL) names the files and gives
+   the seconds of reading and writing, as for mco_coarsen_json.
+   MCO_ERROR_INVALID_ARGUMENT without the clusters. */
+MCO_API mco_result mco_write_report_html(const char *path, const mco_mesh *input,
+                                         const mco_mesh *output, const mco_coarsen_report *report,
+                                         const mco_coarsen_options *options,
+                                         const mco_coarsen_json_extras *extras, mco_error *error);
 
 /* ------------------------------------------------------------------------ */
 /* Built-in test surface                                                     */

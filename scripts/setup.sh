@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config zlib1g-dev python3 clang libclang-rt-14-dev
-  python3-numpy python3-cffi python3-pytest python3-meshio python3-distributed)
+  python3-numpy python3-cffi python3-pytest python3-meshio python3-distributed chromium)
 for arg in "$@"; do
   [ "$arg" = "--bench" ] && packages+=(g++ libassimp-dev assimp-utils libmeshoptimizer-dev)
 done

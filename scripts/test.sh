@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Everything the tests need, then every test: the Release build (warnings as
 # errors) with unit, real-mesh, CLI, bad-input, fuzz-corpus, install,
-# out-of-memory, coarsening-sweep and Python package tests; the installed
+# out-of-memory, coarsening-sweep, report page (headless Chromium) and
+# Python package tests; the installed
 # package's tests from another directory; the libFuzzer targets built with
 # clang and run for 15 seconds each (the coarsening's for 60); the same
 # output bytes from a clang build and from 1, 2 and 4 threads;

@@ -7,7 +7,9 @@
  * found through a bounding-volume hierarchy), in % of the reference's
  * bounding-box diagonal (the convention of the Metro tool), and
  * self-intersections (pairs of triangles without a shared vertex that
- * intersect, found through the same hierarchy).
+ * intersect, found through the same hierarchy). Also each triangle's Q and
+ * smallest angle and each interior vertex's valence (mco_mesh_quality), and
+ * the exact distance from any points to a surface (mco_point_distances).
  */
 #include "internal.h"
 
@@ -344,32 +346,47 @@ static mco_result count_self_intersections(const mco_mesh *m, const bvh *b, uint
 
 /* ---- quality ---- */
 
+/* Q and the smallest angle (degrees) of triangle f. */
+static void triangle_quality(const mco_mesh *m, uint32_t f, double *q_out, double *angle_out) {
+  const double *p[3] = {vertex_of(m, f, 0), vertex_of(m, f, 1), vertex_of(m, f, 2)};
+  double len[3];
+  for (int k = 0; k < 3; ++k) {
+    const double *a = p[k], *b = p[(k + 1) % 3];
+    double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    len[k] = sqrt(dot3(e, e));
+  }
+  double area = mco_triangle_area(p[0], p[1], p[2]);
+  double half = (len[0] + len[1] + len[2]) / 2;
+  double longest =
+      len[0] > len[1] ? (len[0] > len[2] ? len[0] : len[2]) : (len[1] > len[2] ? len[1] : len[2]);
+  *q_out = half > 0 && longest > 0 ? 6 / sqrt(3.0) * area / (half * longest) : 0;
+  /* the smallest angle, opposite the shortest edge (law of cosines) */
+  double smallest = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    double a = len[k], b = len[(k + 1) % 3], c = len[(k + 2) % 3];
+    double cosine = b > 0 && c > 0 ? (b * b + c * c - a * a) / (2 * b * c) : 1;
+    cosine = cosine > 1 ? 1 : cosine < -1 ? -1 : cosine;
+    double angle = acos(cosine) * 180 / 3.14159265358979323846;
+    if (angle < smallest) smallest = angle;
+  }
+  *angle_out = smallest;
+}
+
+/* The valence of vertex v when it is interior (used, one closed fan, off
+   any boundary), else 0. */
+static uint32_t interior_valence(const mco_topology *t, uint32_t v) {
+  uint32_t valence = t->fan_offsets[v + 1] - t->fan_offsets[v];
+  if (!valence || (t->vertex_flags[v] & (MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN))) return 0;
+  return valence;
+}
+
 static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result *r) {
   double q_sum = 0, angle_sum = 0;
   uint64_t below = 0, counted = 0;
   r->q_min = r->min_angle_min = INFINITY;
   for (uint32_t f = 0; f < m->face_count; ++f) {
-    const double *p[3] = {vertex_of(m, f, 0), vertex_of(m, f, 1), vertex_of(m, f, 2)};
-    double len[3];
-    for (int k = 0; k < 3; ++k) {
-      const double *a = p[k], *b = p[(k + 1) % 3];
-      double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      len[k] = sqrt(dot3(e, e));
-    }
-    double area = mco_triangle_area(p[0], p[1], p[2]);
-    double half = (len[0] + len[1] + len[2]) / 2;
-    double longest =
-        len[0] > len[1] ? (len[0] > len[2] ? len[0] : len[2]) : (len[1] > len[2] ? len[1] : len[2]);
-    double q = half > 0 && longest > 0 ? 6 / sqrt(3.0) * area / (half * longest) : 0;
-    /* the smallest angle, opposite the shortest edge (law of cosines) */
-    double smallest = INFINITY;
-    for (int k = 0; k < 3; ++k) {
-      double a = len[k], b = len[(k + 1) % 3], c = len[(k + 2) % 3];
-      double cosine = b > 0 && c > 0 ? (b * b + c * c - a * a) / (2 * b * c) : 1;
-      cosine = cosine > 1 ? 1 : cosine < -1 ? -1 : cosine;
-      double angle = acos(cosine) * 180 / 3.14159265358979323846;
-      if (angle < smallest) smallest = angle;
-    }
+    double q, smallest;
+    triangle_quality(m, f, &q, &smallest);
     q_sum += q;
     angle_sum += smallest;
     below += smallest < 30;
@@ -383,8 +400,8 @@ static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result
   if (!counted) r->q_min = r->min_angle_min = 0;
   uint64_t interior = 0, six = 0, five_to_seven = 0;
   for (uint32_t v = 0; v < m->vertex_count; ++v) {
-    uint32_t valence = t->fan_offsets[v + 1] - t->fan_offsets[v];
-    if (!valence || (t->vertex_flags[v] & (MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN))) continue;
+    uint32_t valence = interior_valence(t, v);
+    if (!valence) continue;
     ++interior;
     six += valence == 6;
     five_to_seven += valence >= 5 && valence <= 7;
@@ -392,6 +409,51 @@ static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result
   r->interior_vertices = interior;
   r->pct_valence6_interior = interior ? 100.0 * six / interior : 0;
   r->pct_valence5to7_interior = interior ? 100.0 * five_to_seven / interior : 0;
+}
+
+static int indices_valid(const mco_mesh *m) {
+  if (m->face_count && (!m->indices || !m->positions)) return 0;
+  for (size_t i = 0; i < 3 * (size_t)m->face_count; ++i)
+    if (m->indices[i] >= m->vertex_count) return 0;
+  return 1;
+}
+
+mco_result mco_mesh_quality(const mco_mesh *mesh, double *q, double *min_angle, uint32_t *valence) {
+  if (!mesh || !indices_valid(mesh)) return MCO_ERROR_INVALID_ARGUMENT;
+  for (uint32_t f = 0; (q || min_angle) && f < mesh->face_count; ++f) {
+    double qf, angle;
+    triangle_quality(mesh, f, &qf, &angle);
+    if (q) q[f] = qf;
+    if (min_angle) min_angle[f] = angle;
+  }
+  if (!valence) return MCO_OK;
+  mco_topology t;
+  mco_result r = mco_topology_build(mesh, &t);
+  if (r != MCO_OK) return r;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) valence[v] = interior_valence(&t, v);
+  mco_topology_free(&t);
+  return MCO_OK;
+}
+
+mco_result mco_point_distances(const mco_mesh *surface, const double *points, size_t count,
+                               double *distances) {
+  if (!surface || (count && (!points || !distances)) || !indices_valid(surface))
+    return MCO_ERROR_INVALID_ARGUMENT;
+  if (!surface->face_count) return MCO_ERROR_EMPTY;
+  for (size_t i = 0; i < 3 * count; ++i)
+    if (!isfinite(points[i])) return MCO_ERROR_INVALID_ARGUMENT;
+  bvh b;
+  mco_result r = bvh_build(surface, &b);
+  if (r != MCO_OK) return r;
+  uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)b.node_count + 64, sizeof(uint32_t));
+  if (!stack) {
+    bvh_free(&b);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (size_t i = 0; i < count; ++i) distances[i] = sqrt(bvh_distance2(&b, points + 3 * i, stack));
+  free(stack);
+  bvh_free(&b);
+  return MCO_OK;
 }
 
 mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,

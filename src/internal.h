@@ -104,6 +104,13 @@ mco_result mco_builder_finish(mco_builder *b, mco_mesh *mesh, const char *name, 
 
 mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error);
+/* mco_read_ply that also gives, with `labels` not NULL, the face property
+   `label_name` (a scalar of an integer type, 0 to 2^32 - 1) of each
+   triangle (a polygon's value repeated for each triangle of its fan); a
+   file without it fails (MCO_ERROR_PARSE). *labels is released with free. */
+mco_result mco_read_ply_labelled(const uint8_t *data, size_t size, const char *name,
+                                 const char *label_name, mco_mesh *mesh, uint32_t **labels,
+                                 mco_error *error);
 mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error);
 mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
@@ -155,6 +162,13 @@ static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x
    Detection, 5.1.5); returns |p - q|^2. */
 double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
                             double *q);
+
+/* ---- pictures ---- */
+
+/* A frame (mco_render_options.frame) in which the meshes' projection fills
+   a view of width x height pixels (but the renderer's margin). */
+void mco_render_tight_frame(const mco_mesh *const *meshes, uint32_t count, uint32_t width,
+                            uint32_t height, double frame[6]);
 
 /* ---- vertex -> corner incidence (counting sort), used by stats, clean-up
    and topology. Corner c = 3 * face + k. ---- */

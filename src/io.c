@@ -137,10 +137,20 @@ static mco_result inflate_all(const uint8_t *data, size_t size, const char *name
   return MCO_OK;
 }
 
+/* The format's reader; with `labels`, the PLY reader that also keeps the
+   face property `label_name` (other formats have none). */
 static mco_result dispatch(const uint8_t *data, size_t size, mco_format format, const char *name,
-                           mco_mesh *mesh, mco_error *error) {
+                           const char *label_name, uint32_t **labels, mco_mesh *mesh,
+                           mco_error *error) {
+  if (labels && format != MCO_FORMAT_PLY && format != MCO_FORMAT_UNKNOWN)
+    return mco_fail(error, MCO_ERROR_PARSE, name, 0, -1,
+                    "has no integer face property '%s' (an %s file: only PLY files have face "
+                    "properties)",
+                    label_name, mco_format_name(format));
   switch (format) {
-    case MCO_FORMAT_PLY: return mco_read_ply(data, size, name, mesh, error);
+    case MCO_FORMAT_PLY:
+      return labels ? mco_read_ply_labelled(data, size, name, label_name, mesh, labels, error)
+                    : mco_read_ply(data, size, name, mesh, error);
     case MCO_FORMAT_OBJ: return mco_read_obj(data, size, name, mesh, error);
     case MCO_FORMAT_OFF: return mco_read_off(data, size, name, mesh, error);
     case MCO_FORMAT_STL: return mco_read_stl(data, size, name, mesh, error);
@@ -150,6 +160,25 @@ static mco_result dispatch(const uint8_t *data, size_t size, mco_format format, 
   }
 }
 
+/* mco_read_memory, also keeping a face property when `labels` is not NULL. */
+static mco_result read_memory(const void *data, size_t size, mco_format format, int gzipped,
+                              const char *name, const char *label_name, uint32_t **labels,
+                              mco_mesh *mesh, mco_error *error) {
+  if (format == MCO_FORMAT_UNKNOWN)
+    return dispatch(NULL, 0, format, name, label_name, labels, mesh, error);
+  if (!gzipped)
+    return dispatch((const uint8_t *)data, size, format, name, label_name, labels, mesh, error);
+  if (size < 2 || ((const uint8_t *)data)[0] != 0x1f || ((const uint8_t *)data)[1] != 0x8b)
+    return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "not a gzip file (no gzip signature)");
+  uint8_t *plain = NULL;
+  size_t plain_size = 0;
+  mco_result r = inflate_all((const uint8_t *)data, size, name, &plain, &plain_size, error);
+  if (r != MCO_OK) return r;
+  r = dispatch(plain, plain_size, format, name, label_name, labels, mesh, error);
+  free(plain);
+  return r;
+}
+
 mco_result mco_read_memory(const void *data, size_t size, mco_format format, int gzipped,
                            const char *name, mco_mesh *mesh, mco_error *error) {
   if (!name) name = "<memory>";
@@ -157,26 +186,16 @@ mco_result mco_read_memory(const void *data, size_t size, mco_format format, int
   if (!mesh || (!data && size))
     return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, name, 0, -1, "no data");
   memset(mesh, 0, sizeof *mesh);
-  if (format == MCO_FORMAT_UNKNOWN) return dispatch(NULL, 0, format, name, mesh, error);
-  if (!gzipped) return dispatch((const uint8_t *)data, size, format, name, mesh, error);
-  if (size < 2 || ((const uint8_t *)data)[0] != 0x1f || ((const uint8_t *)data)[1] != 0x8b)
-    return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "not a gzip file (no gzip signature)");
-  uint8_t *plain = NULL;
-  size_t plain_size = 0;
-  mco_result r = inflate_all((const uint8_t *)data, size, name, &plain, &plain_size, error);
-  if (r != MCO_OK) return r;
-  r = dispatch(plain, plain_size, format, name, mesh, error);
-  free(plain);
-  return r;
+  return read_memory(data, size, format, gzipped, name, NULL, NULL, mesh, error);
 }
 
-mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
-  mco_error_clear(error, path);
-  if (!path || !mesh) return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path");
-  memset(mesh, 0, sizeof *mesh);
+/* mco_read, also keeping a face property when `labels` is not NULL. */
+static mco_result read_path(const char *path, const char *label_name, uint32_t **labels,
+                            mco_mesh *mesh, mco_error *error) {
   int gzipped = 0;
   mco_format format = mco_format_from_path(path, &gzipped);
-  if (format == MCO_FORMAT_UNKNOWN) return dispatch(NULL, 0, format, path, mesh, error);
+  if (format == MCO_FORMAT_UNKNOWN)
+    return dispatch(NULL, 0, format, path, label_name, labels, mesh, error);
   int fd = open(path, O_RDONLY | O_CLOEXEC);
   if (fd < 0)
     return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s", strerror(errno));
@@ -244,9 +263,33 @@ mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
     size += (size_t)got;
   }
   close(fd);
-  mco_result r = mco_read_memory(data, size, format, gzipped, path, mesh, error);
+  mco_result r = read_memory(data, size, format, gzipped, path, label_name, labels, mesh, error);
   free(data);
   return r;
+}
+
+mco_result mco_read(const char *path, mco_mesh *mesh, mco_error *error) {
+  mco_error_clear(error, path);
+  if (!path || !mesh) return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path");
+  memset(mesh, 0, sizeof *mesh);
+  return read_path(path, NULL, NULL, mesh, error);
+}
+
+mco_result mco_read_face_property(const char *path, const char *name, uint32_t **values,
+                                  uint32_t *count, mco_error *error) {
+  mco_error_clear(error, path);
+  if (values) *values = NULL;
+  if (count) *count = 0;
+  if (!path || !name || !*name || !values || !count)
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                    "no path, property name or place for the values");
+  mco_mesh mesh;
+  memset(&mesh, 0, sizeof mesh);
+  mco_result r = read_path(path, name, values, &mesh, error);
+  if (r != MCO_OK) return r;
+  *count = mesh.face_count;
+  mco_mesh_free(&mesh);
+  return MCO_OK;
 }
 
 /* ---- writing ---- */

@@ -6,6 +6,8 @@
  * (strips separated by -1, 0xffffffff in a uint list); every other element
  * skipped; after the last element only blanks may follow. Every count is
  * checked against the bytes that remain before anything is sized from it.
+ * On request, an integer face property (meshcoarsen's `cluster`) is kept,
+ * one value per triangle.
  */
 #include "internal.h"
 
@@ -27,7 +29,7 @@ typedef enum ply_type {
 
 static const int ply_size[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
 
-enum { ROLE_NONE = 0, ROLE_X, ROLE_Y, ROLE_Z, ROLE_INDICES };
+enum { ROLE_NONE = 0, ROLE_X, ROLE_Y, ROLE_Z, ROLE_INDICES, ROLE_LABEL };
 enum { ELEMENT_OTHER = 0, ELEMENT_VERTEX, ELEMENT_FACE, ELEMENT_STRIPS };
 enum { PLY_ASCII = 0, PLY_LE, PLY_BE };
 
@@ -57,6 +59,10 @@ typedef struct ply_reader {
   mco_text text; /* ascii body */
   uint64_t vertex_count;
   mco_builder builder;
+  const char *label_name; /* a face property to keep, per triangle (NULL: none) */
+  int have_label;         /* the face element has it */
+  uint32_t label;         /* its value in the current face record */
+  mco_vec_u32 labels;     /* one per triangle emitted */
 } ply_reader;
 
 static ply_type parse_type(const char *s) {
@@ -89,6 +95,7 @@ static void free_reader(ply_reader *r) {
   for (size_t i = 0; i < r->element_count; ++i) free(r->elements[i].props);
   free(r->elements);
   mco_builder_free(&r->builder);
+  free(r->labels.data);
 }
 
 /* Splits a header line into at most 8 words (in place, in `line`). */
@@ -209,6 +216,13 @@ static mco_result parse_header(ply_reader *r) {
                          words[3]);
         p.role = ROLE_INDICES;
       }
+      if (e->kind == ELEMENT_FACE && r->label_name && strcmp(pname, r->label_name) == 0) {
+        if (p.count_type || !is_integer_type(p.type))
+          return fail_at(r, line_no, start, "face property '%s' is not a scalar of an integer type",
+                         pname);
+        p.role = ROLE_LABEL;
+        r->have_label = 1;
+      }
       for (size_t i = 0; i < e->prop_count; ++i)
         if (p.role && e->props[i].role == p.role)
           return fail_at(r, line_no, start, "property '%s' appears twice", pname);
@@ -225,6 +239,9 @@ static mco_result parse_header(ply_reader *r) {
     return fail_at(r, line_no, start, "unknown header keyword '%s'", words[0]);
   }
   if (!have_format) return fail_at(r, line_no, r->pos, "header has no format line");
+  if (r->label_name && !r->have_label)
+    return mco_fail(r->error, MCO_ERROR_PARSE, r->name, 0, -1, "has no integer face property '%s'",
+                    r->label_name);
   for (size_t i = 0; i < r->element_count; ++i) {
     ply_element *e = &r->elements[i];
     int roles = 0;
@@ -343,6 +360,16 @@ static mco_result take_index(ply_reader *r, int64_t index, uint64_t record, cons
   return MCO_OK;
 }
 
+/* Keeps the value of the face property asked for in the current record. */
+static mco_result take_label(ply_reader *r, int64_t value, uint64_t record, int64_t line,
+                             size_t offset) {
+  if (value < 0 || value > 0xffffffffll)
+    return fail_at(r, line, offset, "face %llu has %s %lld, outside 0..4294967295",
+                   (unsigned long long)record, r->label_name, (long long)value);
+  r->label = (uint32_t)value;
+  return MCO_OK;
+}
+
 /* Emits the triangles of one strip held in builder.polygon (no -1 inside). */
 static int emit_strip(mco_builder *b, const uint32_t *s, size_t n) {
   if (n < 3) return 1;
@@ -370,6 +397,12 @@ static mco_result finish_record(ply_reader *r, const ply_element *e, uint64_t re
                      (unsigned long long)record, b->polygon.size);
     if (!mco_builder_emit_polygon(b))
       return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+    if (r->label_name) { /* the record's value for each triangle of its fan */
+      size_t triangles = b->polygon.size - 2;
+      if (!mco_vec_u32_grow(&r->labels, triangles))
+        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+      for (size_t i = 0; i < triangles; ++i) r->labels.data[r->labels.size++] = r->label;
+    }
   }
   b->polygon.size = 0;
   return MCO_OK;
@@ -503,6 +536,9 @@ static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
             return fail_at(r, 0, r->pos, "vertex %llu has a coordinate that is not finite",
                            (unsigned long long)record);
           xyz[p->role - ROLE_X] = v;
+        } else if (p->role == ROLE_LABEL) {
+          res = take_label(r, binary_integer(r->data + r->pos, p->type, swap), record, 0, r->pos);
+          if (res != MCO_OK) return res;
         }
         r->pos += (size_t)s;
         continue;
@@ -591,9 +627,10 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
       const ply_property *p = &e->props[k];
       if (!p->count_type) {
         mco_text_skip_space(t);
+        size_t at = (size_t)mco_text_offset(t);
         double v = 0;
+        int64_t iv = 0;
         if (is_integer_type(p->type)) {
-          int64_t iv = 0;
           res = mco_text_integer(t, &iv, "an integer property value");
           v = (double)iv;
         } else {
@@ -601,6 +638,10 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
         }
         if (res != MCO_OK) goto done;
         if (p->role >= ROLE_X && p->role <= ROLE_Z) xyz[p->role - ROLE_X] = v;
+        if (p->role == ROLE_LABEL) {
+          res = take_label(r, iv, record, t->line, at);
+          if (res != MCO_OK) goto done;
+        }
         continue;
       }
       int64_t count = 0;
@@ -678,14 +719,17 @@ static mco_result check_end(ply_reader *r) {
   return MCO_OK;
 }
 
-mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
-                        mco_error *error) {
+mco_result mco_read_ply_labelled(const uint8_t *data, size_t size, const char *name,
+                                 const char *label_name, mco_mesh *mesh, uint32_t **labels,
+                                 mco_error *error) {
   ply_reader r;
   memset(&r, 0, sizeof r);
   r.data = data;
   r.size = size;
   r.name = name;
   r.error = error;
+  r.label_name = labels ? label_name : NULL;
+  if (labels) *labels = NULL;
   if (size == 0) return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "file is empty");
   mco_result res = parse_header(&r);
   if (res == MCO_OK && r.encoding == PLY_ASCII) {
@@ -704,8 +748,22 @@ mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_
      is the number of vertices read */
   r.builder.indices_checked = r.builder.positions.size / 3 == r.vertex_count;
   if (res == MCO_OK) res = mco_builder_finish(&r.builder, mesh, name, error);
+  if (res == MCO_OK && labels) {
+    /* one value per triangle (a mesh without faces still gets an array) */
+    *labels = r.labels.data ? r.labels.data : (uint32_t *)malloc(sizeof(uint32_t));
+    r.labels.data = NULL;
+    if (!*labels) {
+      mco_mesh_free(mesh);
+      res = mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, name, 0, -1, "out of memory");
+    }
+  }
   free_reader(&r);
   return res;
+}
+
+mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
+                        mco_error *error) {
+  return mco_read_ply_labelled(data, size, name, NULL, mesh, NULL, error);
 }
 
 /* ---- writer ---- */

@@ -1,7 +1,9 @@
 # Tests: unit tests on tiny meshes (C), property tests on ../shared/meshes,
-# CLI tests (Python, standard library only), the bad-input corpus and the
-# fuzz corpus replay.
+# CLI tests (Python, standard library only), the report page (Python with
+# NumPy, headless Chromium), the bad-input corpus and the fuzz corpus replay.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's python3, with NumPy: the report's and the Python package's tests
+set(MCO_PYTHON /usr/bin/python3 CACHE FILEPATH "The interpreter of the tests that need NumPy")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
@@ -25,6 +27,12 @@ add_test(NAME manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}
 
 add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
          $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
+
+# the --report page opened in headless Chromium (Debian's chromium:
+# scripts/setup.sh), its pictures decoded with NumPy; and render --clusters
+add_test(NAME report COMMAND ${MCO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py
+         $<TARGET_FILE:meshcoarsen> ${MCO_SHARED_DIR})
+set_tests_properties(report PROPERTIES TIMEOUT 600)
 
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
 if(MCO_SANITIZE)
@@ -55,7 +63,6 @@ endforeach()
 # python3-numpy, python3-pytest, python3-meshio: scripts/setup.sh). Not
 # under the sanitizers: their library cannot be loaded into an
 # uninstrumented interpreter.
-set(MCO_PYTHON /usr/bin/python3 CACHE FILEPATH "The interpreter of the Python package's tests")
 if(NOT MCO_SANITIZE)
   add_custom_target(python_package ALL
     COMMAND ${MCO_PYTHON} ${CMAKE_SOURCE_DIR}/python/stage.py ${CMAKE_BINARY_DIR}/python

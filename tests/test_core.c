@@ -3,7 +3,9 @@
  * definitions, clean-up (welding, degenerate and duplicate faces,
  * non-manifold edges and vertices, orientation, Möbius cuts), topology (fan
  * order, components, genus), number parsing and formatting, every reader on
- * small files (including gzip), the writers and their atomic replacement.
+ * small files (including gzip), the writers and their atomic replacement,
+ * face properties read back, distances to a surface, per-triangle quality,
+ * pictures in memory and the report page.
  */
 #define _GNU_SOURCE
 #include "check.h"
@@ -894,6 +896,221 @@ static void test_json_reports(void) {
   mco_mesh_free(&demo);
 }
 
+/* mco_read_face_property: the labels mco_write wrote (binary, ascii, gzip)
+   come back one per triangle; a polygon's value repeats for each triangle
+   of its fan; a file without the property, of another format, with a list
+   or real property or a negative value fails naming the file and the
+   property. */
+static void test_face_property(void) {
+  char dir[] = "/tmp/mco-test-XXXXXX";
+  CHECK(mkdtemp(dir) != NULL);
+  mco_mesh m = make_torus(10, 6);
+  uint32_t *labels = (uint32_t *)malloc(sizeof(uint32_t) * m.face_count);
+  if (!labels) abort();
+  for (uint32_t f = 0; f < m.face_count; ++f)
+    labels[f] = (f * 7919u) % 13u + (f == 3 ? 4000000000u : 0);
+  const char *names[] = {"l.ply", "a.ply", "l.ply.gz"};
+  char path[256];
+  mco_error e;
+  for (int i = 0; i < 3; ++i) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    mco_write_options o = {MCO_FORMAT_UNKNOWN, i == 1, 0, labels};
+    CHECK(mco_write(path, &m, &o, &e) == MCO_OK);
+    uint32_t *back = NULL, count = 0;
+    CHECK(mco_read_face_property(path, "cluster", &back, &count, &e) == MCO_OK);
+    CHECK_EQ_U(count, m.face_count);
+    CHECK(back && memcmp(back, labels, sizeof(uint32_t) * m.face_count) == 0);
+    mco_free(back);
+    /* another property name is missing */
+    CHECK(mco_read_face_property(path, "segment", &back, &count, &e) == MCO_ERROR_PARSE);
+    CHECK(back == NULL && count == 0);
+    CHECK(strstr(e.message, "'segment'") != NULL && strstr(e.file, names[i]) != NULL);
+  }
+  /* a quad and a triangle, an int property after the indices */
+  snprintf(path, sizeof path, "%s/q.ply", dir);
+  FILE *f = fopen(path, "w");
+  CHECK(f != NULL);
+  if (f) {
+    fputs(
+        "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+        "property int cluster\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 2 0\n"
+        "4 0 1 2 3 7\n3 1 4 2 9\n",
+        f);
+    fclose(f);
+  }
+  uint32_t *back = NULL, count = 0;
+  CHECK(mco_read_face_property(path, "cluster", &back, &count, &e) == MCO_OK);
+  CHECK_EQ_U(count, 3);
+  CHECK(back && back[0] == 7 && back[1] == 7 && back[2] == 9);
+  mco_free(back);
+  /* failures */
+  struct {
+    const char *name, *text;
+  } bad[] = {
+      {"neg.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "property int cluster\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 -1\n"},
+      {"real.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "property float cluster\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1.5\n"},
+      {"none.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    snprintf(path, sizeof path, "%s/%s", dir, bad[i].name);
+    f = fopen(path, "w");
+    CHECK(f != NULL);
+    if (f) {
+      fputs(bad[i].text, f);
+      fclose(f);
+    }
+    back = NULL;
+    CHECK(mco_read_face_property(path, "cluster", &back, &count, &e) == MCO_ERROR_PARSE);
+    CHECK(back == NULL && count == 0);
+    CHECK(strstr(e.message, "cluster") != NULL && strstr(e.file, bad[i].name) != NULL);
+    /* and the mesh itself still reads */
+    mco_mesh plain;
+    CHECK(mco_read(path, &plain, &e) == MCO_OK);
+    mco_mesh_free(&plain);
+  }
+  CHECK(mco_read_face_property(path, "cluster", NULL, &count, &e) == MCO_ERROR_INVALID_ARGUMENT);
+  free(labels);
+  mco_mesh_free(&m);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  CHECK(system(cmd) == 0);
+}
+
+/* mco_point_distances and mco_mesh_quality on a tetrahedron and an
+   equilateral triangle. */
+static void test_point_distances_and_quality(void) {
+  mco_mesh m = make_mesh(tet_p, 4, tet_f, 4);
+  const double points[] = {-1, 0, 0, 1, 1, 1, 0.25, 0.25, 0, 0, 0, 3};
+  double d[4];
+  CHECK(mco_point_distances(&m, points, 4, d) == MCO_OK);
+  CHECK(fabs(d[0] - 1) < 1e-12 && fabs(d[1] - 2 / sqrt(3.0)) < 1e-12 && d[2] == 0 &&
+        fabs(d[3] - 2) < 1e-12);
+  const double nan_point[] = {NAN, 0, 0};
+  CHECK(mco_point_distances(&m, nan_point, 1, d) == MCO_ERROR_INVALID_ARGUMENT);
+  double q[4], angle[4];
+  uint32_t valence[4];
+  CHECK(mco_mesh_quality(&m, q, angle, valence) == MCO_OK);
+  CHECK(fabs(q[2] - 1) < 1e-12 && fabs(angle[2] - 60) < 1e-9); /* the face (1, 2, 3) */
+  CHECK(q[0] < 1 && fabs(angle[0] - 45) < 1e-9);
+  for (int v = 0; v < 4; ++v) CHECK_EQ_U(valence[v], 3);
+  mco_mesh empty;
+  memset(&empty, 0, sizeof empty);
+  CHECK(mco_point_distances(&empty, points, 1, d) == MCO_ERROR_EMPTY);
+  mco_mesh_free(&m);
+}
+
+/* mco_render_png_memory gives the bytes mco_render_png writes; face
+   colours and a frame change the picture; a bad frame is refused. */
+static void test_render_memory(void) {
+  char dir[] = "/tmp/mco-test-XXXXXX";
+  CHECK(mkdtemp(dir) != NULL);
+  mco_mesh m = make_torus(12, 8);
+  const mco_mesh *views[1] = {&m};
+  mco_render_options o;
+  memset(&o, 0, sizeof o);
+  o.width = 64, o.height = 48;
+  uint8_t *png = NULL;
+  size_t size = 0;
+  mco_error e;
+  CHECK(mco_render_png_memory(views, NULL, 1, &o, &png, &size, &e) == MCO_OK);
+  char path[256];
+  snprintf(path, sizeof path, "%s/t.png", dir);
+  CHECK(mco_render_png(path, views, NULL, 1, &o, &e) == MCO_OK);
+  FILE *f = fopen(path, "rb");
+  uint8_t *file = (uint8_t *)malloc(size + 1);
+  size_t got = f && file ? fread(file, 1, size + 1, f) : 0;
+  if (f) fclose(f);
+  CHECK(png && got == size && memcmp(file, png, size) == 0 && memcmp(png + 1, "PNG", 3) == 0);
+  uint8_t *colours = (uint8_t *)malloc(3 * (size_t)m.face_count);
+  if (!colours || !file) abort();
+  for (size_t i = 0; i < 3 * (size_t)m.face_count; ++i) colours[i] = (uint8_t)(i * 37);
+  const uint8_t *colour_views[1] = {colours};
+  o.face_colours = colour_views;
+  uint8_t *coloured = NULL;
+  size_t coloured_size = 0;
+  CHECK(mco_render_png_memory(views, NULL, 1, &o, &coloured, &coloured_size, &e) == MCO_OK);
+  CHECK(coloured && (coloured_size != size || memcmp(coloured, png, size) != 0));
+  mco_free(coloured);
+  const double frame[6] = {-10, -10, -10, 10, 10, 10}, bad[6] = {1, 0, 0, 0, 1, 1};
+  o.face_colours = NULL;
+  o.frame = frame;
+  CHECK(mco_render_png_memory(views, NULL, 1, &o, &coloured, &coloured_size, &e) == MCO_OK);
+  CHECK(coloured && (coloured_size != size || memcmp(coloured, png, size) != 0));
+  mco_free(coloured);
+  o.frame = bad;
+  CHECK(mco_render_png_memory(views, NULL, 1, &o, &coloured, &coloured_size, &e) ==
+        MCO_ERROR_INVALID_ARGUMENT);
+  CHECK(coloured == NULL && coloured_size == 0);
+  mco_free(png);
+  free(file);
+  free(colours);
+  mco_mesh_free(&m);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  CHECK(system(cmd) == 0);
+}
+
+/* mco_write_report_html on a small coarsening: one page with four PNG data
+   URIs and the SVG charts; without the clusters it refuses; into a missing
+   folder it fails and leaves nothing. */
+static void test_report_html(void) {
+  char dir[] = "/tmp/mco-test-XXXXXX";
+  CHECK(mkdtemp(dir) != NULL);
+  mco_demo_options d = {24, 1};
+  mco_mesh input, output;
+  CHECK(mco_demo_mesh(&d, &input) == MCO_OK);
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = 60;
+  o.keep_clusters = 1;
+  mco_coarsen_report r;
+  CHECK(mco_coarsen(&input, &o, &output, &r) == MCO_OK);
+  char path[256];
+  snprintf(path, sizeof path, "%s/r.html", dir);
+  mco_coarsen_json_extras x = {"in/demo.ply", "out.ply", NULL, "60", 0.1, 0.2, 0};
+  mco_error e;
+  CHECK(mco_write_report_html(path, &input, &output, &r, &o, &x, &e) == MCO_OK);
+  FILE *f = fopen(path, "rb");
+  static char page[4 << 20];
+  size_t size = f ? fread(page, 1, sizeof page - 1, f) : 0;
+  if (f) fclose(f);
+  page[size] = 0;
+  int images = 0, svgs = 0;
+  for (const char *p = page; (p = strstr(p, "data:image/png;base64,")); ++p) ++images;
+  for (const char *p = page; (p = strstr(p, "<svg")); ++p) ++svgs;
+  CHECK_EQ_U(images, 4);
+  CHECK(svgs >= 4);
+  CHECK(strstr(page, "<title>demo.ply to 60 vertices") != NULL);
+  CHECK(strstr(page, "http") == NULL && strstr(page, "<script") == NULL);
+  CHECK(strstr(page, "</html>") != NULL);
+  snprintf(path, sizeof path, "%s/missing/r.html", dir);
+  CHECK(mco_write_report_html(path, &input, &output, &r, &o, &x, &e) == MCO_ERROR_WRITE);
+  CHECK(strstr(e.file, "missing/r.html") != NULL);
+  mco_coarsen_report without = r;
+  without.face_cluster = NULL;
+  snprintf(path, sizeof path, "%s/n.html", dir);
+  CHECK(mco_write_report_html(path, &input, &output, &without, &o, &x, &e) ==
+        MCO_ERROR_INVALID_ARGUMENT);
+  CHECK(access(path, F_OK) != 0);
+  mco_coarsen_report_free(&r);
+  mco_mesh_free(&input);
+  mco_mesh_free(&output);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "ls -A %s | grep -c tmp- >/dev/null && exit 1; rm -rf %s", dir, dir);
+  CHECK(system(cmd) == 0);
+}
+
 int main(void) {
   RUN(test_tetrahedron_stats);
   RUN(test_single_triangle);
@@ -922,5 +1139,9 @@ int main(void) {
   RUN(test_demo_mesh_is_a_closed_genus_two_manifold);
   RUN(test_radix_sort);
   RUN(test_json_reports);
+  RUN(test_face_property);
+  RUN(test_point_distances_and_quality);
+  RUN(test_render_memory);
+  RUN(test_report_html);
   FINISH();
 }

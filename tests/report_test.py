@@ -1,0 +1,245 @@
+#!/usr/bin/env python3
+"""Tests of `meshcoarsen coarsen --report` and `meshcoarsen render --clusters`,
+as a user sees them: the page is one self-contained file (nothing fetched,
+no script), with its four pictures as PNG data URIs that decode (zlib and
+NumPy, no imaging library) and show a mesh, its SVG charts, the figures of
+`compare` and of the run; headless Chromium opens it and its screenshot
+shows the pictures where the page puts them; a report into a missing
+folder fails before the run and leaves no file. `render --clusters`
+colours the faces by the clusters of `coarsen --clusters` (many hues, far
+more than without) and fails, naming the file and the property, on a mesh
+that has none. Chromium is required: without it the test fails."""
+import base64, json, os, re, shutil, struct, subprocess, sys, tempfile, zlib
+
+import numpy as np
+
+exe = sys.argv[1]
+shared = sys.argv[2]
+passed = failed = 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+        print(f"ok {name}")
+    else:
+        failed += 1
+        print(f"FAIL {name} {detail}")
+
+
+def run(*args):
+    return subprocess.run([exe, *args], capture_output=True, text=True)
+
+
+def png_image(data):
+    """The pixels of an 8-bit RGB or RGBA PNG (any filter, no interlace),
+    as an (h, w, 3) uint8 array; every chunk's CRC checked."""
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    at, idat, width, height, channels = 8, b"", 0, 0, 3
+    while at < len(data):
+        size, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + size]
+        assert zlib.crc32(kind + body) == struct.unpack(">I", data[at + 8 + size:at + 12 + size])[0]
+        if kind == b"IHDR":
+            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and colour in (2, 6) and interlace == 0, (depth, colour, interlace)
+            channels = 3 if colour == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + size
+    raw = np.frombuffer(zlib.decompress(idat), np.uint8)
+    stride = width * channels
+    raw = raw.reshape(height, stride + 1)
+    out = np.zeros((height, stride), np.int32)
+    prior = np.zeros(stride, np.int32)
+    for y in range(height):
+        kind, line = raw[y, 0], raw[y, 1:].astype(np.int32)
+        if kind == 0:
+            row = line
+        elif kind == 2:
+            row = (line + prior) & 255
+        else:  # Sub, Average, Paeth: byte by byte
+            row = np.zeros(stride, np.int32)
+            for x in range(stride):
+                a = row[x - channels] if x >= channels else 0
+                b, c = prior[x], prior[x - channels] if x >= channels else 0
+                if kind == 1:
+                    pred = a
+                elif kind == 3:
+                    pred = (a + b) // 2
+                else:
+                    p = a + b - c
+                    pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                    pred = a if pa <= pb and pa <= pc else b if pb <= pc else c
+                row[x] = (line[x] + pred) & 255
+        out[y] = row
+        prior = row
+    return out.reshape(height, width, channels)[:, :, :3].astype(np.uint8)
+
+
+def distinct_colours(rgb):
+    flat = rgb.reshape(-1, 3).astype(np.uint32)
+    return len(np.unique(flat[:, 0] << 16 | flat[:, 1] << 8 | flat[:, 2]))
+
+
+def hues(rgb, background=(255, 255, 255)):
+    """The number of distinct hues (of 36) among the drawn, saturated pixels."""
+    px = rgb.reshape(-1, 3).astype(np.float64)
+    drawn = np.any(px != background, axis=1)
+    px = px[drawn]
+    hi, lo = px.max(axis=1), px.min(axis=1)
+    saturated = (hi - lo) > 0.25 * np.maximum(hi, 1)
+    px, hi, lo = px[saturated], hi[saturated], lo[saturated]
+    if not len(px):
+        return 0
+    r, g, b = px[:, 0], px[:, 1], px[:, 2]
+    d = hi - lo
+    h = np.where(hi == r, (g - b) / d % 6, np.where(hi == g, (b - r) / d + 2, (r - g) / d + 4))
+    return len(np.unique((h * 6).astype(int)))
+
+
+chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+check("chromium is installed (scripts/setup.sh installs it)", chromium is not None,
+      "apt-get install -y chromium")
+
+bunny = os.path.join(shared, "meshes", "bunny.ply")
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "bunny_2000.ply")
+    page_path = os.path.join(tmp, "bunny.html")
+    clusters = os.path.join(tmp, "clusters.ply")
+    p = run("coarsen", bunny, out, "-n", "2000", "--report", page_path, "--clusters", clusters,
+            "--json")
+    check("coarsen --report exits 0", p.returncode == 0, p.stderr)
+    d = json.loads(p.stdout) if p.returncode == 0 else {}
+    html = open(page_path, encoding="utf-8").read() if os.path.exists(page_path) else ""
+    check("the page is written", len(html) > 10000, str(len(html)))
+    check("no temporary file is left", not [f for f in os.listdir(tmp) if ".tmp-" in f])
+
+    # self-contained: nothing fetched, nothing run
+    check("no http:// or https:// reference", not re.search(r"https?://", html, re.I))
+    check("no script", "<script" not in html.lower())
+    check("no external resource",
+          not re.search(r"""(src|href)\s*=\s*["'](?!data:|#)""", html, re.I)
+          and "@import" not in html and "url(" not in html.replace("url(#ramp)", ""))
+    check("the title names the input and n",
+          re.search(r"<title>bunny\.ply to 2,000 vertices", html) is not None
+          and re.search(r"<h1>bunny\.ply &rarr; 2,000 vertices</h1>", html) is not None)
+
+    # four pictures: PNG data URIs that decode and show a mesh
+    uris = re.findall(r'<img[^>]*src="data:image/png;base64,([A-Za-z0-9+/=]+)"', html)
+    check("four embedded PNG pictures", len(uris) == 4, str(len(uris)))
+    images = []
+    for k, uri in enumerate(uris):
+        try:
+            rgb = png_image(base64.b64decode(uri, validate=True))
+        except Exception as e:  # a broken picture is a failure, not a crash
+            check(f"picture {k} decodes", False, repr(e))
+            continue
+        images.append(rgb)
+        drawn = np.any(rgb != 255, axis=2).mean()
+        check(f"picture {k} decodes and shows a mesh ({rgb.shape[1]}x{rgb.shape[0]}, "
+              f"{drawn:.0%} drawn, {distinct_colours(rgb)} colours)",
+              0.15 < drawn < 0.9 and distinct_colours(rgb) > 200 and rgb.std() > 20)
+    if len(images) == 4:
+        check("the clusters picture has many hues, the input's few",
+              hues(images[1]) >= 20 and hues(images[0]) <= 3, f"{hues(images[1])} {hues(images[0])}")
+        check("the distance picture has the ramp's hues", hues(images[3]) >= 4, str(hues(images[3])))
+        same = [np.any(im != 255, axis=2) for im in images]
+        overlap = (same[0] & same[2]).sum() / max(same[0].sum(), 1)
+        check("input and output are drawn in one view", overlap > 0.85, f"{overlap:.2f}")
+
+    # charts as inline SVG, and the legend
+    svgs = re.findall(r"<svg[^>]*>.*?</svg>", html, re.S)
+    histograms = [s for s in svgs if 'class="histogram"' in s]
+    check("three SVG histograms (angle, Q, valence)", len(histograms) == 3, str(len(histograms)))
+    titles = ["Smallest angle", "Quality Q", "Valence of interior vertices"]
+    check("the histograms are the angle's, Q's and valence's",
+          all(t in h for t, h in zip(titles, histograms)))
+    check("each histogram has bars", all(h.count("<rect") >= 3 for h in histograms))
+    check("a legend of the distance colours in % of the diagonal",
+          'class="legend"' in html and "bounding-box diagonal" in html and "linearGradient" in html)
+
+    # the tables: compare's figures and the run's
+    p = run("compare", bunny, out, "--json")
+    c = json.loads(p.stdout) if p.returncode == 0 else {}
+    for key, text in (("q_mean", "mean %.4f" % c.get("q_mean", -1)),
+                      ("hausdorff_pct", "%.4f%% of the diagonal" % c.get("hausdorff_pct", -1)),
+                      ("rms_pct", "%.4f%%" % c.get("rms_pct", -1)),
+                      ("pct_angle_below_30", "%.3f%% of triangles below 30" % c.get("pct_angle_below_30", -1))):
+        check(f"the page has compare's {key} ({text})", text in html)
+    check("the page has the run's figures",
+          d and re.search(r"\b%d pass(es)?\b" % d["passes"], html) is not None and "seconds" in html
+          and "changes of topology" in html and "energy" in html)
+
+    # headless Chromium: the page renders, the pictures are where they are
+    if chromium:
+        shot = os.path.join(tmp, "shot.png")
+        profile = os.path.join(tmp, "profile")
+        p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu",
+                            "--hide-scrollbars", f"--user-data-dir={profile}",
+                            f"--screenshot={shot}", "--window-size=1400,1900",
+                            "file://" + page_path], capture_output=True, text=True, timeout=180)
+        ok = p.returncode == 0 and os.path.exists(shot)
+        check("chromium takes a screenshot of the page", ok, p.stderr[-2000:])
+        if ok:
+            s = png_image(open(shot, "rb").read())
+            bg = s[5, 5]
+            check("the screenshot is not blank", distinct_colours(s) > 1000 and s.std() > 10,
+                  str(distinct_colours(s)))
+            # the pictures' row: the three images side by side near the top;
+            # the cards are white, the meshes coloured or grey-blue over them
+            band = s[200:620]
+            thirds = [band[:, x0:x0 + 440] for x0 in (30, 480, 935)]
+            drawn = [np.any(np.abs(t.astype(int) - 255) > 24, axis=2).mean() for t in thirds]
+            check("the screenshot shows the three pictures side by side",
+                  all(x > 0.12 for x in drawn), str([round(x, 2) for x in drawn]))
+            check("the clusters picture is colourful in the screenshot", hues(thirds[1]) >= 20,
+                  str(hues(thirds[1])))
+            below = s[1150:1900]
+            check("the lower half shows the charts and tables",
+                  np.any(np.abs(below.astype(int) - bg.astype(int)) > 30, axis=2).mean() > 0.05)
+
+    # a report into a folder that does not exist: fails before the run, no file
+    missing_dir = os.path.join(tmp, "no_such_dir")
+    never = os.path.join(tmp, "never.ply")
+    p = run("coarsen", bunny, never, "-n", "2000", "--report", os.path.join(missing_dir, "r.html"))
+    check("--report into a missing folder exits 4 and names it",
+          p.returncode == 4 and "r.html" in p.stderr, f"{p.returncode} {p.stderr}")
+    check("... and leaves no file", not os.path.exists(missing_dir) and not os.path.exists(never))
+    p = run("coarsen", bunny, never, "-n", "2000", "--report", os.path.join(tmp, "r.pdf"))
+    check("--report to a file that is not .html is a usage error",
+          p.returncode == 2 and not os.path.exists(never))
+
+    # render --clusters
+    plain_png = os.path.join(tmp, "plain.png")
+    clusters_png = os.path.join(tmp, "clusters.png")
+    p1 = run("render", clusters, plain_png, "--size", "400x300")
+    p2 = run("render", clusters, clusters_png, "--size", "400x300", "--clusters")
+    ok = p1.returncode == 0 and p2.returncode == 0
+    check("render --clusters exits 0", ok, p1.stderr + p2.stderr)
+    if ok:
+        plain, coloured = png_image(open(plain_png, "rb").read()), png_image(open(clusters_png, "rb").read())
+        check(f"render --clusters colours the clusters ({hues(coloured)} hues against {hues(plain)})",
+              hues(coloured) >= 20 and hues(coloured) >= 5 * max(hues(plain), 1))
+    pair_png = os.path.join(tmp, "pair.png")
+    p = run("render", out, pair_png, "--compare", clusters, "--clusters", "--size", "300x200")
+    ok = p.returncode == 0 and os.path.exists(pair_png)
+    if ok:
+        pair = png_image(open(pair_png, "rb").read())
+        left, right = pair[:, :300], pair[:, 300:]
+        ok = hues(right) >= 20 and hues(left) <= 3
+    check("render --compare --clusters: each side its own clusters (the output has none)", ok,
+          p.stderr)
+    no_png = os.path.join(tmp, "no.png")
+    p = run("render", out, no_png, "--clusters")
+    check("render --clusters of a mesh without them exits 3, names the file and the property",
+          p.returncode == 3 and "bunny_2000.ply" in p.stderr and "'cluster'" in p.stderr
+          and not os.path.exists(no_png), p.stderr)
+    p = run("render", os.path.join(shared, "meshes", "bunny_lowpoly.ply"), no_png, "--clusters",
+            "--compare", out)
+    check("render --compare --clusters with no clusters on either side exits 3",
+          p.returncode == 3 and "neither" in p.stderr and not os.path.exists(no_png), p.stderr)
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
