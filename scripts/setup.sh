@@ -4,14 +4,17 @@
 # it under /usr/local: the program on PATH, the library, its header and
 # pkg-config file, and the Python package where Debian's /usr/bin/python3
 # imports it from any directory (found through pkg-config).
-# Usage: scripts/setup.sh [--bench]   (--bench also builds the benchmarks)
+# Usage: scripts/setup.sh [--test]   (--test also installs what the tests
+# and the benchmarks need: clang for the fuzz targets, pytest, Chromium for
+# the report's test, the benchmarks' peers; and builds the benchmarks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config zlib1g-dev python3 clang libclang-rt-14-dev
-  python3-numpy python3-cffi python3-pytest python3-meshio python3-distributed)
+packages=(build-essential cmake pkg-config zlib1g-dev python3
+  python3-numpy python3-cffi python3-meshio python3-distributed)
 for arg in "$@"; do
-  [ "$arg" = "--bench" ] && packages+=(g++ libassimp-dev assimp-utils libmeshoptimizer-dev)
+  [ "$arg" = "--test" ] && packages+=(clang libclang-rt-14-dev python3-pytest chromium
+    g++ libassimp-dev assimp-utils libmeshoptimizer-dev)
 done
 missing=()
 for p in "${packages[@]}"; do
@@ -26,7 +29,7 @@ if [ "${#missing[@]}" -gt 0 ] || [ "${CI:-}" = "true" ]; then
 fi
 
 bench=OFF
-for arg in "$@"; do [ "$arg" = "--bench" ] && bench=ON; done
+for arg in "$@"; do [ "$arg" = "--test" ] && bench=ON; done
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMCO_WERROR=ON -DMCO_BENCH=$bench
 cmake --build build -j "$(nproc)"
 
