@@ -315,7 +315,8 @@ typedef struct mco_coarsen_options {
   mco_clean_options clean;  /* for the input's clean-up */
   mco_progress_callback progress; /* optional */
   void *progress_user;
-  int keep_clusters; /* 1: report->clusters gets the refined input and each face's cluster */
+  int keep_clusters;    /* 1: report->clusters gets the refined input and each face's cluster */
+  int keep_face_vertex; /* 1: report->face_vertex gets the output vertex of each input face */
 } mco_coarsen_options;
 
 /* A change of topology the coarsening made, and where. */
@@ -386,6 +387,20 @@ typedef struct mco_coarsen_report {
   /* with keep_clusters: the mesh that was clustered and each face's cluster */
   mco_mesh clusters;
   uint32_t *face_cluster;
+  /* with keep_face_vertex: for each face of the input as given (in the order
+     of input->indices, before clean-up), the output vertex whose cluster
+     holds it (face_vertex_count = the input's face_count). A face the
+     clean-up dropped as a repeat maps like the face it repeats; a face
+     split by refinement maps like its piece of largest area (the lowest
+     on a tie); a face of a ring cut out around a thin handle like the
+     nearest face left beside the ring. 0xffffffff where the face has no
+     vertex: degenerate (a repeated index after welding) or in a component
+     dropped for the vertex budget. An output vertex may hold no face: one
+     made by an edge split or a cut of the coarse mesh, or one whose cluster
+     holds only caps of holes and lesser pieces of faces larger than the
+     clusters. */
+  uint32_t *face_vertex;
+  uint32_t face_vertex_count;
 } mco_coarsen_report;
 
 /* Releases what a report holds and zeroes it. */

@@ -23,6 +23,8 @@ typedef struct work_mesh {
   uint32_t *opposite;
   uint8_t *flags; /* per vertex, from the fan walk */
   int threads;
+  uint32_t *face_map; /* optional, per input face: its face here (MCO_NONE: dropped) */
+  uint32_t face_map_count;
 } work_mesh;
 
 static void work_free(work_mesh *w) {
@@ -104,7 +106,9 @@ static mco_result weld_and_filter(mco_mesh *in, int consume, int weld, double to
     uint32_t *t = faces + 3 * (size_t)out_faces;
     t[0] = map[idx[3 * (size_t)f]], t[1] = map[idx[3 * (size_t)f + 1]],
     t[2] = map[idx[3 * (size_t)f + 2]];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+    int degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    if (w->face_map) w->face_map[f] = degenerate ? MCO_NONE : out_faces;
+    if (degenerate)
       rep->degenerate_faces++;
     else
       ++out_faces;
@@ -297,6 +301,71 @@ static mco_result detach_nonmanifold(work_mesh *w, uint32_t *copies) {
   return MCO_OK;
 }
 
+/* A face's vertex set: its indices sorted, and the face. */
+typedef struct face_key {
+  uint32_t v[3], face;
+} face_key;
+
+static face_key key_of(const uint32_t *t, uint32_t face) {
+  uint32_t a = t[0], b = t[1], c = t[2], x;
+  if (a > b) x = a, a = b, b = x;
+  if (b > c) x = b, b = c, c = x;
+  if (a > b) x = a, a = b, b = x;
+  face_key k = {{a, b, c}, face};
+  return k;
+}
+
+static int compare_face_keys(const void *a, const void *b) {
+  const face_key *x = (const face_key *)a, *y = (const face_key *)b;
+  for (int k = 0; k < 3; ++k)
+    if (x->v[k] != y->v[k]) return x->v[k] < y->v[k] ? -1 : 1;
+  return x->face < y->face ? -1 : x->face > y->face;
+}
+
+/* w->face_map through the removal of the faces marked in `duplicate`:
+   each face's new index, a repeat's that of the first face with its
+   vertices that stays. */
+static mco_result map_duplicates(work_mesh *w, const uint8_t *duplicate) {
+  const uint32_t F = w->mesh.face_count;
+  size_t count = 0;
+  for (uint32_t f = 0; f < F; ++f) count += duplicate[f] != 0;
+  face_key *keys = (face_key *)mco_alloc_array(count + 1, sizeof(face_key));
+  uint32_t *to = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!keys || !to) {
+    free(keys);
+    free(to);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  size_t k = 0;
+  for (uint32_t f = 0; f < F; ++f)
+    if (duplicate[f]) keys[k++] = key_of(w->mesh.indices + 3 * (size_t)f, f);
+  qsort(keys, count, sizeof(face_key), compare_face_keys);
+  uint32_t kept = 0;
+  for (uint32_t f = 0; f < F; ++f) to[f] = duplicate[f] ? MCO_NONE : kept++;
+  for (uint32_t f = 0; f < F; ++f) {
+    if (duplicate[f]) continue;
+    /* the repeats of this face (the first kept one with its vertices) */
+    face_key q = key_of(w->mesh.indices + 3 * (size_t)f, 0);
+    size_t lo = 0, hi = count;
+    while (lo < hi) {
+      size_t mid = (lo + hi) / 2;
+      if (compare_face_keys(&keys[mid], &q) < 0)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    for (; lo < count && memcmp(keys[lo].v, q.v, sizeof q.v) == 0; ++lo)
+      if (to[keys[lo].face] == MCO_NONE) to[keys[lo].face] = to[f];
+  }
+  free(keys);
+  /* the input's faces: through `to` (a repeat without a kept face, which
+     cannot be, has none) */
+  for (size_t i = 0; i < w->face_map_count; ++i)
+    if (w->face_map[i] != MCO_NONE) w->face_map[i] = to[w->face_map[i]];
+  free(to);
+  return MCO_OK;
+}
+
 /* Incidence and pairing of the working mesh (dropping repeated faces
    first), with each vertex's fans walked in the same pass: the incidence
    then holds every vertex's faces in fan order, w->flags the vertex flags
@@ -339,6 +408,10 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
       return r;
     }
     /* keep the first of each set of equal faces, then pair again */
+    if (w->face_map && (r = map_duplicates(w, duplicate)) != MCO_OK) {
+      free(duplicate);
+      return r;
+    }
     uint32_t kept = 0;
     for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
       if (duplicate[f]) continue;
@@ -362,7 +435,7 @@ void mco_clean_report_free(mco_clean_report *report) {
    input emptied) once the checks have passed. */
 static mco_result clean_run(mco_mesh *input, int consume, int weld,
                             const mco_clean_options *options, mco_mesh *output,
-                            mco_clean_report *report, mco_topology *topology) {
+                            mco_clean_report *report, mco_topology *topology, uint32_t *face_map) {
   mco_clean_report local;
   mco_clean_report *rep = report ? report : &local;
   memset(rep, 0, sizeof *rep);
@@ -381,6 +454,8 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
   memset(&w, 0, sizeof w);
   uint32_t *component = NULL, component_count = 0;
   w.threads = threads;
+  w.face_map = face_map;
+  w.face_map_count = input->face_count;
   mco_result r = weld_and_filter(input, consume, weld, tolerance, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
   for (int round = 0; r == MCO_OK; ++round) {
@@ -467,7 +542,13 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
 
 mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
                               mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
-  return clean_run((mco_mesh *)input, 0, 1, options, output, report, topology);
+  return clean_run((mco_mesh *)input, 0, 1, options, output, report, topology, NULL);
+}
+
+mco_result mco_clean_topology_map(const mco_mesh *input, const mco_clean_options *options,
+                                  mco_mesh *output, mco_clean_report *report,
+                                  mco_topology *topology, uint32_t *face_map) {
+  return clean_run((mco_mesh *)input, 0, 1, options, output, report, topology, face_map);
 }
 
 /* mco_clean_topology_in_place, welding or not. */
@@ -475,7 +556,7 @@ static mco_result clean_in_place(mco_mesh *mesh, int weld, const mco_clean_optio
                                  mco_clean_report *report, mco_topology *topology) {
   if (!mesh) return MCO_ERROR_INVALID_ARGUMENT;
   mco_mesh output;
-  mco_result r = clean_run(mesh, 1, weld, options, &output, report, topology);
+  mco_result r = clean_run(mesh, 1, weld, options, &output, report, topology, NULL);
   if (r == MCO_ERROR_INVALID_ARGUMENT) return r; /* refused before anything was taken */
   mco_mesh_free(mesh);                           /* what the clean-up did not take over */
   if (r == MCO_OK) *mesh = output;

@@ -33,6 +33,7 @@ void mco_coarsen_report_free(mco_coarsen_report *report) {
   free(report->energy_per_pass);
   mco_mesh_free(&report->clusters);
   free(report->face_cluster);
+  free(report->face_vertex);
   memset(report, 0, sizeof *report);
 }
 
@@ -124,7 +125,7 @@ static mco_result refine_short_pieces(mco_work *w, uint32_t C, int *refined) {
       if (faces[k] < w->budget[k]) limit[w->group[f]] = -1, *refined = 1; /* every face */
     }
     uint32_t rounds = 0;
-    if (*refined) r = mco_refine(&w->mesh, &w->group, limit, &rounds);
+    if (*refined) r = mco_refine(&w->mesh, &w->group, &w->origin, limit, &rounds);
   }
   free(faces);
   free(limit);
@@ -640,6 +641,10 @@ typedef struct pipeline {
   mco_change_list changes;
   mco_cluster_input in;
   mco_mesh coarse;
+  /* with keep_face_vertex: per input face, its face in the cleaned mesh
+     (then its output vertex) */
+  uint32_t *face_map;
+  uint32_t input_faces, clean_faces;
 } pipeline;
 
 static void pipeline_free(pipeline *p) {
@@ -652,6 +657,7 @@ static void pipeline_free(pipeline *p) {
   mco_work_free(&p->w);
   free(p->changes.items);
   mco_mesh_free(&p->coarse);
+  free(p->face_map);
 }
 
 /* Options as used (their defaults filled in), or MCO_ERROR_INVALID_ARGUMENT. */
@@ -687,7 +693,14 @@ static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owne
   double t0 = seconds_now();
   if (cancelled(&p->state, "clean", 0)) return MCO_ERROR_CANCELLED;
   rep->stage = "clean";
-  mco_result r = mco_clean_topology(input, &p->o->clean, &p->clean, &rep->clean, &p->topo);
+  mco_result r = MCO_OK;
+  if (p->o->keep_face_vertex) {
+    p->input_faces = input->face_count;
+    p->face_map = (uint32_t *)mco_alloc_array((size_t)input->face_count + 1, sizeof(uint32_t));
+    if (!p->face_map) r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK)
+    r = mco_clean_topology_map(input, &p->o->clean, &p->clean, &rep->clean, &p->topo, p->face_map);
   if (owned) mco_mesh_free(owned); /* the cleaned copy is all that is used from here */
   if (r != MCO_OK) return r;
   rep->seconds_clean = seconds_now() - t0;
@@ -764,6 +777,13 @@ static mco_result stage_loops(pipeline *p) {
     }
   }
   p->w.changes = &p->changes;
+  if (r == MCO_OK && p->face_map) {
+    /* the faces' origins are followed from here (mco_work) */
+    p->clean_faces = p->clean.face_count;
+    p->w.heir = (uint32_t *)mco_alloc_array((size_t)p->clean_faces + 1, sizeof(uint32_t));
+    if (!p->w.heir) r = MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK) memset(p->w.heir, 0xff, sizeof(uint32_t) * p->clean_faces);
+  }
   if (r == MCO_OK)
     r = mco_build_work_mesh(&p->clean, &p->topo, p->budget, loops, loop_count, &halfedges, &p->w,
                             &capped);
@@ -793,7 +813,7 @@ static mco_result stage_refine(pipeline *p) {
   }
   for (uint32_t c = 0; c < p->C; ++c)
     p->limit[c] = p->budget[c] ? p->area[c] / (p->s * p->budget[c]) : INFINITY;
-  mco_result r = mco_refine(&w->mesh, &w->group, p->limit, &rep->refine_rounds);
+  mco_result r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rep->refine_rounds);
   rep->refined_faces = w->mesh.face_count;
   rep->seconds_refine = seconds_now() - t0;
   return r;
@@ -855,7 +875,7 @@ static mco_result stage_init(pipeline *p) {
       r = mco_cut_thin_handles(w, in, p->scan_area, &cut);
       if (r == MCO_OK && cut) {
         rep->handles_cut_before += cut;
-        r = mco_refine(&w->mesh, &w->group, p->limit, &rounds);
+        r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rounds);
         continue;
       }
     }
@@ -876,7 +896,7 @@ static mco_result stage_init(pipeline *p) {
     uint32_t cut = 0, rounds = 0;
     r = mco_cut_handles(w, &forced, &cut);
     if (r != MCO_OK || cut == 0) break;
-    r = mco_refine(&w->mesh, &w->group, p->limit, &rounds); /* the caps of the cuts */
+    r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rounds); /* the caps of the cuts */
     rep->handles_cut_before += cut;
   }
   in->forced = NULL;
@@ -990,6 +1010,47 @@ static mco_result stage_place(pipeline *p, mco_mesh *output) {
   return r;
 }
 
+/* report->face_vertex from p->face_map (taken over): each cleaned face's
+   vertex is the cluster of its piece of largest area (the lowest piece on
+   a tie), or where a cut removed every piece, its heir's (the chain of
+   heirs ends at a face that kept a piece: each was chosen while it still
+   had one, and lost it later); each input face's that of its cleaned face. */
+static mco_result face_vertices(pipeline *p) {
+  const mco_work *w = &p->w;
+  const uint32_t C = p->clean_faces;
+  uint32_t *vertex = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  double *largest = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  if (!vertex || !largest) {
+    free(vertex);
+    free(largest);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < C; ++c) vertex[c] = MCO_NONE, largest[c] = -1;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    uint32_t c = w->origin[f];
+    if (c == MCO_NONE) continue;
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    double a = mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                 w->mesh.positions + 3 * (size_t)t[1],
+                                 w->mesh.positions + 3 * (size_t)t[2]);
+    if (a > largest[c]) largest[c] = a, vertex[c] = w->cluster[f];
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    if (largest[c] >= 0) continue;
+    uint32_t x = w->heir[c];
+    for (uint32_t steps = 0; x != MCO_NONE && largest[x] < 0 && steps < C; ++steps) x = w->heir[x];
+    vertex[c] = x != MCO_NONE && largest[x] >= 0 ? vertex[x] : MCO_NONE;
+  }
+  for (uint32_t i = 0; i < p->input_faces; ++i)
+    if (p->face_map[i] != MCO_NONE) p->face_map[i] = vertex[p->face_map[i]];
+  free(vertex);
+  free(largest);
+  p->rep->face_vertex = p->face_map;
+  p->rep->face_vertex_count = p->input_faces;
+  p->face_map = NULL;
+  return MCO_OK;
+}
+
 /* What changed: handles cut, holes closed, components lost, counted on the
    kept components of the cleaned input against the output; and the list
    of changes, the clusters, into the report. */
@@ -1017,6 +1078,7 @@ static mco_result stage_report(pipeline *p, const mco_mesh *output) {
     rep->output_components = out_count;
   }
   free(out_components);
+  if (r == MCO_OK && p->face_map) r = face_vertices(p);
   if (r == MCO_OK && p->o->keep_clusters) {
     rep->clusters = p->w.mesh;
     rep->face_cluster = p->w.cluster;

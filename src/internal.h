@@ -419,6 +419,11 @@ typedef struct mco_work {
   double *weight, *centroid;
   uint32_t *cluster;
   mco_change_list *changes; /* optional: where the surgery records what it changed */
+  /* with keep_face_vertex (heir not NULL), what follows the input's faces:
+     origin, per face, its face in the cleaned mesh (MCO_NONE: a cap);
+     heir, per face of the cleaned mesh, for one whose every piece a cut
+     removed, the cleaned face it maps like (else MCO_NONE) */
+  uint32_t *origin, *heir;
 } mco_work;
 void mco_work_free(mco_work *w);
 /* Lists the boundary loops of a cleaned mesh: *halfedges holds each loop's
@@ -507,10 +512,11 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_clus
 /* Splits the faces of `mesh` conformingly until no face has more area than
    group_limit[(*face_group)[f]] (src/refine.c); a negative limit splits
    every face of its group once. *face_group (one group per
-   face, e.g. its component) is replaced and follows the faces; new vertices
+   face, e.g. its component) is replaced and follows the faces; so does
+   *face_origin (optional: NULL, or pointing to NULL for none); new vertices
    are appended. *rounds counts the rounds of splits. */
-mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group_limit,
-                      uint32_t *rounds);
+mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
+                      const double *group_limit, uint32_t *rounds);
 
 /* What the dual met (src/dual.c). */
 typedef struct mco_dual_defects {
@@ -570,6 +576,12 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
 /* mco_clean that also hands over the cleaned mesh's topology (optional). */
 mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
                               mco_mesh *output, mco_clean_report *report, mco_topology *topology);
+/* The same, and face_map (input->face_count entries) gets each input
+   face's face in the output: MCO_NONE for a degenerate one, a repeat's
+   that of the face it repeats. */
+mco_result mco_clean_topology_map(const mco_mesh *input, const mco_clean_options *options,
+                                  mco_mesh *output, mco_clean_report *report,
+                                  mco_topology *topology, uint32_t *face_map);
 /* The same in place, as mco_clean_in_place. */
 mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
                                        mco_clean_report *report, mco_topology *topology);

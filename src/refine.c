@@ -36,12 +36,13 @@ static uint32_t find_key(const uint64_t *keys, size_t n, uint64_t key) {
   return lo < n && keys[lo] == key ? (uint32_t)lo : MCO_NONE;
 }
 
-mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group_limit,
-                      uint32_t *rounds) {
+mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
+                      const double *group_limit, uint32_t *rounds) {
   *rounds = 0;
+  if (face_origin && !*face_origin) face_origin = NULL;
   for (;;) {
     const uint32_t F = mesh->face_count, V = mesh->vertex_count;
-    uint32_t *group = *face_group;
+    uint32_t *group = *face_group, *origin = face_origin ? *face_origin : NULL;
     const double *P = mesh->positions;
     const uint32_t *idx = mesh->indices;
     /* 1. the longest edge of every face over its limit */
@@ -92,11 +93,14 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
     double *positions = (double *)mco_alloc_array((size_t)new_v * 3, sizeof(double));
     uint32_t *indices = (uint32_t *)mco_alloc_array((size_t)new_f_max * 3, sizeof(uint32_t));
     uint32_t *groups = (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t));
-    if (!positions || !indices || !groups) {
+    uint32_t *origins =
+        origin ? (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t)) : NULL;
+    if (!positions || !indices || !groups || (origin && !origins)) {
       free(keys);
       free(positions);
       free(indices);
       free(groups);
+      free(origins);
       return MCO_ERROR_OUT_OF_MEMORY;
     }
     memcpy(positions, P, (size_t)V * 3 * sizeof(double));
@@ -111,6 +115,7 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
   do {                                                                  \
     indices[3 * (size_t)out] = (x), indices[3 * (size_t)out + 1] = (y), \
                 indices[3 * (size_t)out + 2] = (z);                     \
+    if (origins) origins[out] = origin[f];                              \
     groups[out++] = group[f];                                           \
   } while (0)
     for (uint32_t f = 0; f < F; ++f) {
@@ -161,6 +166,10 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, const double *group
     mesh->vertex_count = (uint32_t)new_v;
     mesh->face_count = out;
     *face_group = groups;
+    if (origins) {
+      free(*face_origin);
+      *face_origin = origins;
+    }
     ++*rounds;
     if (*rounds > 200) return MCO_ERROR_INTERNAL; /* cannot happen: areas halve */
   }

@@ -7,7 +7,8 @@
  * cluster had to wrap around one) is removed when it is an annulus whose
  * removal leaves its component connected, the mesh is cleaned again and
  * the two loops are closed by fans. Each face keeps a group (its cleaned
- * component), which the cuts and caps carry along.
+ * component), which the cuts and caps carry along, and with
+ * keep_face_vertex its origin (its face in the cleaned mesh; none on a cap).
  */
 #include "internal.h"
 
@@ -85,6 +86,8 @@ void mco_work_free(mco_work *w) {
   free(w->weight);
   free(w->centroid);
   free(w->cluster);
+  free(w->origin);
+  free(w->heir);
   memset(w, 0, sizeof *w);
 }
 
@@ -103,13 +106,16 @@ mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, con
   w->mesh.positions = (double *)mco_alloc_array((size_t)V * 3 + 1, sizeof(double));
   w->mesh.indices = (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
   w->group = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  if (!w->mesh.positions || !w->mesh.indices || !w->group) return MCO_ERROR_OUT_OF_MEMORY;
+  if (w->heir) w->origin = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!w->mesh.positions || !w->mesh.indices || !w->group || (w->heir && !w->origin))
+    return MCO_ERROR_OUT_OF_MEMORY;
   memcpy(w->mesh.positions, clean->positions, (size_t)clean->vertex_count * 3 * sizeof(double));
   uint32_t nf = 0, nv = clean->vertex_count;
   for (uint32_t f = 0; f < clean->face_count; ++f) {
     uint32_t c = t->face_component[f];
     if (!budget[c]) continue;
     memcpy(w->mesh.indices + 3 * (size_t)nf, clean->indices + 3 * (size_t)f, 3 * sizeof(uint32_t));
+    if (w->origin) w->origin[nf] = f;
     w->group[nf++] = c;
   }
   const uint32_t *idx = clean->indices;
@@ -129,6 +135,7 @@ mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, con
       uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
       uint32_t *tri = w->mesh.indices + 3 * (size_t)nf;
       tri[0] = b, tri[1] = a, tri[2] = nv; /* against the loop: the face's orientation */
+      if (w->origin) w->origin[nf] = MCO_NONE;
       w->group[nf++] = loop->component;
     }
     if (w->changes && !mco_change_add(w->changes, MCO_CHANGE_HOLE_CLOSED,
@@ -558,6 +565,49 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
   return cut_finish(&st, r, cut);
 }
 
+/* Before the faces with removed[] != 0 go: each cleaned face with a piece
+   among them gets as heir the origin of the face left nearest to that
+   piece, across faces removed or of no origin (a breadth-first search from
+   the faces left beside them; the last piece in face order decides). A
+   face that keeps other pieces never uses it; one that keeps none maps
+   like its heir, which still had a piece then. */
+static mco_result inherit_removed(mco_work *w, const uint8_t *removed) {
+  const uint32_t F = w->mesh.face_count;
+  const uint32_t *opposite = w->topo.opposite, *origin = w->origin;
+  uint32_t *from = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *queue = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!from || !queue) {
+    free(from);
+    free(queue);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t f = 0; f < F; ++f) from[f] = removed[f] ? MCO_NONE : origin[f];
+  uint32_t head = 0, tail = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    if (from[f] == MCO_NONE) continue;
+    int beside = 0;
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = opposite[3 * (size_t)f + j];
+      beside |= o != MCO_NONE && from[o / 3] == MCO_NONE;
+    }
+    if (beside) queue[tail++] = f;
+  }
+  while (head < tail) {
+    uint32_t f = queue[head++];
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = opposite[3 * (size_t)f + j];
+      if (o == MCO_NONE || from[o / 3] != MCO_NONE) continue; /* or left with an origin */
+      from[o / 3] = from[f];
+      queue[tail++] = o / 3;
+    }
+  }
+  for (uint32_t f = 0; f < F; ++f)
+    if (removed[f] && origin[f] != MCO_NONE) w->heir[origin[f]] = from[f];
+  free(from);
+  free(queue);
+  return MCO_OK;
+}
+
 /* Removes the faces with removed[] != 0, cleans the mesh again (the order of
    faces stays; vertices where two rings met are split) and closes by a fan
    every boundary loop all of whose vertices were on removed faces. The
@@ -565,7 +615,7 @@ mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double
    old mesh's); on failure the mesh too. */
 static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   uint32_t F = w->mesh.face_count;
-  mco_result r = MCO_OK;
+  mco_result r = w->origin ? inherit_removed(w, removed) : MCO_OK;
   /* what was built on the mesh goes now (the caller builds it again for the
      new one): one mesh's worth of memory at a time */
   mco_topology_free(&w->topo);
@@ -582,9 +632,10 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   /* the kept faces: the mesh itself, its faces (and their groups) moved up
      over the removed ones */
   mco_mesh kept = w->mesh;
-  uint32_t *group = w->group;
+  uint32_t *group = w->group, *origin = w->origin;
   memset(&w->mesh, 0, sizeof w->mesh);
   w->group = NULL;
+  w->origin = NULL;
   if (!cut_positions) r = MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
     kept.face_count = 0;
@@ -597,6 +648,7 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
         continue;
       }
       memmove(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
+      if (origin) origin[kept.face_count] = origin[f];
       group[kept.face_count++] = group[f];
     }
     qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
@@ -646,8 +698,14 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
         /* the groups: kept faces keep theirs, each fan takes its loop's face's */
         uint32_t *g =
             (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
-        if (!g) r = MCO_ERROR_OUT_OF_MEMORY;
+        /* the origins likewise, the fans none (they are no input face) */
+        uint32_t *o = origin ? (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1,
+                                                           sizeof(uint32_t))
+                             : NULL;
+        if (!g || (origin && !o)) r = MCO_ERROR_OUT_OF_MEMORY;
         for (uint32_t f = 0; r == MCO_OK && f < kept.face_count; ++f) g[f] = group[f];
+        for (uint32_t f = 0; r == MCO_OK && o && f < closed.mesh.face_count; ++f)
+          o[f] = f < kept.face_count ? origin[f] : MCO_NONE;
         uint32_t next = kept.face_count;
         for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
           if (loops[i].keep) continue;
@@ -657,7 +715,11 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
         if (r == MCO_OK) {
           w->mesh = closed.mesh;
           w->group = g;
+          w->origin = o;
           memset(&closed.mesh, 0, sizeof closed.mesh);
+        } else {
+          free(g);
+          free(o);
         }
       }
       mco_work_free(&closed);
@@ -668,6 +730,7 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   mco_topology_free(&topo);
   mco_mesh_free(&kept);
   free(group);
+  free(origin);
   free(cut_positions);
   return r;
 }

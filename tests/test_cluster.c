@@ -245,7 +245,7 @@ static void check_refine(const char *name, uint32_t n, double s_factor) {
   uint32_t *group = (uint32_t *)malloc(sizeof(uint32_t) * m.face_count);
   memcpy(group, t.face_component, sizeof(uint32_t) * m.face_count);
   uint32_t rounds = 0, faces_before = m.face_count;
-  CHECK(mco_refine(&m, &group, limit, &rounds) == MCO_OK);
+  CHECK(mco_refine(&m, &group, NULL, limit, &rounds) == MCO_OK);
   CHECK(m.face_count > faces_before);
   double total = 0;
   uint32_t over = 0;

@@ -290,6 +290,7 @@ def coarsen(
     threads=0,
     weld_tolerance=0.0,
     clusters=None,
+    return_map=False,
 ):
     """A mesh of exactly n vertices, manifold, oriented like the input:
     (vertices float64 (n, 3), faces int32 (M, 3), report dict).
@@ -302,7 +303,12 @@ def coarsen(
     machine's cores; the result does not depend on it), weld_tolerance (0 to
     0.1 of the diagonal), clusters (a .ply path: the clustered input with
     each face's cluster). The report is the dict of `coarsen --json`
-    (docs/json.md), with file names None. A vertex count out of range raises
+    (docs/json.md), with file names None. With return_map=True it also has
+    "face_vertex": a numpy int32 array of len(faces), for each input face
+    the output vertex whose cluster holds it (to pool per-face features
+    onto the coarse vertices), -1 where the face has none (a degenerate
+    face, or one of a component dropped for the vertex budget); the mesh
+    is the same as without it. A vertex count out of range raises
     ValueError with the range; Ctrl-C cancels (KeyboardInterrupt). The
     interpreter's lock is released while it runs."""
     m = _Mesh(vertices, faces, what="coarsen")
@@ -335,6 +341,7 @@ def coarsen(
         if lib.mco_format_from_path(clusters, ffi.NULL) != lib.MCO_FORMAT_PLY:
             raise ValueError("clusters writes a .ply file, not %r" % (os.fsdecode(clusters),))
         o.keep_clusters = 1
+    o.keep_face_vertex = 1 if return_map else 0
 
     cancel = threading.Event()
 
@@ -404,6 +411,12 @@ def coarsen(
             lib.mco_mesh_free(output)
             raise MemoryError("out of memory")
         report_dict = json.loads(_take_string(text))
+        if return_map:
+            count = report.face_vertex_count
+            face_vertex = np.empty(count, dtype=np.int32)
+            if count:
+                ffi.memmove(ffi.from_buffer(face_vertex), report.face_vertex, 4 * count)
+            report_dict["face_vertex"] = face_vertex  # 0xffffffff reads as -1
         v, f = _arrays(output)
         return v, f, report_dict
     finally:

@@ -273,6 +273,30 @@ def test_clusters_file(tmp_path, small):
         mc.coarsen(*small, 50, clusters=tmp_path / "c.obj")
 
 
+def test_return_map(small):
+    v, f, report = mc.coarsen(*small, 50)
+    assert "face_vertex" not in report
+    mv, mf, mapped = mc.coarsen(*small, 50, return_map=True)
+    assert np.array_equal(v, mv) and np.array_equal(f, mf)
+    fv = mapped["face_vertex"]
+    assert isinstance(fv, np.ndarray) and fv.dtype == np.int32 and fv.shape == (len(small[1]),)
+    assert fv.min() >= -1 and fv.max() < 50
+    assert (fv == -1).sum() == 0  # a clean, closed mesh: every face has a vertex
+    # each face near its vertex: within a few cluster diameters
+    cv, cf = small
+    a, b, c = cv[cf[:, 0]], cv[cf[:, 1]], cv[cf[:, 2]]
+    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
+    d = 2 * np.sqrt(area / (np.pi * 50))
+    assert np.linalg.norm((a + b + c) / 3 - mv[fv], axis=1).max() < 3.5 * d
+    # a degenerate face and a small far component dropped at n = 4: -1
+    faces = np.vstack([cf, [[cf[0, 0], cf[0, 0], cf[0, 1]]], cf[:20] + len(cv)])
+    verts = np.vstack([cv, cv * 0.001 + 100])
+    _, _, dirty = mc.coarsen(verts, faces, 5, return_map=True)
+    fv = dirty["face_vertex"]
+    assert fv.dtype == np.int32 and len(fv) == len(faces)
+    assert fv[len(cf)] == -1 and (fv[len(cf) + 1 :] == -1).all() and (fv[: len(cf)] >= 0).all()
+
+
 @pytest.fixture(scope="module")
 def batch_inputs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("inputs")
