@@ -51,11 +51,13 @@ static const char usage_text[] =
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
-    "          [--relax R] [--min-handle X] [--clusters CLUSTERS.ply]\n"
+    "          [--relax R] [--optimize R] [--min-handle X] [--clusters CLUSTERS.ply]\n"
     "          [--report REPORT.html] [--faces-per-cluster S] [--threads T] [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
     "      oriented like the input; --relax: rounds of relaxation of the vertices on\n"
-    "      their clusters' faces (default 1, 0 none); --min-handle: handles around\n"
+    "      their clusters' faces (default 1, 0 none); --optimize: rounds of valence\n"
+    "      flips and tangential relaxation on the input surface at fixed N (default 3,\n"
+    "      0: the dual as placed); --min-handle: handles around\n"
     "      which a disk of perimeter X cluster diameters closes (tubes less than\n"
     "      about X/pi diameters around) are cut before clustering (default 1; 0\n"
     "      keeps every handle the vertex count allows);\n"
@@ -486,6 +488,11 @@ static int command_coarsen(int argc, char **argv) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
         return usage_error("--relax takes a whole number of rounds from 0 (none) to 100%s", "");
       o.relax_rounds = v == 0 ? -1 : (int)v;
+    } else if (strcmp(a, "--optimize") == 0) {
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
+        return usage_error(
+            "--optimize takes a whole number of rounds from 0 (the dual as placed) to 100%s", "");
+      o.optimize_rounds = v == 0 ? -1 : (int)v;
     } else if (strcmp(a, "--min-handle") == 0) {
       double x = -1;
       if (i + 1 >= argc || !parse_double(argv[++i], &x) || !(x >= 0 && x <= 100))

@@ -305,6 +305,9 @@ typedef enum mco_placement {
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 
+/* The rounds of optimisation of the coarse mesh unless asked otherwise. */
+#define MCO_DEFAULT_OPTIMIZE_ROUNDS 3
+
 typedef struct mco_coarsen_options {
   uint32_t n;               /* vertices wanted; 0: use `share` */
   double share;             /* with n == 0: this share (0, 1] of the cleaned input's referenced
@@ -317,6 +320,12 @@ typedef struct mco_coarsen_options {
                                of the way to the mean of its neighbours, then to the nearest
                                point of its own cluster's faces; 0: the default (1),
                                negative: none; at most 100 */
+  int optimize_rounds;      /* rounds of optimisation of the coarse mesh at fixed n, after
+                               placement (docs/method.md section 7): valence flips, then
+                               tangential relaxation of every vertex towards the area-weighted
+                               centroid of its triangles and projection onto the input;
+                               0: the default (MCO_DEFAULT_OPTIMIZE_ROUNDS), negative: none
+                               (the dual as placed); at most 100 */
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
                                component's area per cluster; 0: the default (8) */
   uint32_t max_passes;      /* of the minimisation; 0: 200 */
@@ -393,7 +402,10 @@ typedef struct mco_coarsen_report {
   double seconds_clean, seconds_refine, seconds_init, seconds_minimise, seconds_repair,
       seconds_dual, seconds_place;
   double seconds_collapse;
-  uint32_t relax_rounds;        /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
+  uint32_t relax_rounds;    /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
+  uint32_t optimize_rounds; /* rounds of optimisation run */
+  uint32_t optimize_flips;  /* edges flipped by them */
+  double seconds_optimize;
   double min_handle;            /* as used, in cluster diameters (0: none cut) */
   mco_topology_change *changes; /* every change of topology, in the order made */
   uint32_t change_count;

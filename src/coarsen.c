@@ -630,7 +630,7 @@ typedef struct pipeline {
   mco_coarsen_report *rep;
   run state;
   double s, scan_area;
-  uint32_t n, C, max_passes, relax_rounds;
+  uint32_t n, C, max_passes, relax_rounds, optimize_rounds;
   mco_placement placement;
   mco_mesh clean;
   mco_topology topo;
@@ -667,9 +667,12 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   p->s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
   p->max_passes = o->max_passes ? o->max_passes : 200;
   p->relax_rounds = o->relax_rounds == 0 ? 1 : o->relax_rounds < 0 ? 0 : (uint32_t)o->relax_rounds;
+  p->optimize_rounds = o->optimize_rounds == 0  ? MCO_DEFAULT_OPTIMIZE_ROUNDS
+                       : o->optimize_rounds < 0 ? 0
+                                                : (uint32_t)o->optimize_rounds;
   if (o->init > MCO_INIT_HIERARCHICAL || o->placement > MCO_PLACE_QEM || !(p->s <= 1000) ||
-      o->relax_rounds > 100 || (o->n == 0 && !(o->share > 0 && o->share <= 1)) ||
-      o->faces_per_cluster < 0)
+      o->relax_rounds > 100 || o->optimize_rounds > 100 ||
+      (o->n == 0 && !(o->share > 0 && o->share <= 1)) || o->faces_per_cluster < 0)
     return MCO_ERROR_INVALID_ARGUMENT;
   /* handles whose shortest loop is shorter than X D: a loop around a handle
      meets itself in a disk whose perimeter is as long, of diameter X D / pi
@@ -684,6 +687,7 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   p->placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
   if (p->placement == MCO_PLACE_VERTEX) p->relax_rounds = 0;
   p->rep->relax_rounds = p->relax_rounds;
+  p->rep->optimize_rounds = p->optimize_rounds;
   return MCO_OK;
 }
 
@@ -1051,6 +1055,19 @@ static mco_result face_vertices(pipeline *p) {
   return MCO_OK;
 }
 
+/* 7. the coarse mesh optimised at fixed n on the working mesh */
+static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
+  mco_coarsen_report *rep = p->rep;
+  rep->stage = "optimize";
+  double t0 = seconds_now();
+  mco_result r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->optimize_rounds,
+                              &rep->optimize_flips);
+  /* two vertices projected onto one point: moved apart */
+  if (r == MCO_OK && p->optimize_rounds) r = mco_mesh_positions_apart(output);
+  rep->seconds_optimize = seconds_now() - t0;
+  return r;
+}
+
 /* What changed: handles cut, holes closed, components lost, counted on the
    kept components of the cleaned input against the output; and the list
    of changes, the clusters, into the report. */
@@ -1116,6 +1133,7 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   if (r == MCO_OK) r = stage_minimise(&p);
   if (r == MCO_OK) r = stage_repair(&p);
   if (r == MCO_OK) r = stage_place(&p, output);
+  if (r == MCO_OK) r = stage_optimize(&p, output);
   if (r == MCO_OK) r = stage_report(&p, output);
   pipeline_free(&p);
   if (r != MCO_OK) {

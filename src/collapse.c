@@ -209,14 +209,6 @@ static int stamp_ring(coarse *m, uint32_t v) {
 
 static int is_boundary(coarse *m, uint32_t v) { return stamp_ring(m, v); }
 
-static void triangle_normal(const double *a, const double *b, const double *c, double *n) {
-  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
-         w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  n[0] = u[1] * w[2] - u[2] * w[1];
-  n[1] = u[2] * w[0] - u[0] * w[2];
-  n[2] = u[0] * w[1] - u[1] * w[0];
-}
-
 /* No triangle of v other than those on edge v o turns over when v moves to p. */
 static int keeps_orientation(coarse *m, uint32_t v, uint32_t o, const double *p) {
   FOR_CORNERS(m, v, c) {
@@ -224,8 +216,8 @@ static int keeps_orientation(coarse *m, uint32_t v, uint32_t o, const double *p)
     if (x == o || y == o) continue;
     double before[3], after[3];
     const double *px = m->pos + 3 * (size_t)x, *py = m->pos + 3 * (size_t)y;
-    triangle_normal(m->pos + 3 * (size_t)v, px, py, before);
-    triangle_normal(p, px, py, after);
+    mco_triangle_normal(m->pos + 3 * (size_t)v, px, py, before);
+    mco_triangle_normal(p, px, py, after);
     if (!(before[0] * after[0] + before[1] * after[1] + before[2] * after[2] > 0)) return 0;
   }
   return 1;
@@ -343,24 +335,6 @@ static mco_result collapse_shortest(coarse *m, uint32_t target, int check_orient
 
 /* ---- valence flips around the collapses ---- */
 
-/* The smallest angle of triangle a b c, in radians. */
-static double smallest_angle(const double *a, const double *b, const double *c) {
-  const double *p[3] = {a, b, c};
-  double best = 4;
-  for (int k = 0; k < 3; ++k) {
-    const double *o = p[k], *x = p[(k + 1) % 3], *y = p[(k + 2) % 3];
-    double u[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]},
-           w[3] = {y[0] - o[0], y[1] - o[1], y[2] - o[2]};
-    double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2],
-           ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    if (!(uu > 0) || !(ww > 0)) return 0;
-    double cosine = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) / sqrt(uu * ww);
-    double angle = acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
-    if (angle < best) best = angle;
-  }
-  return best;
-}
-
 /* Live triangles at v, and whether v is on the boundary. */
 static uint32_t valence(coarse *m, uint32_t v, int *boundary) {
   *boundary = stamp_ring(m, v);
@@ -387,9 +361,10 @@ static mco_result flip_edges(coarse *m, int angles, uint32_t *flips) {
     uint32_t flipped = 0;
     for (uint32_t t = 0; t < m->T; ++t) {
       if (angles && !m->dead[t] &&
-          !(smallest_angle(m->pos + 3 * (size_t)m->tri[3 * (size_t)t],
-                           m->pos + 3 * (size_t)m->tri[3 * (size_t)t + 1],
-                           m->pos + 3 * (size_t)m->tri[3 * (size_t)t + 2]) < SMALL_ANGLE))
+          !(mco_triangle_smallest_angle(m->pos + 3 * (size_t)m->tri[3 * (size_t)t],
+                                        m->pos + 3 * (size_t)m->tri[3 * (size_t)t + 1],
+                                        m->pos + 3 * (size_t)m->tri[3 * (size_t)t + 2]) <
+            SMALL_ANGLE))
         continue;
       for (uint32_t k = 0; k < 3 && !m->dead[t]; ++k) {
         uint32_t u = m->tri[3 * (size_t)t + k], v = m->tri[3 * (size_t)t + (k + 1) % 3],
@@ -416,16 +391,18 @@ static mco_result flip_edges(coarse *m, int angles, uint32_t *flips) {
         const double *pu = m->pos + 3 * (size_t)u, *pv = m->pos + 3 * (size_t)v,
                      *px = m->pos + 3 * (size_t)x, *py = m->pos + 3 * (size_t)y;
         double n1[3], n2[3], n3[3], n4[3];
-        triangle_normal(pu, pv, px, n1);
-        triangle_normal(pv, pu, py, n2);
-        triangle_normal(pu, py, px, n3);
-        triangle_normal(py, pv, px, n4);
+        mco_triangle_normal(pu, pv, px, n1);
+        mco_triangle_normal(pv, pu, py, n2);
+        mco_triangle_normal(pu, py, px, n3);
+        mco_triangle_normal(py, pv, px, n4);
         double quad[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
         if (!(n3[0] * quad[0] + n3[1] * quad[1] + n3[2] * quad[2] > 0) ||
             !(n4[0] * quad[0] + n4[1] * quad[1] + n4[2] * quad[2] > 0))
           continue;
-        double old_angle = fmin(smallest_angle(pu, pv, px), smallest_angle(pv, pu, py));
-        double new_angle = fmin(smallest_angle(pu, py, px), smallest_angle(py, pv, px));
+        double old_angle =
+            fmin(mco_triangle_smallest_angle(pu, pv, px), mco_triangle_smallest_angle(pv, pu, py));
+        double new_angle =
+            fmin(mco_triangle_smallest_angle(pu, py, px), mco_triangle_smallest_angle(py, pv, px));
         if (angles ? !(new_angle > old_angle) : !(new_angle >= VALENCE_FLIP_ANGLE * old_angle))
           continue;
         /* (u, v, x) and (v, u, y) become (u, y, x) and (y, v, x) */

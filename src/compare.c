@@ -346,16 +346,16 @@ static mco_result count_self_intersections(const mco_mesh *m, const bvh *b, uint
 
 /* ---- quality ---- */
 
-/* Q and the smallest angle (degrees) of triangle f. */
-static void triangle_quality(const mco_mesh *m, uint32_t f, double *q_out, double *angle_out) {
-  const double *p[3] = {vertex_of(m, f, 0), vertex_of(m, f, 1), vertex_of(m, f, 2)};
+void mco_triangle_shape(const double *a, const double *b, const double *c, double *q_out,
+                        double *angle_out) {
+  const double *p[3] = {a, b, c};
   double len[3];
   for (int k = 0; k < 3; ++k) {
-    const double *a = p[k], *b = p[(k + 1) % 3];
-    double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double *x = p[k], *y = p[(k + 1) % 3];
+    double e[3] = {y[0] - x[0], y[1] - x[1], y[2] - x[2]};
     len[k] = sqrt(dot3(e, e));
   }
-  double area = mco_triangle_area(p[0], p[1], p[2]);
+  double area = mco_triangle_area(a, b, c);
   double half = (len[0] + len[1] + len[2]) / 2;
   double longest =
       len[0] > len[1] ? (len[0] > len[2] ? len[0] : len[2]) : (len[1] > len[2] ? len[1] : len[2]);
@@ -363,13 +363,29 @@ static void triangle_quality(const mco_mesh *m, uint32_t f, double *q_out, doubl
   /* the smallest angle, opposite the shortest edge (law of cosines) */
   double smallest = INFINITY;
   for (int k = 0; k < 3; ++k) {
-    double a = len[k], b = len[(k + 1) % 3], c = len[(k + 2) % 3];
-    double cosine = b > 0 && c > 0 ? (b * b + c * c - a * a) / (2 * b * c) : 1;
+    double x = len[k], y = len[(k + 1) % 3], z = len[(k + 2) % 3];
+    double cosine = y > 0 && z > 0 ? (y * y + z * z - x * x) / (2 * y * z) : 1;
     cosine = cosine > 1 ? 1 : cosine < -1 ? -1 : cosine;
     double angle = acos(cosine) * 180 / 3.14159265358979323846;
     if (angle < smallest) smallest = angle;
   }
   *angle_out = smallest;
+}
+
+double mco_triangle_smallest_angle(const double *a, const double *b, const double *c) {
+  const double *p[3] = {a, b, c};
+  double best = 4;
+  for (int k = 0; k < 3; ++k) {
+    const double *o = p[k], *x = p[(k + 1) % 3], *y = p[(k + 2) % 3];
+    double u[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]},
+           w[3] = {y[0] - o[0], y[1] - o[1], y[2] - o[2]};
+    double uu = dot3(u, u), ww = dot3(w, w);
+    if (!(uu > 0) || !(ww > 0)) return 0;
+    double cosine = dot3(u, w) / sqrt(uu * ww);
+    double angle = acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
+    if (angle < best) best = angle;
+  }
+  return best;
 }
 
 /* The valence of vertex v when it is interior (used, one closed fan, off
@@ -386,7 +402,7 @@ static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result
   r->q_min = r->min_angle_min = INFINITY;
   for (uint32_t f = 0; f < m->face_count; ++f) {
     double q, smallest;
-    triangle_quality(m, f, &q, &smallest);
+    mco_triangle_shape(vertex_of(m, f, 0), vertex_of(m, f, 1), vertex_of(m, f, 2), &q, &smallest);
     q_sum += q;
     angle_sum += smallest;
     below += smallest < 30;
@@ -422,7 +438,8 @@ mco_result mco_mesh_quality(const mco_mesh *mesh, double *q, double *min_angle, 
   if (!mesh || !indices_valid(mesh)) return MCO_ERROR_INVALID_ARGUMENT;
   for (uint32_t f = 0; (q || min_angle) && f < mesh->face_count; ++f) {
     double qf, angle;
-    triangle_quality(mesh, f, &qf, &angle);
+    mco_triangle_shape(vertex_of(mesh, f, 0), vertex_of(mesh, f, 1), vertex_of(mesh, f, 2), &qf,
+                       &angle);
     if (q) q[f] = qf;
     if (min_angle) min_angle[f] = angle;
   }

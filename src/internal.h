@@ -150,6 +150,24 @@ static inline double mco_triangle_area(const double *a, const double *b, const d
   return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
+/* n = (b - a) x (c - a): twice the area, along the normal. */
+static inline void mco_triangle_normal(const double *a, const double *b, const double *c,
+                                       double *n) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = u[1] * v[2] - u[2] * v[1];
+  n[1] = u[2] * v[0] - u[0] * v[2];
+  n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+/* Q = 6 / sqrt(3) * area / (half-perimeter * longest edge) of triangle
+   a b c, and its smallest angle in degrees (compare.c). */
+void mco_triangle_shape(const double *a, const double *b, const double *c, double *q,
+                        double *smallest_angle_degrees);
+/* The smallest angle of triangle a b c in radians, 0 when an edge has no
+   length (compare.c). */
+double mco_triangle_smallest_angle(const double *a, const double *b, const double *c);
+
 /* The centroid of face f of mesh, the mean of its corners. */
 static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
   const uint32_t *t = mesh->indices + 3 * (size_t)f;
@@ -571,6 +589,13 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
+/* `rounds` of optimisation of the coarse mesh at fixed n (optimize.c):
+   valence flips, tangential relaxation, projection onto `surface`, whose
+   face f belongs to coarse vertex face_vertex[f] (MCO_NONE: to none).
+   *flips counts the flips. */
+mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
+                        const mco_topology *surface_topology, const uint32_t *face_vertex,
+                        uint32_t rounds, uint32_t *flips);
 /* No two vertices of a mesh at one position: each vertex at the position
    of one earlier in position order moves a tenth of the way towards the
    mean of its neighbours, rounds repeated until none shares one. */

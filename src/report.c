@@ -85,7 +85,7 @@ static void json_stats(mco_json_writer *j, const mco_mesh_stats *s) {
 }
 
 static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const char *n_text,
-                         uint32_t relax_rounds) {
+                         const mco_coarsen_report *report) {
   mco_json_key(j, "options");
   mco_json_begin_object(j);
   mco_json_kstring(j, "n", n_text);
@@ -95,7 +95,8 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
                    o->placement == MCO_PLACE_VERTEX ? "vertex"
                    : o->placement == MCO_PLACE_QEM  ? "qem"
                                                     : "surface");
-  mco_json_kuint(j, "relax", relax_rounds); /* as run (the report's) */
+  mco_json_kuint(j, "relax", report->relax_rounds); /* as run (the report's) */
+  mco_json_kuint(j, "optimize", report->optimize_rounds);
   mco_json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
   mco_json_kdouble(j, "min_handle", o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle);
   mco_json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
@@ -155,7 +156,7 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   mco_json_kuint(j, "n", report->n);
   mco_json_kuint(j, "n_min", report->n_min);
   mco_json_kuint(j, "n_max", report->n_max);
-  json_options(j, o, x->n_text ? x->n_text : n_text, report->relax_rounds);
+  json_options(j, o, x->n_text ? x->n_text : n_text, report);
   mco_json_kuint(j, "components", report->clean.component_count);
   mco_json_kuint(j, "vertex_components", report->clean.result.components);
   mco_json_kuint(j, "components_kept", report->components_kept);
@@ -192,6 +193,11 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   mco_json_kuint(j, "edge_splits", report->edge_splits);
   mco_json_kuint(j, "angle_flips", report->angle_flips);
   mco_json_end_object(j);
+  mco_json_key(j, "optimize");
+  mco_json_begin_object(j);
+  mco_json_kuint(j, "rounds", report->optimize_rounds);
+  mco_json_kuint(j, "flips", report->optimize_flips);
+  mco_json_end_object(j);
   mco_json_key(j, "topology_changes");
   mco_json_begin_object(j);
   mco_json_kuint(j, "holes_closed", report->holes_closed);
@@ -219,7 +225,7 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   mco_json_end_object(j);
   double stages = report->seconds_clean + report->seconds_refine + report->seconds_init +
                   report->seconds_minimise + report->seconds_repair + report->seconds_dual +
-                  report->seconds_place + report->seconds_collapse;
+                  report->seconds_place + report->seconds_collapse + report->seconds_optimize;
   mco_json_key(j, "seconds");
   mco_json_begin_object(j);
   mco_json_kdouble(j, "read", x->seconds_read);
@@ -231,6 +237,7 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   mco_json_kdouble(j, "dual", report->seconds_dual);
   mco_json_kdouble(j, "place", report->seconds_place);
   mco_json_kdouble(j, "collapse", report->seconds_collapse);
+  mco_json_kdouble(j, "optimize", report->seconds_optimize);
   mco_json_kdouble(j, "write", x->seconds_write);
   mco_json_kdouble(
       j, "total",

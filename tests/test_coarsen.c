@@ -94,6 +94,69 @@ static void check_near_input(const char *what, const mco_mesh *input, const mco_
 
 /* One mesh of the sweep at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
    vertices (those in range): every case valid, none refused. */
+/* Components, their genus and boundary loops summed, and the signed
+   volume: what the optimisation at fixed n must not change. */
+typedef struct shape {
+  uint32_t components, faces, vertices;
+  int64_t genus, loops;
+  double volume;
+} shape;
+
+static shape shape_of(const mco_mesh *m) {
+  shape s = {0, m->face_count, m->vertex_count, 0, 0, 0};
+  mco_component *c = NULL;
+  CHECK(mco_mesh_components(m, &c, &s.components) == MCO_OK);
+  for (uint32_t i = 0; c && i < s.components; ++i)
+    s.genus += c[i].genus, s.loops += c[i].boundary_loops;
+  mco_free(c);
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const double *a = m->positions + 3 * (size_t)m->indices[3 * (size_t)f],
+                 *b = m->positions + 3 * (size_t)m->indices[3 * (size_t)f + 1],
+                 *d = m->positions + 3 * (size_t)m->indices[3 * (size_t)f + 2];
+    s.volume += (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                 a[2] * (b[0] * d[1] - b[1] * d[0])) /
+                6;
+  }
+  return s;
+}
+
+/* The optimisation at fixed n against the dual as placed (--optimize 0):
+   the same vertex and face counts, components, genus, boundary loops, and
+   orientation (the signed volume of a closed mesh keeps its sign); and its
+   triangles no worse (Q mean). */
+static void check_optimize_keeps(const char *what, const mco_mesh *m, const mco_coarsen_options *o,
+                                 const mco_mesh *optimized) {
+  mco_coarsen_options dual_options = *o;
+  dual_options.optimize_rounds = -1;
+  mco_mesh dual;
+  mco_coarsen_report rep;
+  CHECK(mco_coarsen(m, &dual_options, &dual, &rep) == MCO_OK);
+  CHECK_EQ_U(rep.optimize_rounds, 0);
+  shape a = shape_of(&dual), b = shape_of(optimized);
+  if (a.components != b.components || a.genus != b.genus || a.loops != b.loops ||
+      a.faces != b.faces)
+    fprintf(stderr,
+            "%s: optimisation changed the mesh: %u/%u components, genus %lld/%lld, loops "
+            "%lld/%lld, faces %u/%u\n",
+            what, a.components, b.components, (long long)a.genus, (long long)b.genus,
+            (long long)a.loops, (long long)b.loops, a.faces, b.faces);
+  CHECK_EQ_U(a.vertices, b.vertices);
+  CHECK_EQ_U(a.faces, b.faces);
+  CHECK_EQ_U(a.components, b.components);
+  CHECK(a.genus == b.genus);
+  CHECK(a.loops == b.loops);
+  if (a.loops == 0) CHECK((a.volume > 0) == (b.volume > 0));
+  mco_compare_result qa, qb;
+  CHECK(mco_compare(m, &dual, 1000, 1, &qa) == MCO_OK);
+  CHECK(mco_compare(m, optimized, 1000, 1, &qb) == MCO_OK);
+  if (!(qb.q_mean >= qa.q_mean - 0.005))
+    fprintf(stderr, "%s: Q mean %.4f after the optimisation, %.4f before\n", what, qb.q_mean,
+            qa.q_mean);
+  CHECK(qb.q_mean >= qa.q_mean - 0.005);
+  mco_mesh_free(&dual);
+  mco_coarsen_report_free(&rep);
+}
+
 static void coarsen_sweep(const char *name, const mco_mesh *m) {
   uint32_t n_min = 0, n_max = 0;
   CHECK(mco_coarsen_range(m, NULL, &n_min, &n_max) == MCO_OK);
@@ -148,6 +211,7 @@ static void coarsen_sweep(const char *name, const mco_mesh *m) {
     check_output(what, &out, n, &rep);
     check_near_input(what, m, &out, n, area);
     if (l == 2) {
+      check_optimize_keeps(what, m, &o, &out);
       /* the same run again: the same mesh, bit for bit */
       mco_mesh twice;
       mco_coarsen_report rep2;

@@ -285,6 +285,7 @@ def coarsen(
     init="hfc",
     place="surface",
     relax=1,
+    optimize=None,
     min_handle=1.0,
     faces_per_cluster=8.0,
     threads=0,
@@ -298,7 +299,9 @@ def coarsen(
     n: an int is the vertex count; a float in (0, 1] a share of the cleaned
     input's vertices. The options are the program's (`meshcoarsen coarsen
     --help`): seed, init ("hfc" or "grow"), place ("surface", "qem" or
-    "vertex"), relax (rounds, 0 to 100), min_handle (cluster diameters, 0
+    "vertex"), relax (rounds, 0 to 100), optimize (rounds of optimisation
+    at fixed n, 0 to 100, 0 the dual as placed; None: the library's
+    default, MCO_DEFAULT_OPTIMIZE_ROUNDS), min_handle (cluster diameters, 0
     keeps every handle), faces_per_cluster (1 to 1000), threads (0: the
     machine's cores; the result does not depend on it), weld_tolerance (0 to
     0.1 of the diagonal), clusters (a .ply path: the clustered input with
@@ -329,6 +332,10 @@ def coarsen(
     if isinstance(relax, bool) or not isinstance(relax, numbers.Integral) or not 0 <= relax <= 100:
         raise ValueError("relax must be a whole number of rounds from 0 to 100, not %r" % (relax,))
     o.relax_rounds = -1 if relax == 0 else int(relax)
+    if optimize is not None:
+        if isinstance(optimize, bool) or not isinstance(optimize, numbers.Integral) or not 0 <= optimize <= 100:
+            raise ValueError("optimize must be a whole number of rounds from 0 to 100, not %r" % (optimize,))
+        o.optimize_rounds = -1 if optimize == 0 else int(optimize)
     handle = _ranged(min_handle, "min_handle", 0.0, 100.0)
     o.min_handle = -1.0 if handle == 0 else handle
     o.faces_per_cluster = _ranged(faces_per_cluster, "faces_per_cluster", 1.0, 1000.0)
