@@ -207,12 +207,36 @@ def test_meshio_round_trip(tmp_path, small):
 
 def test_ctrl_c_cancels():
     v, f = mc.demo(resolution=300)
-    timer = threading.Timer(0.5, _thread.interrupt_main)
+    # Ctrl-C pressed every 0.1 s from the start, however fast this machine
+    # runs, until the run has stopped
+    stop = threading.Event()
+
+    def press():
+        while not stop.wait(0.1):
+            _thread.interrupt_main()
+
+    presser = threading.Thread(target=press)
     start = time.monotonic()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        mc.coarsen(v, f, 20000)
-    assert time.monotonic() - start < 5
+    raised = False
+    try:
+        presser.start()
+        try:
+            mc.coarsen(v, f, 20000)
+        except KeyboardInterrupt:
+            raised = True
+            elapsed = time.monotonic() - start
+        finally:
+            stop.set()
+            presser.join()
+    except KeyboardInterrupt:
+        pass  # a press that landed after the run had stopped
+    try:
+        presser.join()
+        time.sleep(0.2)
+    except KeyboardInterrupt:
+        pass
+    assert raised
+    assert elapsed < 5
     # Ctrl-C twice: one KeyboardInterrupt from the run, after it has stopped
     # (the second lands in the run's wait, or here when the run was quicker)
     timers = [threading.Timer(t, _thread.interrupt_main) for t in (0.3, 0.31)]
