@@ -12,6 +12,7 @@ import json
 import multiprocessing
 import os
 import shutil
+import signal
 import subprocess
 import threading
 import time
@@ -206,6 +207,16 @@ def test_meshio_round_trip(tmp_path, small):
 
 
 def test_ctrl_c_cancels():
+    # Python's own Ctrl-C handler, as in an interactive interpreter (a
+    # process started in the background inherits SIGINT ignored)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        ctrl_c_cancels()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def ctrl_c_cancels():
     v, f = mc.demo(resolution=300)
     # Ctrl-C pressed every 0.1 s from the start, however fast this machine
     # runs, until the run has stopped
