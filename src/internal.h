@@ -589,6 +589,9 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
+/* The seconds of the coarsening's stages, summed (report.c). */
+double mco_coarsen_stage_seconds(const mco_coarsen_report *report);
+
 /* `rounds` of optimisation of the coarse mesh at fixed n (optimize.c):
    valence flips, tangential relaxation, projection onto `surface`, whose
    face f belongs to coarse vertex face_vertex[f] (MCO_NONE: to none).

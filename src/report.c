@@ -84,6 +84,12 @@ static void json_stats(mco_json_writer *j, const mco_mesh_stats *s) {
   mco_json_kdouble(j, "area", s->area);
 }
 
+double mco_coarsen_stage_seconds(const mco_coarsen_report *r) {
+  return r->seconds_clean + r->seconds_refine + r->seconds_init + r->seconds_minimise +
+         r->seconds_repair + r->seconds_dual + r->seconds_place + r->seconds_collapse +
+         r->seconds_optimize;
+}
+
 static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const char *n_text,
                          const mco_coarsen_report *report) {
   mco_json_key(j, "options");
@@ -223,9 +229,7 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   }
   mco_json_end_array(j);
   mco_json_end_object(j);
-  double stages = report->seconds_clean + report->seconds_refine + report->seconds_init +
-                  report->seconds_minimise + report->seconds_repair + report->seconds_dual +
-                  report->seconds_place + report->seconds_collapse + report->seconds_optimize;
+  double stages = mco_coarsen_stage_seconds(report);
   mco_json_key(j, "seconds");
   mco_json_begin_object(j);
   mco_json_kdouble(j, "read", x->seconds_read);

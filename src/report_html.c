@@ -375,12 +375,14 @@ static void put_run(FILE *f, const page *p) {
   fputs("<div class=\"card\"><table>\n", f);
   row(f, "n", "%s (the range for this input: %s to %s)", count_text(a, r->n),
       count_text(b, r->n_min), count_text(c, r->n_max));
-  row(f, "options", "init %s, place %s, relax %u, min-handle %g, faces per cluster %g, seed %llu",
+  row(f, "options",
+      "init %s, place %s, relax %u, optimize %u, min-handle %g, faces per cluster %g, seed %llu",
       o->init == MCO_INIT_GROW ? "grow" : "hfc",
       o->placement == MCO_PLACE_VERTEX ? "vertex"
       : o->placement == MCO_PLACE_QEM  ? "qem"
                                        : "surface",
-      r->relax_rounds, r->min_handle, r->faces_per_cluster, (unsigned long long)o->seed);
+      r->relax_rounds, r->optimize_rounds, r->min_handle, r->faces_per_cluster,
+      (unsigned long long)o->seed);
   row(f, "faces clustered", "%s (after %u rounds of refinement)", count_text(a, r->refined_faces),
       r->refine_rounds);
   row(f, "minimisation", "%u pass%s, %s faces moved", r->passes, r->passes == 1 ? "" : "es",
@@ -392,6 +394,8 @@ static void put_run(FILE *f, const page *p) {
       count_text(b, r->repair_moves));
   row(f, "collapses back to n", "%s (%u turning a triangle over), %u edge splits, %u angle flips",
       count_text(a, r->collapses), r->collapses_folding, r->edge_splits, r->angle_flips);
+  row(f, "optimisation at fixed n", "%u round%s, %s edges flipped", r->optimize_rounds,
+      r->optimize_rounds == 1 ? "" : "s", count_text(a, r->optimize_flips));
   row(f, "changes of topology",
       "%u holes closed, %u handles cut, %u components dropped (before clustering: %u loops "
       "closed, %u handles cut; on the coarse mesh: %u handles cut, %u necks cut, %u holes closed, "
@@ -410,15 +414,15 @@ static void put_run(FILE *f, const page *p) {
     if (shown < r->change_count) fprintf(f, "<br>and %u more", r->change_count - shown);
     fputs("</td></tr>\n", f);
   }
-  double stages = r->seconds_clean + r->seconds_refine + r->seconds_init + r->seconds_minimise +
-                  r->seconds_repair + r->seconds_dual + r->seconds_place + r->seconds_collapse;
+  double stages = mco_coarsen_stage_seconds(r);
   double read = x ? x->seconds_read : 0, write = x ? x->seconds_write : 0;
   double total = x && x->seconds_total > 0 ? x->seconds_total : read + stages + write;
   row(f, "seconds",
       "read %.3f, clean %.3f, refine %.3f, init %.3f, minimise %.3f, repair %.3f, dual %.3f, "
-      "collapse %.3f, place %.3f, write %.3f; <b>total %.2f</b>",
+      "collapse %.3f, place %.3f, optimize %.3f, write %.3f; <b>total %.2f</b>",
       read, r->seconds_clean, r->seconds_refine, r->seconds_init, r->seconds_minimise,
-      r->seconds_repair, r->seconds_dual, r->seconds_collapse, r->seconds_place, write, total);
+      r->seconds_repair, r->seconds_dual, r->seconds_collapse, r->seconds_place,
+      r->seconds_optimize, write, total);
   fputs("</table></div>\n", f);
 }
 
