@@ -801,13 +801,11 @@ static mco_result stage_loops(pipeline *p) {
   return r;
 }
 
-/* 1. refinement until no face has more than A_c / (s n_c) of area */
-static mco_result stage_refine(pipeline *p) {
-  mco_coarsen_report *rep = p->rep;
-  mco_work *w = &p->w;
-  double t0 = seconds_now();
-  rep->stage = "refine";
-  if (cancelled(&p->state, "refine", 0.05)) return MCO_ERROR_CANCELLED;
+/* Each component's area on the working mesh as it is (caps included) and
+   its faces' limit A_c / (s n_c): refinement then makes about s n_c faces
+   of a component, however large its caps are against what it had. */
+static void refine_limits(pipeline *p) {
+  const mco_work *w = &p->w;
   for (uint32_t c = 0; c < p->C; ++c) p->area[c] = 0;
   for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
     const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
@@ -817,6 +815,16 @@ static mco_result stage_refine(pipeline *p) {
   }
   for (uint32_t c = 0; c < p->C; ++c)
     p->limit[c] = p->budget[c] ? p->area[c] / (p->s * p->budget[c]) : INFINITY;
+}
+
+/* 1. refinement until no face has more than A_c / (s n_c) of area */
+static mco_result stage_refine(pipeline *p) {
+  mco_coarsen_report *rep = p->rep;
+  mco_work *w = &p->w;
+  double t0 = seconds_now();
+  rep->stage = "refine";
+  if (cancelled(&p->state, "refine", 0.05)) return MCO_ERROR_CANCELLED;
+  refine_limits(p);
   mco_result r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rep->refine_rounds);
   rep->refined_faces = w->mesh.face_count;
   rep->seconds_refine = seconds_now() - t0;
@@ -879,6 +887,7 @@ static mco_result stage_init(pipeline *p) {
       r = mco_cut_thin_handles(w, in, p->scan_area, &cut);
       if (r == MCO_OK && cut) {
         rep->handles_cut_before += cut;
+        refine_limits(p);
         r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rounds);
         continue;
       }
@@ -900,6 +909,7 @@ static mco_result stage_init(pipeline *p) {
     uint32_t cut = 0, rounds = 0;
     r = mco_cut_handles(w, &forced, &cut);
     if (r != MCO_OK || cut == 0) break;
+    refine_limits(p);
     r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rounds); /* the caps of the cuts */
     rep->handles_cut_before += cut;
   }
