@@ -783,7 +783,12 @@ static int command_render(int argc, char **argv) {
       if (lr == MCO_OK && n != meshes[k].face_count) {
         mco_free(labels[k]);
         labels[k] = NULL;
-        lr = MCO_ERROR_INTERNAL;
+        /* the library gives one value per face; a file changed between the reads */
+        lr = error.code = MCO_ERROR_PARSE;
+        snprintf(error.file, sizeof error.file, "%s", paths[k]);
+        error.line = 0, error.offset = -1;
+        snprintf(error.message, sizeof error.message, "%u 'cluster' values for %u faces", n,
+                 meshes[k].face_count);
       }
       if (lr == MCO_OK) {
         ++found;

@@ -300,8 +300,8 @@ typedef enum mco_placement {
 } mco_placement;
 
 /* Called between stages and passes with the stage's name ("clean",
-   "refine", "init", "minimise", "repair", "dual", "place") and the share of
-   the run done, in [0, 1]. Returning nonzero cancels the run
+   "refine", "init", "minimise", "repair", "dual", "place", "optimize") and
+   the share of the run done, in [0, 1]. Returning nonzero cancels the run
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 
@@ -322,10 +322,10 @@ typedef struct mco_coarsen_options {
                                negative: none; at most 100 */
   int optimize_rounds;      /* rounds of optimisation of the coarse mesh at fixed n, after
                                placement (docs/method.md section 7): valence flips, then
-                               tangential relaxation of every vertex towards the area-weighted
-                               centroid of its triangles and projection onto the input;
-                               0: the default (MCO_DEFAULT_OPTIMIZE_ROUNDS), negative: none
-                               (the dual as placed); at most 100 */
+                               tangential relaxation of every vertex towards the mean of its
+                               neighbours and projection onto the input; 0: the default
+                               (MCO_DEFAULT_OPTIMIZE_ROUNDS), negative: none (the dual as
+                               placed); at most 100; none with MCO_PLACE_VERTEX */
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
                                component's area per cluster; 0: the default (8) */
   uint32_t max_passes;      /* of the minimisation; 0: 200 */
@@ -370,7 +370,7 @@ typedef struct mco_coarsen_report {
   uint32_t n_min, n_max;    /* the range of n for this input (also on failure, once known) */
   const char *stage;        /* the stage running when the coarsening stopped: "clean",
                                "budget", "refine", "init", "minimise", "repair", "collapse",
-                               "place" (a static string; NULL before the first) */
+                               "place", "optimize" (a static string; NULL before the first) */
   uint32_t components_kept; /* edge-connected components of the cleaned input coarsened */
   uint32_t *dropped;        /* indices (into clean.components) of the components dropped */
   uint32_t dropped_count;

@@ -64,11 +64,18 @@ def write_checked(path, data, digest, origin):
     got = hashlib.sha256(data).hexdigest()
     if got != digest:
         raise Failure(f"{origin}: checksum {got}, expected {digest}")
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    fd, temp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=".part-")
-    with os.fdopen(fd, "wb") as f:
-        f.write(data)
-    os.replace(temp, path)
+    temp = None
+    try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        fd, temp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=".part-")
+        os.fchmod(fd, 0o644)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(temp, path)
+    except OSError as e:
+        if temp and os.path.exists(temp):
+            os.unlink(temp)
+        raise Failure(f"{path}: {e}") from e
 
 
 def read_sums():
@@ -115,8 +122,11 @@ def fetch_dragon_original():
 
 def assemble(dest, program, cache):
     out = os.path.join(dest, "meshes")
-    os.makedirs(os.path.join(out, "orig"), exist_ok=True)
-    shutil.copyfile(os.path.join(DATA, "MANIFEST.md"), os.path.join(out, "MANIFEST.md"))
+    try:
+        os.makedirs(os.path.join(out, "orig"), exist_ok=True)
+        shutil.copyfile(os.path.join(DATA, "MANIFEST.md"), os.path.join(out, "MANIFEST.md"))
+    except OSError as e:
+        raise Failure(f"{out}: {e}") from e
     for relative, digest in read_sums().items():
         target = os.path.join(out, relative)
         if has(target, digest):

@@ -214,6 +214,9 @@ static int cancelled(run *r, const char *stage, double done) {
   return r->options->progress && r->options->progress(r->options->progress_user, stage, done);
 }
 
+/* Between the optimisation's rounds. */
+static int optimize_tick(void *user) { return cancelled((run *)user, "optimize", 0.97); }
+
 /* During the initial clustering's long steps. */
 static int init_tick(void *user) { return cancelled((run *)user, "init", 0.15); }
 
@@ -685,7 +688,8 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   p->rep->faces_per_cluster = p->s;
   /* the default placement, by measurement (README, Quality) */
   p->placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
-  if (p->placement == MCO_PLACE_VERTEX) p->relax_rounds = 0;
+  /* vertex placement keeps the output's vertices on input vertices */
+  if (p->placement == MCO_PLACE_VERTEX) p->relax_rounds = 0, p->optimize_rounds = 0;
   p->rep->relax_rounds = p->relax_rounds;
   p->rep->optimize_rounds = p->optimize_rounds;
   return MCO_OK;
@@ -1071,7 +1075,7 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   rep->stage = "optimize";
   double t0 = seconds_now();
   mco_result r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->optimize_rounds,
-                              &rep->optimize_flips);
+                              optimize_tick, &p->state, &rep->optimize_flips);
   /* two vertices projected onto one point: moved apart */
   if (r == MCO_OK && p->optimize_rounds) r = mco_mesh_positions_apart(output);
   rep->seconds_optimize = seconds_now() - t0;

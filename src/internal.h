@@ -595,10 +595,12 @@ double mco_coarsen_stage_seconds(const mco_coarsen_report *report);
 /* `rounds` of optimisation of the coarse mesh at fixed n (optimize.c):
    valence flips, tangential relaxation, projection onto `surface`, whose
    face f belongs to coarse vertex face_vertex[f] (MCO_NONE: to none).
-   *flips counts the flips. */
+   *flips counts the flips. `cancel` (optional), asked before each round,
+   stops it with MCO_ERROR_CANCELLED when it returns nonzero. */
 mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
-                        uint32_t rounds, uint32_t *flips);
+                        uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
+                        uint32_t *flips);
 /* No two vertices of a mesh at one position: each vertex at the position
    of one earlier in position order moves a tenth of the way towards the
    mean of its neighbours, rounds repeated until none shares one. */

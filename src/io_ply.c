@@ -748,6 +748,13 @@ mco_result mco_read_ply_labelled(const uint8_t *data, size_t size, const char *n
      is the number of vertices read */
   r.builder.indices_checked = r.builder.positions.size / 3 == r.vertex_count;
   if (res == MCO_OK) res = mco_builder_finish(&r.builder, mesh, name, error);
+  if (res == MCO_OK && labels && r.labels.size != mesh->face_count) {
+    /* triangle strips carry no face property */
+    res = mco_fail(error, MCO_ERROR_PARSE, name, 0, -1,
+                   "%zu of its %u triangles have no `%s` value (triangle strips have none)",
+                   (size_t)mesh->face_count - r.labels.size, mesh->face_count, label_name);
+    mco_mesh_free(mesh);
+  }
   if (res == MCO_OK && labels) {
     /* one value per triangle (a mesh without faces still gets an array) */
     *labels = r.labels.data ? r.labels.data : (uint32_t *)malloc(sizeof(uint32_t));

@@ -34,7 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_BOUNDARY = 1, OPT_FIXED = 2 };
+enum { OPT_BOUNDARY = 1 };
 
 /* Where the surface bends, by the cosine of the angle between a triangle's
    normal and a sum of normals: a quad whose two triangles meet at more
@@ -54,7 +54,7 @@ typedef struct opt {
   uint32_t *opp;    /* per half-edge 3 t + k (corner k to k + 1): the opposite one */
   uint32_t *out;    /* per vertex: a half-edge leaving it; on the boundary, the boundary one */
   uint32_t *degree; /* per vertex: its edges */
-  uint8_t *flags;   /* per vertex: OPT_BOUNDARY, OPT_FIXED */
+  uint8_t *flags;   /* per vertex: OPT_BOUNDARY */
   /* the input surface: faces by the output vertex whose cluster holds them */
   const mco_mesh *surface;
   const uint32_t *surface_opposite;
@@ -128,18 +128,16 @@ static mco_result opt_build(opt *o, mco_mesh *coarse, const mco_mesh *surface,
   if (!o->out || !o->degree || !o->flags || !o->cluster_start || !o->cluster_faces)
     return MCO_ERROR_OUT_OF_MEMORY;
   for (uint32_t v = 0; v < V; ++v) o->out[v] = MCO_NONE;
-  for (uint32_t h = 0; h < 3 * o->T; ++h) {
+  for (size_t h = 0; h < 3 * (size_t)o->T; ++h) {
     uint32_t v = o->tri[h];
     ++o->degree[v]; /* a triangle at v: one edge each, one more on the boundary */
-    if (o->opp[h] == MCO_NONE) o->flags[v] |= OPT_BOUNDARY, o->out[v] = h;
-    if (o->out[v] == MCO_NONE) o->out[v] = h;
+    if (o->opp[h] == MCO_NONE) o->flags[v] |= OPT_BOUNDARY, o->out[v] = (uint32_t)h;
+    if (o->out[v] == MCO_NONE) o->out[v] = (uint32_t)h;
   }
-  uint32_t widest = 0;
-  for (uint32_t v = 0; v < V; ++v) {
+  for (uint32_t v = 0; v < V; ++v)
     if (o->flags[v] & OPT_BOUNDARY) ++o->degree[v];
-    if (o->degree[v] > widest) widest = o->degree[v];
-  }
-  o->ring = (uint32_t *)mco_alloc_array((size_t)widest + 2, sizeof(uint32_t));
+  /* flips raise degrees: a vertex has V - 1 neighbours at most */
+  o->ring = (uint32_t *)mco_alloc_array((size_t)V + 2, sizeof(uint32_t));
   if (!o->ring) return MCO_ERROR_OUT_OF_MEMORY;
   /* the surface's faces by output vertex (counting sort) */
   for (uint32_t f = 0; f < F; ++f)
@@ -248,9 +246,9 @@ static int try_flip(opt *o, uint32_t h) {
 
 static uint32_t flip_round(opt *o) {
   uint32_t flips = 0;
-  for (uint32_t h = 0; h < 3 * o->T; ++h) {
+  for (size_t h = 0; h < 3 * (size_t)o->T; ++h) {
     uint32_t g = o->opp[h];
-    if (g != MCO_NONE && g > h) flips += (uint32_t)try_flip(o, h);
+    if (g != MCO_NONE && g > h) flips += (uint32_t)try_flip(o, (uint32_t)h);
   }
   return flips;
 }
@@ -361,7 +359,7 @@ static int relaxation_target(const opt *o, uint32_t v, uint32_t count, double *t
 /* v relaxed and projected, where that turns none of its triangles over
    (the step halved twice before it gives up). */
 static void relax_vertex(opt *o, uint32_t v) {
-  if (o->flags[v] & OPT_FIXED || o->out[v] == MCO_NONE) return;
+  if (o->out[v] == MCO_NONE) return;
   uint32_t count = ring_of(o, v);
   int boundary = o->flags[v] & OPT_BOUNDARY;
   double target[3], q[3];
@@ -383,12 +381,17 @@ enum { FLIP_PASSES = 4 };
 
 mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
-                        uint32_t rounds, uint32_t *flips) {
+                        uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
+                        uint32_t *flips) {
   *flips = 0;
   if (!rounds || !coarse->face_count) return MCO_OK;
   opt o;
   mco_result r = opt_build(&o, coarse, surface, surface_topology, face_vertex);
   for (uint32_t round = 0; r == MCO_OK && round < rounds; ++round) {
+    if (cancel && cancel(cancel_user)) {
+      r = MCO_ERROR_CANCELLED;
+      break;
+    }
     for (int pass = 0; pass < FLIP_PASSES; ++pass) {
       uint32_t flipped = flip_round(&o);
       *flips += flipped;

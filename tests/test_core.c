@@ -961,6 +961,12 @@ static void test_face_property(void) {
        "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
        "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
       {"t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      /* triangle strips beside labelled faces: their triangles have no value */
+      {"strips.ply",
+       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "property int cluster\nelement tristrips 1\nproperty list int int vertex_indices\n"
+       "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2 5\n4 0 1 2 3\n"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
     snprintf(path, sizeof path, "%s/%s", dir, bad[i].name);
@@ -974,6 +980,7 @@ static void test_face_property(void) {
     CHECK(mco_read_face_property(path, "cluster", &back, &count, &e) == MCO_ERROR_PARSE);
     CHECK(back == NULL && count == 0);
     CHECK(strstr(e.message, "cluster") != NULL && strstr(e.file, bad[i].name) != NULL);
+    if (strcmp(bad[i].name, "strips.ply") == 0) CHECK(strstr(e.message, "2 of its 3") != NULL);
     /* and the mesh itself still reads */
     mco_mesh plain;
     CHECK(mco_read(path, &plain, &e) == MCO_OK);
