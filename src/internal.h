@@ -133,6 +133,9 @@ void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, i
 mco_result mco_write_atomically(const char *path, int gzipped,
                                 mco_result (*body)(mco_out *out, void *ctx), void *ctx,
                                 mco_error *error);
+/* mco_write_atomically of `size` bytes as they are. */
+mco_result mco_write_bytes_atomically(const char *path, const void *data, size_t size,
+                                      mco_error *error);
 mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const uint32_t *labels);
 mco_result mco_write_obj(mco_out *out, const mco_mesh *mesh);
 mco_result mco_write_off(mco_out *out, const mco_mesh *mesh);
@@ -589,6 +592,11 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
+/* For the reports (report.c): the sum of the components' genus; the names
+   of the options' values ("hfc", "grow"; "surface", "qem", "vertex"). */
+int64_t mco_total_genus(const mco_clean_report *clean);
+const char *mco_init_name(mco_init init);
+const char *mco_placement_name(mco_placement placement);
 /* The seconds of the coarsening's stages, summed (report.c). */
 double mco_coarsen_stage_seconds(const mco_coarsen_report *report);
 

@@ -450,6 +450,23 @@ mco_result mco_write_atomically(const char *path, int gzipped,
   return r;
 }
 
+typedef struct bytes_body {
+  const void *data;
+  size_t size;
+} bytes_body;
+
+static mco_result write_bytes(mco_out *out, void *ctx) {
+  const bytes_body *b = (const bytes_body *)ctx;
+  mco_out_write(out, b->data, b->size);
+  return MCO_OK;
+}
+
+mco_result mco_write_bytes_atomically(const char *path, const void *data, size_t size,
+                                      mco_error *error) {
+  bytes_body body = {data, size};
+  return mco_write_atomically(path, 0, write_bytes, &body, error);
+}
+
 typedef struct mesh_body {
   const mco_mesh *mesh;
   const mco_write_options *opts;

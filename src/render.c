@@ -260,17 +260,6 @@ mco_result mco_render_png_memory(const mco_mesh *const *meshes, const uint32_t *
   return render(NULL, meshes, face_labels, count, options, png, size, error);
 }
 
-typedef struct bytes_body {
-  const uint8_t *data;
-  size_t size;
-} bytes_body;
-
-static mco_result write_bytes(mco_out *out, void *ctx) {
-  const bytes_body *b = (const bytes_body *)ctx;
-  mco_out_write(out, b->data, b->size);
-  return MCO_OK;
-}
-
 mco_result mco_render_png(const char *path, const mco_mesh *const *meshes,
                           const uint32_t *const *face_labels, uint32_t count,
                           const mco_render_options *options, mco_error *error) {
@@ -281,8 +270,7 @@ mco_result mco_render_png(const char *path, const mco_mesh *const *meshes,
   size_t size = 0;
   mco_result r = render(path, meshes, face_labels, count, options, &png, &size, error);
   if (r != MCO_OK) return r;
-  bytes_body body = {png, size};
-  r = mco_write_atomically(path, 0, write_bytes, &body, error);
+  r = mco_write_bytes_atomically(path, png, size, error);
   free(png);
   return r;
 }

@@ -84,6 +84,12 @@ static void json_stats(mco_json_writer *j, const mco_mesh_stats *s) {
   mco_json_kdouble(j, "area", s->area);
 }
 
+const char *mco_init_name(mco_init init) { return init == MCO_INIT_GROW ? "grow" : "hfc"; }
+
+const char *mco_placement_name(mco_placement placement) {
+  return placement == MCO_PLACE_VERTEX ? "vertex" : placement == MCO_PLACE_QEM ? "qem" : "surface";
+}
+
 double mco_coarsen_stage_seconds(const mco_coarsen_report *r) {
   return r->seconds_clean + r->seconds_refine + r->seconds_init + r->seconds_minimise +
          r->seconds_repair + r->seconds_dual + r->seconds_place + r->seconds_collapse +
@@ -96,11 +102,8 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_begin_object(j);
   mco_json_kstring(j, "n", n_text);
   mco_json_kuint(j, "seed", o->seed);
-  mco_json_kstring(j, "init", o->init == MCO_INIT_GROW ? "grow" : "hfc");
-  mco_json_kstring(j, "place",
-                   o->placement == MCO_PLACE_VERTEX ? "vertex"
-                   : o->placement == MCO_PLACE_QEM  ? "qem"
-                                                    : "surface");
+  mco_json_kstring(j, "init", mco_init_name(o->init));
+  mco_json_kstring(j, "place", mco_placement_name(o->placement));
   mco_json_kuint(j, "relax", report->relax_rounds); /* as run (the report's) */
   mco_json_kuint(j, "optimize", report->optimize_rounds);
   mco_json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
@@ -109,8 +112,7 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_end_object(j);
 }
 
-/* The sum of the components' genus. */
-static int64_t total_genus(const mco_clean_report *clean) {
+int64_t mco_total_genus(const mco_clean_report *clean) {
   int64_t genus = 0;
   for (uint32_t i = 0; i < clean->component_count; ++i) genus += clean->components[i].genus;
   return genus;
@@ -125,7 +127,7 @@ static void json_side(mco_json_writer *j, const char *key, const mco_mesh *m) {
   mco_json_begin_object(j);
   if (mco_mesh_stats_compute(m, &s) == MCO_OK) json_stats(j, &s);
   if (mco_clean(m, NULL, &cleaned, &report) == MCO_OK) {
-    mco_json_kint(j, "genus", total_genus(&report));
+    mco_json_kint(j, "genus", mco_total_genus(&report));
     mco_json_kuint(j, "clean_components", report.component_count);
     mco_clean_report_free(&report);
     mco_mesh_free(&cleaned);
@@ -266,7 +268,7 @@ char *mco_info_json(const char *path, const mco_mesh_stats *as_read, const mco_c
   mco_json_key(j, "clean");
   mco_json_begin_object(j);
   json_stats(j, &clean->result);
-  mco_json_kint(j, "genus", total_genus(clean));
+  mco_json_kint(j, "genus", mco_total_genus(clean));
   mco_json_kbool(j, "orientable", clean->orientation_cuts == 0);
   mco_json_key(j, "component_list");
   mco_json_begin_array(j);

@@ -286,12 +286,6 @@ static void row(FILE *f, const char *name, const char *format, ...) {
   fputs("</td></tr>\n", f);
 }
 
-static int64_t genus_of(const mco_clean_report *c) {
-  int64_t g = 0;
-  for (uint32_t i = 0; i < c->component_count; ++i) g += c->components[i].genus;
-  return g;
-}
-
 static const char page_style[] =
     "body{font:15px/1.45 system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;"
     "color:#1d2430;background:#f3f5f8;margin:0}"
@@ -360,8 +354,8 @@ static void put_measures(FILE *f, const page *p) {
   const mco_clean_report *in = &p->report->clean, *out = &p->output_clean;
   row(f, "components", "input %s, output %s", count_text(a, in->component_count),
       count_text(b, out->component_count));
-  row(f, "genus (sum)", "input %lld, output %lld", (long long)genus_of(in),
-      (long long)genus_of(out));
+  row(f, "genus (sum)", "input %lld, output %lld", (long long)mco_total_genus(in),
+      (long long)mco_total_genus(out));
   row(f, "boundary loops", "input %u, output %u", in->result.boundary_loops,
       out->result.boundary_loops);
   fputs("</table></div>\n", f);
@@ -377,12 +371,8 @@ static void put_run(FILE *f, const page *p) {
       count_text(b, r->n_min), count_text(c, r->n_max));
   row(f, "options",
       "init %s, place %s, relax %u, optimize %u, min-handle %g, faces per cluster %g, seed %llu",
-      o->init == MCO_INIT_GROW ? "grow" : "hfc",
-      o->placement == MCO_PLACE_VERTEX ? "vertex"
-      : o->placement == MCO_PLACE_QEM  ? "qem"
-                                       : "surface",
-      r->relax_rounds, r->optimize_rounds, r->min_handle, r->faces_per_cluster,
-      (unsigned long long)o->seed);
+      mco_init_name(o->init), mco_placement_name(o->placement), r->relax_rounds, r->optimize_rounds,
+      r->min_handle, r->faces_per_cluster, (unsigned long long)o->seed);
   row(f, "faces clustered", "%s (after %u rounds of refinement)", count_text(a, r->refined_faces),
       r->refine_rounds);
   row(f, "minimisation", "%u pass%s, %s faces moved", r->passes, r->passes == 1 ? "" : "es",
@@ -601,17 +591,6 @@ static mco_result output_quality(page *p) {
   return r;
 }
 
-typedef struct text_body {
-  const char *data;
-  size_t size;
-} text_body;
-
-static mco_result write_text(mco_out *out, void *ctx) {
-  const text_body *b = (const text_body *)ctx;
-  mco_out_write(out, b->data, b->size);
-  return MCO_OK;
-}
-
 mco_result mco_write_report_html(const char *path, const mco_mesh *input, const mco_mesh *output,
                                  const mco_coarsen_report *report,
                                  const mco_coarsen_options *options,
@@ -650,8 +629,7 @@ mco_result mco_write_report_html(const char *path, const mco_mesh *input, const 
     }
   }
   if (r == MCO_OK) {
-    text_body body = {text, size};
-    r = mco_write_atomically(path, 0, write_text, &body, error);
+    r = mco_write_bytes_atomically(path, text, size, error);
   } else if (error && error->code == MCO_OK) {
     mco_fail(error, r, path, 0, -1, "report: %s", mco_result_string(r));
   }
