@@ -88,7 +88,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 s = d["seconds"]
 print("  meshcoarsen stages (s): " + "  ".join("%s %.2f" % (k, s[k]) for k in
-      ["read", "clean", "refine", "init", "minimise", "repair", "dual", "write", "total"]))
+      ["read", "clean", "refine", "init", "minimise", "repair", "dual", "collapse", "place", "optimize", "write", "total"]))
 changes = {k: v for k, v in d["topology_changes"].items() if k != "where"}
 print("  passes %d, repair rounds %d, topology changes %s" % (d["passes"], d["repair"]["rounds"],
       changes))
