@@ -7,23 +7,14 @@ built-in demo mesh, that failed runs leave no output file behind, and
 and 5, determinism, `-n P%`, `--clusters`."""
 import gzip, json, os, subprocess, sys, tempfile
 
+from checks import check, finish
+
 exe = sys.argv[1]
 data_dir = sys.argv[2]
-passed = failed = 0
 
 
 def run(*args):
     return subprocess.run([exe, *args], capture_output=True, text=True)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-        print(f"ok {name}")
-    else:
-        failed += 1
-        print(f"FAIL {name} {detail}")
 
 
 def info(path, *extra):
@@ -226,5 +217,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check("render to a .jpg is a usage error", run("render", demo, os.path.join(tmp, "x.jpg")).returncode == 2)
     check("render --size 8x8 is a usage error", run("render", demo, picture, "--size", "8x8").returncode == 2)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

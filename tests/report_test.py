@@ -11,21 +11,12 @@ more than without) and fails, naming the file and the property, on a mesh
 that has none. Chromium is required: without it the test fails."""
 import base64, json, os, re, shutil, struct, subprocess, sys, tempfile, zlib
 
+from checks import check, finish
+
 import numpy as np
 
 exe = sys.argv[1]
 data_dir = sys.argv[2]
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-        print(f"ok {name}")
-    else:
-        failed += 1
-        print(f"FAIL {name} {detail}")
 
 
 def run(*args):
@@ -241,5 +232,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check("render --compare --clusters with no clusters on either side exits 3",
           p.returncode == 3 and "neither" in p.stderr and not os.path.exists(no_png), p.stderr)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
