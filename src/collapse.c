@@ -390,19 +390,8 @@ static mco_result flip_edges(coarse *m, int angles, uint32_t *flips) {
         if (!angles && after >= before) continue;
         const double *pu = m->pos + 3 * (size_t)u, *pv = m->pos + 3 * (size_t)v,
                      *px = m->pos + 3 * (size_t)x, *py = m->pos + 3 * (size_t)y;
-        double n1[3], n2[3], n3[3], n4[3];
-        mco_triangle_normal(pu, pv, px, n1);
-        mco_triangle_normal(pv, pu, py, n2);
-        mco_triangle_normal(pu, py, px, n3);
-        mco_triangle_normal(py, pv, px, n4);
-        double quad[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
-        if (!(n3[0] * quad[0] + n3[1] * quad[1] + n3[2] * quad[2] > 0) ||
-            !(n4[0] * quad[0] + n4[1] * quad[1] + n4[2] * quad[2] > 0))
-          continue;
-        double old_angle =
-            fmin(mco_triangle_smallest_angle(pu, pv, px), mco_triangle_smallest_angle(pv, pu, py));
-        double new_angle =
-            fmin(mco_triangle_smallest_angle(pu, py, px), mco_triangle_smallest_angle(py, pv, px));
+        double old_angle, new_angle;
+        if (!mco_flip_geometry(pu, pv, px, py, &old_angle, &new_angle, NULL)) continue;
         if (angles ? !(new_angle > old_angle) : !(new_angle >= VALENCE_FLIP_ANGLE * old_angle))
           continue;
         /* (u, v, x) and (v, u, y) become (u, y, x) and (y, v, x) */

@@ -114,21 +114,18 @@ static double box_distance2(const bvh_node *n, const double *p) {
   return d;
 }
 
-static double dot3(const double *a, const double *b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
                             double *q) {
   double ab[3], ac[3], ap[3];
   for (int k = 0; k < 3; ++k) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k], ap[k] = p[k] - a[k];
-  double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+  double d1 = mco_dot3(ab, ap), d2 = mco_dot3(ac, ap);
   if (d1 <= 0 && d2 <= 0) {
     memcpy(q, a, 3 * sizeof(double));
   } else {
     double bp[3], cp[3];
     for (int k = 0; k < 3; ++k) bp[k] = p[k] - b[k], cp[k] = p[k] - c[k];
-    double d3 = dot3(ab, bp), d4 = dot3(ac, bp), d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+    double d3 = mco_dot3(ab, bp), d4 = mco_dot3(ac, bp), d5 = mco_dot3(ab, cp),
+           d6 = mco_dot3(ac, cp);
     double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
     if (d3 >= 0 && d4 <= d3) {
       memcpy(q, b, 3 * sizeof(double));
@@ -150,7 +147,7 @@ double mco_triangle_closest(const double *p, const double *a, const double *b, c
     }
   }
   double e[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  return dot3(e, e);
+  return mco_dot3(e, e);
 }
 
 static double triangle_distance2(const double *p, const double *a, const double *b,
@@ -274,19 +271,19 @@ static int segment_crosses(const double *p, const double *q, const double *a, co
   h[0] = dir[1] * e2[2] - dir[2] * e2[1];
   h[1] = dir[2] * e2[0] - dir[0] * e2[2];
   h[2] = dir[0] * e2[1] - dir[1] * e2[0];
-  double det = dot3(e1, h);
-  double scale = sqrt(dot3(e1, e1) * dot3(e2, e2) * dot3(dir, dir));
+  double det = mco_dot3(e1, h);
+  double scale = sqrt(mco_dot3(e1, e1) * mco_dot3(e2, e2) * mco_dot3(dir, dir));
   if (!(fabs(det) > 1e-12 * scale)) return 0; /* parallel or degenerate */
   double inv = 1 / det;
   for (int k = 0; k < 3; ++k) s[k] = p[k] - a[k];
-  double u = inv * dot3(s, h);
+  double u = inv * mco_dot3(s, h);
   if (u < 0 || u > 1) return 0;
   r[0] = s[1] * e1[2] - s[2] * e1[1];
   r[1] = s[2] * e1[0] - s[0] * e1[2];
   r[2] = s[0] * e1[1] - s[1] * e1[0];
-  double v = inv * dot3(dir, r);
+  double v = inv * mco_dot3(dir, r);
   if (v < 0 || u + v > 1) return 0;
-  double t = inv * dot3(e2, r);
+  double t = inv * mco_dot3(e2, r);
   return t > 0 && t < 1;
 }
 
@@ -346,6 +343,24 @@ static mco_result count_self_intersections(const mco_mesh *m, const bvh *b, uint
 
 /* ---- quality ---- */
 
+int mco_flip_geometry(const double *u, const double *v, const double *x, const double *y,
+                      double *old_angle, double *new_angle, double *cosines) {
+  double n1[3], n2[3], n3[3], n4[3];
+  mco_triangle_normal(u, v, x, n1);
+  mco_triangle_normal(v, u, y, n2);
+  mco_triangle_normal(u, y, x, n3);
+  mco_triangle_normal(y, v, x, n4);
+  double quad[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
+  if (!(mco_dot3(n3, quad) > 0) || !(mco_dot3(n4, quad) > 0)) return 0;
+  *old_angle = fmin(mco_triangle_smallest_angle(u, v, x), mco_triangle_smallest_angle(v, u, y));
+  *new_angle = fmin(mco_triangle_smallest_angle(u, y, x), mco_triangle_smallest_angle(y, v, x));
+  if (cosines) {
+    cosines[0] = mco_dot3(n1, n2) / sqrt(mco_dot3(n1, n1) * mco_dot3(n2, n2));
+    cosines[1] = mco_dot3(n3, n4) / sqrt(mco_dot3(n3, n3) * mco_dot3(n4, n4));
+  }
+  return 1;
+}
+
 void mco_triangle_shape(const double *a, const double *b, const double *c, double *q_out,
                         double *angle_out) {
   const double *p[3] = {a, b, c};
@@ -353,7 +368,7 @@ void mco_triangle_shape(const double *a, const double *b, const double *c, doubl
   for (int k = 0; k < 3; ++k) {
     const double *x = p[k], *y = p[(k + 1) % 3];
     double e[3] = {y[0] - x[0], y[1] - x[1], y[2] - x[2]};
-    len[k] = sqrt(dot3(e, e));
+    len[k] = sqrt(mco_dot3(e, e));
   }
   double area = mco_triangle_area(a, b, c);
   double half = (len[0] + len[1] + len[2]) / 2;
@@ -373,19 +388,10 @@ void mco_triangle_shape(const double *a, const double *b, const double *c, doubl
 }
 
 double mco_triangle_smallest_angle(const double *a, const double *b, const double *c) {
-  const double *p[3] = {a, b, c};
-  double best = 4;
-  for (int k = 0; k < 3; ++k) {
-    const double *o = p[k], *x = p[(k + 1) % 3], *y = p[(k + 2) % 3];
-    double u[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]},
-           w[3] = {y[0] - o[0], y[1] - o[1], y[2] - o[2]};
-    double uu = dot3(u, u), ww = dot3(w, w);
-    if (!(uu > 0) || !(ww > 0)) return 0;
-    double cosine = dot3(u, w) / sqrt(uu * ww);
-    double angle = acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
-    if (angle < best) best = angle;
-  }
-  return best;
+  double x = mco_corner_angle(a, b, c), y = mco_corner_angle(b, c, a),
+         z = mco_corner_angle(c, a, b);
+  /* an edge without length makes the triangle's smallest angle 0 */
+  return fmin(x, fmin(y, z));
 }
 
 /* The valence of vertex v when it is interior (used, one closed fan, off

@@ -530,13 +530,7 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
   mco_result r =
       face_start && faces && nb_start && nb && fixed && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
-    for (uint32_t f = 0; f < F; ++f)
-      if (cluster[f] != MCO_NONE) face_start[cluster[f] + 1]++;
-    for (uint32_t c = 0; c < n; ++c) face_start[c + 1] += face_start[c];
-    for (uint32_t f = 0; f < F; ++f)
-      if (cluster[f] != MCO_NONE) faces[face_start[cluster[f]]++] = f;
-    for (uint32_t c = n; c > 0; --c) face_start[c] = face_start[c - 1];
-    face_start[0] = 0;
+    mco_group_items(cluster, F, n, face_start, faces);
     mark_boundary_clusters(mesh, t, cluster, fixed);
     /* neighbours: both other corners of every triangle (repeats weigh an
        edge twice, as its two triangles do) */

@@ -153,6 +153,21 @@ static inline double mco_triangle_area(const double *a, const double *b, const d
   return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
+static inline double mco_dot3(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* The angle at a of triangle a b c, in radians (0 when an edge at a has no
+   length). */
+static inline double mco_corner_angle(const double *a, const double *b, const double *c) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double uu = mco_dot3(u, u), ww = mco_dot3(w, w);
+  if (!(uu > 0) || !(ww > 0)) return 0;
+  double cosine = mco_dot3(u, w) / sqrt(uu * ww);
+  return acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
+}
+
 /* n = (b - a) x (c - a): twice the area, along the normal. */
 static inline void mco_triangle_normal(const double *a, const double *b, const double *c,
                                        double *n) {
@@ -170,6 +185,13 @@ void mco_triangle_shape(const double *a, const double *b, const double *c, doubl
 /* The smallest angle of triangle a b c in radians, 0 when an edge has no
    length (compare.c). */
 double mco_triangle_smallest_angle(const double *a, const double *b, const double *c);
+/* The flip of edge u v, between triangles u v x and v u y, into u y x and
+   y v x: 0 when a new triangle turns over against the pair's normal, else
+   1 with the pair's smallest angle before and after, and (when `cosines`
+   is not NULL) the cosines between the two triangles' normals before and
+   after (compare.c). */
+int mco_flip_geometry(const double *u, const double *v, const double *x, const double *y,
+                      double *old_angle, double *new_angle, double *cosines);
 
 /* The centroid of face f of mesh, the mean of its corners. */
 static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
@@ -246,6 +268,13 @@ typedef struct mco_heap {
 int mco_heap_push(mco_heap *h, mco_heap_item item); /* 0 when out of memory */
 int mco_heap_reserve(mco_heap *h, size_t capacity); /* room for that many; 0 out of memory */
 mco_heap_item mco_heap_pop(mco_heap *h);            /* h->size > 0 */
+
+/* Items 0 .. count - 1 by their group (counting sort, in item order):
+   group g's are items[start[g] .. start[g + 1]); those whose group is not
+   below `groups` (MCO_NONE) are left out. `start` holds groups + 1 values
+   (room for groups + 2), zeroed by the caller. */
+void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uint32_t *start,
+                     uint32_t *items);
 
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);

@@ -103,10 +103,6 @@ static uint32_t ring_of(const opt *o, uint32_t v) {
   return count;
 }
 
-static double dot(const double *a, const double *b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 static mco_result opt_build(opt *o, mco_mesh *coarse, const mco_mesh *surface,
                             const mco_topology *surface_topology, const uint32_t *face_vertex) {
   memset(o, 0, sizeof *o);
@@ -139,14 +135,8 @@ static mco_result opt_build(opt *o, mco_mesh *coarse, const mco_mesh *surface,
   /* flips raise degrees: a vertex has V - 1 neighbours at most */
   o->ring = (uint32_t *)mco_alloc_array((size_t)V + 2, sizeof(uint32_t));
   if (!o->ring) return MCO_ERROR_OUT_OF_MEMORY;
-  /* the surface's faces by output vertex (counting sort) */
-  for (uint32_t f = 0; f < F; ++f)
-    if (face_vertex[f] < V) ++o->cluster_start[face_vertex[f] + 1];
-  for (uint32_t v = 0; v < V; ++v) o->cluster_start[v + 1] += o->cluster_start[v];
-  for (uint32_t f = 0; f < F; ++f)
-    if (face_vertex[f] < V) o->cluster_faces[o->cluster_start[face_vertex[f]]++] = f;
-  for (uint32_t v = V; v > 0; --v) o->cluster_start[v] = o->cluster_start[v - 1];
-  o->cluster_start[0] = 0;
+  /* the surface's faces by output vertex */
+  mco_group_items(face_vertex, F, V, o->cluster_start, o->cluster_faces);
   return MCO_OK;
 }
 
@@ -159,15 +149,6 @@ static int has_edge(const opt *o, uint32_t a, uint32_t b) {
   return 0;
 }
 
-static double angle_at(const double *a, const double *b, const double *c) {
-  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
-         w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double uu = dot(u, u), ww = dot(w, w);
-  if (!(uu > 0) || !(ww > 0)) return 0;
-  double cosine = dot(u, w) / sqrt(uu * ww);
-  return acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
-}
-
 /* The edges v asks for: 6 inside; on the boundary one more than its angle
    (the sum of its triangles' angles) in sixths of a turn, 2 at least. */
 static int valence_target(const opt *o, uint32_t v) {
@@ -175,8 +156,8 @@ static int valence_target(const opt *o, uint32_t v) {
   double sum = 0;
   uint32_t h = o->out[v];
   for (;;) {
-    sum += angle_at(position_of(o, v), position_of(o, o->tri[he_next(h)]),
-                    position_of(o, o->tri[he_prev(h)]));
+    sum += mco_corner_angle(position_of(o, v), position_of(o, o->tri[he_next(h)]),
+                            position_of(o, o->tri[he_prev(h)]));
     h = o->opp[he_prev(h)];
     if (h == MCO_NONE) break;
   }
@@ -203,20 +184,9 @@ static int try_flip(opt *o, uint32_t h) {
   if (after >= before) return 0;
   const double *pu = position_of(o, u), *pv = position_of(o, v), *px = position_of(o, x),
                *py = position_of(o, y);
-  double n1[3], n2[3], n3[3], n4[3];
-  mco_triangle_normal(pu, pv, px, n1);
-  mco_triangle_normal(pv, pu, py, n2);
-  mco_triangle_normal(pu, py, px, n3);
-  mco_triangle_normal(py, pv, px, n4);
-  double quad[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
-  if (!(dot(n3, quad) > 0) || !(dot(n4, quad) > 0)) return 0;
-  double old_angle =
-      fmin(mco_triangle_smallest_angle(pu, pv, px), mco_triangle_smallest_angle(pv, pu, py));
-  double new_angle =
-      fmin(mco_triangle_smallest_angle(pu, py, px), mco_triangle_smallest_angle(py, pv, px));
-  double old_cos = dot(n1, n2) / sqrt(dot(n1, n1) * dot(n2, n2));
-  if (!(old_cos > BENT_QUAD_COSINE) &&
-      !(new_angle > old_angle && dot(n3, n4) / sqrt(dot(n3, n3) * dot(n4, n4)) >= old_cos))
+  double old_angle, new_angle, cosines[2]; /* of the pair's normals, before and after */
+  if (!mco_flip_geometry(pu, pv, px, py, &old_angle, &new_angle, cosines)) return 0;
+  if (!(cosines[0] > BENT_QUAD_COSINE) && !(new_angle > old_angle && cosines[1] >= cosines[0]))
     return 0;
   /* beside the boundary, where relaxation moves little, no smaller angle */
   int near_boundary = (o->flags[u] | o->flags[v] | o->flags[x] | o->flags[y]) & OPT_BOUNDARY;
@@ -307,7 +277,7 @@ static int keeps_fan(const opt *o, uint32_t v, const double *p, int guarded) {
     double before[3], after[3];
     mco_triangle_normal(position_of(o, v), a, b, before);
     mco_triangle_normal(p, a, b, after);
-    if (!(dot(before, after) > 0.1 * dot(before, before))) return 0;
+    if (!(mco_dot3(before, after) > 0.1 * mco_dot3(before, before))) return 0;
     if (guarded) {
       double qb = triangle_q(position_of(o, v), a, b), qa = triangle_q(p, a, b);
       worst_before = fmin(worst_before, qb);
@@ -339,19 +309,19 @@ static int relaxation_target(const opt *o, uint32_t v, uint32_t count, double *t
     mco_triangle_normal(p, a, b, m);
     for (int k = 0; k < 3; ++k) mean[k] += a[k], n[k] += m[k];
   }
-  double nn = dot(n, n);
+  double nn = mco_dot3(n, n);
   if (!(nn > 0)) return 0;
   int guarded = 0;
   for (uint32_t i = 0; i < count; ++i) {
     double m[3];
     mco_triangle_normal(p, position_of(o, o->ring[i]), position_of(o, o->ring[(i + 1) % count]), m);
-    double mm = dot(m, m);
-    if (mm > 0 && dot(m, n) < STAYS_COSINE * sqrt(mm * nn)) return 0;
-    if (mm > 0 && dot(m, n) < GUARDED_COSINE * sqrt(mm * nn)) guarded = 1;
+    double mm = mco_dot3(m, m);
+    if (mm > 0 && mco_dot3(m, n) < STAYS_COSINE * sqrt(mm * nn)) return 0;
+    if (mm > 0 && mco_dot3(m, n) < GUARDED_COSINE * sqrt(mm * nn)) guarded = 1;
   }
   double d[3];
   for (int k = 0; k < 3; ++k) d[k] = mean[k] / count - p[k];
-  double along = dot(d, n) / nn;
+  double along = mco_dot3(d, n) / nn;
   for (int k = 0; k < 3; ++k) target[k] = p[k] + d[k] - along * n[k];
   return guarded ? 2 : 1;
 }

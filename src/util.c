@@ -648,6 +648,17 @@ int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key) {
   return 1;
 }
 
+void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uint32_t *start,
+                     uint32_t *items) {
+  for (uint32_t i = 0; i < count; ++i)
+    if (group[i] < groups) ++start[group[i] + 1];
+  for (uint32_t g = 0; g < groups; ++g) start[g + 1] += start[g];
+  for (uint32_t i = 0; i < count; ++i)
+    if (group[i] < groups) items[start[group[i]]++] = i;
+  for (uint32_t g = groups; g > 0; --g) start[g] = start[g - 1];
+  start[0] = 0;
+}
+
 /* ---- union-find ---- */
 
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x) {
