@@ -51,7 +51,8 @@ static const char usage_text[] =
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
-    "          [--relax R] [--optimize R] [--min-handle X] [--clusters CLUSTERS.ply]\n"
+    "          [--relax R] [--optimize R] [--min-handle X] [--adapt G]\n"
+    "          [--clusters CLUSTERS.ply]\n"
     "          [--report REPORT.html] [--faces-per-cluster S] [--threads T] [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
     "      oriented like the input; --relax: rounds of relaxation of the vertices on\n"
@@ -60,7 +61,9 @@ static const char usage_text[] =
     "      0: the dual as placed); --min-handle: handles around\n"
     "      which a disk of perimeter X cluster diameters closes (tubes less than\n"
     "      about X/pi diameters around) are cut before clustering (default 1; 0\n"
-    "      keeps every handle the vertex count allows);\n"
+    "      keeps every handle the vertex count allows); --adapt: cluster sizes follow\n"
+    "      the curvature, neighbouring triangles' sizes in a ratio of about G at most\n"
+    "      (default 1: uniform; at most 10);\n"
     "      --clusters also writes the clustered input with each face's cluster and a\n"
     "      colour per cluster; --report writes one self-contained web page about the\n"
     "      run: pictures of the input, the clusters, the output and its distance to\n"
@@ -501,6 +504,12 @@ static int command_coarsen(int argc, char **argv) {
             "handle) to 100%s",
             "");
       o.min_handle = x == 0 ? -1 : x;
+    } else if (strcmp(a, "--adapt") == 0) {
+      if (i + 1 >= argc || !parse_double(argv[++i], &o.adapt) || !(o.adapt >= 1 && o.adapt <= 10))
+        return usage_error(
+            "--adapt takes the largest ratio of sizes between neighbouring triangles, from 1 "
+            "(uniform) to 10%s",
+            "");
     } else if (strcmp(a, "--faces-per-cluster") == 0) {
       if (i + 1 >= argc || !parse_double(argv[++i], &o.faces_per_cluster) ||
           !(o.faces_per_cluster >= 1 && o.faces_per_cluster <= 1000))

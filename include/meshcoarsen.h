@@ -339,6 +339,9 @@ typedef struct mco_coarsen_options {
   void *progress_user;
   int keep_clusters;    /* 1: report->clusters gets the refined input and each face's cluster */
   int keep_face_vertex; /* 1: report->face_vertex gets the output vertex of each input face */
+  double adapt;         /* G >= 1: cluster sizes follow the curvature, the largest ratio of
+                           sizes between neighbouring triangles about G (docs/method.md
+                           section 8); 0 or 1: uniform (the default); at most 10 */
 } mco_coarsen_options;
 
 /* A change of topology the coarsening made, and where. */
@@ -407,6 +410,7 @@ typedef struct mco_coarsen_report {
   uint32_t optimize_flips;  /* edges flipped by them */
   double seconds_optimize;
   double min_handle;            /* as used, in cluster diameters (0: none cut) */
+  double adapt;                 /* as used (1: uniform) */
   mco_topology_change *changes; /* every change of topology, in the order made */
   uint32_t change_count;
   /* with keep_clusters: the mesh that was clustered and each face's cluster */
@@ -457,7 +461,7 @@ MCO_API mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_option
                                        mco_mesh *output, mco_coarsen_report *report);
 
 /* ------------------------------------------------------------------------ */
-/* Measures (docs/method.md section 8)                                        */
+/* Measures (docs/method.md section 9)                                        */
 /* ------------------------------------------------------------------------ */
 
 typedef struct mco_compare_result {

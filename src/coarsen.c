@@ -632,7 +632,7 @@ typedef struct pipeline {
   const mco_coarsen_options *o;
   mco_coarsen_report *rep;
   run state;
-  double s, scan_area;
+  double s, scan_area, adapt;
   uint32_t n, C, max_passes, relax_rounds, optimize_rounds;
   mco_placement placement;
   mco_mesh clean;
@@ -685,6 +685,8 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   const double pi = 3.14159265358979323846;
   p->scan_area = (min_handle / pi) * (min_handle / pi);
   p->rep->min_handle = min_handle;
+  if (!(o->adapt == 0 || (o->adapt >= 1 && o->adapt <= 10))) return MCO_ERROR_INVALID_ARGUMENT;
+  p->adapt = p->rep->adapt = o->adapt > 1 ? o->adapt : 1;
   p->rep->faces_per_cluster = p->s;
   /* the default placement, by measurement (README, Quality) */
   p->placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
@@ -947,6 +949,31 @@ static mco_result stage_minimise(pipeline *p) {
   return r;
 }
 
+/* 5b. with --adapt G: face weights whose clusters follow the curvature the
+   uniform clusters show (density.c), then the clustering and its
+   minimisation again with them */
+static mco_result stage_adapt(pipeline *p) {
+  if (!(p->adapt > 1)) return MCO_OK;
+  mco_coarsen_report *rep = p->rep;
+  mco_work *w = &p->w;
+  double t0 = seconds_now();
+  rep->stage = "init";
+  mco_result r =
+      mco_adapt_weights(&w->mesh, &w->topo, w->cluster, p->n, w->budget, p->adapt, w->weight);
+  uint32_t clusters = 0;
+  if (r == MCO_OK)
+    r = p->o->init != MCO_INIT_GROW
+            ? mco_cluster_init_hierarchical(&p->in, w->budget, w->cluster, &clusters)
+            : mco_cluster_init_grow(&p->in, w->budget, p->o->seed, w->cluster, &clusters);
+  if (r == MCO_ERROR_INVALID_ARGUMENT || (r == MCO_OK && clusters != p->n))
+    r = MCO_ERROR_INTERNAL; /* the same faces and budgets as the first time */
+  rep->seconds_init += seconds_now() - t0;
+  if (r != MCO_OK) return r;
+  free(rep->energy_per_pass);
+  rep->energy_per_pass = NULL;
+  return stage_minimise(p);
+}
+
 /* 6. the dual; where it is not manifold, clusters are split (repair.c)
    until it is, then collapses bring it back to n vertices; where they
    merged clusters, the minimisation runs again over the n clusters and
@@ -1145,6 +1172,7 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   if (r == MCO_OK) r = stage_refine(&p);
   if (r == MCO_OK) r = stage_init(&p);
   if (r == MCO_OK) r = stage_minimise(&p);
+  if (r == MCO_OK) r = stage_adapt(&p);
   if (r == MCO_OK) r = stage_repair(&p);
   if (r == MCO_OK) r = stage_place(&p, output);
   if (r == MCO_OK) r = stage_optimize(&p, output);

@@ -1,5 +1,5 @@
 /*
- * The measures of docs/method.md section 8: triangle quality
+ * The measures of docs/method.md section 9: triangle quality
  * Q = 6 / sqrt(3) * A / (p h) (p the half-perimeter, h the longest edge),
  * smallest angles, valence of interior vertices, two-sided Hausdorff and RMS
  * distance (each side sampled uniformly by area with a fixed seed, plus all

@@ -454,6 +454,17 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
    count; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
+/* ---- adaptive density (src/density.c) ---- */
+
+/* Multiplies each face's weight (its area) by a density under which the
+   clusters' sizes follow the curvature that the clusters `cluster` (a
+   uniform clustering of cluster_count clusters) show, graded so that sizes
+   grow by at most (gradation - 1) times the distance; each component's
+   weights keep their sum. budget: the clusters per component of topology. */
+mco_result mco_adapt_weights(const mco_mesh *mesh, const mco_topology *topology,
+                             const uint32_t *cluster, uint32_t cluster_count,
+                             const uint32_t *budget, double gradation, double *weight);
+
 /* ---- changes of topology, as they are made ---- */
 typedef struct mco_change_list {
   mco_topology_change *items;

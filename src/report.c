@@ -108,6 +108,7 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_kuint(j, "optimize", report->optimize_rounds);
   mco_json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
   mco_json_kdouble(j, "min_handle", o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle);
+  mco_json_kdouble(j, "adapt", report->adapt);
   mco_json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
   mco_json_end_object(j);
 }

@@ -370,9 +370,10 @@ static void put_run(FILE *f, const page *p) {
   row(f, "n", "%s (the range for this input: %s to %s)", count_text(a, r->n),
       count_text(b, r->n_min), count_text(c, r->n_max));
   row(f, "options",
-      "init %s, place %s, relax %u, optimize %u, min-handle %g, faces per cluster %g, seed %llu",
+      "init %s, place %s, relax %u, optimize %u, min-handle %g, adapt %g, faces per cluster %g, "
+      "seed %llu",
       mco_init_name(o->init), mco_placement_name(o->placement), r->relax_rounds, r->optimize_rounds,
-      r->min_handle, r->faces_per_cluster, (unsigned long long)o->seed);
+      r->min_handle, r->adapt, r->faces_per_cluster, (unsigned long long)o->seed);
   row(f, "faces clustered", "%s (after %u rounds of refinement)", count_text(a, r->refined_faces),
       r->refine_rounds);
   row(f, "minimisation", "%u pass%s, %s faces moved", r->passes, r->passes == 1 ? "" : "es",

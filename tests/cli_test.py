@@ -153,6 +153,13 @@ with tempfile.TemporaryDirectory() as tmp:
     check("coarsen --min-handle 0 cuts nothing before clustering", ok, p.stderr)
     check("coarsen --min-handle -1 is a usage error",
           run("coarsen", demo, again, "-n", "200", "--min-handle", "-1").returncode == 2)
+    p = run("coarsen", demo, again, "-n", "200", "--adapt", "2", "--json")
+    d2 = json.loads(p.stdout) if p.returncode == 0 else None
+    ok = d2 is not None and d2["options"]["adapt"] == 2 and d2["output"]["vertices"] == 200
+    check("coarsen --adapt 2: exactly n, the option in the JSON", ok, p.stderr)
+    for bad in ("0.5", "11", "x"):
+        check("coarsen --adapt %s is a usage error" % bad,
+              run("coarsen", demo, again, "-n", "200", "--adapt", bad).returncode == 2)
     code, di, _ = info(demo)
     p = run("coarsen", demo, below, "-n", "10%", "--json")
     d = json.loads(p.stdout) if p.returncode == 0 else None

@@ -219,6 +219,15 @@ static void coarsen_sweep(const char *name, const mco_mesh *m) {
       CHECK(same_mesh(&twice, &out));
       mco_mesh_free(&twice);
       mco_coarsen_report_free(&rep2);
+      /* adaptive density: exactly n and valid too */
+      mco_coarsen_options adaptive = o;
+      adaptive.adapt = 2;
+      snprintf(what, sizeof what, "%s at %s, adapt 2", name, levels[l]);
+      CHECK(mco_coarsen(m, &adaptive, &twice, &rep2) == MCO_OK);
+      check_output(what, &twice, n, &rep2);
+      check_near_input(what, m, &twice, n, area);
+      mco_mesh_free(&twice);
+      mco_coarsen_report_free(&rep2);
     }
     mco_mesh_free(&out);
     mco_coarsen_report_free(&rep);
@@ -1190,6 +1199,77 @@ static mco_mesh icosphere(int subdivisions, double scale) {
   return m;
 }
 
+/* Mean edge length of the triangles whose centroid has |x| in [lo, hi). */
+static double mean_edge_where(const mco_mesh *m, double lo, double hi) {
+  double total = 0;
+  uint32_t count = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    double x = fabs(m->positions[3 * (size_t)t[0]] + m->positions[3 * (size_t)t[1]] +
+                    m->positions[3 * (size_t)t[2]]) /
+               3;
+    if (x < lo || x >= hi) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double *a = m->positions + 3 * (size_t)t[k],
+                   *b = m->positions + 3 * (size_t)t[(k + 1) % 3];
+      total += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                    (a[2] - b[2]) * (a[2] - b[2]));
+    }
+    count += 3;
+  }
+  return count ? total / count : 0;
+}
+
+/* --adapt on an ellipsoid of semi-axes 4, 1, 1 (curvature 4 at the tips,
+   1 and 1/16 at the waist): exactly n vertices and a valid mesh as
+   without it; triangles smaller at the tips than at the waist, where the
+   uniform mesh's are of one size; and closer to the surface. */
+static void test_adapt(void) {
+  mco_mesh m = icosphere(5, 1);
+  for (uint32_t v = 0; v < m.vertex_count; ++v) m.positions[3 * (size_t)v] *= 4;
+  const uint32_t n = 500;
+  double ratio[2] = {0, 0}, hausdorff[2] = {0, 0};
+  for (int adaptive = 0; adaptive < 2; ++adaptive) {
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = n;
+    o.adapt = adaptive ? 2 : 0;
+    mco_mesh out;
+    mco_coarsen_report rep;
+    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
+    check_output(adaptive ? "ellipsoid, adapt 2" : "ellipsoid", &out, n, &rep);
+    CHECK(rep.adapt == (adaptive ? 2 : 1));
+    shape s = shape_of(&out);
+    CHECK_EQ_U(s.components, 1);
+    CHECK(s.genus == 0 && s.loops == 0);
+    CHECK(s.volume > 0);
+    ratio[adaptive] = mean_edge_where(&out, 0, 1) / mean_edge_where(&out, 3.6, 5);
+    mco_compare_result c;
+    CHECK(mco_compare(&m, &out, 200000, 1, &c) == MCO_OK);
+    hausdorff[adaptive] = c.hausdorff_pct;
+    printf("  ellipsoid at %u, adapt %d: waist/tip edge ratio %.3f, Hausdorff %.4f%%, Q %.3f\n", n,
+           adaptive ? 2 : 1, ratio[adaptive], c.hausdorff_pct, c.q_mean);
+    mco_mesh_free(&out);
+    mco_coarsen_report_free(&rep);
+  }
+  CHECK(ratio[0] > 0.8 && ratio[0] < 1.25);
+  CHECK(ratio[1] > 1.4);
+  CHECK(hausdorff[1] < 0.8 * hausdorff[0]);
+  /* out of range */
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = n;
+  mco_mesh out;
+  mco_coarsen_report rep;
+  o.adapt = 0.5;
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_INVALID_ARGUMENT);
+  mco_coarsen_report_free(&rep);
+  o.adapt = 11;
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_INVALID_ARGUMENT);
+  mco_coarsen_report_free(&rep);
+  mco_mesh_free(&m);
+}
+
 static void test_compare(void) {
   mco_compare_result c;
   mco_mesh ico = icosphere(0, 1);
@@ -1246,6 +1326,7 @@ int main(int argc, char **argv) {
     FINISH();
   }
   RUN(test_compare);
+  RUN(test_adapt);
   RUN(test_collapse);
   RUN(test_bunny_sizes);
   RUN(test_topology_kept);

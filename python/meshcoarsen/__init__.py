@@ -287,6 +287,7 @@ def coarsen(
     relax=1,
     optimize=None,
     min_handle=1.0,
+    adapt=1.0,
     faces_per_cluster=8.0,
     threads=0,
     weld_tolerance=0.0,
@@ -302,7 +303,9 @@ def coarsen(
     "vertex"), relax (rounds, 0 to 100), optimize (rounds of optimisation
     at fixed n, 0 to 100, 0 the dual as placed; None: the library's
     default, MCO_DEFAULT_OPTIMIZE_ROUNDS), min_handle (cluster diameters, 0
-    keeps every handle), faces_per_cluster (1 to 1000), threads (0: the
+    keeps every handle), adapt (1 uniform, up to 10: sizes follow the
+    curvature, neighbouring triangles' sizes in a ratio of about adapt at
+    most), faces_per_cluster (1 to 1000), threads (0: the
     machine's cores; the result does not depend on it), weld_tolerance (0 to
     0.1 of the diagonal), clusters (a .ply path: the clustered input with
     each face's cluster). The report is the dict of `coarsen --json`
@@ -338,6 +341,7 @@ def coarsen(
         o.optimize_rounds = -1 if optimize == 0 else int(optimize)
     handle = _ranged(min_handle, "min_handle", 0.0, 100.0)
     o.min_handle = -1.0 if handle == 0 else handle
+    o.adapt = _ranged(adapt, "adapt", 1.0, 10.0)
     o.faces_per_cluster = _ranged(faces_per_cluster, "faces_per_cluster", 1.0, 1000.0)
     if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 0 <= threads <= 64:
         raise ValueError("threads must be a whole number from 0 (all cores) to 64, not %r" % (threads,))

@@ -64,13 +64,16 @@ def test_same_bytes_as_the_program(tmp_path, bunny, n, text):
 
 
 def test_options_reach_the_library(tmp_path, bunny):
-    v, f, report = mc.coarsen(*bunny, 500, seed=7, init="grow", place="qem", relax=0, min_handle=0, faces_per_cluster=4)
+    v, f, report = mc.coarsen(*bunny, 500, seed=7, init="grow", place="qem", relax=0, min_handle=0, faces_per_cluster=4,
+                              adapt=1.5)
     o = report["options"]
-    assert (o["seed"], o["init"], o["place"], o["relax"], o["min_handle"], o["faces_per_cluster"]) == (7, "grow", "qem", 0, 0, 4)
+    assert (o["seed"], o["init"], o["place"], o["relax"], o["min_handle"], o["faces_per_cluster"], o["adapt"]) == \
+        (7, "grow", "qem", 0, 0, 4, 1.5)
     mine, theirs = tmp_path / "python.ply", tmp_path / "program.ply"
     mc.write(mine, v, f)
     run_program("coarsen", mesh_path("bunny"), str(theirs), "-n", "500", "--seed", "7", "--init", "grow",
-                "--place", "qem", "--relax", "0", "--min-handle", "0", "--faces-per-cluster", "4", "-q")
+                "--place", "qem", "--relax", "0", "--min-handle", "0", "--faces-per-cluster", "4", "--adapt", "1.5",
+                "-q")
     assert mine.read_bytes() == theirs.read_bytes()
 
 
@@ -142,7 +145,7 @@ def test_n_out_of_range(small):
         with pytest.raises(ValueError):
             mc.coarsen(v, f, bad)
     for option, value in [("init", "k-means"), ("place", "top"), ("relax", 101), ("threads", -1),
-                          ("min_handle", -1), ("faces_per_cluster", 0.5), ("weld_tolerance", 1), ("seed", -1)]:
+                          ("min_handle", -1), ("faces_per_cluster", 0.5), ("adapt", 0.9), ("adapt", 11), ("weld_tolerance", 1), ("seed", -1)]:
         with pytest.raises(ValueError, match=option):
             mc.coarsen(v, f, 10, **{option: value})
 
