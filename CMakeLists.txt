@@ -11,7 +11,7 @@ endif()
 option(MCO_WERROR "Treat warnings as errors" OFF)
 option(MCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev)" OFF)
+option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev, libmeshoptimizer-dev, libcgal-dev)" OFF)
 # where scripts/meshes.py assembles the real meshes (DIR/meshes/) for the tests and benchmarks
 set(MCO_DATA_DIR "${CMAKE_BINARY_DIR}/data" CACHE PATH "The folder of the real meshes (meshes/)")
 

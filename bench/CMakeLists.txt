@@ -1,9 +1,12 @@
-# Benchmarks (built with -DMCO_BENCH=ON; needs libassimp-dev and a C++ compiler):
+# Benchmarks (built with -DMCO_BENCH=ON; needs libassimp-dev, libmeshoptimizer-dev,
+# libcgal-dev and a C++ compiler):
 # - bench_io: read, stats and clean+topology throughput and peak memory of the
 #   library beside Assimp's ReadFile, in one run (bench_io.c, assimp_import.cpp).
 #   Target `bench` runs it on the default meshes from MCO_DATA_DIR.
 # - bench_info.sh: whole-process time and peak memory of `meshcoarsen info`
 #   beside `assimp info` (target `bench_info`, needs assimp-utils).
+# - bench_coarsen.sh: the coarsening beside meshoptimizer (meshopt_driver).
+# - cgal_remesh: CGAL's isotropic remeshing aimed at n vertices.
 enable_language(CXX)
 
 find_package(assimp CONFIG QUIET)
@@ -45,3 +48,17 @@ add_executable(meshopt_driver meshopt_driver.c)
 target_compile_options(meshopt_driver PRIVATE ${MCO_WARNINGS})
 target_link_libraries(meshopt_driver PRIVATE meshcoarsen_static ${MCO_MESHOPT_LIBRARY} ZLIB::ZLIB m)
 set_target_properties(meshopt_driver PROPERTIES LINKER_LANGUAGE CXX)
+
+# cgal_remesh: CGAL's Polygon_mesh_processing::isotropic_remeshing aimed at n
+# vertices, a peer of bench_peers.sh (Debian's libcgal-dev, header-only).
+find_package(CGAL REQUIRED)
+add_executable(cgal_remesh cgal_remesh.cpp)
+set_target_properties(cgal_remesh PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  CXX_EXTENSIONS OFF)
+set(MCO_CXX_WARNINGS -Wall -Wextra)
+if(MCO_WERROR)
+  list(APPEND MCO_CXX_WARNINGS -Werror)
+endif()
+target_compile_options(cgal_remesh PRIVATE ${MCO_CXX_WARNINGS} -O2)
+target_link_libraries(cgal_remesh PRIVATE meshcoarsen_static CGAL::CGAL ZLIB::ZLIB)
+
