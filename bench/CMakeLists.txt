@@ -6,7 +6,9 @@
 # - bench_info.sh: whole-process time and peak memory of `meshcoarsen info`
 #   beside `assimp info` (target `bench_info`, needs assimp-utils).
 # - bench_coarsen.sh: the coarsening beside meshoptimizer (meshopt_driver).
-# - cgal_remesh: CGAL's isotropic remeshing aimed at n vertices.
+# - bench_peers.sh: the coarsening's output quality beside CGAL's isotropic
+#   remeshing (cgal_remesh, needs libcgal-dev) and meshoptimizer (target
+#   `bench_peers`).
 enable_language(CXX)
 
 find_package(assimp CONFIG QUIET)
@@ -62,3 +64,8 @@ endif()
 target_compile_options(cgal_remesh PRIVATE ${MCO_CXX_WARNINGS} -O2)
 target_link_libraries(cgal_remesh PRIVATE meshcoarsen_static CGAL::CGAL ZLIB::ZLIB)
 
+add_custom_target(bench_peers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_peers.sh ${CMAKE_BINARY_DIR}
+  DEPENDS meshcoarsen meshopt_driver cgal_remesh
+  USES_TERMINAL
+  COMMENT "bench_peers.sh: meshcoarsen beside CGAL's isotropic remeshing and meshopt_simplify")
