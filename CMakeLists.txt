@@ -35,7 +35,7 @@ endif()
 set(MCO_SOURCES
   src/util.c src/io.c src/io_ply.c src/io_obj.c src/io_off.c src/io_stl.c
   src/stats.c src/clean.c src/topology.c src/demo.c src/cluster.c src/refine.c src/dual.c
-  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/optimize.c src/density.c src/compare.c src/json.c
+  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/optimize.c src/density.c src/features.c src/compare.c src/json.c
   src/report.c src/render.c src/report_html.c)
 
 # one set of objects, built position-independent, for both libraries

@@ -4,6 +4,7 @@
 # peak KB):
 #   - the dual:      meshcoarsen coarsen MESH OUT -n N --optimize 0 --threads 1
 #   - meshcoarsen:   meshcoarsen coarsen MESH OUT -n N --threads 1 (default options)
+#   - adaptive:      the same with --adapt 2
 #   - CGAL:          cgal_remesh MESH OUT N (isotropic_remeshing, 5 iterations,
 #                    border edges constrained, no feature edges, the edge length
 #                    aimed at N over at most 4 remeshes from the input; its
@@ -16,7 +17,9 @@
 # with an angle below 30 degrees, two-sided Hausdorff distance in % of the
 # input's diagonal, self-intersecting triangle pairs, genus and edge components
 # of the output, seconds and peak MB; each case's first row is the cleaned
-# input's vertices, genus, edge components and boundary loops. A
+# input's vertices, genus, edge components and boundary loops. A second table
+# gives compare's histograms of each output: triangles by smallest angle (bins
+# of 10 degrees) and interior vertices by valence. A
 # tool that fails on a case gets a row saying so (with its last message) and
 # the run goes on.
 #
@@ -65,7 +68,7 @@ row() {
   local case=$1 tool=$2 n=$3 s=$4 kb=$5 notes=$6 input=$7 output=$8
   "$mco" compare "$input" "$output" --json 2>"$tmp/compare.err" >"$tmp/compare.json" ||
     { echo "| $case | $tool | compare failed: $(tail -n 1 "$tmp/compare.err") | | | | | | | | | | |"; return; }
-  python3 - "$tmp/compare.json" "$case" "$tool" "$n" "$s" "$kb" "$notes" <<'PY'
+  python3 - "$tmp/compare.json" "$case" "$tool" "$n" "$s" "$kb" "$notes" "$tmp/histograms" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 case, tool, n, s, kb, notes = sys.argv[2:8]
@@ -76,10 +79,14 @@ print("| %s | %s | %s | %.3f | %.3f | %.1f | %.2f | %.3f | %d | %s / %d | %.2f |
   case, tool, verts, d["q_mean"], d["q_min"], d["pct_valence6_interior"],
   d["pct_angle_below_30"], d["hausdorff_pct"], d["self_intersections"],
   t.get("genus", "?"), t["edge_components"], float(s), float(kb) / 1024, notes))
+with open(sys.argv[8], "a") as h:
+    h.write("| %s | %s | %s | %s |\n" % (case, tool, " / ".join(map(str, d["angle_histogram"])),
+                                         " / ".join(map(str, d["valence_histogram"]))))
 PY
 }
 
 declare -A shown=([dual]="meshcoarsen --optimize 0 (the dual)" [meshcoarsen]="meshcoarsen"
+  [adaptive]="meshcoarsen --adapt 2"
   [cgal]="CGAL isotropic_remeshing" [meshopt]="meshopt_simplify")
 echo "| case | tool | vertices | Q mean | Q min | valence 6 % | < 30 deg % | Hausdorff % | self-x | genus / comp. | s | peak MB | notes |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -98,12 +105,13 @@ print("| %s | input (cleaned) | %d | | | | | | | %s / %d | | | %d boundary loops
   # the dual first: for a P% case its JSON says which N that is
   N=
   [[ $n == *% ]] || N=$n
-  for tool in dual meshcoarsen cgal meshopt; do
+  for tool in dual meshcoarsen adaptive cgal meshopt; do
     out=$tmp/$tool.ply
     rm -f "$out"
     case $tool in
       dual) r=$(timed "$tmp/$tool" "$mco" coarsen "$file" "$out" -n "$n" --optimize 0 --threads 1 --json -q) ;;
       meshcoarsen) r=$(timed "$tmp/$tool" "$mco" coarsen "$file" "$out" -n "${N:-$n}" --threads 1 --json -q) ;;
+      adaptive) r=$(timed "$tmp/$tool" "$mco" coarsen "$file" "$out" -n "${N:-$n}" --adapt 2 --threads 1 --json -q) ;;
       cgal | meshopt)
         if [[ -z $N ]]; then
           echo "| $label | ${shown[$tool]} | not run: N unknown (meshcoarsen failed to resolve $n) | | | | | | | | | | |"
@@ -130,3 +138,8 @@ print("| %s | input (cleaned) | %d | | | | | | | %s / %d | | | %d boundary loops
     [[ -z $keep ]] || cp "$out" "$keep/${name}_${N}_$tool.ply"
   done
 done
+echo
+echo "| case | tool | triangles by smallest angle, 0-10 / 10-20 / 20-30 / 30-40 / 40-50 / 50-60 deg | interior vertices by valence, <=3 / 4 / 5 / 6 / 7 / 8 / 9 / >=10 |"
+echo "|---|---|---|---|"
+[[ -f $tmp/histograms ]] && cat "$tmp/histograms"
+exit 0

@@ -51,7 +51,7 @@ static const char usage_text[] =
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
-    "          [--relax R] [--optimize R] [--min-handle X] [--adapt G]\n"
+    "          [--relax R] [--optimize R] [--min-handle X] [--adapt G] [--sharp DEG]\n"
     "          [--clusters CLUSTERS.ply]\n"
     "          [--report REPORT.html] [--faces-per-cluster S] [--threads T] [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
@@ -63,7 +63,9 @@ static const char usage_text[] =
     "      about X/pi diameters around) are cut before clustering (default 1; 0\n"
     "      keeps every handle the vertex count allows); --adapt: cluster sizes follow\n"
     "      the curvature, neighbouring triangles' sizes in a ratio of about G at most\n"
-    "      (default 1: uniform; at most 10);\n"
+    "      (default 1: uniform; at most 10); --sharp: input edges whose faces meet\n"
+    "      at more than DEG degrees are sharp, and the output's vertices and edges\n"
+    "      follow them where n allows (default 40, 0 none);\n"
     "      --clusters also writes the clustered input with each face's cluster and a\n"
     "      colour per cluster; --report writes one self-contained web page about the\n"
     "      run: pictures of the input, the clusters, the output and its distance to\n"
@@ -504,6 +506,11 @@ static int command_coarsen(int argc, char **argv) {
             "handle) to 100%s",
             "");
       o.min_handle = x == 0 ? -1 : x;
+    } else if (strcmp(a, "--sharp") == 0) {
+      double x = -1;
+      if (i + 1 >= argc || !parse_double(argv[++i], &x) || !(x >= 0 && x <= 180))
+        return usage_error("--sharp takes an angle in degrees from 0 (none) to 180%s", "");
+      o.sharp_angle = x == 0 ? -1 : x;
     } else if (strcmp(a, "--adapt") == 0) {
       if (i + 1 >= argc || !parse_double(argv[++i], &o.adapt) || !(o.adapt >= 1 && o.adapt <= 10))
         return usage_error(
@@ -722,6 +729,18 @@ static int command_compare(int argc, char **argv) {
     printf("  valence (interior)   %.2f%% six, %.2f%% five to seven, of %llu\n",
            c.pct_valence6_interior, c.pct_valence5to7_interior,
            (unsigned long long)c.interior_vertices);
+    printf("  smallest angles      ");
+    for (int b = 0; b < MCO_ANGLE_BINS; ++b)
+      printf("%s%d-%d: %llu", b ? ", " : "", 10 * b, 10 * b + 10,
+             (unsigned long long)c.angle_histogram[b]);
+    printf(" triangles\n  valences             ");
+    for (int b = 0; b < MCO_VALENCE_BINS; ++b)
+      printf("%s%s%d: %llu", b ? ", " : "",
+             b == 0                      ? "<="
+             : b == MCO_VALENCE_BINS - 1 ? ">="
+                                         : "",
+             b + 3, (unsigned long long)c.valence_histogram[b]);
+    printf(" interior vertices\n");
     printf("  Hausdorff            %.4f%% of the diagonal (mesh->ref %.4f%%, ref->mesh %.4f%%)\n",
            c.hausdorff_pct, c.hausdorff_mesh_to_reference_pct, c.hausdorff_reference_to_mesh_pct);
     printf("  RMS                  %.4f%%\n", c.rms_pct);

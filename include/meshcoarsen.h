@@ -305,6 +305,10 @@ typedef enum mco_placement {
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 
+/* The angle in degrees above which an input edge is sharp, unless asked
+   otherwise. */
+#define MCO_DEFAULT_SHARP_ANGLE 40
+
 /* The rounds of optimisation of the coarse mesh unless asked otherwise. */
 #define MCO_DEFAULT_OPTIMIZE_ROUNDS 3
 
@@ -342,6 +346,11 @@ typedef struct mco_coarsen_options {
   double adapt;         /* G >= 1: cluster sizes follow the curvature, the largest ratio of
                            sizes between neighbouring triangles about G (docs/method.md
                            section 8); 0 or 1: uniform (the default); at most 10 */
+  double sharp_angle;   /* an input edge whose faces' normals differ by more than this many
+                           degrees is sharp: the clusters cross such edges rather than end on
+                           them, and the vertices of the clusters that hold them go onto them
+                           (docs/method.md section 7); 0: the default
+                           (MCO_DEFAULT_SHARP_ANGLE), negative: none; at most 180 */
 } mco_coarsen_options;
 
 /* A change of topology the coarsening made, and where. */
@@ -409,8 +418,12 @@ typedef struct mco_coarsen_report {
   uint32_t optimize_rounds; /* rounds of optimisation run */
   uint32_t optimize_flips;  /* edges flipped by them */
   double seconds_optimize;
-  double min_handle;            /* as used, in cluster diameters (0: none cut) */
-  double adapt;                 /* as used (1: uniform) */
+  double min_handle;      /* as used, in cluster diameters (0: none cut) */
+  double adapt;           /* as used (1: uniform) */
+  double sharp_angle;     /* as used (0: none looked for) */
+  uint64_t sharp_edges;   /* sharp edges of the working mesh, in chains long enough */
+  uint32_t sharp_corners; /* their corners */
+  uint32_t vertices_on_corners, vertices_on_sharp_edges; /* output vertices placed on them */
   mco_topology_change *changes; /* every change of topology, in the order made */
   uint32_t change_count;
   /* with keep_clusters: the mesh that was clustered and each face's cluster */
@@ -464,6 +477,9 @@ MCO_API mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_option
 /* Measures (docs/method.md section 9)                                        */
 /* ------------------------------------------------------------------------ */
 
+#define MCO_ANGLE_BINS 6
+#define MCO_VALENCE_BINS 8
+
 typedef struct mco_compare_result {
   /* of the mesh's triangles: Q = 6 / sqrt(3) * area / (half-perimeter * longest edge) */
   double q_min, q_mean;
@@ -479,6 +495,10 @@ typedef struct mco_compare_result {
   uint32_t samples_per_side;   /* spread by area, besides every vertex */
   uint64_t self_intersections; /* pairs of the mesh's triangles, without a shared vertex,
                                   that cross */
+  /* triangles by their smallest angle: [0, 10), [10, 20), ... [50, 60] degrees */
+  uint64_t angle_histogram[MCO_ANGLE_BINS];
+  /* interior vertices by valence: 3 or less, 4, 5, ... 9, 10 or more */
+  uint64_t valence_histogram[MCO_VALENCE_BINS];
 } mco_compare_result;
 
 /* Measures `mesh` against `reference`: quality, valence and

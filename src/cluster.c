@@ -594,6 +594,42 @@ static void sums_add_all(const mco_cluster_input *in, const uint32_t *cluster, c
   }
 }
 
+/* The penalty of the sharp edge on half-edge h when it lies between two
+   clusters. */
+static double sharp_cost(const mco_cluster_input *in, size_t h) {
+  const uint32_t *t = in->indices + h - h % 3;
+  const double *a = in->positions + 3 * (size_t)t[h % 3],
+               *b = in->positions + 3 * (size_t)t[(h + 1) % 3];
+  return in->sharp_penalty[in->topology->face_component[h / 3]] * sqrt(distance2(a, b));
+}
+
+/* The change of the sharp edges' penalty when face f moves from p to q. */
+static double sharp_change(const mco_cluster_input *in, const uint32_t *cluster, uint32_t f,
+                           uint32_t p, uint32_t q) {
+  double change = 0;
+  for (uint32_t j = 0; j < 3; ++j) {
+    size_t h = 3 * (size_t)f + j;
+    uint32_t o = in->topology->opposite[h];
+    if (!in->sharp[h] || o == MCO_NONE) continue;
+    uint32_t y = cluster[o / 3];
+    change += sharp_cost(in, h) * ((double)(y != q) - (double)(y != p));
+  }
+  return change;
+}
+
+/* The sum of the penalties of the sharp edges between clusters (each once). */
+static double sharp_total(const mco_cluster_input *in, const uint32_t *cluster) {
+  double total = 0;
+  if (!in->sharp) return 0;
+  for (uint32_t i = 0; i < in->sharp_count; ++i) {
+    uint32_t h = in->sharp_list[i], o = in->topology->opposite[h];
+    if (cluster[h / 3] != cluster[o / 3] && cluster[h / 3] != MCO_NONE &&
+        cluster[o / 3] != MCO_NONE)
+      total += sharp_cost(in, h);
+  }
+  return total;
+}
+
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
                           uint32_t cluster_count) {
   double *acc = (double *)mco_calloc_array((size_t)cluster_count * 5 + 1, sizeof(double));
@@ -607,7 +643,7 @@ double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_clus
     a[0] += w, a[1] += w * x[0], a[2] += w * x[1], a[3] += w * x[2];
     a[4] += w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
   }
-  double e = 0;
+  double e = sharp_total(in, face_cluster);
   for (uint32_t i = 0; i < cluster_count; ++i) {
     const double *a = acc + 5 * (size_t)i;
     if (a[0] > 0) e += a[4] - (a[1] * a[1] + a[2] * a[2] + a[3] * a[3]) / a[0];
@@ -956,7 +992,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
     else
       memset(active, 1, F);
     sums_add_all(in, cluster, &c);
-    double energy = 0;
+    double energy = sharp_total(in, cluster);
     for (uint32_t i = 0; i < cluster_count; ++i)
       if (c.faces[i]) energy += cluster_energy(&c, i);
     progress->energy_initial = energy;
@@ -986,6 +1022,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
           const double *sq = c.s + 3 * (size_t)q;
           double zq[3] = {sq[0] / c.w[q], sq[1] / c.w[q], sq[2] / c.w[q]};
           double de = w * c.w[q] / (c.w[q] + w) * distance2(x, zq) - leave;
+          if (in->sharp) de += sharp_change(in, cluster, f, p, q);
           if (de < best) best = de, best_q = q, best_j = j;
         }
         if (best_q == MCO_NONE) continue;
@@ -1017,7 +1054,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
         }
       }
       if (r != MCO_OK) break;
-      energy = 0;
+      energy = sharp_total(in, cluster);
       for (uint32_t i = 0; i < cluster_count; ++i)
         if (c.faces[i]) energy += cluster_energy(&c, i);
       if (progress->energy_per_pass && pass < progress->energy_capacity)

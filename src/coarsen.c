@@ -632,7 +632,11 @@ typedef struct pipeline {
   const mco_coarsen_options *o;
   mco_coarsen_report *rep;
   run state;
-  double s, scan_area, adapt;
+  double s, scan_area, adapt, sharp_angle;
+  mco_features features;            /* of the working mesh, with sharp_angle > 0 */
+  mco_feature_segments_of segments; /* those inside each final cluster */
+  double *sharp_penalty;            /* per component of the working mesh */
+  uint32_t *sharp_list;             /* the sharp half-edges h < opposite */
   uint32_t n, C, max_passes, relax_rounds, optimize_rounds;
   mco_placement placement;
   mco_mesh clean;
@@ -658,6 +662,10 @@ static void pipeline_free(pipeline *p) {
   free(p->closed);
   free(p->budget);
   mco_work_free(&p->w);
+  mco_features_free(&p->features);
+  mco_feature_segments_free(&p->segments);
+  free(p->sharp_penalty);
+  free(p->sharp_list);
   free(p->changes.items);
   mco_mesh_free(&p->coarse);
   free(p->face_map);
@@ -687,6 +695,10 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   p->rep->min_handle = min_handle;
   if (!(o->adapt == 0 || (o->adapt >= 1 && o->adapt <= 10))) return MCO_ERROR_INVALID_ARGUMENT;
   p->adapt = p->rep->adapt = o->adapt > 1 ? o->adapt : 1;
+  if (!(o->sharp_angle <= 180)) return MCO_ERROR_INVALID_ARGUMENT;
+  p->sharp_angle = p->rep->sharp_angle = o->sharp_angle == 0  ? MCO_DEFAULT_SHARP_ANGLE
+                                         : o->sharp_angle < 0 ? 0
+                                                              : o->sharp_angle;
   p->rep->faces_per_cluster = p->s;
   /* the default placement, by measurement (README, Quality) */
   p->placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
@@ -926,6 +938,101 @@ static mco_result stage_init(pipeline *p) {
   return r;
 }
 
+/* A component whose sharp edges, in cluster diameters, come to more than
+   UNRESOLVED_FEATURES per cluster is too coarse for its vertices to follow
+   them (they would need most of its vertices): its sharp edges are
+   dropped. area: per component. */
+static const double UNRESOLVED_FEATURES = 0.4;
+static mco_result drop_unresolved_features(const mco_work *w, mco_features *f, const double *area) {
+  const mco_mesh *m = &w->mesh;
+  uint32_t C = w->topo.component_count;
+  double *length = (double *)mco_calloc_array((size_t)C + 1, sizeof(double));
+  if (!length) return MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t h = 0; h < 3 * (size_t)m->face_count; ++h) {
+    uint32_t o = w->topo.opposite[h];
+    if (!f->sharp[h] || o == MCO_NONE || o < h) continue;
+    const uint32_t *t = m->indices + h - h % 3;
+    const double *a = m->positions + 3 * (size_t)t[h % 3],
+                 *b = m->positions + 3 * (size_t)t[(h + 1) % 3];
+    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    length[w->topo.face_component[h / 3]] += sqrt(mco_dot3(d, d));
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    uint32_t b = w->budget[c];
+    double diameter = b ? 2 * sqrt(area[c] / (3.14159265358979323846 * b)) : 0;
+    length[c] = b && length[c] > UNRESOLVED_FEATURES * b * diameter ? -1 : 0; /* -1: drop */
+  }
+  f->sharp_edges = 0;
+  for (size_t h = 0; h < 3 * (size_t)m->face_count; ++h) {
+    if (!f->sharp[h]) continue;
+    if (length[w->topo.face_component[h / 3]] < 0)
+      f->sharp[h] = 0;
+    else if (w->topo.opposite[h] > h)
+      f->sharp_edges++;
+  }
+  f->corners = 0;
+  for (uint32_t f0 = 0; f0 < m->face_count; ++f0)
+    if (length[w->topo.face_component[f0]] < 0)
+      for (int k = 0; k < 3; ++k) f->corner[m->indices[3 * (size_t)f0 + (size_t)k]] = 0;
+  for (uint32_t v = 0; v < m->vertex_count; ++v) f->corners += f->corner[v];
+  free(length);
+  return MCO_OK;
+}
+
+/* The working mesh's sharp edges (chains shorter than half a cluster's
+   diameter left out), and the penalty of one between two clusters per unit
+   of length: SHARP_PENALTY times a cluster's energy (the normalised second
+   moment of a hexagon, 0.0802, times its weight and area) over its
+   diameter, per component. */
+static const double SHARP_PENALTY = 2;
+static const double SHARP_NETWORK = 2, SHARP_WINDOW = 0.5, SHARP_SCALE = 0.5;
+static mco_result find_sharp_edges(pipeline *p) {
+  mco_work *w = &p->w;
+  uint32_t C = w->topo.component_count;
+  double *area = (double *)mco_calloc_array(2 * (size_t)C + 1, sizeof(double)), *mass = area + C;
+  p->sharp_penalty = (double *)mco_calloc_array((size_t)C + 1, sizeof(double));
+  if (!area || !p->sharp_penalty) {
+    free(area);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  double total = 0;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    double a = mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                 w->mesh.positions + 3 * (size_t)t[1],
+                                 w->mesh.positions + 3 * (size_t)t[2]);
+    area[w->topo.face_component[f]] += a;
+    mass[w->topo.face_component[f]] += w->weight[f];
+    total += a;
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    uint32_t b = w->budget[c];
+    double a = b ? area[c] / b : 0;
+    p->sharp_penalty[c] = b ? SHARP_PENALTY * 0.0802 * (mass[c] / b) * sqrt(a) : 0;
+  }
+  double diameter = 2 * sqrt(total / (3.14159265358979323846 * p->n));
+  mco_result r = mco_features_find(&w->mesh, &w->topo, p->sharp_angle, SHARP_NETWORK * diameter,
+                                   SHARP_WINDOW * diameter, SHARP_SCALE * diameter, &p->features);
+  if (r == MCO_OK) r = drop_unresolved_features(w, &p->features, area);
+  p->rep->sharp_edges = p->features.sharp_edges;
+  p->rep->sharp_corners = p->features.corners;
+  free(area);
+  if (r == MCO_OK && p->features.sharp_edges) {
+    p->sharp_list = (uint32_t *)mco_alloc_array(p->features.sharp_edges + 1, sizeof(uint32_t));
+    if (!p->sharp_list) return MCO_ERROR_OUT_OF_MEMORY;
+    uint32_t count = 0;
+    for (size_t h = 0; h < 3 * (size_t)w->mesh.face_count; ++h)
+      if (p->features.sharp[h] && w->topo.opposite[h] != MCO_NONE && w->topo.opposite[h] > h)
+        p->sharp_list[count++] = (uint32_t)h;
+    p->in.sharp_list = p->sharp_list;
+    p->in.sharp_count = count;
+    p->in.sharp = p->features.sharp;
+    p->in.sharp_penalty = p->sharp_penalty;
+    p->in.positions = w->mesh.positions;
+  }
+  return r;
+}
+
 /* 5. the minimisation of the energy */
 static mco_result stage_minimise(pipeline *p) {
   mco_coarsen_report *rep = p->rep;
@@ -1052,6 +1159,9 @@ static mco_result stage_place(pipeline *p, mco_mesh *output) {
   r = mco_mesh_positions_apart(output);
   /* triangles with a small angle: their edges flipped where that helps */
   if (r == MCO_OK) r = mco_flip_small_angles(output, &rep->angle_flips);
+  /* the sharp edges inside each cluster, for the optimisation */
+  if (r == MCO_OK && p->features.sharp_edges)
+    r = mco_feature_segments(&w->mesh, &w->topo, &p->features, w->cluster, p->n, &p->segments);
   return r;
 }
 
@@ -1101,8 +1211,14 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   mco_coarsen_report *rep = p->rep;
   rep->stage = "optimize";
   double t0 = seconds_now();
-  mco_result r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->optimize_rounds,
-                              optimize_tick, &p->state, &rep->optimize_flips);
+  int sharp = p->features.sharp_edges && p->segments.start;
+  uint32_t on_features[2] = {0, 0};
+  mco_result r =
+      mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, sharp ? &p->features : NULL,
+                   sharp ? &p->segments : NULL, p->optimize_rounds, optimize_tick, &p->state,
+                   &rep->optimize_flips, on_features);
+  rep->vertices_on_corners = on_features[1];
+  rep->vertices_on_sharp_edges = on_features[0];
   /* two vertices projected onto one point: moved apart */
   if (r == MCO_OK && p->optimize_rounds) r = mco_mesh_positions_apart(output);
   rep->seconds_optimize = seconds_now() - t0;
@@ -1171,6 +1287,7 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   if (r == MCO_OK) r = stage_loops(&p);
   if (r == MCO_OK) r = stage_refine(&p);
   if (r == MCO_OK) r = stage_init(&p);
+  if (r == MCO_OK && p.sharp_angle > 0) r = find_sharp_edges(&p);
   if (r == MCO_OK) r = stage_minimise(&p);
   if (r == MCO_OK) r = stage_adapt(&p);
   if (r == MCO_OK) r = stage_repair(&p);

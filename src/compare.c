@@ -412,6 +412,8 @@ static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result
     q_sum += q;
     angle_sum += smallest;
     below += smallest < 30;
+    int bin = (int)(smallest / 10);
+    r->angle_histogram[bin < 0 ? 0 : bin >= MCO_ANGLE_BINS ? MCO_ANGLE_BINS - 1 : bin]++;
     ++counted;
     if (q < r->q_min) r->q_min = q;
     if (smallest < r->min_angle_min) r->min_angle_min = smallest;
@@ -427,6 +429,9 @@ static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result
     ++interior;
     six += valence == 6;
     five_to_seven += valence >= 5 && valence <= 7;
+    r->valence_histogram[valence <= 3                          ? 0
+                         : valence >= 3 + MCO_VALENCE_BINS - 1 ? MCO_VALENCE_BINS - 1
+                                                               : valence - 3]++;
   }
   r->interior_vertices = interior;
   r->pct_valence6_interior = interior ? 100.0 * six / interior : 0;

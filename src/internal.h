@@ -193,6 +193,10 @@ double mco_triangle_smallest_angle(const double *a, const double *b, const doubl
 int mco_flip_geometry(const double *u, const double *v, const double *x, const double *y,
                       double *old_angle, double *new_angle, double *cosines);
 
+/* The point of segment a b nearest p, into q; returns the squared distance
+   (features.c). */
+double mco_segment_closest(const double *p, const double *a, const double *b, double *q);
+
 /* The centroid of face f of mesh, the mean of its corners. */
 static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
   const uint32_t *t = mesh->indices + 3 * (size_t)f;
@@ -423,6 +427,14 @@ typedef struct mco_cluster_input {
                                    scan for handles, the clustering); nonzero stops them with
                                    MCO_ERROR_CANCELLED */
   void *cancel_user;
+  /* optional, for sharp edges: per half-edge 3 f + k, 1 on a sharp edge;
+     with it the minimisation adds sharp_penalty[component] per unit of
+     length of sharp edge between two clusters (positions: the mesh's) */
+  const uint8_t *sharp;
+  const double *sharp_penalty;
+  const double *positions;
+  const uint32_t *sharp_list; /* the sharp half-edges h with h < opposite[h] */
+  uint32_t sharp_count;
 } mco_cluster_input;
 
 typedef struct mco_cluster_progress {
@@ -454,6 +466,43 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
    count; no seed. */
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
+/* ---- sharp edges (src/features.c) ---- */
+
+/* The input's sharp edges and corners. */
+typedef struct mco_features {
+  uint8_t *sharp;  /* per half-edge 3 f + k of the surface: 1 on a sharp edge (both of a pair) */
+  uint8_t *corner; /* per vertex of the surface: 1 on a corner */
+  uint64_t sharp_edges;
+  uint32_t corners;
+} mco_features;
+/* Edges whose faces' normals differ by more than `angle_degrees`, in chains
+   of at least `min_length` (shorter ones dropped), and their corners: where
+   three or more meet, and where a chain turns by more than the angle over
+   `window` of length on either side. With `scale` > 0, only the edges
+   whose sides' normals, over the faces within `scale` of them that are
+   reached without crossing another, still differ by more than the angle. */
+mco_result mco_features_find(const mco_mesh *surface, const mco_topology *topology,
+                             double angle_degrees, double min_length, double window, double scale,
+                             mco_features *features);
+void mco_features_free(mco_features *features);
+/* The sharp edges inside each cluster (both faces in it): cluster c's are
+   the half-edges half_edges[start[c] .. start[c + 1]); each corner's owner,
+   the one cluster whose vertex may go there (MCO_NONE: none). */
+typedef struct mco_feature_segments_of {
+  uint32_t *start, *half_edges, *corner_owner;
+  uint8_t *mixed; /* per cluster: its sharp edges form more than one piece (it stays off them) */
+} mco_feature_segments_of;
+mco_result mco_feature_segments(const mco_mesh *surface, const mco_topology *topology,
+                                const mco_features *features, const uint32_t *cluster,
+                                uint32_t cluster_count, mco_feature_segments_of *segments);
+void mco_feature_segments_free(mco_feature_segments_of *segments);
+/* Where cluster c's vertex, at p, goes on its features, into q: 2 on the
+   nearest corner it owns, else 1 on the nearest point of its sharp edges
+   (not on a corner another owns), else 0 (q unset). */
+int mco_feature_point(const mco_mesh *surface, const mco_features *features,
+                      const mco_feature_segments_of *segments, uint32_t c, const double *p,
+                      double *q);
+
 /* ---- adaptive density (src/density.c) ---- */
 
 /* Multiplies each face's weight (its area) by a density under which the
@@ -647,8 +696,9 @@ double mco_coarsen_stage_seconds(const mco_coarsen_report *report);
    stops it with MCO_ERROR_CANCELLED when it returns nonzero. */
 mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
+                        const mco_features *features, const mco_feature_segments_of *segments,
                         uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
-                        uint32_t *flips);
+                        uint32_t *flips, uint32_t on_features[2]);
 /* No two vertices of a mesh at one position: each vertex at the position
    of one earlier in position order moves a tenth of the way towards the
    mean of its neighbours, rounds repeated until none shares one. */

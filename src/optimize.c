@@ -34,7 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_BOUNDARY = 1 };
+enum { OPT_BOUNDARY = 1, OPT_SHARP = 2, OPT_CORNER = 4 };
 
 /* Where the surface bends, by the cosine of the angle between a triangle's
    normal and a sum of normals: a quad whose two triangles meet at more
@@ -60,6 +60,9 @@ typedef struct opt {
   const uint32_t *surface_opposite;
   uint32_t *cluster_start, *cluster_faces;
   uint32_t *ring; /* scratch: one vertex's neighbours */
+  /* optional: the input's sharp edges, those inside each vertex's cluster */
+  const mco_features *features;
+  const mco_feature_segments_of *segments;
 } opt;
 
 static uint32_t he_next(uint32_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
@@ -171,6 +174,39 @@ static int excess(const opt *o, uint32_t v, int change) {
   return d * d;
 }
 
+static void apply_flip(opt *o, uint32_t h);
+
+/* Interior half-edge h (u -> v, apexes x and y) runs along the input's
+   sharp edges: both ends on them, its midpoint within a tenth of its length
+   of the sharp edges of their clusters, and no apex on them beside it (a
+   sliver along a crease, whose long edge the two short ones already
+   follow). Such an edge does not flip. */
+static int follows_feature(const opt *o, uint32_t h) {
+  const uint32_t on = OPT_SHARP | OPT_CORNER;
+  if (!o->features) return 0;
+  uint32_t g = o->opp[h];
+  uint32_t u = o->tri[h], v = o->tri[he_next(h)];
+  if (!(o->flags[u] & on) || !(o->flags[v] & on)) return 0;
+  const double *pu = position_of(o, u), *pv = position_of(o, v);
+  double mid[3], q[3], d[3] = {pv[0] - pu[0], pv[1] - pu[1], pv[2] - pu[2]};
+  double length2 = mco_dot3(d, d);
+  for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (pu[k] + pv[k]);
+  double off = INFINITY;
+  for (int end = 0; end < 2; ++end)
+    if (mco_feature_point(o->surface, o->features, o->segments, end ? v : u, mid, q)) {
+      double e[3] = {q[0] - mid[0], q[1] - mid[1], q[2] - mid[2]};
+      double e2 = mco_dot3(e, e);
+      off = e2 < off ? e2 : off;
+    }
+  if (!(off <= 0.01 * length2)) return 0;
+  uint32_t apex[2] = {o->tri[he_prev(h)], g == MCO_NONE ? MCO_NONE : o->tri[he_prev(g)]};
+  for (int k = 0; k < 2; ++k)
+    if (apex[k] != MCO_NONE && (o->flags[apex[k]] & on) &&
+        mco_segment_closest(position_of(o, apex[k]), pu, pv, q) < 0.0625 * length2)
+      return 0;
+  return 1;
+}
+
 /* The flip of interior half-edge h (u -> v in triangle u v x, v -> u in
    v u y) into u y x and y v x, when it lowers the valence excess and
    is legal. 1 when flipped. */
@@ -179,6 +215,7 @@ static int try_flip(opt *o, uint32_t h) {
   if (g == MCO_NONE) return 0;
   uint32_t u = o->tri[h], v = o->tri[he_next(h)], x = o->tri[he_prev(h)], y = o->tri[he_prev(g)];
   if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
+  if (follows_feature(o, h)) return 0;
   int before = excess(o, u, 0) + excess(o, v, 0) + excess(o, x, 0) + excess(o, y, 0);
   int after = excess(o, u, -1) + excess(o, v, -1) + excess(o, x, 1) + excess(o, y, 1);
   if (after >= before) return 0;
@@ -192,6 +229,14 @@ static int try_flip(opt *o, uint32_t h) {
   int near_boundary = (o->flags[u] | o->flags[v] | o->flags[x] | o->flags[y]) & OPT_BOUNDARY;
   if (!(new_angle >= (near_boundary ? 1.0 : 0.6) * old_angle)) return 0;
   if (has_edge(o, x, y)) return 0;
+  apply_flip(o, h);
+  return 1;
+}
+
+/* The flip of interior half-edge h (see try_flip), done. */
+static void apply_flip(opt *o, uint32_t h) {
+  uint32_t g = o->opp[h];
+  uint32_t u = o->tri[h], v = o->tri[he_next(h)], x = o->tri[he_prev(h)], y = o->tri[he_prev(g)];
   /* t = (x, u, y), s = (y, v, x): their outer half-edges keep their opposites */
   uint32_t t = h / 3, s = g / 3;
   uint32_t vx = o->opp[he_next(h)], xu = o->opp[he_prev(h)], uy = o->opp[he_next(g)],
@@ -211,11 +256,57 @@ static int try_flip(opt *o, uint32_t h) {
   o->out[y] = fan_start(o, 3 * s);
   o->out[v] = fan_start(o, 3 * s + 1);
   --o->degree[u], --o->degree[v], ++o->degree[x], ++o->degree[y];
+}
+
+/* The squared distance from p to the surface faces of the clusters of
+   vertices c[0 .. count). */
+static double distance_to_clusters(const opt *o, const uint32_t *c, int count, const double *p) {
+  const mco_mesh *s = o->surface;
+  double best = INFINITY;
+  for (int i = 0; i < count; ++i)
+    for (uint32_t j = o->cluster_start[c[i]]; j < o->cluster_start[c[i] + 1]; ++j) {
+      const uint32_t *corner = s->indices + 3 * (size_t)o->cluster_faces[j];
+      double x[3], d = mco_triangle_closest(p, s->positions + 3 * (size_t)corner[0],
+                                            s->positions + 3 * (size_t)corner[1],
+                                            s->positions + 3 * (size_t)corner[2], x);
+      if (d < best) best = d;
+    }
+  return best;
+}
+
+/* The flip of h where its two triangles are bent and its midpoint lies
+   off the input surface while the other diagonal's lies at most half as
+   far: an edge across a crease (or across a hollow) becomes the one along
+   it. 1 when flipped. */
+static int try_fitting_flip(opt *o, uint32_t h) {
+  uint32_t g = o->opp[h];
+  if (g == MCO_NONE) return 0;
+  uint32_t u = o->tri[h], v = o->tri[he_next(h)], x = o->tri[he_prev(h)], y = o->tri[he_prev(g)];
+  if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
+  if (!((o->flags[x] | o->flags[y]) & (OPT_SHARP | OPT_CORNER))) return 0;
+  const double *pu = position_of(o, u), *pv = position_of(o, v), *px = position_of(o, x),
+               *py = position_of(o, y);
+  double old_angle, new_angle, cosines[2];
+  if (!mco_flip_geometry(pu, pv, px, py, &old_angle, &new_angle, cosines)) return 0;
+  if (cosines[0] > BENT_QUAD_COSINE || !(new_angle >= 0.5 * old_angle)) return 0;
+  double m_old[3], m_new[3], d[3] = {pv[0] - pu[0], pv[1] - pu[1], pv[2] - pu[2]};
+  for (int k = 0; k < 3; ++k) m_old[k] = 0.5 * (pu[k] + pv[k]), m_new[k] = 0.5 * (px[k] + py[k]);
+  uint32_t four[4] = {u, v, x, y};
+  double before = distance_to_clusters(o, four, 4, m_old);
+  if (!(before > 1e-4 * mco_dot3(d, d))) return 0; /* on the surface already */
+  if (!(distance_to_clusters(o, four, 4, m_new) <= 0.25 * before)) return 0;
+  if (has_edge(o, x, y)) return 0;
+  apply_flip(o, h);
   return 1;
 }
 
 static uint32_t flip_round(opt *o) {
   uint32_t flips = 0;
+  for (size_t h = 0; h < 3 * (size_t)o->T; ++h) {
+    uint32_t g = o->opp[h];
+    if (g != MCO_NONE && g > h) flips += (uint32_t)try_fitting_flip(o, (uint32_t)h);
+  }
+
   for (size_t h = 0; h < 3 * (size_t)o->T; ++h) {
     uint32_t g = o->opp[h];
     if (g != MCO_NONE && g > h) flips += (uint32_t)try_flip(o, (uint32_t)h);
@@ -326,11 +417,58 @@ static int relaxation_target(const opt *o, uint32_t v, uint32_t count, double *t
   return guarded ? 2 : 1;
 }
 
+/* A vertex on sharp edges moves towards the mean of its neighbours on sharp
+   edges, then onto its own cluster's sharp edges, where that lowers neither
+   the worst nor the mean Q of its triangles. */
+static void relax_on_sharp_edges(opt *o, uint32_t v, uint32_t count) {
+  double mean[3] = {0, 0, 0};
+  uint32_t on = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    uint32_t u = o->ring[i];
+    if (!(o->flags[u] & (OPT_SHARP | OPT_CORNER))) continue;
+    const double *a = position_of(o, u);
+    for (int k = 0; k < 3; ++k) mean[k] += a[k];
+    ++on;
+  }
+  const double *p = position_of(o, v);
+  double target[3], q[3];
+  /* not on its sharp edges yet (that would have turned a triangle over):
+     onto them where that turns none over now */
+  if (mco_feature_point(o->surface, o->features, o->segments, v, p, q) != 1) return;
+  if (q[0] != p[0] || q[1] != p[1] || q[2] != p[2]) {
+    if (keeps_fan(o, v, q, 0)) memcpy(o->pos + 3 * (size_t)v, q, sizeof q);
+    return;
+  }
+  if (on < 2) return;
+  for (int k = 0; k < 3; ++k) target[k] = mean[k] / on;
+  for (int halving = 0; halving < 3; ++halving) {
+    if (mco_feature_point(o->surface, o->features, o->segments, v, target, q) != 1) return;
+    if (keeps_fan(o, v, q, 1)) {
+      memcpy(o->pos + 3 * (size_t)v, q, sizeof q);
+      return;
+    }
+    for (int k = 0; k < 3; ++k) target[k] = 0.5 * (target[k] + p[k]);
+  }
+}
+
 /* v relaxed and projected, where that turns none of its triangles over
    (the step halved twice before it gives up). */
 static void relax_vertex(opt *o, uint32_t v) {
   if (o->out[v] == MCO_NONE) return;
+  if (o->flags[v] & OPT_CORNER) {
+    /* onto its corner, if it could not go there before */
+    double q[3];
+    const double *p = position_of(o, v);
+    if (mco_feature_point(o->surface, o->features, o->segments, v, p, q) == 2 &&
+        (q[0] != p[0] || q[1] != p[1] || q[2] != p[2]) && keeps_fan(o, v, q, 0))
+      memcpy(o->pos + 3 * (size_t)v, q, sizeof q);
+    return;
+  }
   uint32_t count = ring_of(o, v);
+  if (o->flags[v] & OPT_SHARP) {
+    relax_on_sharp_edges(o, v, count);
+    return;
+  }
   int boundary = o->flags[v] & OPT_BOUNDARY;
   double target[3], q[3];
   int kind = relaxation_target(o, v, count, target);
@@ -351,12 +489,29 @@ enum { FLIP_PASSES = 4 };
 
 mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
+                        const mco_features *features, const mco_feature_segments_of *segments,
                         uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
-                        uint32_t *flips) {
+                        uint32_t *flips, uint32_t on_features[2]) {
   *flips = 0;
+  on_features[0] = on_features[1] = 0;
   if (!rounds || !coarse->face_count) return MCO_OK;
   opt o;
   mco_result r = opt_build(&o, coarse, surface, surface_topology, face_vertex);
+  if (r == MCO_OK && features && segments) {
+    o.features = features, o.segments = segments;
+    /* the vertices of clusters that hold sharp edges onto them, where that
+       turns none of their triangles over (the others on later rounds) */
+    for (uint32_t v = 0; v < o.V; ++v) {
+      double q[3];
+      int kind = mco_feature_point(surface, features, segments, v, position_of(&o, v), q);
+      if (!kind || o.out[v] == MCO_NONE) continue;
+      o.flags[v] |= kind == 2 ? OPT_CORNER : OPT_SHARP;
+      if (keeps_fan(&o, v, q, 0)) {
+        memcpy(o.pos + 3 * (size_t)v, q, sizeof q);
+        on_features[kind - 1]++;
+      }
+    }
+  }
   for (uint32_t round = 0; r == MCO_OK && round < rounds; ++round) {
     if (cancel && cancel(cancel_user)) {
       r = MCO_ERROR_CANCELLED;

@@ -109,6 +109,7 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
   mco_json_kdouble(j, "min_handle", o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle);
   mco_json_kdouble(j, "adapt", report->adapt);
+  mco_json_kdouble(j, "sharp", report->sharp_angle);
   mco_json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
   mco_json_end_object(j);
 }
@@ -206,6 +207,13 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   mco_json_begin_object(j);
   mco_json_kuint(j, "rounds", report->optimize_rounds);
   mco_json_kuint(j, "flips", report->optimize_flips);
+  mco_json_end_object(j);
+  mco_json_key(j, "sharp");
+  mco_json_begin_object(j);
+  mco_json_kuint(j, "edges", report->sharp_edges);
+  mco_json_kuint(j, "corners", report->sharp_corners);
+  mco_json_kuint(j, "vertices_on_edges", report->vertices_on_sharp_edges);
+  mco_json_kuint(j, "vertices_on_corners", report->vertices_on_corners);
   mco_json_end_object(j);
   mco_json_key(j, "topology_changes");
   mco_json_begin_object(j);
@@ -327,6 +335,14 @@ char *mco_compare_json(const mco_compare_result *c, const mco_mesh *reference, c
   mco_json_kuint(j, "interior_vertices", c->interior_vertices);
   mco_json_kdouble(j, "pct_valence6_interior", c->pct_valence6_interior);
   mco_json_kdouble(j, "pct_valence5to7_interior", c->pct_valence5to7_interior);
+  mco_json_key(j, "angle_histogram");
+  mco_json_begin_array(j);
+  for (int b = 0; b < MCO_ANGLE_BINS; ++b) mco_json_uint(j, c->angle_histogram[b]);
+  mco_json_end_array(j);
+  mco_json_key(j, "valence_histogram");
+  mco_json_begin_array(j);
+  for (int b = 0; b < MCO_VALENCE_BINS; ++b) mco_json_uint(j, c->valence_histogram[b]);
+  mco_json_end_array(j);
   mco_json_kdouble(j, "hausdorff_pct", c->hausdorff_pct);
   mco_json_kdouble(j, "hausdorff_mesh_to_reference_pct", c->hausdorff_mesh_to_reference_pct);
   mco_json_kdouble(j, "hausdorff_reference_to_mesh_pct", c->hausdorff_reference_to_mesh_pct);

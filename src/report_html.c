@@ -370,10 +370,10 @@ static void put_run(FILE *f, const page *p) {
   row(f, "n", "%s (the range for this input: %s to %s)", count_text(a, r->n),
       count_text(b, r->n_min), count_text(c, r->n_max));
   row(f, "options",
-      "init %s, place %s, relax %u, optimize %u, min-handle %g, adapt %g, faces per cluster %g, "
-      "seed %llu",
+      "init %s, place %s, relax %u, optimize %u, min-handle %g, adapt %g, sharp %g, faces per "
+      "cluster %g, seed %llu",
       mco_init_name(o->init), mco_placement_name(o->placement), r->relax_rounds, r->optimize_rounds,
-      r->min_handle, r->adapt, r->faces_per_cluster, (unsigned long long)o->seed);
+      r->min_handle, r->adapt, r->sharp_angle, r->faces_per_cluster, (unsigned long long)o->seed);
   row(f, "faces clustered", "%s (after %u rounds of refinement)", count_text(a, r->refined_faces),
       r->refine_rounds);
   row(f, "minimisation", "%u pass%s, %s faces moved", r->passes, r->passes == 1 ? "" : "es",
@@ -387,6 +387,9 @@ static void put_run(FILE *f, const page *p) {
       count_text(a, r->collapses), r->collapses_folding, r->edge_splits, r->angle_flips);
   row(f, "optimisation at fixed n", "%u round%s, %s edges flipped", r->optimize_rounds,
       r->optimize_rounds == 1 ? "" : "s", count_text(a, r->optimize_flips));
+  row(f, "sharp edges", "%s (%u corners); %u output vertices on corners, %u on sharp edges",
+      count_text(a, r->sharp_edges), r->sharp_corners, r->vertices_on_corners,
+      r->vertices_on_sharp_edges);
   row(f, "changes of topology",
       "%u holes closed, %u handles cut, %u components dropped (before clustering: %u loops "
       "closed, %u handles cut; on the coarse mesh: %u handles cut, %u necks cut, %u holes closed, "

@@ -160,6 +160,14 @@ with tempfile.TemporaryDirectory() as tmp:
     for bad in ("0.5", "11", "x"):
         check("coarsen --adapt %s is a usage error" % bad,
               run("coarsen", demo, again, "-n", "200", "--adapt", bad).returncode == 2)
+    p = run("coarsen", demo, again, "-n", "200", "--sharp", "0", "--json")
+    d3 = json.loads(p.stdout) if p.returncode == 0 else None
+    ok = d3 is not None and d3["options"]["sharp"] == 0 and d3["sharp"]["edges"] == 0
+    ok = ok and d0 is not None and d0["options"]["sharp"] == 40 and d3["output"]["vertices"] == 200
+    check("coarsen --sharp 0 looks for no sharp edges (40 degrees by default)", ok, p.stderr)
+    for bad in ("-1", "181", "x"):
+        check("coarsen --sharp %s is a usage error" % bad,
+              run("coarsen", demo, again, "-n", "200", "--sharp", bad).returncode == 2)
     code, di, _ = info(demo)
     p = run("coarsen", demo, below, "-n", "10%", "--json")
     d = json.loads(p.stdout) if p.returncode == 0 else None

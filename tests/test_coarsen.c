@@ -1199,6 +1199,101 @@ static mco_mesh icosphere(int subdivisions, double scale) {
   return m;
 }
 
+/* A cube of side 2 about the origin, each face a k by k grid of squares cut
+   in two, outwards. */
+static mco_mesh cube(uint32_t k) {
+  mco_mesh grid;
+  grid.vertex_count = 6 * 6 * k * k;
+  grid.face_count = 6 * 2 * k * k;
+  grid.positions = (double *)malloc(24 * (size_t)grid.vertex_count);
+  grid.indices = (uint32_t *)malloc(12 * (size_t)grid.face_count);
+  uint32_t v = 0, t = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign = -1; sign <= 1; sign += 2) {
+      int u = (axis + 1) % 3, w = (axis + 2) % 3; /* e_u x e_w = e_axis */
+      if (sign < 0) u = (axis + 2) % 3, w = (axis + 1) % 3;
+      for (uint32_t i = 0; i < k; ++i)
+        for (uint32_t j = 0; j < k; ++j) {
+          double corner[4][2] = {{(double)i, (double)j},
+                                 {i + 1.0, (double)j},
+                                 {i + 1.0, j + 1.0},
+                                 {(double)i, j + 1.0}};
+          uint32_t first = v;
+          for (int c = 0; c < 4; ++c) {
+            double *x = grid.positions + 3 * (size_t)v++;
+            x[axis] = sign;
+            x[u] = -1 + 2 * corner[c][0] / k;
+            x[w] = -1 + 2 * corner[c][1] / k;
+          }
+          uint32_t quad[6] = {first, first + 1, first + 2, first, first + 2, first + 3};
+          memcpy(grid.indices + 3 * (size_t)t, quad, sizeof quad);
+          t += 2;
+        }
+    }
+  grid.vertex_count = v;
+  mco_mesh m;
+  CHECK(mco_clean(&grid, NULL, &m, NULL) == MCO_OK);
+  mco_mesh_free(&grid);
+  return m;
+}
+
+/* Sharp edges on a cube: its 8 corners are found and are vertices of the
+   output, which is far closer to the cube than without them (its edges
+   cut across otherwise), at exactly n, valid, with good triangles. */
+static void test_sharp_edges(void) {
+  mco_mesh m = cube(24);
+  const uint32_t n = 200;
+  double hausdorff[2] = {0, 0};
+  for (int sharp = 0; sharp < 2; ++sharp) {
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = n;
+    o.sharp_angle = sharp ? 0 : -1; /* the default, or none */
+    mco_mesh out;
+    mco_coarsen_report rep;
+    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
+    check_output(sharp ? "cube" : "cube, no sharp edges", &out, n, &rep);
+    shape s = shape_of(&out);
+    CHECK(s.components == 1 && s.genus == 0 && s.loops == 0 && s.volume > 0);
+    mco_compare_result c;
+    CHECK(mco_compare(&m, &out, 200000, 1, &c) == MCO_OK);
+    hausdorff[sharp] = c.hausdorff_pct;
+    uint32_t corners = 0;
+    for (uint32_t v = 0; v < out.vertex_count; ++v) {
+      const double *x = out.positions + 3 * (size_t)v;
+      corners += fabs(fabs(x[0]) - 1) < 1e-12 && fabs(fabs(x[1]) - 1) < 1e-12 &&
+                 fabs(fabs(x[2]) - 1) < 1e-12;
+    }
+    printf(
+        "  cube at %u, sharp %s: %llu sharp edges, %u corners, %u + %u vertices on them, "
+        "%u output vertices at the cube's corners, Hausdorff %.4f%%, Q %.3f\n",
+        n, sharp ? "on" : "off", (unsigned long long)rep.sharp_edges, rep.sharp_corners,
+        rep.vertices_on_corners, rep.vertices_on_sharp_edges, corners, c.hausdorff_pct, c.q_mean);
+    if (sharp) {
+      CHECK(rep.sharp_angle == MCO_DEFAULT_SHARP_ANGLE);
+      CHECK_EQ_U(rep.sharp_edges, 12 * 24);
+      CHECK_EQ_U(rep.sharp_corners, 8);
+      CHECK_EQ_U(rep.vertices_on_corners, 8);
+      CHECK_EQ_U(corners, 8);
+      CHECK(c.q_mean >= 0.8);
+    } else {
+      CHECK(rep.sharp_angle == 0 && rep.sharp_edges == 0);
+    }
+    mco_mesh_free(&out);
+    mco_coarsen_report_free(&rep);
+  }
+  CHECK(hausdorff[1] < 0.5 * hausdorff[0]);
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = n;
+  o.sharp_angle = 181;
+  mco_mesh out;
+  mco_coarsen_report rep;
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_INVALID_ARGUMENT);
+  mco_coarsen_report_free(&rep);
+  mco_mesh_free(&m);
+}
+
 /* Mean edge length of the triangles whose centroid has |x| in [lo, hi). */
 static double mean_edge_where(const mco_mesh *m, double lo, double hi) {
   double total = 0;
@@ -1280,6 +1375,9 @@ static void test_compare(void) {
   CHECK_EQ_U(c.self_intersections, 0);
   CHECK_EQ_U(c.interior_vertices, 12);
   CHECK(c.pct_valence6_interior == 0 && c.pct_valence5to7_interior == 100); /* valence 5 */
+  /* the histograms: 20 triangles of 60 degrees, 12 vertices of valence 5 */
+  for (int b = 0; b < MCO_ANGLE_BINS; ++b) CHECK_EQ_U(c.angle_histogram[b], b == 5 ? 20 : 0);
+  for (int b = 0; b < MCO_VALENCE_BINS; ++b) CHECK_EQ_U(c.valence_histogram[b], b == 2 ? 12 : 0);
   mco_mesh_free(&ico);
   /* a fine sphere against one scaled by 1.1: 10% of the radius; the
      diagonal of the unit sphere's box is 2 sqrt(3) */
@@ -1290,6 +1388,14 @@ static void test_compare(void) {
          expected, c.rms_pct);
   CHECK(fabs(c.hausdorff_pct - expected) < 0.02 * expected);
   CHECK(c.rms_pct <= c.hausdorff_pct && c.rms_pct > 0.9 * expected);
+  /* every triangle and interior vertex in one bin: valences 5 and 6 only */
+  uint64_t triangles = 0, vertices = 0;
+  for (int k = 0; k < MCO_ANGLE_BINS; ++k) triangles += c.angle_histogram[k];
+  for (int k = 0; k < MCO_VALENCE_BINS; ++k) vertices += c.valence_histogram[k];
+  CHECK_EQ_U(triangles, b.face_count);
+  CHECK_EQ_U(vertices, c.interior_vertices);
+  CHECK_EQ_U(c.valence_histogram[2], 12);
+  CHECK_EQ_U(c.valence_histogram[3], b.vertex_count - 12);
   mco_mesh_free(&a);
   mco_mesh_free(&b);
   /* two triangles that cross, and two that do not */
@@ -1327,6 +1433,7 @@ int main(int argc, char **argv) {
   }
   RUN(test_compare);
   RUN(test_adapt);
+  RUN(test_sharp_edges);
   RUN(test_collapse);
   RUN(test_bunny_sizes);
   RUN(test_topology_kept);

@@ -288,6 +288,7 @@ def coarsen(
     optimize=None,
     min_handle=1.0,
     adapt=1.0,
+    sharp=None,
     faces_per_cluster=8.0,
     threads=0,
     weld_tolerance=0.0,
@@ -305,7 +306,8 @@ def coarsen(
     default, MCO_DEFAULT_OPTIMIZE_ROUNDS), min_handle (cluster diameters, 0
     keeps every handle), adapt (1 uniform, up to 10: sizes follow the
     curvature, neighbouring triangles' sizes in a ratio of about adapt at
-    most), faces_per_cluster (1 to 1000), threads (0: the
+    most), sharp (degrees, 0 to 180, 0 none; None: the library's default,
+    MCO_DEFAULT_SHARP_ANGLE), faces_per_cluster (1 to 1000), threads (0: the
     machine's cores; the result does not depend on it), weld_tolerance (0 to
     0.1 of the diagonal), clusters (a .ply path: the clustered input with
     each face's cluster). The report is the dict of `coarsen --json`
@@ -342,6 +344,9 @@ def coarsen(
     handle = _ranged(min_handle, "min_handle", 0.0, 100.0)
     o.min_handle = -1.0 if handle == 0 else handle
     o.adapt = _ranged(adapt, "adapt", 1.0, 10.0)
+    if sharp is not None:
+        angle = _ranged(sharp, "sharp", 0.0, 180.0)
+        o.sharp_angle = -1.0 if angle == 0 else angle
     o.faces_per_cluster = _ranged(faces_per_cluster, "faces_per_cluster", 1.0, 1000.0)
     if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 0 <= threads <= 64:
         raise ValueError("threads must be a whole number from 0 (all cores) to 64, not %r" % (threads,))

@@ -28,6 +28,7 @@ _VALUE_OPTIONS = {
     "optimize": "--optimize",
     "min_handle": "--min-handle",
     "adapt": "--adapt",
+    "sharp": "--sharp",
     "faces_per_cluster": "--faces-per-cluster",
     "threads": "--threads",
     "weld_tolerance": "--weld-tolerance",
@@ -202,7 +203,7 @@ def _bar(done, total, line):
 
 _USAGE = """usage: meshcoarsen batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S]
                          [--seed S] [--init hfc|grow] [--place surface|qem|vertex] [--relax R]
-                         [--optimize R] [--min-handle X] [--adapt G] [--faces-per-cluster S] [--threads T] [--weld-tolerance T]
+                         [--optimize R] [--min-handle X] [--adapt G] [--sharp DEG] [--faces-per-cluster S] [--threads T] [--weld-tolerance T]
 each IN coarsened to OUTDIR/<its name> (its format), one line per file in OUTDIR/batch.jsonl;
 files already done are skipped; exit code 0 only when every file succeeded"""
 

@@ -12,11 +12,14 @@ from . import _config
 
 
 def _declarations(header_text):
-    lines, skipping, depth = [], False, 0
+    lines, skipping, depth, numbers = [], False, 0, {}
     for line in header_text.splitlines():
         stripped = line.strip()
         if stripped.startswith("#"):
             directive = stripped[1:].strip()
+            number = re.match(r"define\s+(MCO_\w+)\s+(\d+)$", directive)
+            if number:  # whole-number constants, written out where they size arrays
+                numbers[number.group(1)] = number.group(2)
             if directive.startswith("ifdef __cplusplus"):
                 skipping, depth = True, 0
             elif skipping and directive.startswith("if"):
@@ -30,6 +33,8 @@ def _declarations(header_text):
         if not skipping:
             lines.append(line)
     text = "\n".join(lines)
+    for name, value in numbers.items():
+        text = re.sub(r"\b%s\b" % name, value, text)
     return re.sub(r"\bMCO_API\s+", "", text)
 
 

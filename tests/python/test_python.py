@@ -65,15 +65,15 @@ def test_same_bytes_as_the_program(tmp_path, bunny, n, text):
 
 def test_options_reach_the_library(tmp_path, bunny):
     v, f, report = mc.coarsen(*bunny, 500, seed=7, init="grow", place="qem", relax=0, min_handle=0, faces_per_cluster=4,
-                              adapt=1.5)
+                              adapt=1.5, sharp=60)
     o = report["options"]
-    assert (o["seed"], o["init"], o["place"], o["relax"], o["min_handle"], o["faces_per_cluster"], o["adapt"]) == \
-        (7, "grow", "qem", 0, 0, 4, 1.5)
+    assert (o["seed"], o["init"], o["place"], o["relax"], o["min_handle"], o["faces_per_cluster"], o["adapt"],
+            o["sharp"]) == (7, "grow", "qem", 0, 0, 4, 1.5, 60)
     mine, theirs = tmp_path / "python.ply", tmp_path / "program.ply"
     mc.write(mine, v, f)
     run_program("coarsen", mesh_path("bunny"), str(theirs), "-n", "500", "--seed", "7", "--init", "grow",
                 "--place", "qem", "--relax", "0", "--min-handle", "0", "--faces-per-cluster", "4", "--adapt", "1.5",
-                "-q")
+                "--sharp", "60", "-q")
     assert mine.read_bytes() == theirs.read_bytes()
 
 
@@ -145,7 +145,7 @@ def test_n_out_of_range(small):
         with pytest.raises(ValueError):
             mc.coarsen(v, f, bad)
     for option, value in [("init", "k-means"), ("place", "top"), ("relax", 101), ("threads", -1),
-                          ("min_handle", -1), ("faces_per_cluster", 0.5), ("adapt", 0.9), ("adapt", 11), ("weld_tolerance", 1), ("seed", -1)]:
+                          ("min_handle", -1), ("faces_per_cluster", 0.5), ("adapt", 0.9), ("adapt", 11), ("sharp", -1), ("sharp", 200), ("weld_tolerance", 1), ("seed", -1)]:
         with pytest.raises(ValueError, match=option):
             mc.coarsen(v, f, 10, **{option: value})
 
@@ -194,6 +194,9 @@ def test_info_and_compare_are_the_programs_objects(tmp_path, bunny):
     assert c["json_version"] == 1 and c["reference_file"] is None
     assert 0.5 < c["q_mean"] <= 1 and c["hausdorff_pct"] > 0
     assert c["topology"]["mesh"]["referenced_vertices"] == 300
+    assert len(c["angle_histogram"]) == 6 and sum(c["angle_histogram"]) == len(f)
+    assert len(c["valence_histogram"]) == 8 and sum(c["valence_histogram"]) == c["interior_vertices"]
+    assert c["valence_histogram"][3] == round(c["pct_valence6_interior"] * c["interior_vertices"] / 100)
 
 
 def test_meshio_round_trip(tmp_path, small):
