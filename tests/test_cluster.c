@@ -101,7 +101,8 @@ static void check_mesh(const char *path, uint32_t n) {
   uint64_t sum = 0;
   for (uint32_t c = 0; c < C; ++c) sum += budget[c];
   CHECK_EQ_U(sum, n);
-  mco_cluster_input in = {F, m.indices, &t, weight, centroid, 0, NULL, 1, NULL, NULL, NULL, NULL, NULL, NULL, 0};
+  mco_cluster_input in = {F,    m.indices, &t,   weight, centroid, 0,    NULL, 1,
+                          NULL, NULL,      NULL, NULL,   NULL,     NULL, 0};
   uint32_t *cluster = (uint32_t *)malloc(sizeof(uint32_t) * F),
            *again = (uint32_t *)malloc(sizeof(uint32_t) * F);
   uint32_t count = 0;
