@@ -849,6 +849,16 @@ static mco_result stage_refine(pipeline *p) {
   return r;
 }
 
+/* The initial clustering of the working mesh into p->w.cluster, as the
+   options ask: hierarchical by default (measured: lower energy, better
+   triangles; README), growth from seeds when asked. */
+static mco_result initial_clusters(pipeline *p, uint32_t *clusters) {
+  mco_work *w = &p->w;
+  return p->o->init != MCO_INIT_GROW
+             ? mco_cluster_init_hierarchical(&p->in, w->budget, w->cluster, clusters)
+             : mco_cluster_init_grow(&p->in, w->budget, p->o->seed, w->cluster, clusters);
+}
+
 /* 4. initial clusters, on the working mesh with its thin handles cut (and
    those the growth had to wrap a cluster around), every piece with as many
    faces as clusters at least */
@@ -915,12 +925,7 @@ static mco_result stage_init(pipeline *p) {
       w->cluster = (uint32_t *)mco_alloc_array((size_t)w->mesh.face_count + 1, sizeof(uint32_t));
       if (!w->cluster) r = MCO_ERROR_OUT_OF_MEMORY;
     }
-    /* hierarchical by default (measured: lower energy, better triangles;
-       README); growth from seeds when asked */
-    if (r == MCO_OK)
-      r = p->o->init != MCO_INIT_GROW
-              ? mco_cluster_init_hierarchical(in, w->budget, w->cluster, &clusters)
-              : mco_cluster_init_grow(in, w->budget, p->o->seed, w->cluster, &clusters);
+    if (r == MCO_OK) r = initial_clusters(p, &clusters);
     if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_INTERNAL; /* enough faces: see above */
     if (r == MCO_OK && clusters != p->n) r = MCO_ERROR_INTERNAL; /* cannot happen */
     if (r != MCO_OK || forced.size == 0 || attempt == MAX_FORCED_CUTS || p->scan_area == 0) break;
@@ -1068,10 +1073,7 @@ static mco_result stage_adapt(pipeline *p) {
   mco_result r =
       mco_adapt_weights(&w->mesh, &w->topo, w->cluster, p->n, w->budget, p->adapt, w->weight);
   uint32_t clusters = 0;
-  if (r == MCO_OK)
-    r = p->o->init != MCO_INIT_GROW
-            ? mco_cluster_init_hierarchical(&p->in, w->budget, w->cluster, &clusters)
-            : mco_cluster_init_grow(&p->in, w->budget, p->o->seed, w->cluster, &clusters);
+  if (r == MCO_OK) r = initial_clusters(p, &clusters);
   if (r == MCO_ERROR_INVALID_ARGUMENT || (r == MCO_OK && clusters != p->n))
     r = MCO_ERROR_INTERNAL; /* the same faces and budgets as the first time */
   rep->seconds_init += seconds_now() - t0;

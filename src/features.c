@@ -294,7 +294,6 @@ mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, dou
       uint32_t kept = 0;
       for (uint32_t i = start[v]; i < start[v + 1]; ++i) kept += f->sharp[edges[i]];
       if (kept > 2) f->corner[v] = 1;
-      if (!kept) f->corner[v] = 0;
     }
     for (uint32_t v = 0; v < V; ++v) f->corners += f->corner[v];
     for (uint32_t h = 0; h < 3 * F; ++h) f->sharp_edges += f->sharp[h] && t->opposite[h] > h;

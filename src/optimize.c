@@ -258,25 +258,45 @@ static void apply_flip(opt *o, uint32_t h) {
   --o->degree[u], --o->degree[v], ++o->degree[x], ++o->degree[y];
 }
 
+/* The point nearest p of the surface faces of vertex c's cluster (with
+   `boundary`, of their boundary edges only) into q, where nearer than
+   *best (the squared distance, updated). */
+static void closest_in_cluster(const opt *o, uint32_t c, int boundary, const double *p,
+                               double *best, double *q) {
+  const mco_mesh *s = o->surface;
+  for (uint32_t j = o->cluster_start[c]; j < o->cluster_start[c + 1]; ++j) {
+    uint32_t f = o->cluster_faces[j];
+    const uint32_t *corner = s->indices + 3 * (size_t)f;
+    double x[3], d;
+    if (!boundary) {
+      d = mco_triangle_closest(p, s->positions + 3 * (size_t)corner[0],
+                               s->positions + 3 * (size_t)corner[1],
+                               s->positions + 3 * (size_t)corner[2], x);
+      if (d < *best) *best = d, memcpy(q, x, sizeof x);
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (o->surface_opposite[3 * (size_t)f + (size_t)k] != MCO_NONE) continue;
+      const double *e0 = s->positions + 3 * (size_t)corner[k],
+                   *e1 = s->positions + 3 * (size_t)corner[(k + 1) % 3];
+      /* a segment: the triangle e0 e1 e1 */
+      d = mco_triangle_closest(p, e0, e1, e1, x);
+      if (d < *best) *best = d, memcpy(q, x, sizeof x);
+    }
+  }
+}
+
 /* The squared distance from p to the surface faces of the clusters of
    vertices c[0 .. count). */
 static double distance_to_clusters(const opt *o, const uint32_t *c, int count, const double *p) {
-  const mco_mesh *s = o->surface;
-  double best = INFINITY;
-  for (int i = 0; i < count; ++i)
-    for (uint32_t j = o->cluster_start[c[i]]; j < o->cluster_start[c[i] + 1]; ++j) {
-      const uint32_t *corner = s->indices + 3 * (size_t)o->cluster_faces[j];
-      double x[3], d = mco_triangle_closest(p, s->positions + 3 * (size_t)corner[0],
-                                            s->positions + 3 * (size_t)corner[1],
-                                            s->positions + 3 * (size_t)corner[2], x);
-      if (d < best) best = d;
-    }
+  double best = INFINITY, q[3];
+  for (int i = 0; i < count; ++i) closest_in_cluster(o, c[i], 0, p, &best, q);
   return best;
 }
 
 /* The flip of h where its two triangles are bent and its midpoint lies
-   off the input surface while the other diagonal's lies at most half as
-   far: an edge across a crease (or across a hollow) becomes the one along
+   off the input surface while the other diagonal's lies at most a quarter
+   as far: an edge across a crease (or across a hollow) becomes the one along
    it. 1 when flipped. */
 static int try_fitting_flip(opt *o, uint32_t h) {
   uint32_t g = o->opp[h];
@@ -322,32 +342,9 @@ static uint32_t flip_round(opt *o) {
    is none. */
 static int project(const opt *o, uint32_t v, uint32_t count, int boundary, const double *p,
                    double *q) {
-  const mco_mesh *s = o->surface;
   double best = INFINITY;
-  for (uint32_t i = boundary ? count : 0; i <= count; ++i) {
-    uint32_t c = i < count ? o->ring[i] : v;
-    for (uint32_t j = o->cluster_start[c]; j < o->cluster_start[c + 1]; ++j) {
-      uint32_t f = o->cluster_faces[j];
-      const uint32_t *corner = s->indices + 3 * (size_t)f;
-      const double *a = s->positions + 3 * (size_t)corner[0],
-                   *b = s->positions + 3 * (size_t)corner[1],
-                   *c3 = s->positions + 3 * (size_t)corner[2];
-      double x[3], d;
-      if (!boundary) {
-        d = mco_triangle_closest(p, a, b, c3, x);
-        if (d < best) best = d, memcpy(q, x, sizeof x);
-        continue;
-      }
-      for (int k = 0; k < 3; ++k) {
-        if (o->surface_opposite[3 * (size_t)f + (size_t)k] != MCO_NONE) continue;
-        const double *e0 = s->positions + 3 * (size_t)corner[k],
-                     *e1 = s->positions + 3 * (size_t)corner[(k + 1) % 3];
-        /* a segment: the triangle e0 e1 e1 */
-        d = mco_triangle_closest(p, e0, e1, e1, x);
-        if (d < best) best = d, memcpy(q, x, sizeof x);
-      }
-    }
-  }
+  for (uint32_t i = boundary ? count : 0; i <= count; ++i)
+    closest_in_cluster(o, i < count ? o->ring[i] : v, boundary, p, &best, q);
   return best < INFINITY;
 }
 
