@@ -865,6 +865,96 @@ static int join_stretches(const mco_cluster_input *in, const uint32_t *cluster, 
   return apply_stretch_ends(ct, &ch) ? 1 : -1;
 }
 
+static int contacts_move(contacts *ct, const mco_cluster_input *in, const uint32_t *cluster,
+                         uint32_t f, uint32_t p, uint32_t q);
+
+/* The minimisation's contacts kept between calls. */
+struct mco_cluster_contacts {
+  contacts ct;
+  uint32_t clusters; /* the per-cluster arrays' room */
+  int built;
+  uint64_t fingerprint; /* of the clusters they are of (labels_fingerprint) */
+};
+
+/* A hash of every face's cluster: the contacts are followed from the
+   clusters given only where they are the ones the contacts were left at. */
+static uint64_t labels_fingerprint(const uint32_t *cluster, uint32_t face_count) {
+  uint64_t h = face_count;
+  for (uint32_t f = 0; f < face_count; ++f) h = splitmix(h ^ cluster[f]);
+  return h;
+}
+
+mco_cluster_contacts *mco_cluster_contacts_new(void) {
+  return (mco_cluster_contacts *)mco_calloc_array(1, sizeof(mco_cluster_contacts));
+}
+
+void mco_cluster_contacts_free(mco_cluster_contacts *k) {
+  if (!k) return;
+  contacts_free(&k->ct);
+  free(k);
+}
+
+int mco_cluster_contacts_same(const mco_cluster_contacts *a, const mco_cluster_contacts *b,
+                              uint32_t cluster_count) {
+  if (!a->built || !b->built) return 0;
+  for (int side = 0; side < 2; ++side) {
+    const contacts *x = side ? &b->ct : &a->ct, *y = side ? &a->ct : &b->ct;
+    for (size_t i = 0; i < x->size; ++i) {
+      if (!x->keys[i] || (!x->count[i] && !x->ends[i])) continue;
+      size_t slot = contact_slot(y, x->keys[i]);
+      if (!y->keys[slot] || y->count[slot] != x->count[i] || y->ends[slot] != x->ends[i]) return 0;
+    }
+  }
+  size_t bytes = sizeof(uint32_t) * cluster_count;
+  return !memcmp(a->ct.neighbours, b->ct.neighbours, bytes) &&
+         !memcmp(a->ct.boundary, b->ct.boundary, bytes) && !memcmp(a->ct.runs, b->ct.runs, bytes);
+}
+
+/* Room in the per-cluster counts for `clusters` (the new ones zero). */
+static int contacts_room(mco_cluster_contacts *k, uint32_t clusters) {
+  if (clusters <= k->clusters) return 1;
+  uint32_t **arrays[3] = {&k->ct.neighbours, &k->ct.boundary, &k->ct.runs};
+  for (int i = 0; i < 3; ++i) {
+    uint32_t *a = (uint32_t *)mco_realloc_array(*arrays[i], (size_t)clusters + 1, sizeof(uint32_t));
+    if (!a) return 0;
+    memset(a + k->clusters, 0, sizeof(uint32_t) * ((size_t)clusters + 1 - k->clusters));
+    *arrays[i] = a;
+  }
+  k->clusters = clusters;
+  return 1;
+}
+
+/* The contacts of the clusters `from` brought to those of `cluster`, each
+   face whose cluster differs moved in index order as the minimisation
+   moves one (exact: every count is local to the moved face). */
+static mco_result contacts_follow(const mco_cluster_input *in, const uint32_t *from,
+                                  const uint32_t *cluster, uint32_t cluster_count,
+                                  mco_cluster_contacts *k) {
+  const uint32_t F = in->face_count;
+  uint32_t *now = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  if (!now || !contacts_room(k, cluster_count)) {
+    free(now);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  memcpy(now, from, sizeof(uint32_t) * F);
+  end_changes ch;
+  mco_result r = MCO_OK;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    uint32_t p = now[f], q = cluster[f];
+    if (p == q) continue;
+    if (p == MCO_NONE || q == MCO_NONE) {
+      r = MCO_ERROR_INVALID_ARGUMENT; /* not a move: made from nothing instead */
+      break;
+    }
+    stretch_ends_change(in, now, f, q, &ch);
+    if (!contacts_move(&k->ct, in, now, f, p, q) || !apply_stretch_ends(&k->ct, &ch))
+      r = MCO_ERROR_OUT_OF_MEMORY;
+    now[f] = q;
+  }
+  free(now);
+  return r;
+}
+
 static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
                                  uint32_t cluster_count, contacts *ct) {
   memset(ct, 0, sizeof *ct);
@@ -982,10 +1072,24 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   uint8_t *active = (uint8_t *)mco_alloc_array((size_t)F + 1, 1),
           *next = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
   mco_result r = have_sums && active && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  contacts ct;
-  memset(&ct, 0, sizeof ct);
+  contacts own;
+  memset(&own, 0, sizeof own);
+  mco_cluster_contacts *kept = progress->contacts;
+  contacts *ctp = kept ? &kept->ct : &own;
   end_changes changes;
-  if (r == MCO_OK && in->keep_topology) r = contacts_build(in, cluster, cluster_count, &ct);
+  if (r == MCO_OK && in->keep_topology) {
+    if (kept && kept->built && progress->contacts_from &&
+        labels_fingerprint(progress->contacts_from, F) == kept->fingerprint) {
+      kept->built = 0;
+      r = contacts_follow(in, progress->contacts_from, cluster, cluster_count, kept);
+    } else
+      r = MCO_ERROR_INVALID_ARGUMENT;
+    if (r == MCO_ERROR_INVALID_ARGUMENT) {
+      if (kept) contacts_free(&kept->ct), kept->clusters = 0;
+      r = contacts_build(in, cluster, cluster_count, ctp);
+      if (kept && r == MCO_OK) kept->clusters = cluster_count;
+    }
+  }
   if (r == MCO_OK) {
     if (progress->start_active)
       memcpy(active, progress->start_active, F);
@@ -1002,6 +1106,11 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
     for (uint32_t pass = 0; pass < max_passes; ++pass) {
       uint64_t moves = 0;
       for (uint32_t f = 0; f < F; ++f) {
+        uint64_t word;
+        if (!(f & 7) && f + 8 <= F && (memcpy(&word, active + f, 8), !word)) {
+          f += 7; /* eight faces not to visit */
+          continue;
+        }
         if (!active[f]) continue;
         uint32_t p = cluster[f];
         if (p == MCO_NONE || c.faces[p] <= 1) continue;
@@ -1027,13 +1136,13 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
         }
         if (best_q == MCO_NONE) continue;
         if (in->keep_topology ? !keeps_topology(in, cluster, f, p, best_q) ||
-                                    !keeps_neighbours(in, cluster, &ct, f, p, best_q) ||
+                                    !keeps_neighbours(in, cluster, ctp, f, p, best_q) ||
                                     !stretch_ends_change(in, cluster, f, best_q, &changes) ||
-                                    !keeps_stretches(&ct, &changes)
+                                    !keeps_stretches(ctp, &changes)
                               : !keeps_connected(in, cluster, f, best_j, p))
           continue;
-        if (in->keep_topology && (!contacts_move(&ct, in, cluster, f, p, best_q) ||
-                                  !apply_stretch_ends(&ct, &changes))) {
+        if (in->keep_topology && (!contacts_move(ctp, in, cluster, f, p, best_q) ||
+                                  !apply_stretch_ends(ctp, &changes))) {
           r = MCO_ERROR_OUT_OF_MEMORY;
           break;
         }
@@ -1076,7 +1185,11 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
   sums_free(&c);
   free(active);
   free(next);
-  contacts_free(&ct);
+  if (kept) {
+    kept->built = r == MCO_OK && in->keep_topology;
+    if (kept->built) kept->fingerprint = labels_fingerprint(cluster, F);
+  } else
+    contacts_free(&own);
   return r;
 }
 

@@ -208,6 +208,9 @@ typedef struct run {
   double start;
   const char *stage; /* for pass_tick */
   double stage_begin, stage_end;
+  /* the minimisation's contacts, from one call to the next (each call
+     checks they are of the clusters it starts from) */
+  mco_cluster_contacts *contacts;
 } run;
 
 static int cancelled(run *r, const char *stage, double done) {
@@ -247,6 +250,8 @@ static mco_result repair_minimise(const mco_cluster_input *in, mco_work *w, uint
   mco_cluster_progress again;
   memset(&again, 0, sizeof again);
   again.start_active = active;
+  again.contacts = state->contacts; /* as the last minimisation left them */
+  again.contacts_from = previous;
   again.tick = pass_tick;
   again.tick_user = state;
   state->stage = "repair", state->stage_begin = 0.8, state->stage_end = 0.9;
@@ -287,6 +292,9 @@ typedef struct checked_dual {
   double *raw;      /* each from its cluster's own faces (see place) */
   mco_vec_u32 triangles;
   uint8_t *bad, *skipped, *cluster_bad;
+  uint8_t *dual_bad; /* the dual's own defects (mco_dual_check) */
+  uint8_t *dirty;    /* scratch: clusters whose triangles changed */
+  mco_dual_cache *cache;
   uint32_t clusters, bad_count;
 } checked_dual;
 
@@ -297,6 +305,9 @@ static void checked_dual_free(checked_dual *d) {
   free(d->bad);
   free(d->skipped);
   free(d->cluster_bad);
+  free(d->dual_bad);
+  free(d->dirty);
+  mco_dual_cache_free(d->cache);
   memset(d, 0, sizeof *d);
 }
 
@@ -314,7 +325,46 @@ static int checked_dual_reserve(checked_dual *d, uint32_t clusters) {
   if (k) d->skipped = k;
   uint8_t *o = (uint8_t *)mco_realloc_array(d->cluster_bad, n, 1);
   if (o) d->cluster_bad = o;
-  return p && q && b && k && o;
+  uint8_t *u = (uint8_t *)mco_realloc_array(d->dual_bad, n, 1);
+  if (u) d->dual_bad = u;
+  uint8_t *y = (uint8_t *)mco_realloc_array(d->dirty, n, 1);
+  if (y) d->dirty = y;
+  return p && q && b && k && o && u && y;
+}
+
+/* The dual's own defects (mco_dual_check) into d->dual_bad: of the
+   clusters marked in d->dirty only, from the triangles that hold one of
+   them (a cluster's defects are those of its own triangles), the others'
+   kept; all where dirty is NULL. */
+static mco_result dual_defects(checked_dual *d, const uint8_t *dirty) {
+  const uint32_t *all = d->triangles.data;
+  uint32_t T = (uint32_t)(d->triangles.size / 3);
+  if (!dirty) {
+    uint32_t count = 0;
+    return mco_dual_check(all, T, d->clusters, d->dual_bad, &count);
+  }
+  mco_vec_u32 near;
+  memset(&near, 0, sizeof near);
+  for (uint32_t i = 0; i < T; ++i) {
+    const uint32_t *t = all + 3 * (size_t)i;
+    if (!dirty[t[0]] && !dirty[t[1]] && !dirty[t[2]]) continue;
+    if (!mco_vec_u32_grow(&near, 3)) {
+      free(near.data);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
+    memcpy(near.data + near.size, t, 3 * sizeof(uint32_t));
+    near.size += 3;
+  }
+  uint8_t *bad = (uint8_t *)mco_alloc_array((size_t)d->clusters + 1, 1);
+  uint32_t count = 0;
+  mco_result r =
+      bad ? mco_dual_check(near.data, (uint32_t)(near.size / 3), d->clusters, bad, &count)
+          : MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t c = 0; r == MCO_OK && c < d->clusters; ++c)
+    if (dirty[c]) d->dual_bad[c] = bad[c];
+  free(bad);
+  free(near.data);
+  return r;
 }
 
 /* The dual of the working clustering into d (room for `clusters`), its
@@ -323,11 +373,14 @@ static int checked_dual_reserve(checked_dual *d, uint32_t clusters) {
    every cluster of the dual's defects (mco_dual_check), of the clusters'
    own (mco_cluster_check, kept in d->cluster_bad) and of a polygon the
    dual had to leave out (d->skipped); d->bad_count counts them. With
-   recheck (per cluster), d->cluster_bad holds the clusters' own defects
-   from before and only those marked in recheck are looked at again (the
-   others have the same faces and neighbours); NULL: all. */
+   previous (the clusters of the last call on d, of which recheck marks
+   every cluster with a face changed since, or beside one), the dual is
+   built again only around the faces that changed, the clusters' own
+   defects looked at again only for those marked in recheck (the others
+   have the same faces and neighbours) and the dual's defects only for
+   the clusters whose triangles changed; NULL: all. */
 static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_placement placement,
-                                  const uint8_t *recheck, checked_dual *d,
+                                  const uint32_t *previous, const uint8_t *recheck, checked_dual *d,
                                   mco_coarsen_report *rep) {
   memset(d->skipped, 0, clusters);
   d->clusters = clusters;
@@ -337,14 +390,17 @@ static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_plac
   mco_result r = place(w, clusters, placement, recheck, d->raw, d->position);
   double t1 = seconds_now();
   mco_dual_defects defects;
-  if (r == MCO_OK)
-    r = mco_dual_build(&w->mesh, &w->topo, w->cluster, d->position, clusters, &d->triangles,
-                       &defects, d->skipped);
+  if (r == MCO_OK && !d->cache && !(d->cache = mco_dual_cache_new())) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memset(d->dirty, 0, clusters);
+    r = mco_dual_build(&w->mesh, &w->topo, w->cluster, previous, d->position, clusters, d->cache,
+                       &d->triangles, &defects, d->skipped, d->dirty);
+  }
   rep->seconds_place += t1 - t0;
   rep->seconds_dual += seconds_now() - t1;
-  if (r == MCO_OK)
-    r = mco_dual_check(d->triangles.data, (uint32_t)(d->triangles.size / 3), clusters, d->bad,
-                       &d->bad_count);
+  if (r == MCO_OK) r = dual_defects(d, previous ? d->dirty : NULL);
+  for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
+    if ((d->bad[c] = d->dual_bad[c]) != 0) d->bad_count++;
   for (uint32_t c = 0; c < clusters; ++c)
     if (!recheck || recheck[c]) d->cluster_bad[c] = 0;
   uint32_t own = 0;
@@ -462,7 +518,8 @@ static mco_result repair_by_splits(const mco_cluster_input *in, mco_work *w, uin
       /* after the first round, only the clusters the splits (and their
          minimisation) touched are placed and checked again */
       if (round > 0) mark_recheck(w, previous, clusters, recheck);
-      r = dual_and_checks(w, clusters, placement, round > 0 ? recheck : NULL, &d, state->report);
+      r = dual_and_checks(w, clusters, placement, round > 0 ? previous : NULL,
+                          round > 0 ? recheck : NULL, &d, state->report);
     }
     if (r != MCO_OK || d.bad_count == 0) break;
     uint32_t chosen = 0, after = clusters;
@@ -506,9 +563,10 @@ static mco_result minimise_merged(const mco_cluster_input *in, mco_work *w, uint
     memset(&again, 0, sizeof again);
     again.tick = pass_tick;
     again.tick_user = state;
+    again.contacts = state->contacts; /* made again: the collapses relabelled the clusters */
     r = mco_cluster_minimize(in, w->cluster, n, max_passes, &again);
   }
-  if (r == MCO_OK) r = dual_and_checks(w, n, placement, NULL, &d, state->report);
+  if (r == MCO_OK) r = dual_and_checks(w, n, placement, NULL, NULL, &d, state->report);
   if (r == MCO_OK && d.bad_count == 0) {
     *taken = 1;
     free(coarse->positions);
@@ -655,6 +713,7 @@ typedef struct pipeline {
 } pipeline;
 
 static void pipeline_free(pipeline *p) {
+  mco_cluster_contacts_free(p->state.contacts);
   mco_mesh_free(&p->clean);
   mco_topology_free(&p->topo);
   free(p->area);
@@ -1044,6 +1103,8 @@ static mco_result stage_minimise(pipeline *p) {
   double t0 = seconds_now();
   rep->stage = "minimise";
   if (cancelled(&p->state, "minimise", 0.3)) return MCO_ERROR_CANCELLED;
+  if (!p->state.contacts && !(p->state.contacts = mco_cluster_contacts_new()))
+    return MCO_ERROR_OUT_OF_MEMORY;
   mco_cluster_progress progress;
   memset(&progress, 0, sizeof progress);
   progress.energy_per_pass = (double *)mco_alloc_array(p->max_passes + 1, sizeof(double));
@@ -1051,6 +1112,7 @@ static mco_result stage_minimise(pipeline *p) {
   if (!progress.energy_per_pass) return MCO_ERROR_OUT_OF_MEMORY;
   progress.tick = pass_tick;
   progress.tick_user = &p->state;
+  progress.contacts = p->state.contacts; /* kept for the repairs' minimisations */
   mco_result r = mco_cluster_minimize(&p->in, p->w.cluster, p->n, p->max_passes, &progress);
   rep->energy_initial = progress.energy_initial;
   rep->energy_final = rep->energy_repaired = progress.energy_final;
@@ -1133,6 +1195,8 @@ static mco_result stage_repair(pipeline *p) {
   }
   free(made.changes.items);
   checked_dual_free(&checked);
+  mco_cluster_contacts_free(p->state.contacts);
+  p->state.contacts = NULL;
   return r;
 }
 
@@ -1282,7 +1346,7 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   memset(&p, 0, sizeof p);
   p.rep = rep;
   mco_result r = stage_options(&p, options);
-  run state = {p.o, rep, seconds_now(), "minimise", 0.3, 0.8};
+  run state = {p.o, rep, seconds_now(), "minimise", 0.3, 0.8, NULL};
   p.state = state;
   if (r == MCO_OK) r = stage_clean(&p, input, owned);
   if (r == MCO_OK) r = stage_budget(&p);

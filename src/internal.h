@@ -447,7 +447,20 @@ typedef struct mco_cluster_progress {
                                   whose cluster changed, and their neighbours); NULL: all */
   int (*tick)(void *user, uint32_t pass); /* optional, after each pass: nonzero cancels */
   void *tick_user;
+  /* optional: what the minimisation knows of the clusters' contacts, kept
+     from one call to the next (mco_cluster_contacts_new); contacts_from:
+     the clusters as the last call on it left them, from which the labels
+     have changed (clusters only added); NULL: made from nothing */
+  struct mco_cluster_contacts *contacts;
+  const uint32_t *contacts_from;
 } mco_cluster_progress;
+
+typedef struct mco_cluster_contacts mco_cluster_contacts;
+mco_cluster_contacts *mco_cluster_contacts_new(void); /* NULL out of memory */
+void mco_cluster_contacts_free(mco_cluster_contacts *contacts);
+/* 1 when both hold the same contacts of clusters 0..cluster_count (tests). */
+int mco_cluster_contacts_same(const mco_cluster_contacts *a, const mco_cluster_contacts *b,
+                              uint32_t cluster_count);
 
 /* Clusters per component: largest remainder over areas with minima 4
    (closed) or 3 (with boundary); below the sum of the minima, the smallest
@@ -648,13 +661,24 @@ typedef struct mco_dual_defects {
   uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (zigzag) */
   uint32_t polygons;                  /* m-gons (m >= 4) split into triangles */
 } mco_dual_defects;
+/* What the dual keeps from one build to the next (src/dual.c). */
+typedef struct mco_dual_cache mco_dual_cache;
+mco_dual_cache *mco_dual_cache_new(void); /* NULL out of memory */
+void mco_dual_cache_free(mco_dual_cache *cache);
 /* Appends the dual's triangles (3 cluster indices each) to `triangles`;
    skipped (optional, per cluster) marks the clusters of polygons it had to
-   leave out. */
+   leave out. With a cache (optional) built before on the same mesh for
+   the clusters `previous` (their count only grown since), only the input
+   vertices around the faces whose cluster changed are walked again (NULL
+   previous: all); the triangles are those a build from nothing gives.
+   dirty (optional, per cluster, zeroed by the caller) gets 1 for every
+   cluster whose triangles may differ from the last build's (all the first
+   time). */
 mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
-                          const uint32_t *cluster, const double *cluster_position,
-                          uint32_t cluster_count, mco_vec_u32 *triangles, mco_dual_defects *defects,
-                          uint8_t *skipped);
+                          const uint32_t *cluster, const uint32_t *previous,
+                          const double *cluster_position, uint32_t cluster_count,
+                          mco_dual_cache *cache, mco_vec_u32 *triangles, mco_dual_defects *defects,
+                          uint8_t *skipped, uint8_t *dirty);
 /* Each cluster's vertex at the point of its own faces nearest its mass
    centroid (the constrained centroid); with `only` (per cluster), the
    vertices of the clusters marked there, the others left as they are. */

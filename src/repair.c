@@ -163,16 +163,27 @@ static int stretch_edge(const mco_topology *t, const uint32_t *cluster, uint32_t
   return o > h || (recheck && *d < cluster_count && !recheck[*d]);
 }
 
+/* The faces to look at: faces[0..count) (ascending), or all where faces
+   is NULL. */
+typedef struct face_list {
+  const uint32_t *faces;
+  uint32_t count;
+} face_list;
+
+static uint32_t face_at(const face_list *l, uint32_t i) { return l->faces ? l->faces[i] : i; }
+
 static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology *t,
                                        const uint32_t *cluster, uint32_t cluster_count,
-                                       const uint8_t *recheck, uint8_t *bad, uint32_t *bad_count) {
-  const size_t H = 3 * (size_t)mesh->face_count;
+                                       const uint8_t *recheck, const face_list *look, uint8_t *bad,
+                                       uint32_t *bad_count) {
   size_t count = 0;
-  for (size_t h = 0; h < H; ++h) {
-    uint32_t c = cluster[h / 3], d;
-    if (c >= cluster_count || (recheck && !recheck[c])) continue;
-    count += (size_t)stretch_edge(t, cluster, cluster_count, recheck, h, c, &d);
-  }
+  for (uint32_t i = 0; i < look->count; ++i)
+    for (uint32_t k = 0; k < 3; ++k) {
+      size_t h = 3 * (size_t)face_at(look, i) + k;
+      uint32_t c = cluster[h / 3], d;
+      if (c >= cluster_count || (recheck && !recheck[c])) continue;
+      count += (size_t)stretch_edge(t, cluster, cluster_count, recheck, h, c, &d);
+    }
   /* (pair key, edge index) sorted by pair; ends per edge */
   uint64_t *pairs = (uint64_t *)mco_alloc_array(2 * count + 1, sizeof(uint64_t));
   uint32_t *ends = (uint32_t *)mco_alloc_array(2 * count + 1, sizeof(uint32_t));
@@ -185,7 +196,8 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
       pairs && ends && parent && degree && vertex_at && stamp ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
     size_t e = 0;
-    for (size_t h = 0; h < H; ++h) {
+    for (size_t i = 0; i < 3 * (size_t)look->count; ++i) {
+      size_t h = 3 * (size_t)face_at(look, (uint32_t)(i / 3)) + i % 3;
       uint32_t c = cluster[h / 3], d;
       if (c >= cluster_count || (recheck && !recheck[c])) continue;
       if (!stretch_edge(t, cluster, cluster_count, recheck, h, c, &d)) continue;
@@ -251,11 +263,13 @@ static uint32_t vertex_runs(const mco_topology *t, const uint32_t *cluster, uint
   if (m == 0) return 0;
   const uint32_t *fan = t->fan_faces + b;
   if (!(t->vertex_flags[v] & MCO_VERTEX_BOUNDARY)) /* a closed fan: from a change of cluster */
-    while (start < m && cluster[fan[start]] == cluster[fan[(start + m - 1) % m]]) ++start;
+    while (start < m && cluster[fan[start]] == cluster[fan[start ? start - 1 : m - 1]]) ++start;
   if (start == m) start = 0; /* one cluster all around */
-  for (uint32_t k = 0; k < m; ++k) {
-    uint32_t i = (start + k) % m, c = cluster[fan[i]];
-    if (c >= cluster_count || (k > 0 && cluster[fan[(i + m - 1) % m]] == c)) continue;
+  uint32_t before = cluster[fan[start ? start - 1 : m - 1]];
+  for (uint32_t k = 0, i = start; k < m; ++k, i = i + 1 < m ? i + 1 : 0) {
+    uint32_t c = cluster[fan[i]], same = k > 0 && before == c;
+    before = c;
+    if (c >= cluster_count || same) continue;
     if (recheck && !recheck[c]) continue;
     if (seen_at[c] == v + 1) {
       if (!bad[c]) bad[c] = 1, ++count;
@@ -275,19 +289,31 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
   int64_t *chi = (int64_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(int64_t));
   uint32_t *seen_at = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   uint8_t *used = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
-  /* with recheck: the vertices of the checked clusters' faces, each once */
+  /* with recheck: the vertices of the checked clusters' faces, each once,
+     and those faces */
   uint8_t *vertex_seen =
       recheck ? (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1) : NULL;
-  if (!chi || !seen_at || !used || (recheck && !vertex_seen)) {
+  mco_vec_u32 faces;
+  memset(&faces, 0, sizeof faces);
+  int ok = chi && seen_at && used && (!recheck || vertex_seen);
+  for (uint32_t f = 0; ok && recheck && f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c >= cluster_count || !recheck[c]) continue;
+    if (!(ok = mco_vec_u32_grow(&faces, 1))) break;
+    faces.data[faces.size++] = f;
+  }
+  if (!ok) {
     free(chi);
     free(seen_at);
     free(used);
     free(vertex_seen);
+    free(faces.data);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  for (uint32_t f = 0; f < mesh->face_count; ++f) {
-    uint32_t c = cluster[f];
-    if (c >= cluster_count || (recheck && !recheck[c])) continue;
+  face_list look = {recheck ? faces.data : NULL, recheck ? (uint32_t)faces.size : mesh->face_count};
+  for (uint32_t i = 0; i < look.count; ++i) {
+    uint32_t f = face_at(&look, i), c = cluster[f];
+    if (c >= cluster_count) continue;
     used[c] = 1;
     chi[c] += 2; /* F, doubled: E is counted by half-edges below */
     for (uint32_t k = 0; k < 3; ++k) {
@@ -304,9 +330,8 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
     for (uint32_t v = 0; v < mesh->vertex_count; ++v)
       count += vertex_runs(t, cluster, cluster_count, NULL, v, chi, seen_at, bad);
   else
-    for (uint32_t f = 0; f < mesh->face_count; ++f) {
-      uint32_t c = cluster[f];
-      if (c >= cluster_count || !recheck[c]) continue;
+    for (uint32_t i = 0; i < look.count; ++i) {
+      uint32_t f = look.faces[i];
       for (uint32_t k = 0; k < 3; ++k) {
         uint32_t v = mesh->indices[3 * (size_t)f + k];
         if (vertex_seen[v]) continue;
@@ -322,5 +347,8 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
   free(seen_at);
   free(used);
   free(vertex_seen);
-  return mark_split_stretches(mesh, t, cluster, cluster_count, recheck, bad, bad_count);
+  mco_result r =
+      mark_split_stretches(mesh, t, cluster, cluster_count, recheck, &look, bad, bad_count);
+  free(faces.data);
+  return r;
 }

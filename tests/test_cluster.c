@@ -74,6 +74,153 @@ static int always_cancel(void *user) {
   return 1;
 }
 
+/* xorshift: the tests' random numbers */
+static uint64_t next_random(uint64_t *x) {
+  *x ^= *x << 13, *x ^= *x >> 7, *x ^= *x << 17;
+  return *x;
+}
+
+/* Random faces take a neighbour's cluster; with split, a face and its
+   neighbours also go to a new cluster (*count grows). */
+static void change_clusters(const mco_topology *t, uint32_t F, uint32_t *cluster, uint32_t *count,
+                            int changes, int split, uint64_t *x) {
+  for (int k = 0; k < changes; ++k) {
+    uint64_t r = next_random(x);
+    uint32_t f = (uint32_t)(r % F), o = t->opposite[3 * f + (uint32_t)(r >> 40) % 3];
+    if (o != MCO_NONE && cluster[f] != MCO_NONE && cluster[o / 3] != MCO_NONE)
+      cluster[f] = cluster[o / 3];
+  }
+  if (!split) return;
+  uint32_t f = (uint32_t)(next_random(x) % F);
+  if (cluster[f] == MCO_NONE) return;
+  cluster[f] = *count;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * f + j];
+    if (o != MCO_NONE && cluster[o / 3] != MCO_NONE) cluster[o / 3] = *count;
+  }
+  ++*count;
+}
+
+/* Per cluster, a hash of the multiset of its dual triangles (as written,
+   orientation included). */
+static void incident_hashes(const mco_vec_u32 *tris, uint32_t count, uint64_t *hash) {
+  memset(hash, 0, sizeof(uint64_t) * count);
+  for (size_t i = 0; i < tris->size; i += 3) {
+    const uint32_t *t = tris->data + i;
+    uint32_t low = t[0] < t[1] ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2);
+    uint64_t key = 0x9e3779b97f4a7c15ull;
+    for (uint32_t k = 0; k < 3; ++k) {
+      key ^= t[(low + k) % 3];
+      next_random(&key);
+    }
+    for (uint32_t k = 0; k < 3; ++k) hash[t[k]] += key;
+  }
+}
+
+/* The dual built again around the faces that changed (with its cache) is
+   the one built from nothing, and marks dirty every cluster whose triangles
+   changed; the minimisation's contacts followed from the clusters the last
+   call left give what contacts made from nothing give. Random changes of
+   the clusters, with new clusters now and then, 40 rounds. */
+static void check_incremental(const mco_mesh *m, const mco_topology *t, const mco_cluster_input *in,
+                              const uint32_t *start, uint32_t n) {
+  const uint32_t F = m->face_count, most = n + 64;
+  uint32_t *now = (uint32_t *)malloc(sizeof(uint32_t) * F),
+           *before = (uint32_t *)malloc(sizeof(uint32_t) * F);
+  double *position = (double *)malloc(sizeof(double) * 3 * most);
+  uint8_t *dirty = (uint8_t *)calloc(most, 1), *skip_a = (uint8_t *)calloc(most, 1),
+          *skip_b = (uint8_t *)calloc(most, 1);
+  uint64_t *hash_before = (uint64_t *)calloc(most, sizeof(uint64_t)),
+           *hash_now = (uint64_t *)calloc(most, sizeof(uint64_t));
+  memcpy(now, start, sizeof(uint32_t) * F);
+  uint32_t count = n;
+  mco_dual_cache *cache = mco_dual_cache_new();
+  mco_vec_u32 a, b;
+  memset(&a, 0, sizeof a);
+  memset(&b, 0, sizeof b);
+  mco_dual_defects da, db;
+  CHECK(mco_place_on_surface(m, now, in->weight, count, NULL, position) == MCO_OK);
+  CHECK(mco_dual_build(m, t, now, NULL, position, count, cache, &a, &da, NULL, NULL) == MCO_OK);
+  incident_hashes(&a, count, hash_before);
+  uint64_t x = 0x2545f4914f6cdd1dull;
+  uint32_t same = 1, missed = 0, changed = 0, clean = 0;
+  for (int round = 0; round < 40; ++round) {
+    memcpy(before, now, sizeof(uint32_t) * F);
+    change_clusters(t, F, now, &count, 20, round % 4 == 0, &x);
+    CHECK(mco_place_on_surface(m, now, in->weight, count, NULL, position) == MCO_OK);
+    a.size = b.size = 0;
+    memset(dirty, 0, most);
+    memset(skip_a, 0, most);
+    memset(skip_b, 0, most);
+    CHECK(mco_dual_build(m, t, now, before, position, count, cache, &a, &da, skip_a, dirty) ==
+          MCO_OK);
+    CHECK(mco_dual_build(m, t, now, NULL, position, count, NULL, &b, &db, skip_b, NULL) == MCO_OK);
+    same &= a.size == b.size && !memcmp(a.data, b.data, a.size * sizeof(uint32_t)) &&
+            !memcmp(&da, &db, sizeof da) && !memcmp(skip_a, skip_b, count);
+    incident_hashes(&b, count, hash_now);
+    for (uint32_t c = 0; c < count; ++c) {
+      int differs = hash_now[c] != hash_before[c];
+      changed += differs;
+      missed += differs && !dirty[c];
+      clean += !dirty[c];
+    }
+    memcpy(hash_before, hash_now, sizeof(uint64_t) * count);
+  }
+  CHECK(same);
+  CHECK_EQ_U(missed, 0);
+  CHECK(changed > 0 && clean > 0); /* neither nothing changed nor everything marked */
+  mco_dual_cache_free(cache);
+  /* the contacts: followed from the clusters the last call left, from
+     clusters it did not leave (made again then), and made from nothing */
+  mco_cluster_input kin = *in;
+  kin.keep_topology = 1; /* the contacts are what keeps the topology */
+  mco_cluster_contacts *kept = mco_cluster_contacts_new();
+  mco_cluster_progress p;
+  memset(&p, 0, sizeof p);
+  p.contacts = kept;
+  memcpy(now, start, sizeof(uint32_t) * F);
+  count = n;
+  CHECK(mco_cluster_minimize(&kin, now, count, 400, &p) == MCO_OK);
+  uint32_t *fresh = (uint32_t *)malloc(sizeof(uint32_t) * F);
+  uint32_t followed_same = 1;
+  for (int round = 0; round < 6; ++round) {
+    memcpy(before, now, sizeof(uint32_t) * F);
+    change_clusters(t, F, now, &count, 20, 1, &x);
+    memcpy(fresh, now, sizeof(uint32_t) * F);
+    memset(&p, 0, sizeof p);
+    p.contacts = kept;
+    p.contacts_from = round == 3 ? start : before; /* round 3: not where the contacts are */
+    CHECK(mco_cluster_minimize(&kin, now, count, 400, &p) == MCO_OK);
+    mco_cluster_progress q;
+    memset(&q, 0, sizeof q);
+    CHECK(mco_cluster_minimize(&kin, fresh, count, 400, &q) == MCO_OK);
+    followed_same &= !memcmp(now, fresh, sizeof(uint32_t) * F) && p.moves == q.moves;
+    /* the contacts kept are those made from nothing for where it ended */
+    mco_cluster_contacts *made = mco_cluster_contacts_new();
+    memset(&q, 0, sizeof q);
+    q.contacts = made;
+    CHECK(mco_cluster_minimize(&kin, fresh, count, 0, &q) == MCO_OK);
+    followed_same &= mco_cluster_contacts_same(kept, made, count);
+    mco_cluster_contacts_free(made);
+  }
+  CHECK(followed_same);
+  printf(
+      "    incremental dual: 40 rounds, %u cluster changes seen, all marked; contacts followed\n",
+      changed);
+  mco_cluster_contacts_free(kept);
+  free(fresh);
+  free(a.data);
+  free(b.data);
+  free(now);
+  free(before);
+  free(position);
+  free(dirty);
+  free(skip_a);
+  free(skip_b);
+  free(hash_before);
+  free(hash_now);
+}
+
 static void check_mesh(const char *path, uint32_t n) {
   mco_mesh raw, m;
   mco_clean_report rep;
@@ -130,6 +277,7 @@ static void check_mesh(const char *path, uint32_t n) {
   double after = mco_cluster_energy(&in, cluster, count);
   CHECK(fabs(after - progress.energy_final) <= 1e-6 * after);
   CHECK(clusters_connected(&t, cluster, F, count));
+  check_incremental(&m, &t, &in, cluster, count);
   /* the hierarchical initialisation: exactly n connected clusters too */
   {
     uint32_t *hfc = (uint32_t *)malloc(sizeof(uint32_t) * F), hcount = 0;
@@ -182,7 +330,8 @@ static void check_mesh(const char *path, uint32_t n) {
   mco_vec_u32 tris;
   memset(&tris, 0, sizeof tris);
   mco_dual_defects defects;
-  CHECK(mco_dual_build(&m, &t, cluster, position, count, &tris, &defects, NULL) == MCO_OK);
+  CHECK(mco_dual_build(&m, &t, cluster, NULL, position, count, NULL, &tris, &defects, NULL, NULL) ==
+        MCO_OK);
   uint32_t bad_index = 0, repeated = 0;
   for (size_t i = 0; i < tris.size; i += 3) {
     bad_index += tris.data[i] >= n || tris.data[i + 1] >= n || tris.data[i + 2] >= n;
