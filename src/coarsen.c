@@ -710,6 +710,7 @@ typedef struct pipeline {
      (then its output vertex) */
   uint32_t *face_map;
   uint32_t input_faces, clean_faces;
+  int scale; /* the working coordinates are the input's times 2^scale */
 } pipeline;
 
 static void pipeline_free(pipeline *p) {
@@ -769,6 +770,26 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
 }
 
 /* 0. clean-up, the range and n as a count */
+/* What the report measured on the working coordinates, in the input's. */
+static void report_unscaled(mco_coarsen_report *rep, int scale) {
+  if (!scale) return;
+  mco_mesh_stats *st = &rep->clean.result;
+  mco_scale_positions(st->bbox_min, 3, -scale);
+  mco_scale_positions(st->bbox_max, 3, -scale);
+  st->area = ldexp(st->area, -2 * scale);
+  for (uint32_t c = 0; c < rep->clean.component_count; ++c)
+    rep->clean.components[c].area = ldexp(rep->clean.components[c].area, -2 * scale);
+  rep->energy_initial = ldexp(rep->energy_initial, -4 * scale);
+  rep->energy_final = ldexp(rep->energy_final, -4 * scale);
+  rep->energy_repaired = ldexp(rep->energy_repaired, -4 * scale);
+  for (uint32_t i = 0; rep->energy_per_pass && i < rep->passes; ++i)
+    rep->energy_per_pass[i] = ldexp(rep->energy_per_pass[i], -4 * scale);
+  for (uint32_t i = 0; i < rep->change_count; ++i)
+    mco_scale_positions(rep->changes[i].point, 3, -scale);
+  if (rep->clusters.positions)
+    mco_scale_positions(rep->clusters.positions, 3 * (size_t)rep->clusters.vertex_count, -scale);
+}
+
 static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owned) {
   mco_coarsen_report *rep = p->rep;
   double t0 = seconds_now();
@@ -780,8 +801,28 @@ static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owne
     p->face_map = (uint32_t *)mco_alloc_array((size_t)input->face_count + 1, sizeof(uint32_t));
     if (!p->face_map) r = MCO_ERROR_OUT_OF_MEMORY;
   }
+  /* far from unit size: a scaled copy (or the owned input scaled) */
+  mco_mesh scaled;
+  memset(&scaled, 0, sizeof scaled);
+  p->scale = r == MCO_OK && input->positions ? mco_working_scale(input) : 0;
+  if (p->scale) {
+    size_t values = 3 * (size_t)input->vertex_count;
+    if (owned) {
+      mco_scale_positions(owned->positions, values, p->scale);
+    } else {
+      scaled = *input;
+      scaled.positions = (double *)mco_alloc_array(values + 1, sizeof(double));
+      if (!scaled.positions) r = MCO_ERROR_OUT_OF_MEMORY;
+      if (r == MCO_OK) {
+        memcpy(scaled.positions, input->positions, values * sizeof(double));
+        mco_scale_positions(scaled.positions, values, p->scale);
+        input = &scaled;
+      }
+    }
+  }
   if (r == MCO_OK)
     r = mco_clean_topology_map(input, &p->o->clean, &p->clean, &rep->clean, &p->topo, p->face_map);
+  free(scaled.positions);
   if (owned) mco_mesh_free(owned); /* the cleaned copy is all that is used from here */
   if (r != MCO_OK) return r;
   rep->seconds_clean = seconds_now() - t0;
@@ -1360,6 +1401,9 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   if (r == MCO_OK) r = stage_place(&p, output);
   if (r == MCO_OK) r = stage_optimize(&p, output);
   if (r == MCO_OK) r = stage_report(&p, output);
+  if (r == MCO_OK && p.scale)
+    mco_scale_positions(output->positions, 3 * (size_t)output->vertex_count, -p.scale);
+  report_unscaled(rep, p.scale);
   pipeline_free(&p);
   if (r != MCO_OK) {
     mco_mesh_free(output);

@@ -484,6 +484,9 @@ mco_result mco_point_distances(const mco_mesh *surface, const double *points, si
   return MCO_OK;
 }
 
+static mco_result compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
+                          uint64_t seed, mco_compare_result *result);
+
 mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
                        uint64_t seed, mco_compare_result *result) {
   if (!reference || !mesh || !result) return MCO_ERROR_INVALID_ARGUMENT;
@@ -494,6 +497,30 @@ mco_result mco_compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t
     for (size_t i = 0; i < 3 * (size_t)m->face_count; ++i)
       if (m->indices[i] >= m->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
   }
+  /* far from unit size: both measured scaled by one power of two (every
+     measure but the diagonal is relative) */
+  int scale = mco_working_scale(reference);
+  if (!scale) return compare(reference, mesh, samples, seed, result);
+  mco_mesh copies[2] = {*reference, *mesh};
+  mco_result r = MCO_OK;
+  for (int k = 0; k < 2; ++k) {
+    size_t values = 3 * (size_t)copies[k].vertex_count;
+    double *x = (double *)mco_alloc_array(values + 1, sizeof(double));
+    if (x)
+      memcpy(x, copies[k].positions, values * sizeof(double)),
+          mco_scale_positions(x, values, scale);
+    if (!x) r = MCO_ERROR_OUT_OF_MEMORY;
+    copies[k].positions = x;
+  }
+  if (r == MCO_OK) r = compare(&copies[0], &copies[1], samples, seed, result);
+  result->diagonal = ldexp(result->diagonal, -scale);
+  free(copies[0].positions);
+  free(copies[1].positions);
+  return r;
+}
+
+static mco_result compare(const mco_mesh *reference, const mco_mesh *mesh, uint32_t samples,
+                          uint64_t seed, mco_compare_result *result) {
   mco_topology t;
   mco_result r = mco_topology_build(mesh, &t);
   if (r != MCO_OK) return r;

@@ -50,6 +50,14 @@ int mco_vec_f64_reserve(mco_vec_f64 *v, size_t capacity);
 int mco_vec_u32_grow(mco_vec_u32 *v, size_t extra); /* room for `extra` more */
 int mco_vec_f64_grow(mco_vec_f64 *v, size_t extra);
 
+/* The power of two by which the pipeline works on a mesh's coordinates:
+   0 unless its largest coordinate or its extent lies outside 2^-40 ..
+   2^40 (their squares and fourth powers would overflow or underflow), then
+   one that brings its extent near 1 (src/util.c). */
+int mco_working_scale(const mco_mesh *mesh);
+/* x[i] *= 2^scale for count values (exact within the range of doubles). */
+void mco_scale_positions(double *x, size_t count, int scale);
+
 /* ---- text scanning ---- */
 
 /* Parses a decimal number (optional sign, digits, '.', exponent; also "inf"

@@ -768,3 +768,32 @@ void mco_incidence_free(mco_incidence *inc) {
   free(inc->ends);
   inc->offsets = inc->corners = inc->ends = NULL;
 }
+
+/* Coordinates far from 1 overflow or underflow the squares and fourth
+   powers of lengths the clustering sums (areas, energies): inputs whose
+   largest coordinate or extent lies outside 2^-40 .. 2^40 are worked on
+   scaled by a power of two (exact), chosen to bring the extent near 1,
+   and the output is scaled back; 0 for every other input. */
+int mco_working_scale(const mco_mesh *m) {
+  double most = 0, low[3] = {INFINITY, INFINITY, INFINITY},
+         high[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (size_t i = 0; i < 3 * (size_t)m->vertex_count; ++i) {
+    double x = m->positions[i];
+    if (!isfinite(x)) continue; /* the clean-up's to refuse */
+    if (fabs(x) > most) most = fabs(x);
+    if (x < low[i % 3]) low[i % 3] = x;
+    if (x > high[i % 3]) high[i % 3] = x;
+  }
+  double extent = 0;
+  for (int k = 0; k < 3; ++k)
+    if (high[k] - low[k] > extent) extent = high[k] - low[k];
+  const double limit = 1099511627776.0; /* 2^40 */
+  if (!(most > 0) || (most <= limit && extent >= 1 / limit)) return 0;
+  int scale = -ilogb(extent > 0 && isfinite(extent) ? extent : most);
+  while (scale > -1000 && ldexp(most, scale) > limit * limit) --scale;
+  return scale;
+}
+
+void mco_scale_positions(double *x, size_t count, int scale) {
+  for (size_t i = 0; i < count; ++i) x[i] = ldexp(x[i], scale);
+}

@@ -1410,6 +1410,81 @@ static void test_compare(void) {
   CHECK_EQ_U(c.self_intersections, 0);
 }
 
+/* Coordinates far from unit size (a mesh in the wrong units): the bunny
+   scaled by 1e100, 1e300, 1e-200 and 1e-300 coarsens as at its own size
+   (exact n, the same measures within rounding), and compare measures each
+   pair as at its own size. Scaled by 2^600 and by 2^200 (or 2^-600 and
+   2^-200), the pipeline works on both at one scale: the same output but
+   for the factor between them. */
+static void test_far_scales(void) {
+  mco_mesh m, out;
+  if (!read_mesh("bunny_lowpoly", &m)) return;
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = 100;
+  mco_coarsen_report rep;
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
+  mco_compare_result base;
+  CHECK(mco_compare(&m, &out, 20000, 1, &base) == MCO_OK);
+  mco_coarsen_report_free(&rep);
+  const double factors[] = {1e100, 1e300, 1e-200, 1e-300};
+  for (int i = 0; i < 4; ++i) {
+    mco_mesh s = m, o2;
+    size_t values = 3 * (size_t)m.vertex_count;
+    s.positions = (double *)malloc(values * sizeof(double));
+    for (size_t k = 0; k < values; ++k) s.positions[k] = m.positions[k] * factors[i];
+    CHECK(mco_coarsen(&s, &o, &o2, &rep) == MCO_OK);
+    CHECK_EQ_U(o2.vertex_count, 100);
+    int finite = 1;
+    for (size_t k = 0; k < 3 * (size_t)o2.vertex_count; ++k) finite &= isfinite(o2.positions[k]);
+    CHECK(finite);
+    mco_compare_result c;
+    CHECK(mco_compare(&s, &o2, 20000, 1, &c) == MCO_OK);
+    printf("  bunny_lowpoly x %g: Q %.4f (%.4f at its size), Hausdorff %.4f%% (%.4f%%)\n",
+           factors[i], c.q_mean, base.q_mean, c.hausdorff_pct, base.hausdorff_pct);
+    CHECK(fabs(c.q_mean - base.q_mean) < 0.02);
+    CHECK(fabs(c.hausdorff_pct - base.hausdorff_pct) < 1);
+    CHECK(fabs(c.diagonal / (base.diagonal * factors[i]) - 1) < 1e-9);
+    /* the measures of the pair at its own size, scaled back */
+    mco_mesh back = o2;
+    back.positions = (double *)malloc(3 * (size_t)o2.vertex_count * sizeof(double));
+    for (size_t k = 0; k < 3 * (size_t)o2.vertex_count; ++k)
+      back.positions[k] = o2.positions[k] / factors[i];
+    mco_compare_result d;
+    CHECK(mco_compare(&m, &back, 20000, 1, &d) == MCO_OK);
+    CHECK(fabs(c.q_mean - d.q_mean) < 1e-6 && fabs(c.hausdorff_pct - d.hausdorff_pct) < 1e-3);
+    free(back.positions);
+    mco_mesh_free(&o2);
+    mco_coarsen_report_free(&rep);
+    free(s.positions);
+  }
+  for (int e = -600; e <= 600; e += 1200) {
+    mco_mesh s = m, o2;
+    size_t values = 3 * (size_t)m.vertex_count;
+    s.positions = (double *)malloc(values * sizeof(double));
+    for (size_t k = 0; k < values; ++k) s.positions[k] = ldexp(m.positions[k], e);
+    mco_mesh t = m, o3;
+    t.positions = (double *)malloc(values * sizeof(double));
+    for (size_t k = 0; k < values; ++k) t.positions[k] = ldexp(m.positions[k], e > 0 ? 200 : -200);
+    CHECK(mco_coarsen(&s, &o, &o2, &rep) == MCO_OK);
+    mco_coarsen_report_free(&rep);
+    CHECK(mco_coarsen(&t, &o, &o3, &rep) == MCO_OK);
+    mco_coarsen_report_free(&rep);
+    /* both worked on at the same scale: the same mesh but for the factor */
+    int same = o2.vertex_count == o3.vertex_count && o2.face_count == o3.face_count &&
+               !memcmp(o2.indices, o3.indices, 3 * sizeof(uint32_t) * o2.face_count);
+    for (size_t k = 0; same && k < 3 * (size_t)o2.vertex_count; ++k)
+      same = o2.positions[k] == ldexp(o3.positions[k], e > 0 ? 400 : -400);
+    CHECK(same);
+    mco_mesh_free(&o2);
+    mco_mesh_free(&o3);
+    free(s.positions);
+    free(t.positions);
+  }
+  mco_mesh_free(&out);
+  mco_mesh_free(&m);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     printf("usage: test_coarsen DATA_DIR [--sweep MESH...]\n0 passed, 1 failed\n");
@@ -1432,6 +1507,7 @@ int main(int argc, char **argv) {
     FINISH();
   }
   RUN(test_compare);
+  RUN(test_far_scales);
   RUN(test_adapt);
   RUN(test_sharp_edges);
   RUN(test_collapse);

@@ -122,6 +122,18 @@ class _Mesh:
         self.c.indices = ffi.cast("uint32_t *", ffi.from_buffer(f))
 
 
+def _folder_writable(path):
+    """OSError now, not after a run, when the folder of `path` is missing
+    or cannot be written."""
+    folder = os.path.dirname(path) or b"."
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OSError(
+            "%s: cannot write: %s (in folder %s)"
+            % (os.fsdecode(path), "no such folder" if not os.path.isdir(folder) else "not writable",
+               os.fsdecode(folder))
+        )
+
+
 def _arrays(mesh):
     """Copies of a library-owned mesh's arrays; frees the mesh."""
     try:
@@ -293,6 +305,7 @@ def coarsen(
     threads=0,
     weld_tolerance=0.0,
     clusters=None,
+    report=None,
     return_map=False,
 ):
     """A mesh of exactly n vertices, manifold, oriented like the input:
@@ -310,7 +323,8 @@ def coarsen(
     MCO_DEFAULT_SHARP_ANGLE), faces_per_cluster (1 to 1000), threads (0: the
     machine's cores; the result does not depend on it), weld_tolerance (0 to
     0.1 of the diagonal), clusters (a .ply path: the clustered input with
-    each face's cluster). The report is the dict of `coarsen --json`
+    each face's cluster), report (an .html path: the page of `coarsen
+    --report`; both folders are checked before the run). The report is the dict of `coarsen --json`
     (docs/json.md), with file names None. With return_map=True it also has
     "face_vertex": a numpy int32 array of len(faces), for each input face
     the output vertex whose cluster holds it (to pool per-face features
@@ -356,7 +370,13 @@ def coarsen(
         clusters = _path(clusters)
         if lib.mco_format_from_path(clusters, ffi.NULL) != lib.MCO_FORMAT_PLY:
             raise ValueError("clusters writes a .ply file, not %r" % (os.fsdecode(clusters),))
+        _folder_writable(clusters)
         o.keep_clusters = 1
+    if report is not None:
+        report = _path(report)
+        _folder_writable(report)
+        o.keep_clusters = 1
+    page = report
     o.keep_face_vertex = 1 if return_map else 0
 
     cancel = threading.Event()
@@ -427,6 +447,12 @@ def coarsen(
             lib.mco_mesh_free(output)
             raise MemoryError("out of memory")
         report_dict = json.loads(_take_string(text))
+        if page is not None:
+            error = ffi.new("mco_error *")
+            w = lib.mco_write_report_html(page, m.c, output, report, o, extras, error)
+            if w != lib.MCO_OK:
+                lib.mco_mesh_free(output)
+                _file_error(w, error)
         if return_map:
             count = report.face_vertex_count
             face_vertex = np.empty(count, dtype=np.int32)
@@ -445,12 +471,20 @@ def coarsen(
 def render(path, *meshes, labels=None, size=(800, 600), edges=True):
     """Draws the meshes (each a (vertices, faces) pair or a path) side by
     side into the PNG `path`, flat-shaded at one scale, as `meshcoarsen
-    render` does; `labels` (one per mesh, None or a label per face, such as
-    the clusters) colours the faces by label."""
+    render` does; `size` is each view's (width, height), 16 to 8192 pixels;
+    `labels` (one per mesh, None or a label per face, such as the clusters)
+    colours the faces by label."""
     if not meshes or len(meshes) > 16:
         raise ValueError("render: 1 to 16 meshes, not %d" % len(meshes))
     views = [_as_mesh(m, "render") for m in meshes]
-    width, height = size
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise ValueError("render: size must be (width, height), not %r" % (size,)) from None
+    for value in (width, height):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 16 <= value <= 8192:
+            raise ValueError("render: size must be whole pixels from 16 to 8192 (of each view), not %r"
+                             % (size,))
     options = ffi.new("mco_render_options *")
     options.width, options.height, options.no_edges = int(width), int(height), 0 if edges else 1
     pointers = ffi.new("mco_mesh *[]", [v.c for v in views])
@@ -501,4 +535,8 @@ def from_meshio(mesh):
     if not blocks:
         raise ValueError("from_meshio: the mesh has no triangles, quads or polygons")
     faces = np.concatenate(blocks).astype(np.int64)
-    return vertices, faces
+    if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
+        bad = int(np.argmax((faces < 0).any(axis=1) | (faces >= len(vertices)).any(axis=1)))
+        raise ValueError("from_meshio: triangle %d refers to a vertex outside 0 to %d"
+                         % (bad, len(vertices) - 1))
+    return vertices, faces.astype(np.int32)

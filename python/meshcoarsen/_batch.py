@@ -7,9 +7,11 @@ file past its time can be stopped, and a bad file harms no other), on J
 processes at once (default: the machine's cores), or on a Dask distributed
 cluster when a Client is given. The output goes to OUTDIR/<input file name>
 (the input's format); OUTDIR/batch.jsonl gets one line per file: input,
-output, the report's figures, or the error. Files whose output is already
-there are skipped (outputs are written whole or not at all), so a stopped
-batch goes on where it was."""
+output, the n and options asked, the report's figures, or the error. Files
+whose output is already there, made with the same n and options, are
+skipped (outputs are written whole or not at all), so a stopped batch goes
+on where it was; an output that would replace its input is an error of
+that file."""
 
 import json
 import os
@@ -68,7 +70,12 @@ def coarsen_file(path, outdir, n_text, args, timeout=None, program=None):
     line). Never raises for a bad file."""
     program = program or _program()
     output = os.path.join(outdir, os.path.basename(path))
-    line = {"input": path, "output": output}
+    line = {"input": path, "output": output, "n_asked": n_text, "arguments": list(args)}
+    if os.path.abspath(output) == os.path.abspath(path) or (
+            os.path.exists(output) and os.path.exists(path) and os.path.samefile(output, path)):
+        line.update(status="error", error="%s: the output would replace the input (choose another OUTDIR)"
+                    % path, seconds=0.0)
+        return line
     start = time.monotonic()
     command = [program, "coarsen", path, output, "-n", n_text, "--json", "-q"] + list(args)
     try:
@@ -107,8 +114,21 @@ def coarsen_file(path, outdir, n_text, args, timeout=None, program=None):
     return line
 
 
-def _done(outdir):
-    """Outputs the log lists as made and that are still there."""
+def _but_threads(args):
+    """The arguments but --threads (the output does not depend on it)."""
+    if not isinstance(args, list):
+        return None
+    kept = []
+    for i, a in enumerate(args):
+        if a == "--threads" or (i > 0 and args[i - 1] == "--threads"):
+            continue
+        kept.append(a)
+    return kept
+
+
+def _done(outdir, n_text, args):
+    """Outputs the log lists as made with this n and these options and that
+    are still there."""
     done = {}
     log = os.path.join(outdir, "batch.jsonl")
     if os.path.exists(log):
@@ -118,7 +138,9 @@ def _done(outdir):
                     line = json.loads(text)
                 except ValueError:
                     continue  # a line cut short by a stop
-                if line.get("status") == "ok" and os.path.exists(line.get("output", "")):
+                if (line.get("status") == "ok" and os.path.exists(line.get("output", ""))
+                        and line.get("n_asked") == n_text
+                        and _but_threads(line.get("arguments")) == _but_threads(args)):
                     done[os.path.abspath(line["input"])] = line
     return done
 
@@ -135,6 +157,10 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     if timeout is not None and not timeout > 0:
         raise ValueError("timeout must be a positive number of seconds, not %r" % (timeout,))
     paths = [os.fspath(p) for p in paths]
+    # the workers are given absolute paths (a Dask worker has a folder of
+    # its own); the log keeps the paths as given
+    absolute = [os.path.abspath(p) for p in paths]
+    outdir = os.path.abspath(os.fspath(outdir))
     names = {}
     for p in paths:
         name = os.path.basename(p)
@@ -142,12 +168,12 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
             raise ValueError("batch: %s and %s would both be written to %s" % (names[name], p, name))
         names[name] = p
     os.makedirs(outdir, exist_ok=True)
-    done_before = _done(outdir)
+    done_before = _done(outdir, n_text, args)
     results = [None] * len(paths)
     todo = []
     for i, p in enumerate(paths):
         if os.path.abspath(p) in done_before:
-            results[i] = dict(done_before[os.path.abspath(p)], status="skipped")
+            results[i] = dict(done_before[os.path.abspath(p)], input=p, status="skipped")
         else:
             todo.append(i)
     log_lock = threading.Lock()
@@ -155,6 +181,7 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     finished = [len(paths) - len(todo)]
 
     def record(i, line):
+        line["input"] = paths[i]
         results[i] = line
         with log_lock:
             log.write(json.dumps(line) + "\n")
@@ -167,7 +194,7 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
         if client is not None:
             program = None  # each worker finds its own
             futures = {
-                client.submit(coarsen_file, paths[i], outdir, n_text, args, timeout, program, pure=False): i
+                client.submit(coarsen_file, absolute[i], outdir, n_text, args, timeout, program, pure=False): i
                 for i in todo
             }
             from distributed import as_completed as dask_completed
@@ -184,7 +211,8 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
             program = _program()
             workers = jobs or os.cpu_count() or 1
             with ThreadPoolExecutor(max_workers=workers) as pool:
-                futures = {pool.submit(coarsen_file, paths[i], outdir, n_text, args, timeout, program): i for i in todo}
+                futures = {pool.submit(coarsen_file, absolute[i], outdir, n_text, args, timeout, program): i
+                           for i in todo}
                 for future in as_completed(futures):
                     record(futures[future], future.result())
     finally:

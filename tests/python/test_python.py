@@ -205,7 +205,9 @@ def test_meshio_round_trip(tmp_path, small):
     m = mc.to_meshio(v, f)
     m.write(tmp_path / "m.vtk")
     v2, f2 = mc.from_meshio(meshio.read(tmp_path / "m.vtk"))
-    assert np.array_equal(v2, v) and np.array_equal(f2, f)
+    assert np.array_equal(v2, v) and np.array_equal(f2, f) and f2.dtype == np.int32  # as read() gives
+    with pytest.raises(ValueError, match="outside 0 to"):
+        mc.from_meshio(meshio.Mesh(v, [("triangle", f + len(v))]))
     quads = meshio.Mesh(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.0]]), [("quad", np.array([[0, 1, 2, 3]]))])
     assert mc.from_meshio(quads)[1].tolist() == [[0, 1, 2], [0, 2, 3]]
     with pytest.raises(ValueError):
@@ -312,6 +314,19 @@ def test_clusters_file(tmp_path, small):
     assert len(cf) == report["refined_faces"] >= len(f)
     with pytest.raises(ValueError, match="ply"):
         mc.coarsen(*small, 50, clusters=tmp_path / "c.obj")
+    with pytest.raises(OSError, match="no such folder"):  # before the run, not after it
+        mc.coarsen(*small, 50, clusters=tmp_path / "missing" / "c.ply")
+
+
+def test_report_page(tmp_path, small):
+    v, f, report = mc.coarsen(*small, 50, report=tmp_path / "r.html")
+    page = (tmp_path / "r.html").read_text()
+    # self-contained: the pictures embedded, nothing fetched
+    assert page.count("data:image/png;base64,") >= 3 and "http://" not in page and "https://" not in page
+    assert page.count("<svg") >= 3  # the histograms of angles, Q and valence
+    with pytest.raises(OSError, match="no such folder"):
+        mc.coarsen(*small, 50, report=tmp_path / "missing" / "r.html")
+    assert not (tmp_path / "missing").exists()
 
 
 def test_return_map(small):
@@ -378,6 +393,41 @@ def test_batch_program_and_function(tmp_path, batch_inputs):
     assert again.returncode == 0 and again.stderr == ""
 
 
+def test_batch_redoes_what_other_options_made(tmp_path, batch_inputs):
+    good = [p for p in batch_inputs if "broken" not in p]
+    outdir = tmp_path / "out"
+    first = mc.batch(good, outdir, 100)
+    assert [line["status"] for line in first] == ["ok"] * 3
+    assert [line["status"] for line in mc.batch(good, outdir, 100, threads=1)] == ["skipped"] * 3
+    # another n, or another option: made again, not taken for done
+    again = mc.batch(good, outdir, 200)
+    assert [line["status"] for line in again] == ["ok"] * 3 and all(line["n"] == 200 for line in again)
+    assert len(mc.read(outdir / "bunny.ply")[0]) == 200
+    assert [line["status"] for line in mc.batch(good, outdir, 200, seed=3)] == ["ok"] * 3
+
+
+def test_batch_never_replaces_its_inputs(tmp_path):
+    folder = tmp_path / "same"
+    folder.mkdir()
+    shutil.copyfile(mesh_path("eight"), folder / "eight.ply")
+    before = (folder / "eight.ply").read_bytes()
+    run = subprocess.run([PROGRAM, "batch", str(folder / "eight.ply"), "-o", str(folder), "-n", "100", "-q"],
+                         capture_output=True, text=True)
+    assert run.returncode == 1
+    line = json.loads((folder / "batch.jsonl").read_text().splitlines()[-1])
+    assert line["status"] == "error" and "replace the input" in line["error"]
+    assert (folder / "eight.ply").read_bytes() == before
+
+
+def test_batch_relative_paths_reach_workers_whole(tmp_path, batch_inputs, monkeypatch):
+    monkeypatch.chdir(os.path.dirname(batch_inputs[0]))
+    seen = []
+    lines = mc.batch(["eight.ply"], os.path.relpath(tmp_path / "rel", os.getcwd()), 100,
+                     progress=lambda done, total, line: seen.append(line))
+    assert lines[0]["status"] == "ok" and lines[0]["input"] == "eight.ply"
+    assert os.path.isabs(lines[0]["output"]) and os.path.exists(lines[0]["output"])
+
+
 def test_batch_timeout(tmp_path):
     big = tmp_path / "big.ply"
     mc.write(big, *mc.demo(resolution=300))
@@ -412,6 +462,7 @@ def test_render(tmp_path, small):
     assert (tmp_path / "c.png").read_bytes() == program.read_bytes()
     with pytest.raises(ValueError, match="one per face"):
         mc.render(tmp_path / "d.png", (v, f), labels=[np.arange(3)])
-    with pytest.raises(ValueError, match="16 to 8192"):
-        mc.render(tmp_path / "d.png", (v, f), size=(4, 4))
+    for size in ((4, 4), (-5, 100), (0, 0), (200.5, 100), (200,)):
+        with pytest.raises(ValueError, match="16 to 8192|width, height"):
+            mc.render(tmp_path / "d.png", (v, f), size=size)
     assert not (tmp_path / "d.png").exists()
