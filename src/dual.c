@@ -380,6 +380,11 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
   return MCO_OK;
 }
 
+/* The triangles of t from the first-th on (NULL where t holds none). */
+static const uint32_t *triangles_from(const mco_vec_u32 *t, uint32_t first) {
+  return t->data ? t->data + 3 * (size_t)first : NULL;
+}
+
 /* dirty[c] = 1 for each cluster of triangles t[0..count) */
 static void mark_triangles(uint8_t *dirty, const uint32_t *t, size_t count) {
   for (size_t i = 0; i < 3 * count; ++i) dirty[t[i]] = 1;
@@ -395,11 +400,11 @@ static void polygons_compare(mco_dual_cache *c, mco_vec_u32 *vertices, mco_vec_u
   for (size_t i = 0; compare && i < vertices->size; ++i) {
     uint32_t v = vertices->data[i];
     for (; j < lv->size && lv->data[j] < v; ++j) /* polygons no more */
-      mark_triangles(dirty, lt->data + 3 * (size_t)lf->data[j], lf->data[j + 1] - lf->data[j]);
-    const uint32_t *now = triangles->data + 3 * (size_t)first->data[i];
+      mark_triangles(dirty, triangles_from(lt, lf->data[j]), lf->data[j + 1] - lf->data[j]);
+    const uint32_t *now = triangles_from(triangles, first->data[i]);
     size_t count = first->data[i + 1] - first->data[i];
     if (j < lv->size && lv->data[j] == v) {
-      const uint32_t *was = lt->data + 3 * (size_t)lf->data[j];
+      const uint32_t *was = triangles_from(lt, lf->data[j]);
       size_t before = lf->data[j + 1] - lf->data[j];
       ++j;
       if (before == count && (!count || !memcmp(was, now, 3 * count * sizeof(uint32_t)))) continue;
@@ -408,7 +413,7 @@ static void polygons_compare(mco_dual_cache *c, mco_vec_u32 *vertices, mco_vec_u
     mark_triangles(dirty, now, count);
   }
   for (; compare && j < lv->size; ++j)
-    mark_triangles(dirty, lt->data + 3 * (size_t)lf->data[j], lf->data[j + 1] - lf->data[j]);
+    mark_triangles(dirty, triangles_from(lt, lf->data[j]), lf->data[j + 1] - lf->data[j]);
   mco_vec_u32 x = c->last_vertices, y = c->last_first, z = c->last_triangles;
   c->last_vertices = *vertices, c->last_first = *first, c->last_triangles = *triangles;
   *vertices = x, *first = y, *triangles = z;
@@ -462,7 +467,7 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
     const uint32_t *from = c->triangle + 3 * (size_t)v;
     size_t count = 3;
     if (c->kind[v] == VERTEX_POLYGON) {
-      from = made.data + 3 * (size_t)first.data[next];
+      from = triangles_from(&made, first.data[next]);
       count = 3 * (size_t)(first.data[next + 1] - first.data[next]);
       ++next;
       if (!count) continue; /* a cluster twice around it: none */
