@@ -10,6 +10,9 @@
  * an output boundary edge. Each triangle keeps the input's orientation.
  * Where it is not manifold, coarsen.c's repairs split the clusters at
  * fault (repair.c checks) and collapse.c brings the count back to n.
+ * Between the repairs' rounds a cache keeps each vertex's triangle and the
+ * contacts, so that a build walks only the vertices around faces whose
+ * cluster changed and gives the triangles a build from nothing gives.
  */
 #include "internal.h"
 
