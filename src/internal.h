@@ -165,6 +165,12 @@ static inline double mco_dot3(const double *a, const double *b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
+/* |a - b|^2 */
+static inline double mco_distance2(const double *a, const double *b) {
+  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return mco_dot3(d, d);
+}
+
 /* The angle at a of triangle a b c, in radians (0 when an edge at a has no
    length). */
 static inline double mco_corner_angle(const double *a, const double *b, const double *c) {

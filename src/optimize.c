@@ -59,6 +59,9 @@ typedef struct opt {
   const mco_mesh *surface;
   const uint32_t *surface_opposite;
   uint32_t *cluster_start, *cluster_faces;
+  /* per output vertex: the farthest any point of one of its cluster's faces
+     lies from that face's first corner (a bound for skipping faces) */
+  double *cluster_reach;
   uint32_t *ring; /* scratch: one vertex's neighbours */
   /* optional: the input's sharp edges, those inside each vertex's cluster */
   const mco_features *features;
@@ -77,6 +80,7 @@ static void opt_free(opt *o) {
   free(o->flags);
   free(o->cluster_start);
   free(o->cluster_faces);
+  free(o->cluster_reach);
   free(o->ring);
 }
 
@@ -140,6 +144,17 @@ static mco_result opt_build(opt *o, mco_mesh *coarse, const mco_mesh *surface,
   if (!o->ring) return MCO_ERROR_OUT_OF_MEMORY;
   /* the surface's faces by output vertex */
   mco_group_items(face_vertex, F, V, o->cluster_start, o->cluster_faces);
+  o->cluster_reach = (double *)mco_calloc_array((size_t)V + 1, sizeof(double));
+  if (!o->cluster_reach) return MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t c = 0; c < V; ++c)
+    for (uint32_t j = o->cluster_start[c]; j < o->cluster_start[c + 1]; ++j) {
+      const uint32_t *corner = surface->indices + 3 * (size_t)o->cluster_faces[j];
+      const double *a = surface->positions + 3 * (size_t)corner[0];
+      for (int k = 1; k < 3; ++k) {
+        double d = sqrt(mco_distance2(a, surface->positions + 3 * (size_t)corner[k]));
+        if (d > o->cluster_reach[c]) o->cluster_reach[c] = d;
+      }
+    }
   return MCO_OK;
 }
 
@@ -264,15 +279,21 @@ static void apply_flip(opt *o, uint32_t h) {
 static void closest_in_cluster(const opt *o, uint32_t c, int boundary, const double *p,
                                double *best, double *q) {
   const mco_mesh *s = o->surface;
+  /* a face whose first corner lies farther than the best distance plus the
+     reach (with room for rounding) cannot be nearer: skipped, which changes
+     nothing found */
+  double reach = o->cluster_reach[c] * (1 + 1e-6), root = sqrt(*best);
   for (uint32_t j = o->cluster_start[c]; j < o->cluster_start[c + 1]; ++j) {
     uint32_t f = o->cluster_faces[j];
     const uint32_t *corner = s->indices + 3 * (size_t)f;
     double x[3], d;
     if (!boundary) {
+      double far = root + reach, u = mco_distance2(p, s->positions + 3 * (size_t)corner[0]);
+      if (u > far * far) continue;
       d = mco_triangle_closest(p, s->positions + 3 * (size_t)corner[0],
                                s->positions + 3 * (size_t)corner[1],
                                s->positions + 3 * (size_t)corner[2], x);
-      if (d < *best) *best = d, memcpy(q, x, sizeof x);
+      if (d < *best) *best = d, root = sqrt(d), memcpy(q, x, sizeof x);
       continue;
     }
     for (int k = 0; k < 3; ++k) {
