@@ -92,9 +92,18 @@ static int pair_set_resize(pair_set *s, size_t size, int counted) {
   return 1;
 }
 
+/* Room for twice the pairs still in use (those of no count go). */
+static int pair_set_grow(pair_set *s) {
+  size_t live = 0;
+  for (size_t i = 0; i < s->size; ++i) live += s->keys[i] && (!s->count || s->count[i]);
+  size_t size = 1024;
+  while (size < 4 * (live + 1)) size <<= 1;
+  return pair_set_resize(s, size, s->count != NULL);
+}
+
 /* Adds the pair (with counts: delta to its count). */
 static int pair_add_counted(pair_set *s, uint32_t a, uint32_t b, int delta) {
-  if (2 * (s->used + 1) > s->size && !pair_set_resize(s, 2 * s->size, s->count != NULL)) return 0;
+  if (2 * (s->used + 1) > s->size && !pair_set_grow(s)) return 0;
   uint64_t key = mco_pair_key(a, b);
   size_t slot = pair_slot(s, key);
   if (!s->keys[slot]) {
@@ -305,7 +314,7 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
                                const uint32_t *previous, uint32_t cluster_count, mco_dual_cache *c,
                                uint8_t *dirty) {
   const uint32_t V = mesh->vertex_count, F = mesh->face_count;
-  int full = !c->built || !previous;
+  int full = !c->built || !previous || cluster_count < c->clusters; /* clusters only added */
   if (full) {
     free(c->kind);
     free(c->triangle);

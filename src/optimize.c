@@ -282,7 +282,8 @@ static void closest_in_cluster(const opt *o, uint32_t c, int boundary, const dou
   /* a face whose first corner lies farther than the best distance plus the
      reach (with room for rounding) cannot be nearer: skipped, which changes
      nothing found */
-  double reach = o->cluster_reach[c] * (1 + 1e-6), root = sqrt(*best);
+  double size = fabs(p[0]) + fabs(p[1]) + fabs(p[2]);
+  double reach = o->cluster_reach[c] * (1 + 1e-6) + 1e-9 * size, root = sqrt(*best);
   for (uint32_t j = o->cluster_start[c]; j < o->cluster_start[c + 1]; ++j) {
     uint32_t f = o->cluster_faces[j];
     const uint32_t *corner = s->indices + 3 * (size_t)f;

@@ -76,10 +76,23 @@ static void json_stats(mco_json_writer *j, const mco_mesh_stats *s) {
   mco_json_begin_array(j);
   for (int k = 0; k < 3; ++k) mco_json_double(j, s->bbox_max[k]);
   mco_json_end_array(j);
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k)
-    d2 += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
-  mco_json_kdouble(j, "diagonal", sqrt(d2));
+  double d2 = 0, largest = 0;
+  for (int k = 0; k < 3; ++k) {
+    double e = s->bbox_max[k] - s->bbox_min[k];
+    d2 += e * e;
+    if (fabs(e) > largest) largest = fabs(e);
+  }
+  double diagonal = sqrt(d2);
+  if ((!isfinite(diagonal) || !(diagonal > 0)) && largest > 0 && isfinite(largest)) {
+    /* squares out of range (extents near 1e200 or 1e-200): in units of the largest */
+    double u2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      double e = (s->bbox_max[k] - s->bbox_min[k]) / largest;
+      u2 += e * e;
+    }
+    diagonal = largest * sqrt(u2);
+  }
+  mco_json_kdouble(j, "diagonal", diagonal);
   mco_json_end_object(j);
   mco_json_kdouble(j, "area", s->area);
 }

@@ -775,20 +775,26 @@ void mco_incidence_free(mco_incidence *inc) {
    scaled by a power of two (exact), chosen to bring the extent near 1,
    and the output is scaled back; 0 for every other input. */
 int mco_working_scale(const mco_mesh *m) {
+  /* over the vertices the faces use (a stray unused vertex far away is the
+     clean-up's to drop, not a reason to shrink the mesh) */
   double most = 0, low[3] = {INFINITY, INFINITY, INFINITY},
          high[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (size_t i = 0; i < 3 * (size_t)m->vertex_count; ++i) {
-    double x = m->positions[i];
-    if (!isfinite(x)) continue; /* the clean-up's to refuse */
-    if (fabs(x) > most) most = fabs(x);
-    if (x < low[i % 3]) low[i % 3] = x;
-    if (x > high[i % 3]) high[i % 3] = x;
+  for (size_t i = 0; m->indices && i < 3 * (size_t)m->face_count; ++i) {
+    uint32_t v = m->indices[i];
+    if (v >= m->vertex_count) continue; /* the clean-up's to refuse */
+    for (int k = 0; k < 3; ++k) {
+      double x = m->positions[3 * (size_t)v + (size_t)k];
+      if (!isfinite(x)) continue;
+      if (fabs(x) > most) most = fabs(x);
+      if (x < low[k]) low[k] = x;
+      if (x > high[k]) high[k] = x;
+    }
   }
   double extent = 0;
   for (int k = 0; k < 3; ++k)
     if (high[k] - low[k] > extent) extent = high[k] - low[k];
   const double limit = 1099511627776.0; /* 2^40 */
-  if (!(most > 0) || (most <= limit && extent >= 1 / limit)) return 0;
+  if (!(most > 0) || (most <= limit && extent >= 1 / limit && extent <= limit)) return 0;
   int scale = -ilogb(extent > 0 && isfinite(extent) ? extent : most);
   while (scale > -1000 && ldexp(most, scale) > limit * limit) --scale;
   return scale;

@@ -1481,6 +1481,21 @@ static void test_far_scales(void) {
     free(s.positions);
     free(t.positions);
   }
+  /* a stray unused vertex far away changes nothing: the mesh is not
+     shrunk for it (the clean-up drops it) */
+  {
+    mco_mesh s = m, o2;
+    s.vertex_count = m.vertex_count + 1;
+    s.positions = (double *)malloc(3 * (size_t)s.vertex_count * sizeof(double));
+    memcpy(s.positions, m.positions, 3 * (size_t)m.vertex_count * sizeof(double));
+    double *far = s.positions + 3 * (size_t)m.vertex_count;
+    far[0] = 1e300, far[1] = far[2] = 0;
+    CHECK(mco_coarsen(&s, &o, &o2, &rep) == MCO_OK);
+    CHECK(same_mesh(&o2, &out));
+    mco_coarsen_report_free(&rep);
+    mco_mesh_free(&o2);
+    free(s.positions);
+  }
   mco_mesh_free(&out);
   mco_mesh_free(&m);
 }

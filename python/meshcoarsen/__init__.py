@@ -374,6 +374,8 @@ def coarsen(
         o.keep_clusters = 1
     if report is not None:
         report = _path(report)
+        if not report.lower().endswith((b".html", b".htm")):
+            raise ValueError("report writes an .html page, not %r" % (os.fsdecode(report),))
         _folder_writable(report)
         o.keep_clusters = 1
     page = report
@@ -534,6 +536,8 @@ def from_meshio(mesh):
                 blocks.append(np.stack([data[:, 0], data[:, k], data[:, k + 1]], axis=1))
     if not blocks:
         raise ValueError("from_meshio: the mesh has no triangles, quads or polygons")
+    if len(vertices) > np.iinfo(np.int32).max:
+        raise ValueError("from_meshio: %d points, more than int32 faces can index" % len(vertices))
     faces = np.concatenate(blocks).astype(np.int64)
     if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
         bad = int(np.argmax((faces < 0).any(axis=1) | (faces >= len(vertices)).any(axis=1)))

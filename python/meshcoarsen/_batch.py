@@ -141,7 +141,7 @@ def _done(outdir, n_text, args):
                 if (line.get("status") == "ok" and os.path.exists(line.get("output", ""))
                         and line.get("n_asked") == n_text
                         and _but_threads(line.get("arguments")) == _but_threads(args)):
-                    done[os.path.abspath(line["input"])] = line
+                    done[line.get("input_path") or os.path.abspath(line["input"])] = line
     return done
 
 
@@ -173,7 +173,8 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     todo = []
     for i, p in enumerate(paths):
         if os.path.abspath(p) in done_before:
-            results[i] = dict(done_before[os.path.abspath(p)], input=p, status="skipped")
+            results[i] = dict(done_before[os.path.abspath(p)], input=p, input_path=os.path.abspath(p),
+                              status="skipped")
         else:
             todo.append(i)
     log_lock = threading.Lock()
@@ -181,7 +182,7 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     finished = [len(paths) - len(todo)]
 
     def record(i, line):
-        line["input"] = paths[i]
+        line["input"], line["input_path"] = paths[i], absolute[i]
         results[i] = line
         with log_lock:
             log.write(json.dumps(line) + "\n")

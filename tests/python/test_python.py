@@ -326,6 +326,8 @@ def test_report_page(tmp_path, small):
     assert page.count("<svg") >= 3  # the histograms of angles, Q and valence
     with pytest.raises(OSError, match="no such folder"):
         mc.coarsen(*small, 50, report=tmp_path / "missing" / "r.html")
+    with pytest.raises(ValueError, match="html"):
+        mc.coarsen(*small, 50, report=tmp_path / "r.ply")
     assert not (tmp_path / "missing").exists()
 
 
@@ -426,6 +428,13 @@ def test_batch_relative_paths_reach_workers_whole(tmp_path, batch_inputs, monkey
                      progress=lambda done, total, line: seen.append(line))
     assert lines[0]["status"] == "ok" and lines[0]["input"] == "eight.ply"
     assert os.path.isabs(lines[0]["output"]) and os.path.exists(lines[0]["output"])
+    # the same name in another folder is another file: not taken for done
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    shutil.copyfile(mesh_path("bunny"), other / "eight.ply")
+    monkeypatch.chdir(other)
+    again = mc.batch(["eight.ply"], tmp_path / "rel", 100)
+    assert again[0]["status"] == "ok" and again[0]["input_path"] == str(other / "eight.ply")
 
 
 def test_batch_timeout(tmp_path):
