@@ -109,11 +109,6 @@ typedef mco_heap heap;
 #define heap_push mco_heap_push
 #define heap_pop mco_heap_pop
 
-static double distance2(const double *a, const double *b) {
-  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-}
-
 /* The boundary half-edges after and before boundary half-edge h along its
    loop: the first face of an open fan has the boundary edge leaving the
    vertex, the last the one arriving (topology.c). */
@@ -293,7 +288,7 @@ static mco_result assign_leftovers(const mco_cluster_input *in, const uint32_t *
         if (force < 2 && in->keep_topology && !joins_cleanly(in, face_cluster, runs, f, q, &delta))
           continue;
         if (force < 1 && ct && !join_stretches(in, face_cluster, ct, f, q, 1, 0)) continue;
-        double d = distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
+        double d = mco_distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)(o / 3));
         if (best == MCO_NONE || d < best_d) best = q, best_d = d;
       }
       if (best == MCO_NONE) {
@@ -356,9 +351,9 @@ static mco_result grow_regions(const mco_cluster_input *in, uint32_t *face_clust
       if (o == MCO_NONE) continue;
       uint32_t g = o / 3;
       if (face_cluster[g] != MCO_NONE) continue;
-      heap_item push = {
-          item.key + sqrt(distance2(in->centroid + 3 * (size_t)f, in->centroid + 3 * (size_t)g)), g,
-          item.b};
+      heap_item push = {item.key + sqrt(mco_distance2(in->centroid + 3 * (size_t)f,
+                                                      in->centroid + 3 * (size_t)g)),
+                        g, item.b};
       if (!heap_push(h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
     }
   }
@@ -502,7 +497,7 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
       r = MCO_ERROR_CANCELLED;
       break;
     }
-    double inner = 0.5 * sqrt(limit / 3.14159265358979323846), area = 0;
+    double inner = 0.5 * sqrt(limit / MCO_PI), area = 0;
     h.size = refused.size = 0;
     heap_item first = {0.0, seed, 0};
     if (!heap_push(&h, first)) r = MCO_ERROR_OUT_OF_MEMORY;
@@ -521,8 +516,8 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
       for (uint32_t j = 0; j < 3 && r == MCO_OK; ++j) {
         uint32_t o = t->opposite[3 * (size_t)f + j];
         if (o == MCO_NONE || region[o / 3] == id) continue;
-        heap_item push = {item.key + sqrt(distance2(in->centroid + 3 * (size_t)f,
-                                                    in->centroid + 3 * (size_t)(o / 3))),
+        heap_item push = {item.key + sqrt(mco_distance2(in->centroid + 3 * (size_t)f,
+                                                        in->centroid + 3 * (size_t)(o / 3))),
                           o / 3, 0};
         if (!heap_push(&h, push)) r = MCO_ERROR_OUT_OF_MEMORY;
       }
@@ -598,9 +593,9 @@ static void sums_add_all(const mco_cluster_input *in, const uint32_t *cluster, c
    clusters. */
 static double sharp_cost(const mco_cluster_input *in, size_t h) {
   const uint32_t *t = in->indices + h - h % 3;
-  const double *a = in->positions + 3 * (size_t)t[h % 3],
-               *b = in->positions + 3 * (size_t)t[(h + 1) % 3];
-  return in->sharp_penalty[in->topology->face_component[h / 3]] * sqrt(distance2(a, b));
+  return in->sharp_penalty[in->topology->face_component[h / 3]] *
+         sqrt(mco_distance2(in->positions + 3 * (size_t)t[h % 3],
+                            in->positions + 3 * (size_t)t[(h + 1) % 3]));
 }
 
 /* The change of the sharp edges' penalty when face f moves from p to q. */
@@ -1120,7 +1115,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
         double zp[3] = {sp[0] / c.w[p], sp[1] / c.w[p], sp[2] / c.w[p]};
         double wp = c.w[p] - w;
         if (!(wp > 0)) continue;
-        double leave = w * c.w[p] / wp * distance2(x, zp);
+        double leave = w * c.w[p] / wp * mco_distance2(x, zp);
         double best = -eps;
         uint32_t best_q = MCO_NONE, best_j = 0;
         for (uint32_t j = 0; j < 3; ++j) {
@@ -1130,7 +1125,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
           if (q == p || q == MCO_NONE) continue;
           const double *sq = c.s + 3 * (size_t)q;
           double zq[3] = {sq[0] / c.w[q], sq[1] / c.w[q], sq[2] / c.w[q]};
-          double de = w * c.w[q] / (c.w[q] + w) * distance2(x, zq) - leave;
+          double de = w * c.w[q] / (c.w[q] + w) * mco_distance2(x, zq) - leave;
           if (in->sharp) de += sharp_change(in, cluster, f, p, q);
           if (de < best) best = de, best_q = q, best_j = j;
         }
@@ -1212,7 +1207,7 @@ static double ward_cost(const double *w, const double *s, uint32_t a, uint32_t b
   const double *sa = s + 3 * (size_t)a, *sb = s + 3 * (size_t)b;
   double za[3] = {sa[0] / w[a], sa[1] / w[a], sa[2] / w[a]},
          zb[3] = {sb[0] / w[b], sb[1] / w[b], sb[2] / w[b]};
-  return w[a] * w[b] / (w[a] + w[b]) * distance2(za, zb);
+  return w[a] * w[b] / (w[a] + w[b]) * mco_distance2(za, zb);
 }
 
 typedef struct hfc_state {
@@ -1581,12 +1576,12 @@ mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster
     uint32_t a = faces[begin], b = MCO_NONE;
     double da = -1, db = -1;
     for (uint32_t i = begin; i < end; ++i) {
-      double d = distance2(in->centroid + 3 * (size_t)faces[i], z);
+      double d = mco_distance2(in->centroid + 3 * (size_t)faces[i], z);
       if (d > da) a = faces[i], da = d;
     }
     for (uint32_t i = begin; i < end; ++i) {
       if (faces[i] == a) continue;
-      double d = distance2(in->centroid + 3 * (size_t)faces[i], in->centroid + 3 * (size_t)a);
+      double d = mco_distance2(in->centroid + 3 * (size_t)faces[i], in->centroid + 3 * (size_t)a);
       if (d > db) b = faces[i], db = d;
     }
     /* the two halves grown together by shortest paths inside the cluster:
@@ -1605,8 +1600,8 @@ mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster
       for (uint32_t j = 0; j < 3; ++j) {
         uint32_t o = t->opposite[3 * (size_t)f + j];
         if (o == MCO_NONE || settled[o / 3] || face_cluster[o / 3] != c) continue;
-        heap_item next = {top.key + sqrt(distance2(in->centroid + 3 * (size_t)f,
-                                                   in->centroid + 3 * (size_t)(o / 3))),
+        heap_item next = {top.key + sqrt(mco_distance2(in->centroid + 3 * (size_t)f,
+                                                       in->centroid + 3 * (size_t)(o / 3))),
                           o / 3, top.b};
         if (!heap_push(&h, next)) r = MCO_ERROR_OUT_OF_MEMORY;
       }

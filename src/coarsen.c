@@ -750,8 +750,7 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
      and so (X / pi)^2 clusters' area */
   double min_handle = o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle;
   if (!(min_handle <= 100)) return MCO_ERROR_INVALID_ARGUMENT;
-  const double pi = 3.14159265358979323846;
-  p->scan_area = (min_handle / pi) * (min_handle / pi);
+  p->scan_area = (min_handle / MCO_PI) * (min_handle / MCO_PI);
   p->rep->min_handle = min_handle;
   if (!(o->adapt == 0 || (o->adapt >= 1 && o->adapt <= 10))) return MCO_ERROR_INVALID_ARGUMENT;
   p->adapt = p->rep->adapt = o->adapt > 1 ? o->adapt : 1;
@@ -769,7 +768,6 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   return MCO_OK;
 }
 
-/* 0. clean-up, the range and n as a count */
 /* What the report measured on the working coordinates, in the input's. */
 static void report_unscaled(mco_coarsen_report *rep, int scale) {
   if (!scale) return;
@@ -790,6 +788,7 @@ static void report_unscaled(mco_coarsen_report *rep, int scale) {
     mco_scale_positions(rep->clusters.positions, 3 * (size_t)rep->clusters.vertex_count, -scale);
 }
 
+/* 0. clean-up, the range and n as a count */
 static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owned) {
   mco_coarsen_report *rep = p->rep;
   double t0 = seconds_now();
@@ -893,7 +892,7 @@ static mco_result stage_loops(pipeline *p) {
       mco_boundary_loop *loop = by_length[i];
       uint32_t c = loop->component, b = p->budget[c];
       if (!b) continue;
-      double D = 2 * sqrt(p->area[c] / (3.14159265358979323846 * b));
+      double D = mco_cluster_diameter(p->area[c], b);
       int room = kept[c] < b / 3;
       if ((loop->length >= 2 * D && room) || (kept[c] == 0 && b < 4)) loop->keep = 1, kept[c]++;
     }
@@ -1056,15 +1055,11 @@ static mco_result drop_unresolved_features(const mco_work *w, mco_features *f, c
   for (size_t h = 0; h < 3 * (size_t)m->face_count; ++h) {
     uint32_t o = w->topo.opposite[h];
     if (!f->sharp[h] || o == MCO_NONE || o < h) continue;
-    const uint32_t *t = m->indices + h - h % 3;
-    const double *a = m->positions + 3 * (size_t)t[h % 3],
-                 *b = m->positions + 3 * (size_t)t[(h + 1) % 3];
-    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    length[w->topo.face_component[h / 3]] += sqrt(mco_dot3(d, d));
+    length[w->topo.face_component[h / 3]] += mco_halfedge_length(m, h);
   }
   for (uint32_t c = 0; c < C; ++c) {
     uint32_t b = w->budget[c];
-    double diameter = b ? 2 * sqrt(area[c] / (3.14159265358979323846 * b)) : 0;
+    double diameter = mco_cluster_diameter(area[c], b);
     length[c] = b && length[c] > UNRESOLVED_FEATURES * b * diameter ? -1 : 0; /* -1: drop */
   }
   f->sharp_edges = 0;
@@ -1115,7 +1110,7 @@ static mco_result find_sharp_edges(pipeline *p) {
     double a = b ? area[c] / b : 0;
     p->sharp_penalty[c] = b ? SHARP_PENALTY * 0.0802 * (mass[c] / b) * sqrt(a) : 0;
   }
-  double diameter = 2 * sqrt(total / (3.14159265358979323846 * p->n));
+  double diameter = mco_cluster_diameter(total, p->n);
   mco_result r = mco_features_find(&w->mesh, &w->topo, p->sharp_angle, SHARP_NETWORK * diameter,
                                    SHARP_WINDOW * diameter, SHARP_SCALE * diameter, &p->features);
   if (r == MCO_OK) r = drop_unresolved_features(w, &p->features, area);

@@ -381,7 +381,7 @@ void mco_triangle_shape(const double *a, const double *b, const double *c, doubl
     double x = len[k], y = len[(k + 1) % 3], z = len[(k + 2) % 3];
     double cosine = y > 0 && z > 0 ? (y * y + z * z - x * x) / (2 * y * z) : 1;
     cosine = cosine > 1 ? 1 : cosine < -1 ? -1 : cosine;
-    double angle = acos(cosine) * 180 / 3.14159265358979323846;
+    double angle = acos(cosine) * 180 / MCO_PI;
     if (angle < smallest) smallest = angle;
   }
   *angle_out = smallest;

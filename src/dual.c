@@ -37,11 +37,6 @@ static double worst_cos(const double *P, uint32_t a, uint32_t b, uint32_t c) {
   return x > y ? (x > z ? x : z) : (y > z ? y : z);
 }
 
-static double distance2(const double *a, const double *b) {
-  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-}
-
 /* on_edge[c] = 1 for every cluster that holds an input boundary edge. */
 static void mark_boundary_clusters(const mco_mesh *mesh, const mco_topology *t,
                                    const uint32_t *cluster, uint8_t *on_edge) {
@@ -207,7 +202,7 @@ struct mco_dual_cache {
   mco_vec_u32 last_vertices, last_first, last_triangles;
   pair_set contacts; /* every two clusters sharing an edge, with the edges' count */
   uint32_t *fan;     /* scratch: one vertex's clusters */
-  uint32_t *seen_at; /* per cluster: the last vertex (+ 1) whose fan holds it */
+  uint8_t *seen;     /* scratch per cluster, zero between calls */
   uint32_t clusters; /* the clusters at the last build */
 };
 
@@ -226,7 +221,7 @@ void mco_dual_cache_free(mco_dual_cache *c) {
   free(c->contacts.keys);
   free(c->contacts.count);
   free(c->fan);
-  free(c->seen_at);
+  free(c->seen);
   free(c);
 }
 
@@ -249,11 +244,10 @@ static int vertex_polygon(const mco_topology *t, const uint32_t *cluster, uint32
   if (!boundary && m > 1 && polygon[m - 1] == polygon[0]) --m;
   if (m < 3) return m;
   for (int a = 0; a < m; ++a) {
-    *repeated |= c->seen_at[polygon[a]] == v + 1;
-    c->seen_at[polygon[a]] = v + 1;
+    *repeated |= c->seen[polygon[a]];
+    c->seen[polygon[a]] = 1;
   }
-  /* stamps are per vertex: a vertex looked at again must not see itself */
-  for (int a = 0; a < m; ++a) c->seen_at[polygon[a]] = 0;
+  for (int a = 0; a < m; ++a) c->seen[polygon[a]] = 0;
   return m;
 }
 
@@ -268,9 +262,7 @@ static void vertex_update(const mco_topology *t, const uint32_t *cluster, uint32
   int repeated = 0;
   uint8_t was = c->kind[v];
   if (was == VERTEX_TRIANGLE) mark3(dirty, c->triangle + 3 * (size_t)v);
-  int m = t->fan_offsets[v + 1] > t->fan_offsets[v]
-              ? vertex_polygon(t, cluster, cluster_count, v, c, &repeated)
-              : 0;
+  int m = vertex_polygon(t, cluster, cluster_count, v, c, &repeated);
   uint8_t kind = m < 3 ? VERTEX_NOTHING : m == 3 && !repeated ? VERTEX_TRIANGLE : VERTEX_POLYGON;
   c->kind[v] = kind;
   if (kind == VERTEX_TRIANGLE) {
@@ -301,11 +293,6 @@ static int polygon_add(mco_dual_cache *c, uint32_t v) {
   if (!mco_vec_u32_grow(&c->polygons, 1)) return 0;
   c->polygons.data[c->polygons.size++] = v;
   return 1;
-}
-
-static int compare_u32(const void *a, const void *b) {
-  uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-  return x < y ? -1 : x > y;
 }
 
 /* Walks every vertex (a cache not built yet) or those of the faces whose
@@ -339,11 +326,10 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
       return MCO_ERROR_OUT_OF_MEMORY;
   }
   if (full || cluster_count > c->clusters) {
-    uint32_t *s =
-        (uint32_t *)mco_realloc_array(c->seen_at, (size_t)cluster_count + 1, sizeof(uint32_t));
+    uint8_t *s = (uint8_t *)mco_realloc_array(c->seen, (size_t)cluster_count + 1, 1);
     if (!s) return MCO_ERROR_OUT_OF_MEMORY;
-    c->seen_at = s;
-    memset(c->seen_at, 0, sizeof(uint32_t) * ((size_t)cluster_count + 1));
+    c->seen = s;
+    memset(c->seen, 0, (size_t)cluster_count + 1);
   }
   size_t polygons_before = c->polygons.size;
   int became = 0;
@@ -379,7 +365,7 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
   }
   /* the polygons still polygons, ascending, once each */
   if (c->polygons.size > polygons_before)
-    qsort(c->polygons.data, c->polygons.size, sizeof(uint32_t), compare_u32);
+    qsort(c->polygons.data, c->polygons.size, sizeof(uint32_t), mco_compare_u32);
   size_t kept = 0;
   for (size_t i = 0; i < c->polygons.size; ++i) {
     uint32_t v = c->polygons.data[i];
@@ -550,7 +536,7 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
         uint32_t u = mesh->indices[3 * (size_t)f + (size_t)k];
         if (taken[u]) continue;
         const double *p = mesh->positions + 3 * (size_t)u, *q = z + 4 * (size_t)c;
-        double d = distance2(p, q);
+        double d = mco_distance2(p, q);
         if (best[c] == MCO_NONE || d < best_d[c] || (d == best_d[c] && u < best[c]))
           best[c] = u, best_d[c] = d;
       }
@@ -660,7 +646,7 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
         } else {
           mco_face_centroid(mesh, f, q);
         }
-        double d = distance2(q, z + 4 * (size_t)c);
+        double d = mco_distance2(q, z + 4 * (size_t)c);
         if (d < best[c]) {
           best[c] = d;
           memcpy(position + 3 * (size_t)c, q, sizeof q);
@@ -701,7 +687,7 @@ mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
     double u = len2 > 0 ? (ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / len2 : 0;
     u = u < 0 ? 0 : u > 1 ? 1 : u;
     double q[3] = {a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]};
-    double d = distance2(q, p);
+    double d = mco_distance2(q, p);
     if (d < best[c]) {
       best[c] = d;
       memcpy(moved + 3 * (size_t)c, q, sizeof q);
@@ -775,7 +761,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
     double len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     /* how far the cluster reaches from its centroid: for the fallback */
     for (int k = 0; k < 3; ++k) {
-      double e = distance2(mesh->positions + 3 * (size_t)t[k], z + 4 * (size_t)c);
+      double e = mco_distance2(mesh->positions + 3 * (size_t)t[k], z + 4 * (size_t)c);
       if (e > radius[c]) radius[c] = e;
     }
     if (!(len > 0)) continue;
@@ -810,7 +796,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
       for (int k = 0; k < 3; ++k) x[k] += V[k][i] * proj / lambda;
     }
     /* within half the cluster's reach of its centroid, else the constrained centroid stays */
-    if (distance2(x, zc) <= 0.25 * radius[c]) memcpy(position + 3 * (size_t)c, x, sizeof x);
+    if (mco_distance2(x, zc) <= 0.25 * radius[c]) memcpy(position + 3 * (size_t)c, x, sizeof x);
   }
   free(q);
   free(z);

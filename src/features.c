@@ -35,9 +35,7 @@ void mco_features_free(mco_features *f) {
 static uint32_t next_corner_of(uint32_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
 
 static double edge_length(const mco_mesh *m, uint32_t a, uint32_t b) {
-  const double *p = m->positions + 3 * (size_t)a, *q = m->positions + 3 * (size_t)b;
-  double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-  return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  return sqrt(mco_distance2(m->positions + 3 * (size_t)a, m->positions + 3 * (size_t)b));
 }
 
 /* Corners along one chain of vertices seq[0 .. count): where the chain
@@ -168,8 +166,8 @@ mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, dou
                              double min_length, double window, double scale, mco_features *f) {
   memset(f, 0, sizeof *f);
   const uint32_t F = surface->face_count, V = surface->vertex_count;
-  const double cosine = cos(angle_degrees * 3.14159265358979323846 / 180);
-  const double turn_cosine = cos(CORNER_TURN_DEGREES * 3.14159265358979323846 / 180);
+  const double cosine = cos(angle_degrees * MCO_PI / 180);
+  const double turn_cosine = cos(CORNER_TURN_DEGREES * MCO_PI / 180);
   f->sharp = (uint8_t *)mco_calloc_array(3 * (size_t)F + 1, 1);
   f->corner = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
   uint32_t *start = (uint32_t *)mco_calloc_array((size_t)V + 2, sizeof(uint32_t));
@@ -246,7 +244,7 @@ mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, dou
     for (uint32_t h = 0; h < 3 * F; ++h)
       if (f->sharp[h] && t->opposite[h] > h)
         network_length[mco_uf_find(network, surface->indices[h])] +=
-            edge_length(surface, surface->indices[h], surface->indices[next_corner_of(h)]);
+            mco_halfedge_length(surface, h);
     memcpy(fill, start, sizeof(uint32_t) * V);
     for (uint32_t h = 0; h < 3 * F; ++h)
       if (f->sharp[h] && t->opposite[h] > h) {

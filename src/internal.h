@@ -171,6 +171,21 @@ static inline double mco_distance2(const double *a, const double *b) {
   return mco_dot3(d, d);
 }
 
+#define MCO_PI 3.14159265358979323846
+
+/* D, the diameter of a disk of area / clusters: a cluster's size (0 for no
+   clusters). */
+static inline double mco_cluster_diameter(double area, uint32_t clusters) {
+  return clusters ? 2 * sqrt(area / (MCO_PI * clusters)) : 0;
+}
+
+/* The length of half-edge h's edge (corner h % 3 to the next of face h / 3). */
+static inline double mco_halfedge_length(const mco_mesh *m, size_t h) {
+  const uint32_t *t = m->indices + h - h % 3;
+  return sqrt(mco_distance2(m->positions + 3 * (size_t)t[h % 3],
+                            m->positions + 3 * (size_t)t[(h + 1) % 3]));
+}
+
 /* The angle at a of triangle a b c, in radians (0 when an edge at a has no
    length). */
 static inline double mco_corner_angle(const double *a, const double *b, const double *c) {
@@ -253,8 +268,9 @@ void mco_incidence_free(mco_incidence *inc);
 /* The most corners any vertex of [begin, end) has. */
 uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_t end);
 
-/* qsort's comparison of uint64_t values. */
+/* qsort's comparison of uint64_t values, and of uint32_t ones. */
 int mco_compare_u64(const void *a, const void *b);
+int mco_compare_u32(const void *a, const void *b);
 /* Sorts n records of `words` uint64_t each by their word `key`, ascending
    and stable (radix sort, one pass per byte in which the keys differ); 0
    out of memory (records unchanged). */

@@ -179,7 +179,7 @@ static int valence_target(const opt *o, uint32_t v) {
     h = o->opp[he_prev(h)];
     if (h == MCO_NONE) break;
   }
-  int target = (int)floor(sum / (3.14159265358979323846 / 3) + 0.5) + 1;
+  int target = (int)floor(sum / (MCO_PI / 3) + 0.5) + 1;
   return target < 2 ? 2 : target;
 }
 
@@ -203,14 +203,12 @@ static int follows_feature(const opt *o, uint32_t h) {
   uint32_t u = o->tri[h], v = o->tri[he_next(h)];
   if (!(o->flags[u] & on) || !(o->flags[v] & on)) return 0;
   const double *pu = position_of(o, u), *pv = position_of(o, v);
-  double mid[3], q[3], d[3] = {pv[0] - pu[0], pv[1] - pu[1], pv[2] - pu[2]};
-  double length2 = mco_dot3(d, d);
+  double mid[3], q[3], length2 = mco_distance2(pu, pv);
   for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (pu[k] + pv[k]);
   double off = INFINITY;
   for (int end = 0; end < 2; ++end)
     if (mco_feature_point(o->surface, o->features, o->segments, end ? v : u, mid, q)) {
-      double e[3] = {q[0] - mid[0], q[1] - mid[1], q[2] - mid[2]};
-      double e2 = mco_dot3(e, e);
+      double e2 = mco_distance2(q, mid);
       off = e2 < off ? e2 : off;
     }
   if (!(off <= 0.01 * length2)) return 0;
@@ -331,11 +329,11 @@ static int try_fitting_flip(opt *o, uint32_t h) {
   double old_angle, new_angle, cosines[2];
   if (!mco_flip_geometry(pu, pv, px, py, &old_angle, &new_angle, cosines)) return 0;
   if (cosines[0] > BENT_QUAD_COSINE || !(new_angle >= 0.5 * old_angle)) return 0;
-  double m_old[3], m_new[3], d[3] = {pv[0] - pu[0], pv[1] - pu[1], pv[2] - pu[2]};
+  double m_old[3], m_new[3];
   for (int k = 0; k < 3; ++k) m_old[k] = 0.5 * (pu[k] + pv[k]), m_new[k] = 0.5 * (px[k] + py[k]);
   uint32_t four[4] = {u, v, x, y};
   double before = distance_to_clusters(o, four, 4, m_old);
-  if (!(before > 1e-4 * mco_dot3(d, d))) return 0; /* on the surface already */
+  if (!(before > 1e-4 * mco_distance2(pu, pv))) return 0; /* on the surface already */
   if (!(distance_to_clusters(o, four, 4, m_new) <= 0.25 * before)) return 0;
   if (has_edge(o, x, y)) return 0;
   apply_flip(o, h);
@@ -436,6 +434,10 @@ static int relaxation_target(const opt *o, uint32_t v, uint32_t count, double *t
   return guarded ? 2 : 1;
 }
 
+static int same_point(const double *a, const double *b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
 /* A vertex on sharp edges moves towards the mean of its neighbours on sharp
    edges, then onto its own cluster's sharp edges, where that lowers neither
    the worst nor the mean Q of its triangles. */
@@ -454,7 +456,7 @@ static void relax_on_sharp_edges(opt *o, uint32_t v, uint32_t count) {
   /* not on its sharp edges yet (that would have turned a triangle over):
      onto them where that turns none over now */
   if (mco_feature_point(o->surface, o->features, o->segments, v, p, q) != 1) return;
-  if (q[0] != p[0] || q[1] != p[1] || q[2] != p[2]) {
+  if (!same_point(p, q)) {
     if (keeps_fan(o, v, q, 0)) memcpy(o->pos + 3 * (size_t)v, q, sizeof q);
     return;
   }
@@ -479,7 +481,7 @@ static void relax_vertex(opt *o, uint32_t v) {
     double q[3];
     const double *p = position_of(o, v);
     if (mco_feature_point(o->surface, o->features, o->segments, v, p, q) == 2 &&
-        (q[0] != p[0] || q[1] != p[1] || q[2] != p[2]) && keeps_fan(o, v, q, 0))
+        !same_point(p, q) && keeps_fan(o, v, q, 0))
       memcpy(o->pos + 3 * (size_t)v, q, sizeof q);
     return;
   }

@@ -330,11 +330,6 @@ static int ring_is_free(const mco_work *w, const uint32_t *ring, size_t count,
   return 1;
 }
 
-static int compare_u32(const void *a, const void *b) {
-  uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 /* 1 when the faces ring[0..count) form an annulus: V - E + F = 0 over their
    closure (a ring around a vertex is a disk: 1); -1 out of memory. */
 static int ring_is_annulus(const mco_work *w, const uint32_t *ring, size_t count) {
@@ -350,7 +345,7 @@ static int ring_is_annulus(const mco_work *w, const uint32_t *ring, size_t count
         edges[3 * k + (size_t)c] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
       }
     }
-    qsort(vertices, 3 * count, sizeof(uint32_t), compare_u32);
+    qsort(vertices, 3 * count, sizeof(uint32_t), mco_compare_u32);
     qsort(edges, 3 * count, sizeof(uint64_t), mco_compare_u64);
     size_t V = 0, E = 0;
     for (size_t i = 0; i < 3 * count; ++i) {

@@ -608,6 +608,11 @@ int mco_compare_u64(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+int mco_compare_u32(const void *a, const void *b) {
+  uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+  return x < y ? -1 : x > y;
+}
+
 uint64_t mco_morton_code(const double point[3], const double lo[3], double extent) {
   double scale = extent > 0 ? 1023.0 / extent : 0;
   uint64_t code = 0;
