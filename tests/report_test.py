@@ -167,8 +167,12 @@ with tempfile.TemporaryDirectory() as tmp:
     if chromium:
         shot = os.path.join(tmp, "shot.png")
         profile = os.path.join(tmp, "profile")
+        # the virtual time budget: the screenshot waits until the page has
+        # decoded and painted everything (on a loaded machine the lower half
+        # could be caught before it was drawn)
         p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu",
-                            "--hide-scrollbars", f"--user-data-dir={profile}",
+                            "--hide-scrollbars", "--virtual-time-budget=10000",
+                            f"--user-data-dir={profile}",
                             f"--screenshot={shot}", "--window-size=1400,1900",
                             "file://" + page_path], capture_output=True, text=True, timeout=180)
         ok = p.returncode == 0 and os.path.exists(shot)
