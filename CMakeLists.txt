@@ -32,16 +32,25 @@ if(MCO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# the library, folder by folder from the foundations up (README, Source layout)
 set(MCO_SOURCES
-  src/util.c src/io.c src/io_ply.c src/io_obj.c src/io_off.c src/io_stl.c
-  src/stats.c src/clean.c src/topology.c src/demo.c src/cluster.c src/refine.c src/dual.c
-  src/coarsen.c src/surgery.c src/repair.c src/collapse.c src/optimize.c src/density.c src/features.c src/compare.c src/json.c
-  src/report.c src/render.c src/report_html.c)
+  src/common/error.c src/common/alloc.c src/common/heap.c src/common/sort.c
+  src/common/union_find.c src/common/parallel.c src/common/geometry.c src/common/builder.c
+  src/io/text.c src/io/output.c src/io/ply.c src/io/obj.c src/io/off.c
+  src/io/stl.c src/io/file.c
+  src/mesh/incidence.c src/mesh/weld.c src/mesh/stats.c src/mesh/topology.c src/mesh/clean.c
+  src/mesh/scale.c src/mesh/demo.c
+  src/coarsen/changes.c src/coarsen/cluster.c src/coarsen/surgery.c src/coarsen/refine.c
+  src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
+  src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/coarsen.c
+  src/measure/compare.c
+  src/report/json.c src/report/json_reports.c src/report/render.c src/report/html_report.c)
 
 # one set of objects, built position-independent, for both libraries
 add_library(mco_objects OBJECT ${MCO_SOURCES})
 set_target_properties(mco_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_include_directories(mco_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(mco_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mco_objects PRIVATE ${MCO_WARNINGS})
 target_link_libraries(mco_objects PUBLIC ZLIB::ZLIB Threads::Threads m)
 
@@ -84,7 +93,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsen.pc DESTINATION ${CMAKE_INS
 
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
-  file(GLOB_RECURSE MCO_FORMAT_FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/*.[ch]
+  file(GLOB_RECURSE MCO_FORMAT_FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.[ch]
     ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.[ch]
     ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.[ch]
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -40,7 +40,7 @@
  */
 #define _GNU_SOURCE
 #include "meshcoarsen.h"
-#include "internal.h"
+#include "mesh/mesh.h"
 #include "assimp_import.h"
 
 #include <errno.h>

@@ -14,7 +14,7 @@
  */
 #define _GNU_SOURCE
 #include "meshcoarsen.h"
-#include "json.h" /* the library's writer, for the failure objects */
+#include "report/report.h" /* the library's writer, for the failure objects */
 
 #include <errno.h>
 #include <malloc.h>

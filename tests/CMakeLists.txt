@@ -4,6 +4,8 @@
 # page (Python with NumPy, headless Chromium), the bad-input corpus and the
 # fuzz corpus replay.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# the unit tests call the library's private stages through their folders' headers
+include_directories(${CMAKE_SOURCE_DIR}/src)
 # Debian's python3, with NumPy: the report's and the Python package's tests
 set(MCO_PYTHON /usr/bin/python3 CACHE FILEPATH "The interpreter of the tests that need NumPy")
 

@@ -7,7 +7,7 @@
  * and non-empty after it, the same result twice.
  */
 #include "check.h"
-#include "../src/internal.h"
+#include "report/report.h"
 
 #include <string.h>
 

@@ -23,7 +23,7 @@
  * handle: see check_face_vertex.
  */
 #include "check.h"
-#include "../src/internal.h"
+#include "report/report.h"
 
 #include <string.h>
 

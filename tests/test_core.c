@@ -9,7 +9,7 @@
  */
 #define _GNU_SOURCE
 #include "check.h"
-#include "../src/internal.h"
+#include "report/report.h"
 
 #include <math.h>
 #include <string.h>

@@ -10,7 +10,7 @@
  */
 #define _GNU_SOURCE
 #include "check.h"
-#include "../src/internal.h"
+#include "report/report.h"
 
 #include <dirent.h>
 #include <string.h>

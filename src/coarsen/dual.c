@@ -1,0 +1,485 @@
+/*
+ * The coarse mesh as the dual of a clustering (docs/method.md section
+ * 6): one vertex per cluster; for each input vertex, the clusters met
+ * walking its fan counter-clockwise (consecutive repeats removed, cyclically
+ * for an interior vertex) give a polygon: three clusters a triangle, m >= 4
+ * an m-gon split into m - 2 triangles by the triangulation that repeats the
+ * fewest edges the dual has already, then maximises the smallest angle
+ * (dynamic programming over the polygon). An open fan
+ * (boundary vertex) of m >= 3 clusters gives an m-gon whose closing edge is
+ * an output boundary edge. Each triangle keeps the input's orientation.
+ * Where it is not manifold, coarsen.c's repairs split the clusters at
+ * fault (repair.c checks) and collapse.c brings the count back to n.
+ * Between the repairs' rounds a cache keeps each vertex's triangle and the
+ * contacts, so that a build walks only the vertices around faces whose
+ * cluster changed and gives the triangles a build from nothing gives.
+ */
+#include "coarsen/coarsen.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static double corner_angle_cos(const double *a, const double *b, const double *c) {
+  /* cosine of the angle at a in triangle a b c */
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+         v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  if (!(uu > 0) || !(vv > 0)) return 1;
+  return (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / sqrt(uu * vv);
+}
+
+/* the smallest angle of a triangle, as the largest cosine (lower is better) */
+static double worst_cos(const double *P, uint32_t a, uint32_t b, uint32_t c) {
+  const double *pa = P + 3 * (size_t)a, *pb = P + 3 * (size_t)b, *pc = P + 3 * (size_t)c;
+  double x = corner_angle_cos(pa, pb, pc), y = corner_angle_cos(pb, pc, pa),
+         z = corner_angle_cos(pc, pa, pb);
+  return x > y ? (x > z ? x : z) : (y > z ? y : z);
+}
+
+enum { MAX_POLYGON = 64 };
+
+/* A set of cluster pairs (open addressing), with a count per pair where
+   `count` is allocated: the dual's edges. */
+typedef struct pair_set {
+  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
+  uint32_t *count;
+  size_t size, used;
+} pair_set;
+
+static size_t pair_slot(const pair_set *s, uint64_t key) {
+  uint64_t h = key * 0x9e3779b97f4a7c15ull;
+  size_t slot = (size_t)(h >> 20) & (s->size - 1);
+  while (s->keys[slot] && s->keys[slot] != key) slot = (slot + 1) & (s->size - 1);
+  return slot;
+}
+
+static int pair_has(const pair_set *s, uint32_t a, uint32_t b) {
+  size_t slot = pair_slot(s, mco_pair_key(a, b));
+  return s->keys[slot] != 0 && (!s->count || s->count[slot] > 0);
+}
+
+/* Room for `size` slots (a power of two), the pairs kept; 0 out of memory. */
+static int pair_set_resize(pair_set *s, size_t size, int counted) {
+  pair_set bigger = {(uint64_t *)mco_calloc_array(size, sizeof(uint64_t)),
+                     counted ? (uint32_t *)mco_alloc_array(size, sizeof(uint32_t)) : NULL, size, 0};
+  if (!bigger.keys || (counted && !bigger.count)) {
+    free(bigger.keys);
+    free(bigger.count);
+    return 0;
+  }
+  for (size_t i = 0; i < s->size; ++i) {
+    if (!s->keys[i] || (s->count && !s->count[i])) continue; /* pairs no longer in contact go */
+    size_t slot = pair_slot(&bigger, s->keys[i]);
+    bigger.keys[slot] = s->keys[i], bigger.used++;
+    if (counted) bigger.count[slot] = s->count[i];
+  }
+  free(s->keys);
+  free(s->count);
+  *s = bigger;
+  return 1;
+}
+
+/* Room for twice the pairs still in use (those of no count go). */
+static int pair_set_grow(pair_set *s) {
+  size_t live = 0;
+  for (size_t i = 0; i < s->size; ++i) live += s->keys[i] && (!s->count || s->count[i]);
+  size_t size = 1024;
+  while (size < 4 * (live + 1)) size <<= 1;
+  return pair_set_resize(s, size, s->count != NULL);
+}
+
+/* Adds the pair (with counts: delta to its count). */
+static int pair_add_counted(pair_set *s, uint32_t a, uint32_t b, int delta) {
+  if (2 * (s->used + 1) > s->size && !pair_set_grow(s)) return 0;
+  uint64_t key = mco_pair_key(a, b);
+  size_t slot = pair_slot(s, key);
+  if (!s->keys[slot]) {
+    s->keys[slot] = key, s->used++;
+    if (s->count) s->count[slot] = 0;
+  }
+  if (s->count) s->count[slot] = (uint32_t)((int64_t)s->count[slot] + delta);
+  return 1;
+}
+
+static int pair_add(pair_set *s, uint32_t a, uint32_t b) { return pair_add_counted(s, a, b, 1); }
+
+/* The dual's edges so far: contacts (two clusters sharing an edge) and
+   the diagonals of the polygons triangulated before. */
+typedef struct dual_edges {
+  const pair_set *contacts;
+  pair_set *diagonals;
+} dual_edges;
+
+static int edge_known(const dual_edges *e, uint32_t a, uint32_t b) {
+  return pair_has(e->contacts, a, b) || pair_has(e->diagonals, a, b);
+}
+
+/* Triangulates polygon p[0..m): first with the fewest diagonals that repeat
+   an edge the dual has already (two clusters in contact elsewhere, or a
+   diagonal of another polygon: docs/method.md section 6), then maximising the
+   smallest angle; appends, and adds the diagonals to `edges`. */
+static int triangulate(const double *P, const uint32_t *p, int m, dual_edges *edges,
+                       mco_vec_u32 *out) {
+  static const double none = 2;
+  double best[MAX_POLYGON][MAX_POLYGON];
+  int repeats[MAX_POLYGON][MAX_POLYGON];
+  int split[MAX_POLYGON][MAX_POLYGON];
+  for (int len = 1; len < m; ++len)
+    for (int i = 0; i + len < m; ++i) {
+      int j = i + len;
+      best[i][j] = len == 1 ? -2 : none; /* an edge has no triangle: the best possible */
+      repeats[i][j] = 0;
+      split[i][j] = -1;
+      for (int k = i + 1; k < j; ++k) {
+        double w = worst_cos(P, p[i], p[k], p[j]);
+        if (best[i][k] > w) w = best[i][k];
+        if (best[k][j] > w) w = best[k][j];
+        int rep = repeats[i][k] + repeats[k][j] + (k - i >= 2 && edge_known(edges, p[i], p[k])) +
+                  (j - k >= 2 && edge_known(edges, p[k], p[j]));
+        if (split[i][j] < 0 || rep < repeats[i][j] || (rep == repeats[i][j] && w < best[i][j]))
+          best[i][j] = w, repeats[i][j] = rep, split[i][j] = k;
+      }
+    }
+  /* emit by an explicit stack */
+  int stack[2 * MAX_POLYGON], top = 0;
+  stack[top++] = 0, stack[top++] = m - 1;
+  while (top) {
+    int j = stack[--top], i = stack[--top];
+    if (j - i < 2) continue;
+    int k = split[i][j];
+    if (!mco_vec_u32_grow(out, 3)) return 0;
+    out->data[out->size++] = p[i], out->data[out->size++] = p[k], out->data[out->size++] = p[j];
+    if ((k - i >= 2 && !pair_add(edges->diagonals, p[i], p[k])) ||
+        (j - k >= 2 && !pair_add(edges->diagonals, p[k], p[j])))
+      return 0;
+    stack[top++] = i, stack[top++] = k, stack[top++] = k, stack[top++] = j;
+  }
+  return 1;
+}
+
+/* A polygon of more than MAX_POLYGON clusters: a zigzag between its two
+   ends (no dynamic programming; the clusters are distinct). */
+static int triangulate_zigzag(const uint32_t *p, int m, dual_edges *edges, mco_vec_u32 *out) {
+  int i = 0, j = m - 1, side = 0;
+  while (j - i >= 2) {
+    if (!mco_vec_u32_grow(out, 3)) return 0;
+    uint32_t *tri = out->data + out->size;
+    if (side == 0)
+      tri[0] = p[i], tri[1] = p[i + 1], tri[2] = p[j], ++i;
+    else
+      tri[0] = p[i], tri[1] = p[j - 1], tri[2] = p[j], --j;
+    out->size += 3;
+    if (j - i >= 1 && !pair_add(edges->diagonals, p[i], p[j])) return 0;
+    side ^= 1;
+  }
+  return 1;
+}
+
+/* What an input vertex gives the dual. */
+enum { VERTEX_NOTHING = 0, VERTEX_TRIANGLE = 1, VERTEX_POLYGON = 2 };
+
+/* What the dual keeps of each input vertex from one build to the next:
+   a triangle (three clusters around it) is kept until a face around the
+   vertex changes cluster; polygons (four or more, or a cluster twice)
+   are few and triangulated again every build, in vertex order, since
+   their triangulation depends on the edges of those before them and on
+   the clusters' positions. */
+struct mco_dual_cache {
+  int built;
+  uint8_t *kind;        /* per input vertex: VERTEX_* */
+  uint32_t *triangle;   /* 3 per input vertex of kind VERTEX_TRIANGLE */
+  mco_vec_u32 polygons; /* the vertices of kind VERTEX_POLYGON, ascending */
+  /* the last build's polygons: their vertices, where each one's triangles
+     begin (and the end), the triangles */
+  mco_vec_u32 last_vertices, last_first, last_triangles;
+  pair_set contacts; /* every two clusters sharing an edge, with the edges' count */
+  uint32_t *fan;     /* scratch: one vertex's clusters */
+  uint8_t *seen;     /* scratch per cluster, zero between calls */
+  uint32_t clusters; /* the clusters at the last build */
+};
+
+mco_dual_cache *mco_dual_cache_new(void) {
+  return (mco_dual_cache *)mco_calloc_array(1, sizeof(mco_dual_cache));
+}
+
+void mco_dual_cache_free(mco_dual_cache *c) {
+  if (!c) return;
+  free(c->kind);
+  free(c->triangle);
+  free(c->polygons.data);
+  free(c->last_vertices.data);
+  free(c->last_first.data);
+  free(c->last_triangles.data);
+  free(c->contacts.keys);
+  free(c->contacts.count);
+  free(c->fan);
+  free(c->seen);
+  free(c);
+}
+
+/* The clusters met walking v's fan (consecutive repeats removed,
+   cyclically for an interior vertex) into c->fan; returns their count, 0
+   where a face has no cluster (of the count); *repeated: a cluster twice. */
+static int vertex_polygon(const mco_topology *t, const uint32_t *cluster, uint32_t cluster_count,
+                          uint32_t v, mco_dual_cache *c, int *repeated) {
+  uint32_t begin = t->fan_offsets[v], end = t->fan_offsets[v + 1];
+  uint32_t *polygon = c->fan;
+  int m = 0;
+  *repeated = 0;
+  for (uint32_t i = begin; i < end; ++i) {
+    uint32_t k = cluster[t->fan_faces[i]];
+    if (k == MCO_NONE || k >= cluster_count) return 0;
+    if (m > 0 && polygon[m - 1] == k) continue;
+    polygon[m++] = k;
+  }
+  int boundary = (t->vertex_flags[v] & MCO_VERTEX_BOUNDARY) != 0;
+  if (!boundary && m > 1 && polygon[m - 1] == polygon[0]) --m;
+  if (m < 3) return m;
+  for (int a = 0; a < m; ++a) {
+    *repeated |= c->seen[polygon[a]];
+    c->seen[polygon[a]] = 1;
+  }
+  for (int a = 0; a < m; ++a) c->seen[polygon[a]] = 0;
+  return m;
+}
+
+static void mark3(uint8_t *dirty, const uint32_t *t) {
+  if (dirty) dirty[t[0]] = dirty[t[1]] = dirty[t[2]] = 1;
+}
+
+/* v's kind and triangle from its fan as the clusters are now; *became_polygon
+   when it is a polygon now and was not. */
+static void vertex_update(const mco_topology *t, const uint32_t *cluster, uint32_t cluster_count,
+                          uint32_t v, mco_dual_cache *c, uint8_t *dirty, int *became_polygon) {
+  int repeated = 0;
+  uint8_t was = c->kind[v];
+  if (was == VERTEX_TRIANGLE) mark3(dirty, c->triangle + 3 * (size_t)v);
+  int m = vertex_polygon(t, cluster, cluster_count, v, c, &repeated);
+  uint8_t kind = m < 3 ? VERTEX_NOTHING : m == 3 && !repeated ? VERTEX_TRIANGLE : VERTEX_POLYGON;
+  c->kind[v] = kind;
+  if (kind == VERTEX_TRIANGLE) {
+    memcpy(c->triangle + 3 * (size_t)v, c->fan, 3 * sizeof(uint32_t));
+    mark3(dirty, c->fan);
+  }
+  *became_polygon = kind == VERTEX_POLYGON && was != VERTEX_POLYGON;
+}
+
+/* The contacts' counts as face f goes from cluster p to q, the faces
+   before f (in index order) whose cluster changed from `previous` having
+   changed already. */
+static int contacts_follow(const mco_topology *t, const uint32_t *cluster, const uint32_t *previous,
+                           uint32_t f, pair_set *contacts) {
+  uint32_t p = previous[f], q = cluster[f];
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * (size_t)f + j];
+    if (o == MCO_NONE) continue;
+    uint32_t g = o / 3, y = g < f ? cluster[g] : previous[g];
+    if (y == MCO_NONE) continue;
+    if (p != MCO_NONE && y != p && !pair_add_counted(contacts, p, y, -1)) return 0;
+    if (q != MCO_NONE && y != q && !pair_add_counted(contacts, q, y, 1)) return 0;
+  }
+  return 1;
+}
+
+static int polygon_add(mco_dual_cache *c, uint32_t v) {
+  if (!mco_vec_u32_grow(&c->polygons, 1)) return 0;
+  c->polygons.data[c->polygons.size++] = v;
+  return 1;
+}
+
+/* Walks every vertex (a cache not built yet) or those of the faces whose
+   cluster changed from `previous`, and keeps the contacts. */
+static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                               const uint32_t *previous, uint32_t cluster_count, mco_dual_cache *c,
+                               uint8_t *dirty) {
+  const uint32_t V = mesh->vertex_count, F = mesh->face_count;
+  int full = !c->built || !previous || cluster_count < c->clusters; /* clusters only added */
+  if (full) {
+    free(c->kind);
+    free(c->triangle);
+    free(c->contacts.keys);
+    free(c->contacts.count);
+    free(c->fan);
+    uint32_t longest = 0;
+    for (uint32_t v = 0; v < V; ++v)
+      if (t->fan_offsets[v + 1] - t->fan_offsets[v] > longest)
+        longest = t->fan_offsets[v + 1] - t->fan_offsets[v];
+    c->kind = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
+    c->triangle = (uint32_t *)mco_alloc_array(3 * (size_t)V + 1, sizeof(uint32_t));
+    c->fan = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
+    size_t size = 1024;
+    while (size < 8 * (size_t)cluster_count) size <<= 1;
+    c->contacts.keys = (uint64_t *)mco_calloc_array(size, sizeof(uint64_t));
+    c->contacts.count = (uint32_t *)mco_alloc_array(size, sizeof(uint32_t));
+    c->contacts.size = size, c->contacts.used = 0;
+    c->polygons.size = 0;
+    c->built = 0;
+    if (!c->kind || !c->triangle || !c->fan || !c->contacts.keys || !c->contacts.count)
+      return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (full || cluster_count > c->clusters) {
+    uint8_t *s = (uint8_t *)mco_realloc_array(c->seen, (size_t)cluster_count + 1, 1);
+    if (!s) return MCO_ERROR_OUT_OF_MEMORY;
+    c->seen = s;
+    memset(c->seen, 0, (size_t)cluster_count + 1);
+  }
+  size_t polygons_before = c->polygons.size;
+  int became = 0;
+  if (full) {
+    for (size_t h = 0; h < 3 * (size_t)F; ++h) {
+      uint32_t o = t->opposite[h];
+      if (o == MCO_NONE || o < h) continue;
+      uint32_t a = cluster[h / 3], b = cluster[o / 3];
+      if (a == b || a == MCO_NONE || b == MCO_NONE) continue;
+      if (!pair_add_counted(&c->contacts, a, b, 1)) return MCO_ERROR_OUT_OF_MEMORY;
+    }
+    for (uint32_t v = 0; v < V; ++v) {
+      vertex_update(t, cluster, cluster_count, v, c, NULL, &became);
+      if (became && !polygon_add(c, v)) return MCO_ERROR_OUT_OF_MEMORY;
+    }
+    if (dirty) memset(dirty, 1, cluster_count);
+  } else {
+    for (uint32_t f = 0; f < F; ++f) {
+      if (cluster[f] == previous[f]) continue;
+      if (!contacts_follow(t, cluster, previous, f, &c->contacts)) return MCO_ERROR_OUT_OF_MEMORY;
+      if (dirty) {
+        if (cluster[f] < cluster_count) dirty[cluster[f]] = 1;
+        if (previous[f] < cluster_count) dirty[previous[f]] = 1;
+      }
+      for (uint32_t k = 0; k < 3; ++k) {
+        uint32_t v = mesh->indices[3 * (size_t)f + k];
+        vertex_update(t, cluster, cluster_count, v, c, dirty, &became);
+        if (became && !polygon_add(c, v)) return MCO_ERROR_OUT_OF_MEMORY;
+      }
+    }
+    if (dirty)
+      for (uint32_t k = c->clusters; k < cluster_count; ++k) dirty[k] = 1;
+  }
+  /* the polygons still polygons, ascending, once each */
+  if (c->polygons.size > polygons_before)
+    qsort(c->polygons.data, c->polygons.size, sizeof(uint32_t), mco_compare_u32);
+  size_t kept = 0;
+  for (size_t i = 0; i < c->polygons.size; ++i) {
+    uint32_t v = c->polygons.data[i];
+    if (c->kind[v] != VERTEX_POLYGON || (kept && c->polygons.data[kept - 1] == v)) continue;
+    c->polygons.data[kept++] = v;
+  }
+  c->polygons.size = kept;
+  c->clusters = cluster_count;
+  c->built = 1;
+  return MCO_OK;
+}
+
+/* The triangles of t from the first-th on (NULL where t holds none). */
+static const uint32_t *triangles_from(const mco_vec_u32 *t, uint32_t first) {
+  return t->data ? t->data + 3 * (size_t)first : NULL;
+}
+
+/* dirty[c] = 1 for each cluster of triangles t[0..count) */
+static void mark_triangles(uint8_t *dirty, const uint32_t *t, size_t count) {
+  for (size_t i = 0; i < 3 * count; ++i) dirty[t[i]] = 1;
+}
+
+/* Marks in dirty the clusters of every polygon whose triangles differ
+   from the last build's (vertices, first, triangles: this build's), then
+   keeps this build's as the last. */
+static void polygons_compare(mco_dual_cache *c, mco_vec_u32 *vertices, mco_vec_u32 *first,
+                             mco_vec_u32 *triangles, uint8_t *dirty, int compare) {
+  const mco_vec_u32 *lv = &c->last_vertices, *lf = &c->last_first, *lt = &c->last_triangles;
+  size_t j = 0;
+  for (size_t i = 0; compare && i < vertices->size; ++i) {
+    uint32_t v = vertices->data[i];
+    for (; j < lv->size && lv->data[j] < v; ++j) /* polygons no more */
+      mark_triangles(dirty, triangles_from(lt, lf->data[j]), lf->data[j + 1] - lf->data[j]);
+    const uint32_t *now = triangles_from(triangles, first->data[i]);
+    size_t count = first->data[i + 1] - first->data[i];
+    if (j < lv->size && lv->data[j] == v) {
+      const uint32_t *was = triangles_from(lt, lf->data[j]);
+      size_t before = lf->data[j + 1] - lf->data[j];
+      ++j;
+      if (before == count && (!count || !memcmp(was, now, 3 * count * sizeof(uint32_t)))) continue;
+      mark_triangles(dirty, was, before);
+    }
+    mark_triangles(dirty, now, count);
+  }
+  for (; compare && j < lv->size; ++j)
+    mark_triangles(dirty, triangles_from(lt, lf->data[j]), lf->data[j + 1] - lf->data[j]);
+  mco_vec_u32 x = c->last_vertices, y = c->last_first, z = c->last_triangles;
+  c->last_vertices = *vertices, c->last_first = *first, c->last_triangles = *triangles;
+  *vertices = x, *first = y, *triangles = z;
+}
+
+mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                          const uint32_t *previous, const double *cluster_position,
+                          uint32_t cluster_count, mco_dual_cache *cache, mco_vec_u32 *triangles,
+                          mco_dual_defects *defects, uint8_t *skipped, uint8_t *dirty) {
+  memset(defects, 0, sizeof *defects);
+  mco_dual_cache *c = cache ? cache : mco_dual_cache_new();
+  if (!c) return MCO_ERROR_OUT_OF_MEMORY;
+  int incremental = c->built && previous;
+  mco_result r = cache_update(mesh, t, cluster, previous, cluster_count, c, dirty);
+  pair_set diagonals = {NULL, NULL, 64, 0};
+  while (diagonals.size < 8 * (c->polygons.size + 1)) diagonals.size <<= 1;
+  diagonals.keys = (uint64_t *)mco_calloc_array(diagonals.size, sizeof(uint64_t));
+  if (r == MCO_OK && !diagonals.keys) r = MCO_ERROR_OUT_OF_MEMORY;
+  dual_edges edges = {&c->contacts, &diagonals};
+  /* the polygons, in vertex order, each one's triangles from first[i] to
+     first[i + 1] */
+  mco_vec_u32 vertices, first, made;
+  memset(&vertices, 0, sizeof vertices);
+  memset(&first, 0, sizeof first);
+  memset(&made, 0, sizeof made);
+  if (r == MCO_OK && (!mco_vec_u32_reserve(&vertices, c->polygons.size + 1) ||
+                      !mco_vec_u32_reserve(&first, c->polygons.size + 1)))
+    r = MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t i = 0; r == MCO_OK && i < c->polygons.size; ++i) {
+    uint32_t v = c->polygons.data[i];
+    int repeated = 0, m = vertex_polygon(t, cluster, cluster_count, v, c, &repeated);
+    vertices.data[vertices.size++] = v;
+    first.data[first.size++] = (uint32_t)(made.size / 3);
+    if (repeated) {
+      /* a cluster twice around one vertex: the dual cannot be manifold here */
+      defects->repeated_cluster_vertices++;
+      for (int a = 0; skipped && a < m; ++a) skipped[c->fan[a]] = 1;
+      continue;
+    }
+    defects->polygons++;
+    if (m > MAX_POLYGON) defects->oversized_polygons++;
+    if (!(m > MAX_POLYGON ? triangulate_zigzag(c->fan, m, &edges, &made)
+                          : triangulate(cluster_position, c->fan, m, &edges, &made)))
+      r = MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK) first.data[first.size++] = (uint32_t)(made.size / 3);
+  /* every vertex's triangles in vertex order */
+  size_t next = 0;
+  for (uint32_t v = 0; r == MCO_OK && v < mesh->vertex_count; ++v) {
+    if (c->kind[v] == VERTEX_NOTHING) continue;
+    const uint32_t *from = c->triangle + 3 * (size_t)v;
+    size_t count = 3;
+    if (c->kind[v] == VERTEX_POLYGON) {
+      from = triangles_from(&made, first.data[next]);
+      count = 3 * (size_t)(first.data[next + 1] - first.data[next]);
+      ++next;
+      if (!count) continue; /* a cluster twice around it: none */
+    }
+    if (!mco_vec_u32_grow(triangles, count)) {
+      r = MCO_ERROR_OUT_OF_MEMORY;
+      break;
+    }
+    memcpy(triangles->data + triangles->size, from, count * sizeof(uint32_t));
+    triangles->size += count;
+  }
+  if (r == MCO_OK) polygons_compare(c, &vertices, &first, &made, dirty, incremental && dirty);
+  free(vertices.data);
+  free(first.data);
+  free(made.data);
+  free(diagonals.keys);
+  if (!cache || r != MCO_OK) {
+    if (cache)
+      cache->built = 0; /* made again from nothing next time */
+    else
+      mco_dual_cache_free(c);
+  }
+  return r;
+}

@@ -1,0 +1,444 @@
+/*
+ * Sharp edges and corners of the input (--sharp DEG, docs/method.md
+ * section 7), found on the working mesh:
+ * - an interior edge is a candidate where its two faces' normals differ by
+ *   more than DEG (both faces with a normal to trust: not a speck, not a
+ *   small sliver);
+ * - it stays sharp at the output's scale: the area-weighted normals of the
+ *   faces within `scale` of its midpoint, split by the side of the edge
+ *   they lie on, still differ by more than DEG (a scan's noise does not);
+ * - sharp edges joined at their vertices form networks; a network shorter
+ *   than `min_length` in all is dropped (a scratch, a bevel finer than the
+ *   coarse mesh can show);
+ * - a corner is a vertex where three or more sharp edges meet, or where a
+ *   chain (between such vertices) turns by more than CORNER_TURN_DEGREES
+ *   between the points a `window` before and after it (the vertex that turns
+ *   most in each stretch), so that a rounded bend gets one too.
+ * Then, for a clustering, the sharp edges inside each cluster (both faces
+ * in it), the one cluster that owns each corner, and where a cluster's
+ * vertex goes on them: its corner, else the nearest point of its sharp
+ * edges; a cluster whose sharp edges form two pieces or more stays off
+ * them.
+ */
+#include "coarsen/coarsen.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void mco_features_free(mco_features *f) {
+  free(f->sharp);
+  free(f->corner);
+  memset(f, 0, sizeof *f);
+}
+
+static uint32_t next_corner_of(uint32_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
+
+static double edge_length(const mco_mesh *m, uint32_t a, uint32_t b) {
+  return sqrt(mco_distance2(m->positions + 3 * (size_t)a, m->positions + 3 * (size_t)b));
+}
+
+/* Corners along one chain of vertices seq[0 .. count): where the chain
+   turns by more than the threshold (cosine) between the points a `window`
+   of length before and after (or its ends), the vertex that turns most
+   within a window of each other. s: scratch, count values. */
+static void chain_corners(const mco_mesh *m, const uint32_t *seq, uint32_t count, double window,
+                          double cosine, double *s, uint8_t *corner) {
+  s[0] = 0;
+  for (uint32_t i = 1; i < count; ++i) s[i] = s[i - 1] + edge_length(m, seq[i - 1], seq[i]);
+  uint32_t best = MCO_NONE;
+  double best_turn = 2;
+  for (uint32_t i = 1, back = 0, ahead = 1; i + 1 < count; ++i) {
+    while (back + 1 < i && s[i] - s[back + 1] >= window) ++back;
+    if (ahead <= i) ahead = i + 1;
+    while (ahead + 1 < count && s[ahead] - s[i] < window) ++ahead;
+    const double *p = m->positions + 3 * (size_t)seq[i], *x = m->positions + 3 * (size_t)seq[back],
+                 *y = m->positions + 3 * (size_t)seq[ahead];
+    double u[3] = {p[0] - x[0], p[1] - x[1], p[2] - x[2]},
+           w[3] = {y[0] - p[0], y[1] - p[1], y[2] - p[2]};
+    double uu = mco_dot3(u, u), ww = mco_dot3(w, w);
+    double turn = uu > 0 && ww > 0 ? mco_dot3(u, w) / sqrt(uu * ww) : 1; /* its cosine */
+    /* a run of turning vertices ends where one turns less or a window passed */
+    if (best != MCO_NONE && (turn >= cosine || s[i] - s[best] >= window)) {
+      corner[seq[best]] = 1;
+      best = MCO_NONE, best_turn = 2;
+    }
+    if (turn < cosine && turn < best_turn) best = i, best_turn = turn;
+  }
+  if (best != MCO_NONE) corner[seq[best]] = 1;
+}
+
+/* The area-weighted normals n1, n2 of the faces within `scale` of the
+   midpoint c of half-edge h (reached from its face over edges, at most
+   FLOOD_FACES of them), split by the side of the edge their centroid lies
+   on: the sign of (x - c) . (d1 - d2), d1 and d2 the directions from the
+   edge into its two faces, square to it. stamp, queue: scratch (stamp per
+   face, set to `mark` where reached). */
+enum { FLOOD_FACES = 4096 };
+static void side_normals(const mco_mesh *m, const mco_topology *t, uint32_t h, double scale,
+                         uint32_t *stamp, uint32_t mark, uint32_t *queue, double *n1, double *n2) {
+  const uint32_t *v = m->indices + h - h % 3;
+  uint32_t g = t->opposite[h];
+  const double *a = m->positions + 3 * (size_t)v[h % 3],
+               *b = m->positions + 3 * (size_t)v[(h + 1) % 3];
+  double c[3], e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, split[3] = {0, 0, 0};
+  double ee = mco_dot3(e, e);
+  for (int k = 0; k < 3; ++k) c[k] = 0.5 * (a[k] + b[k]), n1[k] = n2[k] = 0;
+  for (int side = 0; side < 2; ++side) {
+    uint32_t f = side ? g / 3 : h / 3;
+    double x[3];
+    mco_face_centroid(m, f, x);
+    double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    double along = ee > 0 ? mco_dot3(d, e) / ee : 0;
+    for (int k = 0; k < 3; ++k) d[k] -= along * e[k];
+    double dd = sqrt(mco_dot3(d, d));
+    for (int k = 0; k < 3; ++k) split[k] += (side ? -1 : 1) * (dd > 0 ? d[k] / dd : 0);
+  }
+  uint32_t head = 0, tail = 0;
+  queue[tail++] = h / 3;
+  stamp[h / 3] = mark;
+  while (head < tail) {
+    uint32_t f = queue[head++];
+    const uint32_t *w = m->indices + 3 * (size_t)f;
+    double n[3], x[3];
+    mco_triangle_normal(m->positions + 3 * (size_t)w[0], m->positions + 3 * (size_t)w[1],
+                        m->positions + 3 * (size_t)w[2], n);
+    mco_face_centroid(m, f, x);
+    double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    double *into = mco_dot3(d, split) > 0 ? n1 : n2;
+    for (int k = 0; k < 3; ++k) into[k] += n[k];
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)f + j];
+      if (o == MCO_NONE || stamp[o / 3] == mark || tail == FLOOD_FACES) continue;
+      mco_face_centroid(m, o / 3, x);
+      double u[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+      if (mco_dot3(u, u) > scale * scale && o / 3 != g / 3) continue;
+      stamp[o / 3] = mark;
+      queue[tail++] = o / 3;
+    }
+  }
+}
+
+/* Marks 2 (in sharp) the candidates (marked 1) whose sides' normals at
+   `scale` differ by no more than the threshold. */
+static mco_result keep_at_scale(const mco_mesh *m, const mco_topology *t, double cosine,
+                                double scale, uint8_t *sharp) {
+  const uint32_t F = m->face_count;
+  uint32_t *stamp = (uint32_t *)mco_calloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *queue = (uint32_t *)mco_alloc_array(FLOOD_FACES + 1, sizeof(uint32_t));
+  if (!stamp || !queue) {
+    free(stamp);
+    free(queue);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  uint32_t mark = 0;
+  for (uint32_t h = 0; h < 3 * F; ++h) {
+    uint32_t g = t->opposite[h];
+    if (g == MCO_NONE || g < h || !sharp[h]) continue;
+    double n1[3], n2[3];
+    side_normals(m, t, h, scale, stamp, ++mark, queue, n1, n2);
+    double l1 = mco_dot3(n1, n1), l2 = mco_dot3(n2, n2);
+    if (!(l1 > 0 && l2 > 0 && mco_dot3(n1, n2) < cosine * sqrt(l1 * l2))) sharp[h] = sharp[g] = 2;
+  }
+  free(stamp);
+  free(queue);
+  return MCO_OK;
+}
+
+/* A chain turning by more than this over a window on either side has a
+   corner there. */
+static const double CORNER_TURN_DEGREES = 40;
+
+/* Face f has a normal to trust: a hundredth of the mean area at least, and
+   Q of a tenth at least unless it is larger than the mean (a CAD part's
+   long triangles; a scan's slivers are small). */
+static int well_shaped(const mco_mesh *m, uint32_t f, double mean_area) {
+  const uint32_t *v = m->indices + 3 * (size_t)f;
+  const double *a = m->positions + 3 * (size_t)v[0], *b = m->positions + 3 * (size_t)v[1],
+               *c = m->positions + 3 * (size_t)v[2];
+  double q, angle;
+  mco_triangle_shape(a, b, c, &q, &angle);
+  double area = mco_triangle_area(a, b, c);
+  return area >= 0.01 * mean_area && (q >= 0.1 || area >= mean_area);
+}
+
+mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, double angle_degrees,
+                             double min_length, double window, double scale, mco_features *f) {
+  memset(f, 0, sizeof *f);
+  const uint32_t F = surface->face_count, V = surface->vertex_count;
+  const double cosine = cos(angle_degrees * MCO_PI / 180);
+  const double turn_cosine = cos(CORNER_TURN_DEGREES * MCO_PI / 180);
+  f->sharp = (uint8_t *)mco_calloc_array(3 * (size_t)F + 1, 1);
+  f->corner = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
+  uint32_t *start = (uint32_t *)mco_calloc_array((size_t)V + 2, sizeof(uint32_t));
+  if (!f->sharp || !f->corner || !start) {
+    free(start);
+    mco_features_free(f);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  double mean_area = 0;
+  for (uint32_t k = 0; k < F; ++k) {
+    const uint32_t *v = surface->indices + 3 * (size_t)k;
+    mean_area += mco_triangle_area(surface->positions + 3 * (size_t)v[0],
+                                   surface->positions + 3 * (size_t)v[1],
+                                   surface->positions + 3 * (size_t)v[2]);
+  }
+  mean_area = F ? mean_area / F : 0;
+  /* sharp half-edges, both of each pair */
+  uint64_t pairs = 0;
+  for (uint32_t h = 0; h < 3 * F; ++h) {
+    uint32_t g = t->opposite[h];
+    if (g == MCO_NONE || g < h) continue;
+    const uint32_t *a = surface->indices + 3 * (size_t)(h / 3),
+                   *b = surface->indices + 3 * (size_t)(g / 3);
+    double n[3], m[3];
+    mco_triangle_normal(surface->positions + 3 * (size_t)a[0],
+                        surface->positions + 3 * (size_t)a[1],
+                        surface->positions + 3 * (size_t)a[2], n);
+    mco_triangle_normal(surface->positions + 3 * (size_t)b[0],
+                        surface->positions + 3 * (size_t)b[1],
+                        surface->positions + 3 * (size_t)b[2], m);
+    double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2],
+           mm = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
+    if (!(nn > 0) || !(mm > 0)) continue;
+    /* (slivers and specks have no normal to trust) */
+    if (n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < cosine * sqrt(nn * mm) &&
+        well_shaped(surface, h / 3, mean_area) && well_shaped(surface, g / 3, mean_area))
+      f->sharp[h] = f->sharp[g] = 1;
+  }
+  /* at the scale of the output: the normals of each side, over the faces
+     within `scale`, still differ by more than the threshold (a scan's
+     noise: they do not) */
+  mco_result r0 = scale > 0 ? keep_at_scale(surface, t, cosine, scale, f->sharp) : MCO_OK;
+  if (r0 != MCO_OK) {
+    free(start);
+    mco_features_free(f);
+    return r0;
+  }
+  for (uint32_t h = 0; h < 3 * F; ++h) {
+    uint32_t g = t->opposite[h];
+    if (f->sharp[h] == 2) f->sharp[h] = 0;
+    if (g == MCO_NONE || g < h || f->sharp[h] != 1) continue;
+    ++start[surface->indices[h] + 1], ++start[surface->indices[next_corner_of(h)] + 1];
+    ++pairs;
+  }
+  /* each vertex's sharp edges (as the half-edge h < opposite) */
+  for (uint32_t v = 0; v < V; ++v) start[v + 1] += start[v];
+  uint32_t *edges = (uint32_t *)mco_alloc_array(2 * (size_t)pairs + 1, sizeof(uint32_t));
+  uint32_t *fill = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  uint8_t *seen = (uint8_t *)mco_calloc_array(2 * (size_t)pairs + 1, 1);
+  uint32_t *chain = (uint32_t *)mco_alloc_array((size_t)pairs + 1, sizeof(uint32_t));
+  uint32_t *seq = (uint32_t *)mco_alloc_array((size_t)pairs + 2, sizeof(uint32_t));
+  double *arc = (double *)mco_alloc_array((size_t)pairs + 2, sizeof(double));
+  /* the length of each network of sharp edges (joined at their vertices) */
+  uint32_t *network = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  double *network_length = (double *)mco_calloc_array((size_t)V + 1, sizeof(double));
+  mco_result r = edges && fill && seen && chain && seq && arc && network && network_length
+                     ? MCO_OK
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    for (uint32_t v = 0; v < V; ++v) network[v] = v;
+    for (uint32_t h = 0; h < 3 * F; ++h)
+      if (f->sharp[h] && t->opposite[h] > h)
+        mco_uf_union(network, surface->indices[h], surface->indices[next_corner_of(h)]);
+    for (uint32_t h = 0; h < 3 * F; ++h)
+      if (f->sharp[h] && t->opposite[h] > h)
+        network_length[mco_uf_find(network, surface->indices[h])] +=
+            mco_halfedge_length(surface, h);
+    memcpy(fill, start, sizeof(uint32_t) * V);
+    for (uint32_t h = 0; h < 3 * F; ++h)
+      if (f->sharp[h] && t->opposite[h] > h) {
+        edges[fill[surface->indices[h]]++] = h;
+        edges[fill[surface->indices[next_corner_of(h)]]++] = h;
+      }
+    /* chains: from each vertex where other than two meet (then the loops
+       left), along vertices where two do */
+    for (int loops = 0; loops < 2; ++loops)
+      for (uint32_t v = 0; v < V; ++v) {
+        uint32_t degree = start[v + 1] - start[v];
+        if (!degree || (degree == 2) != loops) continue;
+        for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+          if (seen[i]) continue;
+          uint32_t count = 0, at = v, slot = i;
+          seq[0] = v;
+          for (;;) {
+            uint32_t h = edges[slot];
+            uint32_t a = surface->indices[h], b = surface->indices[next_corner_of(h)];
+            uint32_t other = a == at ? b : a;
+            seen[slot] = 1;
+            /* the same edge in the other vertex's list */
+            for (uint32_t j = start[other]; j < start[other + 1]; ++j)
+              if (edges[j] == h) seen[j] = 1;
+            chain[count++] = h;
+            seq[count] = other;
+            at = other;
+            if (start[at + 1] - start[at] != 2) break;
+            uint32_t next = MCO_NONE;
+            for (uint32_t j = start[at]; j < start[at + 1]; ++j)
+              if (!seen[j]) next = j;
+            if (next == MCO_NONE) break; /* a loop closed */
+            slot = next;
+          }
+          if (network_length[mco_uf_find(network, v)] < min_length)
+            for (uint32_t k = 0; k < count; ++k)
+              f->sharp[chain[k]] = f->sharp[t->opposite[chain[k]]] = 0;
+          else
+            chain_corners(surface, seq, count + 1, window, turn_cosine, arc, f->corner);
+        }
+      }
+    /* corners also where three or more kept edges meet (a chain that ends,
+       where a crease fades out, has none) */
+    for (uint32_t v = 0; v < V; ++v) {
+      uint32_t kept = 0;
+      for (uint32_t i = start[v]; i < start[v + 1]; ++i) kept += f->sharp[edges[i]];
+      if (kept > 2) f->corner[v] = 1;
+    }
+    for (uint32_t v = 0; v < V; ++v) f->corners += f->corner[v];
+    for (uint32_t h = 0; h < 3 * F; ++h) f->sharp_edges += f->sharp[h] && t->opposite[h] > h;
+  }
+  free(start);
+  free(edges);
+  free(fill);
+  free(seen);
+  free(chain);
+  free(seq);
+  free(arc);
+  free(network);
+  free(network_length);
+  if (r != MCO_OK) mco_features_free(f);
+  return r;
+}
+
+/* Clusters with more sharp edges inside them than this count as mixed. */
+enum { MAX_PIECE_SEGMENTS = 1024 };
+
+mco_result mco_feature_segments(const mco_mesh *surface, const mco_topology *t,
+                                const mco_features *features, const uint32_t *cluster,
+                                uint32_t cluster_count, mco_feature_segments_of *out) {
+  memset(out, 0, sizeof *out);
+  const uint32_t F = surface->face_count, V = surface->vertex_count;
+  out->start = (uint32_t *)mco_calloc_array((size_t)cluster_count + 2, sizeof(uint32_t));
+  out->corner_owner = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  if (!out->start || !out->corner_owner) {
+    mco_feature_segments_free(out);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  /* each corner goes to the cluster of its first face in its fan that holds
+     one of the corner's sharp edges inside it */
+  for (uint32_t v = 0; v < V; ++v) out->corner_owner[v] = MCO_NONE;
+  size_t count = 0;
+  for (size_t h = 0; h < 3 * (size_t)F; ++h) {
+    uint32_t o = t->opposite[h];
+    if (!features->sharp[h] || o == MCO_NONE || o < h) continue;
+    uint32_t c = cluster[h / 3];
+    if (c >= cluster_count || cluster[o / 3] != c) continue;
+    out->start[c + 1]++;
+    ++count;
+    const uint32_t *tri = surface->indices + h - h % 3;
+    uint32_t ends[2] = {tri[h % 3], tri[(h + 1) % 3]};
+    for (int k = 0; k < 2; ++k)
+      if (features->corner[ends[k]] && out->corner_owner[ends[k]] == MCO_NONE)
+        out->corner_owner[ends[k]] = c;
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c) out->start[c + 1] += out->start[c];
+  out->half_edges = (uint32_t *)mco_alloc_array(count + 1, sizeof(uint32_t));
+  uint32_t *fill = (uint32_t *)mco_alloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  if (!out->half_edges || !fill) {
+    free(fill);
+    mco_feature_segments_free(out);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  memcpy(fill, out->start, sizeof(uint32_t) * cluster_count);
+  for (size_t h = 0; h < 3 * (size_t)F; ++h) {
+    uint32_t o = t->opposite[h];
+    if (!features->sharp[h] || o == MCO_NONE || o < h) continue;
+    uint32_t c = cluster[h / 3];
+    if (c < cluster_count && cluster[o / 3] == c) out->half_edges[fill[c]++] = (uint32_t)h;
+  }
+  free(fill);
+  /* a cluster whose sharp edges form two pieces or more (two creases, or
+     one it crosses twice) cannot follow them with one vertex */
+  out->mixed = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
+  uint32_t *ends =
+      (uint32_t *)mco_alloc_array(3 * (size_t)MAX_PIECE_SEGMENTS + 1, sizeof(uint32_t));
+  uint32_t *piece_roots = ends ? ends + 2 * MAX_PIECE_SEGMENTS : NULL;
+  if (!out->mixed || !ends) {
+    free(ends);
+    mco_feature_segments_free(out);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c) {
+    uint32_t b = out->start[c], k = out->start[c + 1] - b;
+    if (k > MAX_PIECE_SEGMENTS) {
+      out->mixed[c] = 1;
+      continue;
+    }
+    /* union-find over the segments, joined where they share an end */
+    for (uint32_t i = 0; i < k; ++i) {
+      uint32_t h = out->half_edges[b + i];
+      const uint32_t *tri = surface->indices + h - h % 3;
+      ends[2 * i] = tri[h % 3], ends[2 * i + 1] = tri[(h + 1) % 3];
+    }
+    uint32_t pieces = k;
+    uint32_t *root = piece_roots;
+    for (uint32_t i = 0; i < k; ++i) root[i] = i;
+    for (uint32_t i = 0; i < k; ++i)
+      for (uint32_t j = i + 1; j < k; ++j) {
+        if (ends[2 * i] != ends[2 * j] && ends[2 * i] != ends[2 * j + 1] &&
+            ends[2 * i + 1] != ends[2 * j] && ends[2 * i + 1] != ends[2 * j + 1])
+          continue;
+        uint32_t x = i, y = j;
+        while (root[x] != x) x = root[x];
+        while (root[y] != y) y = root[y];
+        if (x != y) root[x > y ? x : y] = x < y ? x : y, --pieces;
+      }
+    out->mixed[c] = pieces > 1;
+  }
+  free(ends);
+  return MCO_OK;
+}
+
+void mco_feature_segments_free(mco_feature_segments_of *s) {
+  free(s->mixed);
+  free(s->start);
+  free(s->half_edges);
+  free(s->corner_owner);
+  memset(s, 0, sizeof *s);
+}
+
+int mco_feature_point(const mco_mesh *surface, const mco_features *features,
+                      const mco_feature_segments_of *s, uint32_t c, const double *p, double *q) {
+  int kind = 0;
+  double best = INFINITY, best_corner = INFINITY;
+  if (s->mixed[c]) return 0;
+  for (uint32_t i = s->start[c]; i < s->start[c + 1]; ++i) {
+    uint32_t h = s->half_edges[i];
+    const uint32_t *tri = surface->indices + h - h % 3;
+    uint32_t ends[2] = {tri[h % 3], tri[(h + 1) % 3]};
+    for (int k = 0; k < 2; ++k) {
+      uint32_t v = ends[k];
+      if (!features->corner[v] || s->corner_owner[v] != c) continue;
+      const double *x = surface->positions + 3 * (size_t)v;
+      double e = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) +
+                 (x[2] - p[2]) * (x[2] - p[2]);
+      if (e < best_corner) best_corner = e, memcpy(q, x, 3 * sizeof(double)), kind = 2;
+    }
+  }
+  if (kind == 2) return 2;
+  for (uint32_t i = s->start[c]; i < s->start[c + 1]; ++i) {
+    uint32_t h = s->half_edges[i];
+    const uint32_t *tri = surface->indices + h - h % 3;
+    const double *a = surface->positions + 3 * (size_t)tri[h % 3],
+                 *b = surface->positions + 3 * (size_t)tri[(h + 1) % 3];
+    double x[3], e = mco_segment_closest(p, a, b, x);
+    /* short of a corner another cluster holds */
+    uint32_t va = tri[h % 3], vb = tri[(h + 1) % 3];
+    int at_a = features->corner[va] && s->corner_owner[va] != c,
+        at_b = features->corner[vb] && s->corner_owner[vb] != c;
+    if ((at_a || at_b) &&
+        (x[0] == (at_a ? a : b)[0] && x[1] == (at_a ? a : b)[1] && x[2] == (at_a ? a : b)[2]))
+      for (int k = 0; k < 3; ++k) x[k] = 0.5 * (a[k] + b[k]);
+    if (e < best) best = e, memcpy(q, x, sizeof x), kind = 1;
+  }
+  return kind;
+}

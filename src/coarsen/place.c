@@ -1,0 +1,440 @@
+/*
+ * The placement of the dual's vertices (docs/method.md section 7): at the
+ * point of each cluster's own faces nearest its mass centroid (the
+ * constrained centroid), at the minimum of its faces' quadrics (ACVD's QEM
+ * placement) or at an input vertex (the paper's); onto the input boundary
+ * for clusters that hold boundary edges; no two at one position; and the
+ * relaxation of the vertices on their clusters' faces.
+ */
+#include "coarsen/coarsen.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* on_edge[c] = 1 for every cluster that holds an input boundary edge. */
+static void mark_boundary_clusters(const mco_mesh *mesh, const mco_topology *t,
+                                   const uint32_t *cluster, uint8_t *on_edge) {
+  for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h)
+    if (t->opposite[h] == MCO_NONE && cluster[h / 3] != MCO_NONE) on_edge[cluster[h / 3]] = 1;
+}
+
+/* z[4 c .. 4 c + 2]: the mass centroid of cluster c, z[4 c + 3] its weight
+   (of the clusters marked in `only`, or all). */
+static void cluster_centroids(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                              uint32_t cluster_count, const uint8_t *only, double *z) {
+  for (uint32_t f = 0; f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE || (only && !only[c])) continue;
+    double *a = z + 4 * (size_t)c;
+    double x[3];
+    mco_face_centroid(mesh, f, x);
+    for (int k = 0; k < 3; ++k) a[k] += weight[f] * x[k];
+    a[3] += weight[f];
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c)
+    for (int k = 0; k < 3; ++k)
+      z[4 * (size_t)c + k] /= z[4 * (size_t)c + 3] > 0 ? z[4 * (size_t)c + 3] : 1;
+}
+
+mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
+                                 const double *weight, uint32_t cluster_count, double *position) {
+  /* z_i, then the input vertex of the cluster's faces nearest to it that no
+     other cluster has taken (clusters in index order) */
+  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  uint32_t *best = (uint32_t *)mco_alloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
+  double *best_d = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  uint8_t *taken = (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1);
+  if (!z || !best || !best_d || !taken) {
+    free(z);
+    free(best);
+    free(best_d);
+    free(taken);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
+  mco_result r = MCO_OK;
+  for (int round = 0; round < 8; ++round) {
+    uint32_t unplaced = 0;
+    for (uint32_t c = 0; c < cluster_count; ++c) best[c] = MCO_NONE, best_d[c] = 0;
+    for (uint32_t f = 0; f < mesh->face_count; ++f) {
+      uint32_t c = cluster[f];
+      if (c == MCO_NONE || z[4 * (size_t)c + 3] < 0) continue; /* placed: weight marked negative */
+      for (int k = 0; k < 3; ++k) {
+        uint32_t u = mesh->indices[3 * (size_t)f + (size_t)k];
+        if (taken[u]) continue;
+        const double *p = mesh->positions + 3 * (size_t)u, *q = z + 4 * (size_t)c;
+        double d = mco_distance2(p, q);
+        if (best[c] == MCO_NONE || d < best_d[c] || (d == best_d[c] && u < best[c]))
+          best[c] = u, best_d[c] = d;
+      }
+    }
+    for (uint32_t c = 0; c < cluster_count; ++c) {
+      if (z[4 * (size_t)c + 3] < 0) continue;
+      uint32_t u = best[c];
+      if (u == MCO_NONE || taken[u]) {
+        ++unplaced;
+        continue;
+      }
+      taken[u] = 1;
+      memcpy(position + 3 * (size_t)c, mesh->positions + 3 * (size_t)u, 3 * sizeof(double));
+      z[4 * (size_t)c + 3] = -1;
+    }
+    if (!unplaced) break;
+    if (round == 7) r = MCO_ERROR_INVALID_ARGUMENT; /* a cluster whose every vertex others took */
+  }
+  free(z);
+  free(best);
+  free(best_d);
+  free(taken);
+  return r;
+}
+
+mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                                uint32_t cluster_count, const uint8_t *only, double *position) {
+  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  if (!z || !best) {
+    free(z);
+    free(best);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  cluster_centroids(mesh, cluster, weight, cluster_count, only, z);
+  for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
+  for (uint32_t f = 0; f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE || (only && !only[c])) continue;
+    const uint32_t *t = mesh->indices + 3 * (size_t)f;
+    double q[3];
+    double d = mco_triangle_closest(z + 4 * (size_t)c, mesh->positions + 3 * (size_t)t[0],
+                                    mesh->positions + 3 * (size_t)t[1],
+                                    mesh->positions + 3 * (size_t)t[2], q);
+    if (d < best[c]) {
+      best[c] = d;
+      memcpy(position + 3 * (size_t)c, q, sizeof q);
+    }
+  }
+  free(z);
+  free(best);
+  return MCO_OK;
+}
+
+/* A vertex's position and its cluster (or vertex), ordered by position,
+   then cluster. */
+typedef struct placed {
+  double p[3];
+  uint32_t cluster;
+} placed;
+
+static int compare_placed(const void *a, const void *b) {
+  const placed *x = (const placed *)a, *y = (const placed *)b;
+  for (int k = 0; k < 3; ++k)
+    if (x->p[k] != y->p[k]) return x->p[k] < y->p[k] ? -1 : 1;
+  return x->cluster < y->cluster ? -1 : x->cluster > y->cluster;
+}
+
+mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                           const double *weight, uint32_t cluster_count, double *position) {
+  placed *order = (placed *)mco_alloc_array((size_t)cluster_count + 1, sizeof(placed));
+  uint8_t *moving = (uint8_t *)mco_alloc_array((size_t)cluster_count + 1, 1);
+  uint8_t *edge = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
+  double *z = (double *)mco_alloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  mco_result r = order && moving && edge && z && best ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) mark_boundary_clusters(mesh, t, cluster, edge);
+  /* a few rounds: a moved vertex could (in theory) land on another */
+  for (int round = 0; r == MCO_OK && round < 4; ++round) {
+    for (uint32_t c = 0; c < cluster_count; ++c) {
+      memcpy(order[c].p, position + 3 * (size_t)c, sizeof order[c].p);
+      order[c].cluster = c;
+    }
+    qsort(order, cluster_count, sizeof(placed), compare_placed);
+    memset(moving, 0, cluster_count);
+    uint32_t count = 0;
+    for (uint32_t i = 1; i < cluster_count; ++i)
+      if (order[i].p[0] == order[i - 1].p[0] && order[i].p[1] == order[i - 1].p[1] &&
+          order[i].p[2] == order[i - 1].p[2])
+        moving[order[i].cluster] = 1, ++count;
+    if (!count) break;
+    memset(z, 0, sizeof(double) * 4 * cluster_count);
+    cluster_centroids(mesh, cluster, weight, cluster_count, moving, z);
+    for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
+    for (uint32_t f = 0; f < mesh->face_count; ++f) {
+      uint32_t c = cluster[f];
+      if (c == MCO_NONE || !moving[c]) continue;
+      const uint32_t *v = mesh->indices + 3 * (size_t)f;
+      for (uint32_t k = 0; k < (edge[c] ? 3u : 1u); ++k) {
+        double q[3];
+        if (edge[c]) {
+          /* on the input boundary: the midpoint of one of its boundary edges */
+          if (t->opposite[3 * (size_t)f + k] != MCO_NONE) continue;
+          const double *a = mesh->positions + 3 * (size_t)v[k],
+                       *b = mesh->positions + 3 * (size_t)v[(k + 1) % 3];
+          for (int j = 0; j < 3; ++j) q[j] = 0.5 * (a[j] + b[j]);
+        } else {
+          mco_face_centroid(mesh, f, q);
+        }
+        double d = mco_distance2(q, z + 4 * (size_t)c);
+        if (d < best[c]) {
+          best[c] = d;
+          memcpy(position + 3 * (size_t)c, q, sizeof q);
+        }
+      }
+    }
+  }
+  free(order);
+  free(moving);
+  free(edge);
+  free(z);
+  free(best);
+  return r;
+}
+
+mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
+                                 const uint32_t *cluster, uint32_t cluster_count,
+                                 const uint8_t *only, double *position) {
+  double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
+  double *moved = (double *)mco_alloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
+  if (!best || !moved) {
+    free(best);
+    free(moved);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c) best[c] = INFINITY;
+  const uint32_t *idx = mesh->indices;
+  for (size_t h = 0; h < 3 * (size_t)mesh->face_count; ++h) {
+    uint32_t c = cluster[h / 3];
+    if (t->opposite[h] != MCO_NONE || c == MCO_NONE || (only && !only[c])) continue;
+    const double *a = mesh->positions + 3 * (size_t)idx[h],
+                 *b = mesh->positions + 3 * (size_t)idx[h - h % 3 + (h % 3 + 1) % 3];
+    const double *p = position + 3 * (size_t)c;
+    /* the point of segment ab nearest p */
+    double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double ap[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
+    double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    double u = len2 > 0 ? (ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / len2 : 0;
+    u = u < 0 ? 0 : u > 1 ? 1 : u;
+    double q[3] = {a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]};
+    double d = mco_distance2(q, p);
+    if (d < best[c]) {
+      best[c] = d;
+      memcpy(moved + 3 * (size_t)c, q, sizeof q);
+    }
+  }
+  for (uint32_t c = 0; c < cluster_count; ++c)
+    if (best[c] < INFINITY)
+      memcpy(position + 3 * (size_t)c, moved + 3 * (size_t)c, 3 * sizeof(double));
+  free(best);
+  free(moved);
+  return MCO_OK;
+}
+
+/* Eigen-decomposition of a symmetric 3x3 matrix by Jacobi rotations:
+   a becomes diagonal (the eigenvalues), v holds the eigenvectors as columns. */
+static void jacobi3(double a[3][3], double v[3][3]) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) v[i][j] = i == j;
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    if (off < 1e-30 * (a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2]) || off == 0)
+      return;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0) continue;
+        double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+        double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
+        double c = 1 / sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < 3; ++k) {
+          double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq, a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; ++k) {
+          double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk, a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; ++k) {
+          double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq, v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+}
+
+mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                         uint32_t cluster_count, double *position) {
+  /* per cluster: A = sum w n n^T, b = sum w (n . x) n, and the mass
+     centroid z; the placement x = z + A^+ (b - A z) with the singular
+     values below 1e-3 of the largest dropped (docs/method.md section 7) */
+  double *q = (double *)mco_calloc_array(9 * (size_t)cluster_count + 1, sizeof(double));
+  double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
+  double *radius = (double *)mco_calloc_array((size_t)cluster_count + 1, sizeof(double));
+  if (!q || !z || !radius) {
+    free(q);
+    free(z);
+    free(radius);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
+  mco_result r = mco_place_on_surface(mesh, cluster, weight, cluster_count, NULL, position);
+  for (uint32_t f = 0; r == MCO_OK && f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE) continue;
+    const uint32_t *t = mesh->indices + 3 * (size_t)f;
+    const double *a = mesh->positions + 3 * (size_t)t[0], *b = mesh->positions + 3 * (size_t)t[1],
+                 *d = mesh->positions + 3 * (size_t)t[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+           v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    double nrm[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                     u[0] * v[1] - u[1] * v[0]};
+    double len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    /* how far the cluster reaches from its centroid: for the fallback */
+    for (int k = 0; k < 3; ++k) {
+      double e = mco_distance2(mesh->positions + 3 * (size_t)t[k], z + 4 * (size_t)c);
+      if (e > radius[c]) radius[c] = e;
+    }
+    if (!(len > 0)) continue;
+    for (int k = 0; k < 3; ++k) nrm[k] /= len;
+    double area = 0.5 * len, offset = nrm[0] * a[0] + nrm[1] * a[1] + nrm[2] * a[2];
+    double *qc = q + 9 * (size_t)c;
+    qc[0] += area * nrm[0] * nrm[0], qc[1] += area * nrm[0] * nrm[1],
+        qc[2] += area * nrm[0] * nrm[2];
+    qc[3] += area * nrm[1] * nrm[1], qc[4] += area * nrm[1] * nrm[2],
+        qc[5] += area * nrm[2] * nrm[2];
+    qc[6] += area * offset * nrm[0], qc[7] += area * offset * nrm[1],
+        qc[8] += area * offset * nrm[2];
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < cluster_count; ++c) {
+    const double *qc = q + 9 * (size_t)c, *zc = z + 4 * (size_t)c;
+    double A[3][3] = {{qc[0], qc[1], qc[2]}, {qc[1], qc[3], qc[4]}, {qc[2], qc[4], qc[5]}};
+    double rhs[3];
+    for (int i = 0; i < 3; ++i)
+      rhs[i] = qc[6 + i] - (A[i][0] * zc[0] + A[i][1] * zc[1] + A[i][2] * zc[2]);
+    double E[3][3], V[3][3];
+    memcpy(E, A, sizeof E);
+    jacobi3(E, V);
+    double largest = fabs(E[0][0]);
+    for (int i = 1; i < 3; ++i)
+      if (fabs(E[i][i]) > largest) largest = fabs(E[i][i]);
+    if (!(largest > 0)) continue;
+    double x[3] = {zc[0], zc[1], zc[2]};
+    for (int i = 0; i < 3; ++i) {
+      double lambda = E[i][i];
+      if (fabs(lambda) < 1e-3 * largest) continue;
+      double proj = V[0][i] * rhs[0] + V[1][i] * rhs[1] + V[2][i] * rhs[2];
+      for (int k = 0; k < 3; ++k) x[k] += V[k][i] * proj / lambda;
+    }
+    /* within half the cluster's reach of its centroid, else the constrained centroid stays */
+    if (mco_distance2(x, zc) <= 0.25 * radius[c]) memcpy(position + 3 * (size_t)c, x, sizeof x);
+  }
+  free(q);
+  free(z);
+  free(radius);
+  return r;
+}
+
+mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
+                                 const uint32_t *cluster, uint32_t cluster_count,
+                                 const uint32_t *triangles, uint32_t triangle_count,
+                                 uint32_t rounds, double *position) {
+  const uint32_t F = mesh->face_count, n = cluster_count;
+  uint32_t *face_start = (uint32_t *)mco_calloc_array((size_t)n + 2, sizeof(uint32_t));
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  uint32_t *nb_start = (uint32_t *)mco_calloc_array((size_t)n + 2, sizeof(uint32_t));
+  uint32_t *nb = (uint32_t *)mco_alloc_array(6 * (size_t)triangle_count + 1, sizeof(uint32_t));
+  uint8_t *fixed = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  double *next = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+  mco_result r =
+      face_start && faces && nb_start && nb && fixed && next ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    mco_group_items(cluster, F, n, face_start, faces);
+    mark_boundary_clusters(mesh, t, cluster, fixed);
+    /* neighbours: both other corners of every triangle (repeats weigh an
+       edge twice, as its two triangles do) */
+    for (uint32_t i = 0; i < triangle_count; ++i)
+      for (int k = 0; k < 3; ++k) nb_start[triangles[3 * (size_t)i + k] + 1] += 2;
+    for (uint32_t c = 0; c < n; ++c) nb_start[c + 1] += nb_start[c];
+    for (uint32_t i = 0; i < triangle_count; ++i)
+      for (int k = 0; k < 3; ++k) {
+        uint32_t c = triangles[3 * (size_t)i + k];
+        nb[nb_start[c]++] = triangles[3 * (size_t)i + (k + 1) % 3];
+        nb[nb_start[c]++] = triangles[3 * (size_t)i + (k + 2) % 3];
+      }
+    for (uint32_t c = n; c > 0; --c) nb_start[c] = nb_start[c - 1];
+    nb_start[0] = 0;
+  }
+  for (uint32_t round = 0; r == MCO_OK && round < rounds; ++round) {
+    for (uint32_t c = 0; c < n; ++c) {
+      double *p = next + 3 * (size_t)c;
+      memcpy(p, position + 3 * (size_t)c, 3 * sizeof(double));
+      uint32_t b = nb_start[c], e = nb_start[c + 1];
+      if (fixed[c] || b == e) continue;
+      double avg[3] = {0, 0, 0};
+      for (uint32_t i = b; i < e; ++i)
+        for (int k = 0; k < 3; ++k) avg[k] += position[3 * (size_t)nb[i] + k];
+      double target[3];
+      for (int k = 0; k < 3; ++k) target[k] = p[k] + 0.25 * (avg[k] / (e - b) - p[k]);
+      double best = INFINITY;
+      for (uint32_t i = face_start[c]; i < face_start[c + 1]; ++i) {
+        const uint32_t *v = mesh->indices + 3 * (size_t)faces[i];
+        double q[3];
+        double d = mco_triangle_closest(target, mesh->positions + 3 * (size_t)v[0],
+                                        mesh->positions + 3 * (size_t)v[1],
+                                        mesh->positions + 3 * (size_t)v[2], q);
+        if (d < best) best = d, memcpy(p, q, sizeof q);
+      }
+    }
+    memcpy(position, next, 3 * sizeof(double) * n);
+  }
+  free(face_start);
+  free(faces);
+  free(nb_start);
+  free(nb);
+  free(fixed);
+  free(next);
+  return r;
+}
+
+mco_result mco_mesh_positions_apart(mco_mesh *mesh) {
+  const uint32_t n = mesh->vertex_count, T = mesh->face_count;
+  placed *order = (placed *)mco_alloc_array((size_t)n + 1, sizeof(placed));
+  double *mean = (double *)mco_calloc_array(4 * (size_t)n + 1, sizeof(double));
+  if (!order || !mean) {
+    free(order);
+    free(mean);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  double *P = mesh->positions;
+  /* each vertex's neighbours' mean (both other corners of its triangles) */
+  for (uint32_t t = 0; t < T; ++t)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t v = mesh->indices[3 * (size_t)t + k];
+      for (int j = 1; j < 3; ++j) {
+        const double *q = P + 3 * (size_t)mesh->indices[3 * (size_t)t + (k + j) % 3];
+        for (int c = 0; c < 3; ++c) mean[4 * (size_t)v + c] += q[c];
+        mean[4 * (size_t)v + 3] += 1;
+      }
+    }
+  for (int round = 0; round < 16; ++round) {
+    for (uint32_t v = 0; v < n; ++v) {
+      memcpy(order[v].p, P + 3 * (size_t)v, sizeof order[v].p);
+      order[v].cluster = v;
+    }
+    qsort(order, n, sizeof *order, compare_placed);
+    uint32_t moved = 0;
+    for (uint32_t i = 1; i < n; ++i) {
+      uint32_t v = order[i].cluster;
+      double *p = P + 3 * (size_t)v;
+      const double *q = order[i - 1].p, *m = mean + 4 * (size_t)v;
+      if (p[0] != q[0] || p[1] != q[1] || p[2] != q[2] || !(m[3] > 0)) continue;
+      /* a tenth of the way towards its neighbours' mean (halved each round
+         it stays on another vertex) */
+      double share = 0.1 / (double)(1u << (round < 8 ? 0 : round - 8));
+      for (int c = 0; c < 3; ++c) p[c] += share * (m[c] / m[3] - p[c]);
+      ++moved;
+    }
+    if (!moved) break;
+  }
+  free(order);
+  free(mean);
+  return MCO_OK;
+}

@@ -1,0 +1,176 @@
+/*
+ * Refinement before clustering (docs/method.md section 1): split faces
+ * until none has more area than the limit of its component (A_c / (s n_c)),
+ * conformingly: each round marks the longest edge of every face over its
+ * limit, splits every marked edge at its midpoint in all the faces that use
+ * it (a midpoint is shared, keyed by the edge's two vertices, so no
+ * T-junction can appear), and replaces each face by 2, 3 or 4 faces of the
+ * same orientation. Splitting keeps the surface exactly. Rounds repeat until
+ * no face is over its limit; each at least halves the faces that were.
+ */
+#include "coarsen/coarsen.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static uint64_t edge_key(uint32_t a, uint32_t b) {
+  return a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
+}
+
+static double length2(const double *P, uint32_t a, uint32_t b) {
+  const double *p = P + 3 * (size_t)a, *q = P + 3 * (size_t)b;
+  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
+/* index of key in the sorted list, or MCO_NONE */
+static uint32_t find_key(const uint64_t *keys, size_t n, uint64_t key) {
+  size_t lo = 0, hi = n;
+  while (lo < hi) {
+    size_t mid = (lo + hi) / 2;
+    if (keys[mid] < key)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo < n && keys[lo] == key ? (uint32_t)lo : MCO_NONE;
+}
+
+mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
+                      const double *group_limit, uint32_t *rounds) {
+  *rounds = 0;
+  if (face_origin && !*face_origin) face_origin = NULL;
+  for (;;) {
+    const uint32_t F = mesh->face_count, V = mesh->vertex_count;
+    uint32_t *group = *face_group, *origin = face_origin ? *face_origin : NULL;
+    const double *P = mesh->positions;
+    const uint32_t *idx = mesh->indices;
+    /* 1. the longest edge of every face over its limit */
+    mco_vec_u32 marked;
+    memset(&marked, 0, sizeof marked);
+    size_t key_count = 0;
+    uint64_t *keys = NULL;
+    for (uint32_t f = 0; f < F; ++f) {
+      const uint32_t *t = idx + 3 * (size_t)f;
+      double area =
+          mco_triangle_area(P + 3 * (size_t)t[0], P + 3 * (size_t)t[1], P + 3 * (size_t)t[2]);
+      double limit = group_limit[group[f]];
+      if (!(area > limit) || (limit < 0 && *rounds > 0)) continue; /* negative: once */
+      if (!mco_vec_u32_grow(&marked, 1)) {
+        free(marked.data);
+        return MCO_ERROR_OUT_OF_MEMORY;
+      }
+      marked.data[marked.size++] = f;
+    }
+    if (marked.size == 0) {
+      free(marked.data);
+      return MCO_OK;
+    }
+    keys = (uint64_t *)mco_alloc_array(marked.size + 1, sizeof(uint64_t));
+    if (!keys) {
+      free(marked.data);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
+    for (size_t i = 0; i < marked.size; ++i) {
+      const uint32_t *t = idx + 3 * (size_t)marked.data[i];
+      int best = 0;
+      double l[3] = {length2(P, t[0], t[1]), length2(P, t[1], t[2]), length2(P, t[2], t[0])};
+      if (l[1] > l[best]) best = 1;
+      if (l[2] > l[best]) best = 2;
+      keys[key_count++] = edge_key(t[best], t[(best + 1) % 3]);
+    }
+    free(marked.data);
+    qsort(keys, key_count, sizeof(uint64_t), mco_compare_u64);
+    size_t unique = 0;
+    for (size_t i = 0; i < key_count; ++i)
+      if (i == 0 || keys[i] != keys[i - 1]) keys[unique++] = keys[i];
+    /* 2. the new mesh: one midpoint per split edge, 2 to 4 faces per face */
+    uint64_t new_v = (uint64_t)V + unique, new_f_max = (uint64_t)F + 3 * (uint64_t)unique * 2;
+    if (new_v > MCO_MAX_ELEMENTS || new_f_max > MCO_MAX_ELEMENTS) {
+      free(keys);
+      return MCO_ERROR_TOO_LARGE;
+    }
+    double *positions = (double *)mco_alloc_array((size_t)new_v * 3, sizeof(double));
+    uint32_t *indices = (uint32_t *)mco_alloc_array((size_t)new_f_max * 3, sizeof(uint32_t));
+    uint32_t *groups = (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t));
+    uint32_t *origins =
+        origin ? (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t)) : NULL;
+    if (!positions || !indices || !groups || (origin && !origins)) {
+      free(keys);
+      free(positions);
+      free(indices);
+      free(groups);
+      free(origins);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
+    memcpy(positions, P, (size_t)V * 3 * sizeof(double));
+    for (size_t e = 0; e < unique; ++e) {
+      uint32_t a = (uint32_t)(keys[e] >> 32), b = (uint32_t)keys[e];
+      for (int k = 0; k < 3; ++k)
+        positions[3 * ((size_t)V + e) + (size_t)k] =
+            0.5 * (P[3 * (size_t)a + (size_t)k] + P[3 * (size_t)b + (size_t)k]);
+    }
+    uint32_t out = 0;
+#define EMIT(x, y, z)                                                   \
+  do {                                                                  \
+    indices[3 * (size_t)out] = (x), indices[3 * (size_t)out + 1] = (y), \
+                indices[3 * (size_t)out + 2] = (z);                     \
+    if (origins) origins[out] = origin[f];                              \
+    groups[out++] = group[f];                                           \
+  } while (0)
+    for (uint32_t f = 0; f < F; ++f) {
+      const uint32_t *t = idx + 3 * (size_t)f;
+      uint32_t m[3]; /* midpoint of edge k (t[k], t[k+1]) or MCO_NONE */
+      int splits = 0;
+      for (int k = 0; k < 3; ++k) {
+        uint32_t e = find_key(keys, unique, edge_key(t[k], t[(k + 1) % 3]));
+        m[k] = e == MCO_NONE ? MCO_NONE : V + e;
+        splits += e != MCO_NONE;
+      }
+      if (splits == 0) {
+        EMIT(t[0], t[1], t[2]);
+      } else if (splits == 3) {
+        EMIT(t[0], m[0], m[2]);
+        EMIT(m[0], t[1], m[1]);
+        EMIT(m[2], m[1], t[2]);
+        EMIT(m[0], m[1], m[2]);
+      } else if (splits == 1) {
+        int k = m[0] != MCO_NONE ? 0 : m[1] != MCO_NONE ? 1 : 2;
+        uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3], s = m[k];
+        EMIT(a, s, c);
+        EMIT(s, b, c);
+      } else {
+        /* two split edges: k is the one left whole, the corner c opposite it
+           meets both splits */
+        int k = m[0] == MCO_NONE ? 0 : m[1] == MCO_NONE ? 1 : 2;
+        uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+        uint32_t mbc = m[(k + 1) % 3], mca = m[(k + 2) % 3];
+        EMIT(mca, mbc, c);
+        /* the quad a, b, mbc, mca: cut along its shorter diagonal */
+        if (length2(positions, a, mbc) <= length2(positions, b, mca)) {
+          EMIT(a, b, mbc);
+          EMIT(a, mbc, mca);
+        } else {
+          EMIT(a, b, mca);
+          EMIT(b, mbc, mca);
+        }
+      }
+    }
+#undef EMIT
+    free(keys);
+    free(mesh->positions);
+    free(mesh->indices);
+    free(*face_group);
+    mesh->positions = positions;
+    mesh->indices = indices;
+    mesh->vertex_count = (uint32_t)new_v;
+    mesh->face_count = out;
+    *face_group = groups;
+    if (origins) {
+      free(*face_origin);
+      *face_origin = origins;
+    }
+    ++*rounds;
+    if (*rounds > 200) return MCO_ERROR_INTERNAL; /* cannot happen: areas halve */
+  }
+}

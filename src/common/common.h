@@ -1,0 +1,218 @@
+/*
+ * The foundations every other folder of src/ builds on (and nothing else of
+ * src/): results and errors, checked allocation and growable arrays, the
+ * public mesh's arrays, geometry kernels, sorting, a heap, union-find and
+ * threads. Every module of the library includes this header.
+ */
+#ifndef MCO_COMMON_H
+#define MCO_COMMON_H
+
+#include "meshcoarsen.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#define MCO_NONE 0xffffffffu
+#define MCO_MAX_ELEMENTS 0xfffffffeu
+
+#if defined(__GNUC__)
+#define MCO_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define MCO_PRINTF(a, b)
+#endif
+
+/* ---- errors ---- */
+
+/* Fills `error` (if not NULL) and returns `code`. line 0 / offset -1: unknown. */
+mco_result mco_fail(mco_error *error, mco_result code, const char *file, int64_t line,
+                    int64_t offset, const char *format, ...) MCO_PRINTF(6, 7);
+void mco_error_clear(mco_error *error, const char *file);
+
+/* ---- allocation: every size is overflow-checked ---- */
+
+void *mco_alloc_array(size_t count, size_t size);            /* NULL on overflow or failure */
+void *mco_calloc_array(size_t count, size_t size);           /* zeroed */
+void *mco_realloc_array(void *p, size_t count, size_t size); /* NULL on failure, p kept */
+
+/* A growable array of 32-bit values or doubles that grows as data arrives,
+   never from a count read in a file. */
+typedef struct mco_vec_u32 {
+  uint32_t *data;
+  size_t size, capacity;
+} mco_vec_u32;
+typedef struct mco_vec_f64 {
+  double *data;
+  size_t size, capacity;
+} mco_vec_f64;
+int mco_vec_u32_reserve(mco_vec_u32 *v, size_t capacity); /* 0 on failure */
+int mco_vec_f64_reserve(mco_vec_f64 *v, size_t capacity);
+int mco_vec_u32_grow(mco_vec_u32 *v, size_t extra); /* room for `extra` more */
+int mco_vec_f64_grow(mco_vec_f64 *v, size_t extra);
+
+/* ---- the public mesh ---- */
+
+/* 1 when every coordinate is exactly representable as a float. */
+int mco_positions_are_float(const mco_mesh *mesh);
+
+/* ---- the mesh builder (readers, the demo surface) ---- */
+
+typedef struct mco_builder {
+  mco_vec_f64 positions;
+  mco_vec_u32 indices;
+  mco_vec_u32 polygon; /* scratch for one polygon */
+  int indices_checked; /* the reader checked every index against the vertex count */
+} mco_builder;
+void mco_builder_free(mco_builder *b);
+/* Appends the fan triangulation of b->polygon (n >= 3). 0 on out of memory. */
+int mco_builder_emit_polygon(mco_builder *b);
+/* Moves the arrays into `mesh` (after checking every index < vertex count). */
+mco_result mco_builder_finish(mco_builder *b, mco_mesh *mesh, const char *name, mco_error *error);
+
+/* ---- geometry ---- */
+
+static inline double mco_triangle_area(const double *a, const double *b, const double *c) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+static inline double mco_dot3(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* |a - b|^2 */
+static inline double mco_distance2(const double *a, const double *b) {
+  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return mco_dot3(d, d);
+}
+
+#define MCO_PI 3.14159265358979323846
+
+/* D, the diameter of a disk of area / clusters: a cluster's size (0 for no
+   clusters). */
+static inline double mco_cluster_diameter(double area, uint32_t clusters) {
+  return clusters ? 2 * sqrt(area / (MCO_PI * clusters)) : 0;
+}
+
+/* The length of half-edge h's edge (corner h % 3 to the next of face h / 3). */
+static inline double mco_halfedge_length(const mco_mesh *m, size_t h) {
+  const uint32_t *t = m->indices + h - h % 3;
+  return sqrt(mco_distance2(m->positions + 3 * (size_t)t[h % 3],
+                            m->positions + 3 * (size_t)t[(h + 1) % 3]));
+}
+
+/* The angle at a of triangle a b c, in radians (0 when an edge at a has no
+   length). */
+static inline double mco_corner_angle(const double *a, const double *b, const double *c) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double uu = mco_dot3(u, u), ww = mco_dot3(w, w);
+  if (!(uu > 0) || !(ww > 0)) return 0;
+  double cosine = mco_dot3(u, w) / sqrt(uu * ww);
+  return acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
+}
+
+/* n = (b - a) x (c - a): twice the area, along the normal. */
+static inline void mco_triangle_normal(const double *a, const double *b, const double *c,
+                                       double *n) {
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = u[1] * v[2] - u[2] * v[1];
+  n[1] = u[2] * v[0] - u[0] * v[2];
+  n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+/* Q = 6 / sqrt(3) * area / (half-perimeter * longest edge) of triangle
+   a b c, and its smallest angle in degrees (compare.c). */
+void mco_triangle_shape(const double *a, const double *b, const double *c, double *q,
+                        double *smallest_angle_degrees);
+/* The smallest angle of triangle a b c in radians, 0 when an edge has no
+   length (compare.c). */
+double mco_triangle_smallest_angle(const double *a, const double *b, const double *c);
+/* The flip of edge u v, between triangles u v x and v u y, into u y x and
+   y v x: 0 when a new triangle turns over against the pair's normal, else
+   1 with the pair's smallest angle before and after, and (when `cosines`
+   is not NULL) the cosines between the two triangles' normals before and
+   after (compare.c). */
+int mco_flip_geometry(const double *u, const double *v, const double *x, const double *y,
+                      double *old_angle, double *new_angle, double *cosines);
+
+/* The point of segment a b nearest p, into q; returns the squared distance
+   (features.c). */
+double mco_segment_closest(const double *p, const double *a, const double *b, double *q);
+
+/* The centroid of face f of mesh, the mean of its corners. */
+static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
+  const uint32_t *t = mesh->indices + 3 * (size_t)f;
+  const double *a = mesh->positions + 3 * (size_t)t[0], *b = mesh->positions + 3 * (size_t)t[1],
+               *c = mesh->positions + 3 * (size_t)t[2];
+  for (int k = 0; k < 3; ++k) x[k] = (a[k] + b[k] + c[k]) / 3;
+}
+
+/* The point q of triangle abc closest to p (Ericson, Real-Time Collision
+   Detection, 5.1.5); returns |p - q|^2. */
+double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
+                            double *q);
+
+/* ---- sorting ---- */
+
+/* qsort's comparison of uint64_t values, and of uint32_t ones. */
+int mco_compare_u64(const void *a, const void *b);
+int mco_compare_u32(const void *a, const void *b);
+/* Sorts n records of `words` uint64_t each by their word `key`, ascending
+   and stable (radix sort, one pass per byte in which the keys differ); 0
+   out of memory (records unchanged). */
+int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key);
+/* Morton order of points on a grid of 1024 cells an axis over the box
+   [lo, lo + extent]: the 30-bit code of `point` (clamped into the box). */
+uint64_t mco_morton_code(const double point[3], const double lo[3], double extent);
+
+/* An unordered pair of indices as one nonzero key: (low << 32 | high) + 1
+   (0 marks an empty slot in the pair tables of cluster.c and dual.c). */
+static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
+  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
+}
+
+/* For tests: counts the library's allocations from now on and makes the
+   k-th fail (0: none fails); mco_alloc_count() tells how many were made. */
+void mco_alloc_failure_after(uint64_t k);
+uint64_t mco_alloc_count(void);
+
+/* ---- a binary min-heap of (key, a, b), ties by a then b ---- */
+typedef struct mco_heap_item {
+  double key;
+  uint32_t a, b;
+} mco_heap_item;
+typedef struct mco_heap {
+  mco_heap_item *items;
+  size_t size, capacity;
+} mco_heap;
+int mco_heap_push(mco_heap *h, mco_heap_item item); /* 0 when out of memory */
+int mco_heap_reserve(mco_heap *h, size_t capacity); /* room for that many; 0 out of memory */
+mco_heap_item mco_heap_pop(mco_heap *h);            /* h->size > 0 */
+
+/* Items 0 .. count - 1 by their group (counting sort, in item order):
+   group g's are items[start[g] .. start[g + 1]); those whose group is not
+   below `groups` (MCO_NONE) are left out. `start` holds groups + 1 values
+   (room for groups + 2), zeroed by the caller. */
+void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uint32_t *start,
+                     uint32_t *items);
+
+/* ---- union-find over 32-bit ids ---- */
+uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
+void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */
+/* Replaces each element's parent by its set's label, sets numbered in
+   order of their lowest element; returns the number of sets. */
+uint32_t mco_uf_label(uint32_t *parent, uint32_t count);
+
+/* ---- threads ---- */
+
+/* Runs fn(ctx, part, parts) for every part, on `parts` threads (this one
+   included); returns when all are done. */
+void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx);
+/* The number of threads to use for a request (0: the machine's cores, at most 8). */
+int mco_thread_count(int requested);
+
+#endif /* MCO_COMMON_H */

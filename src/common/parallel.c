@@ -1,0 +1,46 @@
+/*
+ * Threads: the number of threads for a request, and a parallel loop that
+ * runs one function over a fixed number of parts (the calling thread takes
+ * part 0), each part's result independent of the others' timing.
+ */
+#include "common/common.h"
+
+#include <pthread.h>
+#include <unistd.h>
+
+typedef struct parallel_task {
+  void (*fn)(void *ctx, int part, int parts);
+  void *ctx;
+  int part, parts;
+} parallel_task;
+
+static void *parallel_main(void *arg) {
+  parallel_task *t = (parallel_task *)arg;
+  t->fn(t->ctx, t->part, t->parts);
+  return NULL;
+}
+
+void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx) {
+  if (parts > 64) parts = 64;
+  if (parts <= 1) {
+    fn(ctx, 0, 1);
+    return;
+  }
+  pthread_t threads[64];
+  parallel_task tasks[64];
+  int started[64];
+  for (int i = 0; i < parts; ++i) {
+    tasks[i].fn = fn, tasks[i].ctx = ctx, tasks[i].part = i, tasks[i].parts = parts;
+    started[i] = i > 0 && pthread_create(&threads[i], NULL, parallel_main, &tasks[i]) == 0;
+  }
+  for (int i = 0; i < parts; ++i)
+    if (!started[i]) fn(ctx, i, parts); /* this thread's part, or one no thread could take */
+  for (int i = 1; i < parts; ++i)
+    if (started[i]) pthread_join(threads[i], NULL);
+}
+
+int mco_thread_count(int requested) {
+  if (requested > 0) return requested > 64 ? 64 : requested;
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n < 1 ? 1 : n > 8 ? 8 : (int)n;
+}

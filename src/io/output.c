@@ -1,0 +1,191 @@
+/*
+ * Writing: a buffered output stream (gzip-compressing when asked) that keeps
+ * the first failure, and the atomic writer: a temporary file beside the
+ * target, renamed into place only when everything was written and flushed,
+ * so that a failed write leaves no file and never clobbers one.
+ */
+#define _GNU_SOURCE
+#include "io/io.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+struct mco_out {
+  int fd;
+  gzFile gz;
+  uint8_t *buf;
+  size_t used, capacity;
+  int failed;
+  int saved_errno;
+};
+
+static void out_flush(mco_out *out) {
+  if (out->failed || out->used == 0) {
+    out->used = 0;
+    return;
+  }
+  if (out->gz) {
+    size_t done = 0;
+    while (done < out->used) {
+      unsigned chunk = out->used - done > (1u << 30) ? (1u << 30) : (unsigned)(out->used - done);
+      int n = gzwrite(out->gz, out->buf + done, chunk);
+      if (n <= 0) {
+        out->failed = 1;
+        out->saved_errno = errno ? errno : EIO;
+        break;
+      }
+      done += (size_t)n;
+    }
+  } else {
+    size_t done = 0;
+    while (done < out->used) {
+      ssize_t n = write(out->fd, out->buf + done, out->used - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        out->failed = 1;
+        out->saved_errno = n < 0 ? errno : EIO;
+        break;
+      }
+      done += (size_t)n;
+    }
+  }
+  out->used = 0;
+}
+
+void mco_out_write(mco_out *out, const void *data, size_t size) {
+  const uint8_t *p = (const uint8_t *)data;
+  while (size && !out->failed) {
+    size_t room = out->capacity - out->used;
+    size_t n = size < room ? size : room;
+    memcpy(out->buf + out->used, p, n);
+    out->used += n;
+    p += n;
+    size -= n;
+    if (out->used == out->capacity) out_flush(out);
+  }
+}
+
+void mco_out_printf(mco_out *out, const char *format, ...) {
+  char line[1024];
+  va_list args;
+  va_start(args, format);
+  int n = vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  if (n < 0) {
+    out->failed = 1;
+    return;
+  }
+  mco_out_write(out, line, (size_t)n < sizeof line ? (size_t)n : sizeof line - 1);
+}
+
+void mco_out_real(mco_out *out, double value, int as_float) {
+  char buf[40];
+  int n = mco_format_real(buf, value, as_float);
+  mco_out_write(out, buf, (size_t)n);
+}
+
+void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, int as_float) {
+  size_t prefix_length = strlen(prefix);
+  const double *p = mesh->positions;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v, p += 3) {
+    mco_out_write(out, prefix, prefix_length);
+    mco_out_real(out, p[0], as_float);
+    mco_out_write(out, " ", 1);
+    mco_out_real(out, p[1], as_float);
+    mco_out_write(out, " ", 1);
+    mco_out_real(out, p[2], as_float);
+    mco_out_write(out, "\n", 1);
+  }
+}
+
+mco_result mco_write_atomically(const char *path, int gzipped,
+                                mco_result (*body)(mco_out *out, void *ctx), void *ctx,
+                                mco_error *error) {
+  size_t len = strlen(path);
+  char *temp = (char *)malloc(len + 16);
+  if (!temp) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
+  snprintf(temp, len + 16, "%s.tmp-XXXXXX", path);
+  int fd = mkostemp(temp, O_CLOEXEC);
+  if (fd < 0) {
+    int e = errno;
+    free(temp);
+    return mco_fail(error, MCO_ERROR_WRITE, path, 0, -1,
+                    "cannot create a temporary file beside it: %s", strerror(e));
+  }
+  mode_t mask = umask(0);
+  umask(mask);
+  (void)fchmod(fd, 0666 & ~mask);
+
+  mco_out out;
+  memset(&out, 0, sizeof out);
+  out.fd = fd;
+  out.capacity = (size_t)1 << 20;
+  out.buf = (uint8_t *)malloc(out.capacity);
+  mco_result r = MCO_OK;
+  if (!out.buf) r = MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && gzipped) {
+    int dup_fd = dup(fd);
+    out.gz = dup_fd >= 0 ? gzdopen(dup_fd, "wb6") : NULL;
+    if (!out.gz) {
+      if (dup_fd >= 0) close(dup_fd);
+      r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+  }
+  if (r == MCO_OK) {
+    r = body(&out, ctx);
+    out_flush(&out);
+    if (out.gz && gzclose(out.gz) != Z_OK && !out.failed) {
+      out.failed = 1;
+      out.saved_errno = EIO;
+    }
+    out.gz = NULL;
+    if (r == MCO_OK && out.failed) r = MCO_ERROR_WRITE;
+  }
+  if (r == MCO_OK && fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
+    out.saved_errno = errno;
+    r = MCO_ERROR_WRITE;
+  }
+  if (close(fd) != 0 && r == MCO_OK) {
+    out.saved_errno = errno;
+    r = MCO_ERROR_WRITE;
+  }
+  if (r == MCO_OK && rename(temp, path) != 0) {
+    out.saved_errno = errno;
+    r = MCO_ERROR_WRITE;
+  }
+  if (r != MCO_OK) {
+    unlink(temp);
+    if (r == MCO_ERROR_WRITE)
+      mco_fail(error, r, path, 0, -1, "cannot write: %s",
+               strerror(out.saved_errno ? out.saved_errno : EIO));
+    else
+      mco_fail(error, r, path, 0, -1, "%s", mco_result_string(r));
+  }
+  free(out.buf);
+  free(temp);
+  return r;
+}
+
+typedef struct bytes_body {
+  const void *data;
+  size_t size;
+} bytes_body;
+
+static mco_result write_bytes(mco_out *out, void *ctx) {
+  const bytes_body *b = (const bytes_body *)ctx;
+  mco_out_write(out, b->data, b->size);
+  return MCO_OK;
+}
+
+mco_result mco_write_bytes_atomically(const char *path, const void *data, size_t size,
+                                      mco_error *error) {
+  bytes_body body = {data, size};
+  return mco_write_atomically(path, 0, write_bytes, &body, error);
+}
