@@ -101,12 +101,6 @@ static const char usage_text[] =
 
 static int quiet = 0;
 
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int usage_error(const char *format, const char *arg) {
   fprintf(stderr, "meshcoarsen: ");
   fprintf(stderr, format, arg);
@@ -192,7 +186,7 @@ static int command_info(int argc, char **argv) {
       return usage_error("info: unexpected argument '%s'", argv[i]);
   }
   if (!path) return usage_error("info: no input file%s", "");
-  double t0 = now_seconds();
+  double t0 = mco_seconds();
   mco_mesh mesh;
   mco_error error;
   mco_result r = mco_read(path, &mesh, &error);
@@ -200,18 +194,18 @@ static int command_info(int argc, char **argv) {
     report_error(&error);
     return exit_code_for(r, 1);
   }
-  double t1 = now_seconds();
+  double t1 = mco_seconds();
   mco_mesh_stats raw, clean;
   memset(&clean, 0, sizeof clean);
   r = mco_mesh_stats_compute(&mesh, &raw);
-  double t2 = now_seconds();
+  double t2 = mco_seconds();
   mco_clean_report report;
   memset(&report, 0, sizeof report);
   if (r == MCO_OK) r = mco_clean_in_place(&mesh, &clean_options, &report);
   int empty = r == MCO_ERROR_EMPTY;
   if (empty) r = MCO_OK;
   mco_mesh_free(&mesh);
-  double t3 = now_seconds();
+  double t3 = mco_seconds();
   if (r != MCO_OK) {
     fprintf(stderr, "meshcoarsen: %s: %s\n", path, mco_result_string(r));
     return exit_code_for(r, 1);
@@ -574,7 +568,7 @@ static int command_coarsen(int argc, char **argv) {
   o.progress_user = &progress;
   signal(SIGINT, on_interrupt);
 
-  double t0 = now_seconds();
+  double t0 = mco_seconds();
   mco_mesh mesh;
   mco_error error;
   char message[1400];
@@ -584,7 +578,7 @@ static int command_coarsen(int argc, char **argv) {
     return coarsen_failure(json, in, r, exit_code_for(r, 1), "read", message, NULL);
   }
   int code = EXIT_OK;
-  double t1 = now_seconds();
+  double t1 = mco_seconds();
   mco_mesh_stats input_stats;
   memset(&input_stats, 0, sizeof input_stats);
   if (json) r = mco_mesh_stats_compute(&mesh, &input_stats);
@@ -597,7 +591,7 @@ static int command_coarsen(int argc, char **argv) {
                     : mco_coarsen_consume(&mesh, &o, &coarse, &report);
   if (!report_path) mco_mesh_free(&mesh);
   if (progress.shown) fputc('\n', stderr);
-  double t2 = now_seconds();
+  double t2 = mco_seconds();
   if (r != MCO_OK) {
     code = exit_code_for(r, 1);
     if (r == MCO_ERROR_RANGE) {
@@ -630,7 +624,7 @@ static int command_coarsen(int argc, char **argv) {
     labelled.face_labels = report.face_cluster;
     r = mco_write(clusters_path, &report.clusters, &labelled, &error);
   }
-  double t3 = now_seconds();
+  double t3 = mco_seconds();
   if (r != MCO_OK) {
     mco_error_format(&error, message, sizeof message);
     code = coarsen_failure(json, in, r, exit_code_for(r, 0), "write", message, &report);
@@ -654,7 +648,7 @@ static int command_coarsen(int argc, char **argv) {
       return code;
     }
     if (!quiet)
-      fprintf(stderr, "meshcoarsen: wrote %s (%.2f s)\n", report_path, now_seconds() - t3);
+      fprintf(stderr, "meshcoarsen: wrote %s (%.2f s)\n", report_path, mco_seconds() - t3);
   }
   if (json) {
     char *text = mco_coarsen_json(&report, &o, &coarse, &extras);
@@ -705,10 +699,10 @@ static int command_compare(int argc, char **argv) {
       return code;
     }
   }
-  double t0 = now_seconds();
+  double t0 = mco_seconds();
   mco_compare_result c;
   mco_result r = mco_compare(&meshes[0], &meshes[1], (uint32_t)samples, 1, &c);
-  double t1 = now_seconds();
+  double t1 = mco_seconds();
   if (r != MCO_OK) {
     fprintf(stderr, "meshcoarsen: compare: %s\n", mco_result_string(r));
     mco_mesh_free(&meshes[0]);

@@ -45,6 +45,10 @@ extern "C" {
 /* Version of the library actually linked, as "MAJOR.MINOR.PATCH". */
 MCO_API const char *mco_version(void);
 
+/* Seconds on a monotonic clock: the clock every seconds figure of the
+   reports is read from, for a program's own timings beside them. */
+MCO_API double mco_seconds(void);
+
 /* ------------------------------------------------------------------------ */
 /* Results and errors                                                        */
 /* ------------------------------------------------------------------------ */

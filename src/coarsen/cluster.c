@@ -23,13 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static uint64_t splitmix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 /* components by a key, largest first, ties by lower index */
 typedef struct keyed_index {
   double key;
@@ -396,7 +389,7 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
   for (uint32_t f = 0; f < F; ++f) start[t->face_component[f] + 1]++;
   for (uint32_t c = 0; c < C; ++c) start[c + 1] += start[c];
   for (uint32_t f = 0; f < F; ++f)
-    keys[f] = ((uint64_t)t->face_component[f] << 32) | (splitmix(seed ^ f) >> 32);
+    keys[f] = ((uint64_t)t->face_component[f] << 32) | (mco_splitmix64(seed ^ f) >> 32);
   /* order faces by (component, random key): counting by component, then sort each range */
   uint32_t *cursor = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
   if (!cursor) {
@@ -420,7 +413,7 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
     if (e - b > 64) {
       /* a shuffle is enough for larger components (Fisher-Yates, seeded) */
       for (uint32_t i = e - 1; i > b; --i) {
-        uint32_t j = b + (uint32_t)(splitmix(seed + i) % (uint64_t)(i - b + 1));
+        uint32_t j = b + (uint32_t)(mco_splitmix64(seed + i) % (uint64_t)(i - b + 1));
         uint32_t x = faces[i];
         faces[i] = faces[j];
         faces[j] = x;
@@ -676,7 +669,7 @@ static void contacts_free(contacts *ct) {
 }
 
 static size_t contact_slot(const contacts *ct, uint64_t key) {
-  size_t slot = (size_t)(splitmix(key) & (ct->size - 1));
+  size_t slot = (size_t)(mco_splitmix64(key) & (ct->size - 1));
   while (ct->keys[slot] && ct->keys[slot] != key) slot = (slot + 1) & (ct->size - 1);
   return slot;
 }
@@ -875,7 +868,7 @@ struct mco_cluster_contacts {
    clusters given only where they are the ones the contacts were left at. */
 static uint64_t labels_fingerprint(const uint32_t *cluster, uint32_t face_count) {
   uint64_t h = face_count;
-  for (uint32_t f = 0; f < face_count; ++f) h = splitmix(h ^ cluster[f]);
+  for (uint32_t f = 0; f < face_count; ++f) h = mco_splitmix64(h ^ cluster[f]);
   return h;
 }
 

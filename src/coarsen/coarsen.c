@@ -17,13 +17,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double seconds_now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 void mco_coarsen_report_free(mco_coarsen_report *report) {
   if (!report) return;
@@ -386,9 +379,9 @@ static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_plac
   d->clusters = clusters;
   d->bad_count = 0;
   d->triangles.size = 0;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   mco_result r = place(w, clusters, placement, recheck, d->raw, d->position);
-  double t1 = seconds_now();
+  double t1 = mco_seconds();
   mco_dual_defects defects;
   if (r == MCO_OK && !d->cache && !(d->cache = mco_dual_cache_new())) r = MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK) {
@@ -397,7 +390,7 @@ static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_plac
                        &d->triangles, &defects, d->skipped, d->dirty);
   }
   rep->seconds_place += t1 - t0;
-  rep->seconds_dual += seconds_now() - t1;
+  rep->seconds_dual += mco_seconds() - t1;
   if (r == MCO_OK) r = dual_defects(d, previous ? d->dirty : NULL);
   for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
     if ((d->bad[c] = d->dual_bad[c]) != 0) d->bad_count++;
@@ -614,7 +607,7 @@ static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, 
                                       checked_dual *checked, mco_mesh *coarse,
                                       mco_collapse_report *made) {
   mco_coarsen_report *rep = state->report;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   double *position = NULL;
   mco_vec_u32 triangles;
   memset(&triangles, 0, sizeof triangles);
@@ -623,8 +616,8 @@ static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, 
   mco_result r = repair_by_splits(in, w, n, max_passes, placement, state, checked, &position,
                                   &triangles, &count);
   rep->clusters_added += count - n;
-  rep->seconds_repair += seconds_now() - t0;
-  t0 = seconds_now();
+  rep->seconds_repair += mco_seconds() - t0;
+  t0 = mco_seconds();
   mco_mesh_free(coarse);
   coarse->vertex_count = count;
   coarse->face_count = (uint32_t)(triangles.size / 3);
@@ -653,7 +646,7 @@ static mco_result repair_and_collapse(const mco_cluster_input *in, mco_work *w, 
   free(cluster_area);
   free(vertex_map);
   free(origin);
-  rep->seconds_collapse += seconds_now() - t0;
+  rep->seconds_collapse += mco_seconds() - t0;
   return r;
 }
 
@@ -665,7 +658,7 @@ static mco_result place_merged(const mco_work *w, uint32_t n, mco_placement plac
   double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
   uint8_t *has_faces = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
   mco_result r = position && has_faces ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   if (r == MCO_OK) {
     mark_clusters_with_faces(w, n, has_faces);
     r = place(w, n, placement, NULL, NULL, position);
@@ -675,7 +668,7 @@ static mco_result place_merged(const mco_work *w, uint32_t n, mco_placement plac
       if (has_faces[v])
         memcpy(coarse->positions + 3 * (size_t)v, position + 3 * (size_t)v, 3 * sizeof(double));
   }
-  rep->seconds_place += seconds_now() - t0;
+  rep->seconds_place += mco_seconds() - t0;
   free(position);
   free(has_faces);
   return r;
@@ -791,7 +784,7 @@ static void report_unscaled(mco_coarsen_report *rep, int scale) {
 /* 0. clean-up, the range and n as a count */
 static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owned) {
   mco_coarsen_report *rep = p->rep;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   if (cancelled(&p->state, "clean", 0)) return MCO_ERROR_CANCELLED;
   rep->stage = "clean";
   mco_result r = MCO_OK;
@@ -824,7 +817,7 @@ static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owne
   free(scaled.positions);
   if (owned) mco_mesh_free(owned); /* the cleaned copy is all that is used from here */
   if (r != MCO_OK) return r;
-  rep->seconds_clean = seconds_now() - t0;
+  rep->seconds_clean = mco_seconds() - t0;
   range_of(&rep->clean, &rep->n_min, &rep->n_max);
   uint32_t n = p->o->n;
   if (n == 0) {
@@ -938,13 +931,13 @@ static void refine_limits(pipeline *p) {
 static mco_result stage_refine(pipeline *p) {
   mco_coarsen_report *rep = p->rep;
   mco_work *w = &p->w;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   rep->stage = "refine";
   if (cancelled(&p->state, "refine", 0.05)) return MCO_ERROR_CANCELLED;
   refine_limits(p);
   mco_result r = mco_refine(&w->mesh, &w->group, &w->origin, p->limit, &rep->refine_rounds);
   rep->refined_faces = w->mesh.face_count;
-  rep->seconds_refine = seconds_now() - t0;
+  rep->seconds_refine = mco_seconds() - t0;
   return r;
 }
 
@@ -965,7 +958,7 @@ static mco_result stage_init(pipeline *p) {
   mco_coarsen_report *rep = p->rep;
   mco_work *w = &p->w;
   mco_cluster_input *in = &p->in;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   rep->stage = "init";
   if (cancelled(&p->state, "init", 0.15)) return MCO_ERROR_CANCELLED;
   mco_vec_u32 forced;
@@ -1038,7 +1031,7 @@ static mco_result stage_init(pipeline *p) {
   in->forced = NULL;
   in->cancel = NULL;
   free(forced.data);
-  rep->seconds_init += seconds_now() - t0;
+  rep->seconds_init += mco_seconds() - t0;
   return r;
 }
 
@@ -1136,7 +1129,7 @@ static mco_result find_sharp_edges(pipeline *p) {
 /* 5. the minimisation of the energy */
 static mco_result stage_minimise(pipeline *p) {
   mco_coarsen_report *rep = p->rep;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   rep->stage = "minimise";
   if (cancelled(&p->state, "minimise", 0.3)) return MCO_ERROR_CANCELLED;
   if (!p->state.contacts && !(p->state.contacts = mco_cluster_contacts_new()))
@@ -1155,7 +1148,7 @@ static mco_result stage_minimise(pipeline *p) {
   rep->energy_per_pass = progress.energy_per_pass; /* the report's now */
   rep->passes = progress.passes;
   rep->moves = progress.moves;
-  rep->seconds_minimise += seconds_now() - t0;
+  rep->seconds_minimise += mco_seconds() - t0;
   return r;
 }
 
@@ -1166,7 +1159,7 @@ static mco_result stage_adapt(pipeline *p) {
   if (!(p->adapt > 1)) return MCO_OK;
   mco_coarsen_report *rep = p->rep;
   mco_work *w = &p->w;
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   rep->stage = "init";
   mco_result r =
       mco_adapt_weights(&w->mesh, &w->topo, w->cluster, p->n, w->budget, p->adapt, w->weight);
@@ -1174,7 +1167,7 @@ static mco_result stage_adapt(pipeline *p) {
   if (r == MCO_OK) r = initial_clusters(p, &clusters);
   if (r == MCO_ERROR_INVALID_ARGUMENT || (r == MCO_OK && clusters != p->n))
     r = MCO_ERROR_INTERNAL; /* the same faces and budgets as the first time */
-  rep->seconds_init += seconds_now() - t0;
+  rep->seconds_init += mco_seconds() - t0;
   if (r != MCO_OK) return r;
   free(rep->energy_per_pass);
   rep->energy_per_pass = NULL;
@@ -1207,10 +1200,10 @@ static mco_result stage_repair(pipeline *p) {
       r = every_vertex_has_faces(&p->w, p->n, &all);
     if (r != MCO_OK || !all) break; /* or vertices the collapse stage made have no cluster */
     merges_before = merges;
-    double t1 = seconds_now();
+    double t1 = mco_seconds();
     r = minimise_merged(&p->in, &p->w, p->n, p->max_passes, p->placement, &p->state, &p->coarse,
                         &taken, &checked);
-    rep->seconds_repair += seconds_now() - t1;
+    rep->seconds_repair += mco_seconds() - t1;
     if (taken) break;
   }
   /* the collapse stage as it made the output (none of its changes of
@@ -1244,14 +1237,14 @@ static mco_result stage_place(pipeline *p, mco_mesh *output) {
   mco_work *w = &p->w;
   rep->stage = "place";
   mco_result r = place_merged(w, p->n, p->placement, &p->coarse, rep);
-  double t1 = seconds_now();
+  double t1 = mco_seconds();
   if (r == MCO_OK && p->relax_rounds) {
     r = mco_relax_on_clusters(&w->mesh, &w->topo, w->cluster, p->n, p->coarse.indices,
                               p->coarse.face_count, p->relax_rounds, p->coarse.positions);
     if (r == MCO_OK)
       r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, p->n, p->coarse.positions);
   }
-  rep->seconds_place += seconds_now() - t1;
+  rep->seconds_place += mco_seconds() - t1;
   if (r != MCO_OK) return r;
   *output = p->coarse;
   memset(&p->coarse, 0, sizeof p->coarse);
@@ -1312,7 +1305,7 @@ static mco_result face_vertices(pipeline *p) {
 static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   mco_coarsen_report *rep = p->rep;
   rep->stage = "optimize";
-  double t0 = seconds_now();
+  double t0 = mco_seconds();
   int sharp = p->features.sharp_edges && p->segments.start;
   uint32_t on_features[2] = {0, 0};
   mco_result r =
@@ -1323,7 +1316,7 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   rep->vertices_on_sharp_edges = on_features[0];
   /* two vertices projected onto one point: moved apart */
   if (r == MCO_OK && p->optimize_rounds) r = mco_mesh_positions_apart(output);
-  rep->seconds_optimize = seconds_now() - t0;
+  rep->seconds_optimize = mco_seconds() - t0;
   return r;
 }
 
@@ -1382,7 +1375,7 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   memset(&p, 0, sizeof p);
   p.rep = rep;
   mco_result r = stage_options(&p, options);
-  run state = {p.o, rep, seconds_now(), "minimise", 0.3, 0.8, NULL};
+  run state = {p.o, rep, mco_seconds(), "minimise", 0.3, 0.8, NULL};
   p.state = state;
   if (r == MCO_OK) r = stage_clean(&p, input, owned);
   if (r == MCO_OK) r = stage_budget(&p);

@@ -156,6 +156,19 @@ static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x
 double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
                             double *q);
 
+/* ---- mixing ---- */
+
+/* SplitMix64 (Steele, Lea and Flood, "Fast splittable pseudorandom number
+   generators", 2014): x advanced by the golden-ratio increment, then mixed;
+   the seeds, samples and hashes of the library all come from it. */
+#define MCO_GOLDEN_GAMMA 0x9e3779b97f4a7c15ull
+static inline uint64_t mco_splitmix64(uint64_t x) {
+  x += MCO_GOLDEN_GAMMA;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
 /* ---- sorting ---- */
 
 /* qsort's comparison of uint64_t values, and of uint32_t ones. */

@@ -150,11 +150,11 @@ static double bvh_distance2(const bvh *b, const double *p, uint32_t *stack) {
   return best;
 }
 
+/* The next value of a SplitMix64 sequence. */
 static uint64_t next_random(uint64_t *state) {
-  uint64_t x = (*state += 0x9e3779b97f4a7c15ull);
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
+  uint64_t x = mco_splitmix64(*state);
+  *state += MCO_GOLDEN_GAMMA;
+  return x;
 }
 
 static double uniform01(uint64_t *state) { return (double)(next_random(state) >> 11) * 0x1p-53; }

@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const double PI = 3.14159265358979323846;
 
 /* Two tori of tube radius 0.35 around rings of radius 1 centred at x = -1
    and x = +1, which touch at the origin, blended by a smooth minimum: a
@@ -32,20 +31,13 @@ static double field(double x, double y, double z) {
   return d - 0.012 * sin(9 * x) * sin(8 * y + 1) * cos(11 * z);
 }
 
-static uint64_t splitmix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 static double unit_random(uint64_t seed, uint64_t key) {
-  return (double)(splitmix(seed ^ splitmix(key)) >> 11) * (1.0 / 9007199254740992.0);
+  return (double)(mco_splitmix64(seed ^ mco_splitmix64(key)) >> 11) * (1.0 / 9007199254740992.0);
 }
 
 /* warped coordinate: spacing proportional to 1 + 0.75 cos(2 pi u + phase) */
 static double warp(double u, double phase) {
-  return u + 0.75 * (sin(2 * PI * u + phase) - sin(phase)) / (2 * PI);
+  return u + 0.75 * (sin(2 * MCO_PI * u + phase) - sin(phase)) / (2 * MCO_PI);
 }
 
 typedef struct edge_map {
@@ -67,7 +59,7 @@ static int edge_map_grow(edge_map *m) {
   memset(keys, 0xff, size * sizeof(uint64_t));
   for (size_t i = 0; i < m->size; ++i) {
     if (m->keys[i] == UINT64_MAX) continue;
-    size_t slot = (size_t)splitmix(m->keys[i]) & (size - 1);
+    size_t slot = (size_t)mco_splitmix64(m->keys[i]) & (size - 1);
     while (keys[slot] != UINT64_MAX) slot = (slot + 1) & (size - 1);
     keys[slot] = m->keys[i];
     values[slot] = m->values[i];
@@ -91,7 +83,7 @@ typedef struct demo_state {
 static uint32_t edge_vertex(demo_state *s, uint32_t i, uint32_t j) {
   uint64_t key = i < j ? ((uint64_t)i << 32) | j : ((uint64_t)j << 32) | i;
   if ((s->map.used + 1) * 2 > s->map.size && !edge_map_grow(&s->map)) return MCO_NONE;
-  size_t slot = (size_t)splitmix(key) & (s->map.size - 1);
+  size_t slot = (size_t)mco_splitmix64(key) & (s->map.size - 1);
   while (s->map.keys[slot] != UINT64_MAX) {
     if (s->map.keys[slot] == key) return s->map.values[slot];
     slot = (slot + 1) & (s->map.size - 1);
