@@ -8,7 +8,10 @@ shows the pictures where the page puts them; a report into a missing
 folder fails before the run and leaves no file. `render --clusters`
 colours the faces by the clusters of `coarsen --clusters` (many hues, far
 more than without) and fails, naming the file and the property, on a mesh
-that has none. Chromium is required: without it the test fails."""
+that has none. One colour per cluster: every pixel of a cluster in `render
+--clusters` and in the page's clusters picture is that cluster's colour in
+the PLY of `--clusters`, shaded. Chromium is required: without it the test
+fails."""
 import base64, json, os, re, shutil, struct, subprocess, sys, tempfile, zlib
 
 from checks import check, finish
@@ -88,6 +91,36 @@ def hues(rgb, background=(255, 255, 255)):
     d = hi - lo
     h = np.where(hi == r, (g - b) / d % 6, np.where(hi == g, (b - r) / d + 2, (r - g) / d + 4))
     return len(np.unique((h * 6).astype(int)))
+
+
+def read_cluster_ply(path):
+    """The per-face cluster ids and colours of the PLY `coarsen --clusters`
+    writes (binary little-endian: positions, then per face a uchar count,
+    three indices, the cluster and its red, green and blue)."""
+    data = open(path, "rb").read()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode("ascii").split("\n")
+    vertices = int(next(l for l in header if l.startswith("element vertex")).split()[2])
+    faces = int(next(l for l in header if l.startswith("element face")).split()[2])
+    real = "<f4" if "property float x" in header else "<f8"
+    index = "<u4" if any(l.endswith("uint vertex_indices") for l in header) else "<i4"
+    face = np.dtype([("n", "u1"), ("v", index, 3), ("cluster", "<u4"), ("rgb", "u1", 3)])
+    at = end + vertices * 3 * np.dtype(real).itemsize
+    f = np.frombuffer(data, face, faces, at)
+    return f["cluster"], f["rgb"]
+
+
+def shaded_from(rgb, colours, background=(255, 255, 255)):
+    """The share of the drawn pixels of `rgb` that are one of `colours`
+    (k, 3) times a shade s in (0, 1] (the renderer's truncation: within
+    1.5 of it on every channel)."""
+    px = rgb.reshape(-1, 3).astype(np.float64)
+    px = px[np.any(px != background, axis=1) & (px.max(axis=1) >= 40)]
+    c = colours.astype(np.float64)
+    s = (px @ c.T) / (c * c).sum(axis=1)  # the best shade of each colour for each pixel
+    error = np.abs(px[:, None, :] - s[:, :, None] * c[None, :, :]).max(axis=2)
+    fits = (error <= 1.5) & (s <= 1.0 + 1e-9)
+    return fits.any(axis=1).mean() if len(px) else 0.0
 
 
 chromium = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -205,6 +238,40 @@ with tempfile.TemporaryDirectory() as tmp:
     p = run("coarsen", bunny, never, "-n", "2000", "--report", os.path.join(tmp, "r.pdf"))
     check("--report to a file that is not .html is a usage error",
           p.returncode == 2 and not os.path.exists(never))
+
+    # one colour per cluster: the PLY's, the renderer's and the page's
+    small_out = os.path.join(tmp, "bunny_40.ply")
+    small_clusters = os.path.join(tmp, "clusters_40.ply")
+    small_page = os.path.join(tmp, "bunny_40.html")
+    small_png = os.path.join(tmp, "clusters_40.png")
+    p = run("coarsen", bunny, small_out, "-n", "40", "--clusters", small_clusters, "--report",
+            small_page)
+    q = run("render", small_clusters, small_png, "--clusters", "--size", "400x300")
+    ok = p.returncode == 0 and q.returncode == 0
+    check("coarsen to 40 with --clusters and --report, and render --clusters, exit 0", ok,
+          p.stderr + q.stderr)
+    if ok:
+        ids, rgb = read_cluster_ply(small_clusters)
+        table = {}
+        for i, c in zip(ids.tolist(), map(tuple, rgb.tolist())):
+            table.setdefault(i, set()).add(c)
+        check("the PLY gives each of the 40 clusters one colour",
+              len(table) == 40 and all(len(c) == 1 for c in table.values()), str(len(table)))
+        colours = np.array(sorted({next(iter(c)) for c in table.values()}), np.uint8)
+        check("... and the 40 clusters tell apart (at least 36 colours)", len(colours) >= 36,
+              str(len(colours)))
+        rendered = png_image(open(small_png, "rb").read())
+        share = shaded_from(rendered, colours)
+        check(f"render --clusters shades the PLY's colours ({share:.1%} of the pixels)",
+              share > 0.99)
+        page = open(small_page, encoding="utf-8").read()
+        uris = re.findall(r'<img[^>]*src="data:image/png;base64,([A-Za-z0-9+/=]+)"', page)
+        if len(uris) == 4:
+            share = shaded_from(png_image(base64.b64decode(uris[1])), colours)
+            check(f"the page's clusters picture shades the PLY's colours ({share:.1%})",
+                  share > 0.99)
+        else:
+            check("the small page has four pictures", False, str(len(uris)))
 
     # render --clusters
     plain_png = os.path.join(tmp, "plain.png")

@@ -156,6 +156,12 @@ static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x
 double mco_triangle_closest(const double *p, const double *a, const double *b, const double *c,
                             double *q);
 
+/* ---- pictures ---- */
+
+/* The colour of cluster (or label) `label`, the same in every output that
+   shows clusters (palette.c). */
+void mco_label_colour(uint32_t label, uint8_t rgb[3]);
+
 /* ---- mixing ---- */
 
 /* SplitMix64 (Steele, Lea and Flood, "Fast splittable pseudorandom number

@@ -777,15 +777,6 @@ mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_
 
 /* ---- writer ---- */
 
-/* A colour per label, spread so that neighbouring labels differ. */
-static void label_colour(uint32_t label, uint8_t rgb[3]) {
-  uint64_t x = (uint64_t)label * 0x9e3779b97f4a7c15ull;
-  x ^= x >> 29;
-  x *= 0xbf58476d1ce4e5b9ull;
-  x ^= x >> 32;
-  for (int k = 0; k < 3; ++k) rgb[k] = (uint8_t)(48 + (x >> (8 * k)) % 192);
-}
-
 mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const uint32_t *labels) {
   int as_float = mco_positions_are_float(mesh);
   const char *type = as_float ? "float" : "double";
@@ -807,7 +798,7 @@ mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const ui
     for (uint32_t f = 0; f < mesh->face_count; ++f) {
       const uint32_t *t = mesh->indices + 3 * (size_t)f;
       if (labels) {
-        label_colour(labels[f], rgb);
+        mco_label_colour(labels[f], rgb);
         mco_out_printf(out, "3 %u %u %u %u %u %u %u\n", t[0], t[1], t[2], labels[f], rgb[0], rgb[1],
                        rgb[2]);
       } else {
@@ -833,7 +824,7 @@ mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const ui
     size_t size = 13;
     if (labels) {
       memcpy(record + 13, &labels[f], 4);
-      label_colour(labels[f], record + 17);
+      mco_label_colour(labels[f], record + 17);
       size = 20;
     }
     mco_out_write(out, record, size);

@@ -19,18 +19,6 @@ typedef struct image {
   float *depth;
 } image;
 
-/* a colour per label, spread around the hue circle, light enough for edges */
-static void label_colour(uint32_t label, double rgb[3]) {
-  uint32_t h = label * 2654435761u;
-  double hue = (h >> 8) / 16777216.0 * 6.0;
-  int sector = (int)hue;
-  double f = hue - sector, lo = 0.45, hi = 0.95, mid = lo + (hi - lo) * f,
-         down = hi - (hi - lo) * f;
-  double table[6][3] = {{hi, mid, lo},  {down, hi, lo}, {lo, hi, mid},
-                        {lo, down, hi}, {mid, lo, hi},  {hi, lo, down}};
-  for (int k = 0; k < 3; ++k) rgb[k] = table[sector % 6][k];
-}
-
 /* The view: turned by yaw about y, then pitch about x, scaled to fit. */
 static void project(const double *p, const double centre[3], double scale, double x0, double y0,
                     double out[3]) {
@@ -100,8 +88,11 @@ static void draw(image *im, const mco_mesh *m, const uint32_t *labels, const uin
     double shade = 0.3 + 0.7 * fabs(nz / length), base[3] = {0.78, 0.84, 0.94};
     if (colours)
       for (int k = 0; k < 3; ++k) base[k] = colours[3 * (size_t)f + (size_t)k] / 255.0;
-    else if (labels)
-      label_colour(labels[f], base);
+    else if (labels) {
+      uint8_t rgb[3];
+      mco_label_colour(labels[f], rgb);
+      for (int k = 0; k < 3; ++k) base[k] = rgb[k] / 255.0;
+    }
     double lab = hypot(b[0] - c[0], b[1] - c[1]), lca = hypot(vx, vy), lbc = hypot(ux, uy);
     double xmin = fmin(a[0], fmin(b[0], c[0])), xmax = fmax(a[0], fmax(b[0], c[0]));
     double ymin = fmin(a[1], fmin(b[1], c[1])), ymax = fmax(a[1], fmax(b[1], c[1]));
