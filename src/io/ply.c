@@ -93,6 +93,10 @@ static mco_result fail_at(ply_reader *r, int64_t line, size_t offset, const char
   return mco_fail(r->error, MCO_ERROR_PARSE, r->name, line, (int64_t)offset, "%s", message);
 }
 
+static mco_result out_of_memory(ply_reader *r) {
+  return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+}
+
 static void free_reader(ply_reader *r) {
   for (size_t i = 0; i < r->element_count; ++i) free(r->elements[i].props);
   free(r->elements);
@@ -165,8 +169,7 @@ static mco_result parse_header(ply_reader *r) {
       if (r->element_count >= 256) return fail_at(r, line_no, start, "too many elements");
       ply_element *grown =
           (ply_element *)mco_realloc_array(r->elements, r->element_count + 1, sizeof(ply_element));
-      if (!grown)
-        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+      if (!grown) return out_of_memory(r);
       r->elements = grown;
       ply_element *e = &r->elements[r->element_count++];
       memset(e, 0, sizeof *e);
@@ -231,8 +234,7 @@ static mco_result parse_header(ply_reader *r) {
       if (e->prop_count >= 1024) return fail_at(r, line_no, start, "too many properties");
       ply_property *grown =
           (ply_property *)mco_realloc_array(e->props, e->prop_count + 1, sizeof(ply_property));
-      if (!grown)
-        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+      if (!grown) return out_of_memory(r);
       e->props = grown;
       e->props[e->prop_count++] = p;
       continue;
@@ -356,8 +358,7 @@ static mco_result take_index(ply_reader *r, int64_t index, uint64_t record, cons
   if (index < 0 || (uint64_t)index >= r->vertex_count)
     return fail_at(r, line, offset, "%s %llu uses vertex index %lld, outside 0..%lld", e->name,
                    (unsigned long long)record, (long long)index, (long long)r->vertex_count - 1);
-  if (!mco_vec_u32_grow(&r->builder.polygon, 1))
-    return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+  if (!mco_vec_u32_grow(&r->builder.polygon, 1)) return out_of_memory(r);
   r->builder.polygon.data[r->builder.polygon.size++] = (uint32_t)index;
   return MCO_OK;
 }
@@ -397,17 +398,38 @@ static mco_result finish_record(ply_reader *r, const ply_element *e, uint64_t re
     if (b->polygon.size < 3)
       return fail_at(r, line, offset, "face %llu has %zu vertices (at least 3 needed)",
                      (unsigned long long)record, b->polygon.size);
-    if (!mco_builder_emit_polygon(b))
-      return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+    if (!mco_builder_emit_polygon(b)) return out_of_memory(r);
     if (r->label_name) { /* the record's value for each triangle of its fan */
       size_t triangles = b->polygon.size - 2;
-      if (!mco_vec_u32_grow(&r->labels, triangles))
-        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+      if (!mco_vec_u32_grow(&r->labels, triangles)) return out_of_memory(r);
       for (size_t i = 0; i < triangles; ++i) r->labels.data[r->labels.size++] = r->label;
     }
   }
   b->polygon.size = 0;
   return MCO_OK;
+}
+
+typedef struct strip_scratch {
+  int64_t *data;
+  size_t capacity;
+} strip_scratch;
+
+/* Room for a strip of `count` values in the scratch (NULL: out of memory). */
+static int64_t *strip_room(strip_scratch *strip, size_t count) {
+  if (!strip->data || count > strip->capacity) {
+    size_t capacity = count > strip->capacity ? count : 1;
+    int64_t *grown = (int64_t *)mco_realloc_array(strip->data, capacity, sizeof(int64_t));
+    if (!grown) return NULL;
+    strip->data = grown, strip->capacity = capacity;
+  }
+  return strip->data;
+}
+
+/* Appends a vertex at xyz to the builder (room reserved by the caller). */
+static void append_vertex(mco_builder *b, const double xyz[3]) {
+  double *out = b->positions.data + b->positions.size;
+  out[0] = xyz[0], out[1] = xyz[1], out[2] = xyz[2];
+  b->positions.size += 3;
 }
 
 static mco_result read_strip_list(ply_reader *r, const ply_element *e, uint64_t record,
@@ -418,7 +440,7 @@ static mco_result read_strip_list(ply_reader *r, const ply_element *e, uint64_t 
     if (i == n || values[i] == -1 || values[i] == 0xffffffff) { /* -1 as int or as uint */
       if (b->polygon.size - begin >= 3 &&
           !emit_strip(b, b->polygon.data + begin, b->polygon.size - begin))
-        return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+        return out_of_memory(r);
       begin = b->polygon.size;
       continue;
     }
@@ -429,180 +451,197 @@ static mco_result read_strip_list(ply_reader *r, const ply_element *e, uint64_t 
   return MCO_OK;
 }
 
+static mco_result truncated(ply_reader *r, const ply_element *e, uint64_t record) {
+  return fail_at(r, 0, r->pos, "file ends inside %s %llu of %llu", e->name,
+                 (unsigned long long)record, (unsigned long long)e->count);
+}
+
+/* Room for the element's vertices or triangles (one per face at least). */
+static mco_result reserve_element(ply_reader *r, const ply_element *e) {
+  mco_builder *b = &r->builder;
+  if (e->kind == ELEMENT_VERTEX && !mco_vec_f64_reserve(&b->positions, (size_t)e->count * 3))
+    return out_of_memory(r);
+  if (e->kind == ELEMENT_FACE &&
+      !mco_vec_u32_reserve(&b->indices, b->indices.size + (size_t)e->count * 3))
+    return out_of_memory(r);
+  return MCO_OK;
+}
+
+/* A vertex element of scalar properties only: records of one size, read
+   in one sweep (*done 0 where the element has a list). */
+static mco_result read_fixed_vertices(ply_reader *r, const ply_element *e, int swap, int *done) {
+  size_t record_size = 0, offset[3] = {0, 0, 0};
+  ply_type xyz_type[3] = {PLY_NONE, PLY_NONE, PLY_NONE};
+  *done = 0;
+  for (size_t k = 0; k < e->prop_count; ++k) {
+    if (e->props[k].count_type) return MCO_OK;
+    if (e->props[k].role >= ROLE_X && e->props[k].role <= ROLE_Z) {
+      offset[e->props[k].role - ROLE_X] = record_size;
+      xyz_type[e->props[k].role - ROLE_X] = e->props[k].type;
+    }
+    record_size += (size_t)ply_size[e->props[k].type];
+  }
+  *done = 1;
+  const uint8_t *base = r->data + r->pos;
+  double *out = r->builder.positions.data;
+  int all_float =
+      xyz_type[0] == PLY_F32 && xyz_type[1] == PLY_F32 && xyz_type[2] == PLY_F32 && !swap;
+  for (uint64_t record = 0; record < e->count; ++record, base += record_size, out += 3) {
+    if (all_float) {
+      float f[3];
+      memcpy(&f[0], base + offset[0], 4);
+      memcpy(&f[1], base + offset[1], 4);
+      memcpy(&f[2], base + offset[2], 4);
+      out[0] = f[0], out[1] = f[1], out[2] = f[2];
+    } else {
+      for (int c = 0; c < 3; ++c) out[c] = binary_real(base + offset[c], xyz_type[c], swap);
+    }
+    if (!isfinite(out[0]) || !isfinite(out[1]) || !isfinite(out[2]))
+      return fail_at(r, 0, (size_t)(base - r->data),
+                     "vertex %llu has a coordinate that is not finite", (unsigned long long)record);
+  }
+  r->builder.positions.size = (size_t)e->count * 3;
+  r->pos += (size_t)e->count * record_size;
+  return MCO_OK;
+}
+
+/* One record of a face element that is exactly one list of 32-bit
+   indices: a triangle copied as it is, a polygon index by index. */
+static mco_result read_fast_face(ply_reader *r, const ply_element *e, uint64_t record, int swap) {
+  mco_builder *b = &r->builder;
+  const ply_property *p = &e->props[0];
+  size_t record_start = r->pos;
+  int cs = ply_size[p->count_type];
+  if (r->size - r->pos < (size_t)cs) return truncated(r, e, record);
+  int64_t count = binary_integer(r->data + r->pos, p->count_type, swap);
+  r->pos += (size_t)cs;
+  if (count < 3)
+    return fail_at(r, 0, record_start, "face %llu has %lld vertices (at least 3 needed)",
+                   (unsigned long long)record, (long long)count);
+  if ((uint64_t)count > (r->size - r->pos) / 4) return truncated(r, e, record);
+  if (count == 3) {
+    if (b->indices.size + 3 > b->indices.capacity && !mco_vec_u32_grow(&b->indices, 3))
+      return out_of_memory(r);
+    uint32_t *out = b->indices.data + b->indices.size;
+    memcpy(out, r->data + r->pos, 12);
+    if (swap)
+      for (int k = 0; k < 3; ++k)
+        out[k] = (uint32_t)binary_integer(r->data + r->pos + 4 * (size_t)k, PLY_U32, 1);
+    /* as unsigned, a negative int32 is >= 2^31 > any vertex count */
+    if ((out[0] >= r->vertex_count) | (out[1] >= r->vertex_count) | (out[2] >= r->vertex_count)) {
+      for (int k = 0; k < 3; ++k)
+        if (out[k] >= r->vertex_count)
+          return take_index(r, binary_integer(r->data + r->pos + 4 * (size_t)k, p->type, swap),
+                            record, e, 0, r->pos + 4 * (size_t)k);
+    }
+    b->indices.size += 3;
+    r->pos += 12;
+    return MCO_OK;
+  }
+  for (int64_t k = 0; k < count; ++k) {
+    mco_result res =
+        take_index(r, binary_integer(r->data + r->pos, p->type, swap), record, e, 0, r->pos);
+    if (res != MCO_OK) return res;
+    r->pos += 4;
+  }
+  return finish_record(r, e, record, 0, record_start);
+}
+
+/* A scalar property of the current record: a coordinate or the label
+   asked for is kept, the others skipped. */
+static mco_result read_binary_scalar(ply_reader *r, const ply_element *e, const ply_property *p,
+                                     uint64_t record, int swap, double xyz[3]) {
+  int s = ply_size[p->type];
+  if (r->size - r->pos < (size_t)s) return truncated(r, e, record);
+  if (p->role >= ROLE_X && p->role <= ROLE_Z) {
+    double v = binary_real(r->data + r->pos, p->type, swap);
+    if (!isfinite(v))
+      return fail_at(r, 0, r->pos, "vertex %llu has a coordinate that is not finite",
+                     (unsigned long long)record);
+    xyz[p->role - ROLE_X] = v;
+  } else if (p->role == ROLE_LABEL) {
+    mco_result res =
+        take_label(r, binary_integer(r->data + r->pos, p->type, swap), record, 0, r->pos);
+    if (res != MCO_OK) return res;
+  }
+  r->pos += (size_t)s;
+  return MCO_OK;
+}
+
+/* A list property of the current record: the vertex indices of a face or a
+   strip (strip: scratch for its values, grown as needed), others skipped. */
+static mco_result read_binary_list(ply_reader *r, const ply_element *e, const ply_property *p,
+                                   uint64_t record, int swap, strip_scratch *strip) {
+  int cs = ply_size[p->count_type], s = ply_size[p->type];
+  if (r->size - r->pos < (size_t)cs) return truncated(r, e, record);
+  int64_t count = binary_integer(r->data + r->pos, p->count_type, swap);
+  size_t count_at = r->pos;
+  r->pos += (size_t)cs;
+  if (count < 0)
+    return fail_at(r, 0, count_at, "%s %llu has a negative list length %lld", e->name,
+                   (unsigned long long)record, (long long)count);
+  if ((uint64_t)count > (r->size - r->pos) / (size_t)s) return truncated(r, e, record);
+  if (p->role != ROLE_INDICES) {
+    r->pos += (size_t)count * (size_t)s;
+    return MCO_OK;
+  }
+  if (e->kind == ELEMENT_STRIPS) {
+    int64_t *values = strip_room(strip, (size_t)count);
+    if (!values) return out_of_memory(r);
+    for (int64_t i = 0; i < count; ++i)
+      values[i] = binary_integer(r->data + r->pos + (size_t)i * (size_t)s, p->type, swap);
+    mco_result res = read_strip_list(r, e, record, values, (size_t)count, 0, r->pos);
+    r->pos += (size_t)count * (size_t)s;
+    return res;
+  }
+  for (int64_t i = 0; i < count; ++i) {
+    mco_result res =
+        take_index(r, binary_integer(r->data + r->pos, p->type, swap), record, e, 0, r->pos);
+    if (res != MCO_OK) return res;
+    r->pos += (size_t)s;
+  }
+  return MCO_OK;
+}
+
+/* One record of any element, property by property. */
+static mco_result read_binary_record(ply_reader *r, const ply_element *e, uint64_t record, int swap,
+                                     strip_scratch *strip) {
+  size_t record_start = r->pos;
+  double xyz[3] = {0, 0, 0};
+  for (size_t k = 0; k < e->prop_count; ++k) {
+    const ply_property *p = &e->props[k];
+    mco_result res = p->count_type ? read_binary_list(r, e, p, record, swap, strip)
+                                   : read_binary_scalar(r, e, p, record, swap, xyz);
+    if (res != MCO_OK) return res;
+  }
+  if (e->kind == ELEMENT_VERTEX) {
+    append_vertex(&r->builder, xyz);
+  } else if (e->kind == ELEMENT_FACE) {
+    return finish_record(r, e, record, 0, record_start);
+  }
+  return MCO_OK;
+}
+
+/* A binary element: checked against the bytes that remain, then read by
+   the fastest path that fits its layout. */
 static mco_result read_binary_element(ply_reader *r, const ply_element *e) {
   int swap = (r->encoding == PLY_BE) == host_is_little_endian();
   mco_result res = check_room(r, e, r->size - r->pos, r->pos);
+  if (res == MCO_OK) res = reserve_element(r, e);
   if (res != MCO_OK) return res;
-  mco_builder *b = &r->builder;
   if (e->kind == ELEMENT_VERTEX) {
-    if (!mco_vec_f64_reserve(&b->positions, (size_t)e->count * 3))
-      return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
-  } else if (e->kind == ELEMENT_FACE) {
-    if (!mco_vec_u32_reserve(&b->indices, b->indices.size + (size_t)e->count * 3))
-      return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+    int done = 0;
+    res = read_fixed_vertices(r, e, swap, &done);
+    if (res != MCO_OK || done) return res;
   }
-  int64_t *strip_values = NULL;
-  size_t strip_capacity = 0;
-  /* fast path: a face element that is exactly one list of 32-bit indices */
   int fast_faces = e->kind == ELEMENT_FACE && e->prop_count == 1 &&
                    (e->props[0].type == PLY_I32 || e->props[0].type == PLY_U32);
-  /* fast path: a vertex element of scalar properties only (fixed record) */
-  int fixed = e->kind == ELEMENT_VERTEX;
-  size_t record_size = 0, offset[3] = {0, 0, 0};
-  ply_type xyz_type[3] = {PLY_NONE, PLY_NONE, PLY_NONE};
-  for (size_t k = 0; fixed && k < e->prop_count; ++k) {
-    if (e->props[k].count_type)
-      fixed = 0;
-    else {
-      if (e->props[k].role >= ROLE_X && e->props[k].role <= ROLE_Z) {
-        offset[e->props[k].role - ROLE_X] = record_size;
-        xyz_type[e->props[k].role - ROLE_X] = e->props[k].type;
-      }
-      record_size += (size_t)ply_size[e->props[k].type];
-    }
-  }
-  if (fixed) {
-    const uint8_t *base = r->data + r->pos;
-    double *out = b->positions.data;
-    int all_float =
-        xyz_type[0] == PLY_F32 && xyz_type[1] == PLY_F32 && xyz_type[2] == PLY_F32 && !swap;
-    for (uint64_t record = 0; record < e->count; ++record, base += record_size, out += 3) {
-      if (all_float) {
-        float f[3];
-        memcpy(&f[0], base + offset[0], 4);
-        memcpy(&f[1], base + offset[1], 4);
-        memcpy(&f[2], base + offset[2], 4);
-        out[0] = f[0], out[1] = f[1], out[2] = f[2];
-      } else {
-        for (int c = 0; c < 3; ++c) out[c] = binary_real(base + offset[c], xyz_type[c], swap);
-      }
-      if (!isfinite(out[0]) || !isfinite(out[1]) || !isfinite(out[2]))
-        return fail_at(r, 0, (size_t)(base - r->data),
-                       "vertex %llu has a coordinate that is not finite",
-                       (unsigned long long)record);
-    }
-    b->positions.size = (size_t)e->count * 3;
-    r->pos += (size_t)e->count * record_size;
-    return MCO_OK;
-  }
-  for (uint64_t record = 0; record < e->count; ++record) {
-    size_t record_start = r->pos;
-    if (fast_faces) {
-      const ply_property *p = &e->props[0];
-      int cs = ply_size[p->count_type];
-      if (r->size - r->pos < (size_t)cs) goto truncated;
-      int64_t count = binary_integer(r->data + r->pos, p->count_type, swap);
-      r->pos += (size_t)cs;
-      if (count < 3)
-        return fail_at(r, 0, record_start, "face %llu has %lld vertices (at least 3 needed)",
-                       (unsigned long long)record, (long long)count);
-      if ((uint64_t)count > (r->size - r->pos) / 4) goto truncated;
-      if (count == 3) {
-        if (b->indices.size + 3 > b->indices.capacity && !mco_vec_u32_grow(&b->indices, 3))
-          return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
-        uint32_t *out = b->indices.data + b->indices.size;
-        memcpy(out, r->data + r->pos, 12);
-        if (swap)
-          for (int k = 0; k < 3; ++k)
-            out[k] = (uint32_t)binary_integer(r->data + r->pos + 4 * (size_t)k, PLY_U32, 1);
-        /* as unsigned, a negative int32 is >= 2^31 > any vertex count */
-        if ((out[0] >= r->vertex_count) | (out[1] >= r->vertex_count) |
-            (out[2] >= r->vertex_count)) {
-          for (int k = 0; k < 3; ++k)
-            if (out[k] >= r->vertex_count)
-              return take_index(r, binary_integer(r->data + r->pos + 4 * (size_t)k, p->type, swap),
-                                record, e, 0, r->pos + 4 * (size_t)k);
-        }
-        b->indices.size += 3;
-        r->pos += 12;
-        continue;
-      }
-      for (int64_t k = 0; k < count; ++k) {
-        res = take_index(r, binary_integer(r->data + r->pos, p->type, swap), record, e, 0, r->pos);
-        if (res != MCO_OK) return res;
-        r->pos += 4;
-      }
-      res = finish_record(r, e, record, 0, record_start);
-      if (res != MCO_OK) return res;
-      continue;
-    }
-    double xyz[3] = {0, 0, 0};
-    for (size_t k = 0; k < e->prop_count; ++k) {
-      const ply_property *p = &e->props[k];
-      if (!p->count_type) {
-        int s = ply_size[p->type];
-        if (r->size - r->pos < (size_t)s) goto truncated;
-        if (p->role >= ROLE_X && p->role <= ROLE_Z) {
-          double v = binary_real(r->data + r->pos, p->type, swap);
-          if (!isfinite(v))
-            return fail_at(r, 0, r->pos, "vertex %llu has a coordinate that is not finite",
-                           (unsigned long long)record);
-          xyz[p->role - ROLE_X] = v;
-        } else if (p->role == ROLE_LABEL) {
-          res = take_label(r, binary_integer(r->data + r->pos, p->type, swap), record, 0, r->pos);
-          if (res != MCO_OK) return res;
-        }
-        r->pos += (size_t)s;
-        continue;
-      }
-      int cs = ply_size[p->count_type], s = ply_size[p->type];
-      if (r->size - r->pos < (size_t)cs) goto truncated;
-      int64_t count = binary_integer(r->data + r->pos, p->count_type, swap);
-      size_t count_at = r->pos;
-      r->pos += (size_t)cs;
-      if (count < 0) {
-        free(strip_values);
-        return fail_at(r, 0, count_at, "%s %llu has a negative list length %lld", e->name,
-                       (unsigned long long)record, (long long)count);
-      }
-      if ((uint64_t)count > (r->size - r->pos) / (size_t)s) goto truncated;
-      if (p->role != ROLE_INDICES) {
-        r->pos += (size_t)count * (size_t)s;
-        continue;
-      }
-      if (e->kind == ELEMENT_STRIPS) {
-        if ((size_t)count > strip_capacity) {
-          int64_t *grown =
-              (int64_t *)mco_realloc_array(strip_values, (size_t)count, sizeof(int64_t));
-          if (!grown) {
-            free(strip_values);
-            return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
-          }
-          strip_values = grown;
-          strip_capacity = (size_t)count;
-        }
-        for (int64_t i = 0; i < count; ++i)
-          strip_values[i] = binary_integer(r->data + r->pos + (size_t)i * (size_t)s, p->type, swap);
-        res = read_strip_list(r, e, record, strip_values, (size_t)count, 0, r->pos);
-        r->pos += (size_t)count * (size_t)s;
-        if (res != MCO_OK) {
-          free(strip_values);
-          return res;
-        }
-        continue;
-      }
-      for (int64_t i = 0; i < count; ++i) {
-        res = take_index(r, binary_integer(r->data + r->pos, p->type, swap), record, e, 0, r->pos);
-        if (res != MCO_OK) return res;
-        r->pos += (size_t)s;
-      }
-    }
-    if (e->kind == ELEMENT_VERTEX) {
-      double *out = b->positions.data + b->positions.size;
-      out[0] = xyz[0], out[1] = xyz[1], out[2] = xyz[2];
-      b->positions.size += 3;
-    } else if (e->kind == ELEMENT_FACE) {
-      res = finish_record(r, e, record, 0, record_start);
-      if (res != MCO_OK) return res;
-    }
-    continue;
-  truncated:
-    free(strip_values);
-    return fail_at(r, 0, r->pos, "file ends inside %s %llu of %llu", e->name,
-                   (unsigned long long)record, (unsigned long long)e->count);
-  }
-  free(strip_values);
-  return MCO_OK;
+  strip_scratch strip = {NULL, 0};
+  for (uint64_t record = 0; res == MCO_OK && record < e->count; ++record)
+    res = fast_faces ? read_fast_face(r, e, record, swap)
+                     : read_binary_record(r, e, record, swap, &strip);
+  free(strip.data);
+  return res;
 }
 
 /* ---- ascii body ---- */
@@ -618,7 +657,8 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
   if (res != MCO_OK) return res;
   mco_builder *b = &r->builder;
   if (e->kind == ELEMENT_VERTEX && !mco_vec_f64_reserve(&b->positions, (size_t)e->count * 3))
-    return mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+    return out_of_memory(r);
+  strip_scratch strip = {NULL, 0};
   int64_t *strip_values = NULL;
   for (uint64_t record = 0; record < e->count; ++record) {
     mco_text_skip_space(t);
@@ -655,12 +695,10 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
         goto done;
       }
       if (e->kind == ELEMENT_STRIPS && p->role == ROLE_INDICES) {
-        int64_t *grown = (int64_t *)mco_realloc_array(strip_values, (size_t)count, sizeof(int64_t));
-        if (!grown) {
-          res = mco_fail(r->error, MCO_ERROR_OUT_OF_MEMORY, r->name, 0, -1, "out of memory");
+        if (!(strip_values = strip_room(&strip, (size_t)count))) {
+          res = out_of_memory(r);
           goto done;
         }
-        strip_values = grown;
       }
       for (int64_t i = 0; i < count; ++i) {
         mco_text_skip_space(t);
@@ -686,9 +724,7 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
       }
     }
     if (e->kind == ELEMENT_VERTEX) {
-      double *out = b->positions.data + b->positions.size;
-      out[0] = xyz[0], out[1] = xyz[1], out[2] = xyz[2];
-      b->positions.size += 3;
+      append_vertex(b, xyz);
     } else if (e->kind == ELEMENT_FACE) {
       res = finish_record(r, e, record, line, record_start);
       if (res != MCO_OK) goto done;
@@ -696,7 +732,7 @@ static mco_result read_ascii_element(ply_reader *r, const ply_element *e) {
   }
   res = MCO_OK;
 done:
-  free(strip_values);
+  free(strip.data);
   return res;
 }
 
