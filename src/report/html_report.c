@@ -116,15 +116,23 @@ static mco_result put_picture(FILE *f, const mco_mesh *mesh, const uint32_t *lab
 
 /* ---- charts ---- */
 
-/* A histogram of `count` values over [lo, hi) in `bins` bins (values at hi
-   go into the last), as an inline SVG: `title`, the mean (followed by
-   `unit`) over the count of `what`, the x axis labelled every `tick` with
-   `tick_format` and named `axis`; `marker` >= lo draws a dashed line there.
-   Integer bins (labels under the bars) when `integer`. */
-static void put_histogram(FILE *f, const char *title, const char *unit, const char *what,
-                          const char *axis, const double *values, size_t count, double lo,
-                          double hi, int bins, double tick, const char *tick_format, double marker,
-                          int integer) {
+/* What a histogram shows: `title`, the mean (followed by `unit`) over the
+   count of `what`, values over [lo, hi) in `bins` bins (values at hi go
+   into the last), the x axis labelled every `tick` with `tick_format` and
+   named `axis`; `marker` >= lo draws a dashed line there; integer bins
+   (labels under the bars) when `integer`. */
+typedef struct histogram {
+  const char *title, *unit, *what, *axis, *tick_format;
+  double lo, hi, tick, marker;
+  int bins, integer;
+} histogram;
+
+/* The histogram `h` of `count` values, as an inline SVG. */
+static void put_histogram(FILE *f, const histogram *spec, const double *values, size_t count) {
+  const char *title = spec->title, *unit = spec->unit, *what = spec->what, *axis = spec->axis,
+             *tick_format = spec->tick_format;
+  double lo = spec->lo, hi = spec->hi, tick = spec->tick, marker = spec->marker;
+  int bins = spec->bins, integer = spec->integer;
   uint64_t counts[128];
   memset(counts, 0, sizeof counts);
   if (bins > 128) bins = 128;
@@ -503,20 +511,49 @@ static mco_result put_page(FILE *f, page *p, mco_error *error) {
   fputs("<div class=\"card legend-card\">\n", f);
   put_legend(f, top);
   fputs("</div>\n</div>\n<div class=\"charts\">\n<div class=\"card\">\n", f);
-  put_histogram(f, "Smallest angle of each triangle", "\xc2\xb0", "triangles",
-                "degrees (30 dashed)", p->min_angle, F, 0, 60, 30, 10, "%.0f", 30, 0);
+  const histogram angles = {"Smallest angle of each triangle",
+                            "\xc2\xb0",
+                            "triangles",
+                            "degrees (30 dashed)",
+                            "%.0f",
+                            0,
+                            60,
+                            10,
+                            30,
+                            30,
+                            0};
+  put_histogram(f, &angles, p->min_angle, F);
   fputs("</div>\n<div class=\"card\">\n", f);
-  put_histogram(f, "Quality Q of each triangle", "", "triangles",
-                "Q = 6/\xe2\x88\x9a"
-                "3 A/(p h)",
-                p->q, F, 0, 1, 25, 0.2, "%.1f", -1, 0);
+  const histogram quality = {"Quality Q of each triangle",
+                             "",
+                             "triangles",
+                             "Q = 6/\xe2\x88\x9a"
+                             "3 A/(p h)",
+                             "%.1f",
+                             0,
+                             1,
+                             0.2,
+                             -1,
+                             25,
+                             0};
+  put_histogram(f, &quality, p->q, F);
   fputs("</div>\n<div class=\"card\">\n", f);
   double vmax = 10;
   for (size_t i = 0; i < p->valence_count; ++i)
     if (p->valence[i] > vmax) vmax = p->valence[i];
   if (vmax > 40) vmax = 40;
-  put_histogram(f, "Valence of interior vertices", "", "vertices", "edges at the vertex",
-                p->valence, p->valence_count, 3, vmax + 1, (int)(vmax + 1 - 3), 1, "%.0f", -1, 1);
+  const histogram valences = {"Valence of interior vertices",
+                              "",
+                              "vertices",
+                              "edges at the vertex",
+                              "%.0f",
+                              3,
+                              vmax + 1,
+                              1,
+                              -1,
+                              (int)(vmax + 1 - 3),
+                              1};
+  put_histogram(f, &valences, p->valence, p->valence_count);
   fputs("</div>\n<div class=\"card\">\n", f);
   put_energy(f, r->energy_initial, r->energy_per_pass, r->passes);
   fputs("</div>\n</div>\n</div>\n", f);
