@@ -66,7 +66,7 @@ static void load_clean(const char *path, mco_mesh *raw, mco_mesh *m, mco_clean_r
                        mco_topology *t) {
   mco_error e;
   CHECK(mco_read(path, raw, &e) == MCO_OK);
-  CHECK(mco_clean_topology(raw, NULL, m, rep, t) == MCO_OK);
+  CHECK(mco_clean_topology(raw, NULL, m, rep, t, NULL) == MCO_OK);
 }
 
 static int always_cancel(void *user) {

@@ -745,7 +745,7 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
   mco_clean_report cr;
   mco_topology t;
   uint32_t *clean_face = (uint32_t *)malloc(sizeof(uint32_t) * ((size_t)F + 1));
-  CHECK(mco_clean_topology_map(m, &o.clean, &cleaned, &cr, &t, clean_face) == MCO_OK);
+  CHECK(mco_clean_topology(m, &o.clean, &cleaned, &cr, &t, clean_face) == MCO_OK);
   uint8_t *dropped = (uint8_t *)calloc((size_t)t.component_count + 1, 1);
   uint64_t dropped_faces = 0; /* of the cleaned mesh */
   for (uint32_t i = 0; i < rep.dropped_count; ++i) {

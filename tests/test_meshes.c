@@ -94,7 +94,7 @@ static int same_way_edges(const mco_mesh *m) {
   mco_incidence inc;
   uint32_t *opp = (uint32_t *)malloc(sizeof(uint32_t) * 3 * ((size_t)m->face_count + 1));
   mco_edge_counts counts;
-  if (!opp || mco_incidence_build(m, &inc) != MCO_OK ||
+  if (!opp || mco_incidence_build(m, &inc, 1, 0) != MCO_OK ||
       mco_pair_halfedges(m, &inc, opp, NULL, NULL, &counts) != MCO_OK)
     abort();
   int same = 0;
@@ -160,8 +160,8 @@ static void check_mesh(const char *name, const char *original) {
     mco_mesh a, b;
     mco_clean_report ra, rb;
     mco_topology ta, tb;
-    CHECK(mco_clean_topology(&m, &one, &a, &ra, &ta) == MCO_OK);
-    CHECK(mco_clean_topology(&m, &four, &b, &rb, &tb) == MCO_OK);
+    CHECK(mco_clean_topology(&m, &one, &a, &ra, &ta, NULL) == MCO_OK);
+    CHECK(mco_clean_topology(&m, &four, &b, &rb, &tb, NULL) == MCO_OK);
     size_t H = 3 * (size_t)a.face_count;
     CHECK(ta.component_count == tb.component_count);
     CHECK(memcmp(ta.opposite, tb.opposite, 4 * H) == 0);

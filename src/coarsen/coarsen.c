@@ -813,7 +813,7 @@ static mco_result stage_clean(pipeline *p, const mco_mesh *input, mco_mesh *owne
     }
   }
   if (r == MCO_OK)
-    r = mco_clean_topology_map(input, &p->o->clean, &p->clean, &rep->clean, &p->topo, p->face_map);
+    r = mco_clean_topology(input, &p->o->clean, &p->clean, &rep->clean, &p->topo, p->face_map);
   free(scaled.positions);
   if (owned) mco_mesh_free(owned); /* the cleaned copy is all that is used from here */
   if (r != MCO_OK) return r;

@@ -36,6 +36,8 @@ int mco_text_at_line_end(const mco_text *t); /* LF, end, or '#' comment */
 int64_t mco_text_offset(const mco_text *t);
 /* Error at the cursor: "file:line: message". */
 mco_result mco_text_fail(mco_text *t, const char *format, ...) MCO_PRINTF(2, 3);
+/* "out of memory" at the cursor's line. */
+mco_result mco_text_out_of_memory(mco_text *t);
 /* Reads a finite real on the current line after blanks; on failure reports
    "expected WHAT". */
 mco_result mco_text_real(mco_text *t, int as_float, double *out, const char *what);

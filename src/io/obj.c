@@ -17,10 +17,6 @@ static int is_word(const mco_text *t, const char *word) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n';
 }
 
-static mco_result oom(mco_text *t) {
-  return mco_fail(t->error, MCO_ERROR_OUT_OF_MEMORY, t->name, t->line, -1, "out of memory");
-}
-
 mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error) {
   if (size == 0) return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "file is empty");
@@ -36,7 +32,7 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
   mco_builder b;
   memset(&b, 0, sizeof b);
   /* a vertex line takes at least 8 bytes, a face line at least 8 */
-  if (!mco_vec_f64_reserve(&b.positions, size / 8 * 3 / 4 + 16)) return oom(&t);
+  if (!mco_vec_f64_reserve(&b.positions, size / 8 * 3 / 4 + 16)) return mco_text_out_of_memory(&t);
   mco_result res = MCO_OK;
   /* positive indices may refer to vertices defined later; the largest one is
      checked at the end, against the line where it appeared */
@@ -46,7 +42,7 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
     if (is_word(&t, "v")) {
       t.p += 1;
       if (!mco_vec_f64_grow(&b.positions, 3)) {
-        res = oom(&t);
+        res = mco_text_out_of_memory(&t);
         break;
       }
       double *out = b.positions.data + b.positions.size;
@@ -110,7 +106,7 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
           break;
         }
         if (!mco_vec_u32_grow(&b.polygon, 1)) {
-          res = oom(&t);
+          res = mco_text_out_of_memory(&t);
           break;
         }
         b.polygon.data[b.polygon.size++] = (uint32_t)index;
@@ -121,7 +117,7 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
         break;
       }
       if (!mco_builder_emit_polygon(&b)) {
-        res = oom(&t);
+        res = mco_text_out_of_memory(&t);
         break;
       }
       if (b.indices.size / 3 > MCO_MAX_ELEMENTS) {

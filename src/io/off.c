@@ -24,10 +24,6 @@ static void skip_to_data(mco_text *t) {
   }
 }
 
-static mco_result oom(mco_text *t) {
-  return mco_fail(t->error, MCO_ERROR_OUT_OF_MEMORY, t->name, t->line, -1, "out of memory");
-}
-
 mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error) {
   if (size == 0) return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0, "file is empty");
@@ -80,7 +76,7 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
   memset(&b, 0, sizeof b);
   if (!mco_vec_f64_reserve(&b.positions, (size_t)vertices * 3) ||
       !mco_vec_u32_reserve(&b.indices, (size_t)faces * 3))
-    return oom(&t);
+    return mco_text_out_of_memory(&t);
   for (int64_t v = 0; v < vertices && res == MCO_OK; ++v) {
     skip_to_data(&t);
     if (t.p >= t.end) {
@@ -116,7 +112,7 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
     }
     b.polygon.size = 0;
     if (!mco_vec_u32_reserve(&b.polygon, (size_t)n)) {
-      res = oom(&t);
+      res = mco_text_out_of_memory(&t);
       break;
     }
     for (int64_t i = 0; i < n; ++i) {
@@ -133,7 +129,7 @@ mco_result mco_read_off(const uint8_t *data, size_t size, const char *name, mco_
       b.polygon.data[b.polygon.size++] = (uint32_t)index;
     }
     if (res != MCO_OK) break;
-    if (!mco_builder_emit_polygon(&b)) res = oom(&t);
+    if (!mco_builder_emit_polygon(&b)) res = mco_text_out_of_memory(&t);
     mco_text_next_line(&t);
   }
   if (res == MCO_OK) {

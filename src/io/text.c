@@ -218,6 +218,10 @@ mco_result mco_text_fail(mco_text *t, const char *format, ...) {
   return mco_fail(t->error, MCO_ERROR_PARSE, t->name, t->line, mco_text_offset(t), "%s", message);
 }
 
+mco_result mco_text_out_of_memory(mco_text *t) {
+  return mco_fail(t->error, MCO_ERROR_OUT_OF_MEMORY, t->name, t->line, -1, "out of memory");
+}
+
 static void describe_token(const mco_text *t, char *buf, size_t size) {
   if (t->p >= t->end) {
     snprintf(buf, size, "end of file");

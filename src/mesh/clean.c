@@ -72,7 +72,7 @@ static mco_result weld_and_filter(mco_mesh *in, int consume, int weld, double to
     for (uint32_t v = 0; v < V; ++v) map[v] = v;
   else
     r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
-                     : mco_weld_exact_threads(in->positions, V, used, map, threads);
+                     : mco_weld_exact(in->positions, V, used, map, threads);
   if (r != MCO_OK) {
     free(used);
     free(map);
@@ -200,7 +200,7 @@ static mco_result split_fans(work_mesh *w, uint32_t *copies) {
   const uint32_t V = w->mesh.vertex_count, F = w->mesh.face_count;
   *copies = 0;
   mco_incidence_free(&w->inc);
-  mco_result r = mco_incidence_build(&w->mesh, &w->inc);
+  mco_result r = mco_incidence_build(&w->mesh, &w->inc, 1, 0);
   if (r != MCO_OK) return r;
   size_t corners = (size_t)F * 3;
   uint32_t *label = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
@@ -380,10 +380,9 @@ static mco_result rebuild(work_mesh *w, mco_edge_counts *counts, mco_clean_repor
     w->opposite = (uint32_t *)mco_alloc_array(corners + 1, sizeof(uint32_t));
     w->flags = (uint8_t *)mco_calloc_array((size_t)w->mesh.vertex_count + 1, 1);
     uint8_t *duplicate = (uint8_t *)mco_calloc_array((size_t)w->mesh.face_count + 1, 1);
-    mco_result r =
-        w->opposite && w->flags && duplicate
-            ? mco_incidence_build_parts(&w->mesh, &w->inc, mco_thread_count(w->threads), 1)
-            : MCO_ERROR_OUT_OF_MEMORY;
+    mco_result r = w->opposite && w->flags && duplicate
+                       ? mco_incidence_build(&w->mesh, &w->inc, mco_thread_count(w->threads), 1)
+                       : MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK) {
       /* no face repeats an index here: the walk finds the fans from each
          vertex's own corners (no visited marks, no second pass) */
@@ -472,7 +471,7 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
     if (round == 0) rep->nonmanifold_edges = nonmanifold;
     if (nonmanifold && round >= 3) {
       mco_incidence_free(&w.inc); /* the walk left faces in it: corners again */
-      if ((r = mco_incidence_build(&w.mesh, &w.inc)) != MCO_OK) break;
+      if ((r = mco_incidence_build(&w.mesh, &w.inc, 1, 0)) != MCO_OK) break;
       if ((r = detach_nonmanifold(&w, &rep->vertex_copies)) != MCO_OK) break;
       continue;
     }
@@ -493,7 +492,7 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
     if (cuts) {
       /* cuts change fans: walk them again on the oriented pairing */
       mco_incidence_free(&w.inc);
-      if ((r = mco_incidence_build(&w.mesh, &w.inc)) != MCO_OK) break;
+      if ((r = mco_incidence_build(&w.mesh, &w.inc, 1, 0)) != MCO_OK) break;
       if ((r = mco_incidence_order_fans(&w.mesh, &w.inc, w.opposite, w.flags, &multi)) != MCO_OK)
         break;
     }
@@ -541,13 +540,8 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
 }
 
 mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
-                              mco_mesh *output, mco_clean_report *report, mco_topology *topology) {
-  return clean_run((mco_mesh *)input, 0, 1, options, output, report, topology, NULL);
-}
-
-mco_result mco_clean_topology_map(const mco_mesh *input, const mco_clean_options *options,
-                                  mco_mesh *output, mco_clean_report *report,
-                                  mco_topology *topology, uint32_t *face_map) {
+                              mco_mesh *output, mco_clean_report *report, mco_topology *topology,
+                              uint32_t *face_map) {
   return clean_run((mco_mesh *)input, 0, 1, options, output, report, topology, face_map);
 }
 
@@ -574,7 +568,7 @@ mco_result mco_clean_again_in_place(mco_mesh *mesh, mco_topology *topology) {
 
 mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options, mco_mesh *output,
                      mco_clean_report *report) {
-  return mco_clean_topology(input, options, output, report, NULL);
+  return mco_clean_topology(input, options, output, report, NULL, NULL);
 }
 
 mco_result mco_clean_in_place(mco_mesh *mesh, const mco_clean_options *options,

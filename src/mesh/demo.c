@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 /* Two tori of tube radius 0.35 around rings of radius 1 centred at x = -1
    and x = +1, which touch at the origin, blended by a smooth minimum: a
    thick figure eight, genus 2, with small bumps. Negative inside. */

@@ -43,8 +43,7 @@ static void incidence_part(void *ctx, int part, int parts) {
   }
 }
 
-mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts,
-                                     int with_ends) {
+mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc, int parts, int with_ends) {
   size_t corners = (size_t)mesh->face_count * 3;
   if (parts < 1 || mesh->face_count < 100000) parts = 1;
   size_t stride = (size_t)mesh->vertex_count + 1;
@@ -83,10 +82,6 @@ uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_
     longest = n > longest ? n : longest;
   }
   return longest;
-}
-
-mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc) {
-  return mco_incidence_build_parts(mesh, inc, 1, 0);
 }
 
 void mco_incidence_free(mco_incidence *inc) {

@@ -27,10 +27,9 @@ typedef struct mco_incidence {
                         previous vertex, so that a walk over the vertices reads its
                         faces' indices in order instead of from all over the mesh */
 } mco_incidence;
-mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc);
-/* The same on `parts` threads (the same result); with_ends: also ends[]. */
-mco_result mco_incidence_build_parts(const mco_mesh *mesh, mco_incidence *inc, int parts,
-                                     int with_ends);
+/* Builds the incidence on `parts` threads (the same result for any
+   number); with_ends: also ends[]. */
+mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc, int parts, int with_ends);
 void mco_incidence_free(mco_incidence *inc);
 /* The most corners any vertex of [begin, end) has. */
 uint32_t mco_incidence_longest(const mco_incidence *inc, uint32_t begin, uint32_t end);
@@ -155,14 +154,13 @@ mco_result mco_topology_describe(const mco_mesh *mesh, const mco_topology *topol
 mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *topology);
 void mco_topology_free(mco_topology *topology);
 
-mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
-                              mco_mesh *output, mco_clean_report *report, mco_topology *topology);
-/* The same, and face_map (input->face_count entries) gets each input
+/* mco_clean that also hands over the cleaned mesh's topology (optional)
+   and, with face_map (optional, input->face_count entries), each input
    face's face in the output: MCO_NONE for a degenerate one, a repeat's
    that of the face it repeats. */
-mco_result mco_clean_topology_map(const mco_mesh *input, const mco_clean_options *options,
-                                  mco_mesh *output, mco_clean_report *report,
-                                  mco_topology *topology, uint32_t *face_map);
+mco_result mco_clean_topology(const mco_mesh *input, const mco_clean_options *options,
+                              mco_mesh *output, mco_clean_report *report, mco_topology *topology,
+                              uint32_t *face_map);
 /* The same in place, as mco_clean_in_place. */
 mco_result mco_clean_topology_in_place(mco_mesh *mesh, const mco_clean_options *options,
                                        mco_clean_report *report, mco_topology *topology);
@@ -177,9 +175,7 @@ mco_result mco_clean_again_in_place(mco_mesh *mesh, mco_topology *topology);
    (-0 equal to +0), among the vertices with mask[v] != 0 (all when mask is
    NULL); rep[v] = v for the first one and MCO_NONE outside the mask. */
 mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask,
-                          uint32_t *rep);
-mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask,
-                                  uint32_t *rep, int threads); /* 0: the machine's cores */
+                          uint32_t *rep, int threads); /* 0: the machine's cores */
 /* The same with a tolerance: each vertex joins the first earlier
    representative within `distance` of it, or becomes one. */
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,

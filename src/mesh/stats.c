@@ -39,7 +39,7 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
   int with_ends = 1;
   for (size_t i = 0; with_ends && i < (size_t)F * 3; i += 3)
     with_ends = idx[i] != idx[i + 1] && idx[i + 1] != idx[i + 2] && idx[i] != idx[i + 2];
-  mco_result r = mco_incidence_build_parts(mesh, &inc, mco_thread_count(0), with_ends);
+  mco_result r = mco_incidence_build(mesh, &inc, mco_thread_count(0), with_ends);
   if (r != MCO_OK) return r;
   size_t halfedges = (size_t)F * 3;
   uint32_t *vertex_parent = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
@@ -85,7 +85,7 @@ mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *s) {
     have_box = 1;
   }
   /* equal positions: the weld's representatives (vertex_parent is free now) */
-  r = mco_weld_exact(mesh->positions, V, NULL, vertex_parent);
+  r = mco_weld_exact(mesh->positions, V, NULL, vertex_parent, 0);
   if (r != MCO_OK) goto done;
   for (uint32_t v = 0; v < V; ++v) s->duplicate_positions += vertex_parent[v] != v;
 

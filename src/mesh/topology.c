@@ -801,7 +801,7 @@ mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *t) {
   memset(t, 0, sizeof *t);
   mco_incidence inc;
   memset(&inc, 0, sizeof inc);
-  mco_result r = mco_incidence_build(mesh, &inc);
+  mco_result r = mco_incidence_build(mesh, &inc, 1, 0);
   if (r != MCO_OK) return r;
   uint32_t *opposite =
       (uint32_t *)mco_alloc_array((size_t)mesh->face_count * 3 + 1, sizeof(uint32_t));

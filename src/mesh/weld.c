@@ -97,12 +97,7 @@ static void weld_part(void *ctx, int part, int parts) {
 }
 
 mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t *mask,
-                          uint32_t *rep) {
-  return mco_weld_exact_threads(positions, count, mask, rep, 0);
-}
-
-mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const uint8_t *mask,
-                                  uint32_t *rep, int threads) {
+                          uint32_t *rep, int threads) {
   weld_job job = {positions, count, mask, rep, NULL, 0, MCO_OK};
   job.hashes = (uint64_t *)mco_alloc_array((size_t)count + 1, sizeof(uint64_t));
   if (!job.hashes) return MCO_ERROR_OUT_OF_MEMORY;
@@ -116,7 +111,7 @@ mco_result mco_weld_exact_threads(const double *positions, uint32_t count, const
 
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,
                               double distance, uint32_t *rep) {
-  if (!(distance > 0)) return mco_weld_exact(positions, count, mask, rep);
+  if (!(distance > 0)) return mco_weld_exact(positions, count, mask, rep, 0);
   /* grid of cells of side `distance`: a match lies in one of the 27 cells around */
   size_t size = table_size_for(count);
   uint32_t *table = (uint32_t *)mco_alloc_array(size, sizeof(uint32_t));
