@@ -20,10 +20,23 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/fuzz/replay.cmake)
   include(${CMAKE_SOURCE_DIR}/fuzz/replay.cmake)
 endif()
 
-add_executable(test_core test_core.c)
-target_link_libraries(test_core PRIVATE meshcoarsen_static)
-target_compile_options(test_core PRIVATE ${MCO_WARNINGS})
-add_test(NAME core COMMAND test_core)
+# unit tests on tiny meshes, one program per module of src/ (tests/test_<module>.c),
+# with the small meshes they share (fixtures.c)
+add_library(mco_test_fixtures STATIC fixtures.c)
+target_link_libraries(mco_test_fixtures PUBLIC meshcoarsen_static)
+target_compile_options(mco_test_fixtures PRIVATE ${MCO_WARNINGS})
+set(MCO_UNIT_TESTS
+  sort                                              # common/
+  text ply obj off stl file                         # io/
+  stats weld topology clean demo                    # mesh/
+  compare                                           # measure/
+  json_reports render html_report)                  # report/
+foreach(module ${MCO_UNIT_TESTS})
+  add_executable(test_${module} test_${module}.c)
+  target_link_libraries(test_${module} PRIVATE mco_test_fixtures)
+  target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
+  add_test(NAME ${module} COMMAND test_${module})
+endforeach()
 
 add_executable(test_meshes test_meshes.c)
 target_link_libraries(test_meshes PRIVATE meshcoarsen_static)
