@@ -118,131 +118,137 @@ static int split_words(char *line, char **words, int max) {
   return n;
 }
 
-static mco_result parse_header(ply_reader *r) {
-  int64_t line_no = 0;
-  int have_format = 0;
-  char line[1024];
-  for (;;) {
-    size_t start = r->pos;
-    if (start >= r->size) return fail_at(r, line_no + 1, start, "header has no end_header line");
-    const uint8_t *nl = (const uint8_t *)memchr(r->data + start, '\n', r->size - start);
-    size_t end = nl ? (size_t)(nl - r->data) : r->size;
-    r->pos = nl ? end + 1 : r->size;
-    ++line_no;
-    size_t len = end - start;
-    if (len && r->data[start + len - 1] == '\r') --len;
-    if (len >= sizeof line) return fail_at(r, line_no, start, "header line is too long");
-    memcpy(line, r->data + start, len);
-    line[len] = '\0';
-    if (memchr(line, '\0', len)) return fail_at(r, line_no, start, "header contains a NUL byte");
-    if (line_no == 1) {
-      if (strcmp(line, "ply") != 0)
-        return fail_at(r, 1, 0, "not a PLY file (first line is not 'ply')");
-      continue;
-    }
-    char *words[8];
-    int n = split_words(line, words, 8);
-    if (n == 0) continue;
-    if (strcmp(words[0], "comment") == 0 || strcmp(words[0], "obj_info") == 0) continue;
-    if (strcmp(words[0], "format") == 0) {
-      if (n < 3) return fail_at(r, line_no, start, "format line needs an encoding and a version");
-      if (strcmp(words[1], "ascii") == 0)
-        r->encoding = PLY_ASCII;
-      else if (strcmp(words[1], "binary_little_endian") == 0)
-        r->encoding = PLY_LE;
-      else if (strcmp(words[1], "binary_big_endian") == 0)
-        r->encoding = PLY_BE;
-      else
-        return fail_at(r, line_no, start, "unknown encoding '%s'", words[1]);
-      if (strcmp(words[2], "1.0") != 0 && strcmp(words[2], "1") != 0)
-        return fail_at(r, line_no, start, "unsupported PLY version '%s'", words[2]);
-      have_format = 1;
-      continue;
-    }
-    if (strcmp(words[0], "element") == 0) {
-      if (n != 3) return fail_at(r, line_no, start, "element line needs a name and a count");
-      int64_t count = 0;
-      const char *q = mco_parse_integer(words[2], words[2] + strlen(words[2]), &count);
-      if (!q || *q || count < 0)
-        return fail_at(r, line_no, start, "element count '%s' is not a non-negative integer",
-                       words[2]);
-      if (r->element_count >= 256) return fail_at(r, line_no, start, "too many elements");
-      ply_element *grown =
-          (ply_element *)mco_realloc_array(r->elements, r->element_count + 1, sizeof(ply_element));
-      if (!grown) return out_of_memory(r);
-      r->elements = grown;
-      ply_element *e = &r->elements[r->element_count++];
-      memset(e, 0, sizeof *e);
-      snprintf(e->name, sizeof e->name, "%s", words[1]);
-      e->count = (uint64_t)count;
-      e->line = line_no;
-      e->kind = strcmp(words[1], "vertex") == 0      ? ELEMENT_VERTEX
-                : strcmp(words[1], "face") == 0      ? ELEMENT_FACE
-                : strcmp(words[1], "tristrips") == 0 ? ELEMENT_STRIPS
-                                                     : ELEMENT_OTHER;
-      for (size_t i = 0; i + 1 < r->element_count; ++i)
-        if (e->kind != ELEMENT_OTHER && r->elements[i].kind == e->kind)
-          return fail_at(r, line_no, start, "second '%s' element", e->name);
-      continue;
-    }
-    if (strcmp(words[0], "property") == 0) {
-      if (r->element_count == 0) return fail_at(r, line_no, start, "property before any element");
-      ply_element *e = &r->elements[r->element_count - 1];
-      ply_property p;
-      memset(&p, 0, sizeof p);
-      const char *pname;
-      if (n >= 2 && strcmp(words[1], "list") == 0) {
-        if (n != 5) return fail_at(r, line_no, start, "list property needs two types and a name");
-        p.count_type = parse_type(words[2]);
-        p.type = parse_type(words[3]);
-        pname = words[4];
-        if (!is_integer_type(p.count_type))
-          return fail_at(r, line_no, start, "list count type '%s' is not an integer type",
-                         words[2]);
-        if (p.type == PLY_NONE) return fail_at(r, line_no, start, "unknown type '%s'", words[3]);
-      } else {
-        if (n != 3) return fail_at(r, line_no, start, "property line needs a type and a name");
-        p.type = parse_type(words[1]);
-        pname = words[2];
-        if (p.type == PLY_NONE) return fail_at(r, line_no, start, "unknown type '%s'", words[1]);
-      }
-      if (e->kind == ELEMENT_VERTEX && !p.count_type) {
-        if (strcmp(pname, "x") == 0)
-          p.role = ROLE_X;
-        else if (strcmp(pname, "y") == 0)
-          p.role = ROLE_Y;
-        else if (strcmp(pname, "z") == 0)
-          p.role = ROLE_Z;
-      }
-      if ((e->kind == ELEMENT_FACE || e->kind == ELEMENT_STRIPS) && p.count_type &&
-          (strcmp(pname, "vertex_indices") == 0 || strcmp(pname, "vertex_index") == 0)) {
-        if (!is_integer_type(p.type))
-          return fail_at(r, line_no, start, "vertex index type '%s' is not an integer type",
-                         words[3]);
-        p.role = ROLE_INDICES;
-      }
-      if (e->kind == ELEMENT_FACE && r->label_name && strcmp(pname, r->label_name) == 0) {
-        if (p.count_type || !is_integer_type(p.type))
-          return fail_at(r, line_no, start, "face property '%s' is not a scalar of an integer type",
-                         pname);
-        p.role = ROLE_LABEL;
-        r->have_label = 1;
-      }
-      for (size_t i = 0; i < e->prop_count; ++i)
-        if (p.role && e->props[i].role == p.role)
-          return fail_at(r, line_no, start, "property '%s' appears twice", pname);
-      if (e->prop_count >= 1024) return fail_at(r, line_no, start, "too many properties");
-      ply_property *grown =
-          (ply_property *)mco_realloc_array(e->props, e->prop_count + 1, sizeof(ply_property));
-      if (!grown) return out_of_memory(r);
-      e->props = grown;
-      e->props[e->prop_count++] = p;
-      continue;
-    }
-    if (strcmp(words[0], "end_header") == 0) break;
-    return fail_at(r, line_no, start, "unknown header keyword '%s'", words[0]);
+/* The next header line into line[] (NUL-terminated, without CR LF); its
+   number into *line_no and its offset into *start. */
+static mco_result next_header_line(ply_reader *r, int64_t *line_no, size_t *start,
+                                   char line[1024]) {
+  *start = r->pos;
+  if (*start >= r->size) return fail_at(r, *line_no + 1, *start, "header has no end_header line");
+  const uint8_t *nl = (const uint8_t *)memchr(r->data + *start, '\n', r->size - *start);
+  size_t end = nl ? (size_t)(nl - r->data) : r->size;
+  r->pos = nl ? end + 1 : r->size;
+  ++*line_no;
+  size_t len = end - *start;
+  if (len && r->data[*start + len - 1] == '\r') --len;
+  if (len >= 1024) return fail_at(r, *line_no, *start, "header line is too long");
+  memcpy(line, r->data + *start, len);
+  line[len] = '\0';
+  if (memchr(line, '\0', len)) return fail_at(r, *line_no, *start, "header contains a NUL byte");
+  return MCO_OK;
+}
+
+/* "format ENCODING VERSION" */
+static mco_result parse_format(ply_reader *r, char **words, int n, int64_t line_no, size_t start) {
+  if (n < 3) return fail_at(r, line_no, start, "format line needs an encoding and a version");
+  if (strcmp(words[1], "ascii") == 0)
+    r->encoding = PLY_ASCII;
+  else if (strcmp(words[1], "binary_little_endian") == 0)
+    r->encoding = PLY_LE;
+  else if (strcmp(words[1], "binary_big_endian") == 0)
+    r->encoding = PLY_BE;
+  else
+    return fail_at(r, line_no, start, "unknown encoding '%s'", words[1]);
+  if (strcmp(words[2], "1.0") != 0 && strcmp(words[2], "1") != 0)
+    return fail_at(r, line_no, start, "unsupported PLY version '%s'", words[2]);
+  return MCO_OK;
+}
+
+/* "element NAME COUNT": a new element (vertex, face and tristrips once). */
+static mco_result parse_element(ply_reader *r, char **words, int n, int64_t line_no, size_t start) {
+  if (n != 3) return fail_at(r, line_no, start, "element line needs a name and a count");
+  int64_t count = 0;
+  const char *q = mco_parse_integer(words[2], words[2] + strlen(words[2]), &count);
+  if (!q || *q || count < 0)
+    return fail_at(r, line_no, start, "element count '%s' is not a non-negative integer", words[2]);
+  if (r->element_count >= 256) return fail_at(r, line_no, start, "too many elements");
+  ply_element *grown =
+      (ply_element *)mco_realloc_array(r->elements, r->element_count + 1, sizeof(ply_element));
+  if (!grown) return out_of_memory(r);
+  r->elements = grown;
+  ply_element *e = &r->elements[r->element_count++];
+  memset(e, 0, sizeof *e);
+  snprintf(e->name, sizeof e->name, "%s", words[1]);
+  e->count = (uint64_t)count;
+  e->line = line_no;
+  e->kind = strcmp(words[1], "vertex") == 0      ? ELEMENT_VERTEX
+            : strcmp(words[1], "face") == 0      ? ELEMENT_FACE
+            : strcmp(words[1], "tristrips") == 0 ? ELEMENT_STRIPS
+                                                 : ELEMENT_OTHER;
+  for (size_t i = 0; i + 1 < r->element_count; ++i)
+    if (e->kind != ELEMENT_OTHER && r->elements[i].kind == e->kind)
+      return fail_at(r, line_no, start, "second '%s' element", e->name);
+  return MCO_OK;
+}
+
+/* The role of property `name` of type p in element e: a coordinate, the
+   vertex indices, the face label asked for, or none. */
+static mco_result property_role(ply_reader *r, const ply_element *e, ply_property *p,
+                                const char *name, char **words, int64_t line_no, size_t start) {
+  if (e->kind == ELEMENT_VERTEX && !p->count_type) {
+    if (strcmp(name, "x") == 0)
+      p->role = ROLE_X;
+    else if (strcmp(name, "y") == 0)
+      p->role = ROLE_Y;
+    else if (strcmp(name, "z") == 0)
+      p->role = ROLE_Z;
   }
-  if (!have_format) return fail_at(r, line_no, r->pos, "header has no format line");
+  if ((e->kind == ELEMENT_FACE || e->kind == ELEMENT_STRIPS) && p->count_type &&
+      (strcmp(name, "vertex_indices") == 0 || strcmp(name, "vertex_index") == 0)) {
+    if (!is_integer_type(p->type))
+      return fail_at(r, line_no, start, "vertex index type '%s' is not an integer type", words[3]);
+    p->role = ROLE_INDICES;
+  }
+  if (e->kind == ELEMENT_FACE && r->label_name && strcmp(name, r->label_name) == 0) {
+    if (p->count_type || !is_integer_type(p->type))
+      return fail_at(r, line_no, start, "face property '%s' is not a scalar of an integer type",
+                     name);
+    p->role = ROLE_LABEL;
+    r->have_label = 1;
+  }
+  return MCO_OK;
+}
+
+/* "property TYPE NAME" or "property list COUNT_TYPE TYPE NAME", of the
+   last element. */
+static mco_result parse_property(ply_reader *r, char **words, int n, int64_t line_no,
+                                 size_t start) {
+  if (r->element_count == 0) return fail_at(r, line_no, start, "property before any element");
+  ply_element *e = &r->elements[r->element_count - 1];
+  ply_property p;
+  memset(&p, 0, sizeof p);
+  const char *name;
+  if (n >= 2 && strcmp(words[1], "list") == 0) {
+    if (n != 5) return fail_at(r, line_no, start, "list property needs two types and a name");
+    p.count_type = parse_type(words[2]);
+    p.type = parse_type(words[3]);
+    name = words[4];
+    if (!is_integer_type(p.count_type))
+      return fail_at(r, line_no, start, "list count type '%s' is not an integer type", words[2]);
+    if (p.type == PLY_NONE) return fail_at(r, line_no, start, "unknown type '%s'", words[3]);
+  } else {
+    if (n != 3) return fail_at(r, line_no, start, "property line needs a type and a name");
+    p.type = parse_type(words[1]);
+    name = words[2];
+    if (p.type == PLY_NONE) return fail_at(r, line_no, start, "unknown type '%s'", words[1]);
+  }
+  mco_result res = property_role(r, e, &p, name, words, line_no, start);
+  if (res != MCO_OK) return res;
+  for (size_t i = 0; i < e->prop_count; ++i)
+    if (p.role && e->props[i].role == p.role)
+      return fail_at(r, line_no, start, "property '%s' appears twice", name);
+  if (e->prop_count >= 1024) return fail_at(r, line_no, start, "too many properties");
+  ply_property *grown =
+      (ply_property *)mco_realloc_array(e->props, e->prop_count + 1, sizeof(ply_property));
+  if (!grown) return out_of_memory(r);
+  e->props = grown;
+  e->props[e->prop_count++] = p;
+  return MCO_OK;
+}
+
+/* What the whole header must hold: a vertex element with x, y and z (of
+   at most 2^32 - 2 vertices), faces and strips with their indices, the
+   face label asked for. */
+static mco_result check_elements(ply_reader *r) {
   if (r->label_name && !r->have_label)
     return mco_fail(r->error, MCO_ERROR_PARSE, r->name, 0, -1, "has no integer face property '%s'",
                     r->label_name);
@@ -262,6 +268,38 @@ static mco_result parse_header(ply_reader *r) {
       return fail_at(r, e->line, 0, "%s element has no vertex_indices list", e->name);
   }
   return MCO_OK;
+}
+
+/* The header, line by line up to end_header. */
+static mco_result parse_header(ply_reader *r) {
+  int64_t line_no = 0;
+  int have_format = 0;
+  char line[1024];
+  for (;;) {
+    size_t start = 0;
+    mco_result res = next_header_line(r, &line_no, &start, line);
+    if (res != MCO_OK) return res;
+    if (line_no == 1) {
+      if (strcmp(line, "ply") != 0)
+        return fail_at(r, 1, 0, "not a PLY file (first line is not 'ply')");
+      continue;
+    }
+    char *words[8];
+    int n = split_words(line, words, 8);
+    if (n == 0 || strcmp(words[0], "comment") == 0 || strcmp(words[0], "obj_info") == 0) continue;
+    if (strcmp(words[0], "end_header") == 0) break;
+    if (strcmp(words[0], "format") == 0)
+      res = parse_format(r, words, n, line_no, start), have_format = 1;
+    else if (strcmp(words[0], "element") == 0)
+      res = parse_element(r, words, n, line_no, start);
+    else if (strcmp(words[0], "property") == 0)
+      res = parse_property(r, words, n, line_no, start);
+    else
+      res = fail_at(r, line_no, start, "unknown header keyword '%s'", words[0]);
+    if (res != MCO_OK) return res;
+  }
+  if (!have_format) return fail_at(r, line_no, r->pos, "header has no format line");
+  return check_elements(r);
 }
 
 /* ---- binary body ---- */
