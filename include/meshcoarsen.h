@@ -309,12 +309,33 @@ typedef enum mco_placement {
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 
+/* The defaults of the coarsening options: what 0 means in each field of
+   mco_coarsen_options below (the option table, mco_coarsen_option_at,
+   gives them with their ranges and meanings). */
+
 /* The angle in degrees above which an input edge is sharp, unless asked
    otherwise. */
 #define MCO_DEFAULT_SHARP_ANGLE 40
 
 /* The rounds of optimisation of the coarse mesh unless asked otherwise. */
 #define MCO_DEFAULT_OPTIMIZE_ROUNDS 3
+
+/* The rounds of relaxation of the placed vertices unless asked otherwise. */
+#define MCO_DEFAULT_RELAX_ROUNDS 1
+
+/* Faces per cluster, s, unless asked otherwise. */
+#define MCO_DEFAULT_FACES_PER_CLUSTER 8.0
+
+/* The handles cut before clustering, in cluster diameters, unless asked
+   otherwise. */
+#define MCO_DEFAULT_MIN_HANDLE 1.0
+
+/* The largest ratio of sizes of neighbouring triangles unless asked
+   otherwise: uniform. */
+#define MCO_DEFAULT_ADAPT 1.0
+
+/* The passes of the minimisation at most, unless asked otherwise. */
+#define MCO_DEFAULT_MAX_PASSES 200
 
 typedef struct mco_coarsen_options {
   uint32_t n;               /* vertices wanted; 0: use `share` */
@@ -326,8 +347,8 @@ typedef struct mco_coarsen_options {
   int relax_rounds;         /* rounds of relaxation of the placed vertices (surface and QEM
                                placement): each vertex off the input boundary moves a quarter
                                of the way to the mean of its neighbours, then to the nearest
-                               point of its own cluster's faces; 0: the default (1),
-                               negative: none; at most 100 */
+                               point of its own cluster's faces; 0: the default
+                               (MCO_DEFAULT_RELAX_ROUNDS), negative: none; at most 100 */
   int optimize_rounds;      /* rounds of optimisation of the coarse mesh at fixed n, after
                                placement (docs/method.md section 7): valence flips, then
                                tangential relaxation of every vertex towards the mean of its
@@ -335,13 +356,15 @@ typedef struct mco_coarsen_options {
                                (MCO_DEFAULT_OPTIMIZE_ROUNDS), negative: none (the dual as
                                placed); at most 100; none with MCO_PLACE_VERTEX */
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
-                               component's area per cluster; 0: the default (8) */
-  uint32_t max_passes;      /* of the minimisation; 0: 200 */
+                               component's area per cluster; 0: the default
+                               (MCO_DEFAULT_FACES_PER_CLUSTER); else 1 to 1000 */
+  uint32_t max_passes;      /* of the minimisation; 0: MCO_DEFAULT_MAX_PASSES */
   double min_handle;        /* handles around which a disk of a perimeter of this many
                                cluster diameters D = 2 sqrt(A_c / (pi n_c)) closes (tubes less
                                than about min_handle D / pi around) are cut before clustering
-                               and capped; 0: the default (1); negative: none (every handle
-                               and component kept while the vertex budget allows) */
+                               and capped; 0: the default (MCO_DEFAULT_MIN_HANDLE); negative:
+                               none (every handle and component kept while the vertex budget
+                               allows); at most 100 */
   mco_clean_options clean;  /* for the input's clean-up */
   mco_progress_callback progress; /* optional */
   void *progress_user;
@@ -356,6 +379,73 @@ typedef struct mco_coarsen_options {
                            (docs/method.md section 7); 0: the default
                            (MCO_DEFAULT_SHARP_ANGLE), negative: none; at most 180 */
 } mco_coarsen_options;
+
+/* The kind of value a coarsening option takes (mco_coarsen_option_info). */
+typedef enum mco_option_kind {
+  MCO_OPTION_VERTICES = 0, /* n: a vertex count from min to max, or a share "P%" (0 < P <= 100)
+                              of the cleaned input's vertices */
+  MCO_OPTION_SEED,         /* a whole number from 0 to 2^64 - 1 */
+  MCO_OPTION_COUNT,        /* a whole number from min to max */
+  MCO_OPTION_REAL,         /* a finite number from min to max */
+  MCO_OPTION_CHOICE        /* one of the names in `choices` */
+} mco_option_kind;
+
+/* One option of the coarsening: its name, the values it takes, its
+   default and what it does, as the program, the Python package and the
+   batch take it from the library's table (after Geogram's declare_arg). */
+typedef struct mco_coarsen_option_info {
+  const char *name; /* as the program spells it after "--" ("-" for the one letter of
+                       "n"): "min-handle"; the Python package's keyword has "_" for "-" */
+  mco_option_kind kind;
+  const char *value_name;     /* the value in the program's help: "X" of "--min-handle X" */
+  const char *what;           /* what the value is, as the messages say it: "a number of
+                                 cluster diameters" */
+  double min, max;            /* COUNT, REAL: the values taken; VERTICES: the counts taken;
+                                 else 0 */
+  const char *min_meaning;    /* what the minimum means ("keep every handle"), or NULL */
+  double default_value;       /* COUNT, REAL, SEED: the value used unless it is given (what 0
+                                 means in mco_coarsen_options); VERTICES: 0 (n is required);
+                                 CHOICE: 0 (the default is choices[0]) */
+  const char *const *choices; /* CHOICE: the names taken, the default first, then NULL;
+                                 else NULL */
+  const char *help;           /* what it does: a sentence for the program's help */
+} mco_coarsen_option_info;
+
+/* The number of options in the library's table of the coarsening options:
+   the fields of mco_coarsen_options a user sets (n or share, seed, init,
+   placement, relax_rounds, optimize_rounds, min_handle, adapt,
+   sharp_angle, faces_per_cluster, clean.threads, clean.weld_tolerance). */
+MCO_API uint32_t mco_coarsen_option_count(void);
+
+/* The option at `index` of the table (in the order of the program's help),
+   from 0 to mco_coarsen_option_count() - 1; NULL past the end. The
+   entries are constant and live as long as the library. */
+MCO_API const mco_coarsen_option_info *mco_coarsen_option_at(uint32_t index);
+
+/* The option called `name`: its program spelling ("min-handle") or the
+   Python package's ("min_handle"), leading dashes ignored ("--min-handle",
+   "-n"); NULL when there is none. */
+MCO_API const mco_coarsen_option_info *mco_coarsen_option_find(const char *name);
+
+/* Sets the option called `name` (as for mco_coarsen_option_find) of
+   `options` from `value`, the text the program takes after it, checked
+   against the option's kind and range: "1.5", "5%", "qem". A given
+   minimum that means none (--relax 0, --min-handle 0, --sharp 0,
+   --optimize 0) is stored as -1, since 0 there is the default.
+   options: the options to set (only that option's field changes, and
+   only on success).
+   name: the option, as above.
+   value: its text; NULL says none was given (a flag at the end of a
+     command line).
+   message: on failure, what was wrong, naming the option as `name` spells
+     it, what it takes and the value given ("--relax takes a whole number
+     of rounds from 0 (none) to 100, not '101'"; "unknown option 'colour'
+     (known: ...)"); always NUL-terminated when size > 0; may be NULL.
+   size: the bytes of `message`.
+   Returns MCO_OK, or MCO_ERROR_INVALID_ARGUMENT for an unknown name or a
+   value it does not take. */
+MCO_API mco_result mco_coarsen_option_parse(mco_coarsen_options *options, const char *name,
+                                            const char *value, char *message, size_t size);
 
 /* A change of topology the coarsening made, and where. */
 typedef enum mco_topology_change_kind {

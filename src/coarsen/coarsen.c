@@ -728,32 +728,21 @@ static void pipeline_free(pipeline *p) {
 static mco_result stage_options(pipeline *p, const mco_coarsen_options *options) {
   const mco_coarsen_options *o = options ? options : &default_options;
   p->o = o;
-  p->s = o->faces_per_cluster > 0 ? o->faces_per_cluster : 8;
-  p->max_passes = o->max_passes ? o->max_passes : 200;
-  p->relax_rounds = o->relax_rounds == 0 ? 1 : o->relax_rounds < 0 ? 0 : (uint32_t)o->relax_rounds;
-  p->optimize_rounds = o->optimize_rounds == 0  ? MCO_DEFAULT_OPTIMIZE_ROUNDS
-                       : o->optimize_rounds < 0 ? 0
-                                                : (uint32_t)o->optimize_rounds;
-  if (o->init > MCO_INIT_HIERARCHICAL || o->placement > MCO_PLACE_QEM || !(p->s <= 1000) ||
-      o->relax_rounds > 100 || o->optimize_rounds > 100 ||
-      (o->n == 0 && !(o->share > 0 && o->share <= 1)) || o->faces_per_cluster < 0)
-    return MCO_ERROR_INVALID_ARGUMENT;
+  /* the defaults and ranges of the option table (options.c) */
+  mco_options_used u;
+  if (mco_coarsen_options_use(o, &u) != MCO_OK) return MCO_ERROR_INVALID_ARGUMENT;
+  p->s = p->rep->faces_per_cluster = u.faces_per_cluster;
+  p->max_passes = u.max_passes;
+  p->relax_rounds = u.relax_rounds;
+  p->optimize_rounds = u.optimize_rounds;
   /* handles whose shortest loop is shorter than X D: a loop around a handle
      meets itself in a disk whose perimeter is as long, of diameter X D / pi
      and so (X / pi)^2 clusters' area */
-  double min_handle = o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle;
-  if (!(min_handle <= 100)) return MCO_ERROR_INVALID_ARGUMENT;
-  p->scan_area = (min_handle / MCO_PI) * (min_handle / MCO_PI);
-  p->rep->min_handle = min_handle;
-  if (!(o->adapt == 0 || (o->adapt >= 1 && o->adapt <= 10))) return MCO_ERROR_INVALID_ARGUMENT;
-  p->adapt = p->rep->adapt = o->adapt > 1 ? o->adapt : 1;
-  if (!(o->sharp_angle <= 180)) return MCO_ERROR_INVALID_ARGUMENT;
-  p->sharp_angle = p->rep->sharp_angle = o->sharp_angle == 0  ? MCO_DEFAULT_SHARP_ANGLE
-                                         : o->sharp_angle < 0 ? 0
-                                                              : o->sharp_angle;
-  p->rep->faces_per_cluster = p->s;
-  /* the default placement, by measurement (README, Quality) */
-  p->placement = o->placement ? o->placement : MCO_PLACE_SURFACE;
+  p->scan_area = (u.min_handle / MCO_PI) * (u.min_handle / MCO_PI);
+  p->rep->min_handle = u.min_handle;
+  p->adapt = p->rep->adapt = u.adapt;
+  p->sharp_angle = p->rep->sharp_angle = u.sharp_angle;
+  p->placement = u.placement;
   /* vertex placement keeps the output's vertices on input vertices */
   if (p->placement == MCO_PLACE_VERTEX) p->relax_rounds = 0, p->optimize_rounds = 0;
   p->rep->relax_rounds = p->relax_rounds;

@@ -338,4 +338,21 @@ mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *topol
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
                                  const double *weight, uint32_t cluster_count, double *position);
 
+/* ---- the options (options.c) ---- */
+
+/* The coarsening options as a run uses them: the defaults of the option
+   table (include/meshcoarsen.h) in place of 0, "none" (a negative value)
+   as 0. */
+typedef struct mco_options_used {
+  uint32_t relax_rounds, optimize_rounds, max_passes;
+  double faces_per_cluster, min_handle, adapt, sharp_angle;
+  mco_placement placement;
+} mco_options_used;
+/* `options` checked against the table and resolved; MCO_ERROR_INVALID_ARGUMENT
+   for a field outside the values the table gives it. */
+mco_result mco_coarsen_options_use(const mco_coarsen_options *options, mco_options_used *used);
+/* The name of a value of the choice option `name` ("hfc", "surface"); for 0
+   or a value it does not have, its default's. */
+const char *mco_coarsen_choice_name(const char *name, int value);
+
 #endif /* MCO_COARSEN_H */

@@ -96,10 +96,10 @@ static void json_stats(mco_json_writer *j, const mco_mesh_stats *s) {
   mco_json_kdouble(j, "area", s->area);
 }
 
-const char *mco_init_name(mco_init init) { return init == MCO_INIT_GROW ? "grow" : "hfc"; }
+const char *mco_init_name(mco_init init) { return mco_coarsen_choice_name("init", (int)init); }
 
 const char *mco_placement_name(mco_placement placement) {
-  return placement == MCO_PLACE_VERTEX ? "vertex" : placement == MCO_PLACE_QEM ? "qem" : "surface";
+  return mco_coarsen_choice_name("place", (int)placement);
 }
 
 double mco_coarsen_stage_seconds(const mco_coarsen_report *r) {
@@ -116,10 +116,11 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_kuint(j, "seed", o->seed);
   mco_json_kstring(j, "init", mco_init_name(o->init));
   mco_json_kstring(j, "place", mco_placement_name(o->placement));
-  mco_json_kuint(j, "relax", report->relax_rounds); /* as run (the report's) */
+  /* as run: the report's, the option table's defaults filled in */
+  mco_json_kuint(j, "relax", report->relax_rounds);
   mco_json_kuint(j, "optimize", report->optimize_rounds);
-  mco_json_kdouble(j, "faces_per_cluster", o->faces_per_cluster > 0 ? o->faces_per_cluster : 8);
-  mco_json_kdouble(j, "min_handle", o->min_handle == 0 ? 1 : o->min_handle < 0 ? 0 : o->min_handle);
+  mco_json_kdouble(j, "faces_per_cluster", report->faces_per_cluster);
+  mco_json_kdouble(j, "min_handle", report->min_handle);
   mco_json_kdouble(j, "adapt", report->adapt);
   mco_json_kdouble(j, "sharp", report->sharp_angle);
   mco_json_kdouble(j, "weld_tolerance", o->clean.weld_tolerance);
