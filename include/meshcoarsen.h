@@ -680,6 +680,21 @@ typedef struct mco_coarsen_json_extras {
 MCO_API char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_options *options,
                                const mco_mesh *output, const mco_coarsen_json_extras *extras);
 
+/* One JSON object (no newline) describing a coarsening that failed: what
+   the program's `coarsen --json` prints then (docs/json.md).
+   path: the input, its "file" (NULL: null).
+   result: what failed, its "error.code" (mco_result_name: "MCO_ERROR_RANGE").
+   exit_code: the program's exit code for it, "error.exit_code".
+   stage: where it stopped, "error.stage" ("read", "write", a stage of
+     mco_coarsen_report.stage; NULL: "coarsen").
+   message: what went wrong in plain words, "error.message".
+   report: the run's report, or NULL; when its range of n is known
+     (n_max not 0) the object ends with "n_asked", "n_min" and "n_max".
+   Returns the text, or NULL when out of memory; release with mco_free. */
+MCO_API char *mco_coarsen_failure_json(const char *path, mco_result result, int exit_code,
+                                       const char *stage, const char *message,
+                                       const mco_coarsen_report *report);
+
 /* How long each step of a mesh's description took, seconds. */
 typedef struct mco_info_seconds {
   double read, stats, clean;

@@ -274,6 +274,28 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   return text_close(&t);
 }
 
+char *mco_coarsen_failure_json(const char *path, mco_result result, int exit_code,
+                               const char *stage, const char *message,
+                               const mco_coarsen_report *report) {
+  json_text t;
+  if (!text_open(&t)) return NULL;
+  mco_json_writer *j = &t.j;
+  json_path(j, "file", path);
+  mco_json_key(j, "error");
+  mco_json_begin_object(j);
+  mco_json_kstring(j, "code", mco_result_name(result));
+  mco_json_kuint(j, "exit_code", (uint64_t)exit_code);
+  mco_json_kstring(j, "message", message ? message : "");
+  mco_json_kstring(j, "stage", stage ? stage : "coarsen");
+  mco_json_end_object(j);
+  if (report && report->n_max) {
+    mco_json_kuint(j, "n_asked", report->n_asked);
+    mco_json_kuint(j, "n_min", report->n_min);
+    mco_json_kuint(j, "n_max", report->n_max);
+  }
+  return text_close(&t);
+}
+
 char *mco_info_json(const char *path, const mco_mesh_stats *as_read, const mco_clean_report *clean,
                     const mco_clean_options *options, const mco_info_seconds *seconds) {
   mco_info_seconds none = {0, 0, 0};
