@@ -567,6 +567,20 @@ MCO_API mco_result mco_coarsen(const mco_mesh *input, const mco_coarsen_options 
 MCO_API mco_result mco_coarsen_consume(mco_mesh *input, const mco_coarsen_options *options,
                                        mco_mesh *output, mco_coarsen_report *report);
 
+/* Tunes the C library's allocator (glibc's malloc) for big coarsenings,
+   for the whole process and every library in it: freed blocks below 4 MiB
+   are kept in the heap for the next stage (on virtual machines a page
+   touched for the first time costs far more than reused memory), up to
+   1 GiB free at its top, while arrays of 4 MiB and more get mappings of
+   their own, returned to the system when freed (kept in the heap, they
+   fragment it: measured on the dragon, the peak grows by a sixth, 139
+   against 156 to 181 MiB, for 4% more time). The program calls it at its
+   start, the Python package when it loads the library; a program of its
+   own calls it before the threads that allocate start, if it wants the
+   same peak. Returns 1 when the allocator was tuned, 0 where the C
+   library has no such tuning (the allocator is left as it is). */
+MCO_API int mco_tune_allocator(void);
+
 /* ------------------------------------------------------------------------ */
 /* Measures (docs/method.md section 9)                                        */
 /* ------------------------------------------------------------------------ */
