@@ -588,6 +588,15 @@ MCO_API int mco_tune_allocator(void);
 #define MCO_ANGLE_BINS 6
 #define MCO_VALENCE_BINS 8
 
+/* The points sampled on each side by mco_compare unless asked otherwise
+   (the program's compare, the report page of mco_write_report_html and
+   the Python package's compare), the range of counts the program and the
+   package take, and the seed they sample from. */
+#define MCO_DEFAULT_COMPARE_SAMPLES 200000
+#define MCO_MIN_COMPARE_SAMPLES 1000
+#define MCO_MAX_COMPARE_SAMPLES 100000000
+#define MCO_DEFAULT_COMPARE_SEED 1
+
 typedef struct mco_compare_result {
   /* of the mesh's triangles: Q = 6 / sqrt(3) * area / (half-perimeter * longest edge) */
   double q_min, q_mean;
@@ -746,8 +755,9 @@ MCO_API char *mco_compare_json(const mco_compare_result *result, const mco_mesh 
    the points halfway from the centroid to the corners; exact closest
    points), with a legend in % of the input's bounding-box diagonal;
    histograms of the output triangles' smallest angle and Q and of the
-   valence of its interior vertices; the table of mco_compare (200,000
-   samples a side, seed 1: the figures of `meshcoarsen compare IN OUT`);
+   valence of its interior vertices; the table of mco_compare
+   (MCO_DEFAULT_COMPARE_SAMPLES a side, seed MCO_DEFAULT_COMPARE_SEED: the
+   figures of `meshcoarsen compare IN OUT`);
    and the run's figures (n, seconds per stage, passes, energies, repairs,
    changes of topology). `extras` (may be NULL) names the files and gives
    the seconds of reading and writing, as for mco_coarsen_json.

@@ -616,7 +616,8 @@ mco_result mco_write_report_html(const char *path, const mco_mesh *input, const 
   p.extras = extras;
   mco_mesh cleaned;
   memset(&cleaned, 0, sizeof cleaned);
-  mco_result r = mco_compare(input, output, 200000, 1, &p.compare);
+  mco_result r =
+      mco_compare(input, output, MCO_DEFAULT_COMPARE_SAMPLES, MCO_DEFAULT_COMPARE_SEED, &p.compare);
   if (r == MCO_OK) r = mco_clean(output, NULL, &cleaned, &p.output_clean);
   mco_mesh_free(&cleaned);
   if (r == MCO_OK) r = face_distances(&p);
