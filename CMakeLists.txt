@@ -69,8 +69,8 @@ target_include_directories(meshcoarsen_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(meshcoarsen_shared PUBLIC ZLIB::ZLIB Threads::Threads m)
 
+# the program uses the public header only
 add_executable(meshcoarsen cli/main.c)
-target_include_directories(meshcoarsen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(meshcoarsen PRIVATE ${MCO_WARNINGS})
 target_link_libraries(meshcoarsen PRIVATE meshcoarsen_static)
 

@@ -1,30 +1,28 @@
 /*
  * The meshcoarsen program: argument parsing, display on stderr, data (and
  * JSON) on stdout, and the exit codes documented in the README and --help.
+ * It uses the public header only: the coarsening options (their parsing
+ * and help) come from the library's option table.
  *
  *   meshcoarsen info FILE [--json] [--weld-tolerance T]
  *   meshcoarsen convert IN OUT [--ascii] [--clean] [--weld-tolerance T]
  *   meshcoarsen demo OUT [--resolution R] [--seed S]
- *   meshcoarsen coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow]
- *                       [--place vertex|surface|qem] [--clusters C.ply]
- *                       [--report R.html] [--json]
+ *   meshcoarsen coarsen IN OUT -n N|P% [the options of the library's table]
+ *                       [--clusters C.ply] [--report R.html] [--json]
  *   meshcoarsen compare REFERENCE MESH [--json] [--samples N]
  *   meshcoarsen render MESH OUT.png [--compare OTHER] [--size WxH] [--no-edges]
  *                      [--clusters]
  */
 #define _GNU_SOURCE
 #include "meshcoarsen.h"
-#include "report/report.h" /* the library's writer, for the failure objects */
 
 #include <errno.h>
-#include <malloc.h>
-#include <math.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <time.h>
 #include <unistd.h>
 
 enum {
@@ -38,7 +36,9 @@ enum {
   EXIT_INTERRUPTED = 130
 };
 
-static const char usage_text[] =
+/* The help, in two parts around the coarsening options, which the
+   library's option table gives (print_usage). */
+static const char usage_head[] =
     "usage: meshcoarsen COMMAND [ARGS]\n"
     "\n"
     "commands:\n"
@@ -50,27 +50,15 @@ static const char usage_text[] =
     "      rewrite IN in the format of OUT's extension (--clean: the cleaned mesh)\n"
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
-    "  coarsen IN OUT -n N|P% [--seed S] [--init hfc|grow] [--place surface|qem|vertex]\n"
-    "          [--relax R] [--optimize R] [--min-handle X] [--adapt G] [--sharp DEG]\n"
-    "          [--clusters CLUSTERS.ply]\n"
-    "          [--report REPORT.html] [--faces-per-cluster S] [--threads T] [--json]\n"
+    "  coarsen IN OUT -n N|P% [OPTIONS] [--clusters CLUSTERS.ply] [--report REPORT.html]\n"
+    "          [--json]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
-    "      oriented like the input; --relax: rounds of relaxation of the vertices on\n"
-    "      their clusters' faces (default 1, 0 none); --optimize: rounds of valence\n"
-    "      flips and tangential relaxation on the input surface at fixed N (default 3,\n"
-    "      0: the dual as placed); --min-handle: handles around\n"
-    "      which a disk of perimeter X cluster diameters closes (tubes less than\n"
-    "      about X/pi diameters around) are cut before clustering (default 1; 0\n"
-    "      keeps every handle the vertex count allows); --adapt: cluster sizes follow\n"
-    "      the curvature, neighbouring triangles' sizes in a ratio of about G at most\n"
-    "      (default 1: uniform; at most 10); --sharp: input edges whose faces meet\n"
-    "      at more than DEG degrees are sharp, and the output's vertices and edges\n"
-    "      follow them where n allows (default 40, 0 none);\n"
-    "      --clusters also writes the clustered input with each face's cluster and a\n"
-    "      colour per cluster; --report writes one self-contained web page about the\n"
-    "      run: pictures of the input, the clusters, the output and its distance to\n"
-    "      the input, histograms of angles, Q and valence, compare's measures and the\n"
-    "      run's figures\n"
+    "      oriented like the input; --clusters also writes the clustered input with\n"
+    "      each face's cluster and a colour per cluster; --report writes one\n"
+    "      self-contained web page about the run: pictures of the input, the\n"
+    "      clusters, the output and its distance to the input, histograms of angles,\n"
+    "      Q and valence, compare's measures and the run's figures. OPTIONS:\n";
+static const char usage_tail[] =
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
     "      the reference's diagonal, self-intersections, topology of both\n"
@@ -89,9 +77,8 @@ static const char usage_text[] =
     "formats: .ply (ascii, binary; --ascii writes ascii), .obj, .off, .stl;\n"
     "         any of them gzip-compressed as .gz\n"
     "options:\n"
-    "  --json               one JSON object on stdout, messages on stderr\n"
-    "  --weld-tolerance T   also weld vertices closer than T times the bounding-box\n"
-    "                       diagonal (default 0: bit-identical positions only)\n"
+    "  --json               one JSON object on stdout, messages on stderr\n";
+static const char usage_end[] =
     "  -q, --quiet          no messages but errors\n"
     "  -h, --help           this text;  --version  the version\n"
     "exit codes: 0 success, 1 internal error (a bug; nothing written), 2 usage error,\n"
@@ -101,11 +88,90 @@ static const char usage_text[] =
 
 static int quiet = 0;
 
-static int usage_error(const char *format, const char *arg) {
+static int usage_error(const char *format, ...) __attribute__((format(printf, 1, 2)));
+static int usage_error(const char *format, ...) {
+  va_list args;
+  va_start(args, format);
   fprintf(stderr, "meshcoarsen: ");
-  fprintf(stderr, format, arg);
+  vfprintf(stderr, format, args);
   fprintf(stderr, "\nTry 'meshcoarsen --help'.\n");
+  va_end(args);
   return EXIT_USAGE;
+}
+
+/* ---- the coarsening options, from the library's table ---- */
+
+/* The table's option that `arg` is, spelled as this program spells it
+   ("--min-handle", "-n"), or NULL. */
+static const mco_coarsen_option_info *coarsen_option(const char *arg) {
+  const char *name = arg[0] != '-' ? NULL : arg[1] == '-' ? arg + 2 : arg + 1;
+  const mco_coarsen_option_info *o = name ? mco_coarsen_option_find(name) : NULL;
+  if (!o || strcmp(o->name, name) != 0 || (name - arg == 1) != (o->name[1] == 0)) return NULL;
+  return o;
+}
+
+/* `text` from column `column` on, broken into lines before column 80 that
+   go on at column `indent`. */
+static void print_wrapped(FILE *f, const char *text, int column, int indent) {
+  while (*text) {
+    int room = 80 - column, len = (int)strlen(text), cut = len;
+    if (len > room) {
+      for (cut = room; cut > 0 && text[cut] != ' '; --cut) {
+      }
+      if (cut == 0) cut = len; /* a word longer than the line */
+    }
+    fprintf(f, "%.*s\n", cut, text);
+    text += cut;
+    while (*text == ' ') ++text;
+    if (*text) fprintf(f, "%*s", indent, "");
+    column = indent;
+  }
+}
+
+/* One option of the table in the help: its spelling and value, what it
+   does, the values it takes and its default. */
+static void print_option(FILE *f, const mco_coarsen_option_info *o, int indent, int width) {
+  char flag[80], text[800], range[200] = "";
+  snprintf(flag, sizeof flag, "%s%s %s", o->name[1] ? "--" : "-", o->name, o->value_name);
+  if (o->kind == MCO_OPTION_COUNT || o->kind == MCO_OPTION_REAL)
+    snprintf(range, sizeof range, "; %g%s%s%s to %g, default %g", o->min,
+             o->min_meaning ? " (" : "", o->min_meaning ? o->min_meaning : "",
+             o->min_meaning ? ")" : "", o->max, o->default_value);
+  else if (o->kind == MCO_OPTION_SEED)
+    snprintf(range, sizeof range, "; %s, default %g", o->what, o->default_value);
+  else if (o->kind == MCO_OPTION_CHOICE)
+    snprintf(range, sizeof range, "; default %s", o->choices[0]);
+  snprintf(text, sizeof text, "%s%s", o->help, range);
+  int column = indent + (int)strlen(flag);
+  fprintf(f, "%*s%s", indent, "", flag);
+  if (column + 1 < indent + width) {
+    fprintf(f, "%*s", indent + width - column, "");
+  } else {
+    fprintf(f, "\n%*s", indent + width, "");
+  }
+  print_wrapped(f, text, indent + width, indent + width);
+}
+
+static void print_usage(FILE *f) {
+  fputs(usage_head, f);
+  for (uint32_t i = 0; i < mco_coarsen_option_count(); ++i)
+    print_option(f, mco_coarsen_option_at(i), 6, 23);
+  fputs(usage_tail, f);
+  print_option(f, mco_coarsen_option_find("weld-tolerance"), 2, 21);
+  fputs(usage_end, f);
+}
+
+/* Sets --weld-tolerance of info and convert as coarsen takes it; the exit
+   code. */
+static int set_weld_tolerance(const char *flag, const char *value, mco_clean_options *clean) {
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.clean = *clean;
+  char message[1200];
+  if (mco_coarsen_option_parse(&o, flag, value, message, sizeof message) != MCO_OK)
+    return usage_error("%s", message);
+  *clean = o.clean;
+  return EXIT_OK;
 }
 
 static int exit_code_for(mco_result r, int reading) {
@@ -118,20 +184,10 @@ static int exit_code_for(mco_result r, int reading) {
   }
 }
 
-static int report_error(const mco_error *e) {
+static void print_error(const mco_error *e) {
   char text[1200];
   mco_error_format(e, text, sizeof text);
   fprintf(stderr, "meshcoarsen: %s\n", text);
-  return 0;
-}
-
-static int parse_double(const char *s, double *out) {
-  char *end = NULL;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (errno || end == s || *end || !isfinite(v)) return 0;
-  *out = v;
-  return 1;
 }
 
 static int parse_u64(const char *s, uint64_t *out) {
@@ -142,6 +198,16 @@ static int parse_u64(const char *s, uint64_t *out) {
   if (errno || end == s || *end) return 0;
   *out = v;
   return 1;
+}
+
+/* Reads `path`; on failure prints the located error and gives the exit
+   code (else 0). */
+static int read_or_report(const char *path, mco_mesh *mesh) {
+  mco_error error;
+  mco_result r = mco_read(path, mesh, &error);
+  if (r == MCO_OK) return EXIT_OK;
+  print_error(&error);
+  return exit_code_for(r, 1);
 }
 
 /* ---- info ---- */
@@ -172,12 +238,12 @@ static int command_info(int argc, char **argv) {
   mco_clean_options clean_options;
   memset(&clean_options, 0, sizeof clean_options);
   for (int i = 0; i < argc; ++i) {
-    if (strcmp(argv[i], "--json") == 0)
+    if (strcmp(argv[i], "--json") == 0) {
       json = 1;
-    else if (strcmp(argv[i], "--weld-tolerance") == 0) {
-      if (i + 1 >= argc || !parse_double(argv[++i], &clean_options.weld_tolerance) ||
-          clean_options.weld_tolerance < 0 || clean_options.weld_tolerance > 0.1)
-        return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
+    } else if (strcmp(argv[i], "--weld-tolerance") == 0) {
+      const char *flag = argv[i], *value = i + 1 < argc ? argv[++i] : NULL;
+      int code = set_weld_tolerance(flag, value, &clean_options);
+      if (code != EXIT_OK) return code;
     } else if (argv[i][0] == '-' && argv[i][1])
       return usage_error("info: unknown option '%s'", argv[i]);
     else if (!path)
@@ -185,19 +251,15 @@ static int command_info(int argc, char **argv) {
     else
       return usage_error("info: unexpected argument '%s'", argv[i]);
   }
-  if (!path) return usage_error("info: no input file%s", "");
+  if (!path) return usage_error("info: no input file");
   double t0 = mco_seconds();
   mco_mesh mesh;
-  mco_error error;
-  mco_result r = mco_read(path, &mesh, &error);
-  if (r != MCO_OK) {
-    report_error(&error);
-    return exit_code_for(r, 1);
-  }
+  int code = read_or_report(path, &mesh);
+  if (code != EXIT_OK) return code;
   double t1 = mco_seconds();
   mco_mesh_stats raw, clean;
   memset(&clean, 0, sizeof clean);
-  r = mco_mesh_stats_compute(&mesh, &raw);
+  mco_result r = mco_mesh_stats_compute(&mesh, &raw);
   double t2 = mco_seconds();
   mco_clean_report report;
   memset(&report, 0, sizeof report);
@@ -263,22 +325,12 @@ static int command_info(int argc, char **argv) {
   return EXIT_OK;
 }
 
-/* Reads `path`; on failure prints the located error and gives the exit
-   code (else 0). */
-static int read_or_report(const char *path, mco_mesh *mesh) {
-  mco_error error;
-  mco_result r = mco_read(path, mesh, &error);
-  if (r == MCO_OK) return EXIT_OK;
-  report_error(&error);
-  return exit_code_for(r, 1);
-}
-
 /* Writes `mesh` to `out`, says so, releases the mesh; the exit code. */
 static int write_and_free(const char *out, mco_mesh *mesh, const mco_write_options *options) {
   mco_error error;
   mco_result r = mco_write(out, mesh, options, &error);
   if (r != MCO_OK) {
-    report_error(&error);
+    print_error(&error);
   } else if (!quiet) {
     fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces\n", out, mesh->vertex_count,
             mesh->face_count);
@@ -302,9 +354,9 @@ static int command_convert(int argc, char **argv) {
     else if (strcmp(argv[i], "--clean") == 0)
       clean = 1;
     else if (strcmp(argv[i], "--weld-tolerance") == 0) {
-      if (i + 1 >= argc || !parse_double(argv[++i], &clean_options.weld_tolerance) ||
-          clean_options.weld_tolerance < 0 || clean_options.weld_tolerance > 0.1)
-        return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
+      const char *flag = argv[i], *value = i + 1 < argc ? argv[++i] : NULL;
+      int code = set_weld_tolerance(flag, value, &clean_options);
+      if (code != EXIT_OK) return code;
       clean = 1;
     } else if (argv[i][0] == '-' && argv[i][1])
       return usage_error("convert: unknown option '%s'", argv[i]);
@@ -315,19 +367,15 @@ static int command_convert(int argc, char **argv) {
     else
       return usage_error("convert: unexpected argument '%s'", argv[i]);
   }
-  if (!in || !out) return usage_error("convert: needs an input and an output file%s", "");
+  if (!in || !out) return usage_error("convert: needs an input and an output file");
   if (mco_format_from_path(out, NULL) == MCO_FORMAT_UNKNOWN)
     return usage_error(
         "convert: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
   mco_mesh mesh;
-  mco_error error;
-  mco_result r = mco_read(in, &mesh, &error);
-  if (r != MCO_OK) {
-    report_error(&error);
-    return exit_code_for(r, 1);
-  }
+  int code = read_or_report(in, &mesh);
+  if (code != EXIT_OK) return code;
   if (clean) {
-    r = mco_clean_in_place(&mesh, &clean_options, NULL);
+    mco_result r = mco_clean_in_place(&mesh, &clean_options, NULL);
     if (r != MCO_OK) {
       mco_mesh_free(&mesh);
       fprintf(stderr, "meshcoarsen: %s: clean-up failed: %s\n", in, mco_result_string(r));
@@ -347,11 +395,11 @@ static int command_demo(int argc, char **argv) {
     uint64_t v = 0;
     if (strcmp(argv[i], "--resolution") == 0) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v < 16 || v > 800)
-        return usage_error("--resolution takes a whole number from 16 to 800%s", "");
+        return usage_error("--resolution takes a whole number from 16 to 800");
       options.resolution = (uint32_t)v;
     } else if (strcmp(argv[i], "--seed") == 0) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v))
-        return usage_error("--seed takes a whole number%s", "");
+        return usage_error("--seed takes a whole number");
       options.seed = v;
     } else if (argv[i][0] == '-' && argv[i][1])
       return usage_error("demo: unknown option '%s'", argv[i]);
@@ -360,7 +408,7 @@ static int command_demo(int argc, char **argv) {
     else
       return usage_error("demo: unexpected argument '%s'", argv[i]);
   }
-  if (!out) return usage_error("demo: no output file%s", "");
+  if (!out) return usage_error("demo: no output file");
   if (mco_format_from_path(out, NULL) == MCO_FORMAT_UNKNOWN)
     return usage_error(
         "demo: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
@@ -397,270 +445,200 @@ static int show_progress(void *user, const char *stage, double done) {
   return interrupted != 0;
 }
 
+/* A coarsening: what the command line asks, then what the run holds. */
+typedef struct coarsen_run {
+  const char *in, *out, *clusters_path, *report_path, *n_text;
+  int json;
+  mco_coarsen_options options;
+  progress_state progress;
+  mco_mesh mesh;   /* the input as read (kept until the --report page is written) */
+  mco_mesh coarse; /* the output */
+  mco_mesh_stats input_stats;
+  mco_coarsen_report report;
+  double t0, t1, t2, t3; /* before reading, read, coarsened, written */
+} coarsen_run;
+
 /* A failed coarsening: the message on stderr and, with --json, one object
    on stdout that says what failed, where and with which exit code. */
-static int coarsen_failure(int json, const char *in, mco_result r, int code, const char *stage,
-                           const char *message, const mco_coarsen_report *report) {
+static int coarsen_failure(const coarsen_run *run, mco_result r, int code, const char *stage,
+                           const char *message) {
   fprintf(stderr, "meshcoarsen: %s\n", message);
-  if (json) {
-    mco_json_writer j;
-    mco_json_init(&j, stdout);
-    mco_json_begin_object(&j);
-    mco_json_kuint(&j, "json_version", MCO_JSON_VERSION);
-    mco_json_kstring(&j, "file", in);
-    mco_json_key(&j, "error");
-    mco_json_begin_object(&j);
-    mco_json_kstring(&j, "code", mco_result_name(r));
-    mco_json_kuint(&j, "exit_code", (uint64_t)code);
-    mco_json_kstring(&j, "message", message);
-    mco_json_kstring(&j, "stage", stage ? stage : "coarsen");
-    mco_json_end_object(&j);
-    if (report && report->n_max) {
-      mco_json_kuint(&j, "n_asked", report->n_asked);
-      mco_json_kuint(&j, "n_min", report->n_min);
-      mco_json_kuint(&j, "n_max", report->n_max);
-    }
-    mco_json_end_object(&j);
-    fputc('\n', stdout);
+  if (run->json) {
+    char *text = mco_coarsen_failure_json(run->in, r, code, stage, message, &run->report);
+    if (text) printf("%s\n", text);
+    mco_free(text);
   }
   return code;
 }
 
-static int command_coarsen(int argc, char **argv) {
-  const char *in = NULL, *out = NULL, *clusters_path = NULL, *n_text = NULL, *report_path = NULL;
-  int json = 0;
-  mco_coarsen_options o;
-  memset(&o, 0, sizeof o);
+/* The command line: the options of the library's table, the program's own
+   and the two files; a usage error's exit code, else 0. */
+static int parse_coarsen(int argc, char **argv, coarsen_run *run) {
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
-    uint64_t v = 0;
-    if (strcmp(a, "--json") == 0) {
-      json = 1;
-    } else if (strcmp(a, "-n") == 0) {
-      if (i + 1 >= argc) return usage_error("-n takes a vertex count or a share like 5%%%s", "");
-      n_text = argv[++i];
-      size_t len = strlen(n_text);
-      double share = 0;
-      if (len > 1 && n_text[len - 1] == '%') {
-        char number[64];
-        if (len >= sizeof number) return usage_error("-n: '%s' is not a share", n_text);
-        memcpy(number, n_text, len - 1);
-        number[len - 1] = 0;
-        if (!parse_double(number, &share) || !(share > 0) || share > 100)
-          return usage_error("-n: '%s' is not a share in (0%%, 100%%]", n_text);
-        o.share = share / 100;
-        o.n = 0;
-      } else if (!parse_u64(n_text, &v) || v == 0 || v > 0xfffffffeu) {
-        return usage_error("-n takes a positive whole number or a share like 5%%, not '%s'",
-                           n_text);
-      } else {
-        o.n = (uint32_t)v;
-      }
-    } else if (strcmp(a, "--seed") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v))
-        return usage_error("--seed takes a whole number%s", "");
-      o.seed = v;
-    } else if (strcmp(a, "--init") == 0) {
-      const char *x = i + 1 < argc ? argv[++i] : "";
-      if (strcmp(x, "hfc") == 0)
-        o.init = MCO_INIT_HIERARCHICAL;
-      else if (strcmp(x, "grow") == 0)
-        o.init = MCO_INIT_GROW;
-      else
-        return usage_error("--init takes hfc or grow, not '%s'", x);
-    } else if (strcmp(a, "--place") == 0) {
-      const char *x = i + 1 < argc ? argv[++i] : "";
-      if (strcmp(x, "vertex") == 0)
-        o.placement = MCO_PLACE_VERTEX;
-      else if (strcmp(x, "surface") == 0)
-        o.placement = MCO_PLACE_SURFACE;
-      else if (strcmp(x, "qem") == 0)
-        o.placement = MCO_PLACE_QEM;
-      else
-        return usage_error("--place takes surface, qem or vertex, not '%s'", x);
+    const mco_coarsen_option_info *option = coarsen_option(a);
+    if (option) {
+      const char *value = i + 1 < argc ? argv[++i] : NULL;
+      char message[1200];
+      if (mco_coarsen_option_parse(&run->options, a, value, message, sizeof message) != MCO_OK)
+        return usage_error("%s", message);
+      if (option->kind == MCO_OPTION_VERTICES) run->n_text = value;
+    } else if (strcmp(a, "--json") == 0) {
+      run->json = 1;
     } else if (strcmp(a, "--clusters") == 0) {
-      if (i + 1 >= argc) return usage_error("--clusters takes a .ply file%s", "");
-      clusters_path = argv[++i];
+      if (i + 1 >= argc) return usage_error("--clusters takes a .ply file");
+      run->clusters_path = argv[++i];
     } else if (strcmp(a, "--report") == 0) {
-      if (i + 1 >= argc) return usage_error("--report takes an .html file%s", "");
-      report_path = argv[++i];
-    } else if (strcmp(a, "--relax") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
-        return usage_error("--relax takes a whole number of rounds from 0 (none) to 100%s", "");
-      o.relax_rounds = v == 0 ? -1 : (int)v;
-    } else if (strcmp(a, "--optimize") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 100)
-        return usage_error(
-            "--optimize takes a whole number of rounds from 0 (the dual as placed) to 100%s", "");
-      o.optimize_rounds = v == 0 ? -1 : (int)v;
-    } else if (strcmp(a, "--min-handle") == 0) {
-      double x = -1;
-      if (i + 1 >= argc || !parse_double(argv[++i], &x) || !(x >= 0 && x <= 100))
-        return usage_error(
-            "--min-handle takes a number of cluster diameters from 0 (keep every "
-            "handle) to 100%s",
-            "");
-      o.min_handle = x == 0 ? -1 : x;
-    } else if (strcmp(a, "--sharp") == 0) {
-      double x = -1;
-      if (i + 1 >= argc || !parse_double(argv[++i], &x) || !(x >= 0 && x <= 180))
-        return usage_error("--sharp takes an angle in degrees from 0 (none) to 180%s", "");
-      o.sharp_angle = x == 0 ? -1 : x;
-    } else if (strcmp(a, "--adapt") == 0) {
-      if (i + 1 >= argc || !parse_double(argv[++i], &o.adapt) || !(o.adapt >= 1 && o.adapt <= 10))
-        return usage_error(
-            "--adapt takes the largest ratio of sizes between neighbouring triangles, from 1 "
-            "(uniform) to 10%s",
-            "");
-    } else if (strcmp(a, "--faces-per-cluster") == 0) {
-      if (i + 1 >= argc || !parse_double(argv[++i], &o.faces_per_cluster) ||
-          !(o.faces_per_cluster >= 1 && o.faces_per_cluster <= 1000))
-        return usage_error("--faces-per-cluster takes a number from 1 to 1000%s", "");
-    } else if (strcmp(a, "--weld-tolerance") == 0) {
-      if (i + 1 >= argc || !parse_double(argv[++i], &o.clean.weld_tolerance) ||
-          o.clean.weld_tolerance < 0 || o.clean.weld_tolerance > 0.1)
-        return usage_error("--weld-tolerance takes a number from 0 to 0.1%s", "");
-    } else if (strcmp(a, "--threads") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v > 64)
-        return usage_error("--threads takes a whole number from 0 (all cores) to 64%s", "");
-      o.clean.threads = (int)v;
+      if (i + 1 >= argc) return usage_error("--report takes an .html file");
+      run->report_path = argv[++i];
     } else if (a[0] == '-' && a[1]) {
       return usage_error("coarsen: unknown option '%s'", a);
-    } else if (!in) {
-      in = a;
-    } else if (!out) {
-      out = a;
+    } else if (!run->in) {
+      run->in = a;
+    } else if (!run->out) {
+      run->out = a;
     } else {
       return usage_error("coarsen: unexpected argument '%s'", a);
     }
   }
-  if (!in || !out) return usage_error("coarsen: needs an input and an output file%s", "");
-  if (!n_text)
-    return usage_error("coarsen: -n is required (a vertex count or a share like 5%%)%s", "");
-  if (mco_format_from_path(out, NULL) == MCO_FORMAT_UNKNOWN)
-    return usage_error(
-        "coarsen: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)", out);
-  if (clusters_path && mco_format_from_path(clusters_path, NULL) != MCO_FORMAT_PLY)
-    return usage_error("--clusters writes a .ply file, not '%s'", clusters_path);
-  if (report_path) {
-    size_t len = strlen(report_path);
-    if (!((len > 5 && strcasecmp(report_path + len - 5, ".html") == 0) ||
-          (len > 4 && strcasecmp(report_path + len - 4, ".htm") == 0)))
-      return usage_error("--report writes an .html file, not '%s'", report_path);
-    /* a folder that is not there fails now, not after the run */
-    char folder[4096];
-    snprintf(folder, sizeof folder, "%s", report_path);
-    char *slash = strrchr(folder, '/');
-    if (!slash)
-      snprintf(folder, sizeof folder, ".");
-    else
-      slash[slash == folder] = 0; /* "/x.html": the root */
-    if (access(folder, W_OK | X_OK) != 0) {
-      char message[1400];
-      snprintf(message, sizeof message, "%.600s: cannot write: %s (in folder %.600s)", report_path,
-               strerror(errno), folder);
-      return coarsen_failure(json, in, MCO_ERROR_WRITE, EXIT_OUTPUT, "report", message, NULL);
-    }
-  }
-  o.keep_clusters = clusters_path != NULL || report_path != NULL;
-  progress_state progress = {!quiet && isatty(2), 0};
-  o.progress = show_progress;
-  o.progress_user = &progress;
-  signal(SIGINT, on_interrupt);
+  if (!run->in || !run->out) return usage_error("coarsen: needs an input and an output file");
+  if (!run->n_text)
+    return usage_error("coarsen: -n is required (a vertex count or a share like 5%%)");
+  return EXIT_OK;
+}
 
-  double t0 = mco_seconds();
-  mco_mesh mesh;
-  mco_error error;
+/* The outputs' formats, and the --report page's folder, before the run. */
+static int check_outputs(const coarsen_run *run) {
+  if (mco_format_from_path(run->out, NULL) == MCO_FORMAT_UNKNOWN)
+    return usage_error(
+        "coarsen: unknown output format '%s' (use .ply, .obj, .off or .stl, optionally .gz)",
+        run->out);
+  if (run->clusters_path && mco_format_from_path(run->clusters_path, NULL) != MCO_FORMAT_PLY)
+    return usage_error("--clusters writes a .ply file, not '%s'", run->clusters_path);
+  const char *page = run->report_path;
+  if (!page) return EXIT_OK;
+  size_t len = strlen(page);
+  if (!((len > 5 && strcasecmp(page + len - 5, ".html") == 0) ||
+        (len > 4 && strcasecmp(page + len - 4, ".htm") == 0)))
+    return usage_error("--report writes an .html file, not '%s'", page);
+  /* a folder that is not there fails now, not after the run */
+  char folder[4096];
+  snprintf(folder, sizeof folder, "%s", page);
+  char *slash = strrchr(folder, '/');
+  if (!slash)
+    snprintf(folder, sizeof folder, ".");
+  else
+    slash[slash == folder] = 0; /* "/x.html": the root */
+  if (access(folder, W_OK | X_OK) == 0) return EXIT_OK;
   char message[1400];
-  mco_result r = mco_read(in, &mesh, &error);
-  if (r != MCO_OK) {
-    mco_error_format(&error, message, sizeof message);
-    return coarsen_failure(json, in, r, exit_code_for(r, 1), "read", message, NULL);
-  }
-  int code = EXIT_OK;
-  double t1 = mco_seconds();
-  mco_mesh_stats input_stats;
-  memset(&input_stats, 0, sizeof input_stats);
-  if (json) r = mco_mesh_stats_compute(&mesh, &input_stats);
-  mco_mesh coarse;
-  mco_coarsen_report report;
-  memset(&report, 0, sizeof report);
+  snprintf(message, sizeof message, "%.600s: cannot write: %s (in folder %.600s)", page,
+           strerror(errno), folder);
+  return coarsen_failure(run, MCO_ERROR_WRITE, EXIT_OUTPUT, "report", message);
+}
+
+static int read_input(coarsen_run *run) {
+  run->options.keep_clusters = run->clusters_path != NULL || run->report_path != NULL;
+  run->progress.show = !quiet && isatty(2);
+  run->options.progress = show_progress;
+  run->options.progress_user = &run->progress;
+  signal(SIGINT, on_interrupt);
+  run->t0 = mco_seconds();
+  mco_error error;
+  mco_result r = mco_read(run->in, &run->mesh, &error);
+  run->t1 = mco_seconds();
+  if (r == MCO_OK) return EXIT_OK;
+  char message[1400];
+  mco_error_format(&error, message, sizeof message);
+  return coarsen_failure(run, r, exit_code_for(r, 1), "read", message);
+}
+
+/* The coarsening; on failure what went wrong, and the exit code. */
+static int coarsen_input(coarsen_run *run) {
+  mco_result r = MCO_OK;
+  if (run->json) r = mco_mesh_stats_compute(&run->mesh, &run->input_stats);
   /* the report needs the input as read: only then is it kept */
   if (r == MCO_OK)
-    r = report_path ? mco_coarsen(&mesh, &o, &coarse, &report)
-                    : mco_coarsen_consume(&mesh, &o, &coarse, &report);
-  if (!report_path) mco_mesh_free(&mesh);
-  if (progress.shown) fputc('\n', stderr);
-  double t2 = mco_seconds();
-  if (r != MCO_OK) {
-    code = exit_code_for(r, 1);
-    if (r == MCO_ERROR_RANGE) {
-      snprintf(message, sizeof message,
-               "%s: -n %u is out of range: this mesh takes %u to %u vertices", in, report.n_asked,
-               report.n_min, report.n_max);
-      code = EXIT_RANGE;
-    } else if (r == MCO_ERROR_CANCELLED) {
-      snprintf(message, sizeof message, "interrupted, nothing written");
-      code = EXIT_INTERRUPTED;
-    } else if (r == MCO_ERROR_INTERNAL) {
-      snprintf(message, sizeof message,
-               "%s: internal error in stage %s making %u vertices (a bug: please report it)", in,
-               report.stage ? report.stage : "coarsen", report.n_asked);
-      code = EXIT_INTERNAL;
-    } else {
-      snprintf(message, sizeof message, "%s: %s", in, mco_result_string(r));
-    }
-    code = coarsen_failure(json, in, r, code, report.stage, message, &report);
-    mco_coarsen_report_free(&report);
-    mco_mesh_free(&mesh);
-    return code;
+    r = run->report_path
+            ? mco_coarsen(&run->mesh, &run->options, &run->coarse, &run->report)
+            : mco_coarsen_consume(&run->mesh, &run->options, &run->coarse, &run->report);
+  if (!run->report_path) mco_mesh_free(&run->mesh);
+  if (run->progress.shown) fputc('\n', stderr);
+  run->t2 = mco_seconds();
+  if (r == MCO_OK) return EXIT_OK;
+  const mco_coarsen_report *report = &run->report;
+  char message[1400];
+  int code = exit_code_for(r, 1);
+  if (r == MCO_ERROR_RANGE) {
+    snprintf(message, sizeof message,
+             "%s: -n %u is out of range: this mesh takes %u to %u vertices", run->in,
+             report->n_asked, report->n_min, report->n_max);
+    code = EXIT_RANGE;
+  } else if (r == MCO_ERROR_CANCELLED) {
+    snprintf(message, sizeof message, "interrupted, nothing written");
+    code = EXIT_INTERRUPTED;
+  } else if (r == MCO_ERROR_INTERNAL) {
+    snprintf(message, sizeof message,
+             "%s: internal error in stage %s making %u vertices (a bug: please report it)", run->in,
+             report->stage ? report->stage : "coarsen", report->n_asked);
+    code = EXIT_INTERNAL;
+  } else {
+    snprintf(message, sizeof message, "%s: %s", run->in, mco_result_string(r));
   }
+  return coarsen_failure(run, r, code, report->stage, message);
+}
+
+/* What the JSON and the page say beyond the library's report. */
+static mco_coarsen_json_extras extras_of(const coarsen_run *run) {
+  mco_coarsen_json_extras extras = {run->in,          run->out,          &run->input_stats,
+                                    run->n_text,      run->t1 - run->t0, run->t3 - run->t2,
+                                    run->t3 - run->t0};
+  return extras;
+}
+
+/* The output, the clusters and the --report page. */
+static int write_outputs(coarsen_run *run) {
+  mco_error error;
+  char message[1400];
   mco_write_options write_options;
   memset(&write_options, 0, sizeof write_options);
-  r = mco_write(out, &coarse, &write_options, &error);
-  if (r == MCO_OK && clusters_path) {
+  mco_result r = mco_write(run->out, &run->coarse, &write_options, &error);
+  if (r == MCO_OK && run->clusters_path) {
     mco_write_options labelled;
     memset(&labelled, 0, sizeof labelled);
-    labelled.face_labels = report.face_cluster;
-    r = mco_write(clusters_path, &report.clusters, &labelled, &error);
+    labelled.face_labels = run->report.face_cluster;
+    r = mco_write(run->clusters_path, &run->report.clusters, &labelled, &error);
   }
-  double t3 = mco_seconds();
+  run->t3 = mco_seconds();
   if (r != MCO_OK) {
     mco_error_format(&error, message, sizeof message);
-    code = coarsen_failure(json, in, r, exit_code_for(r, 0), "write", message, &report);
-    mco_mesh_free(&coarse);
-    mco_coarsen_report_free(&report);
-    mco_mesh_free(&mesh);
-    return code;
+    return coarsen_failure(run, r, exit_code_for(r, 0), "write", message);
   }
-  mco_coarsen_json_extras extras = {in, out, &input_stats, n_text, t1 - t0, t3 - t2, t3 - t0};
   if (!quiet)
-    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces (%.2f s)\n", out,
-            coarse.vertex_count, coarse.face_count, t3 - t0);
-  if (report_path) {
-    r = mco_write_report_html(report_path, &mesh, &coarse, &report, &o, &extras, &error);
-    mco_mesh_free(&mesh);
-    if (r != MCO_OK) {
-      mco_error_format(&error, message, sizeof message);
-      code = coarsen_failure(json, in, r, exit_code_for(r, 0), "report", message, &report);
-      mco_mesh_free(&coarse);
-      mco_coarsen_report_free(&report);
-      return code;
-    }
-    if (!quiet)
-      fprintf(stderr, "meshcoarsen: wrote %s (%.2f s)\n", report_path, mco_seconds() - t3);
+    fprintf(stderr, "meshcoarsen: wrote %s: %u vertices, %u faces (%.2f s)\n", run->out,
+            run->coarse.vertex_count, run->coarse.face_count, run->t3 - run->t0);
+  if (!run->report_path) return EXIT_OK;
+  mco_coarsen_json_extras extras = extras_of(run);
+  r = mco_write_report_html(run->report_path, &run->mesh, &run->coarse, &run->report, &run->options,
+                            &extras, &error);
+  mco_mesh_free(&run->mesh);
+  if (r != MCO_OK) {
+    mco_error_format(&error, message, sizeof message);
+    return coarsen_failure(run, r, exit_code_for(r, 0), "report", message);
   }
-  if (json) {
-    char *text = mco_coarsen_json(&report, &o, &coarse, &extras);
-    if (text)
-      printf("%s\n", text);
-    else
-      r = MCO_ERROR_OUT_OF_MEMORY;
+  if (!quiet)
+    fprintf(stderr, "meshcoarsen: wrote %s (%.2f s)\n", run->report_path, mco_seconds() - run->t3);
+  return EXIT_OK;
+}
+
+/* With --json, the run's object on stdout; stdout flushed. */
+static int print_json(const coarsen_run *run) {
+  if (run->json) {
+    mco_coarsen_json_extras extras = extras_of(run);
+    char *text = mco_coarsen_json(&run->report, &run->options, &run->coarse, &extras);
+    if (!text) return exit_code_for(MCO_ERROR_OUT_OF_MEMORY, 1);
+    printf("%s\n", text);
     mco_free(text);
   }
-  mco_mesh_free(&coarse);
-  mco_coarsen_report_free(&report);
-  if (r != MCO_OK) return exit_code_for(r, 1);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     fprintf(stderr, "meshcoarsen: cannot write to standard output\n");
     return EXIT_OUTPUT;
@@ -668,18 +646,35 @@ static int command_coarsen(int argc, char **argv) {
   return EXIT_OK;
 }
 
+static int command_coarsen(int argc, char **argv) {
+  coarsen_run run;
+  memset(&run, 0, sizeof run);
+  int code = parse_coarsen(argc, argv, &run);
+  if (code == EXIT_OK) code = check_outputs(&run);
+  if (code == EXIT_OK) code = read_input(&run);
+  if (code == EXIT_OK) code = coarsen_input(&run);
+  if (code == EXIT_OK) code = write_outputs(&run);
+  if (code == EXIT_OK) code = print_json(&run);
+  mco_mesh_free(&run.mesh);
+  mco_mesh_free(&run.coarse);
+  mco_coarsen_report_free(&run.report);
+  return code;
+}
+
 /* ---- compare ---- */
 
 static int command_compare(int argc, char **argv) {
   const char *paths[2] = {NULL, NULL};
   int json = 0;
-  uint64_t samples = 200000;
+  uint64_t samples = MCO_DEFAULT_COMPARE_SAMPLES;
   for (int i = 0; i < argc; ++i) {
     if (strcmp(argv[i], "--json") == 0) {
       json = 1;
     } else if (strcmp(argv[i], "--samples") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &samples) || samples < 1000 || samples > 100000000)
-        return usage_error("--samples takes a whole number from 1000 to 100000000%s", "");
+      if (i + 1 >= argc || !parse_u64(argv[++i], &samples) || samples < MCO_MIN_COMPARE_SAMPLES ||
+          samples > MCO_MAX_COMPARE_SAMPLES)
+        return usage_error("--samples takes a whole number from %d to %d", MCO_MIN_COMPARE_SAMPLES,
+                           MCO_MAX_COMPARE_SAMPLES);
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return usage_error("compare: unknown option '%s'", argv[i]);
     } else if (!paths[0]) {
@@ -690,7 +685,7 @@ static int command_compare(int argc, char **argv) {
       return usage_error("compare: unexpected argument '%s'", argv[i]);
     }
   }
-  if (!paths[1]) return usage_error("compare: needs a reference and a mesh%s", "");
+  if (!paths[1]) return usage_error("compare: needs a reference and a mesh");
   mco_mesh meshes[2];
   for (int k = 0; k < 2; ++k) {
     int code = read_or_report(paths[k], &meshes[k]);
@@ -701,7 +696,8 @@ static int command_compare(int argc, char **argv) {
   }
   double t0 = mco_seconds();
   mco_compare_result c;
-  mco_result r = mco_compare(&meshes[0], &meshes[1], (uint32_t)samples, 1, &c);
+  mco_result r =
+      mco_compare(&meshes[0], &meshes[1], (uint32_t)samples, MCO_DEFAULT_COMPARE_SEED, &c);
   double t1 = mco_seconds();
   if (r != MCO_OK) {
     fprintf(stderr, "meshcoarsen: compare: %s\n", mco_result_string(r));
@@ -756,7 +752,7 @@ static int command_render(int argc, char **argv) {
   memset(&o, 0, sizeof o);
   for (int i = 0; i < argc; ++i) {
     if (strcmp(argv[i], "--compare") == 0) {
-      if (i + 1 >= argc) return usage_error("--compare takes a mesh file%s", "");
+      if (i + 1 >= argc) return usage_error("--compare takes a mesh file");
       paths[1] = argv[++i];
     } else if (strcmp(argv[i], "--no-edges") == 0) {
       o.no_edges = 1;
@@ -767,7 +763,7 @@ static int command_render(int argc, char **argv) {
       char tail = 0;
       if (i + 1 >= argc || sscanf(argv[++i], "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 ||
           w > 8192 || h > 8192)
-        return usage_error("--size takes WIDTHxHEIGHT, each from 16 to 8192%s", "");
+        return usage_error("--size takes WIDTHxHEIGHT, each from 16 to 8192");
       o.width = w, o.height = h;
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return usage_error("render: unknown option '%s'", argv[i]);
@@ -779,7 +775,7 @@ static int command_render(int argc, char **argv) {
       return usage_error("render: unexpected argument '%s'", argv[i]);
     }
   }
-  if (!paths[0] || !out) return usage_error("render: needs a mesh and an output .png%s", "");
+  if (!paths[0] || !out) return usage_error("render: needs a mesh and an output .png");
   size_t len = strlen(out);
   if (len < 4 || strcasecmp(out + len - 4, ".png") != 0)
     return usage_error("render: the output is a .png file, not '%s'", out);
@@ -846,7 +842,7 @@ static int command_render(int argc, char **argv) {
     mco_free(labels[k]);
   }
   if (r != MCO_OK) {
-    report_error(&error);
+    print_error(&error);
     return exit_code_for(r, 0);
   }
   if (!quiet) fprintf(stderr, "meshcoarsen: wrote %s\n", out);
@@ -884,19 +880,13 @@ static int command_batch(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-  /* Keep freed memory of small blocks in the heap for the next stage (on
-     virtual machines a page touched for the first time costs far more than
-     reused memory), but give arrays of 4 MiB and more their own mappings,
-     returned when freed: kept in the heap, they fragment it, and the peak
-     grows by a sixth on the dragon (measured: 139 against 156-181 MiB, for
-     4% more time). */
-  mallopt(M_MMAP_THRESHOLD, 4 * 1024 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+  /* the lower peak of memory of big runs (meshcoarsen.h says how) */
+  mco_tune_allocator();
   int first = 1;
   while (first < argc && argv[first][0] == '-') {
     const char *a = argv[first];
     if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-      fputs(usage_text, stdout);
+      print_usage(stdout);
       return EXIT_OK;
     }
     if (strcmp(a, "--version") == 0) {
@@ -911,7 +901,7 @@ int main(int argc, char **argv) {
     return usage_error("unknown option '%s'", a);
   }
   if (first >= argc) {
-    fputs(usage_text, stderr);
+    print_usage(stderr);
     return EXIT_USAGE;
   }
   const char *command = argv[first];
@@ -920,7 +910,7 @@ int main(int argc, char **argv) {
   for (int i = 0; i < rest; ++i) {
     if (strcmp(args[i], "-q") == 0 || strcmp(args[i], "--quiet") == 0) quiet = 1;
     if (strcmp(args[i], "-h") == 0 || strcmp(args[i], "--help") == 0) {
-      fputs(usage_text, stdout);
+      print_usage(stdout);
       return EXIT_OK;
     }
   }
