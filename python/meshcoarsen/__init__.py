@@ -24,7 +24,8 @@ import time
 
 import numpy as np
 
-from ._binding import ffi, json_version, lib, version
+from . import _options
+from ._binding import constants, ffi, json_version, lib, version
 from ._batch import batch
 
 __version__ = version
@@ -32,6 +33,7 @@ __all__ = [
     "MeshcoarsenError",
     "batch",
     "coarsen",
+    "coarsen_options",
     "compare",
     "demo",
     "from_meshio",
@@ -75,6 +77,12 @@ def _path(path):
     if not isinstance(path, (str, bytes, os.PathLike)):
         raise TypeError("a path (str, bytes or os.PathLike) is needed, not %s" % type(path).__name__)
     return os.fsencode(path)
+
+
+def _unsigned(value, name):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value < 2**64:
+        raise ValueError("%s must be a whole number from 0 to 2^64 - 1, not %r" % (name, value))
+    return int(value)
 
 
 # ---- arrays <-> the library's meshes ----
@@ -211,12 +219,14 @@ def demo(resolution=160, seed=0):
 # ---- reports ----
 
 
-def info(source, weld_tolerance=0.0):
+def info(source, weld_tolerance=None):
     """Statistics of a mesh as read and after clean-up, its components and
     what the clean-up did: the dict of `meshcoarsen info --json`. `source`
-    is a path or a (vertices, faces) pair."""
-    clean = ffi.new("mco_clean_options *")
-    clean.weld_tolerance = _ranged(weld_tolerance, "weld_tolerance", 0.0, 0.1)
+    is a path or a (vertices, faces) pair; weld_tolerance is coarsen's
+    (None: the library's default, bit-identical positions only)."""
+    scratch = ffi.new("mco_coarsen_options *")
+    _options.set_options(scratch, {"weld_tolerance": weld_tolerance})
+    clean = ffi.addressof(scratch, "clean")
     seconds = ffi.new("mco_info_seconds *")
     path = ffi.NULL
     if isinstance(source, (str, bytes, os.PathLike)):
@@ -245,13 +255,16 @@ def info(source, weld_tolerance=0.0):
         lib.mco_clean_report_free(report)
 
 
-def compare(reference, mesh, samples=200000, seed=1):
+def compare(reference, mesh, samples=constants["MCO_DEFAULT_COMPARE_SAMPLES"],
+            seed=constants["MCO_DEFAULT_COMPARE_SEED"]):
     """Quality of `mesh` (Q, angles, valence, self-intersections), two-sided
     Hausdorff and RMS distances to `reference` in % of its diagonal, and the
     topology of both: the dict of `meshcoarsen compare --json`. Each is a
-    (vertices, faces) pair or a path."""
-    if not isinstance(samples, numbers.Integral) or not 1000 <= samples <= 100000000:
-        raise ValueError("samples must be a whole number from 1000 to 100000000, not %r" % (samples,))
+    (vertices, faces) pair or a path. samples: points a side (the library's
+    MCO_DEFAULT_COMPARE_SAMPLES unless given, as the program's)."""
+    low, high = constants["MCO_MIN_COMPARE_SAMPLES"], constants["MCO_MAX_COMPARE_SAMPLES"]
+    if isinstance(samples, bool) or not isinstance(samples, numbers.Integral) or not low <= samples <= high:
+        raise ValueError("samples must be a whole number from %d to %d, not %r" % (low, high, samples))
     a, b = _as_mesh(reference, "reference"), _as_mesh(mesh, "mesh")
     result = ffi.new("mco_compare_result *")
     start = time.monotonic()
@@ -266,65 +279,31 @@ def compare(reference, mesh, samples=200000, seed=1):
 # ---- coarsening ----
 
 
-def _unsigned(value, name):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value < 2**64:
-        raise ValueError("%s must be a whole number from 0 to 2^64 - 1, not %r" % (name, value))
-    return int(value)
+def coarsen_options():
+    """The options coarsen() takes by keyword, as the library's table gives
+    them (the program's coarsen options, `meshcoarsen --help`): one dict
+    each with its "keyword" (min_handle), the program's "flag"
+    (--min-handle), "kind" ("seed", "count", "real" or "choice"), "help",
+    "default", and "min", "max" and "min_meaning" or "choices"."""
+    return [dict(entry) for entry in _options.KEYWORDS.values()]
 
 
-def _ranged(value, name, low, high):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not low <= value <= high:
-        raise ValueError("%s must be a number from %g to %g, not %r" % (name, low, high, value))
-    return float(value)
-
-
-_INIT = {"hfc": "MCO_INIT_HIERARCHICAL", "grow": "MCO_INIT_GROW"}
-_PLACE = {"surface": "MCO_PLACE_SURFACE", "qem": "MCO_PLACE_QEM", "vertex": "MCO_PLACE_VERTEX"}
-
-
-def _choice(value, name, table):
-    if value not in table:
-        raise ValueError("%s must be one of %s, not %r" % (name, ", ".join(table), value))
-    return getattr(lib, table[value])
-
-
-def coarsen(
-    vertices,
-    faces,
-    n,
-    *,
-    seed=0,
-    init="hfc",
-    place="surface",
-    relax=1,
-    optimize=None,
-    min_handle=1.0,
-    adapt=1.0,
-    sharp=None,
-    faces_per_cluster=8.0,
-    threads=0,
-    weld_tolerance=0.0,
-    clusters=None,
-    report=None,
-    return_map=False,
-):
+def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False, **options):
     """A mesh of exactly n vertices, manifold, oriented like the input:
     (vertices float64 (n, 3), faces int32 (M, 3), report dict).
 
     n: an int is the vertex count; a float in (0, 1] a share of the cleaned
     input's vertices. The options are the program's (`meshcoarsen coarsen
-    --help`): seed, init ("hfc" or "grow"), place ("surface", "qem" or
-    "vertex"), relax (rounds, 0 to 100), optimize (rounds of optimisation
-    at fixed n, 0 to 100, 0 the dual as placed; None: the library's
-    default, MCO_DEFAULT_OPTIMIZE_ROUNDS), min_handle (cluster diameters, 0
-    keeps every handle), adapt (1 uniform, up to 10: sizes follow the
-    curvature, neighbouring triangles' sizes in a ratio of about adapt at
-    most), sharp (degrees, 0 to 180, 0 none; None: the library's default,
-    MCO_DEFAULT_SHARP_ANGLE), faces_per_cluster (1 to 1000), threads (0: the
-    machine's cores; the result does not depend on it), weld_tolerance (0 to
-    0.1 of the diagonal), clusters (a .ply path: the clustered input with
-    each face's cluster), report (an .html path: the page of `coarsen
-    --report`; both folders are checked before the run). The report is the dict of `coarsen --json`
+    --help`), by its long names with _ for -, from the library's table
+    (coarsen_options()); only those given reach the library, which checks
+    them and fills in its defaults (None: not given). A name it does not
+    know or a value out of range raises ValueError with its message:
+
+    {options}
+
+    clusters (a .ply path: the clustered input with each face's cluster),
+    report (an .html path: the page of `coarsen --report`; both folders are
+    checked before the run). The report is the dict of `coarsen --json`
     (docs/json.md), with file names None. With return_map=True it also has
     "face_vertex": a numpy int32 array of len(faces), for each input face
     the output vertex whose cluster holds it (to pool per-face features
@@ -345,27 +324,7 @@ def coarsen(
         if not 0.0 < n <= 1.0:
             raise ValueError("n as a share must be in (0, 1], not %r" % (n,))
         o.share, n_text = float(n), "%.15g%%" % (100.0 * float(n))
-    o.seed = _unsigned(seed, "seed")
-    o.init = _choice(init, "init", _INIT)
-    o.placement = _choice(place, "place", _PLACE)
-    if isinstance(relax, bool) or not isinstance(relax, numbers.Integral) or not 0 <= relax <= 100:
-        raise ValueError("relax must be a whole number of rounds from 0 to 100, not %r" % (relax,))
-    o.relax_rounds = -1 if relax == 0 else int(relax)
-    if optimize is not None:
-        if isinstance(optimize, bool) or not isinstance(optimize, numbers.Integral) or not 0 <= optimize <= 100:
-            raise ValueError("optimize must be a whole number of rounds from 0 to 100, not %r" % (optimize,))
-        o.optimize_rounds = -1 if optimize == 0 else int(optimize)
-    handle = _ranged(min_handle, "min_handle", 0.0, 100.0)
-    o.min_handle = -1.0 if handle == 0 else handle
-    o.adapt = _ranged(adapt, "adapt", 1.0, 10.0)
-    if sharp is not None:
-        angle = _ranged(sharp, "sharp", 0.0, 180.0)
-        o.sharp_angle = -1.0 if angle == 0 else angle
-    o.faces_per_cluster = _ranged(faces_per_cluster, "faces_per_cluster", 1.0, 1000.0)
-    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 0 <= threads <= 64:
-        raise ValueError("threads must be a whole number from 0 (all cores) to 64, not %r" % (threads,))
-    o.clean.threads = int(threads)
-    o.clean.weld_tolerance = _ranged(weld_tolerance, "weld_tolerance", 0.0, 0.1)
+    _options.set_options(o, options)
     if clusters is not None:
         clusters = _path(clusters)
         if lib.mco_format_from_path(clusters, ffi.NULL) != lib.MCO_FORMAT_PLY:
@@ -465,6 +424,11 @@ def coarsen(
         return v, f, report_dict
     finally:
         lib.mco_coarsen_report_free(report)
+
+
+if coarsen.__doc__:  # the options' lines from the library's table (none under python -OO)
+    coarsen.__doc__ = coarsen.__doc__.replace(
+        "{options}", "\n    ".join(_options.describe(entry) for entry in _options.KEYWORDS.values()))
 
 
 # ---- pictures ----

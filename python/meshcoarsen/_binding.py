@@ -1,7 +1,10 @@
 """Loads libmeshcoarsen through cffi (ABI mode) with the declarations of its
 own public header, so that the structs' layout is the header's: the
 preprocessor lines, the export marks and the C++ guard are left out, and
-cffi lays the structs out as the C compiler does."""
+cffi lays the structs out as the C compiler does. The header's whole-number
+constants (MCO_DEFAULT_COMPARE_SAMPLES, ...) are in `constants`. Loading
+tunes the process's allocator as the program does (mco_tune_allocator: the
+lower peak of memory of big runs)."""
 
 import os
 import re
@@ -35,7 +38,7 @@ def _declarations(header_text):
     text = "\n".join(lines)
     for name, value in numbers.items():
         text = re.sub(r"\b%s\b" % name, value, text)
-    return re.sub(r"\bMCO_API\s+", "", text)
+    return re.sub(r"\bMCO_API\s+", "", text), {name: int(value) for name, value in numbers.items()}
 
 
 def _load():
@@ -44,7 +47,8 @@ def _load():
     with open(header, encoding="utf-8") as f:
         text = f.read()
     ffi = FFI()
-    ffi.cdef(_declarations(text))
+    declarations, constants = _declarations(text)
+    ffi.cdef(declarations)
     lib = ffi.dlopen(library)
     wanted = re.search(r'#define MCO_VERSION_STRING "([^"]*)"', text).group(1)
     linked = ffi.string(lib.mco_version()).decode()
@@ -53,8 +57,8 @@ def _load():
             "meshcoarsen: the library %s is version %s, its header %s says %s"
             % (library, linked, header, wanted)
         )
-    json_version = int(re.search(r"#define MCO_JSON_VERSION (\d+)", text).group(1))
-    return ffi, lib, linked, json_version
+    lib.mco_tune_allocator()
+    return ffi, lib, linked, constants["MCO_JSON_VERSION"], constants
 
 
-ffi, lib, version, json_version = _load()
+ffi, lib, version, json_version, constants = _load()
