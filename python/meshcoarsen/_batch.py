@@ -11,7 +11,9 @@ output, the n and options asked, the report's figures, or the error. Files
 whose output is already there, made with the same n and options, are
 skipped (outputs are written whole or not at all), so a stopped batch goes
 on where it was; an output that would replace its input is an error of
-that file."""
+that file. The coarsening options are the library's table's (as the
+program's): checked by the library's parser before any file is run, passed
+to the program by name, none with a default of its own here."""
 
 import json
 import os
@@ -22,19 +24,8 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
-_VALUE_OPTIONS = {
-    "seed": "--seed",
-    "init": "--init",
-    "place": "--place",
-    "relax": "--relax",
-    "optimize": "--optimize",
-    "min_handle": "--min-handle",
-    "adapt": "--adapt",
-    "sharp": "--sharp",
-    "faces_per_cluster": "--faces-per-cluster",
-    "threads": "--threads",
-    "weld_tolerance": "--weld-tolerance",
-}
+from . import _options
+from ._binding import ffi
 
 
 def _program():
@@ -57,11 +48,19 @@ def _n_text(n):
 
 
 def _arguments(options):
+    """The program's arguments for the options (by keyword, sorted; None:
+    not given), each checked now by the library's parser: ValueError with
+    its message for a name or a value it refuses."""
+    scratch = ffi.new("mco_coarsen_options *")
     args = []
     for name, value in sorted(options.items()):
-        if name not in _VALUE_OPTIONS:
-            raise ValueError("batch: unknown option %r (known: %s)" % (name, ", ".join(sorted(_VALUE_OPTIONS))))
-        args += [_VALUE_OPTIONS[name], str(value)]
+        if value is None:
+            continue
+        _options.set_option(scratch, name, value)
+        entry = _options.KEYWORDS.get(str(name).lstrip("-").replace("-", "_"))
+        if entry is None:  # n, which batch takes as an argument of its own
+            raise ValueError("batch: %s is batch's argument n, not an option" % (name,))
+        args += [entry["flag"], _options.text(value)]
     return args
 
 
@@ -230,23 +229,33 @@ def _bar(done, total, line):
     sys.stderr.flush()
 
 
-_USAGE = """usage: meshcoarsen batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S]
-                         [--seed S] [--init hfc|grow] [--place surface|qem|vertex] [--relax R]
-                         [--optimize R] [--min-handle X] [--adapt G] [--sharp DEG] [--faces-per-cluster S] [--threads T] [--weld-tolerance T]
-each IN coarsened to OUTDIR/<its name> (its format), one line per file in OUTDIR/batch.jsonl;
-files already done are skipped; exit code 0 only when every file succeeded"""
+def _usage():
+    """The usage line, with the coarsening options of the library's table."""
+    lines, line = [], "usage: meshcoarsen batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S]"
+    for entry in _options.KEYWORDS.values():
+        word = " [%s %s]" % (entry["flag"], entry["value_name"])
+        if len(line) + len(word) > 100:
+            lines.append(line)
+            line = " " * 25
+        line += word
+    lines.append(line)
+    return "\n".join(lines) + (
+        "\neach IN coarsened to OUTDIR/<its name> (its format), one line per file in OUTDIR/batch.jsonl;"
+        "\nfiles already done are skipped; exit code 0 only when every file succeeded"
+        "\n(the options: meshcoarsen --help)")
 
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     inputs, outdir, n, jobs, timeout, options, quiet = [], None, None, None, None, {}, False
-    flags = {v: k for k, v in _VALUE_OPTIONS.items()}
+    flags = {entry["flag"]: keyword for keyword, entry in _options.KEYWORDS.items()}
+    scratch = ffi.new("mco_coarsen_options *")
     i = 0
     try:
         while i < len(argv):
             a = argv[i]
             if a in ("-h", "--help"):
-                print(_USAGE)
+                print(_usage())
                 return 0
             if a in ("-q", "--quiet"):
                 quiet = True
@@ -267,7 +276,8 @@ def main(argv=None):
                     timeout = float(value)
                     if not timeout > 0:
                         raise ValueError("--timeout takes a positive number of seconds")
-                else:
+                else:  # checked now, the message naming it as given here
+                    _options.set_option(scratch, a, value)
                     options[flags[a]] = value
             elif a.startswith("-") and a != "-":
                 raise ValueError("unknown option %r" % a)
@@ -277,7 +287,7 @@ def main(argv=None):
         if not inputs or outdir is None or n is None:
             raise ValueError("needs input files, -o OUTDIR and -n N|P%")
     except ValueError as e:
-        sys.stderr.write("meshcoarsen batch: %s\n%s\n" % (e, _USAGE))
+        sys.stderr.write("meshcoarsen batch: %s\n%s\n" % (e, _usage()))
         return 2
     show = not quiet and sys.stderr.isatty()
     try:
