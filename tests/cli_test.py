@@ -115,6 +115,7 @@ with tempfile.TemporaryDirectory() as tmp:
     ok = ok and d["options"]["place"] == "surface" and d["options"]["init"] == "hfc" and d["options"]["relax"] == 1
     ok = ok and d["options"]["min_handle"] == 1
     check("coarsen --json has every key, defaults named", ok)
+    d0_default = d
     ok = d is not None and all(b < a for a, b in zip(d["energy_per_pass"], d["energy_per_pass"][1:-1]))
     check("coarsen energy falls at every pass that moves", ok)
     again = os.path.join(tmp, "again.ply")
@@ -168,6 +169,51 @@ with tempfile.TemporaryDirectory() as tmp:
     for bad in ("-1", "181", "x"):
         check("coarsen --sharp %s is a usage error" % bad,
               run("coarsen", demo, again, "-n", "200", "--sharp", bad).returncode == 2)
+    # the options come from the library's table: each bad value is a usage
+    # error that names the option, what it takes and the value given
+    for args, message in [
+        (("--relax", "101"), "--relax takes a whole number of rounds from 0 (none) to 100, not '101'"),
+        (("--optimize", "-1"), "--optimize takes a whole number of rounds from 0 (the dual as placed) to 100, not '-1'"),
+        (("--min-handle", "nan"), "--min-handle takes a number of cluster diameters from 0 (keep every handle) to 100, not 'nan'"),
+        (("--faces-per-cluster", "0.5"), "--faces-per-cluster takes a number from 1 to 1000, not '0.5'"),
+        (("--threads", "65"), "--threads takes a whole number from 0 (all cores) to 64, not '65'"),
+        (("--weld-tolerance", "0.2"), "--weld-tolerance takes a number from 0 to 0.1, not '0.2'"),
+        (("--seed", "-1"), "--seed takes a whole number from 0 to 2^64 - 1, not '-1'"),
+        (("--init", "k-means"), "--init takes hfc or grow, not 'k-means'"),
+        (("--place", "top"), "--place takes surface, qem or vertex, not 'top'"),
+        (("--relax",), "--relax takes a whole number of rounds from 0 (none) to 100\n"),
+    ]:
+        p = run("coarsen", demo, again, "-n", "200", *args)
+        check("coarsen %s: exit 2, the table's message" % " ".join(args),
+              p.returncode == 2 and message in p.stderr, p.stderr)
+    for n, message in [("0", "-n takes a positive whole number or a share like 5%, not '0'"),
+                       ("101%", "-n: '101%' is not a share in (0%, 100%]")]:
+        p = run("coarsen", demo, again, "-n", n)
+        check("coarsen -n %s is a usage error" % n, p.returncode == 2 and message in p.stderr, p.stderr)
+    p = run("coarsen", demo, again, "-n", "200", "--min_handle", "1")
+    check("coarsen takes the program's spelling only (--min-handle, not --min_handle)",
+          p.returncode == 2 and "unknown option '--min_handle'" in p.stderr, p.stderr)
+    p = run("info", demo, "--weld-tolerance", "abc")
+    check("info --weld-tolerance is coarsen's", p.returncode == 2 and "not 'abc'" in p.stderr, p.stderr)
+    # the help lists every option of the table with its default
+    p = run("--help")
+    for text in ("-n N|P%", "--seed S", "--init hfc|grow", "--place surface|qem|vertex", "--relax R",
+                 "--optimize R", "--min-handle X", "--adapt G", "--sharp DEG", "--faces-per-cluster S",
+                 "--threads T", "--weld-tolerance T", "default hfc", "default surface"):
+        check("help lists %s" % text, text in p.stdout)
+    helped = " ".join(p.stdout.split())
+    for text in ("0 (none) to 100, default 1", "0 (the dual as placed) to 100, default 3",
+                 "0 (keep every handle) to 100, default 1", "1 (uniform) to 10, default 1",
+                 "0 (none) to 180, default 40", "1 to 1000, default 8"):
+        check("help says %s" % text, text in helped)
+    # the defaults of the table are the run's: given or not, the same bytes and options
+    p = run("coarsen", demo, again, "-n", "200", "--relax", "1", "--optimize", "3", "--min-handle", "1",
+            "--adapt", "1", "--sharp", "40", "--faces-per-cluster", "8", "--init", "hfc", "--place", "surface",
+            "--json")
+    dd = json.loads(p.stdout) if p.returncode == 0 else None
+    check("coarsen with the defaults given: the bytes and the options of none given",
+          dd is not None and dd["options"] == d0_default["options"]
+          and open(again, "rb").read() == open(coarse, "rb").read(), p.stderr)
     code, di, _ = info(demo)
     p = run("coarsen", demo, below, "-n", "10%", "--json")
     d = json.loads(p.stdout) if p.returncode == 0 else None

@@ -14,6 +14,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -148,6 +149,58 @@ def test_n_out_of_range(small):
                           ("min_handle", -1), ("faces_per_cluster", 0.5), ("adapt", 0.9), ("adapt", 11), ("sharp", -1), ("sharp", 200), ("weld_tolerance", 1), ("seed", -1)]:
         with pytest.raises(ValueError, match=option):
             mc.coarsen(v, f, 10, **{option: value})
+
+
+def test_options_are_the_librarys(small):
+    v, f = small
+    # the library's messages: the option as spelled here, what it takes, the value given
+    for options, message in [
+        (dict(relax=101), "relax takes a whole number of rounds from 0 (none) to 100, not '101'"),
+        (dict(min_handle=-1.5), "min_handle takes a number of cluster diameters from 0 (keep every handle) to 100, "
+                                "not '-1.5'"),
+        (dict(place="top"), "place takes surface, qem or vertex, not 'top'"),
+        (dict(adapt=True), "adapt takes the largest ratio of sizes between neighbouring triangles, from 1 (uniform) "
+                           "to 10, not 'True'"),
+        (dict(threads=1.5), "threads takes a whole number from 0 (all cores) to 64, not '1.5'"),
+        (dict(colour="red"), "unknown option 'colour' (known: n, seed, init, place, relax, optimize, min_handle, "
+                             "adapt, sharp, faces_per_cluster, threads, weld_tolerance)"),
+    ]:
+        with pytest.raises(ValueError) as raised:
+            mc.coarsen(v, f, 10, **options)
+        assert str(raised.value) == message
+    # no defaults of the package's own: the table's, given or not (None: not given)
+    table = {entry["keyword"]: entry for entry in mc.coarsen_options()}
+    assert [entry["flag"] for entry in table.values()][:3] == ["--seed", "--init", "--place"]
+    assert (table["relax"]["default"], table["optimize"]["default"], table["min_handle"]["default"],
+            table["faces_per_cluster"]["default"], table["sharp"]["default"], table["init"]["default"]) == \
+        (1, 3, 1.0, 8.0, 40.0, "hfc")
+    plain = mc.coarsen(v, f, 50)
+    given = mc.coarsen(v, f, 50, sharp=None, optimize=None,
+                       **{k: e["default"] for k, e in table.items() if k not in ("sharp", "optimize")})
+    assert np.array_equal(plain[0], given[0]) and np.array_equal(plain[1], given[1])
+    assert plain[2]["options"] == given[2]["options"]
+    o = plain[2]["options"]
+    assert (o["relax"], o["optimize"], o["min_handle"], o["faces_per_cluster"], o["adapt"], o["sharp"], o["init"],
+            o["place"]) == (1, 3, 1, 8, 1, 40, "hfc", "surface")
+    with pytest.raises(ValueError, match="weld_tolerance takes a number from 0 to 0.1, not '1'"):
+        mc.info((v, f), weld_tolerance=1)
+    # compare's samples: the header's constant, as the program's
+    import inspect
+    assert inspect.signature(mc.compare).parameters["samples"].default == \
+        mc._binding.constants["MCO_DEFAULT_COMPARE_SAMPLES"] == 200000
+    # the allocator is tuned when the library is loaded (glibc)
+    assert mc.lib.mco_tune_allocator() == 1
+
+
+def test_options_every_value_as_the_program(tmp_path, bunny):
+    # a real given as the shortest text of its double reaches the library exactly
+    v, f, report = mc.coarsen(*bunny, 300, min_handle=0.1 + 0.2, adapt=np.float64(1.25), sharp=np.int64(35))
+    assert report["options"]["min_handle"] == 0.1 + 0.2
+    mine, theirs = tmp_path / "python.ply", tmp_path / "program.ply"
+    mc.write(mine, v, f)
+    run_program("coarsen", mesh_path("bunny"), str(theirs), "-n", "300", "--min-handle", repr(0.1 + 0.2),
+                "--adapt", "1.25", "--sharp", "35", "-q")
+    assert mine.read_bytes() == theirs.read_bytes()
 
 
 def test_file_errors_name_the_file_and_place(tmp_path):
@@ -446,6 +499,17 @@ def test_batch_timeout(tmp_path):
     assert not (tmp_path / "out" / "big.ply").exists()
     with pytest.raises(ValueError, match="unknown option"):
         mc.batch([big], tmp_path / "out", 10, colour="red")
+    # the options checked by the library before any file is run, with its message
+    with pytest.raises(ValueError, match=r"^relax takes a whole number of rounds from 0 \(none\) to 100, not '101'$"):
+        mc.batch([big], tmp_path / "never", 10, relax=101)
+    assert not (tmp_path / "never").exists()
+    run = subprocess.run([PROGRAM, "batch", str(big), "-o", str(tmp_path / "never"), "-n", "10", "--sharp", "200"],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "--sharp takes an angle in degrees from 0 (none) to 180, not '200'" in run.stderr
+    assert not (tmp_path / "never").exists()
+    usage = subprocess.run([sys.executable, "-m", "meshcoarsen", "batch", "--help"], capture_output=True,
+                           text=True).stdout
+    assert all("[%s %s]" % (e["flag"], e["value_name"]) in usage for e in mc.coarsen_options())
 
 
 def test_batch_on_a_dask_cluster(tmp_path, batch_inputs):
