@@ -44,6 +44,7 @@ set(MCO_SOURCES
   src/coarsen/changes.c src/coarsen/cluster.c src/coarsen/surgery.c src/coarsen/refine.c
   src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
   src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/coarsen.c
+  src/coarsen/options.c
   src/measure/compare.c
   src/report/json.c src/report/json_reports.c src/report/render.c src/report/html_report.c)
 
@@ -68,8 +69,8 @@ target_include_directories(meshcoarsen_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(meshcoarsen_shared PUBLIC ZLIB::ZLIB Threads::Threads m)
 
+# the program uses the public header only
 add_executable(meshcoarsen cli/main.c)
-target_include_directories(meshcoarsen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(meshcoarsen PRIVATE ${MCO_WARNINGS})
 target_link_libraries(meshcoarsen PRIVATE meshcoarsen_static)
 
