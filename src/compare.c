@@ -43,14 +43,47 @@ static const double *vertex_of(const mco_mesh *m, uint32_t f, int k) {
   return m->positions + 3 * (size_t)m->indices[3 * (size_t)f + (size_t)k];
 }
 
-static int sort_axis;
-static const double *sort_centre;
-static int compare_centre(const void *a, const void *b) {
-  double x = sort_centre[3 * (size_t)(*(const uint32_t *)a) + (size_t)sort_axis];
-  double y = sort_centre[3 * (size_t)(*(const uint32_t *)b) + (size_t)sort_axis];
-  if (x != y) return x < y ? -1 : 1;
-  uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
-  return i < j ? -1 : i > j;
+/* The nodes' triangles are sorted without shared state (any number of
+   threads build at once) in the order of their centres' coordinates on the
+   node's axis, ties by triangle index: a total order, so the permutation
+   is unique. Each triangle is a record of two words, an unsigned key in
+   the order of its coordinate, then its index. */
+
+/* x's bits as an unsigned key in the order of the doubles (-0 as +0). */
+static uint64_t order_key(double x) {
+  if (x == 0) x = 0;
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u >> 63 ? ~u : u | (1ull << 63);
+}
+
+/* By key, then by index. */
+static int compare_records(const void *a, const void *b) {
+  const uint64_t *x = (const uint64_t *)a, *y = (const uint64_t *)b;
+  if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1;
+  return x[1] < y[1] ? -1 : x[1] > y[1];
+}
+
+/* Sorts order[0 .. count) by their centres on `axis` through records
+   (room for 2 count words): many by a stable radix sort of the keys, then
+   each run of equal keys by index; few by qsort. 0 when out of memory. */
+static int sort_by_centre(uint32_t *order, uint32_t count, const double *centre, int axis,
+                          uint64_t *records) {
+  for (uint32_t i = 0; i < count; ++i) {
+    records[2 * (size_t)i] = order_key(centre[3 * (size_t)order[i] + (size_t)axis]);
+    records[2 * (size_t)i + 1] = order[i];
+  }
+  if (count < 512) {
+    qsort(records, count, 2 * sizeof(uint64_t), compare_records);
+  } else {
+    if (!mco_radix_sort(records, count, 2, 0)) return 0;
+    for (uint32_t i = 0, j; i < count; i = j) {
+      for (j = i + 1; j < count && records[2 * (size_t)j] == records[2 * (size_t)i];) ++j;
+      if (j - i > 1) qsort(records + 2 * (size_t)i, j - i, 2 * sizeof(uint64_t), compare_records);
+    }
+  }
+  for (uint32_t i = 0; i < count; ++i) order[i] = (uint32_t)records[2 * (size_t)i + 1];
+  return 1;
 }
 
 static mco_result bvh_build(const mco_mesh *m, bvh *b) {
@@ -61,8 +94,10 @@ static mco_result bvh_build(const mco_mesh *m, bvh *b) {
   b->order = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   b->centre = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
   uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)F + 64, sizeof(uint32_t));
-  if (!b->nodes || !b->order || !b->centre || !stack) {
+  uint64_t *records = (uint64_t *)mco_alloc_array(2 * (size_t)F + 1, sizeof(uint64_t));
+  if (!b->nodes || !b->order || !b->centre || !stack || !records) {
     free(stack);
+    free(records);
     bvh_free(b);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
@@ -75,7 +110,6 @@ static mco_result bvh_build(const mco_mesh *m, bvh *b) {
   b->nodes[0].count = F;
   uint32_t top = 0;
   stack[top++] = 0;
-  sort_centre = b->centre;
   while (top) {
     bvh_node *node = &b->nodes[stack[--top]];
     for (int k = 0; k < 3; ++k) node->lo[k] = INFINITY, node->hi[k] = -INFINITY;
@@ -91,8 +125,12 @@ static mco_result bvh_build(const mco_mesh *m, bvh *b) {
     int axis = 0;
     for (int k = 1; k < 3; ++k)
       if (node->hi[k] - node->lo[k] > node->hi[axis] - node->lo[axis]) axis = k;
-    sort_axis = axis;
-    qsort(b->order + node->first, node->count, sizeof(uint32_t), compare_centre);
+    if (!sort_by_centre(b->order + node->first, node->count, b->centre, axis, records)) {
+      free(stack);
+      free(records);
+      bvh_free(b);
+      return MCO_ERROR_OUT_OF_MEMORY;
+    }
     uint32_t half = node->count / 2;
     uint32_t l = b->node_count++, r = b->node_count++;
     b->nodes[l].first = node->first, b->nodes[l].count = half;
@@ -102,6 +140,7 @@ static mco_result bvh_build(const mco_mesh *m, bvh *b) {
     stack[top++] = r;
   }
   free(stack);
+  free(records);
   return MCO_OK;
 }
 
