@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -189,6 +190,22 @@ mco_result mco_read_memory(const void *data, size_t size, mco_format format, int
   return read_memory(data, size, format, gzipped, name, NULL, NULL, mesh, error);
 }
 
+/* strerror's text without its shared buffer (strerror is not safe on
+   threads): strerror_r, whether the GNU one (returns the text) or the
+   POSIX one (fills buf, returns 0). */
+static const char *gnu_error_text(char *text, char *buf) {
+  (void)buf;
+  return text;
+}
+static const char *posix_error_text(int failed, char *buf) {
+  return !failed || buf[0] ? buf : "unknown error";
+}
+static const char *error_text(int e, char *buf, size_t size) {
+  buf[0] = '\0';
+  return _Generic(strerror_r(e, buf, size), char *: gnu_error_text, int: posix_error_text)(
+      strerror_r(e, buf, size), buf);
+}
+
 /* mco_read, also keeping a face property when `labels` is not NULL. */
 static mco_result read_path(const char *path, const char *label_name, uint32_t **labels,
                             mco_mesh *mesh, mco_error *error) {
@@ -196,14 +213,17 @@ static mco_result read_path(const char *path, const char *label_name, uint32_t *
   mco_format format = mco_format_from_path(path, &gzipped);
   if (format == MCO_FORMAT_UNKNOWN)
     return dispatch(NULL, 0, format, path, label_name, labels, mesh, error);
+  char why[256];
   int fd = open(path, O_RDONLY | O_CLOEXEC);
   if (fd < 0)
-    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s", strerror(errno));
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s",
+                    error_text(errno, why, sizeof why));
   struct stat st;
   if (fstat(fd, &st) != 0) {
     int e = errno;
     close(fd);
-    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot stat: %s", strerror(e));
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot stat: %s",
+                    error_text(e, why, sizeof why));
   }
   if (S_ISDIR(st.st_mode)) {
     close(fd);
@@ -257,7 +277,7 @@ static mco_result read_path(const char *path, const char *label_name, uint32_t *
       free(data);
       close(fd);
       return mco_fail(error, MCO_ERROR_READ, path, 0, (int64_t)size, "read failed: %s",
-                      strerror(e));
+                      error_text(e, why, sizeof why));
     }
     if (got == 0) break;
     size += (size_t)got;
@@ -382,6 +402,32 @@ void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, i
   }
 }
 
+/* Creates the file `temp` names, its last six characters (XXXXXX) made
+   unique, as mkostemp does but with the mode of any new file (0666 less
+   the process's umask, applied by the kernel): mkostemp's 0600 would have
+   to be widened with the umask, which cannot be read without changing it
+   for every thread of the process. -1 and errno on failure. */
+static int create_temp(char *temp) {
+  static const char letters[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+  char *x = temp + strlen(temp) - 6;
+  /* distinct in every call alive at once (its own buffer), then the clock */
+  uint64_t state = (uint64_t)(uintptr_t)temp ^ ((uint64_t)getpid() << 40);
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    uint64_t z =
+        (state += 0x9e3779b97f4a7c15ull + (uint64_t)now.tv_nsec + ((uint64_t)now.tv_sec << 30));
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    for (int i = 0; i < 6; ++i, z /= 62) x[i] = letters[z % 62];
+    int fd = open(temp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  errno = EEXIST;
+  return -1;
+}
+
 mco_result mco_write_atomically(const char *path, int gzipped,
                                 mco_result (*body)(mco_out *out, void *ctx), void *ctx,
                                 mco_error *error) {
@@ -389,16 +435,14 @@ mco_result mco_write_atomically(const char *path, int gzipped,
   char *temp = (char *)malloc(len + 16);
   if (!temp) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
   snprintf(temp, len + 16, "%s.tmp-XXXXXX", path);
-  int fd = mkostemp(temp, O_CLOEXEC);
+  char why[256];
+  int fd = create_temp(temp);
   if (fd < 0) {
     int e = errno;
     free(temp);
     return mco_fail(error, MCO_ERROR_WRITE, path, 0, -1,
-                    "cannot create a temporary file beside it: %s", strerror(e));
+                    "cannot create a temporary file beside it: %s", error_text(e, why, sizeof why));
   }
-  mode_t mask = umask(0);
-  umask(mask);
-  (void)fchmod(fd, 0666 & ~mask);
 
   mco_out out;
   memset(&out, 0, sizeof out);
@@ -441,7 +485,7 @@ mco_result mco_write_atomically(const char *path, int gzipped,
     unlink(temp);
     if (r == MCO_ERROR_WRITE)
       mco_fail(error, r, path, 0, -1, "cannot write: %s",
-               strerror(out.saved_errno ? out.saved_errno : EIO));
+               error_text(out.saved_errno ? out.saved_errno : EIO, why, sizeof why));
     else
       mco_fail(error, r, path, 0, -1, "%s", mco_result_string(r));
   }
