@@ -10,6 +10,7 @@ endif()
 
 option(MCO_WERROR "Treat warnings as errors" OFF)
 option(MCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MCO_TSAN "Build with ThreadSanitizer (clang; the thread test: scripts/test.sh)" OFF)
 option(MCO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev, libmeshoptimizer-dev, libcgal-dev)" OFF)
 # where scripts/meshes.py assembles the real meshes (DIR/meshes/) for the tests and benchmarks
@@ -30,6 +31,13 @@ endif()
 if(MCO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MCO_TSAN)
+  if(MCO_SANITIZE)
+    message(FATAL_ERROR "MCO_TSAN and MCO_SANITIZE exclude each other")
+  endif()
+  add_compile_options(-fsanitize=thread -g -O1)
+  add_link_options(-fsanitize=thread)
 endif()
 
 set(MCO_SOURCES

@@ -44,6 +44,8 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh $
 if(MCO_SANITIZE)
   # a program linking the sanitized library needs the sanitizers' runtimes too
   set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=address,undefined")
+elseif(MCO_TSAN)
+  set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=thread")
 endif()
 
 add_executable(test_cluster test_cluster.c)
@@ -71,7 +73,7 @@ endforeach()
 # python3-numpy, python3-pytest, python3-meshio: scripts/setup.sh). Not
 # under the sanitizers: their library cannot be loaded into an
 # uninstrumented interpreter.
-if(NOT MCO_SANITIZE)
+if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
   add_custom_target(python_package ALL
     COMMAND ${MCO_PYTHON} ${CMAKE_SOURCE_DIR}/python/stage.py ${CMAKE_BINARY_DIR}/python
             $<TARGET_FILE:meshcoarsen_shared> ${CMAKE_SOURCE_DIR}/include/meshcoarsen.h
