@@ -5,7 +5,8 @@
 # Python package tests; the installed
 # package's tests from another directory; the libFuzzer targets built with
 # clang and run for 15 seconds each (the coarsening's for 60); the same
-# output bytes from a clang build and from 1, 2 and 4 threads;
+# output bytes from a clang build and from 1, 2 and 4 threads; the thread
+# test under ThreadSanitizer;
 # then the whole suite again under AddressSanitizer and
 # UndefinedBehaviorSanitizer (but the dragon's sweep). The real-mesh tests
 # read the meshes that scripts/meshes.py assembles in build/data (override
@@ -56,6 +57,13 @@ CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DMCO_WERROR=ON \
   -DMCO_DATA_DIR="$data" >/dev/null
 cmake --build build-clang -j "$(nproc)" --target meshcoarsen
 tests/same_bytes.sh build/meshcoarsen build-clang/meshcoarsen "$data"
+
+# The library on four threads at once (tests/test_threads.c) under
+# ThreadSanitizer: any report fails (no suppressions).
+CC=clang cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCO_TSAN=ON -DMCO_WERROR=ON \
+  -DMCO_DATA_DIR="$data" >/dev/null
+cmake --build build-tsan -j "$(nproc)" --target test_threads
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 build-tsan/tests/test_threads "$data"
 
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCO_SANITIZE=ON -DMCO_WERROR=ON \
   -DMCO_DATA_DIR="$data"

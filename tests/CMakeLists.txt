@@ -58,7 +58,15 @@ target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
 target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
 add_test(NAME coarsen COMMAND test_coarsen ${MCO_DATA_DIR})
 add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_DATA_DIR} --out-of-memory)
-set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory
+
+# four threads at once on four real meshes, against the same calls made
+# one after the other (also under ThreadSanitizer: MCO_TSAN, scripts/test.sh)
+add_executable(test_threads test_threads.c)
+target_link_libraries(test_threads PRIVATE meshcoarsen_static)
+target_compile_options(test_threads PRIVATE ${MCO_WARNINGS})
+add_test(NAME threads COMMAND test_threads ${MCO_DATA_DIR})
+set_tests_properties(threads PROPERTIES TIMEOUT 900)
+set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory threads
                      PROPERTIES FIXTURES_REQUIRED meshes)
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
