@@ -18,6 +18,21 @@
  *   freeing a zeroed struct are no-ops.
  * - The library never prints and never exits.
  * - Indices are 32-bit: a mesh holds fewer than 2^32 - 1 vertices and faces.
+ * - Threads: every function may run at the same time as any other, on any
+ *   number of threads, on different data; none is excepted. The library
+ *   keeps no mutable state between calls (no globals, no static buffers:
+ *   errors go to the caller's mco_error) and changes nothing process-wide
+ *   (no locale, umask, signal handler, environment or working folder).
+ *   What a call only reads (a const argument: an input mesh, options, a
+ *   report being formatted) may be shared by calls running at once; what a
+ *   call writes (an output mesh or report, a mesh it takes over, a file)
+ *   must not be used by another call meanwhile; two calls writing one path
+ *   at once leave one of their files, whole. The progress callback runs on
+ *   the thread that called mco_coarsen. On large meshes some functions
+ *   work on threads of their own (as a `threads` option says, else on the
+ *   machine's cores, at most 8), all ended before they return; results
+ *   never depend on them. tests/test_threads.c checks this, also under
+ *   ThreadSanitizer.
  */
 #ifndef MESHCOARSEN_H
 #define MESHCOARSEN_H

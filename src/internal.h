@@ -286,7 +286,9 @@ static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
 }
 
 /* For tests: counts the library's allocations from now on and makes the
-   k-th fail (0: none fails); mco_alloc_count() tells how many were made. */
+   k-th fail (0: none fails); mco_alloc_count() tells how many were made.
+   Process-wide (atomic counters: the allocations of every thread count),
+   so a test that uses them runs the library on one thread at a time. */
 void mco_alloc_failure_after(uint64_t k);
 uint64_t mco_alloc_count(void);
 
