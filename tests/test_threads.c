@@ -67,11 +67,12 @@ typedef struct outcome {
 } outcome;
 
 static const char *data_dir;
-static char temp_dir[1024];
+static char temp_dir[1024]; /* "" until made */
 static subject subjects[MESHES];
 static mco_mesh demo;
 
 static void fail_now(const char *what) {
+  if (temp_dir[0]) rmdir(temp_dir);
   fprintf(stderr, "*** %s ***\n0 passed, 1 failed\n", what);
   exit(1);
 }
@@ -358,10 +359,13 @@ int main(int argc, char **argv) {
   }
   data_dir = argv[1];
   umask(027); /* the files written must be 0640 */
+  load_subjects();
   const char *tmp = getenv("TMPDIR");
   snprintf(temp_dir, sizeof temp_dir, "%s/mco-threads-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-  if (!mkdtemp(temp_dir)) fail_now("cannot make a temporary folder");
-  load_subjects();
+  if (!mkdtemp(temp_dir)) {
+    temp_dir[0] = '\0';
+    fail_now("cannot make a temporary folder");
+  }
   RUN(test_threads);
   rmdir(temp_dir);
   for (int i = 0; i < MESHES; ++i) {
