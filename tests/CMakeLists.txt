@@ -59,6 +59,8 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh $
 if(MCO_SANITIZE)
   # a program linking the sanitized library needs the sanitizers' runtimes too
   set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=address,undefined")
+elseif(MCO_TSAN)
+  set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=thread")
 endif()
 
 add_executable(test_cluster test_cluster.c)
@@ -71,7 +73,15 @@ target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
 target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
 add_test(NAME coarsen COMMAND test_coarsen ${MCO_DATA_DIR})
 add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_DATA_DIR} --out-of-memory)
-set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory
+
+# four threads at once on four real meshes, against the same calls made
+# one after the other (also under ThreadSanitizer: MCO_TSAN, scripts/test.sh)
+add_executable(test_threads test_threads.c)
+target_link_libraries(test_threads PRIVATE meshcoarsen_static)
+target_compile_options(test_threads PRIVATE ${MCO_WARNINGS})
+add_test(NAME threads COMMAND test_threads ${MCO_DATA_DIR})
+set_tests_properties(threads PROPERTIES TIMEOUT 900)
+set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory threads
                      PROPERTIES FIXTURES_REQUIRED meshes)
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
@@ -86,7 +96,7 @@ endforeach()
 # python3-numpy, python3-pytest, python3-meshio: scripts/setup.sh). Not
 # under the sanitizers: their library cannot be loaded into an
 # uninstrumented interpreter.
-if(NOT MCO_SANITIZE)
+if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
   add_custom_target(python_package ALL
     COMMAND ${MCO_PYTHON} ${CMAKE_SOURCE_DIR}/python/stage.py ${CMAKE_BINARY_DIR}/python
             $<TARGET_FILE:meshcoarsen_shared> ${CMAKE_SOURCE_DIR}/include/meshcoarsen.h

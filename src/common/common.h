@@ -28,6 +28,9 @@
 mco_result mco_fail(mco_error *error, mco_result code, const char *file, int64_t line,
                     int64_t offset, const char *format, ...) MCO_PRINTF(6, 7);
 void mco_error_clear(mco_error *error, const char *file);
+/* The text of errno value e (strerror's, without its shared buffer), in
+   buf (size bytes) or a constant string. */
+const char *mco_error_text(int e, char *buf, size_t size);
 
 /* ---- allocation: every size is overflow-checked ---- */
 
@@ -195,7 +198,9 @@ static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
 }
 
 /* For tests: counts the library's allocations from now on and makes the
-   k-th fail (0: none fails); mco_alloc_count() tells how many were made. */
+   k-th fail (0: none fails); mco_alloc_count() tells how many were made.
+   Process-wide (atomic counters: the allocations of every thread count),
+   so a test that uses them runs the library on one thread at a time. */
 void mco_alloc_failure_after(uint64_t k);
 uint64_t mco_alloc_count(void);
 

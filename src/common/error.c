@@ -1,8 +1,10 @@
 /*
  * Results and error records: the library's version, each result's name and
- * text, and the error record that readers fill with the file, the line or
- * byte offset and what was wrong.
+ * text, the error record that readers fill with the file, the line or byte
+ * offset and what was wrong, and the text of a system error (strerror_r,
+ * safe on threads).
  */
+#define _GNU_SOURCE
 #include "common/common.h"
 
 #include <stdarg.h>
@@ -65,4 +67,20 @@ int mco_error_format(const mco_error *error, char *buf, size_t size) {
   if (error->offset >= 0)
     return snprintf(buf, size, "%s: byte %lld: %s", file, (long long)error->offset, message);
   return snprintf(buf, size, "%s: %s", file, message);
+}
+
+/* strerror's text without its shared buffer (strerror is not safe on
+   threads): strerror_r, whether the GNU one (returns the text) or the
+   POSIX one (fills buf, returns 0). */
+static const char *gnu_error_text(char *text, char *buf) {
+  (void)buf;
+  return text;
+}
+static const char *posix_error_text(int failed, char *buf) {
+  return !failed || buf[0] ? buf : "unknown error";
+}
+const char *mco_error_text(int e, char *buf, size_t size) {
+  buf[0] = '\0';
+  return _Generic(strerror_r(e, buf, size), char *: gnu_error_text, int: posix_error_text)(
+      strerror_r(e, buf, size), buf);
 }

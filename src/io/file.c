@@ -194,14 +194,17 @@ static mco_result read_path(const char *path, const char *label_name, uint32_t *
   mco_format format = mco_format_from_path(path, &gzipped);
   if (format == MCO_FORMAT_UNKNOWN)
     return dispatch(NULL, 0, format, path, label_name, labels, mesh, error);
+  char why[256];
   int fd = open(path, O_RDONLY | O_CLOEXEC);
   if (fd < 0)
-    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s", strerror(errno));
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot open: %s",
+                    mco_error_text(errno, why, sizeof why));
   struct stat st;
   if (fstat(fd, &st) != 0) {
     int e = errno;
     close(fd);
-    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot stat: %s", strerror(e));
+    return mco_fail(error, MCO_ERROR_OPEN, path, 0, -1, "cannot stat: %s",
+                    mco_error_text(e, why, sizeof why));
   }
   if (S_ISDIR(st.st_mode)) {
     close(fd);
@@ -255,7 +258,7 @@ static mco_result read_path(const char *path, const char *label_name, uint32_t *
       free(data);
       close(fd);
       return mco_fail(error, MCO_ERROR_READ, path, 0, (int64_t)size, "read failed: %s",
-                      strerror(e));
+                      mco_error_text(e, why, sizeof why));
     }
     if (got == 0) break;
     size += (size_t)got;

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -105,6 +106,30 @@ void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, i
   }
 }
 
+/* Creates the file `temp` names, its last six characters (XXXXXX) made
+   unique, as mkostemp does but with the mode of any new file (0666 less
+   the process's umask, applied by the kernel): mkostemp's 0600 would have
+   to be widened with the umask, which cannot be read without changing it
+   for every thread of the process. -1 and errno on failure. */
+static int create_temp(char *temp) {
+  static const char letters[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+  char *x = temp + strlen(temp) - 6;
+  /* distinct in every call alive at once (its own buffer), then the clock */
+  uint64_t state = (uint64_t)(uintptr_t)temp ^ ((uint64_t)getpid() << 40);
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    state += (uint64_t)now.tv_nsec + ((uint64_t)now.tv_sec << 30);
+    uint64_t z = mco_splitmix64(state);
+    state += MCO_GOLDEN_GAMMA;
+    for (int i = 0; i < 6; ++i, z /= 62) x[i] = letters[z % 62];
+    int fd = open(temp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  errno = EEXIST;
+  return -1;
+}
+
 mco_result mco_write_atomically(const char *path, int gzipped,
                                 mco_result (*body)(mco_out *out, void *ctx), void *ctx,
                                 mco_error *error) {
@@ -112,16 +137,15 @@ mco_result mco_write_atomically(const char *path, int gzipped,
   char *temp = (char *)malloc(len + 16);
   if (!temp) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
   snprintf(temp, len + 16, "%s.tmp-XXXXXX", path);
-  int fd = mkostemp(temp, O_CLOEXEC);
+  char why[256];
+  int fd = create_temp(temp);
   if (fd < 0) {
     int e = errno;
     free(temp);
     return mco_fail(error, MCO_ERROR_WRITE, path, 0, -1,
-                    "cannot create a temporary file beside it: %s", strerror(e));
+                    "cannot create a temporary file beside it: %s",
+                    mco_error_text(e, why, sizeof why));
   }
-  mode_t mask = umask(0);
-  umask(mask);
-  (void)fchmod(fd, 0666 & ~mask);
 
   mco_out out;
   memset(&out, 0, sizeof out);
@@ -164,7 +188,7 @@ mco_result mco_write_atomically(const char *path, int gzipped,
     unlink(temp);
     if (r == MCO_ERROR_WRITE)
       mco_fail(error, r, path, 0, -1, "cannot write: %s",
-               strerror(out.saved_errno ? out.saved_errno : EIO));
+               mco_error_text(out.saved_errno ? out.saved_errno : EIO, why, sizeof why));
     else
       mco_fail(error, r, path, 0, -1, "%s", mco_result_string(r));
   }
