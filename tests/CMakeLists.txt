@@ -58,6 +58,17 @@ add_test(NAME coarsen COMMAND test_coarsen ${MCO_DATA_DIR})
 add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_DATA_DIR} --out-of-memory)
 set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory
                      PROPERTIES FIXTURES_REQUIRED meshes)
+# the stages of the coarsening, each on small meshes of its own (one
+# program per module: optimize.c, features.c, density.c, dual.c's
+# placements, collapse.c's angle flips, cluster.c's split)
+foreach(module split)
+  add_executable(test_${module} test_${module}.c)
+  target_link_libraries(test_${module} PRIVATE meshcoarsen_static)
+  target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
+  add_test(NAME ${module} COMMAND test_${module})
+  set_tests_properties(${module} PROPERTIES TIMEOUT 60) # a stage that loops fails fast
+endforeach()
+
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
 foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes
