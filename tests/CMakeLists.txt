@@ -61,13 +61,16 @@ set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory
 # the stages of the coarsening, each on small meshes of its own (one
 # program per module: optimize.c, features.c, density.c, dual.c's
 # placements, collapse.c's angle flips, cluster.c's split)
-foreach(module collapse split)
+foreach(module features collapse split)
   add_executable(test_${module} test_${module}.c)
   target_link_libraries(test_${module} PRIVATE meshcoarsen_static)
   target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
   add_test(NAME ${module} COMMAND test_${module})
   set_tests_properties(${module} PROPERTIES TIMEOUT 60) # a stage that loops fails fast
 endforeach()
+# a contract that features.c does not keep (a closed crease's corner where
+# its walk starts is not marked): fails until it is mended
+add_test(NAME features_bug COMMAND test_features --bugs)
 
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
