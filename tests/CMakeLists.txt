@@ -61,7 +61,7 @@ set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory
 # the stages of the coarsening, each on small meshes of its own (one
 # program per module: optimize.c, features.c, density.c, dual.c's
 # placements, collapse.c's angle flips, cluster.c's split)
-foreach(module features density place collapse split)
+foreach(module optimize features density place collapse split)
   add_executable(test_${module} test_${module}.c)
   target_link_libraries(test_${module} PRIVATE meshcoarsen_static)
   target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
