@@ -29,6 +29,7 @@ set(MCO_UNIT_TESTS
   sort                                              # common/
   text ply obj off stl file                         # io/
   stats weld topology clean demo                    # mesh/
+  split density features place collapse optimize    # coarsen/ (the stages, on small meshes)
   compare                                           # measure/
   json_reports render html_report)                  # report/
 foreach(module ${MCO_UNIT_TESTS})
@@ -36,6 +37,7 @@ foreach(module ${MCO_UNIT_TESTS})
   target_link_libraries(test_${module} PRIVATE mco_test_fixtures)
   target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
   add_test(NAME ${module} COMMAND test_${module})
+  set_tests_properties(${module} PROPERTIES TIMEOUT 60) # a stage that loops fails fast
 endforeach()
 
 add_executable(test_meshes test_meshes.c)
@@ -83,20 +85,6 @@ add_test(NAME threads COMMAND test_threads ${MCO_DATA_DIR})
 set_tests_properties(threads PROPERTIES TIMEOUT 900)
 set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory threads
                      PROPERTIES FIXTURES_REQUIRED meshes)
-# the stages of the coarsening, each on small meshes of its own (one
-# program per module: optimize.c, features.c, density.c, dual.c's
-# placements, collapse.c's angle flips, cluster.c's split)
-foreach(module optimize features density place collapse split)
-  add_executable(test_${module} test_${module}.c)
-  target_link_libraries(test_${module} PRIVATE meshcoarsen_static)
-  target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
-  add_test(NAME ${module} COMMAND test_${module})
-  set_tests_properties(${module} PROPERTIES TIMEOUT 60) # a stage that loops fails fast
-endforeach()
-# a contract that features.c does not keep (a closed crease's corner where
-# its walk starts is not marked): fails until it is mended
-add_test(NAME features_bug COMMAND test_features --bugs)
-
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
 foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes

@@ -74,3 +74,371 @@ int brackets_balance(const char *text) {
   }
   return depth == 0 && !in_string;
 }
+
+/* ---- meshes for the stages' tests ---- */
+
+void *checked_calloc(size_t count, size_t size) {
+  void *p = calloc(count ? count : 1, size);
+  if (!p) abort();
+  return p;
+}
+
+mco_mesh copy_mesh(const mco_mesh *a) {
+  return make_mesh(a->positions, a->vertex_count, a->indices, a->face_count);
+}
+
+uint64_t next_random(uint64_t *x) {
+  *x ^= *x << 13, *x ^= *x >> 7, *x ^= *x << 17;
+  return *x;
+}
+
+double uniform_pm1(uint64_t *x) {
+  return (double)(next_random(x) >> 11) / 4503599627370496.0 - 1.0;
+}
+
+mco_mesh make_grid(uint32_t nx, uint32_t ny, double w, double h) {
+  mco_mesh m;
+  if (mco_mesh_alloc(&m, (nx + 1) * (ny + 1), 2 * nx * ny) != MCO_OK) abort();
+  for (uint32_t j = 0; j <= ny; ++j)
+    for (uint32_t i = 0; i <= nx; ++i) {
+      double *p = m.positions + 3 * (size_t)(j * (nx + 1) + i);
+      p[0] = w * i / nx, p[1] = h * j / ny, p[2] = 0;
+    }
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 0; i < nx; ++i) {
+      uint32_t a = j * (nx + 1) + i, b = a + 1, c = a + nx + 2, d = a + nx + 1;
+      uint32_t *t = m.indices + 6 * (size_t)(j * nx + i);
+      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
+    }
+  return m;
+}
+
+void jitter_grid(mco_mesh *m, uint32_t nx, uint32_t ny, double amount, uint64_t seed) {
+  uint64_t x = seed;
+  for (uint32_t j = 1; j < ny; ++j)
+    for (uint32_t i = 1; i < nx; ++i) {
+      double *p = m->positions + 3 * (size_t)(j * (nx + 1) + i);
+      p[0] += amount * uniform_pm1(&x);
+      p[1] += amount * uniform_pm1(&x);
+    }
+}
+
+mco_mesh make_box(uint32_t n) {
+  const uint32_t side = n + 1;
+  uint32_t *id = (uint32_t *)checked_calloc((size_t)side * side * side, sizeof(uint32_t));
+  for (size_t i = 0; i < (size_t)side * side * side; ++i) id[i] = MCO_NONE;
+  mco_mesh m;
+  uint32_t V = side * side * side - (n > 1 ? (n - 1) * (n - 1) * (n - 1) : 0);
+  if (mco_mesh_alloc(&m, V, 12 * n * n) != MCO_OK) abort();
+  uint32_t count = 0, faces = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign = 0; sign < 2; ++sign) {
+      int u = (axis + 1) % 3, v = (axis + 2) % 3; /* (u, v, axis) right-handed */
+      for (uint32_t j = 0; j < n; ++j)
+        for (uint32_t i = 0; i < n; ++i) {
+          uint32_t corner[4];
+          for (int k = 0; k < 4; ++k) {
+            uint32_t c[3];
+            c[axis] = sign ? n : 0;
+            c[u] = i + (k == 1 || k == 2);
+            c[v] = j + (k >= 2);
+            size_t key = ((size_t)c[0] * side + c[1]) * side + c[2];
+            if (id[key] == MCO_NONE) {
+              id[key] = count;
+              for (int a = 0; a < 3; ++a) m.positions[3 * (size_t)count + a] = 2.0 * c[a] / n - 1;
+              ++count;
+            }
+            corner[k] = id[key];
+          }
+          /* corners 0 (i, j), 1 (i + 1, j), 2 (i + 1, j + 1), 3 (i, j + 1):
+             counter-clockwise seen from +axis */
+          uint32_t *t = m.indices + 3 * (size_t)faces;
+          if (sign)
+            t[0] = corner[0], t[1] = corner[1], t[2] = corner[2], t[3] = corner[0],
+            t[4] = corner[2], t[5] = corner[3];
+          else
+            t[0] = corner[0], t[1] = corner[2], t[2] = corner[1], t[3] = corner[0],
+            t[4] = corner[3], t[5] = corner[2];
+          faces += 2;
+        }
+    }
+  free(id);
+  if (count != V) abort();
+  return m;
+}
+
+mco_mesh make_icosphere(int subdivisions, double radius) {
+  const double t = (1 + sqrt(5.0)) / 2;
+  const double p[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                           {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                           {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  static const uint32_t f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  mco_mesh m;
+  if (mco_mesh_alloc(&m, 12, 20) != MCO_OK) abort();
+  memcpy(m.indices, f, sizeof f);
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 3; ++k) m.positions[3 * i + k] = p[i][k];
+  for (int s = 0; s < subdivisions; ++s) {
+    /* 1-to-4, the midpoint of each edge shared through a table of edges */
+    const uint32_t V = m.vertex_count, F = m.face_count;
+    uint64_t *key = (uint64_t *)checked_calloc(3 * (size_t)F, sizeof(uint64_t));
+    uint32_t *mid = (uint32_t *)checked_calloc(3 * (size_t)F, sizeof(uint32_t));
+    mco_mesh next;
+    if (mco_mesh_alloc(&next, V + 3 * F / 2, 4 * F) != MCO_OK) abort();
+    memcpy(next.positions, m.positions, sizeof(double) * 3 * V);
+    uint32_t count = V, used = 0;
+    for (uint32_t i = 0; i < F; ++i) {
+      uint32_t c[3], e[3];
+      memcpy(c, m.indices + 3 * i, sizeof c);
+      for (int k = 0; k < 3; ++k) {
+        uint64_t want = mco_pair_key(c[k], c[(k + 1) % 3]);
+        uint32_t found = MCO_NONE;
+        for (uint32_t j = 0; j < used; ++j)
+          if (key[j] == want) found = mid[j];
+        if (found == MCO_NONE) {
+          found = count++;
+          for (int a = 0; a < 3; ++a)
+            next.positions[3 * (size_t)found + a] =
+                0.5 * (m.positions[3 * c[k] + a] + m.positions[3 * c[(k + 1) % 3] + a]);
+          key[used] = want, mid[used] = found, ++used;
+        }
+        e[k] = found;
+      }
+      uint32_t t4[12] = {c[0], e[0], e[2], e[0], c[1], e[1], e[2], e[1], c[2], e[0], e[1], e[2]};
+      memcpy(next.indices + 12 * (size_t)i, t4, sizeof t4);
+    }
+    free(key);
+    free(mid);
+    if (count != next.vertex_count) abort();
+    mco_mesh_free(&m);
+    m = next;
+  }
+  for (uint32_t v = 0; v < m.vertex_count; ++v) {
+    double *q = m.positions + 3 * (size_t)v, r = sqrt(mco_dot3(q, q));
+    for (int k = 0; k < 3; ++k) q[k] *= radius / r;
+  }
+  return m;
+}
+
+mco_mesh make_cylinder(uint32_t segments, uint32_t rings, double r, double height) {
+  mco_mesh m;
+  if (mco_mesh_alloc(&m, segments * (rings + 1), 2 * segments * rings) != MCO_OK) abort();
+  for (uint32_t j = 0; j <= rings; ++j)
+    for (uint32_t i = 0; i < segments; ++i) {
+      double a = 2 * MCO_PI * i / segments, *p = m.positions + 3 * (size_t)(j * segments + i);
+      p[0] = r * cos(a), p[1] = r * sin(a), p[2] = height * j / rings;
+    }
+  for (uint32_t j = 0; j < rings; ++j)
+    for (uint32_t i = 0; i < segments; ++i) {
+      uint32_t a = j * segments + i, b = j * segments + (i + 1) % segments, c = b + segments,
+               d = a + segments;
+      uint32_t *t = m.indices + 6 * (size_t)(j * segments + i);
+      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
+    }
+  return m;
+}
+
+void append_mesh(mco_mesh *a, const mco_mesh *b, const double *shift) {
+  mco_mesh both;
+  if (mco_mesh_alloc(&both, a->vertex_count + b->vertex_count, a->face_count + b->face_count) !=
+      MCO_OK)
+    abort();
+  if (a->vertex_count) memcpy(both.positions, a->positions, sizeof(double) * 3 * a->vertex_count);
+  if (a->face_count) memcpy(both.indices, a->indices, sizeof(uint32_t) * 3 * a->face_count);
+  for (uint32_t v = 0; v < b->vertex_count; ++v)
+    for (int k = 0; k < 3; ++k)
+      both.positions[3 * ((size_t)a->vertex_count + v) + k] =
+          b->positions[3 * (size_t)v + k] + shift[k];
+  for (size_t i = 0; i < 3 * (size_t)b->face_count; ++i)
+    both.indices[3 * (size_t)a->face_count + i] = b->indices[i] + a->vertex_count;
+  mco_mesh_free(a);
+  *a = both;
+}
+
+int flip_edge(mco_mesh *m, uint32_t a, uint32_t b) {
+  uint32_t first = MCO_NONE, second = MCO_NONE, x = 0, y = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f)
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t *t = m->indices + 3 * (size_t)f;
+      if (t[k] == a && t[(k + 1) % 3] == b) first = f, x = t[(k + 2) % 3];
+      if (t[k] == b && t[(k + 1) % 3] == a) second = f, y = t[(k + 2) % 3];
+    }
+  if (first == MCO_NONE || second == MCO_NONE) return 0;
+  uint32_t *p = m->indices + 3 * (size_t)first, *q = m->indices + 3 * (size_t)second;
+  p[0] = a, p[1] = y, p[2] = x;
+  q[0] = y, q[1] = b, q[2] = x;
+  return 1;
+}
+
+mco_topology make_topology(const mco_mesh *m) {
+  mco_topology t;
+  if (mco_topology_build(m, &t) != MCO_OK) abort();
+  return t;
+}
+
+double face_area(const mco_mesh *m, uint32_t f) {
+  const uint32_t *t = m->indices + 3 * (size_t)f;
+  return mco_triangle_area(m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
+                           m->positions + 3 * (size_t)t[2]);
+}
+
+mco_cluster_input make_cluster_input(const mco_mesh *m, const mco_topology *t) {
+  mco_cluster_input in;
+  memset(&in, 0, sizeof in);
+  double *w = (double *)checked_calloc(m->face_count, sizeof(double));
+  double *x = (double *)checked_calloc(3 * (size_t)m->face_count, sizeof(double));
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    w[f] = face_area(m, f);
+    mco_face_centroid(m, f, x + 3 * (size_t)f);
+  }
+  in.face_count = m->face_count;
+  in.indices = m->indices;
+  in.topology = t;
+  in.weight = w;
+  in.centroid = x;
+  in.threads = 1;
+  return in;
+}
+
+void free_cluster_input(mco_cluster_input *in) {
+  free((void *)in->weight);
+  free((void *)in->centroid);
+}
+
+uint32_t *cluster_hierarchically(const mco_cluster_input *in, const uint32_t *budget,
+                                 uint32_t *count) {
+  uint32_t *cluster = (uint32_t *)checked_calloc(in->face_count, sizeof(uint32_t));
+  if (mco_cluster_init_hierarchical(in, budget, cluster, count) != MCO_OK) abort();
+  mco_cluster_progress progress;
+  memset(&progress, 0, sizeof progress);
+  if (mco_cluster_minimize(in, cluster, *count, 100, &progress) != MCO_OK) abort();
+  return cluster;
+}
+
+int cluster_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F, uint32_t c) {
+  uint32_t *queue = (uint32_t *)checked_calloc(F, sizeof(uint32_t));
+  uint8_t *seen = (uint8_t *)checked_calloc(F, 1);
+  uint32_t first = MCO_NONE, members = 0, head = 0, tail = 0;
+  for (uint32_t f = 0; f < F; ++f)
+    if (cluster[f] == c) members++, first = first == MCO_NONE ? f : first;
+  if (first != MCO_NONE) queue[tail++] = first, seen[first] = 1;
+  while (head < tail) {
+    uint32_t g = queue[head++];
+    for (int j = 0; j < 3; ++j) {
+      uint32_t o = t->opposite[3 * (size_t)g + j];
+      if (o == MCO_NONE || seen[o / 3] || cluster[o / 3] != c) continue;
+      seen[o / 3] = 1;
+      queue[tail++] = o / 3;
+    }
+  }
+  free(queue);
+  free(seen);
+  return members > 0 && tail == members;
+}
+
+double mean_q(const mco_mesh *m) {
+  double sum = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    double q, angle;
+    mco_triangle_shape(m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
+                       m->positions + 3 * (size_t)t[2], &q, &angle);
+    sum += q;
+  }
+  return m->face_count ? sum / m->face_count : 0;
+}
+
+double smallest_angle(const mco_mesh *m) {
+  double least = INFINITY;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    double a = mco_triangle_smallest_angle(m->positions + 3 * (size_t)t[0],
+                                           m->positions + 3 * (size_t)t[1],
+                                           m->positions + 3 * (size_t)t[2]);
+    least = a < least ? a : least;
+  }
+  return least;
+}
+
+double valence6_share(const mco_mesh *m) {
+  mco_topology t = make_topology(m);
+  uint32_t interior = 0, six = 0;
+  for (uint32_t v = 0; v < m->vertex_count; ++v) {
+    uint32_t k = t.fan_offsets[v + 1] - t.fan_offsets[v];
+    if (!k || (t.vertex_flags[v] & (MCO_VERTEX_BOUNDARY | MCO_VERTEX_MULTI_FAN))) continue;
+    ++interior;
+    six += k == 6;
+  }
+  mco_topology_free(&t);
+  return interior ? (double)six / interior : 0;
+}
+
+int edges_manifold(const mco_mesh *m, uint32_t *edge_count) {
+  size_t H = 3 * (size_t)m->face_count;
+  uint64_t *d = (uint64_t *)checked_calloc(H, sizeof(uint64_t));
+  uint64_t *u = (uint64_t *)checked_calloc(H, sizeof(uint64_t));
+  for (size_t h = 0; h < H; ++h) {
+    uint32_t a = m->indices[h], b = m->indices[h - h % 3 + (h % 3 + 1) % 3];
+    d[h] = ((uint64_t)a << 32) | b;
+    u[h] = mco_pair_key(a, b);
+  }
+  qsort(d, H, sizeof(uint64_t), mco_compare_u64);
+  qsort(u, H, sizeof(uint64_t), mco_compare_u64);
+  int ok = 1;
+  uint32_t edges = 0;
+  for (size_t h = 0; h < H; ++h) {
+    if (h && d[h] == d[h - 1]) ok = 0;
+    if (h > 1 && u[h] == u[h - 2]) ok = 0;
+    edges += !h || u[h] != u[h - 1];
+  }
+  free(d);
+  free(u);
+  if (edge_count) *edge_count = edges;
+  return ok;
+}
+
+void valences(const mco_mesh *m, uint32_t *valence) {
+  size_t H = 3 * (size_t)m->face_count;
+  uint64_t *u = (uint64_t *)checked_calloc(H, sizeof(uint64_t));
+  for (size_t h = 0; h < H; ++h)
+    u[h] = mco_pair_key(m->indices[h], m->indices[h - h % 3 + (h % 3 + 1) % 3]) - 1;
+  qsort(u, H, sizeof(uint64_t), mco_compare_u64);
+  memset(valence, 0, sizeof(uint32_t) * m->vertex_count);
+  for (size_t h = 0; h < H; ++h)
+    if (!h || u[h] != u[h - 1]) valence[u[h] >> 32]++, valence[(uint32_t)u[h]]++;
+  free(u);
+}
+
+double distance2_to_faces(const mco_mesh *surface, const uint32_t *cluster, uint32_t c,
+                          const double *p, double *q) {
+  double best = INFINITY, x[3];
+  for (uint32_t f = 0; f < surface->face_count; ++f) {
+    if (cluster && cluster[f] != c) continue;
+    const uint32_t *t = surface->indices + 3 * (size_t)f;
+    double d = mco_triangle_closest(p, surface->positions + 3 * (size_t)t[0],
+                                    surface->positions + 3 * (size_t)t[1],
+                                    surface->positions + 3 * (size_t)t[2], x);
+    if (d < best) {
+      best = d;
+      if (q) memcpy(q, x, sizeof x);
+    }
+  }
+  return best;
+}
+
+void cluster_centroid(const mco_mesh *m, const uint32_t *cluster, const double *weight, uint32_t c,
+                      double *z) {
+  double total = 0;
+  z[0] = z[1] = z[2] = 0;
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    if (cluster[f] != c) continue;
+    double x[3];
+    mco_face_centroid(m, f, x);
+    for (int k = 0; k < 3; ++k) z[k] += weight[f] * x[k];
+    total += weight[f];
+  }
+  for (int k = 0; k < 3; ++k) z[k] /= total > 0 ? total : 1;
+}

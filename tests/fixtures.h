@@ -1,13 +1,20 @@
 /*
  * The small meshes and helpers the unit tests share (fixtures.c): meshes
- * built from literal arrays or by a generator, and checks that several
- * modules' tests make.
+ * built from literal arrays or by a generator (grids, boxes, icospheres,
+ * cylinders, tori), the clustering's input for them, and the measures
+ * several modules' tests check (Q, angles, valences, edges, distances).
+ * Everything aborts when out of memory.
  */
 #ifndef MCO_TESTS_FIXTURES_H
 #define MCO_TESTS_FIXTURES_H
 
-#include "meshcoarsen.h"
+#include "coarsen/coarsen.h"
 
+#include <stddef.h>
+#include <stdint.h>
+
+/* calloc that aborts when out of memory. */
+void *checked_calloc(size_t count, size_t size);
 /* A mesh holding copies of the arrays (aborts when out of memory). */
 mco_mesh make_mesh(const double *positions, uint32_t vertex_count, const uint32_t *indices,
                    uint32_t face_count);
@@ -24,5 +31,70 @@ mco_result read_text(const char *text, mco_format format, mco_mesh *m, mco_error
 /* 1 when `text` is one JSON object or array with balanced brackets,
    strings closed and nothing after it. */
 int brackets_balance(const char *text);
+
+/* ---- meshes for the stages' tests ---- */
+
+/* A copy of a mesh. */
+mco_mesh copy_mesh(const mco_mesh *a);
+/* xorshift64: the tests' random numbers, and a value in [-1, 1). */
+uint64_t next_random(uint64_t *x);
+double uniform_pm1(uint64_t *x);
+/* A planar grid in z = 0 of nx x ny cells over [0, w] x [0, h]: vertex
+   (i, j) is j (nx + 1) + i; cell (i, j) holds faces 2 (j nx + i) and
+   2 (j nx + i) + 1, split along its diagonal from (i, j) to (i + 1, j + 1)
+   (counter-clockwise seen from +z). */
+mco_mesh make_grid(uint32_t nx, uint32_t ny, double w, double h);
+/* Moves every vertex of a planar grid (make_grid) off the boundary by up to
+   `amount` in x and y (deterministic); boundary vertices stay. */
+void jitter_grid(mco_mesh *m, uint32_t nx, uint32_t ny, double amount, uint64_t seed);
+/* The closed box [-1, 1]^3 with n x n cells on each side (6 * 2 n^2
+   faces), oriented outwards; the vertices of the cell lattice are shared. */
+mco_mesh make_box(uint32_t n);
+/* An icosphere: the icosahedron split 1-to-4 `subdivisions` times, every
+   vertex then at distance `radius` from the origin. */
+mco_mesh make_icosphere(int subdivisions, double radius);
+/* An open cylinder of radius r around the z axis, z from 0 to height:
+   `segments` around, `rings` rows of quads, each split in two, oriented
+   outwards. */
+mco_mesh make_cylinder(uint32_t segments, uint32_t rings, double r, double height);
+/* Appends b to *a (its vertices moved by `shift`): a second component. */
+void append_mesh(mco_mesh *a, const mco_mesh *b, const double *shift);
+/* Flips edge a b of m by hand: (a, b, x) and (b, a, y) become (a, y, x)
+   and (y, b, x). 1 when the edge has two triangles (in those directions). */
+int flip_edge(mco_mesh *m, uint32_t a, uint32_t b);
+mco_topology make_topology(const mco_mesh *m);
+double face_area(const mco_mesh *m, uint32_t f);
+/* The clustering's input for a mesh: weights the faces' areas, centroids
+   the faces' (not centred: the tests' meshes lie near the origin). The
+   arrays are the caller's (free_cluster_input). */
+mco_cluster_input make_cluster_input(const mco_mesh *m, const mco_topology *t);
+void free_cluster_input(mco_cluster_input *in);
+/* Clusters by the library's hierarchical face clustering then its
+   minimisation: budget[c] clusters in component c of in->topology. Returns
+   the labels (free), their count in *count. */
+uint32_t *cluster_hierarchically(const mco_cluster_input *in, const uint32_t *budget,
+                                 uint32_t *count);
+/* Whether the faces of cluster c form one piece through the topology
+   (and there is at least one). */
+int cluster_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F, uint32_t c);
+/* Mesh measures: mean Q and the smallest angle (radians) of its triangles;
+   the share of its interior vertices (one closed fan) of valence 6. */
+double mean_q(const mco_mesh *m);
+double smallest_angle(const mco_mesh *m);
+double valence6_share(const mco_mesh *m);
+/* The number of distinct undirected edges, and whether every directed edge
+   is used once at most and every undirected one by two faces at most (a
+   consistently oriented manifold, no edge twice). */
+int edges_manifold(const mco_mesh *m, uint32_t *edge_count);
+/* The edges at each vertex (distinct neighbours), into valence[]. */
+void valences(const mco_mesh *m, uint32_t *valence);
+/* The squared distance from p to the faces f of `surface` with
+   (cluster == NULL || cluster[f] == c), and the nearest point into q
+   (optional). */
+double distance2_to_faces(const mco_mesh *surface, const uint32_t *cluster, uint32_t c,
+                          const double *p, double *q);
+/* The weighted mass centroid of cluster c (weights per face). */
+void cluster_centroid(const mco_mesh *m, const uint32_t *cluster, const double *weight, uint32_t c,
+                      double *z);
 
 #endif

@@ -1,5 +1,5 @@
 /*
- * Tests of mco_flip_small_angles (src/collapse.c), the last touch on the
+ * Tests of mco_flip_small_angles (coarsen/collapse.c), the last touch on the
  * output: edges of triangles with an angle below 30 degrees flip where that
  * raises the smallest angle of their two triangles. On a lattice of tall
  * triangles (smallest angle 53 degrees) with bad diagonals put in by hand,
@@ -13,7 +13,11 @@
  * no vertex falls below valence 4 and the smallest angle does not fall.
  */
 #include "check.h"
-#include "small_meshes.h"
+#include "fixtures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* A lattice of (C + 1) x (R + 1) vertices, every other row shifted by half
    a cell, rows 1 apart: isosceles triangles of base 1 and height 1
@@ -66,8 +70,8 @@ static int compare_triangles(const void *a, const void *b) {
 static int same_triangles(const mco_mesh *a, const mco_mesh *b) {
   if (a->face_count != b->face_count) return 0;
   size_t n = 3 * (size_t)a->face_count;
-  uint32_t *x = (uint32_t *)sm_alloc(n, sizeof(uint32_t)),
-           *y = (uint32_t *)sm_alloc(n, sizeof(uint32_t));
+  uint32_t *x = (uint32_t *)checked_calloc(n, sizeof(uint32_t)),
+           *y = (uint32_t *)checked_calloc(n, sizeof(uint32_t));
   for (int pass = 0; pass < 2; ++pass) {
     const mco_mesh *m = pass ? b : a;
     uint32_t *out = pass ? y : x;
@@ -91,8 +95,8 @@ static void check_invariants(const mco_mesh *before, const mco_mesh *after) {
   CHECK_EQ_U(after->face_count, before->face_count);
   CHECK(!memcmp(after->positions, before->positions, sizeof(double) * 3 * before->vertex_count));
   uint32_t edges_before = 0, edges_after = 0;
-  CHECK(sm_edges_manifold(after, &edges_after)); /* no edge twice, oriented */
-  CHECK(sm_edges_manifold(before, &edges_before));
+  CHECK(edges_manifold(after, &edges_after)); /* no edge twice, oriented */
+  CHECK(edges_manifold(before, &edges_before));
   CHECK_EQ_U(edges_after, edges_before);
   for (uint32_t f = 0; f < after->face_count; ++f) {
     const uint32_t *t = after->indices + 3 * f;
@@ -101,32 +105,32 @@ static void check_invariants(const mco_mesh *before, const mco_mesh *after) {
                         after->positions + 3 * t[2], n);
     CHECK(n[2] > 0); /* not turned over */
   }
-  uint32_t *vb = (uint32_t *)sm_alloc(before->vertex_count, sizeof(uint32_t));
-  uint32_t *va = (uint32_t *)sm_alloc(before->vertex_count, sizeof(uint32_t));
-  sm_valences(before, vb);
-  sm_valences(after, va);
+  uint32_t *vb = (uint32_t *)checked_calloc(before->vertex_count, sizeof(uint32_t));
+  uint32_t *va = (uint32_t *)checked_calloc(before->vertex_count, sizeof(uint32_t));
+  valences(before, vb);
+  valences(after, va);
   for (uint32_t v = 0; v < before->vertex_count; ++v)
     CHECK(va[v] >= vb[v] || va[v] >= 4); /* none brought below 4 edges */
   free(vb);
   free(va);
-  CHECK(sm_min_angle(after) >= sm_min_angle(before));
+  CHECK(smallest_angle(after) >= smallest_angle(before));
 }
 
 /* One bad diagonal (the 26.6-degree pair across a horizontal edge) flips
    back: one flip, the lattice as it was, the smallest angle 26.6 -> 53.1
    degrees. */
 static void test_one_bad_diagonal_flips_back(void) {
-  mco_mesh good = lattice(), m = sm_copy(&good);
-  CHECK(sm_flip_edge(&m, lattice_vertex(2, 2), lattice_vertex(3, 2)));
-  mco_mesh given = sm_copy(&m);
-  double worst = sm_min_angle(&m);
+  mco_mesh good = lattice(), m = copy_mesh(&good);
+  CHECK(flip_edge(&m, lattice_vertex(2, 2), lattice_vertex(3, 2)));
+  mco_mesh given = copy_mesh(&m);
+  double worst = smallest_angle(&m);
   CHECK(fabs(worst - atan(0.5)) < 1e-12);
   uint32_t flips = 99;
   CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
   CHECK_EQ_U(flips, 1);
   CHECK(same_triangles(&m, &good));
   check_invariants(&given, &m);
-  CHECK(sm_min_angle(&m) > worst + 0.4); /* strictly raised: 53.1 degrees */
+  CHECK(smallest_angle(&m) > worst + 0.4); /* strictly raised: 53.1 degrees */
   mco_mesh_free(&good);
   mco_mesh_free(&given);
   mco_mesh_free(&m);
@@ -134,11 +138,11 @@ static void test_one_bad_diagonal_flips_back(void) {
 
 /* Three bad diagonals apart from each other: three flips, all back. */
 static void test_three_bad_diagonals(void) {
-  mco_mesh good = lattice(), m = sm_copy(&good);
-  CHECK(sm_flip_edge(&m, lattice_vertex(1, 2), lattice_vertex(2, 2)));
-  CHECK(sm_flip_edge(&m, lattice_vertex(4, 2), lattice_vertex(5, 2)));
-  CHECK(sm_flip_edge(&m, lattice_vertex(2, 4), lattice_vertex(3, 4)));
-  mco_mesh given = sm_copy(&m);
+  mco_mesh good = lattice(), m = copy_mesh(&good);
+  CHECK(flip_edge(&m, lattice_vertex(1, 2), lattice_vertex(2, 2)));
+  CHECK(flip_edge(&m, lattice_vertex(4, 2), lattice_vertex(5, 2)));
+  CHECK(flip_edge(&m, lattice_vertex(2, 4), lattice_vertex(3, 4)));
+  mco_mesh given = copy_mesh(&m);
   uint32_t flips = 0;
   CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
   CHECK_EQ_U(flips, 3);
@@ -156,10 +160,10 @@ static void test_three_bad_diagonals(void) {
 static void test_no_angle_below_30_unchanged(void) {
   for (int k = 0; k < 2; ++k) {
     mco_mesh m = lattice_of_height(k ? 0.7 : 1);
-    if (k) CHECK(sm_flip_edge(&m, lattice_vertex(2, 2), lattice_vertex(3, 2)));
-    mco_mesh given = sm_copy(&m);
-    CHECK(sm_min_angle(&m) > MCO_PI / 6);
-    if (k) CHECK(fabs(sm_min_angle(&m) - atan(0.5 / 0.7)) < 1e-12);
+    if (k) CHECK(flip_edge(&m, lattice_vertex(2, 2), lattice_vertex(3, 2)));
+    mco_mesh given = copy_mesh(&m);
+    CHECK(smallest_angle(&m) > MCO_PI / 6);
+    if (k) CHECK(fabs(smallest_angle(&m) - atan(0.5 / 0.7)) < 1e-12);
     uint32_t flips = 99;
     CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
     CHECK_EQ_U(flips, 0);
@@ -173,8 +177,8 @@ static void test_no_angle_below_30_unchanged(void) {
    and 90 degrees): the other diagonal of each rectangle gives the same
    angles, so nothing is raised and nothing flips. */
 static void test_cocircular_grid_unchanged(void) {
-  mco_mesh m = sm_grid(6, 6, 6, 2.4), given = sm_copy(&m);
-  CHECK(sm_min_angle(&m) < MCO_PI / 6);
+  mco_mesh m = make_grid(6, 6, 6, 2.4), given = copy_mesh(&m);
+  CHECK(smallest_angle(&m) < MCO_PI / 6);
   uint32_t flips = 99;
   CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
   CHECK_EQ_U(flips, 0);
@@ -199,7 +203,7 @@ static mco_mesh kite(int at_p, int at_q, double q_y) {
   const uint32_t fan_p[] = {p_, r_, t1, p_, t1, t2}, fan_q[] = {q_, l_, s1, q_, s1, s2};
   for (int k = 0; k < at_p; ++k) memcpy(t + 3 * count++, fan_p + 3 * k, 3 * sizeof(uint32_t));
   for (int k = 0; k < at_q; ++k) memcpy(t + 3 * count++, fan_q + 3 * k, 3 * sizeof(uint32_t));
-  return sm_mesh(P, 8, t, count);
+  return make_mesh(P, 8, t, count);
 }
 
 /* The flip of P Q leaves P and Q with one edge less: with 5 edges each it
@@ -208,7 +212,7 @@ static mco_mesh kite(int at_p, int at_q, double q_y) {
 static void test_valence_four_kept(void) {
   const int cases[4][3] = {{2, 2, 1}, {1, 2, 0}, {2, 1, 0}, {0, 0, 0}};
   for (int i = 0; i < 4; ++i) {
-    mco_mesh m = kite(cases[i][0], cases[i][1], -1), given = sm_copy(&m);
+    mco_mesh m = kite(cases[i][0], cases[i][1], -1), given = copy_mesh(&m);
     uint32_t flips = 99;
     CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
     CHECK_EQ_U(flips, (uint32_t)cases[i][2]);
@@ -216,7 +220,7 @@ static void test_valence_four_kept(void) {
     if (!cases[i][2])
       CHECK(!memcmp(m.indices, given.indices, sizeof(uint32_t) * 3 * m.face_count));
     else
-      CHECK(sm_min_angle(&m) > sm_min_angle(&given) + 0.4);
+      CHECK(smallest_angle(&m) > smallest_angle(&given) + 0.4);
     mco_mesh_free(&m);
     mco_mesh_free(&given);
   }
@@ -227,8 +231,8 @@ static void test_valence_four_kept(void) {
    least, would beat the 18.4 of P L Q). Refused, though P and Q have 5
    edges. */
 static void test_no_triangle_turned_over(void) {
-  mco_mesh m = kite(2, 2, 0.5), given = sm_copy(&m);
-  CHECK(sm_min_angle(&m) < MCO_PI / 6);
+  mco_mesh m = kite(2, 2, 0.5), given = copy_mesh(&m);
+  CHECK(smallest_angle(&m) < MCO_PI / 6);
   uint32_t flips = 99;
   CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
   CHECK_EQ_U(flips, 0);
@@ -284,8 +288,8 @@ static void test_no_edge_made_twice(void) {
                         y_,
                         d_,
                         c_};
-  mco_mesh m = sm_mesh(P, 8, T, 12), given = sm_copy(&m);
-  CHECK(sm_edges_manifold(&m, NULL));
+  mco_mesh m = make_mesh(P, 8, T, 12), given = copy_mesh(&m);
+  CHECK(edges_manifold(&m, NULL));
   for (uint32_t f = 0; f < 8; ++f) { /* the front faces +z */
     const uint32_t *t = m.indices + 3 * f;
     double n[3];
@@ -293,10 +297,10 @@ static void test_no_edge_made_twice(void) {
     CHECK(n[2] > 0);
   }
   uint32_t flips = 99, valence[8];
-  sm_valences(&m, valence);
+  valences(&m, valence);
   CHECK(valence[u_] == 5 && valence[v_] == 5);
   CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
-  CHECK(sm_edges_manifold(&m, NULL)); /* no edge twice */
+  CHECK(edges_manifold(&m, NULL)); /* no edge twice */
   uint32_t uv = 0;
   for (uint32_t h = 0; h < 3 * m.face_count; ++h)
     uv +=
@@ -328,7 +332,7 @@ static void test_jittered_lattice(void) {
   for (uint32_t j = 1; j < R; ++j)
     for (uint32_t i = 1; i < C; ++i) {
       double *p = m.positions + 3 * lattice_vertex(i, j);
-      p[0] += 0.4 * sm_uniform(&x), p[1] += 0.4 * sm_uniform(&x);
+      p[0] += 0.4 * uniform_pm1(&x), p[1] += 0.4 * uniform_pm1(&x);
     }
   for (uint32_t f = 0; f < m.face_count; ++f) { /* the jitter turned nothing over */
     const uint32_t *t = m.indices + 3 * f;
@@ -336,7 +340,7 @@ static void test_jittered_lattice(void) {
     mco_triangle_normal(m.positions + 3 * t[0], m.positions + 3 * t[1], m.positions + 3 * t[2], n);
     CHECK(n[2] > 0);
   }
-  mco_mesh given = sm_copy(&m);
+  mco_mesh given = copy_mesh(&m);
   uint32_t flips = 0;
   CHECK(mco_flip_small_angles(&m, &flips) == MCO_OK);
   CHECK(flips > 0);
@@ -344,7 +348,7 @@ static void test_jittered_lattice(void) {
   /* fewer angles below 30 degrees */
   CHECK(small_angles(&m) < small_angles(&given));
   /* the boundary edges (used once) are those of before */
-  mco_topology tb = sm_topology(&given), ta = sm_topology(&m);
+  mco_topology tb = make_topology(&given), ta = make_topology(&m);
   uint32_t boundary_before = 0, boundary_after = 0;
   for (uint32_t h = 0; h < 3 * m.face_count; ++h) {
     boundary_before += tb.opposite[h] == MCO_NONE, boundary_after += ta.opposite[h] == MCO_NONE;
@@ -359,7 +363,7 @@ static void test_jittered_lattice(void) {
   mco_topology_free(&tb);
   mco_topology_free(&ta);
   uint32_t again = 0;
-  mco_mesh second = sm_copy(&m);
+  mco_mesh second = copy_mesh(&m);
   CHECK(mco_flip_small_angles(&second, &again) == MCO_OK);
   CHECK(again < flips);
   check_invariants(&m, &second);

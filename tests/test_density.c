@@ -1,5 +1,5 @@
 /*
- * Tests of mco_adapt_weights (src/density.c), the face weights of the
+ * Tests of mco_adapt_weights (coarsen/density.c), the face weights of the
  * adaptive density, on a mesh of three components: a strip flat for 3 units
  * then bent into a half-cylinder of radius 1, a flat plate, an icosphere,
  * clustered uniformly by the library (40, 6 and 10 clusters). Each
@@ -13,7 +13,11 @@
  * weights.
  */
 #include "check.h"
-#include "small_meshes.h"
+#include "fixtures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 enum { NX = 40, NY = 12 };
 static const double FLAT = 3, RADIUS = 1;
@@ -30,7 +34,7 @@ typedef struct adapt_case {
    into z > 0), the plate 20 away, the sphere 10 away on the other side. */
 static void make_case(adapt_case *a) {
   memset(a, 0, sizeof *a);
-  a->m = sm_grid(NX, NY, FLAT + MCO_PI * RADIUS, 2);
+  a->m = make_grid(NX, NY, FLAT + MCO_PI * RADIUS, 2);
   for (uint32_t v = 0; v < a->m.vertex_count; ++v) {
     double *p = a->m.positions + 3 * v, s = p[0];
     if (s <= FLAT) continue;
@@ -38,29 +42,29 @@ static void make_case(adapt_case *a) {
     p[0] = FLAT + RADIUS * sin(angle), p[2] = RADIUS * (1 - cos(angle));
   }
   a->strip_faces = a->m.face_count;
-  mco_mesh plate = sm_grid(8, 8, 2, 2), ball = sm_icosphere(2, 1);
+  mco_mesh plate = make_grid(8, 8, 2, 2), ball = make_icosphere(2, 1);
   const double to_plate[3] = {20, 0, 0}, to_ball[3] = {-10, 0, 0};
   a->plate_faces = plate.face_count;
-  sm_append(&a->m, &plate, to_plate);
-  sm_append(&a->m, &ball, to_ball);
+  append_mesh(&a->m, &plate, to_plate);
+  append_mesh(&a->m, &ball, to_ball);
   mco_mesh_free(&plate);
   mco_mesh_free(&ball);
-  a->t = sm_topology(&a->m);
-  a->in = sm_input(&a->m, &a->t);
+  a->t = make_topology(&a->m);
+  a->in = make_cluster_input(&a->m, &a->t);
   a->budget[0] = 40, a->budget[1] = 6, a->budget[2] = 10;
-  a->cluster = sm_cluster(&a->in, a->budget, &a->count);
+  a->cluster = cluster_hierarchically(&a->in, a->budget, &a->count);
 }
 
 static void free_case(adapt_case *a) {
   free(a->cluster);
-  sm_input_free(&a->in);
+  free_cluster_input(&a->in);
   mco_topology_free(&a->t);
   mco_mesh_free(&a->m);
 }
 
 /* The weights after mco_adapt_weights with gradation G (from the areas). */
 static double *adapted(const adapt_case *a, double G) {
-  double *w = (double *)sm_alloc(a->m.face_count, sizeof(double));
+  double *w = (double *)checked_calloc(a->m.face_count, sizeof(double));
   memcpy(w, a->in.weight, sizeof(double) * a->m.face_count);
   CHECK(mco_adapt_weights(&a->m, &a->t, a->cluster, a->count, a->budget, G, w) == MCO_OK);
   return w;
@@ -129,7 +133,8 @@ static void test_adapt_follows_curvature(void) {
    over neighbouring clusters i, j, and the largest h_i / h_j. */
 static double worst_grading(const adapt_case *a, const double *w, double G, double *ratio) {
   const uint32_t n = a->count;
-  double *h = (double *)sm_alloc(n, sizeof(double)), *area = (double *)sm_alloc(n, sizeof(double));
+  double *h = (double *)checked_calloc(n, sizeof(double)),
+         *area = (double *)checked_calloc(n, sizeof(double));
   for (uint32_t f = 0; f < a->strip_faces; ++f) {
     uint32_t c = a->cluster[f];
     h[c] += -0.25 * log(w[f] / a->in.weight[f]) * a->in.weight[f];
@@ -146,8 +151,8 @@ static double worst_grading(const adapt_case *a, const double *w, double G, doub
     uint32_t i = a->cluster[e / 3], j = a->cluster[o / 3];
     if (i == j) continue;
     double zi[3], zj[3];
-    sm_cluster_centroid(&a->m, a->cluster, a->in.weight, i, zi);
-    sm_cluster_centroid(&a->m, a->cluster, a->in.weight, j, zj);
+    cluster_centroid(&a->m, a->cluster, a->in.weight, i, zi);
+    cluster_centroid(&a->m, a->cluster, a->in.weight, j, zj);
     double slack = scale * (h[i] - h[j]) / ((G - 1) * sqrt(mco_distance2(zi, zj)));
     worst = slack > worst ? slack : worst;
     *ratio = h[i] / h[j] > *ratio ? h[i] / h[j] : *ratio;

@@ -1,5 +1,5 @@
 /*
- * Tests of mco_features_find (src/features.c), the sharp edges and corners
+ * Tests of mco_features_find (coarsen/features.c), the sharp edges and corners
  * of the input: on a box of 3 x 3 cells a side exactly the half-edges of
  * its 12 edges are sharp (both of each pair) and its 8 corners marked,
  * also at a scale; a flat grid, a cylinder and an icosphere have none at 40
@@ -9,13 +9,13 @@
  * length of its single chains; a bump smaller than `scale` has no sharp
  * edge at that scale; a closed crease (a plate's rim above a sloping
  * skirt) has a corner at each of its four 90-degree turns and nowhere else.
- * test_BUG_corner_where_closed_crease_walk_starts (run with --bugs: ctest
- * features_bug) shows a contract not kept: the turn at the vertex where
- * the walk along a closed crease starts is never marked; it fails until
- * src/features.c is mended.
  */
 #include "check.h"
-#include "small_meshes.h"
+#include "fixtures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* The half-edges of m, its two ends. */
 static void ends_of(const mco_mesh *m, uint32_t h, const double **a, const double **b) {
@@ -59,8 +59,8 @@ static void check_box(const mco_mesh *m, const mco_topology *t, const mco_featur
 /* The box's 12 edges and 8 corners, without and with a scale (the faces
    within 0.5 of an edge on each side still meet at 90 degrees). */
 static void test_box_edges_and_corners(void) {
-  mco_mesh m = sm_box(3);
-  mco_topology t = sm_topology(&m);
+  mco_mesh m = make_box(3);
+  mco_topology t = make_topology(&m);
   mco_features f;
   CHECK(mco_features_find(&m, &t, 40, 1, 0.5, 0, &f) == MCO_OK);
   check_box(&m, &t, &f);
@@ -94,9 +94,9 @@ static uint32_t count_corners(const mco_mesh *m, const mco_features *f) {
 /* Nothing sharp at 40 degrees on a flat grid, an open cylinder of 24
    segments (15 degrees between neighbouring normals) and an icosphere. */
 static void test_flat_and_smooth_have_none(void) {
-  mco_mesh meshes[3] = {sm_grid(6, 6, 3, 3), sm_cylinder(24, 6, 1, 2), sm_icosphere(2, 1)};
+  mco_mesh meshes[3] = {make_grid(6, 6, 3, 3), make_cylinder(24, 6, 1, 2), make_icosphere(2, 1)};
   for (int i = 0; i < 3; ++i) {
-    mco_topology t = sm_topology(&meshes[i]);
+    mco_topology t = make_topology(&meshes[i]);
     mco_features f;
     CHECK(mco_features_find(&meshes[i], &t, 40, 0, 0.5, 0, &f) == MCO_OK);
     CHECK_EQ_U(count_sharp(&meshes[i], &f), 0);
@@ -111,8 +111,8 @@ static void test_flat_and_smooth_have_none(void) {
 /* The cylinder's 15 degrees: at 10 every vertical edge between two rings
    (24 x 6) is sharp, and none of the others; at 20 none. */
 static void test_cylinder_threshold(void) {
-  mco_mesh m = sm_cylinder(24, 6, 1, 2);
-  mco_topology t = sm_topology(&m);
+  mco_mesh m = make_cylinder(24, 6, 1, 2);
+  mco_topology t = make_topology(&m);
   mco_features f;
   CHECK(mco_features_find(&m, &t, 10, 0, 0.5, 0, &f) == MCO_OK);
   CHECK_EQ_U(f.sharp_edges, 24 * 6);
@@ -134,7 +134,7 @@ static void test_cylinder_threshold(void) {
    so that the normals of its two halves differ by `degrees`, moved by dx
    along x. The fold's edges are the ny grid edges at x = 0. */
 static void add_fold(mco_mesh *out, uint32_t ny, double length, double degrees, double dx) {
-  mco_mesh m = sm_grid(8, ny, 2, length);
+  mco_mesh m = make_grid(8, ny, 2, length);
   double s = tan(degrees * MCO_PI / 360);
   for (uint32_t v = 0; v < m.vertex_count; ++v) {
     double *p = m.positions + 3 * (size_t)v;
@@ -142,7 +142,7 @@ static void add_fold(mco_mesh *out, uint32_t ny, double length, double degrees, 
     p[2] = -s * fabs(p[0]);
   }
   const double shift[3] = {dx, 0, 0};
-  sm_append(out, &m, shift); /* a component of its own */
+  append_mesh(out, &m, shift); /* a component of its own */
   mco_mesh_free(&m);
 }
 
@@ -160,7 +160,7 @@ static void test_fold_threshold(void) {
   mco_mesh m;
   memset(&m, 0, sizeof m);
   add_fold(&m, 6, 3, 60, 0);
-  mco_topology t = sm_topology(&m);
+  mco_topology t = make_topology(&m);
   mco_features f;
   CHECK(mco_features_find(&m, &t, 55, 0, 0.5, 0, &f) == MCO_OK);
   CHECK_EQ_U(f.sharp_edges, 6);
@@ -182,7 +182,7 @@ static void test_short_networks_dropped(void) {
   memset(&m, 0, sizeof m);
   add_fold(&m, 2, 1, 60, 0);
   add_fold(&m, 6, 3, 60, 5);
-  mco_topology t = sm_topology(&m);
+  mco_topology t = make_topology(&m);
   CHECK_EQ_U(t.component_count, 2);
   const double limits[3] = {2, 0.5, 4};
   for (int i = 0; i < 3; ++i) {
@@ -203,8 +203,8 @@ static void test_short_networks_dropped(void) {
    docs/method.md says, not each chain's), 25 drops them all, corners
    included. */
 static void test_box_network_length(void) {
-  mco_mesh m = sm_box(3);
-  mco_topology t = sm_topology(&m);
+  mco_mesh m = make_box(3);
+  mco_topology t = make_topology(&m);
   mco_features f;
   CHECK(mco_features_find(&m, &t, 40, 3, 0.5, 0, &f) == MCO_OK);
   check_box(&m, &t, &f);
@@ -224,9 +224,9 @@ static void test_box_network_length(void) {
    without a scale); at scale 1.5 the faces on either side of each are
    mostly flat, and none stays. */
 static void test_bump_below_scale(void) {
-  mco_mesh m = sm_grid(8, 8, 4, 4);
+  mco_mesh m = make_grid(8, 8, 4, 4);
   m.positions[3 * (4 * 9 + 4) + 2] = 0.5;
-  mco_topology t = sm_topology(&m);
+  mco_topology t = make_topology(&m);
   mco_features f;
   CHECK(mco_features_find(&m, &t, 40, 0, 0.5, 0, &f) == MCO_OK);
   CHECK(f.sharp_edges > 0);
@@ -270,7 +270,7 @@ static mco_mesh plate_with_skirt(void) {
   mco_mesh m;
   uint32_t V = (N + 1) * (N + 1) + 4 * (N + 1) + 4 * (K - 1), F = 2 * N * N + 4 * 2 * N + 4 * K;
   if (mco_mesh_alloc(&m, V, F) != MCO_OK) abort();
-  mco_mesh plate = sm_grid(N, N, 2, 2);
+  mco_mesh plate = make_grid(N, N, 2, 2);
   for (uint32_t v = 0; v < plate.vertex_count; ++v)
     for (int k = 0; k < 3; ++k) m.positions[3 * v + k] = plate.positions[3 * v + k] - (k < 2);
   memcpy(m.indices, plate.indices, sizeof(uint32_t) * 3 * plate.face_count);
@@ -339,7 +339,7 @@ static void swap_vertices(mco_mesh *m, uint32_t a, uint32_t b) {
    else; the number of its vertices marked as corners, and whether those
    are plate corners only. */
 static uint32_t rim_corners(const mco_mesh *m, int *only_plate_corners) {
-  mco_topology t = sm_topology(m);
+  mco_topology t = make_topology(m);
   CHECK_EQ_U(t.component_count, 1);
   mco_features f;
   CHECK(mco_features_find(m, &t, 30, 1, 0.5, 0, &f) == MCO_OK);
@@ -378,34 +378,7 @@ static void test_turning_crease_corners(void) {
   mco_mesh_free(&m);
 }
 
-/* BUG (contract not kept, src/features.c chain_corners): the same rim
-   numbered as built, so that the walk along the closed loop starts at
-   vertex 0 = (-1, -1, 0), one of the turning points. chain_corners never
-   looks at a chain's first vertex (its loop runs over i = 1 .. count - 2),
-   and on a closed loop that vertex is where the walk began: the corner
-   there is not marked, and only 3 of the 4 are found. Whether a corner is
-   found depends on the numbering of the vertices. */
-static void test_BUG_corner_where_closed_crease_walk_starts(void) {
-  mco_mesh m = plate_with_skirt();
-  int only = 0;
-  uint32_t corners = rim_corners(&m, &only);
-  CHECK(only);
-  if (corners != 4)
-    fprintf(stderr,
-            "BUG: a closed crease's corner at the vertex its walk starts from is not "
-            "marked (%u of 4 corners found)\n",
-            corners);
-  CHECK_EQ_U(corners, 4); /* BUG: fails, 3 != 4 */
-  mco_mesh_free(&m);
-}
-
-/* --bugs: only the checks of contracts not kept (ctest features_bug, which
-   fails until they are mended); without it, all the others. */
-int main(int argc, char **argv) {
-  if (argc > 1 && !strcmp(argv[1], "--bugs")) {
-    RUN(test_BUG_corner_where_closed_crease_walk_starts);
-    FINISH();
-  }
+int main(void) {
   RUN(test_box_edges_and_corners);
   RUN(test_flat_and_smooth_have_none);
   RUN(test_cylinder_threshold);

@@ -1,5 +1,5 @@
 /*
- * Tests of mco_optimize (src/optimize.c), the optimisation of the coarse
+ * Tests of mco_optimize (coarsen/optimize.c), the optimisation of the coarse
  * mesh at fixed n, each on a surface and a coarse mesh made for it (the
  * coarse vertices' clusters: the surface faces nearest each vertex):
  * - a coarse icosphere (42 vertices) with bad diagonals and jittered
@@ -23,12 +23,16 @@
  *   first round stops with MCO_ERROR_CANCELLED.
  */
 #include "check.h"
-#include "small_meshes.h"
+#include "fixtures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* face_vertex[f]: the coarse vertex nearest the centroid of surface face f
    (the first in index order on a tie). */
 static uint32_t *nearest_vertices(const mco_mesh *surface, const mco_mesh *coarse) {
-  uint32_t *fv = (uint32_t *)sm_alloc(surface->face_count, sizeof(uint32_t));
+  uint32_t *fv = (uint32_t *)checked_calloc(surface->face_count, sizeof(uint32_t));
   for (uint32_t f = 0; f < surface->face_count; ++f) {
     double x[3], best = INFINITY;
     mco_face_centroid(surface, f, x);
@@ -44,7 +48,7 @@ static uint32_t *nearest_vertices(const mco_mesh *surface, const mco_mesh *coars
 static void project_all(mco_mesh *coarse, const mco_mesh *surface) {
   for (uint32_t v = 0; v < coarse->vertex_count; ++v) {
     double q[3];
-    sm_distance2_to_faces(surface, NULL, 0, coarse->positions + 3 * (size_t)v, q);
+    distance2_to_faces(surface, NULL, 0, coarse->positions + 3 * (size_t)v, q);
     memcpy(coarse->positions + 3 * (size_t)v, q, sizeof q);
   }
 }
@@ -78,7 +82,7 @@ static uint32_t turned_over(const mco_mesh *coarse, const mco_mesh *surface,
 static double farthest_from_surface(const mco_mesh *coarse, const mco_mesh *surface) {
   double worst = 0;
   for (uint32_t v = 0; v < coarse->vertex_count; ++v) {
-    double d = sm_distance2_to_faces(surface, NULL, 0, coarse->positions + 3 * (size_t)v, NULL);
+    double d = distance2_to_faces(surface, NULL, 0, coarse->positions + 3 * (size_t)v, NULL);
     worst = d > worst ? d : worst;
   }
   return sqrt(worst);
@@ -91,8 +95,8 @@ static void check_kept(const mco_mesh *before, const mco_mesh *after, const mco_
   CHECK_EQ_U(after->vertex_count, before->vertex_count);
   CHECK_EQ_U(after->face_count, before->face_count);
   uint32_t e_before = 0, e_after = 0;
-  CHECK(sm_edges_manifold(before, &e_before));
-  CHECK(sm_edges_manifold(after, &e_after));
+  CHECK(edges_manifold(before, &e_before));
+  CHECK(edges_manifold(after, &e_after));
   CHECK_EQ_U(e_after, e_before);
   CHECK_EQ_U(turned_over(after, surface, face_vertex), 0);
   CHECK(farthest_from_surface(after, surface) < 1e-12);
@@ -104,9 +108,9 @@ static void check_kept(const mco_mesh *before, const mco_mesh *after, const mco_
    six edges flipped (valences 4 to 7 around them) and every vertex moved
    along the surface by up to 0.12 (edges are about 0.6 long). */
 static mco_mesh bad_sphere(const mco_mesh *surface) {
-  mco_mesh c = sm_icosphere(1, 1);
+  mco_mesh c = make_icosphere(1, 1);
   /* flip six edges that share no vertex */
-  uint8_t *used = (uint8_t *)sm_alloc(c.vertex_count, 1);
+  uint8_t *used = (uint8_t *)checked_calloc(c.vertex_count, 1);
   uint32_t flipped = 0;
   for (uint32_t t = 0; t < c.face_count && flipped < 6; t += 7) {
     uint32_t a = c.indices[3 * t], b = c.indices[3 * t + 1];
@@ -116,31 +120,31 @@ static mco_mesh bad_sphere(const mco_mesh *surface) {
         if (c.indices[3 * g + k] == b && c.indices[3 * g + (k + 1) % 3] == a)
           y = c.indices[3 * g + (k + 2) % 3];
     if (used[a] || used[b] || used[x] || y == MCO_NONE || used[y]) continue;
-    if (sm_flip_edge(&c, a, b)) used[a] = used[b] = used[x] = used[y] = 1, ++flipped;
+    if (flip_edge(&c, a, b)) used[a] = used[b] = used[x] = used[y] = 1, ++flipped;
   }
   free(used);
   uint64_t r = 0xa0761d6478bd642full;
   for (uint32_t v = 0; v < c.vertex_count; ++v)
-    for (int k = 0; k < 3; ++k) c.positions[3 * v + k] += 0.07 * sm_uniform(&r);
+    for (int k = 0; k < 3; ++k) c.positions[3 * v + k] += 0.07 * uniform_pm1(&r);
   project_all(&c, surface);
   return c;
 }
 
 static void test_sphere_quality_raised(void) {
-  mco_mesh surface = sm_icosphere(3, 1);
-  mco_topology t = sm_topology(&surface);
-  mco_mesh coarse = bad_sphere(&surface), given = sm_copy(&coarse);
+  mco_mesh surface = make_icosphere(3, 1);
+  mco_topology t = make_topology(&surface);
+  mco_mesh coarse = bad_sphere(&surface), given = copy_mesh(&coarse);
   uint32_t *fv = nearest_vertices(&surface, &coarse);
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0); /* the start is valid */
-  double q_before = sm_mean_q(&coarse), six_before = sm_valence6_share(&coarse);
+  double q_before = mean_q(&coarse), six_before = valence6_share(&coarse);
   CHECK(six_before < 0.6); /* 30 of 42 in the icosphere, fewer after the flips */
   uint32_t flips = 0, on[2] = {9, 9};
   CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, 3, NULL, NULL, &flips, on) == MCO_OK);
   CHECK(flips >= 6);
   CHECK(on[0] == 0 && on[1] == 0);
   check_kept(&given, &coarse, &surface, fv);
-  CHECK(sm_mean_q(&coarse) > q_before + 0.02);
-  CHECK(sm_valence6_share(&coarse) > six_before);
+  CHECK(mean_q(&coarse) > q_before + 0.02);
+  CHECK(valence6_share(&coarse) > six_before);
   free(fv);
   mco_mesh_free(&given);
   mco_mesh_free(&coarse);
@@ -162,37 +166,37 @@ static int on_square_boundary(const double *p) {
    flipped. After 3 rounds: everything check_kept says, the boundary
    vertices still on the square's boundary, mean Q not lower. */
 static void test_grid_boundary_stays(void) {
-  mco_mesh surface = sm_grid(12, 12, 6, 6);
-  sm_jitter_grid(&surface, 12, 12, 0.1, 21);
-  mco_topology t = sm_topology(&surface);
-  mco_mesh coarse = sm_grid(4, 4, 6, 6);
+  mco_mesh surface = make_grid(12, 12, 6, 6);
+  jitter_grid(&surface, 12, 12, 0.1, 21);
+  mco_topology t = make_topology(&surface);
+  mco_mesh coarse = make_grid(4, 4, 6, 6);
   uint64_t r = 77;
   for (uint32_t j = 0; j <= 4; ++j)
     for (uint32_t i = 0; i <= 4; ++i) {
       double *p = coarse.positions + 3 * (j * 5 + i);
       int bx = i == 0 || i == 4, by = j == 0 || j == 4;
-      if (!bx && !by) p[0] += 0.35 * sm_uniform(&r), p[1] += 0.35 * sm_uniform(&r);
-      if (bx && !by) p[1] += 0.3 * sm_uniform(&r);
-      if (by && !bx) p[0] += 0.3 * sm_uniform(&r);
+      if (!bx && !by) p[0] += 0.35 * uniform_pm1(&r), p[1] += 0.35 * uniform_pm1(&r);
+      if (bx && !by) p[1] += 0.3 * uniform_pm1(&r);
+      if (by && !bx) p[0] += 0.3 * uniform_pm1(&r);
     }
-  CHECK(sm_flip_edge(&coarse, 6, 12));
-  CHECK(sm_flip_edge(&coarse, 8, 14));
-  CHECK(sm_flip_edge(&coarse, 16, 22));
-  mco_mesh given = sm_copy(&coarse);
+  CHECK(flip_edge(&coarse, 6, 12));
+  CHECK(flip_edge(&coarse, 8, 14));
+  CHECK(flip_edge(&coarse, 16, 22));
+  mco_mesh given = copy_mesh(&coarse);
   uint32_t *fv = nearest_vertices(&surface, &coarse);
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
-  uint8_t *boundary = (uint8_t *)sm_alloc(coarse.vertex_count, 1);
+  uint8_t *boundary = (uint8_t *)checked_calloc(coarse.vertex_count, 1);
   for (uint32_t v = 0; v < coarse.vertex_count; ++v) {
     boundary[v] = on_square_boundary(coarse.positions + 3 * v);
     CHECK_EQ_I(boundary[v], v % 5 == 0 || v % 5 == 4 || v < 5 || v >= 20);
   }
-  double q_before = sm_mean_q(&coarse);
+  double q_before = mean_q(&coarse);
   uint32_t flips = 0, on[2];
   CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, 3, NULL, NULL, &flips, on) == MCO_OK);
   check_kept(&given, &coarse, &surface, fv);
   for (uint32_t v = 0; v < coarse.vertex_count; ++v)
     if (boundary[v]) CHECK(on_square_boundary(coarse.positions + 3 * v));
-  CHECK(sm_mean_q(&coarse) >= q_before);
+  CHECK(mean_q(&coarse) >= q_before);
   free(boundary);
   free(fv);
   mco_mesh_free(&given);
@@ -239,13 +243,13 @@ typedef struct box_case {
 } box_case;
 
 static void make_box_case(box_case *b) {
-  b->surface = sm_box(6);
-  b->t = sm_topology(&b->surface);
-  b->given = sm_box(2);
+  b->surface = make_box(6);
+  b->t = make_topology(&b->surface);
+  b->given = make_box(2);
   /* the clusters of the vertices where they belong: corners, edges, sides */
   b->fv = nearest_vertices(&b->surface, &b->given);
   push_off(&b->given);
-  b->coarse = sm_copy(&b->given);
+  b->coarse = copy_mesh(&b->given);
   CHECK(mco_features_find(&b->surface, &b->t, 40, 0.1, 0.5, 0, &b->features) == MCO_OK);
   CHECK_EQ_U(b->features.sharp_edges, 12 * 6);
   CHECK_EQ_U(b->features.corners, 8);
@@ -263,9 +267,9 @@ static void free_box_case(box_case *b) {
   mco_mesh_free(&b->surface);
 }
 
-/* The original (unpushed) box vertex v of sm_box(2), into p. */
+/* The original (unpushed) box vertex v of make_box(2), into p. */
 static void box_vertex(uint32_t v, double *p) {
-  mco_mesh m = sm_box(2);
+  mco_mesh m = make_box(2);
   memcpy(p, m.positions + 3 * v, 3 * sizeof(double));
   mco_mesh_free(&m);
 }
@@ -300,7 +304,7 @@ static void test_box_vertices_onto_features(void) {
   check_on_features(&b.coarse);
   /* two rounds more: still on them, edge vertices moved along their edge
      only, corners not at all */
-  mco_mesh one = sm_copy(&b.coarse);
+  mco_mesh one = copy_mesh(&b.coarse);
   CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, &b.features, &b.segments, 2, NULL, NULL,
                      &flips, on) == MCO_OK);
   check_kept(&one, &b.coarse, &b.surface, b.fv);
@@ -379,7 +383,7 @@ static mco_mesh polar_pyramid(uint32_t rings, uint32_t steps, double turn) {
    would move them (the facets are within 32 degrees of their mean normal). */
 static void test_pyramid_corner_and_ridges(void) {
   mco_mesh surface = polar_pyramid(12, 24, 0);
-  mco_topology t = sm_topology(&surface);
+  mco_topology t = make_topology(&surface);
   mco_features features;
   CHECK(mco_features_find(&surface, &t, 40, 0.1, 0.5, 0, &features) == MCO_OK);
   CHECK_EQ_U(features.sharp_edges, 3 * 12);
@@ -393,7 +397,7 @@ static void test_pyramid_corner_and_ridges(void) {
   CHECK(mco_feature_segments(&surface, &t, &features, fv, coarse.vertex_count, &segments) ==
         MCO_OK);
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
-  mco_mesh given = sm_copy(&coarse);
+  mco_mesh given = copy_mesh(&coarse);
   uint32_t flips = 0, on[2] = {0, 0};
   for (int pass = 0; pass < 2; ++pass) {
     CHECK(mco_optimize(&coarse, &surface, &t, fv, &features, &segments, 3, NULL, NULL, &flips,
@@ -428,13 +432,13 @@ static void test_pyramid_corner_and_ridges(void) {
    (0.05, 0): the move halved twice. Nothing turns over (the fan's boundary
    vertices then move onto the grid's boundary). */
 static void test_no_fold_from_relaxation(void) {
-  mco_mesh surface = sm_grid(6, 14, 3, 7);
+  mco_mesh surface = make_grid(6, 14, 3, 7);
   for (uint32_t v = 0; v < surface.vertex_count; ++v)
     surface.positions[3 * v] -= 1.5, surface.positions[3 * v + 1] -= 3.5;
-  mco_topology t = sm_topology(&surface);
+  mco_topology t = make_topology(&surface);
   const double P[] = {0, 0, 0, 0.1, -0.2, 0, 0.1, 0.2, 0, 0.5, 3, 0, -0.2, 0, 0, 0.5, -3, 0};
   const uint32_t T[] = {0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 5, 0, 5, 1};
-  mco_mesh coarse = sm_mesh(P, 6, T, 5), given = sm_copy(&coarse);
+  mco_mesh coarse = make_mesh(P, 6, T, 5), given = copy_mesh(&coarse);
   uint32_t *fv = nearest_vertices(&surface, &coarse);
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
   uint32_t flips = 0, on[2];

@@ -1,5 +1,5 @@
 /*
- * Tests of the placements of the coarse vertices (src/dual.c):
+ * Tests of the placements of the coarse vertices (coarsen/dual.c):
  * - mco_place_qem: a flat cluster's vertex stays at its mass centroid (off
  *   its faces, for a U-shaped cluster); a
  *   cluster across a fold goes onto the fold line; a cluster that holds the
@@ -20,7 +20,11 @@
  *   vertex stays on its own cluster's faces.
  */
 #include "check.h"
-#include "small_meshes.h"
+#include "fixtures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* ---- QEM ---- */
 
@@ -29,7 +33,7 @@
 static double reach_of(const mco_mesh *m, const uint32_t *cluster, const double *weight,
                        uint32_t c) {
   double z[3], r = 0;
-  sm_cluster_centroid(m, cluster, weight, c, z);
+  cluster_centroid(m, cluster, weight, c, z);
   for (uint32_t f = 0; f < m->face_count; ++f)
     if (cluster[f] == c)
       for (int k = 0; k < 3; ++k) {
@@ -47,26 +51,26 @@ static double reach_of(const mco_mesh *m, const uint32_t *cluster, const double 
    its faces (where mco_place_on_surface puts it). Cluster 1's vertex is at
    its centroid too. */
 static void test_qem_flat_cluster_at_centroid(void) {
-  mco_mesh m = sm_grid(6, 6, 6, 6);
-  sm_jitter_grid(&m, 6, 6, 0.2, 7);
+  mco_mesh m = make_grid(6, 6, 6, 6);
+  jitter_grid(&m, 6, 6, 0.2, 7);
   for (uint32_t v = 0; v < m.vertex_count; ++v) m.positions[3 * v + 2] = 1;
   uint32_t cluster[72];
   for (uint32_t f = 0; f < 72; ++f) {
     uint32_t i = f / 2 % 6, j = f / 2 / 6;
     cluster[f] = j < 2 || i < 2 || i > 3 ? 0 : 1;
   }
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   double position[2 * 3];
   CHECK(mco_place_qem(&m, cluster, in.weight, 2, position) == MCO_OK);
   for (uint32_t c = 0; c < 2; ++c) {
     double z[3];
-    sm_cluster_centroid(&m, cluster, in.weight, c, z);
+    cluster_centroid(&m, cluster, in.weight, c, z);
     CHECK(mco_distance2(position + 3 * c, z) < 1e-24);
     CHECK(fabs(position[3 * c + 2] - 1) < 1e-12);
   }
-  CHECK(sm_distance2_to_faces(&m, cluster, 0, position, NULL) > 0.1); /* off its faces */
-  sm_input_free(&in);
+  CHECK(distance2_to_faces(&m, cluster, 0, position, NULL) > 0.1); /* off its faces */
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -76,7 +80,7 @@ static void test_qem_flat_cluster_at_centroid(void) {
    and y < 1.5 straddles the fold: its vertex lies on the fold line
    (x = z = 0) at the centroid's y (the direction along the fold is flat). */
 static void test_qem_cluster_across_fold(void) {
-  mco_mesh m = sm_grid(8, 6, 2, 3);
+  mco_mesh m = make_grid(8, 6, 2, 3);
   for (uint32_t v = 0; v < m.vertex_count; ++v) {
     double *p = m.positions + 3 * v;
     p[0] -= 1, p[2] = -fabs(p[0]);
@@ -87,15 +91,15 @@ static void test_qem_cluster_across_fold(void) {
     mco_face_centroid(&m, f, x);
     cluster[f] = fabs(x[0]) < 0.5 && x[1] < 1.5 ? 0 : x[1] < 1.5 ? 1 : 2;
   }
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   double position[3 * 3], z[3];
   CHECK(mco_place_qem(&m, cluster, in.weight, 3, position) == MCO_OK);
-  sm_cluster_centroid(&m, cluster, in.weight, 0, z);
+  cluster_centroid(&m, cluster, in.weight, 0, z);
   CHECK(fabs(position[0]) < 1e-9 && fabs(position[2]) < 1e-9);
   CHECK(fabs(position[1] - z[1]) < 1e-9);
   CHECK(sqrt(mco_distance2(position, z)) <= 0.5 * reach_of(&m, cluster, in.weight, 0));
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -106,8 +110,8 @@ static void test_qem_cluster_across_fold(void) {
    quadric's minimum is the corner, within half its reach of its centroid:
    the vertex goes there. */
 static void test_qem_box_corner(void) {
-  mco_mesh m = sm_box(4);
-  uint32_t *cluster = (uint32_t *)sm_alloc(m.face_count, sizeof(uint32_t));
+  mco_mesh m = make_box(4);
+  uint32_t *cluster = (uint32_t *)checked_calloc(m.face_count, sizeof(uint32_t));
   for (uint32_t f = 0; f < m.face_count; ++f) {
     double x[3];
     mco_face_centroid(&m, f, x);
@@ -115,16 +119,16 @@ static void test_qem_box_corner(void) {
     int low = x[0] < -0.99 || x[1] < -0.99 || x[2] < -0.99;
     cluster[f] = high >= 2 && !low ? 0 : 1;
   }
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   double position[2 * 3], z[3];
   const double corner[3] = {1, 1, 1};
   CHECK(mco_place_qem(&m, cluster, in.weight, 2, position) == MCO_OK);
   CHECK(mco_distance2(position, corner) < 1e-18);
-  sm_cluster_centroid(&m, cluster, in.weight, 0, z);
+  cluster_centroid(&m, cluster, in.weight, 0, z);
   CHECK(sqrt(mco_distance2(corner, z)) <= 0.5 * reach_of(&m, cluster, in.weight, 0));
   free(cluster);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -134,18 +138,18 @@ static void test_qem_box_corner(void) {
    corner lies sqrt(3) / 3 from its centroid and its reach is 1: the vertex
    stays at the constrained centroid (mco_place_on_surface's point). */
 static void test_qem_falls_back_beyond_half_reach(void) {
-  mco_mesh m = sm_box(4);
-  uint32_t *cluster = (uint32_t *)sm_alloc(m.face_count, sizeof(uint32_t));
+  mco_mesh m = make_box(4);
+  uint32_t *cluster = (uint32_t *)checked_calloc(m.face_count, sizeof(uint32_t));
   for (uint32_t f = 0; f < m.face_count; ++f) {
     double x[3];
     mco_face_centroid(&m, f, x);
     cluster[f] = x[0] > 0 && x[1] > 0 && x[2] > 0 ? 0 : 1;
   }
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   double position[2 * 3], surface[2 * 3], z[3];
   const double corner[3] = {1, 1, 1};
-  sm_cluster_centroid(&m, cluster, in.weight, 0, z);
+  cluster_centroid(&m, cluster, in.weight, 0, z);
   CHECK(fabs(sqrt(mco_distance2(corner, z)) - sqrt(3.0) / 3) < 1e-12);
   CHECK(fabs(reach_of(&m, cluster, in.weight, 0) - 1) < 1e-12);
   CHECK(mco_place_qem(&m, cluster, in.weight, 2, position) == MCO_OK);
@@ -153,7 +157,7 @@ static void test_qem_falls_back_beyond_half_reach(void) {
   CHECK(!memcmp(position, surface, 3 * sizeof(double)));
   CHECK(mco_distance2(position, corner) > 0.1);
   free(cluster);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -162,11 +166,11 @@ static void test_qem_falls_back_beyond_half_reach(void) {
    cluster's reach of the cluster's centroid, or at the constrained
    centroid. */
 static void test_qem_bound_on_sphere(void) {
-  mco_mesh m = sm_icosphere(2, 1);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_mesh m = make_icosphere(2, 1);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   uint32_t budget = 12, n = 0;
-  uint32_t *cluster = sm_cluster(&in, &budget, &n);
+  uint32_t *cluster = cluster_hierarchically(&in, &budget, &n);
   CHECK_EQ_U(n, 12);
   double position[12 * 3], surface[12 * 3];
   CHECK(mco_place_qem(&m, cluster, in.weight, n, position) == MCO_OK);
@@ -174,7 +178,7 @@ static void test_qem_bound_on_sphere(void) {
   uint32_t solved = 0;
   for (uint32_t c = 0; c < n; ++c) {
     double z[3];
-    sm_cluster_centroid(&m, cluster, in.weight, c, z);
+    cluster_centroid(&m, cluster, in.weight, c, z);
     int fell_back = !memcmp(position + 3 * c, surface + 3 * c, 3 * sizeof(double));
     CHECK(fell_back || sqrt(mco_distance2(position + 3 * c, z)) <=
                            0.5 * reach_of(&m, cluster, in.weight, c) * (1 + 1e-12));
@@ -182,7 +186,7 @@ static void test_qem_bound_on_sphere(void) {
   }
   CHECK(solved > 0);
   free(cluster);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -192,8 +196,8 @@ static void test_qem_bound_on_sphere(void) {
 /* A jittered grid of 6 x 6 cells in blocks of 2 x 2 (9 clusters; 4, the
    middle one, is the only one off the boundary), cluster[] filled. */
 static mco_mesh blocks_6(uint32_t *cluster) {
-  mco_mesh m = sm_grid(6, 6, 6, 6);
-  sm_jitter_grid(&m, 6, 6, 0.2, 11);
+  mco_mesh m = make_grid(6, 6, 6, 6);
+  jitter_grid(&m, 6, 6, 0.2, 11);
   for (uint32_t f = 0; f < 72; ++f) cluster[f] = (f / 2 / 6 / 2) * 3 + (f / 2 % 6) / 2;
   return m;
 }
@@ -203,7 +207,7 @@ static mco_mesh blocks_6(uint32_t *cluster) {
 static void nearest_own_point(const mco_mesh *m, const mco_topology *t, const uint32_t *cluster,
                               const double *weight, uint32_t c, int boundary, double *q) {
   double z[3], best = INFINITY;
-  sm_cluster_centroid(m, cluster, weight, c, z);
+  cluster_centroid(m, cluster, weight, c, z);
   for (uint32_t f = 0; f < m->face_count; ++f) {
     if (cluster[f] != c) continue;
     for (uint32_t k = 0; k < 3; ++k) {
@@ -229,8 +233,8 @@ static void nearest_own_point(const mco_mesh *m, const mco_topology *t, const ui
 static void test_apart_first_stays_others_move(void) {
   uint32_t cluster[72];
   mco_mesh m = blocks_6(cluster);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   double position[27], given[27];
   CHECK(mco_place_on_surface(&m, cluster, in.weight, 9, NULL, position) == MCO_OK);
   memcpy(position + 3 * 4, position + 3 * 1, 3 * sizeof(double));
@@ -254,9 +258,9 @@ static void test_apart_first_stays_others_move(void) {
     double q[3] = {INFINITY, INFINITY, INFINITY};
     nearest_own_point(&m, &t, cluster, in.weight, c, c != 4, q);
     CHECK(mco_distance2(position + 3 * c, q) < 1e-24);
-    CHECK(sm_distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
+    CHECK(distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
   }
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -265,14 +269,14 @@ static void test_apart_first_stays_others_move(void) {
 static void test_apart_nothing_to_do(void) {
   uint32_t cluster[72];
   mco_mesh m = blocks_6(cluster);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   double position[27], given[27];
   CHECK(mco_place_on_surface(&m, cluster, in.weight, 9, NULL, position) == MCO_OK);
   memcpy(given, position, sizeof given);
   CHECK(mco_place_apart(&m, &t, cluster, in.weight, 9, position) == MCO_OK);
   CHECK(!memcmp(position, given, sizeof given));
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -284,14 +288,14 @@ static void test_apart_nothing_to_do(void) {
 enum { G = 12, B = G / 2, BLOCK_CLUSTERS = B * B };
 static mco_mesh blocks_12(uint32_t *cluster, mco_vec_u32 *tris, mco_topology *t,
                           mco_cluster_input *in, double *position) {
-  mco_mesh m = sm_grid(G, G, G, G);
-  sm_jitter_grid(&m, G, G, 0.2, 5);
+  mco_mesh m = make_grid(G, G, G, G);
+  jitter_grid(&m, G, G, 0.2, 5);
   for (uint32_t f = 0; f < 2 * G * G; ++f) {
     uint32_t cell = f / 2, i = cell % G, j = cell / G;
     cluster[f] = (j / 2) * B + i / 2;
   }
-  *t = sm_topology(&m);
-  *in = sm_input(&m, t);
+  *t = make_topology(&m);
+  *in = make_cluster_input(&m, t);
   if (mco_place_on_surface(&m, cluster, in->weight, BLOCK_CLUSTERS, NULL, position) != MCO_OK)
     abort();
   memset(tris, 0, sizeof *tris);
@@ -313,7 +317,7 @@ static void scatter(const mco_mesh *m, const uint32_t *cluster, double *position
   uint64_t x = 3;
   for (uint32_t c = 0; c < BLOCK_CLUSTERS; ++c) {
     if (!is_inner_block(c)) continue;
-    uint32_t pick = (uint32_t)(sm_random(&x) % 8), seen = 0;
+    uint32_t pick = (uint32_t)(next_random(&x) % 8), seen = 0;
     for (uint32_t f = 0; f < m->face_count; ++f)
       if (cluster[f] == c && seen++ == pick) mco_face_centroid(m, f, position + 3 * c);
   }
@@ -361,9 +365,9 @@ static uint32_t check_one_round(const mco_mesh *m, const uint32_t *cluster, cons
     CHECK(count > 0);
     for (int a = 0; a < 3; ++a)
       target[a] = given[3 * c + a] + 0.25 * (mean[a] / count - given[3 * c + a]);
-    sm_distance2_to_faces(m, cluster, c, target, q);
+    distance2_to_faces(m, cluster, c, target, q);
     CHECK(mco_distance2(position + 3 * c, q) < 1e-24);
-    CHECK(sm_distance2_to_faces(m, cluster, c, position + 3 * c, NULL) < 1e-24);
+    CHECK(distance2_to_faces(m, cluster, c, position + 3 * c, NULL) < 1e-24);
     moved += mco_distance2(position + 3 * c, given + 3 * c) > 1e-6;
   }
   return moved;
@@ -385,7 +389,7 @@ static void test_relax_one_round(void) {
                               1, position) == MCO_OK);
   CHECK_EQ_U(check_one_round(&m, cluster, &tris, given, position), 16);
   free(tris.data);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -409,7 +413,7 @@ static void test_relax_target_outside_cluster(void) {
                               1, position) == MCO_OK);
   CHECK(check_one_round(&m, cluster, &tris, given, position) >= 12);
   free(tris.data);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -428,7 +432,7 @@ static void test_relax_zero_rounds(void) {
                               0, position) == MCO_OK);
   CHECK(!memcmp(position, given, sizeof given));
   free(tris.data);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -451,11 +455,11 @@ static void test_relax_evens_lengths(void) {
   double after = length_spread(&tris, position);
   CHECK(after < 0.8 * before);
   for (uint32_t c = 0; c < BLOCK_CLUSTERS; ++c) {
-    CHECK(sm_distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
+    CHECK(distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
     if (!is_inner_block(c)) CHECK(!memcmp(position + 3 * c, given + 3 * c, 3 * sizeof(double)));
   }
   free(tris.data);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -464,11 +468,11 @@ static void test_relax_evens_lengths(void) {
    vertex on its own cluster's faces (the nearest face of the whole surface
    may be another cluster's), and moved. */
 static void test_relax_on_sphere_stays_on_own_faces(void) {
-  mco_mesh m = sm_icosphere(3, 1);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_mesh m = make_icosphere(3, 1);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   uint32_t budget = 40, n = 0;
-  uint32_t *cluster = sm_cluster(&in, &budget, &n);
+  uint32_t *cluster = cluster_hierarchically(&in, &budget, &n);
   double position[40 * 3], given[40 * 3];
   CHECK(mco_place_on_surface(&m, cluster, in.weight, n, NULL, position) == MCO_OK);
   mco_vec_u32 tris;
@@ -480,13 +484,13 @@ static void test_relax_on_sphere_stays_on_own_faces(void) {
                               position) == MCO_OK);
   uint32_t moved = 0;
   for (uint32_t c = 0; c < n; ++c) {
-    CHECK(sm_distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
+    CHECK(distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
     moved += mco_distance2(position + 3 * c, given + 3 * c) > 1e-8;
   }
   CHECK(moved > n / 2);
   free(tris.data);
   free(cluster);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }

@@ -1,5 +1,5 @@
 /*
- * Tests of mco_cluster_split (src/cluster.c), the split of the clusters at
+ * Tests of mco_cluster_split (coarsen/cluster.c), the split of the clusters at
  * fault in the dual's repair, on a jittered planar grid cut into blocks:
  * every selected cluster of two faces or more becomes two connected
  * clusters, the old id kept by the face farthest from its centroid and the
@@ -10,14 +10,18 @@
  * *new_count counts the clusters after.
  */
 #include "check.h"
-#include "small_meshes.h"
+#include "fixtures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* A 6 x 6 grid of jittered cells cut into 3 x 3 blocks of 2 x 2 cells
    (cluster = block, numbered row by row: 9 clusters of 8 faces). */
 enum { NX = 6, NY = 6, BLOCKS = 9 };
 static mco_mesh block_grid(uint32_t *cluster) {
-  mco_mesh m = sm_grid(NX, NY, 6, 6);
-  sm_jitter_grid(&m, NX, NY, 0.2, 0x9e3779b97f4a7c15ull);
+  mco_mesh m = make_grid(NX, NY, 6, 6);
+  jitter_grid(&m, NX, NY, 0.2, 0x9e3779b97f4a7c15ull);
   for (uint32_t j = 0; j < NY; ++j)
     for (uint32_t i = 0; i < NX; ++i) {
       uint32_t c = (j / 2) * 3 + i / 2, f = 2 * (j * NX + i);
@@ -32,7 +36,7 @@ static mco_mesh block_grid(uint32_t *cluster) {
 static void path_distances(const mco_cluster_input *in, const uint32_t *label, uint32_t c,
                            uint32_t seed, double *d) {
   const uint32_t F = in->face_count;
-  uint8_t *done = (uint8_t *)sm_alloc(F, 1);
+  uint8_t *done = (uint8_t *)checked_calloc(F, 1);
   for (uint32_t f = 0; f < F; ++f) d[f] = INFINITY;
   d[seed] = 0;
   for (;;) {
@@ -83,7 +87,8 @@ static void check_split(const mco_cluster_input *in, const uint32_t *before, con
                         uint32_t count, const uint8_t *selected, uint32_t new_count) {
   const uint32_t F = in->face_count;
   uint32_t next = count;
-  double *da = (double *)sm_alloc(F, sizeof(double)), *db = (double *)sm_alloc(F, sizeof(double));
+  double *da = (double *)checked_calloc(F, sizeof(double)),
+         *db = (double *)checked_calloc(F, sizeof(double));
   for (uint32_t c = 0; c < count; ++c) {
     uint32_t size = 0;
     for (uint32_t f = 0; f < F; ++f) size += before[f] == c;
@@ -100,8 +105,8 @@ static void check_split(const mco_cluster_input *in, const uint32_t *before, con
       kept += after[f] == c, moved += after[f] == fresh;
     }
     CHECK(kept > 0 && moved > 0 && kept + moved == size);
-    CHECK(sm_cluster_connected(in->topology, after, F, c));
-    CHECK(sm_cluster_connected(in->topology, after, F, fresh));
+    CHECK(cluster_connected(in->topology, after, F, c));
+    CHECK(cluster_connected(in->topology, after, F, fresh));
     /* the seeds: a keeps the cluster, b starts the new one */
     uint32_t a, b;
     expected_seeds(in, before, c, &a, &b);
@@ -128,8 +133,8 @@ static void check_split(const mco_cluster_input *in, const uint32_t *before, con
 static void test_split_selected_blocks(void) {
   uint32_t before[2 * NX * NY], after[2 * NX * NY];
   mco_mesh m = block_grid(before);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   uint8_t selected[BLOCKS] = {0};
   selected[7] = selected[1] = selected[4] = 1;
   memcpy(after, before, sizeof before);
@@ -140,7 +145,7 @@ static void test_split_selected_blocks(void) {
   /* numbered in the order of the clusters split: 1 -> 9, 4 -> 10, 7 -> 11 */
   for (uint32_t f = 0; f < m.face_count; ++f)
     if (after[f] >= BLOCKS) CHECK_EQ_U(before[f], 1 + 3 * (after[f] - BLOCKS));
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -152,8 +157,8 @@ static void test_split_selected_blocks(void) {
 static void test_split_small_clusters_and_none(void) {
   uint32_t before[2 * NX * NY], after[2 * NX * NY];
   mco_mesh m = block_grid(before);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   /* cluster 9: the corner face 0 alone (block 0 keeps its other 7 faces,
      connected); cluster 10: the two faces of cell (5, 5), taken from block
      8; the faces of cell (2, 2) (block 4) belong to no cluster */
@@ -175,7 +180,7 @@ static void test_split_small_clusters_and_none(void) {
   CHECK(after[2 * (2 * NX + 2)] == MCO_NONE && after[2 * (2 * NX + 2) + 1] == MCO_NONE);
   uint32_t a = after[2 * (5 * NX + 5)], b = after[2 * (5 * NX + 5) + 1];
   CHECK((a == 10 && b == 12) || (a == 12 && b == 10));
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
@@ -185,8 +190,8 @@ static void test_split_small_clusters_and_none(void) {
 static void test_split_everything_twice(void) {
   uint32_t before[2 * NX * NY], after[2 * NX * NY];
   mco_mesh m = block_grid(before);
-  mco_topology t = sm_topology(&m);
-  mco_cluster_input in = sm_input(&m, &t);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
   uint8_t selected[4 * BLOCKS];
   memset(selected, 1, sizeof selected);
   memcpy(after, before, sizeof before);
@@ -199,7 +204,7 @@ static void test_split_everything_twice(void) {
   CHECK(mco_cluster_split(&in, after, n, selected, &n2) == MCO_OK);
   CHECK_EQ_U(n2, 4 * BLOCKS);
   check_split(&in, middle, after, n, selected, n2);
-  sm_input_free(&in);
+  free_cluster_input(&in);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }
