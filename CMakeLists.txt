@@ -53,7 +53,7 @@ set(MCO_SOURCES
   src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
   src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/coarsen.c
   src/coarsen/options.c
-  src/measure/compare.c
+  src/measure/bvh.c src/measure/compare.c
   src/report/json.c src/report/json_reports.c src/report/render.c src/report/html_report.c)
 
 # one set of objects, built position-independent, for both libraries

@@ -146,6 +146,11 @@ int mco_flip_geometry(const double *u, const double *v, const double *x, const d
    (features.c). */
 double mco_segment_closest(const double *p, const double *a, const double *b, double *q);
 
+/* The position of corner k of face f of mesh m. */
+static inline const double *mco_face_vertex(const mco_mesh *m, uint32_t f, int k) {
+  return m->positions + 3 * (size_t)m->indices[3 * (size_t)f + (size_t)k];
+}
+
 /* The centroid of face f of mesh, the mean of its corners. */
 static inline void mco_face_centroid(const mco_mesh *mesh, uint32_t f, double *x) {
   const uint32_t *t = mesh->indices + 3 * (size_t)f;

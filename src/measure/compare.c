@@ -11,183 +11,10 @@
  * smallest angle and each interior vertex's valence (mco_mesh_quality), and
  * the exact distance from any points to a surface (mco_point_distances).
  */
-#include "mesh/mesh.h"
+#include "measure/measure.h"
 
 #include <stdlib.h>
 #include <string.h>
-
-/* ---- bounding-volume hierarchy over triangles ---- */
-
-typedef struct bvh_node {
-  double lo[3], hi[3];
-  uint32_t first, count; /* leaf: triangles order[first .. first + count); inner: count 0 */
-  uint32_t left, right;
-} bvh_node;
-
-typedef struct bvh {
-  const mco_mesh *mesh;
-  bvh_node *nodes;
-  uint32_t node_count;
-  uint32_t *order;
-  double *centre; /* per triangle */
-} bvh;
-
-static void bvh_free(bvh *b) {
-  free(b->nodes);
-  free(b->order);
-  free(b->centre);
-  memset(b, 0, sizeof *b);
-}
-
-static const double *vertex_of(const mco_mesh *m, uint32_t f, int k) {
-  return m->positions + 3 * (size_t)m->indices[3 * (size_t)f + (size_t)k];
-}
-
-/* The nodes' triangles are sorted without shared state (any number of
-   threads build at once) in the order of their centres' coordinates on the
-   node's axis, ties by triangle index: a total order, so the permutation
-   is unique. Each triangle is a record of two words, an unsigned key in
-   the order of its coordinate, then its index. */
-
-/* x's bits as an unsigned key in the order of the doubles (-0 as +0). */
-static uint64_t order_key(double x) {
-  if (x == 0) x = 0;
-  uint64_t u;
-  memcpy(&u, &x, sizeof u);
-  return u >> 63 ? ~u : u | (1ull << 63);
-}
-
-/* By key, then by index. */
-static int compare_records(const void *a, const void *b) {
-  const uint64_t *x = (const uint64_t *)a, *y = (const uint64_t *)b;
-  if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1;
-  return x[1] < y[1] ? -1 : x[1] > y[1];
-}
-
-/* Sorts order[0 .. count) by their centres on `axis` through records
-   (room for 2 count words): many by a stable radix sort of the keys, then
-   each run of equal keys by index; few by qsort. 0 when out of memory. */
-static int sort_by_centre(uint32_t *order, uint32_t count, const double *centre, int axis,
-                          uint64_t *records) {
-  for (uint32_t i = 0; i < count; ++i) {
-    records[2 * (size_t)i] = order_key(centre[3 * (size_t)order[i] + (size_t)axis]);
-    records[2 * (size_t)i + 1] = order[i];
-  }
-  if (count < 512) {
-    qsort(records, count, 2 * sizeof(uint64_t), compare_records);
-  } else {
-    if (!mco_radix_sort(records, count, 2, 0)) return 0;
-    for (uint32_t i = 0, j; i < count; i = j) {
-      for (j = i + 1; j < count && records[2 * (size_t)j] == records[2 * (size_t)i];) ++j;
-      if (j - i > 1) qsort(records + 2 * (size_t)i, j - i, 2 * sizeof(uint64_t), compare_records);
-    }
-  }
-  for (uint32_t i = 0; i < count; ++i) order[i] = (uint32_t)records[2 * (size_t)i + 1];
-  return 1;
-}
-
-static mco_result bvh_build(const mco_mesh *m, bvh *b) {
-  memset(b, 0, sizeof *b);
-  b->mesh = m;
-  uint32_t F = m->face_count;
-  b->nodes = (bvh_node *)mco_alloc_array(2 * (size_t)F + 1, sizeof(bvh_node));
-  b->order = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  b->centre = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
-  uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)F + 64, sizeof(uint32_t));
-  uint64_t *records = (uint64_t *)mco_alloc_array(2 * (size_t)F + 1, sizeof(uint64_t));
-  if (!b->nodes || !b->order || !b->centre || !stack || !records) {
-    free(stack);
-    free(records);
-    bvh_free(b);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
-  for (uint32_t f = 0; f < F; ++f) {
-    b->order[f] = f;
-    mco_face_centroid(m, f, b->centre + 3 * (size_t)f);
-  }
-  b->node_count = 1;
-  b->nodes[0].first = 0;
-  b->nodes[0].count = F;
-  uint32_t top = 0;
-  stack[top++] = 0;
-  while (top) {
-    bvh_node *node = &b->nodes[stack[--top]];
-    for (int k = 0; k < 3; ++k) node->lo[k] = INFINITY, node->hi[k] = -INFINITY;
-    for (uint32_t i = node->first; i < node->first + node->count; ++i)
-      for (int c = 0; c < 3; ++c) {
-        const double *p = vertex_of(m, b->order[i], c);
-        for (int k = 0; k < 3; ++k) {
-          if (p[k] < node->lo[k]) node->lo[k] = p[k];
-          if (p[k] > node->hi[k]) node->hi[k] = p[k];
-        }
-      }
-    if (node->count <= 4) continue;
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-      if (node->hi[k] - node->lo[k] > node->hi[axis] - node->lo[axis]) axis = k;
-    if (!sort_by_centre(b->order + node->first, node->count, b->centre, axis, records)) {
-      free(stack);
-      free(records);
-      bvh_free(b);
-      return MCO_ERROR_OUT_OF_MEMORY;
-    }
-    uint32_t half = node->count / 2;
-    uint32_t l = b->node_count++, r = b->node_count++;
-    b->nodes[l].first = node->first, b->nodes[l].count = half;
-    b->nodes[r].first = node->first + half, b->nodes[r].count = node->count - half;
-    node->left = l, node->right = r, node->count = 0;
-    stack[top++] = l;
-    stack[top++] = r;
-  }
-  free(stack);
-  free(records);
-  return MCO_OK;
-}
-
-static double box_distance2(const bvh_node *n, const double *p) {
-  double d = 0;
-  for (int k = 0; k < 3; ++k) {
-    double e = p[k] < n->lo[k] ? n->lo[k] - p[k] : p[k] > n->hi[k] ? p[k] - n->hi[k] : 0;
-    d += e * e;
-  }
-  return d;
-}
-
-static double triangle_distance2(const double *p, const double *a, const double *b,
-                                 const double *c) {
-  double q[3];
-  return mco_triangle_closest(p, a, b, c, q);
-}
-
-/* The squared distance from p to the nearest triangle of the hierarchy. */
-static double bvh_distance2(const bvh *b, const double *p, uint32_t *stack) {
-  double best = INFINITY;
-  uint32_t top = 0;
-  stack[top++] = 0;
-  while (top) {
-    const bvh_node *n = &b->nodes[stack[--top]];
-    if (box_distance2(n, p) >= best) continue;
-    if (n->count) {
-      for (uint32_t i = n->first; i < n->first + n->count; ++i) {
-        uint32_t f = b->order[i];
-        double d = triangle_distance2(p, vertex_of(b->mesh, f, 0), vertex_of(b->mesh, f, 1),
-                                      vertex_of(b->mesh, f, 2));
-        if (d < best) best = d;
-      }
-      continue;
-    }
-    /* the nearer child last, so that it is searched first */
-    const bvh_node *l = &b->nodes[n->left], *r = &b->nodes[n->right];
-    if (box_distance2(l, p) < box_distance2(r, p)) {
-      stack[top++] = n->right;
-      stack[top++] = n->left;
-    } else {
-      stack[top++] = n->left;
-      stack[top++] = n->right;
-    }
-  }
-  return best;
-}
 
 /* The next value of a SplitMix64 sequence. */
 static uint64_t next_random(uint64_t *state) {
@@ -200,7 +27,7 @@ static double uniform01(uint64_t *state) { return (double)(next_random(state) >>
 
 /* The largest and the sum of squared distances from samples of `from`
    (`samples` spread uniformly by area, then all its vertices) to `to`. */
-static mco_result one_side(const mco_mesh *from, const bvh *to, uint32_t samples, uint64_t seed,
+static mco_result one_side(const mco_mesh *from, const mco_bvh *to, uint32_t samples, uint64_t seed,
                            double *max_d, double *sum2, uint64_t *count) {
   uint32_t F = from->face_count;
   double *cumulative = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
@@ -212,7 +39,8 @@ static mco_result one_side(const mco_mesh *from, const bvh *to, uint32_t samples
   }
   double total = 0;
   for (uint32_t f = 0; f < F; ++f) {
-    total += mco_triangle_area(vertex_of(from, f, 0), vertex_of(from, f, 1), vertex_of(from, f, 2));
+    total += mco_triangle_area(mco_face_vertex(from, f, 0), mco_face_vertex(from, f, 1),
+                               mco_face_vertex(from, f, 2));
     cumulative[f] = total;
   }
   double worst = 0, acc = 0;
@@ -230,11 +58,11 @@ static mco_result one_side(const mco_mesh *from, const bvh *to, uint32_t samples
     }
     double u = uniform01(&state), v = uniform01(&state);
     if (u + v > 1) u = 1 - u, v = 1 - v;
-    const double *a = vertex_of(from, lo, 0), *b = vertex_of(from, lo, 1),
-                 *c = vertex_of(from, lo, 2);
+    const double *a = mco_face_vertex(from, lo, 0), *b = mco_face_vertex(from, lo, 1),
+                 *c = mco_face_vertex(from, lo, 2);
     double p[3];
     for (int k = 0; k < 3; ++k) p[k] = a[k] + u * (b[k] - a[k]) + v * (c[k] - a[k]);
-    double d = bvh_distance2(to, p, stack);
+    double d = mco_bvh_distance2(to, p, stack);
     acc += d;
     if (d > worst) worst = d;
     ++n;
@@ -249,7 +77,7 @@ static mco_result one_side(const mco_mesh *from, const bvh *to, uint32_t samples
   for (size_t i = 0; i < 3 * (size_t)F; ++i) used[from->indices[i]] = 1;
   for (uint32_t v = 0; v < from->vertex_count; ++v) {
     if (!used[v]) continue;
-    double d = bvh_distance2(to, from->positions + 3 * (size_t)v, stack);
+    double d = mco_bvh_distance2(to, from->positions + 3 * (size_t)v, stack);
     acc += d;
     if (d > worst) worst = d;
     ++n;
@@ -294,23 +122,24 @@ static int triangles_cross(const mco_mesh *m, uint32_t f, uint32_t g) {
   for (int pass = 0; pass < 2; ++pass) {
     uint32_t x = pass ? g : f, y = pass ? f : g;
     for (int k = 0; k < 3; ++k)
-      if (segment_crosses(vertex_of(m, x, k), vertex_of(m, x, (k + 1) % 3), vertex_of(m, y, 0),
-                          vertex_of(m, y, 1), vertex_of(m, y, 2)))
+      if (segment_crosses(mco_face_vertex(m, x, k), mco_face_vertex(m, x, (k + 1) % 3),
+                          mco_face_vertex(m, y, 0), mco_face_vertex(m, y, 1),
+                          mco_face_vertex(m, y, 2)))
         return 1;
   }
   return 0;
 }
 
-static mco_result count_self_intersections(const mco_mesh *m, const bvh *b, uint64_t *count) {
+static mco_result count_self_intersections(const mco_mesh *m, const mco_bvh *b, uint64_t *count) {
   uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)b->node_count + 64, sizeof(uint32_t));
   if (!stack) return MCO_ERROR_OUT_OF_MEMORY;
   uint64_t found = 0;
   for (uint32_t f = 0; f < m->face_count; ++f) {
     double lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
-      lo[k] = hi[k] = vertex_of(m, f, 0)[k];
+      lo[k] = hi[k] = mco_face_vertex(m, f, 0)[k];
       for (int c = 1; c < 3; ++c) {
-        double x = vertex_of(m, f, c)[k];
+        double x = mco_face_vertex(m, f, c)[k];
         lo[k] = x < lo[k] ? x : lo[k];
         hi[k] = x > hi[k] ? x : hi[k];
       }
@@ -319,7 +148,7 @@ static mco_result count_self_intersections(const mco_mesh *m, const bvh *b, uint
     uint32_t top = 0;
     stack[top++] = 0;
     while (top) {
-      const bvh_node *n = &b->nodes[stack[--top]];
+      const mco_bvh_node *n = &b->nodes[stack[--top]];
       int apart = 0;
       for (int k = 0; k < 3; ++k) apart |= n->lo[k] > hi[k] || n->hi[k] < lo[k];
       if (apart) continue;
@@ -360,7 +189,8 @@ static void quality(const mco_mesh *m, const mco_topology *t, mco_compare_result
   r->q_min = r->min_angle_min = INFINITY;
   for (uint32_t f = 0; f < m->face_count; ++f) {
     double q, smallest;
-    mco_triangle_shape(vertex_of(m, f, 0), vertex_of(m, f, 1), vertex_of(m, f, 2), &q, &smallest);
+    mco_triangle_shape(mco_face_vertex(m, f, 0), mco_face_vertex(m, f, 1), mco_face_vertex(m, f, 2),
+                       &q, &smallest);
     q_sum += q;
     angle_sum += smallest;
     below += smallest < 30;
@@ -401,8 +231,8 @@ mco_result mco_mesh_quality(const mco_mesh *mesh, double *q, double *min_angle, 
   if (!mesh || !indices_valid(mesh)) return MCO_ERROR_INVALID_ARGUMENT;
   for (uint32_t f = 0; (q || min_angle) && f < mesh->face_count; ++f) {
     double qf, angle;
-    mco_triangle_shape(vertex_of(mesh, f, 0), vertex_of(mesh, f, 1), vertex_of(mesh, f, 2), &qf,
-                       &angle);
+    mco_triangle_shape(mco_face_vertex(mesh, f, 0), mco_face_vertex(mesh, f, 1),
+                       mco_face_vertex(mesh, f, 2), &qf, &angle);
     if (q) q[f] = qf;
     if (min_angle) min_angle[f] = angle;
   }
@@ -422,17 +252,18 @@ mco_result mco_point_distances(const mco_mesh *surface, const double *points, si
   if (!surface->face_count) return MCO_ERROR_EMPTY;
   for (size_t i = 0; i < 3 * count; ++i)
     if (!isfinite(points[i])) return MCO_ERROR_INVALID_ARGUMENT;
-  bvh b;
-  mco_result r = bvh_build(surface, &b);
+  mco_bvh b;
+  mco_result r = mco_bvh_build(surface, &b);
   if (r != MCO_OK) return r;
   uint32_t *stack = (uint32_t *)mco_alloc_array(2 * (size_t)b.node_count + 64, sizeof(uint32_t));
   if (!stack) {
-    bvh_free(&b);
+    mco_bvh_free(&b);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  for (size_t i = 0; i < count; ++i) distances[i] = sqrt(bvh_distance2(&b, points + 3 * i, stack));
+  for (size_t i = 0; i < count; ++i)
+    distances[i] = sqrt(mco_bvh_distance2(&b, points + 3 * i, stack));
   free(stack);
-  bvh_free(&b);
+  mco_bvh_free(&b);
   return MCO_OK;
 }
 
@@ -485,10 +316,10 @@ static mco_result compare(const mco_mesh *reference, const mco_mesh *mesh, uint3
     diagonal += (s.bbox_max[k] - s.bbox_min[k]) * (s.bbox_max[k] - s.bbox_min[k]);
   diagonal = sqrt(diagonal);
   result->diagonal = diagonal;
-  bvh to_reference, to_mesh;
-  if ((r = bvh_build(reference, &to_reference)) != MCO_OK) return r;
-  if ((r = bvh_build(mesh, &to_mesh)) != MCO_OK) {
-    bvh_free(&to_reference);
+  mco_bvh to_reference, to_mesh;
+  if ((r = mco_bvh_build(reference, &to_reference)) != MCO_OK) return r;
+  if ((r = mco_bvh_build(mesh, &to_mesh)) != MCO_OK) {
+    mco_bvh_free(&to_reference);
     return r;
   }
   double max_ab = 0, max_ba = 0, sum_ab = 0, sum_ba = 0;
@@ -497,8 +328,8 @@ static mco_result compare(const mco_mesh *reference, const mco_mesh *mesh, uint3
   if (r == MCO_OK)
     r = one_side(reference, &to_mesh, samples, seed ^ 0x5bd1e995u, &max_ba, &sum_ba, &n_ba);
   if (r == MCO_OK) r = count_self_intersections(mesh, &to_mesh, &result->self_intersections);
-  bvh_free(&to_reference);
-  bvh_free(&to_mesh);
+  mco_bvh_free(&to_reference);
+  mco_bvh_free(&to_mesh);
   if (r != MCO_OK) return r;
   double scale = diagonal > 0 ? 100 / diagonal : 0;
   result->hausdorff_mesh_to_reference_pct = max_ab * scale;
