@@ -35,103 +35,122 @@ static void work_free(work_mesh *w) {
   memset(w, 0, sizeof *w);
 }
 
-/* Welds (with `weld`), drops bad faces, compacts vertices: the first
-   working mesh. With `consume`, in's arrays become the working mesh's,
-   rewritten in place (a vertex or face only ever moves to a lower place),
-   and `in` is emptied. */
-static mco_result weld_and_filter(mco_mesh *in, int consume, int weld, double tolerance,
-                                  work_mesh *w, mco_clean_report *rep) {
-  int threads = w->threads;
-  const uint32_t V = in->vertex_count, F = in->face_count;
-  const uint32_t *idx = in->indices;
-  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
-  uint32_t *map = (uint32_t *)mco_alloc_array(V, sizeof(uint32_t));
-  if (!used || !map) {
-    free(used);
-    free(map);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
-  for (size_t i = 0; i < (size_t)F * 3; ++i) used[idx[i]] = 1;
-  double distance = 0;
-  if (weld && tolerance > 0) {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (uint32_t v = 0; v < V; ++v) {
-      if (!used[v]) continue;
-      for (int k = 0; k < 3; ++k) {
-        double x = in->positions[3 * (size_t)v + (size_t)k];
-        lo[k] = x < lo[k] ? x : lo[k];
-        hi[k] = x > hi[k] ? x : hi[k];
-      }
+/* The weld's distance: `tolerance` times the diagonal of the box of the
+   vertices some face uses (used[v]). */
+static double weld_distance(const mco_mesh *in, const uint8_t *used, double tolerance) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (uint32_t v = 0; v < in->vertex_count; ++v) {
+    if (!used[v]) continue;
+    for (int k = 0; k < 3; ++k) {
+      double x = in->positions[3 * (size_t)v + (size_t)k];
+      lo[k] = x < lo[k] ? x : lo[k];
+      hi[k] = x > hi[k] ? x : hi[k];
     }
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-    distance = tolerance * sqrt(d2);
   }
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  return tolerance * sqrt(d2);
+}
+
+/* map[v]: the new id of each vertex some face uses, its weld group's (with
+   `weld`) or its own, numbered in input order; *kept counts them. */
+static mco_result vertex_map(const mco_mesh *in, int weld, double tolerance, int threads,
+                             uint32_t *map, uint32_t *kept, mco_clean_report *rep) {
+  const uint32_t V = in->vertex_count;
+  uint8_t *used = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
+  if (!used) return MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t i = 0; i < (size_t)in->face_count * 3; ++i) used[in->indices[i]] = 1;
+  double distance = weld && tolerance > 0 ? weld_distance(in, used, tolerance) : 0;
   mco_result r = MCO_OK;
   if (!weld) /* each vertex its own */
     for (uint32_t v = 0; v < V; ++v) map[v] = v;
   else
     r = distance > 0 ? mco_weld_tolerance(in->positions, V, used, distance, map)
                      : mco_weld_exact(in->positions, V, used, map, threads);
-  if (r != MCO_OK) {
-    free(used);
-    free(map);
-    return r;
-  }
   /* new ids for representatives, in input order */
-  uint32_t kept = 0;
-  for (uint32_t v = 0; v < V; ++v) {
+  *kept = 0;
+  for (uint32_t v = 0; r == MCO_OK && v < V; ++v) {
     if (!used[v]) {
       rep->unreferenced_vertices++;
       continue;
     }
     if (map[v] == v)
-      map[v] = kept++;
+      map[v] = (*kept)++;
     else {
       rep->welded_vertices++;
       map[v] = map[map[v]]; /* representatives come first, so already renumbered */
     }
   }
   free(used);
-  uint32_t *faces = consume && in->indices
-                        ? in->indices
-                        : (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
-  if (!faces) {
-    free(map);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+  return r;
+}
+
+/* The faces through `map` into faces[] (which may be in->indices itself:
+   row out <= f, each index read before it is written), those left with a
+   repeated vertex dropped; returns how many stay. */
+static uint32_t remap_faces(const mco_mesh *in, const uint32_t *map, uint32_t *faces,
+                            uint32_t *face_map, mco_clean_report *rep) {
+  const uint32_t *idx = in->indices;
   uint32_t out_faces = 0;
-  for (uint32_t f = 0; f < F; ++f) {
-    /* in place, row out_faces <= f: each index is read before it is written */
+  for (uint32_t f = 0; f < in->face_count; ++f) {
     uint32_t *t = faces + 3 * (size_t)out_faces;
     t[0] = map[idx[3 * (size_t)f]], t[1] = map[idx[3 * (size_t)f + 1]],
     t[2] = map[idx[3 * (size_t)f + 2]];
     int degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-    if (w->face_map) w->face_map[f] = degenerate ? MCO_NONE : out_faces;
+    if (face_map) face_map[f] = degenerate ? MCO_NONE : out_faces;
     if (degenerate)
       rep->degenerate_faces++;
     else
       ++out_faces;
   }
-  double *positions = consume && in->positions
-                          ? in->positions
-                          : (double *)mco_alloc_array((size_t)kept * 3, sizeof(double));
-  if (consume) memset(in, 0, sizeof *in);
-  if (!positions) {
-    free(faces);
-    free(map);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
-  /* a representative is the first vertex of its group, so each new id is
-     written first by its representative's own position */
+  return out_faces;
+}
+
+/* Each kept vertex's position at its new id in positions[] (which may be
+   source itself): a representative is the first vertex of its group, so
+   each new id is written first by its representative's own position. */
+static void compact_positions(const double *source, uint32_t V, const uint32_t *map, uint32_t kept,
+                              double *positions) {
   uint32_t written = 0;
-  const double *source = consume ? positions : in->positions;
   for (uint32_t v = 0; v < V && written < kept; ++v) {
     if (map[v] == written) {
       memmove(positions + 3 * (size_t)written, source + 3 * (size_t)v, 3 * sizeof(double));
       ++written;
     }
   }
+}
+
+/* Welds (with `weld`), drops bad faces, compacts vertices: the first
+   working mesh. With `consume`, in's arrays become the working mesh's,
+   rewritten in place (a vertex or face only ever moves to a lower place),
+   and `in` is emptied. */
+static mco_result weld_and_filter(mco_mesh *in, int consume, int weld, double tolerance,
+                                  work_mesh *w, mco_clean_report *rep) {
+  const uint32_t V = in->vertex_count, F = in->face_count;
+  uint32_t *map = (uint32_t *)mco_alloc_array(V, sizeof(uint32_t));
+  if (!map) return MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t kept = 0;
+  mco_result r = vertex_map(in, weld, tolerance, w->threads, map, &kept, rep);
+  uint32_t *faces = r != MCO_OK ? NULL
+                    : consume && in->indices
+                        ? in->indices
+                        : (uint32_t *)mco_alloc_array((size_t)F * 3 + 1, sizeof(uint32_t));
+  if (!faces) {
+    free(map);
+    return r != MCO_OK ? r : MCO_ERROR_OUT_OF_MEMORY;
+  }
+  uint32_t out_faces = remap_faces(in, map, faces, w->face_map, rep);
+  double *positions = consume && in->positions
+                          ? in->positions
+                          : (double *)mco_alloc_array((size_t)kept * 3, sizeof(double));
+  const double *source = consume ? positions : in->positions;
+  if (consume) memset(in, 0, sizeof *in);
+  if (!positions) {
+    free(faces);
+    free(map);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  compact_positions(source, V, map, kept, positions);
   free(map);
   uint32_t *shrunk = (uint32_t *)mco_realloc_array(faces, (size_t)out_faces * 3, sizeof(uint32_t));
   w->mesh.indices = shrunk ? shrunk : faces;
@@ -430,6 +449,78 @@ void mco_clean_report_free(mco_clean_report *report) {
   memset(report, 0, sizeof *report);
 }
 
+/* One round of the repairs: the mesh paired and its fans walked again,
+   non-manifold edges detached (from the fourth round on), the orientation
+   made consistent (its components labelled into component[], room for a
+   face each), edges that cannot be oriented cut, vertices of several fans
+   split; *done once nothing was non-manifold, *detached after a round
+   that only detached edges. */
+static mco_result repair_round(work_mesh *w, int round, uint32_t *component,
+                               uint32_t *component_count, mco_clean_report *rep, int *done,
+                               int *detached) {
+  mco_edge_counts counts;
+  uint32_t multi = 0;
+  mco_result r = rebuild(w, &counts, rep, &multi, component);
+  if (r != MCO_OK) return r;
+  uint64_t nonmanifold = counts.nonmanifold_edges;
+  if (round == 0) rep->nonmanifold_edges = nonmanifold;
+  if (nonmanifold && round >= 3) {
+    mco_incidence_free(&w->inc); /* the walk left faces in it: corners again */
+    if ((r = mco_incidence_build(&w->mesh, &w->inc, 1, 0)) != MCO_OK) return r;
+    *detached = 1;
+    return detach_nonmanifold(w, &rep->vertex_copies);
+  }
+  if (counts.same_direction == 0) {
+    /* consistently oriented already: the walk's union-find has the components */
+    *component_count = mco_uf_label(component, w->mesh.face_count);
+  } else {
+    uint32_t flipped = 0;
+    if ((r = orient(w, component, component_count, &flipped)) != MCO_OK) return r;
+    rep->flipped_faces += flipped;
+    /* flips move corners within faces: pair (and order the fans) again */
+    if (flipped && (r = rebuild(w, &counts, rep, &multi, NULL)) != MCO_OK) return r;
+  }
+  /* edges that cannot be oriented are cut; later rounds only see those
+     that no vertex split has separated */
+  uint64_t cuts = counts.same_direction ? mco_opposite_keep_oriented(&w->mesh, w->opposite) : 0;
+  if (round == 0) rep->orientation_cuts = cuts;
+  if (cuts) {
+    /* cuts change fans: walk them again on the oriented pairing */
+    mco_incidence_free(&w->inc);
+    if ((r = mco_incidence_build(&w->mesh, &w->inc, 1, 0)) != MCO_OK) return r;
+    if ((r = mco_incidence_order_fans(&w->mesh, &w->inc, w->opposite, w->flags, &multi)) != MCO_OK)
+      return r;
+  }
+  if (multi) {
+    uint32_t copies = 0;
+    if ((r = split_fans(w, &copies)) != MCO_OK) return r;
+    rep->nonmanifold_vertices += multi;
+    rep->vertex_copies += copies;
+  }
+  *done = !multi && !nonmanifold;
+  return MCO_OK;
+}
+
+/* The topology of the repaired mesh (the last round ordered the fans and
+   labelled the components: taken over) and the report's statistics of it. */
+static mco_result finish(work_mesh *w, uint32_t *component, uint32_t component_count,
+                         mco_clean_report *rep, mco_topology *topology) {
+  mco_topology t;
+  mco_result r =
+      mco_topology_finish(&w->mesh, &w->inc, w->opposite, w->flags, component, component_count, &t);
+  w->opposite = NULL;
+  w->flags = NULL;
+  if (r != MCO_OK) return r;
+  r = mco_topology_describe(&w->mesh, &t, &rep->result, &rep->components, &rep->component_count);
+  rep->result.duplicate_positions = rep->vertex_copies; /* welded positions are distinct */
+  rep->zero_area_faces = rep->result.zero_area_faces;
+  if (r == MCO_OK && topology)
+    *topology = t;
+  else
+    mco_topology_free(&t);
+  return r;
+}
+
 /* mco_clean_topology; with `consume`, input's arrays are taken over (and
    input emptied) once the checks have passed. */
 static mco_result clean_run(mco_mesh *input, int consume, int weld,
@@ -457,75 +548,19 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
   w.face_map_count = input->face_count;
   mco_result r = weld_and_filter(input, consume, weld, tolerance, &w, rep);
   if (r == MCO_OK && w.mesh.face_count == 0) r = MCO_ERROR_EMPTY;
-  for (int round = 0; r == MCO_OK; ++round) {
-    mco_edge_counts counts;
-    uint32_t multi = 0;
+  for (int round = 0, done = 0; r == MCO_OK && !done; ++round) {
+    int detached = 0;
     free(component);
     component = (uint32_t *)mco_alloc_array((size_t)w.mesh.face_count + 1, sizeof(uint32_t));
-    if (!component) {
-      r = MCO_ERROR_OUT_OF_MEMORY;
-      break;
-    }
-    if ((r = rebuild(&w, &counts, rep, &multi, component)) != MCO_OK) break;
-    uint64_t nonmanifold = counts.nonmanifold_edges;
-    if (round == 0) rep->nonmanifold_edges = nonmanifold;
-    if (nonmanifold && round >= 3) {
-      mco_incidence_free(&w.inc); /* the walk left faces in it: corners again */
-      if ((r = mco_incidence_build(&w.mesh, &w.inc, 1, 0)) != MCO_OK) break;
-      if ((r = detach_nonmanifold(&w, &rep->vertex_copies)) != MCO_OK) break;
-      continue;
-    }
-    if (counts.same_direction == 0) {
-      /* consistently oriented already: the walk's union-find has the components */
-      component_count = mco_uf_label(component, w.mesh.face_count);
-    } else {
-      uint32_t flipped = 0;
-      if ((r = orient(&w, component, &component_count, &flipped)) != MCO_OK) break;
-      rep->flipped_faces += flipped;
-      /* flips move corners within faces: pair (and order the fans) again */
-      if (flipped && (r = rebuild(&w, &counts, rep, &multi, NULL)) != MCO_OK) break;
-    }
-    /* edges that cannot be oriented are cut; later rounds only see those
-       that no vertex split has separated */
-    uint64_t cuts = counts.same_direction ? mco_opposite_keep_oriented(&w.mesh, w.opposite) : 0;
-    if (round == 0) rep->orientation_cuts = cuts;
-    if (cuts) {
-      /* cuts change fans: walk them again on the oriented pairing */
-      mco_incidence_free(&w.inc);
-      if ((r = mco_incidence_build(&w.mesh, &w.inc, 1, 0)) != MCO_OK) break;
-      if ((r = mco_incidence_order_fans(&w.mesh, &w.inc, w.opposite, w.flags, &multi)) != MCO_OK)
-        break;
-    }
-    if (multi) {
-      uint32_t copies = 0;
-      if ((r = split_fans(&w, &copies)) != MCO_OK) break;
-      rep->nonmanifold_vertices += multi;
-      rep->vertex_copies += copies;
-    }
-    if (!multi && !nonmanifold) break;
-    if (round > 12) {
+    r = component ? repair_round(&w, round, component, &component_count, rep, &done, &detached)
+                  : MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK && !done && !detached && round > 12)
       r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen: each round removes non-manifoldness */
-      break;
-    }
   }
-  mco_topology t;
-  if (r == MCO_OK) {
-    /* the last round ordered the fans and labelled the components */
-    r = mco_topology_finish(&w.mesh, &w.inc, w.opposite, w.flags, component, component_count, &t);
-    w.opposite = NULL;
-    w.flags = NULL;
-    component = NULL;
-  }
-  free(component);
-  if (r == MCO_OK) {
-    r = mco_topology_describe(&w.mesh, &t, &rep->result, &rep->components, &rep->component_count);
-    rep->result.duplicate_positions = rep->vertex_copies; /* welded positions are distinct */
-    rep->zero_area_faces = rep->result.zero_area_faces;
-    if (r == MCO_OK && topology)
-      *topology = t;
-    else
-      mco_topology_free(&t);
-  }
+  if (r == MCO_OK)
+    r = finish(&w, component, component_count, rep, topology);
+  else
+    free(component);
   if (!report) mco_clean_report_free(&local);
   if (r != MCO_OK) {
     if (report) mco_clean_report_free(report);
