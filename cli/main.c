@@ -745,107 +745,120 @@ static int command_compare(int argc, char **argv) {
 
 /* ---- render ---- */
 
-static int command_render(int argc, char **argv) {
-  const char *paths[2] = {NULL, NULL}, *out = NULL;
-  int clusters = 0;
-  mco_render_options o;
-  memset(&o, 0, sizeof o);
+/* What `render` was asked: one mesh or two (--compare), the picture's
+   path, the renderer's options, whether faces are coloured by cluster. */
+typedef struct render_request {
+  const char *paths[2], *out;
+  mco_render_options options;
+  int clusters;
+} render_request;
+
+static int parse_render(int argc, char **argv, render_request *q) {
+  memset(q, 0, sizeof *q);
   for (int i = 0; i < argc; ++i) {
     if (strcmp(argv[i], "--compare") == 0) {
       if (i + 1 >= argc) return usage_error("--compare takes a mesh file");
-      paths[1] = argv[++i];
+      q->paths[1] = argv[++i];
     } else if (strcmp(argv[i], "--no-edges") == 0) {
-      o.no_edges = 1;
+      q->options.no_edges = 1;
     } else if (strcmp(argv[i], "--clusters") == 0) {
-      clusters = 1;
+      q->clusters = 1;
     } else if (strcmp(argv[i], "--size") == 0) {
       unsigned w = 0, h = 0;
       char tail = 0;
       if (i + 1 >= argc || sscanf(argv[++i], "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 ||
           w > 8192 || h > 8192)
         return usage_error("--size takes WIDTHxHEIGHT, each from 16 to 8192");
-      o.width = w, o.height = h;
+      q->options.width = w, q->options.height = h;
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return usage_error("render: unknown option '%s'", argv[i]);
-    } else if (!paths[0]) {
-      paths[0] = argv[i];
-    } else if (!out) {
-      out = argv[i];
+    } else if (!q->paths[0]) {
+      q->paths[0] = argv[i];
+    } else if (!q->out) {
+      q->out = argv[i];
     } else {
       return usage_error("render: unexpected argument '%s'", argv[i]);
     }
   }
-  if (!paths[0] || !out) return usage_error("render: needs a mesh and an output .png");
-  size_t len = strlen(out);
-  if (len < 4 || strcasecmp(out + len - 4, ".png") != 0)
-    return usage_error("render: the output is a .png file, not '%s'", out);
-  mco_mesh meshes[2];
-  const mco_mesh *views[2] = {&meshes[0], &meshes[1]};
-  uint32_t count = paths[1] ? 2 : 1;
+  if (!q->paths[0] || !q->out) return usage_error("render: needs a mesh and an output .png");
+  size_t len = strlen(q->out);
+  if (len < 4 || strcasecmp(q->out + len - 4, ".png") != 0)
+    return usage_error("render: the output is a .png file, not '%s'", q->out);
+  return EXIT_OK;
+}
+
+/* The face property `cluster` of each of the `count` meshes into
+   labels[k]: each side its own clusters; with --compare a side without
+   them is drawn plain, but one side at least has them (else the error,
+   and EXIT_INPUT). */
+static int read_clusters(const render_request *q, const mco_mesh *meshes, uint32_t count,
+                         uint32_t **labels) {
+  mco_error error, first, other;
+  int found = 0, missing = 0;
   for (uint32_t k = 0; k < count; ++k) {
-    int code = read_or_report(paths[k], &meshes[k]);
-    if (code != EXIT_OK) {
-      if (k) mco_mesh_free(&meshes[0]);
-      return code;
+    uint32_t n = 0;
+    mco_result lr = mco_read_face_property(q->paths[k], "cluster", &labels[k], &n, &error);
+    if (lr == MCO_OK && n != meshes[k].face_count) {
+      mco_free(labels[k]);
+      labels[k] = NULL;
+      /* the library gives one value per face; a file changed between the reads */
+      lr = error.code = MCO_ERROR_PARSE;
+      snprintf(error.file, sizeof error.file, "%s", q->paths[k]);
+      error.line = 0, error.offset = -1;
+      snprintf(error.message, sizeof error.message, "%u 'cluster' values for %u faces", n,
+               meshes[k].face_count);
     }
+    if (lr == MCO_OK) {
+      ++found;
+      continue;
+    }
+    if (!missing++) first = error;
+    other = error;
   }
-  mco_error error;
+  char text[1200];
+  if (found && missing && !quiet) {
+    mco_error_format(&other, text, sizeof text);
+    fprintf(stderr, "meshcoarsen: %s; drawn without clusters\n", text);
+  }
+  if (found) return EXIT_OK;
+  mco_error_format(&first, text, sizeof text);
+  if (count == 1)
+    fprintf(stderr, "meshcoarsen: %s (meshcoarsen coarsen --clusters writes it)\n", text);
+  else
+    fprintf(stderr,
+            "meshcoarsen: render --clusters: neither %s nor %s has a face property "
+            "'cluster' (meshcoarsen coarsen --clusters writes it)\n",
+            q->paths[0], q->paths[1]);
+  return EXIT_INPUT;
+}
+
+static int command_render(int argc, char **argv) {
+  render_request q;
+  int code = parse_render(argc, argv, &q);
+  if (code != EXIT_OK) return code;
+  mco_mesh meshes[2];
+  memset(meshes, 0, sizeof meshes);
+  const mco_mesh *views[2] = {&meshes[0], &meshes[1]};
   uint32_t *labels[2] = {NULL, NULL};
-  if (clusters) {
-    /* each side its own clusters; with --compare a side without them is
-       drawn plain, but one side at least has them */
-    mco_error first, other;
-    int found = 0, missing = 0;
-    for (uint32_t k = 0; k < count; ++k) {
-      uint32_t n = 0;
-      mco_result lr = mco_read_face_property(paths[k], "cluster", &labels[k], &n, &error);
-      if (lr == MCO_OK && n != meshes[k].face_count) {
-        mco_free(labels[k]);
-        labels[k] = NULL;
-        /* the library gives one value per face; a file changed between the reads */
-        lr = error.code = MCO_ERROR_PARSE;
-        snprintf(error.file, sizeof error.file, "%s", paths[k]);
-        error.line = 0, error.offset = -1;
-        snprintf(error.message, sizeof error.message, "%u 'cluster' values for %u faces", n,
-                 meshes[k].face_count);
-      }
-      if (lr == MCO_OK) {
-        ++found;
-        continue;
-      }
-      if (!missing++) first = error;
-      other = error;
-    }
-    if (found && missing && !quiet) {
-      char text[1200];
-      mco_error_format(&other, text, sizeof text);
-      fprintf(stderr, "meshcoarsen: %s; drawn without clusters\n", text);
-    }
-    if (!found) {
-      char text[1200];
-      mco_error_format(&first, text, sizeof text);
-      if (count == 1)
-        fprintf(stderr, "meshcoarsen: %s (meshcoarsen coarsen --clusters writes it)\n", text);
-      else
-        fprintf(stderr,
-                "meshcoarsen: render --clusters: neither %s nor %s has a face property "
-                "'cluster' (meshcoarsen coarsen --clusters writes it)\n",
-                paths[0], paths[1]);
-      for (uint32_t k = 0; k < count; ++k) mco_mesh_free(&meshes[k]);
-      return EXIT_INPUT;
-    }
-  }
+  uint32_t count = q.paths[1] ? 2 : 1;
+  for (uint32_t k = 0; k < count && code == EXIT_OK; ++k)
+    code = read_or_report(q.paths[k], &meshes[k]);
+  if (code == EXIT_OK && q.clusters) code = read_clusters(&q, meshes, count, labels);
+  mco_error error;
   const uint32_t *label_views[2] = {labels[0], labels[1]};
-  mco_result r = mco_render_png(out, views, clusters ? label_views : NULL, count, &o, &error);
+  mco_result r = code == EXIT_OK ? mco_render_png(q.out, views, q.clusters ? label_views : NULL,
+                                                  count, &q.options, &error)
+                                 : MCO_OK;
   for (uint32_t k = 0; k < count; ++k) {
     mco_mesh_free(&meshes[k]);
     mco_free(labels[k]);
   }
+  if (code != EXIT_OK) return code;
   if (r != MCO_OK) {
     print_error(&error);
     return exit_code_for(r, 0);
   }
-  if (!quiet) fprintf(stderr, "meshcoarsen: wrote %s\n", out);
+  if (!quiet) fprintf(stderr, "meshcoarsen: wrote %s\n", q.out);
   return EXIT_OK;
 }
 

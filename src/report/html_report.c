@@ -429,11 +429,11 @@ static void put_run(FILE *f, const page *p) {
   fputs("</table></div>\n", f);
 }
 
-static mco_result put_page(FILE *f, page *p, mco_error *error) {
+/* The document's head, the title and the line under it. */
+static void put_title(FILE *f, const page *p, const char *in_name) {
   const mco_coarsen_report *r = p->report;
   const mco_coarsen_json_extras *x = p->extras;
-  const char *in_name = base_name(x ? x->input_path : NULL);
-  char a[32], b[32], c[32], caption[256];
+  char a[32], b[32], c[32], d[32];
   fputs(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>",
@@ -447,15 +447,20 @@ static mco_result put_page(FILE *f, page *p, mco_error *error) {
   fprintf(f, " &rarr; %s vertices</h1>\n<p class=\"sub\">", count_text(a, r->n));
   fprintf(f, "input %s vertices, %s faces &middot; output %s vertices, %s faces",
           count_text(a, p->input->vertex_count), count_text(b, p->input->face_count),
-          count_text(c, p->output->vertex_count), count_text(caption, p->output->face_count));
+          count_text(c, p->output->vertex_count), count_text(d, p->output->face_count));
   if (x && x->output_path) {
     fputs(" &middot; written to ", f);
     put_escaped(f, x->output_path);
   }
   fputs("</p>\n", f);
+}
+
+/* The key figures in a row: Q, small angles, valence 6, Hausdorff,
+   changes of topology, seconds. */
+static void put_keys(FILE *f, const page *p) {
   const mco_compare_result *m = &p->compare;
-  const mco_coarsen_json_extras *xs = p->extras;
-  double total = xs && xs->seconds_total > 0 ? xs->seconds_total : 0;
+  const mco_coarsen_json_extras *x = p->extras;
+  double total = x && x->seconds_total > 0 ? x->seconds_total : 0;
   fputs("<div class=\"keys\">", f);
   fprintf(f, "<div class=\"key\"><b>%.3f</b>mean quality Q</div>", m->q_mean);
   fprintf(f, "<div class=\"key\"><b>%.2f%%</b>triangles with an angle below 30&deg;</div>",
@@ -464,12 +469,16 @@ static mco_result put_page(FILE *f, page *p, mco_error *error) {
           m->pct_valence6_interior);
   fprintf(f, "<div class=\"key\"><b>%.3f%%</b>Hausdorff distance (of the diagonal)</div>",
           m->hausdorff_pct);
-  fprintf(f, "<div class=\"key\"><b>%u</b>changes of topology</div>", r->change_count);
+  fprintf(f, "<div class=\"key\"><b>%u</b>changes of topology</div>", p->report->change_count);
   if (total > 0) fprintf(f, "<div class=\"key\"><b>%.2f s</b>to coarsen</div>", total);
   fputs("</div>\n", f);
+}
 
-  /* the three pictures, in one frame */
-  double frame[6];
+/* The input, the clusters and the output side by side in one frame
+   (kept in `frame` for the distance picture). */
+static mco_result put_pictures(FILE *f, const page *p, double frame[6], mco_error *error) {
+  const mco_coarsen_report *r = p->report;
+  char a[32], b[32], caption[256];
   const mco_mesh *all[3] = {p->input, &r->clusters, p->output};
   mco_render_tight_frame(all, 3, VIEW_WIDTH, VIEW_HEIGHT, frame);
   fputs("<h2>Input, clusters, output</h2>\n<div class=\"grid3\">\n", f);
@@ -487,9 +496,12 @@ static mco_result put_page(FILE *f, page *p, mco_error *error) {
     res = put_picture(f, p->output, NULL, NULL, frame, "the output", caption, error);
   }
   fputs("</div>\n", f);
-  if (res != MCO_OK) return res;
+  return res;
+}
 
-  /* the distance picture beside the charts */
+/* The output coloured by each triangle's distance to the input, and the
+   legend of the colours. */
+static mco_result put_distance(FILE *f, const page *p, const double frame[6], mco_error *error) {
   uint32_t F = p->output->face_count;
   uint8_t *colours = (uint8_t *)mco_alloc_array(3 * (size_t)F + 1, 1);
   if (!colours) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, NULL, 0, -1, "out of memory");
@@ -500,64 +512,88 @@ static mco_result put_page(FILE *f, page *p, mco_error *error) {
       "<h2>Distance to the input, and the output's triangles</h2>\n<div class=\"grid3\">\n"
       "<div class=\"distance\">\n",
       f);
+  char caption[256];
   snprintf(caption, sizeof caption,
            "<b>Output</b>, each triangle coloured by its distance to the input (the largest of "
            "%d points on it; at most %.3g%%)",
            DISTANCE_POINTS, p->max_distance_pct);
-  res = put_picture(f, p->output, NULL, colours, frame, "the output coloured by distance", caption,
-                    error);
+  mco_result res = put_picture(f, p->output, NULL, colours, frame,
+                               "the output coloured by distance", caption, error);
   free(colours);
   if (res != MCO_OK) return res;
   fputs("<div class=\"card legend-card\">\n", f);
   put_legend(f, top);
-  fputs("</div>\n</div>\n<div class=\"charts\">\n<div class=\"card\">\n", f);
-  const histogram angles = {"Smallest angle of each triangle",
-                            "\xc2\xb0",
-                            "triangles",
-                            "degrees (30 dashed)",
-                            "%.0f",
-                            0,
-                            60,
-                            10,
-                            30,
-                            30,
-                            0};
+  fputs("</div>\n</div>\n", f);
+  return MCO_OK;
+}
+
+/* The histograms of the smallest angles, of Q and of the valences, and the
+   energy per pass. */
+static void put_charts(FILE *f, const page *p) {
+  const mco_coarsen_report *r = p->report;
+  uint32_t F = p->output->face_count;
+  fputs("<div class=\"charts\">\n<div class=\"card\">\n", f);
+  const histogram angles = {.title = "Smallest angle of each triangle",
+                            .unit = "\xc2\xb0",
+                            .what = "triangles",
+                            .axis = "degrees (30 dashed)",
+                            .tick_format = "%.0f",
+                            .lo = 0,
+                            .hi = 60,
+                            .tick = 10,
+                            .marker = 30,
+                            .bins = 30};
   put_histogram(f, &angles, p->min_angle, F);
   fputs("</div>\n<div class=\"card\">\n", f);
-  const histogram quality = {"Quality Q of each triangle",
-                             "",
-                             "triangles",
-                             "Q = 6/\xe2\x88\x9a"
-                             "3 A/(p h)",
-                             "%.1f",
-                             0,
-                             1,
-                             0.2,
-                             -1,
-                             25,
-                             0};
+  const histogram quality = {.title = "Quality Q of each triangle",
+                             .unit = "",
+                             .what = "triangles",
+                             .axis =
+                                 "Q = 6/\xe2\x88\x9a"
+                                 "3 A/(p h)",
+                             .tick_format = "%.1f",
+                             .lo = 0,
+                             .hi = 1,
+                             .tick = 0.2,
+                             .marker = -1,
+                             .bins = 25};
   put_histogram(f, &quality, p->q, F);
   fputs("</div>\n<div class=\"card\">\n", f);
   double vmax = 10;
   for (size_t i = 0; i < p->valence_count; ++i)
     if (p->valence[i] > vmax) vmax = p->valence[i];
   if (vmax > 40) vmax = 40;
-  const histogram valences = {"Valence of interior vertices",
-                              "",
-                              "vertices",
-                              "edges at the vertex",
-                              "%.0f",
-                              3,
-                              vmax + 1,
-                              1,
-                              -1,
-                              (int)(vmax + 1 - 3),
-                              1};
+  const histogram valences = {.title = "Valence of interior vertices",
+                              .unit = "",
+                              .what = "vertices",
+                              .axis = "edges at the vertex",
+                              .tick_format = "%.0f",
+                              .lo = 3,
+                              .hi = vmax + 1,
+                              .tick = 1,
+                              .marker = -1,
+                              .bins = (int)(vmax + 1 - 3),
+                              .integer = 1};
   put_histogram(f, &valences, p->valence, p->valence_count);
   fputs("</div>\n<div class=\"card\">\n", f);
   put_energy(f, r->energy_initial, r->energy_per_pass, r->passes);
-  fputs("</div>\n</div>\n</div>\n", f);
+  fputs("</div>\n</div>\n", f);
+}
 
+/* The page: title and key figures, the pictures, the distance picture
+   beside the charts, compare's measures and the run's figures. */
+static mco_result put_page(FILE *f, page *p, mco_error *error) {
+  const mco_coarsen_json_extras *x = p->extras;
+  const char *in_name = base_name(x ? x->input_path : NULL);
+  put_title(f, p, in_name);
+  put_keys(f, p);
+  double frame[6];
+  mco_result res = put_pictures(f, p, frame, error);
+  if (res != MCO_OK) return res;
+  res = put_distance(f, p, frame, error);
+  if (res != MCO_OK) return res;
+  put_charts(f, p);
+  fputs("</div>\n", f);
   fputs("<div class=\"grid2\">\n<div>\n<h2>Measures (meshcoarsen compare)</h2>\n", f);
   put_measures(f, p);
   fputs("</div>\n<div>\n<h2>The run</h2>\n", f);

@@ -150,36 +150,25 @@ static void json_side(mco_json_writer *j, const char *key, const mco_mesh *m) {
   mco_json_end_object(j);
 }
 
-char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_options *o,
-                       const mco_mesh *output, const mco_coarsen_json_extras *extras) {
-  mco_coarsen_json_extras none;
-  memset(&none, 0, sizeof none);
-  const mco_coarsen_json_extras *x = extras ? extras : &none;
-  mco_mesh_stats output_stats;
-  if (mco_mesh_stats_compute(output, &output_stats) != MCO_OK) return NULL;
-  char n_text[32];
-  if (!x->n_text) snprintf(n_text, sizeof n_text, "%u", report->n);
-  json_text t;
-  if (!text_open(&t)) return NULL;
-  mco_json_writer *j = &t.j;
-  json_path(j, "file", x->input_path);
-  json_path(j, "output_file", x->output_path);
+/* The input (as read, and cleaned) and the output, each's statistics. */
+static void json_meshes(mco_json_writer *j, const mco_mesh_stats *input,
+                        const mco_mesh_stats *clean, const mco_mesh_stats *output) {
   mco_json_key(j, "input");
   mco_json_begin_object(j);
-  json_stats(j, x->input_stats ? x->input_stats : &report->clean.result);
+  json_stats(j, input);
   mco_json_key(j, "clean");
   mco_json_begin_object(j);
-  json_stats(j, &report->clean.result);
+  json_stats(j, clean);
   mco_json_end_object(j);
   mco_json_end_object(j);
   mco_json_key(j, "output");
   mco_json_begin_object(j);
-  json_stats(j, &output_stats);
+  json_stats(j, output);
   mco_json_end_object(j);
-  mco_json_kuint(j, "n", report->n);
-  mco_json_kuint(j, "n_min", report->n_min);
-  mco_json_kuint(j, "n_max", report->n_max);
-  json_options(j, o, x->n_text ? x->n_text : n_text, report);
+}
+
+/* The components kept and dropped (each dropped one's faces and area). */
+static void json_components(mco_json_writer *j, const mco_coarsen_report *report) {
   mco_json_kuint(j, "components", report->clean.component_count);
   mco_json_kuint(j, "vertex_components", report->clean.result.components);
   mco_json_kuint(j, "components_kept", report->components_kept);
@@ -194,6 +183,11 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
     mco_json_end_object(j);
   }
   mco_json_end_array(j);
+}
+
+/* The stages' figures: refinement, the minimisation's energy, the
+   repairs, the optimisation, the sharp edges. */
+static void json_stages(mco_json_writer *j, const mco_coarsen_report *report) {
   mco_json_kuint(j, "refined_faces", report->refined_faces);
   mco_json_kuint(j, "refine_rounds", report->refine_rounds);
   mco_json_kuint(j, "loops_closed_before_clustering", report->loops_capped);
@@ -228,6 +222,10 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   mco_json_kuint(j, "vertices_on_edges", report->vertices_on_sharp_edges);
   mco_json_kuint(j, "vertices_on_corners", report->vertices_on_corners);
   mco_json_end_object(j);
+}
+
+/* What changed of the topology, counted and where. */
+static void json_topology_changes(mco_json_writer *j, const mco_coarsen_report *report) {
   mco_json_key(j, "topology_changes");
   mco_json_begin_object(j);
   mco_json_kuint(j, "holes_closed", report->holes_closed);
@@ -253,6 +251,11 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
   }
   mco_json_end_array(j);
   mco_json_end_object(j);
+}
+
+/* The seconds of each stage, and of reading and writing. */
+static void json_seconds(mco_json_writer *j, const mco_coarsen_report *report,
+                         const mco_coarsen_json_extras *x) {
   double stages = mco_coarsen_stage_seconds(report);
   mco_json_key(j, "seconds");
   mco_json_begin_object(j);
@@ -271,6 +274,32 @@ char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_optio
       j, "total",
       x->seconds_total > 0 ? x->seconds_total : x->seconds_read + stages + x->seconds_write);
   mco_json_end_object(j);
+}
+
+char *mco_coarsen_json(const mco_coarsen_report *report, const mco_coarsen_options *o,
+                       const mco_mesh *output, const mco_coarsen_json_extras *extras) {
+  mco_coarsen_json_extras none;
+  memset(&none, 0, sizeof none);
+  const mco_coarsen_json_extras *x = extras ? extras : &none;
+  mco_mesh_stats output_stats;
+  if (mco_mesh_stats_compute(output, &output_stats) != MCO_OK) return NULL;
+  char n_text[32];
+  if (!x->n_text) snprintf(n_text, sizeof n_text, "%u", report->n);
+  json_text t;
+  if (!text_open(&t)) return NULL;
+  mco_json_writer *j = &t.j;
+  json_path(j, "file", x->input_path);
+  json_path(j, "output_file", x->output_path);
+  json_meshes(j, x->input_stats ? x->input_stats : &report->clean.result, &report->clean.result,
+              &output_stats);
+  mco_json_kuint(j, "n", report->n);
+  mco_json_kuint(j, "n_min", report->n_min);
+  mco_json_kuint(j, "n_max", report->n_max);
+  json_options(j, o, x->n_text ? x->n_text : n_text, report);
+  json_components(j, report);
+  json_stages(j, report);
+  json_topology_changes(j, report);
+  json_seconds(j, report, x);
   return text_close(&t);
 }
 
