@@ -223,13 +223,18 @@ MCO_API mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *
 /* Clean-up                                                                  */
 /* ------------------------------------------------------------------------ */
 
+/* The largest weld tolerance, and the most threads a call may ask for. */
+#define MCO_MAX_WELD_TOLERANCE 0.1
+#define MCO_MAX_THREADS 64
+
 typedef struct mco_clean_options {
   /* Also weld vertices closer than this fraction of the bounding-box
      diagonal. 0 (default): weld bit-identical positions only (-0 equals +0).
-     Range [0, 0.1]. */
+     Range [0, MCO_MAX_WELD_TOLERANCE]. */
   double weld_tolerance;
   /* Threads for the edge and fan walks. 0 (default): the machine's cores, at
-     most 8; 1: the calling thread only. The result does not depend on it. */
+     most 8; 1: the calling thread only; at most MCO_MAX_THREADS. The result
+     does not depend on it. */
   int threads;
 } mco_clean_options;
 

@@ -194,7 +194,7 @@ static const option table[OPTION_COUNT] = {
                          .value_name = "T",
                          .what = "a whole number",
                          .min = 0,
-                         .max = 64,
+                         .max = MCO_MAX_THREADS,
                          .min_meaning = "all cores",
                          .default_value = 0,
                          .help = "threads of the clean-up and the clustering's first level (the "
@@ -208,7 +208,7 @@ static const option table[OPTION_COUNT] = {
                                 .value_name = "T",
                                 .what = "a number",
                                 .min = 0,
-                                .max = 0.1,
+                                .max = MCO_MAX_WELD_TOLERANCE,
                                 .default_value = 0,
                                 .help = "also weld vertices closer than T times the bounding-box "
                                         "diagonal (0: bit-identical positions only)"},

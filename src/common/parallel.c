@@ -21,14 +21,14 @@ static void *parallel_main(void *arg) {
 }
 
 void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx) {
-  if (parts > 64) parts = 64;
+  if (parts > MCO_MAX_THREADS) parts = MCO_MAX_THREADS;
   if (parts <= 1) {
     fn(ctx, 0, 1);
     return;
   }
-  pthread_t threads[64];
-  parallel_task tasks[64];
-  int started[64];
+  pthread_t threads[MCO_MAX_THREADS];
+  parallel_task tasks[MCO_MAX_THREADS];
+  int started[MCO_MAX_THREADS];
   for (int i = 0; i < parts; ++i) {
     tasks[i].fn = fn, tasks[i].ctx = ctx, tasks[i].part = i, tasks[i].parts = parts;
     started[i] = i > 0 && pthread_create(&threads[i], NULL, parallel_main, &tasks[i]) == 0;
@@ -40,7 +40,7 @@ void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *c
 }
 
 int mco_thread_count(int requested) {
-  if (requested > 0) return requested > 64 ? 64 : requested;
+  if (requested > 0) return requested > MCO_MAX_THREADS ? MCO_MAX_THREADS : requested;
   long n = sysconf(_SC_NPROCESSORS_ONLN);
   return n < 1 ? 1 : n > 8 ? 8 : (int)n;
 }

@@ -536,7 +536,8 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
   memset(output, 0, sizeof *output);
   double tolerance = options ? options->weld_tolerance : 0;
   int threads = options ? options->threads : 0;
-  if (!(tolerance >= 0 && tolerance <= 0.1) || threads < 0 || threads > 64)
+  if (!(tolerance >= 0 && tolerance <= MCO_MAX_WELD_TOLERANCE) || threads < 0 ||
+      threads > MCO_MAX_THREADS)
     return MCO_ERROR_INVALID_ARGUMENT;
   for (size_t i = 0; i < (size_t)input->face_count * 3; ++i)
     if (input->indices[i] >= input->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;

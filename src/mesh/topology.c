@@ -517,8 +517,8 @@ static void *walk_thread(void *arg) {
 
 /* Runs the jobs on threads (the last on the calling thread). */
 static mco_result run_jobs(walk_job *jobs, int count) {
-  pthread_t threads[64];
-  int started[64] = {0};
+  pthread_t threads[MCO_MAX_THREADS];
+  int started[MCO_MAX_THREADS] = {0};
   for (int i = 0; i + 1 < count; ++i)
     started[i] = pthread_create(&threads[i], NULL, walk_thread, &jobs[i]) == 0;
   for (int i = 0; i + 1 < count; ++i)
@@ -534,7 +534,7 @@ static mco_result run_jobs(walk_job *jobs, int count) {
 
 static mco_result pair_parallel(const mco_mesh *mesh, mco_incidence *inc, uint32_t *opposite,
                                 mco_pair_extras *x, mco_edge_counts *counts, int threads) {
-  walk_job jobs[64];
+  walk_job jobs[MCO_MAX_THREADS];
   memset(jobs, 0, sizeof(jobs[0]) * (size_t)threads);
   /* split the vertices into ranges of about equal corner counts */
   uint64_t total = inc->offsets[mesh->vertex_count];
