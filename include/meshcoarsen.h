@@ -22,7 +22,8 @@
  *   number of threads, on different data; none is excepted. The library
  *   keeps no mutable state between calls (no globals, no static buffers:
  *   errors go to the caller's mco_error) and changes nothing process-wide
- *   (no locale, umask, signal handler, environment or working folder).
+ *   (no locale, umask, signal handler, environment or working folder), but
+ *   for mco_tune_allocator, which exists to tune the process's allocator.
  *   What a call only reads (a const argument: an input mesh, options, a
  *   report being formatted) may be shared by calls running at once; what a
  *   call writes (an output mesh or report, a mesh it takes over, a file)
