@@ -65,9 +65,7 @@ typedef mco_heap edge_heap;
 static double collapse_key(const coarse *m, uint32_t a, uint32_t b);
 
 static double length2(const coarse *m, uint32_t a, uint32_t b) {
-  const double *p = m->pos + 3 * (size_t)a, *q = m->pos + 3 * (size_t)b;
-  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  return mco_distance2(m->pos + 3 * (size_t)a, m->pos + 3 * (size_t)b);
 }
 
 static void coarse_free(coarse *m) {

@@ -16,24 +16,14 @@
  */
 #include "coarsen/coarsen.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static double corner_angle_cos(const double *a, const double *b, const double *c) {
-  /* cosine of the angle at a in triangle a b c */
-  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
-         v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  if (!(uu > 0) || !(vv > 0)) return 1;
-  return (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / sqrt(uu * vv);
-}
 
 /* the smallest angle of a triangle, as the largest cosine (lower is better) */
 static double worst_cos(const double *P, uint32_t a, uint32_t b, uint32_t c) {
   const double *pa = P + 3 * (size_t)a, *pb = P + 3 * (size_t)b, *pc = P + 3 * (size_t)c;
-  double x = corner_angle_cos(pa, pb, pc), y = corner_angle_cos(pb, pc, pa),
-         z = corner_angle_cos(pc, pa, pb);
+  double x = mco_corner_cosine(pa, pb, pc), y = mco_corner_cosine(pb, pc, pa),
+         z = mco_corner_cosine(pc, pa, pb);
   return x > y ? (x > z ? x : z) : (y > z ? y : z);
 }
 

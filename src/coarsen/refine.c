@@ -13,14 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static uint64_t edge_key(uint32_t a, uint32_t b) {
-  return a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
-}
-
+/* |P[a] - P[b]|^2 */
 static double length2(const double *P, uint32_t a, uint32_t b) {
-  const double *p = P + 3 * (size_t)a, *q = P + 3 * (size_t)b;
-  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  return mco_distance2(P + 3 * (size_t)a, P + 3 * (size_t)b);
 }
 
 /* index of key in the sorted list, or MCO_NONE */
@@ -77,7 +72,7 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_ori
       double l[3] = {length2(P, t[0], t[1]), length2(P, t[1], t[2]), length2(P, t[2], t[0])};
       if (l[1] > l[best]) best = 1;
       if (l[2] > l[best]) best = 2;
-      keys[key_count++] = edge_key(t[best], t[(best + 1) % 3]);
+      keys[key_count++] = mco_pair_key(t[best], t[(best + 1) % 3]);
     }
     free(marked.data);
     qsort(keys, key_count, sizeof(uint64_t), mco_compare_u64);
@@ -105,7 +100,8 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_ori
     }
     memcpy(positions, P, (size_t)V * 3 * sizeof(double));
     for (size_t e = 0; e < unique; ++e) {
-      uint32_t a = (uint32_t)(keys[e] >> 32), b = (uint32_t)keys[e];
+      uint64_t pair = keys[e] - 1; /* mco_pair_key: (low << 32 | high) + 1 */
+      uint32_t a = (uint32_t)(pair >> 32), b = (uint32_t)pair;
       for (int k = 0; k < 3; ++k)
         positions[3 * ((size_t)V + e) + (size_t)k] =
             0.5 * (P[3 * (size_t)a + (size_t)k] + P[3 * (size_t)b + (size_t)k]);
@@ -123,7 +119,7 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_ori
       uint32_t m[3]; /* midpoint of edge k (t[k], t[k+1]) or MCO_NONE */
       int splits = 0;
       for (int k = 0; k < 3; ++k) {
-        uint32_t e = find_key(keys, unique, edge_key(t[k], t[(k + 1) % 3]));
+        uint32_t e = find_key(keys, unique, mco_pair_key(t[k], t[(k + 1) % 3]));
         m[k] = e == MCO_NONE ? MCO_NONE : V + e;
         splits += e != MCO_NONE;
       }

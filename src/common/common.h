@@ -103,14 +103,20 @@ static inline double mco_halfedge_length(const mco_mesh *m, size_t h) {
                             m->positions + 3 * (size_t)t[(h + 1) % 3]));
 }
 
-/* The angle at a of triangle a b c, in radians (0 when an edge at a has no
-   length). */
-static inline double mco_corner_angle(const double *a, const double *b, const double *c) {
+/* The cosine of the angle at a of triangle a b c (not clamped), or 1, the
+   cosine of no angle, when an edge at a has no length. */
+static inline double mco_corner_cosine(const double *a, const double *b, const double *c) {
   double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
   double uu = mco_dot3(u, u), ww = mco_dot3(w, w);
-  if (!(uu > 0) || !(ww > 0)) return 0;
-  double cosine = mco_dot3(u, w) / sqrt(uu * ww);
+  if (!(uu > 0) || !(ww > 0)) return 1;
+  return mco_dot3(u, w) / sqrt(uu * ww);
+}
+
+/* The angle at a of triangle a b c, in radians (0 when an edge at a has no
+   length: acos(1) is exactly +0, IEEE 754 and C11 Annex F). */
+static inline double mco_corner_angle(const double *a, const double *b, const double *c) {
+  double cosine = mco_corner_cosine(a, b, c);
   return acos(cosine < -1 ? -1 : cosine > 1 ? 1 : cosine);
 }
 
