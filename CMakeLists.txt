@@ -36,7 +36,7 @@ endif()
 set(MCO_SOURCES
   src/common/error.c src/common/alloc.c src/common/heap.c src/common/sort.c
   src/common/union_find.c src/common/parallel.c src/common/geometry.c src/common/builder.c
-  src/common/clock.c
+  src/common/clock.c src/common/pair_table.c
   src/io/text.c src/io/output.c src/io/ply.c src/io/obj.c src/io/off.c
   src/io/stl.c src/io/file.c
   src/mesh/incidence.c src/mesh/weld.c src/mesh/stats.c src/mesh/topology.c src/mesh/clean.c

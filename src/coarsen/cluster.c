@@ -211,18 +211,15 @@ static int joins_cleanly(const mco_cluster_input *in, const uint32_t *cluster, c
 }
 
 /* ---- contacts between clusters ----
-   How many mesh edges each pair of clusters shares (an open-addressing
-   table keyed by the pair), each cluster's number of neighbours and of
-   input boundary edges. The minimisation refuses a move that would leave a
+   How many mesh edges each pair of clusters shares and the ends of their
+   stretches of common boundary (a pair table), each cluster's number of
+   neighbours and of input boundary edges. The minimisation refuses a move that would leave a
    cluster fewer than three neighbours (two where it touches the input
    boundary): such a cluster makes a repeated or a folded dual triangle. */
 typedef struct contacts contacts;
 struct contacts {
-  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
-  uint32_t *count;
-  uint32_t *ends; /* the pair's stretch ends: see vertex_ends */
-  size_t size;    /* a power of two */
-  size_t used;
+  mco_pair_table pairs; /* per pair: value[0] the edges it shares, value[1] its stretch ends
+                           (see vertex_ends) */
   uint32_t *neighbours, *boundary; /* per cluster (boundary: kept by the minimiser's moves only) */
   uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
 };
@@ -659,82 +656,37 @@ static int keeps_connected(const mco_cluster_input *in, const uint32_t *cluster,
 }
 
 static void contacts_free(contacts *ct) {
-  free(ct->keys);
-  free(ct->count);
-  free(ct->ends);
+  mco_pair_table_free(&ct->pairs);
   free(ct->neighbours);
   free(ct->boundary);
   free(ct->runs);
   memset(ct, 0, sizeof *ct);
 }
 
-static size_t contact_slot(const contacts *ct, uint64_t key) {
-  size_t slot = (size_t)(mco_splitmix64(key) & (ct->size - 1));
-  while (ct->keys[slot] && ct->keys[slot] != key) slot = (slot + 1) & (ct->size - 1);
-  return slot;
-}
-
 static uint32_t contact_count(const contacts *ct, uint32_t a, uint32_t b) {
-  size_t slot = contact_slot(ct, mco_pair_key(a, b));
-  return ct->keys[slot] ? ct->count[slot] : 0;
+  const uint32_t *v = mco_pair_find(&ct->pairs, mco_pair_key(a, b));
+  return v ? v[0] : 0;
 }
-
-static int contacts_grow(contacts *ct);
 
 /* Adds delta (+-1) to the pair's edge count, keeping the neighbour counts. */
 static int contact_add(contacts *ct, uint32_t a, uint32_t b, int delta) {
-  if (2 * (ct->used + 1) > ct->size && !contacts_grow(ct)) return 0;
-  uint64_t key = mco_pair_key(a, b);
-  size_t slot = contact_slot(ct, key);
-  if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = ct->ends[slot] = 0, ct->used++;
-  uint32_t before = ct->count[slot];
-  ct->count[slot] = (uint32_t)((int64_t)before + delta);
-  if (before == 0 && ct->count[slot] > 0) ct->neighbours[a]++, ct->neighbours[b]++;
-  if (before > 0 && ct->count[slot] == 0) ct->neighbours[a]--, ct->neighbours[b]--;
+  uint32_t *v = mco_pair_counts(&ct->pairs, mco_pair_key(a, b));
+  if (!v) return 0;
+  uint32_t before = v[0];
+  v[0] = (uint32_t)((int64_t)before + delta);
+  if (before == 0 && v[0] > 0) ct->neighbours[a]++, ct->neighbours[b]++;
+  if (before > 0 && v[0] == 0) ct->neighbours[a]--, ct->neighbours[b]--;
   return 1;
 }
 
 /* Adds delta to the stretch ends of the pair with key `key`. */
 static int ends_add(contacts *ct, uint64_t key, int delta) {
-  if (2 * (ct->used + 1) > ct->size && !contacts_grow(ct)) return 0;
-  size_t slot = contact_slot(ct, key);
-  if (!ct->keys[slot]) ct->keys[slot] = key, ct->count[slot] = ct->ends[slot] = 0, ct->used++;
-  ct->ends[slot] = (uint32_t)((int64_t)ct->ends[slot] + delta);
-  return 1;
+  return mco_pair_add(&ct->pairs, key, 1, delta);
 }
 
 static uint32_t ends_count(const contacts *ct, uint64_t key) {
-  size_t slot = contact_slot(ct, key);
-  return ct->keys[slot] ? ct->ends[slot] : 0;
-}
-
-static int contacts_grow(contacts *ct) {
-  contacts bigger = *ct;
-  bigger.size = ct->size * 2;
-  bigger.used = 0;
-  bigger.keys = (uint64_t *)mco_calloc_array(bigger.size, sizeof(uint64_t));
-  bigger.count = (uint32_t *)mco_alloc_array(bigger.size, sizeof(uint32_t));
-  bigger.ends = (uint32_t *)mco_alloc_array(bigger.size, sizeof(uint32_t));
-  if (!bigger.keys || !bigger.count || !bigger.ends) {
-    free(bigger.keys);
-    free(bigger.count);
-    free(bigger.ends);
-    return 0;
-  }
-  for (size_t i = 0; i < ct->size; ++i) {
-    if (!ct->keys[i] || (!ct->count[i] && !ct->ends[i]))
-      continue; /* pairs no longer in contact go */
-    size_t slot = contact_slot(&bigger, ct->keys[i]);
-    bigger.keys[slot] = ct->keys[i];
-    bigger.count[slot] = ct->count[i];
-    bigger.ends[slot] = ct->ends[i];
-    bigger.used++;
-  }
-  free(ct->keys);
-  free(ct->count);
-  free(ct->ends);
-  *ct = bigger;
-  return 1;
+  const uint32_t *v = mco_pair_find(&ct->pairs, key);
+  return v ? v[1] : 0;
 }
 
 /* The stretch ends at vertex v once face f has gone to cluster q (f =
@@ -886,11 +838,13 @@ int mco_cluster_contacts_same(const mco_cluster_contacts *a, const mco_cluster_c
                               uint32_t cluster_count) {
   if (!a->built || !b->built) return 0;
   for (int side = 0; side < 2; ++side) {
-    const contacts *x = side ? &b->ct : &a->ct, *y = side ? &a->ct : &b->ct;
+    const mco_pair_table *x = side ? &b->ct.pairs : &a->ct.pairs,
+                         *y = side ? &a->ct.pairs : &b->ct.pairs;
     for (size_t i = 0; i < x->size; ++i) {
-      if (!x->keys[i] || (!x->count[i] && !x->ends[i])) continue;
-      size_t slot = contact_slot(y, x->keys[i]);
-      if (!y->keys[slot] || y->count[slot] != x->count[i] || y->ends[slot] != x->ends[i]) return 0;
+      const uint32_t *c = x->counts + 2 * i;
+      if (!x->keys[i] || (!c[0] && !c[1])) continue;
+      const uint32_t *v = mco_pair_find(y, x->keys[i]);
+      if (!v || v[0] != c[0] || v[1] != c[1]) return 0;
     }
   }
   size_t bytes = sizeof(uint32_t) * cluster_count;
@@ -946,15 +900,11 @@ static mco_result contacts_follow(const mco_cluster_input *in, const uint32_t *f
 static mco_result contacts_build(const mco_cluster_input *in, const uint32_t *cluster,
                                  uint32_t cluster_count, contacts *ct) {
   memset(ct, 0, sizeof *ct);
-  ct->size = 64;
-  while (ct->size < 16 * (size_t)cluster_count) ct->size <<= 1;
-  ct->keys = (uint64_t *)mco_calloc_array(ct->size, sizeof(uint64_t));
-  ct->count = (uint32_t *)mco_alloc_array(ct->size, sizeof(uint32_t));
-  ct->ends = (uint32_t *)mco_alloc_array(ct->size, sizeof(uint32_t));
+  int have_pairs = mco_pair_table_init(&ct->pairs, 2, 16 * (size_t)cluster_count);
   ct->neighbours = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   ct->boundary = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   ct->runs = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
-  if (!ct->keys || !ct->count || !ct->ends || !ct->neighbours || !ct->boundary || !ct->runs) {
+  if (!have_pairs || !ct->neighbours || !ct->boundary || !ct->runs) {
     contacts_free(ct);
     return MCO_ERROR_OUT_OF_MEMORY;
   }

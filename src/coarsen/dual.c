@@ -29,80 +29,23 @@ static double worst_cos(const double *P, uint32_t a, uint32_t b, uint32_t c) {
 
 enum { MAX_POLYGON = 64 };
 
-/* A set of cluster pairs (open addressing), with a count per pair where
-   `count` is allocated: the dual's edges. */
-typedef struct pair_set {
-  uint64_t *keys; /* (low << 32 | high) + 1; 0: empty */
-  uint32_t *count;
-  size_t size, used;
-} pair_set;
-
-static size_t pair_slot(const pair_set *s, uint64_t key) {
-  uint64_t h = key * 0x9e3779b97f4a7c15ull;
-  size_t slot = (size_t)(h >> 20) & (s->size - 1);
-  while (s->keys[slot] && s->keys[slot] != key) slot = (slot + 1) & (s->size - 1);
-  return slot;
+/* Adds pair a b to `pairs` (the contacts: delta to its count); 0 out of
+   memory. */
+static int pair_add(mco_pair_table *pairs, uint32_t a, uint32_t b, int delta) {
+  return mco_pair_add(pairs, mco_pair_key(a, b), 0, delta);
 }
-
-static int pair_has(const pair_set *s, uint32_t a, uint32_t b) {
-  size_t slot = pair_slot(s, mco_pair_key(a, b));
-  return s->keys[slot] != 0 && (!s->count || s->count[slot] > 0);
-}
-
-/* Room for `size` slots (a power of two), the pairs kept; 0 out of memory. */
-static int pair_set_resize(pair_set *s, size_t size, int counted) {
-  pair_set bigger = {(uint64_t *)mco_calloc_array(size, sizeof(uint64_t)),
-                     counted ? (uint32_t *)mco_alloc_array(size, sizeof(uint32_t)) : NULL, size, 0};
-  if (!bigger.keys || (counted && !bigger.count)) {
-    free(bigger.keys);
-    free(bigger.count);
-    return 0;
-  }
-  for (size_t i = 0; i < s->size; ++i) {
-    if (!s->keys[i] || (s->count && !s->count[i])) continue; /* pairs no longer in contact go */
-    size_t slot = pair_slot(&bigger, s->keys[i]);
-    bigger.keys[slot] = s->keys[i], bigger.used++;
-    if (counted) bigger.count[slot] = s->count[i];
-  }
-  free(s->keys);
-  free(s->count);
-  *s = bigger;
-  return 1;
-}
-
-/* Room for twice the pairs still in use (those of no count go). */
-static int pair_set_grow(pair_set *s) {
-  size_t live = 0;
-  for (size_t i = 0; i < s->size; ++i) live += s->keys[i] && (!s->count || s->count[i]);
-  size_t size = 1024;
-  while (size < 4 * (live + 1)) size <<= 1;
-  return pair_set_resize(s, size, s->count != NULL);
-}
-
-/* Adds the pair (with counts: delta to its count). */
-static int pair_add_counted(pair_set *s, uint32_t a, uint32_t b, int delta) {
-  if (2 * (s->used + 1) > s->size && !pair_set_grow(s)) return 0;
-  uint64_t key = mco_pair_key(a, b);
-  size_t slot = pair_slot(s, key);
-  if (!s->keys[slot]) {
-    s->keys[slot] = key, s->used++;
-    if (s->count) s->count[slot] = 0;
-  }
-  if (s->count) s->count[slot] = (uint32_t)((int64_t)s->count[slot] + delta);
-  return 1;
-}
-
-static int pair_add(pair_set *s, uint32_t a, uint32_t b) { return pair_add_counted(s, a, b, 1); }
 
 /* The dual's edges so far: contacts (two clusters sharing an edge) and
    the diagonals of the polygons triangulated before. */
 typedef struct dual_edges {
-  const pair_set *contacts;
-  pair_set *diagonals;
+  const mco_pair_table *contacts; /* with the edges' count */
+  mco_pair_table *diagonals;      /* no counts */
 } dual_edges;
 
 static int edge_known(const dual_edges *e, uint32_t a, uint32_t b) {
-  return pair_has(e->contacts, a, b) || pair_has(e->diagonals, a, b);
+  uint64_t key = mco_pair_key(a, b);
+  const uint32_t *edges = mco_pair_find(e->contacts, key);
+  return (edges && *edges > 0) || mco_pair_has(e->diagonals, key);
 }
 
 /* Triangulates polygon p[0..m): first with the fewest diagonals that repeat
@@ -140,8 +83,8 @@ static int triangulate(const double *P, const uint32_t *p, int m, dual_edges *ed
     int k = split[i][j];
     if (!mco_vec_u32_grow(out, 3)) return 0;
     out->data[out->size++] = p[i], out->data[out->size++] = p[k], out->data[out->size++] = p[j];
-    if ((k - i >= 2 && !pair_add(edges->diagonals, p[i], p[k])) ||
-        (j - k >= 2 && !pair_add(edges->diagonals, p[k], p[j])))
+    if ((k - i >= 2 && !pair_add(edges->diagonals, p[i], p[k], 1)) ||
+        (j - k >= 2 && !pair_add(edges->diagonals, p[k], p[j], 1)))
       return 0;
     stack[top++] = i, stack[top++] = k, stack[top++] = k, stack[top++] = j;
   }
@@ -160,7 +103,7 @@ static int triangulate_zigzag(const uint32_t *p, int m, dual_edges *edges, mco_v
     else
       tri[0] = p[i], tri[1] = p[j - 1], tri[2] = p[j], --j;
     out->size += 3;
-    if (j - i >= 1 && !pair_add(edges->diagonals, p[i], p[j])) return 0;
+    if (j - i >= 1 && !pair_add(edges->diagonals, p[i], p[j], 1)) return 0;
     side ^= 1;
   }
   return 1;
@@ -183,10 +126,10 @@ struct mco_dual_cache {
   /* the last build's polygons: their vertices, where each one's triangles
      begin (and the end), the triangles */
   mco_vec_u32 last_vertices, last_first, last_triangles;
-  pair_set contacts; /* every two clusters sharing an edge, with the edges' count */
-  uint32_t *fan;     /* scratch: one vertex's clusters */
-  uint8_t *seen;     /* scratch per cluster, zero between calls */
-  uint32_t clusters; /* the clusters at the last build */
+  mco_pair_table contacts; /* every two clusters sharing an edge, with the edges' count */
+  uint32_t *fan;           /* scratch: one vertex's clusters */
+  uint8_t *seen;           /* scratch per cluster, zero between calls */
+  uint32_t clusters;       /* the clusters at the last build */
 };
 
 mco_dual_cache *mco_dual_cache_new(void) {
@@ -201,8 +144,7 @@ void mco_dual_cache_free(mco_dual_cache *c) {
   free(c->last_vertices.data);
   free(c->last_first.data);
   free(c->last_triangles.data);
-  free(c->contacts.keys);
-  free(c->contacts.count);
+  mco_pair_table_free(&c->contacts);
   free(c->fan);
   free(c->seen);
   free(c);
@@ -259,15 +201,15 @@ static void vertex_update(const mco_topology *t, const uint32_t *cluster, uint32
    before f (in index order) whose cluster changed from `previous` having
    changed already. */
 static int contacts_follow(const mco_topology *t, const uint32_t *cluster, const uint32_t *previous,
-                           uint32_t f, pair_set *contacts) {
+                           uint32_t f, mco_pair_table *contacts) {
   uint32_t p = previous[f], q = cluster[f];
   for (uint32_t j = 0; j < 3; ++j) {
     uint32_t o = t->opposite[3 * (size_t)f + j];
     if (o == MCO_NONE) continue;
     uint32_t g = o / 3, y = g < f ? cluster[g] : previous[g];
     if (y == MCO_NONE) continue;
-    if (p != MCO_NONE && y != p && !pair_add_counted(contacts, p, y, -1)) return 0;
-    if (q != MCO_NONE && y != q && !pair_add_counted(contacts, q, y, 1)) return 0;
+    if (p != MCO_NONE && y != p && !pair_add(contacts, p, y, -1)) return 0;
+    if (q != MCO_NONE && y != q && !pair_add(contacts, q, y, 1)) return 0;
   }
   return 1;
 }
@@ -288,8 +230,7 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
   if (full) {
     free(c->kind);
     free(c->triangle);
-    free(c->contacts.keys);
-    free(c->contacts.count);
+    mco_pair_table_free(&c->contacts);
     free(c->fan);
     uint32_t longest = 0;
     for (uint32_t v = 0; v < V; ++v)
@@ -298,15 +239,11 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
     c->kind = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
     c->triangle = (uint32_t *)mco_alloc_array(3 * (size_t)V + 1, sizeof(uint32_t));
     c->fan = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
-    size_t size = 1024;
-    while (size < 8 * (size_t)cluster_count) size <<= 1;
-    c->contacts.keys = (uint64_t *)mco_calloc_array(size, sizeof(uint64_t));
-    c->contacts.count = (uint32_t *)mco_alloc_array(size, sizeof(uint32_t));
-    c->contacts.size = size, c->contacts.used = 0;
+    size_t slots = 8 * (size_t)cluster_count;
+    int have_contacts = mco_pair_table_init(&c->contacts, 1, slots > 1024 ? slots : 1024);
     c->polygons.size = 0;
     c->built = 0;
-    if (!c->kind || !c->triangle || !c->fan || !c->contacts.keys || !c->contacts.count)
-      return MCO_ERROR_OUT_OF_MEMORY;
+    if (!c->kind || !c->triangle || !c->fan || !have_contacts) return MCO_ERROR_OUT_OF_MEMORY;
   }
   if (full || cluster_count > c->clusters) {
     uint8_t *s = (uint8_t *)mco_realloc_array(c->seen, (size_t)cluster_count + 1, 1);
@@ -322,7 +259,7 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
       if (o == MCO_NONE || o < h) continue;
       uint32_t a = cluster[h / 3], b = cluster[o / 3];
       if (a == b || a == MCO_NONE || b == MCO_NONE) continue;
-      if (!pair_add_counted(&c->contacts, a, b, 1)) return MCO_ERROR_OUT_OF_MEMORY;
+      if (!pair_add(&c->contacts, a, b, 1)) return MCO_ERROR_OUT_OF_MEMORY;
     }
     for (uint32_t v = 0; v < V; ++v) {
       vertex_update(t, cluster, cluster_count, v, c, NULL, &became);
@@ -409,10 +346,9 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
   if (!c) return MCO_ERROR_OUT_OF_MEMORY;
   int incremental = c->built && previous;
   mco_result r = cache_update(mesh, t, cluster, previous, cluster_count, c, dirty);
-  pair_set diagonals = {NULL, NULL, 64, 0};
-  while (diagonals.size < 8 * (c->polygons.size + 1)) diagonals.size <<= 1;
-  diagonals.keys = (uint64_t *)mco_calloc_array(diagonals.size, sizeof(uint64_t));
-  if (r == MCO_OK && !diagonals.keys) r = MCO_ERROR_OUT_OF_MEMORY;
+  mco_pair_table diagonals;
+  if (!mco_pair_table_init(&diagonals, 0, 8 * (c->polygons.size + 1)) && r == MCO_OK)
+    r = MCO_ERROR_OUT_OF_MEMORY;
   dual_edges edges = {&c->contacts, &diagonals};
   /* the polygons, in vertex order, each one's triangles from first[i] to
      first[i + 1] */
@@ -464,7 +400,7 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *t, const uin
   free(vertices.data);
   free(first.data);
   free(made.data);
-  free(diagonals.keys);
+  mco_pair_table_free(&diagonals);
   if (!cache || r != MCO_OK) {
     if (cache)
       cache->built = 0; /* made again from nothing next time */

@@ -189,9 +189,81 @@ int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key);
 uint64_t mco_morton_code(const double point[3], const double lo[3], double extent);
 
 /* An unordered pair of indices as one nonzero key: (low << 32 | high) + 1
-   (0 marks an empty slot in the pair tables of cluster.c and dual.c). */
+   (0 marks an empty slot of a pair table). */
 static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
   return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
+}
+
+/* ---- a table of unordered pairs (pair_table.c) ----
+   Open addressing keyed by mco_pair_key, hashed with mco_splitmix64; each
+   pair holds `values` counts (0 to 2), zero when it is added (a slot's
+   counts are zero until a pair takes it). When half
+   the slots are taken it is made again with room for four times the pairs
+   still live, and those whose counts are all zero go (in a table of no
+   counts every pair stays). */
+typedef struct mco_pair_table {
+  uint64_t *keys;   /* per slot: 0 where empty */
+  uint32_t *counts; /* per slot, `values` of them (NULL for none) */
+  size_t size;      /* slots, a power of two */
+  size_t used;      /* slots with a key */
+  int values;       /* counts per pair, 0 to 2 */
+} mco_pair_table;
+/* An empty table of `slots` slots at least (64 at least); 0 out of memory
+   (then size 0). */
+int mco_pair_table_init(mco_pair_table *t, int values, size_t slots);
+void mco_pair_table_free(mco_pair_table *t);
+/* The table made again (see above); 0 out of memory (the table kept). */
+int mco_pair_table_grow(mco_pair_table *t);
+
+/* The slot that holds `key`, or the empty one where it would go. */
+static inline size_t mco_pair_slot(const mco_pair_table *t, uint64_t key) {
+  size_t mask = t->size - 1, i = (size_t)mco_splitmix64(key) & mask;
+  while (t->keys[i] && t->keys[i] != key) i = (i + 1) & mask;
+  return i;
+}
+
+/* 1 when the pair is in the table. */
+static inline int mco_pair_has(const mco_pair_table *t, uint64_t key) {
+  return t->keys[mco_pair_slot(t, key)] != 0;
+}
+
+/* The pair's counts (in a table with counts), or NULL when it is not in
+   the table. */
+static inline uint32_t *mco_pair_find(const mco_pair_table *t, uint64_t key) {
+  size_t i = mco_pair_slot(t, key);
+  return t->keys[i] ? t->counts + i * (size_t)t->values : NULL;
+}
+
+/* The slot of the pair, added first where it is not in the table (its
+   counts are zero: they are until a pair takes the slot); (size_t)-1 out
+   of memory. */
+static inline size_t mco_pair_insert(mco_pair_table *t, uint64_t key) {
+  if (2 * (t->used + 1) > t->size && !mco_pair_table_grow(t)) return (size_t)-1;
+  size_t i = mco_pair_slot(t, key);
+  if (!t->keys[i]) t->keys[i] = key, t->used++;
+  return i;
+}
+
+/* The pair's counts (in a table with counts), the pair added first where
+   it is not in the table; NULL out of memory. */
+static inline uint32_t *mco_pair_counts(mco_pair_table *t, uint64_t key) {
+  if (2 * (t->used + 1) > t->size && !mco_pair_table_grow(t)) return NULL;
+  size_t i = mco_pair_slot(t, key);
+  if (!t->keys[i]) t->keys[i] = key, t->used++;
+  return t->counts + i * (size_t)t->values;
+}
+
+/* Adds delta to the pair's count `value` (in a table of no counts, only
+   the pair), the pair added first where it is not in the table; 0 out of
+   memory. */
+static inline int mco_pair_add(mco_pair_table *t, uint64_t key, int value, int delta) {
+  size_t i = mco_pair_insert(t, key);
+  if (i == (size_t)-1) return 0;
+  if (t->values) {
+    uint32_t *c = t->counts + i * (size_t)t->values + (size_t)value;
+    *c = (uint32_t)((int64_t)*c + delta);
+  }
+  return 1;
 }
 
 /* For tests: counts the library's allocations from now on and makes the
