@@ -41,7 +41,8 @@ set(MCO_SOURCES
   src/io/stl.c src/io/file.c
   src/mesh/incidence.c src/mesh/weld.c src/mesh/stats.c src/mesh/topology.c src/mesh/clean.c
   src/mesh/scale.c src/mesh/demo.c
-  src/coarsen/changes.c src/coarsen/cluster.c src/coarsen/surgery.c src/coarsen/refine.c
+  src/coarsen/changes.c src/coarsen/budget.c src/coarsen/init.c src/coarsen/minimise.c
+  src/coarsen/split.c src/coarsen/surgery.c src/coarsen/refine.c
   src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
   src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/coarsen.c
   src/measure/compare.c

@@ -6,8 +6,9 @@
  * the longest loops of at least 2 D stay, as many as the budget allows),
  * refinement until no face has more than A_c / (s n_c) of area (section 1),
  * the initial clustering and the minimisation (sections 3 to 5, in
- * cluster.c), the repairs that keep the dual manifold (section 6: checks in
- * repair.c, splits in cluster.c, collapses back to n in collapse.c; after
+ * init.c and minimise.c), the repairs that keep the dual manifold (section
+ * 6: checks in repair.c, splits in split.c, collapses back to n in
+ * collapse.c; after
  * the first round of splits only the clusters that changed are placed and
  * checked again), the dual and the placement of its vertices (sections 6
  * and 7, in dual.c).

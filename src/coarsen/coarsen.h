@@ -11,7 +11,7 @@
 
 #include "mesh/mesh.h"
 
-/* ---- clustering (src/cluster.c) ---- */
+/* ---- clustering (budget.c, init.c, minimise.c; split.c below) ---- */
 
 typedef struct mco_cluster_input {
   uint32_t face_count;
@@ -82,7 +82,7 @@ mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *bu
 mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
                                          uint32_t *face_cluster, uint32_t *cluster_count);
 
-/* ---- sharp edges (src/features.c) ---- */
+/* ---- sharp edges (features.c) ---- */
 
 /* The input's sharp edges and corners. */
 typedef struct mco_features {
@@ -119,7 +119,7 @@ int mco_feature_point(const mco_mesh *surface, const mco_features *features,
                       const mco_feature_segments_of *segments, uint32_t c, const double *p,
                       double *q);
 
-/* ---- adaptive density (src/density.c) ---- */
+/* ---- adaptive density (density.c) ---- */
 
 /* Multiplies each face's weight (its area) by a density under which the
    clusters' sizes follow the curvature that the clusters `cluster` (a
@@ -139,7 +139,7 @@ typedef struct mco_change_list {
 int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const double *point,
                    uint32_t component);
 
-/* ---- surgery on the working mesh (src/surgery.c) ---- */
+/* ---- surgery on the working mesh (surgery.c) ---- */
 
 /* A boundary loop of a cleaned mesh. */
 typedef struct mco_boundary_loop {
