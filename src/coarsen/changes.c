@@ -1,9 +1,11 @@
 /*
- * The changes of topology the coarsening makes, listed as they are made:
- * their names and the growable list.
+ * The changes of topology the coarsening makes, listed as they are made
+ * (docs/method.md sections 2 and 6): their names, the growable list, and
+ * the components the budget drops.
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 const char *mco_topology_change_name(mco_topology_change_kind kind) {
@@ -28,4 +30,21 @@ int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const d
   memcpy(c->point, point, sizeof c->point);
   c->component = component;
   return 1;
+}
+
+mco_result mco_change_add_dropped(const mco_mesh *clean, const mco_topology *t,
+                                  const uint32_t *budget, mco_change_list *changes) {
+  uint32_t C = t->component_count;
+  uint32_t *first = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  if (!first) return MCO_ERROR_OUT_OF_MEMORY;
+  memset(first, 0xff, sizeof(uint32_t) * C);
+  for (uint32_t f = clean->face_count; f-- > 0;) first[t->face_component[f]] = f;
+  mco_result r = MCO_OK;
+  for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
+    if (!budget[c] && first[c] != MCO_NONE &&
+        !mco_change_add(changes, MCO_CHANGE_COMPONENT_DROPPED,
+                        clean->positions + 3 * (size_t)clean->indices[3 * (size_t)first[c]], c))
+      r = MCO_ERROR_OUT_OF_MEMORY;
+  free(first);
+  return r;
 }

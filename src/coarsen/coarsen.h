@@ -1,17 +1,46 @@
 /*
- * The stages of the coarsening (docs/method.md), each in a module of its
- * own: the clusters' input, budget, initial clusterings, minimisation,
- * splits and the scan for handles; sharp edges; adaptive density; the
- * working mesh and its surgery; refinement; the dual, its checks and the
- * repairs; the placement; the collapses back to n; the optimisation. Uses
- * common/ and mesh/.
+ * What src/coarsen offers the other folders and the tests: the face
+ * clustering (its input, the budget per component, the initial clusterings,
+ * the minimisation), refinement, the dual, its checks and the splits of
+ * clusters, the placement of its vertices and the collapses back to n
+ * (docs/method.md sections 1 to 7). The pipeline's other stages and what
+ * they share, over the working mesh, are in stages.h; what the clusterings
+ * alone share in moves.h. Uses common/ and mesh/.
  */
 #ifndef MCO_COARSEN_H
 #define MCO_COARSEN_H
 
 #include "mesh/mesh.h"
 
-/* ---- clustering (budget.c, init.c, minimise.c; split.c below) ---- */
+/* ---- changes of topology, as they are made (changes.c) ---- */
+typedef struct mco_change_list {
+  mco_topology_change *items;
+  uint32_t count, capacity;
+} mco_change_list;
+/* Appends one; 0 when out of memory. */
+int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const double *point,
+                   uint32_t component);
+
+/* ---- the budget per component (budget.c) ---- */
+
+/* Clusters per component: largest remainder over areas with minima 4
+   (closed) or 3 (with boundary); below the sum of the minima, the smallest
+   components get 0. MCO_ERROR_INVALID_ARGUMENT when not even the largest
+   component's minimum fits. */
+mco_result mco_cluster_budget(const double *component_area, const uint8_t *component_closed,
+                              uint32_t component_count, uint32_t n, uint32_t *budget);
+/* ---- refinement (refine.c) ---- */
+
+/* Splits the faces of `mesh` conformingly until no face has more area than
+   group_limit[(*face_group)[f]]; a negative limit splits
+   every face of its group once. *face_group (one group per
+   face, e.g. its component) is replaced and follows the faces; so does
+   *face_origin (optional: NULL, or pointing to NULL for none); new vertices
+   are appended. *rounds counts the rounds of splits. */
+mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
+                      const double *group_limit, uint32_t *rounds);
+
+/* ---- the clusterings' input and the initial clusterings (init.c) ---- */
 
 typedef struct mco_cluster_input {
   uint32_t face_count;
@@ -39,6 +68,20 @@ typedef struct mco_cluster_input {
   uint32_t sharp_count;
 } mco_cluster_input;
 
+/* Exactly budget[c] connected clusters in each component c, grown from
+   seeds (seeded). Faces of dropped components get MCO_NONE. */
+mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
+                                 uint32_t *face_cluster, uint32_t *cluster_count);
+/* The same by hierarchical face clustering: every face a cluster, then the
+   adjacent pair of least Ward cost merged until each component has its
+   budget; in two levels (patches of at most an eighth of a cluster's
+   weight within chunks of nearby faces, then the patches). Deterministic for any thread
+   count; no seed. */
+mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
+                                         uint32_t *face_cluster, uint32_t *cluster_count);
+
+/* ---- the minimisation (minimise.c) ---- */
+
 typedef struct mco_cluster_progress {
   double energy_initial, energy_final;
   double *energy_per_pass; /* optional, energy_capacity entries */
@@ -64,182 +107,6 @@ void mco_cluster_contacts_free(mco_cluster_contacts *contacts);
 int mco_cluster_contacts_same(const mco_cluster_contacts *a, const mco_cluster_contacts *b,
                               uint32_t cluster_count);
 
-/* Clusters per component: largest remainder over areas with minima 4
-   (closed) or 3 (with boundary); below the sum of the minima, the smallest
-   components get 0. MCO_ERROR_INVALID_ARGUMENT when not even the largest
-   component's minimum fits. */
-mco_result mco_cluster_budget(const double *component_area, const uint8_t *component_closed,
-                              uint32_t component_count, uint32_t n, uint32_t *budget);
-/* Exactly budget[c] connected clusters in each component c, grown from
-   seeds (seeded). Faces of dropped components get MCO_NONE. */
-mco_result mco_cluster_init_grow(const mco_cluster_input *in, const uint32_t *budget, uint64_t seed,
-                                 uint32_t *face_cluster, uint32_t *cluster_count);
-/* The same by hierarchical face clustering: every face a cluster, then the
-   adjacent pair of least Ward cost merged until each component has its
-   budget; in two levels (patches of at most an eighth of a cluster's
-   weight within chunks of nearby faces, then the patches). Deterministic for any thread
-   count; no seed. */
-mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint32_t *budget,
-                                         uint32_t *face_cluster, uint32_t *cluster_count);
-
-/* ---- sharp edges (features.c) ---- */
-
-/* The input's sharp edges and corners. */
-typedef struct mco_features {
-  uint8_t *sharp;  /* per half-edge 3 f + k of the surface: 1 on a sharp edge (both of a pair) */
-  uint8_t *corner; /* per vertex of the surface: 1 on a corner */
-  uint64_t sharp_edges;
-  uint32_t corners;
-} mco_features;
-/* Edges whose faces' normals differ by more than `angle_degrees`, in chains
-   of at least `min_length` (shorter ones dropped), and their corners: where
-   three or more meet, and where a chain turns by more than the angle over
-   `window` of length on either side. With `scale` > 0, only the edges
-   whose sides' normals, over the faces within `scale` of them that are
-   reached without crossing another, still differ by more than the angle. */
-mco_result mco_features_find(const mco_mesh *surface, const mco_topology *topology,
-                             double angle_degrees, double min_length, double window, double scale,
-                             mco_features *features);
-void mco_features_free(mco_features *features);
-/* The sharp edges inside each cluster (both faces in it): cluster c's are
-   the half-edges half_edges[start[c] .. start[c + 1]); each corner's owner,
-   the one cluster whose vertex may go there (MCO_NONE: none). */
-typedef struct mco_feature_segments_of {
-  uint32_t *start, *half_edges, *corner_owner;
-  uint8_t *mixed; /* per cluster: its sharp edges form more than one piece (it stays off them) */
-} mco_feature_segments_of;
-mco_result mco_feature_segments(const mco_mesh *surface, const mco_topology *topology,
-                                const mco_features *features, const uint32_t *cluster,
-                                uint32_t cluster_count, mco_feature_segments_of *segments);
-void mco_feature_segments_free(mco_feature_segments_of *segments);
-/* Where cluster c's vertex, at p, goes on its features, into q: 2 on the
-   nearest corner it owns, else 1 on the nearest point of its sharp edges
-   (not on a corner another owns), else 0 (q unset). */
-int mco_feature_point(const mco_mesh *surface, const mco_features *features,
-                      const mco_feature_segments_of *segments, uint32_t c, const double *p,
-                      double *q);
-
-/* ---- adaptive density (density.c) ---- */
-
-/* Multiplies each face's weight (its area) by a density under which the
-   clusters' sizes follow the curvature that the clusters `cluster` (a
-   uniform clustering of cluster_count clusters) show, graded so that sizes
-   grow by at most (gradation - 1) times the distance; each component's
-   weights keep their sum. budget: the clusters per component of topology. */
-mco_result mco_adapt_weights(const mco_mesh *mesh, const mco_topology *topology,
-                             const uint32_t *cluster, uint32_t cluster_count,
-                             const uint32_t *budget, double gradation, double *weight);
-
-/* ---- changes of topology, as they are made ---- */
-typedef struct mco_change_list {
-  mco_topology_change *items;
-  uint32_t count, capacity;
-} mco_change_list;
-/* Appends one; 0 when out of memory. */
-int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const double *point,
-                   uint32_t component);
-
-/* ---- surgery on the working mesh (surgery.c) ---- */
-
-/* A boundary loop of a cleaned mesh. */
-typedef struct mco_boundary_loop {
-  uint32_t first;     /* index of its first half-edge in the list of loop half-edges */
-  uint32_t count;     /* half-edges */
-  uint32_t component; /* of the cleaned mesh */
-  double length;
-  int keep; /* stays a boundary loop (else it is closed by a fan) */
-} mco_boundary_loop;
-
-/* The mesh the coarsening works on, with what each stage adds. */
-typedef struct mco_work {
-  mco_mesh mesh;     /* kept components, short loops closed, refined */
-  uint32_t *group;   /* per face: its component in the cleaned mesh */
-  mco_topology topo; /* of mesh */
-  uint32_t *budget;  /* per component of topo */
-  double *weight, *centroid;
-  uint32_t *cluster;
-  mco_change_list *changes; /* optional: where the surgery records what it changed */
-  /* with keep_face_vertex (heir not NULL), what follows the input's faces:
-     origin, per face, its face in the cleaned mesh (MCO_NONE: a cap);
-     heir, per face of the cleaned mesh, for one whose every piece a cut
-     removed, the cleaned face it maps like (else MCO_NONE) */
-  uint32_t *origin, *heir;
-} mco_work;
-void mco_work_free(mco_work *w);
-/* Lists the boundary loops of a cleaned mesh: *halfedges holds each loop's
-   half-edges in order, loop after loop. */
-mco_result mco_find_loops(const mco_mesh *mesh, const mco_topology *t, mco_vec_u32 *halfedges,
-                          mco_boundary_loop **loops, uint32_t *loop_count);
-/* qsort order of loop pointers: longest first, then by first half-edge. */
-int mco_compare_loops_longest_first(const void *a, const void *b);
-/* w->mesh and w->group: the faces of the components with a budget, and a
-   fan over every loop not kept (*capped counts them). */
-mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, const uint32_t *budget,
-                               const mco_boundary_loop *loops, uint32_t loop_count,
-                               const mco_vec_u32 *loop_halfedges, mco_work *w, uint32_t *capped);
-/* Cuts the handles that the forced faces (growth wrapped a cluster around
-   them) sit on; *cut counts the rings removed. */
-mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut);
-/* Cuts the handles found by disks of `clusters` clusters' area that meet
-   themselves (on components of genus above 0); *cut counts them. */
-mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double clusters,
-                                uint32_t *cut);
-
-/* What mco_collapse_to did. */
-typedef struct mco_collapse_report {
-  uint32_t collapses, collapses_folding, holes_closed, holes_opened, handles_cut, necks_cut,
-      components_dropped, edge_splits, flips;
-  mco_change_list changes; /* each with the given vertex it happened at as its component */
-} mco_collapse_report;
-/* Brings a manifold, consistently oriented triangle mesh to exactly n
-   vertices (src/collapse.c): edge collapses under the link condition, the
-   pair of least area (area[v] per vertex, optional) first, then the
-   shortest; where none is legal, a hole of three edges closed, a
-   handle or neck of three edges cut, the smallest component dropped (then
-   edges split), or the last component, closed, opened by one triangle. *mesh is replaced by the
-   result; vertex_map[v] (one per vertex given) is the vertex v went to (MCO_NONE: dropped); *origin
-   (n entries, release with free) the given vertex each vertex of the result stands for (MCO_NONE:
-   made by a split). */
-mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint32_t *vertex_map,
-                           uint32_t **origin, mco_collapse_report *report);
-
-/* Flips the edges of triangles with an angle below 30 degrees where that
-   raises the smallest angle of the two triangles (no edge made twice, no
-   triangle turned over, no vertex below valence 4): vertices and counts
-   stay. */
-mco_result mco_flip_small_angles(mco_mesh *mesh, uint32_t *flips);
-
-/* Splits each selected cluster of two faces or more in two connected
-   halves: its face farthest from its centroid keeps the cluster, the face
-   farthest from that one starts a new cluster (numbered from cluster_count
-   on, in the order of the clusters split), and every face goes to the seed
-   nearest it along paths through the cluster's faces. *new_count: the
-   clusters after. */
-mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster,
-                             uint32_t cluster_count, const uint8_t *selected, uint32_t *new_count);
-/* Grows disks of faces of at most area_limit[c] (per component; 0: none)
-   from seeds spread over the mesh and offers each face where a disk's front
-   met itself to `candidate` with the disk's faces (region[g] == id); a
-   candidate returning nonzero ends that disk (negative: out of memory). */
-mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *area_limit,
-                                    int (*candidate)(void *user, uint32_t f, const uint32_t *region,
-                                                     uint32_t id),
-                                    void *user);
-/* Marks (bad[v] = 1) every vertex of a triangle soup that is unused, on a
-   repeated or degenerate triangle, on an edge of three or more triangles
-   or a directed edge used twice, or whose triangles do not form one fan;
-   *bad_count counts them. */
-mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
-                          uint8_t *bad, uint32_t *bad_count);
-/* Marks (bad[c] = 1, counted into *bad_count) every cluster whose faces
-   are not a topological disk (V - E + F != 1), that shares more than one
-   stretch of boundary with another, or that has more than one stretch of
-   input boundary. With recheck (per cluster), only the clusters marked
-   there are looked at (a pair with one of them may still mark the other);
-   NULL: all. */
-mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                             uint32_t cluster_count, const uint8_t *recheck, uint8_t *bad,
-                             uint32_t *bad_count);
 /* The energy F of a clustering, from scratch. */
 double mco_cluster_energy(const mco_cluster_input *in, const uint32_t *face_cluster,
                           uint32_t cluster_count);
@@ -249,23 +116,15 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *face_clus
                                 uint32_t cluster_count, uint32_t max_passes,
                                 mco_cluster_progress *progress);
 
-/* Splits the faces of `mesh` conformingly until no face has more area than
-   group_limit[(*face_group)[f]] (src/refine.c); a negative limit splits
-   every face of its group once. *face_group (one group per
-   face, e.g. its component) is replaced and follows the faces; so does
-   *face_origin (optional: NULL, or pointing to NULL for none); new vertices
+/* ---- the dual (dual.c) ---- */
 
-   are appended. *rounds counts the rounds of splits. */
-mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
-                      const double *group_limit, uint32_t *rounds);
-
-/* What the dual met (src/dual.c). */
+/* What the dual met. */
 typedef struct mco_dual_defects {
   uint32_t repeated_cluster_vertices; /* a cluster twice around an input vertex (polygon skipped) */
   uint32_t oversized_polygons;        /* more than 64 clusters around one vertex (zigzag) */
   uint32_t polygons;                  /* m-gons (m >= 4) split into triangles */
 } mco_dual_defects;
-/* What the dual keeps from one build to the next (src/dual.c). */
+/* What the dual keeps from one build to the next. */
 typedef struct mco_dual_cache mco_dual_cache;
 mco_dual_cache *mco_dual_cache_new(void); /* NULL out of memory */
 void mco_dual_cache_free(mco_dual_cache *cache);
@@ -283,6 +142,33 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
                           const double *cluster_position, uint32_t cluster_count,
                           mco_dual_cache *cache, mco_vec_u32 *triangles, mco_dual_defects *defects,
                           uint8_t *skipped, uint8_t *dirty);
+/* ---- the checks of the dual (repair.c) and the splits of clusters (split.c) ---- */
+
+/* Marks (bad[v] = 1) every vertex of a triangle soup that is unused, on a
+   repeated or degenerate triangle, on an edge of three or more triangles
+   or a directed edge used twice, or whose triangles do not form one fan;
+   *bad_count counts them. */
+mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
+                          uint8_t *bad, uint32_t *bad_count);
+/* Marks (bad[c] = 1, counted into *bad_count) every cluster whose faces
+   are not a topological disk (V - E + F != 1), that shares more than one
+   stretch of boundary with another, or that has more than one stretch of
+   input boundary. With recheck (per cluster), only the clusters marked
+   there are looked at (a pair with one of them may still mark the other);
+   NULL: all. */
+mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
+                             uint32_t cluster_count, const uint8_t *recheck, uint8_t *bad,
+                             uint32_t *bad_count);
+/* Splits each selected cluster of two faces or more in two connected
+   halves: its face farthest from its centroid keeps the cluster, the face
+   farthest from that one starts a new cluster (numbered from cluster_count
+   on, in the order of the clusters split), and every face goes to the seed
+   nearest it along paths through the cluster's faces. *new_count: the
+   clusters after. */
+mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster,
+                             uint32_t cluster_count, const uint8_t *selected, uint32_t *new_count);
+/* ---- placement (place.c) ---- */
+
 /* Each cluster's vertex at the point of its own faces nearest its mass
    centroid (the constrained centroid); with `only` (per cluster), the
    vertices of the clusters marked there, the others left as they are. */
@@ -309,23 +195,6 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
-/* For the reports (report.c): the sum of the components' genus; the names
-   of the options' values ("hfc", "grow"; "surface", "qem", "vertex"). */
-
-/* `rounds` of optimisation of the coarse mesh at fixed n (optimize.c):
-   valence flips, tangential relaxation, projection onto `surface`, whose
-   face f belongs to coarse vertex face_vertex[f] (MCO_NONE: to none).
-   *flips counts the flips. `cancel` (optional), asked before each round,
-   stops it with MCO_ERROR_CANCELLED when it returns nonzero. */
-mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
-                        const mco_topology *surface_topology, const uint32_t *face_vertex,
-                        const mco_features *features, const mco_feature_segments_of *segments,
-                        uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
-                        uint32_t *flips, uint32_t on_features[2]);
-/* No two vertices of a mesh at one position: each vertex at the position
-   of one earlier in position order moves a tenth of the way towards the
-   mean of its neighbours, rounds repeated until none shares one. */
-mco_result mco_mesh_positions_apart(mco_mesh *mesh);
 /* Moves the vertex of each cluster that holds input boundary edges onto
    them: the point of its boundary edges nearest where it was placed
    (docs/method.md section 7: the output boundary follows the input's); with
@@ -337,5 +206,35 @@ mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *topol
    centroid that no earlier cluster has taken (the paper's placement). */
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
                                  const double *weight, uint32_t cluster_count, double *position);
+
+/* No two vertices of a mesh at one position: each vertex at the position
+   of one earlier in position order moves a tenth of the way towards the
+   mean of its neighbours, rounds repeated until none shares one. */
+mco_result mco_mesh_positions_apart(mco_mesh *mesh);
+/* ---- the collapses back to n (collapse.c) ---- */
+
+/* What mco_collapse_to did. */
+typedef struct mco_collapse_report {
+  uint32_t collapses, collapses_folding, holes_closed, holes_opened, handles_cut, necks_cut,
+      components_dropped, edge_splits, flips;
+  mco_change_list changes; /* each with the given vertex it happened at as its component */
+} mco_collapse_report;
+/* Brings a manifold, consistently oriented triangle mesh to exactly n
+   vertices: edge collapses under the link condition, the
+   pair of least area (area[v] per vertex, optional) first, then the
+   shortest; where none is legal, a hole of three edges closed, a
+   handle or neck of three edges cut, the smallest component dropped (then
+   edges split), or the last component, closed, opened by one triangle. *mesh is replaced by the
+   result; vertex_map[v] (one per vertex given) is the vertex v went to (MCO_NONE: dropped); *origin
+   (n entries, release with free) the given vertex each vertex of the result stands for (MCO_NONE:
+   made by a split). */
+mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint32_t *vertex_map,
+                           uint32_t **origin, mco_collapse_report *report);
+
+/* Flips the edges of triangles with an angle below 30 degrees where that
+   raises the smallest angle of the two triangles (no edge made twice, no
+   triangle turned over, no vertex below valence 4): vertices and counts
+   stay. */
+mco_result mco_flip_small_angles(mco_mesh *mesh, uint32_t *flips);
 
 #endif /* MCO_COARSEN_H */

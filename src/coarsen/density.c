@@ -25,7 +25,7 @@
  * (area-weighted, in logarithms) and smoothed over a few rings of faces. The
  * weights of each component keep their sum.
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <math.h>
 #include <stdlib.h>

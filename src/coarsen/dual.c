@@ -8,10 +8,10 @@
  * (dynamic programming over the polygon). An open fan
  * (boundary vertex) of m >= 3 clusters gives an m-gon whose closing edge is
  * an output boundary edge. Each triangle keeps the input's orientation.
- * Where it is not manifold, coarsen.c's repairs split the clusters at
- * fault (repair.c checks) and collapse.c brings the count back to n.
- * Between the repairs' rounds a cache keeps each vertex's triangle and the
- * contacts, so that a build walks only the vertices around faces whose
+ * Where it is not manifold, the repairs (repair.c) split the clusters at
+ * fault (split.c) and collapse.c brings the count back to n. Between the
+ * repairs' rounds a cache keeps each vertex's triangle and the contacts (a
+ * pair table), so that a build walks only the vertices around faces whose
  * cluster changed and gives the triangles a build from nothing gives.
  */
 #include "coarsen/coarsen.h"

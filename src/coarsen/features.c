@@ -18,9 +18,11 @@
  * in it), the one cluster that owns each corner, and where a cluster's
  * vertex goes on them: its corner, else the nearest point of its sharp
  * edges; a cluster whose sharp edges form two pieces or more stays off
- * them.
+ * them. And for the pipeline, the working mesh's sharp edges at the scale
+ * of its clusters, dropped where a component is too coarse for them, with
+ * their penalty in the minimisation's energy (section 5).
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -441,4 +443,97 @@ int mco_feature_point(const mco_mesh *surface, const mco_features *features,
     if (e < best) best = e, memcpy(q, x, sizeof x), kind = 1;
   }
   return kind;
+}
+
+/* ---- the sharp edges of the working mesh, for its clusters ---- */
+
+/* A component whose sharp edges, in cluster diameters, come to more than
+   UNRESOLVED_FEATURES per cluster is too coarse for its vertices to follow
+   them (they would need most of its vertices): its sharp edges are
+   dropped. area: per component. */
+static const double UNRESOLVED_FEATURES = 0.4;
+static mco_result drop_unresolved_features(const mco_work *w, mco_features *f, const double *area) {
+  const mco_mesh *m = &w->mesh;
+  uint32_t C = w->topo.component_count;
+  double *length = (double *)mco_calloc_array((size_t)C + 1, sizeof(double));
+  if (!length) return MCO_ERROR_OUT_OF_MEMORY;
+  for (size_t h = 0; h < 3 * (size_t)m->face_count; ++h) {
+    uint32_t o = w->topo.opposite[h];
+    if (!f->sharp[h] || o == MCO_NONE || o < h) continue;
+    length[w->topo.face_component[h / 3]] += mco_halfedge_length(m, h);
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    uint32_t b = w->budget[c];
+    double diameter = mco_cluster_diameter(area[c], b);
+    length[c] = b && length[c] > UNRESOLVED_FEATURES * b * diameter ? -1 : 0; /* -1: drop */
+  }
+  f->sharp_edges = 0;
+  for (size_t h = 0; h < 3 * (size_t)m->face_count; ++h) {
+    if (!f->sharp[h]) continue;
+    if (length[w->topo.face_component[h / 3]] < 0)
+      f->sharp[h] = 0;
+    else if (w->topo.opposite[h] > h)
+      f->sharp_edges++;
+  }
+  f->corners = 0;
+  for (uint32_t f0 = 0; f0 < m->face_count; ++f0)
+    if (length[w->topo.face_component[f0]] < 0)
+      for (int k = 0; k < 3; ++k) f->corner[m->indices[3 * (size_t)f0 + (size_t)k]] = 0;
+  for (uint32_t v = 0; v < m->vertex_count; ++v) f->corners += f->corner[v];
+  free(length);
+  return MCO_OK;
+}
+
+/* The penalty of a sharp edge between two clusters per unit of length:
+   SHARP_PENALTY times a cluster's energy (the normalised second moment of a
+   hexagon, 0.0802, times its weight and area) over its diameter (docs/method.md
+   section 5, "Sharp edges in the energy"). Networks of sharp edges shorter
+   than SHARP_NETWORK cluster diameters are dropped; corners are looked for
+   over SHARP_WINDOW of one on either side, and edges kept where they are
+   sharp over SHARP_SCALE of one. */
+static const double SHARP_PENALTY = 2;
+static const double SHARP_NETWORK = 2, SHARP_WINDOW = 0.5, SHARP_SCALE = 0.5;
+
+mco_result mco_features_for_clusters(const mco_work *w, uint32_t n, double angle_degrees,
+                                     mco_features *features, double **penalty, uint32_t **list,
+                                     uint32_t *count) {
+  uint32_t C = w->topo.component_count;
+  double *area = (double *)mco_calloc_array(2 * (size_t)C + 1, sizeof(double)), *mass = area + C;
+  double *sharp_penalty = *penalty = (double *)mco_calloc_array((size_t)C + 1, sizeof(double));
+  *count = 0;
+  if (!area || !sharp_penalty) {
+    free(area);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  double total = 0;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    double a = mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                 w->mesh.positions + 3 * (size_t)t[1],
+                                 w->mesh.positions + 3 * (size_t)t[2]);
+    area[w->topo.face_component[f]] += a;
+    mass[w->topo.face_component[f]] += w->weight[f];
+    total += a;
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    uint32_t b = w->budget[c];
+    double a = b ? area[c] / b : 0;
+    sharp_penalty[c] = b ? SHARP_PENALTY * 0.0802 * (mass[c] / b) * sqrt(a) : 0;
+  }
+  double diameter = mco_cluster_diameter(total, n);
+  mco_result r = mco_features_find(&w->mesh, &w->topo, angle_degrees, SHARP_NETWORK * diameter,
+                                   SHARP_WINDOW * diameter, SHARP_SCALE * diameter, features);
+  if (r == MCO_OK) r = drop_unresolved_features(w, features, area);
+  free(area);
+  if (r == MCO_OK && features->sharp_edges) {
+    uint32_t *sharp_list = *list =
+        (uint32_t *)mco_alloc_array(features->sharp_edges + 1, sizeof(uint32_t));
+    if (!sharp_list) return MCO_ERROR_OUT_OF_MEMORY;
+    uint32_t listed = 0;
+    for (size_t h = 0; h < 3 * (size_t)w->mesh.face_count; ++h)
+      if (features->sharp[h] && w->topo.opposite[h] != MCO_NONE && w->topo.opposite[h] > h)
+        sharp_list[listed++] = (uint32_t)h;
+    *count = listed;
+  }
+  return r;
 }

@@ -7,14 +7,57 @@
  *   adjacent pair of least cost merged until each component has its budget,
  *   in two levels (patches within chunks of nearby faces, on threads, then
  *   the patches);
- * - regions grown from seeds spread by area (as ACVD, Valette, Chassery and
- *   Prost 2008, starts), nearest first, each staying a disk (moves.h), the
- *   faces left over handed to a neighbour.
+ * - regions grown from seeds spread by area, nearest first, each staying a
+ *   disk (moves.h), the faces left over handed to a neighbour (ACVD, after
+ *   Valette and Chassery 2004, also starts from regions grown from seeds).
+ * And the clusterings' input: each face's weight and centroid.
  */
 #include "coarsen/moves.h"
+#include "coarsen/stages.h"
 
 #include <stdlib.h>
 #include <string.h>
+
+/* ---- the clusterings' input ---- */
+
+mco_result mco_cluster_input_make(mco_work *w, int threads, mco_cluster_input *in) {
+  const mco_mesh *m = &w->mesh;
+  uint32_t F = m->face_count;
+  free(w->weight);
+  free(w->centroid);
+  w->weight = (double *)mco_alloc_array((size_t)F + 1, sizeof(double));
+  w->centroid = (double *)mco_alloc_array(3 * (size_t)F + 1, sizeof(double));
+  if (!w->weight || !w->centroid) return MCO_ERROR_OUT_OF_MEMORY;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double total = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t *t = m->indices + 3 * (size_t)f;
+    const double *a = m->positions + 3 * (size_t)t[0], *b = m->positions + 3 * (size_t)t[1],
+                 *c = m->positions + 3 * (size_t)t[2];
+    w->weight[f] = mco_triangle_area(a, b, c);
+    total += w->weight[f];
+    for (int k = 0; k < 3; ++k) {
+      double x = (a[k] + b[k] + c[k]) / 3;
+      w->centroid[3 * (size_t)f + (size_t)k] = x;
+      lo[k] = x < lo[k] ? x : lo[k];
+      hi[k] = x > hi[k] ? x : hi[k];
+    }
+  }
+  double floor_weight = 1e-9 * (F ? total / F : 1);
+  if (!(floor_weight > 0)) floor_weight = 1e-300;
+  for (uint32_t f = 0; f < F; ++f) {
+    if (!(w->weight[f] > floor_weight)) w->weight[f] = floor_weight;
+    for (int k = 0; k < 3; ++k) w->centroid[3 * (size_t)f + (size_t)k] -= 0.5 * (lo[k] + hi[k]);
+  }
+  in->face_count = F;
+  in->indices = m->indices;
+  in->topology = &w->topo;
+  in->weight = w->weight;
+  in->centroid = w->centroid;
+  in->keep_topology = 1;
+  in->threads = threads;
+  return MCO_OK;
+}
 
 /* ---- growth from seeds ---- */
 

@@ -1,17 +1,19 @@
 /*
  * The minimisation of the energy (docs/method.md sections 3 and 5):
  * F = sum_i sum_{k in C_i} |T_k| |x_k - z_i|^2, the discrete CCVT energy of
- * "3D Mesh Coarsening via Uniform Clustering" (Valette and Chassery 2004,
- * the paper's eq. 2), lowered by moving single faces across cluster edges.
+ * "3D Mesh Coarsening via Uniform Clustering" (its eq. 2; the energy of
+ * Valette and Chassery's approximated centroidal Voronoi diagrams, 2004),
+ * lowered by moving single faces across cluster edges, the paper's four
+ * cases made exact (docs/method.md section 5) as ACVD does.
  * Each move is accepted only when its exact energy change (counting the
  * shift of both centroids, and the sharp edges' penalty) is below -eps, and
  * when it keeps what makes the dual manifold (section 6): both clusters
  * topological disks (moves.h), three neighbours at least, one stretch of
  * input boundary per cluster, one stretch of common boundary per pair
  * (stretch ends counted at the vertices where three clusters meet, in the
- * contacts kept here); the sums are updated at once, so that F decreases
- * strictly at every pass that moves (the paper updates them after a pass,
- * as Valette, Chassery and Prost 2008 do; ACVD tests moves as here).
+ * contacts kept here); the sums are updated at once (the paper updates the
+ * centroids after a pass), so that F decreases strictly at every pass that
+ * moves.
  */
 #include "coarsen/moves.h"
 

@@ -28,7 +28,7 @@
  * faces' count, manifoldness, orientation and topology stay as they are:
  * only interior edges flip, and nothing else changes the connectivity.
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -4,9 +4,11 @@
  * constrained centroid), at the minimum of its faces' quadrics (ACVD's QEM
  * placement) or at an input vertex (the paper's); onto the input boundary
  * for clusters that hold boundary edges; no two at one position; and the
- * relaxation of the vertices on their clusters' faces.
+ * relaxation of the vertices on their clusters' faces. Last, the placement
+ * the options ask for over the working mesh, which the repairs and the
+ * pipeline use, and its redo for the clusters the collapses merged.
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -437,4 +439,47 @@ mco_result mco_mesh_positions_apart(mco_mesh *mesh) {
   free(order);
   free(mean);
   return MCO_OK;
+}
+
+/* ---- the placement the options ask for (the pipeline's and the repairs') ---- */
+
+void mco_clusters_with_faces(const mco_work *w, uint32_t n, uint8_t *has) {
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f)
+    if (w->cluster[f] < n) has[w->cluster[f]] = 1;
+}
+
+mco_result mco_place_clusters(const mco_work *w, uint32_t n, mco_placement placement,
+                              const uint8_t *only, double *raw, double *position) {
+  /* where the vertices from the clusters' own faces go, and which */
+  double *own = placement == MCO_PLACE_SURFACE && raw ? raw : position;
+  const uint8_t *which = own == raw ? only : NULL;
+  mco_result r = placement == MCO_PLACE_VERTEX
+                     ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, n, position)
+                 : placement == MCO_PLACE_QEM
+                     ? mco_place_qem(&w->mesh, w->cluster, w->weight, n, position)
+                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, which, own);
+  if (placement == MCO_PLACE_VERTEX) return r;
+  if (r == MCO_OK) r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, which, own);
+  if (r == MCO_OK && own != position) memcpy(position, own, 3 * sizeof(double) * n);
+  if (r == MCO_OK) r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
+  return r;
+}
+
+mco_result mco_place_merged(const mco_work *w, uint32_t n, mco_placement placement,
+                            mco_mesh *coarse) {
+  double *position = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+  uint8_t *has_faces = (uint8_t *)mco_calloc_array((size_t)n + 1, 1);
+  mco_result r = position && has_faces ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    mco_clusters_with_faces(w, n, has_faces);
+    r = mco_place_clusters(w, n, placement, NULL, NULL, position);
+  }
+  if (r == MCO_OK) {
+    for (uint32_t v = 0; v < n; ++v)
+      if (has_faces[v])
+        memcpy(coarse->positions + 3 * (size_t)v, position + 3 * (size_t)v, 3 * sizeof(double));
+  }
+  free(position);
+  free(has_faces);
+  return r;
 }

@@ -7,8 +7,10 @@
  * T-junction can appear), and replaces each face by 2, 3 or 4 faces of the
  * same orientation. Splitting keeps the surface exactly. Rounds repeat until
  * no face is over its limit; each at least halves the faces that were.
+ * Also the working mesh's refinement for its budget, and that of its pieces
+ * with fewer faces than clusters (every face split once).
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -169,4 +171,43 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_ori
     ++*rounds;
     if (*rounds > 200) return MCO_ERROR_INTERNAL; /* cannot happen: areas halve */
   }
+}
+
+/* ---- the working mesh's refinement (docs/method.md section 1) ---- */
+
+mco_result mco_refine_work(mco_work *w, const uint32_t *budget, uint32_t C, double s, double *area,
+                           double *limit, uint32_t *rounds) {
+  /* each group's area on the mesh as it is, caps included: refinement then
+     makes about s n_c faces of a component, however large its caps are
+     against what it had */
+  for (uint32_t c = 0; c < C; ++c) area[c] = 0;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    area[w->group[f]] += mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                           w->mesh.positions + 3 * (size_t)t[1],
+                                           w->mesh.positions + 3 * (size_t)t[2]);
+  }
+  for (uint32_t c = 0; c < C; ++c) limit[c] = budget[c] ? area[c] / (s * budget[c]) : INFINITY;
+  return mco_refine(&w->mesh, &w->group, &w->origin, limit, rounds);
+}
+
+mco_result mco_refine_short_pieces(mco_work *w, uint32_t C, int *refined) {
+  uint32_t K = w->topo.component_count;
+  uint32_t *faces = (uint32_t *)mco_calloc_array((size_t)K + 1, sizeof(uint32_t));
+  double *limit = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  mco_result r = faces && limit ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  *refined = 0;
+  if (r == MCO_OK) {
+    for (uint32_t c = 0; c < C; ++c) limit[c] = INFINITY;
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f) faces[w->topo.face_component[f]]++;
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+      uint32_t k = w->topo.face_component[f];
+      if (faces[k] < w->budget[k]) limit[w->group[f]] = -1, *refined = 1; /* every face */
+    }
+    uint32_t rounds = 0;
+    if (*refined) r = mco_refine(&w->mesh, &w->group, &w->origin, limit, &rounds);
+  }
+  free(faces);
+  free(limit);
+  return r;
 }

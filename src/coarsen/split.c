@@ -7,6 +7,7 @@
  * a tube (section 2, "Thin handles").
  */
 #include "coarsen/moves.h"
+#include "coarsen/stages.h"
 
 #include <math.h>
 #include <stdlib.h>

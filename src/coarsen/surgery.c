@@ -8,9 +8,10 @@
  * removal leaves its component connected, the mesh is cleaned again and
  * the two loops are closed by fans. Each face keeps a group (its cleaned
  * component), which the cuts and caps carry along, and with
- * keep_face_vertex its origin (its face in the cleaned mesh; none on a cap).
+ * keep_face_vertex its origin (its face in the cleaned mesh; none on a cap),
+ * from which each input face's output vertex follows at the end.
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -69,11 +70,38 @@ oom:
   return MCO_ERROR_OUT_OF_MEMORY;
 }
 
-int mco_compare_loops_longest_first(const void *a, const void *b) {
+/* qsort order of loop pointers: longest first, then by first half-edge. */
+static int compare_loops_longest_first(const void *a, const void *b) {
   const mco_boundary_loop *x = *(const mco_boundary_loop *const *)a,
                           *y = *(const mco_boundary_loop *const *)b;
   if (x->length != y->length) return x->length > y->length ? -1 : 1;
   return x->first < y->first ? -1 : x->first > y->first;
+}
+
+mco_result mco_choose_loops(mco_boundary_loop *loops, uint32_t loop_count, const uint32_t *budget,
+                            const double *area, uint32_t component_count) {
+  if (!loop_count) return MCO_OK;
+  uint32_t *kept = (uint32_t *)mco_calloc_array((size_t)component_count + 1, sizeof(uint32_t));
+  mco_boundary_loop **by_length =
+      (mco_boundary_loop **)mco_alloc_array(loop_count, sizeof(mco_boundary_loop *));
+  if (!kept || !by_length) {
+    free(kept);
+    free(by_length);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t i = 0; i < loop_count; ++i) by_length[i] = &loops[i];
+  qsort(by_length, loop_count, sizeof *by_length, compare_loops_longest_first);
+  for (uint32_t i = 0; i < loop_count; ++i) {
+    mco_boundary_loop *loop = by_length[i];
+    uint32_t c = loop->component, b = budget[c];
+    if (!b) continue;
+    double D = mco_cluster_diameter(area[c], b);
+    int room = kept[c] < b / 3;
+    if ((loop->length >= 2 * D && room) || (kept[c] == 0 && b < 4)) loop->keep = 1, kept[c]++;
+  }
+  free(kept);
+  free(by_length);
+  return MCO_OK;
 }
 
 /* ---- the working mesh ---- */
@@ -728,4 +756,39 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   free(origin);
   free(cut_positions);
   return r;
+}
+
+/* ---- what follows the input's faces ---- */
+
+mco_result mco_work_face_vertices(const mco_work *w, uint32_t clean_faces, uint32_t *face_map,
+                                  uint32_t input_faces) {
+  const uint32_t C = clean_faces;
+  uint32_t *vertex = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  double *largest = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  if (!vertex || !largest) {
+    free(vertex);
+    free(largest);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < C; ++c) vertex[c] = MCO_NONE, largest[c] = -1;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    uint32_t c = w->origin[f];
+    if (c == MCO_NONE) continue;
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    double a = mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                 w->mesh.positions + 3 * (size_t)t[1],
+                                 w->mesh.positions + 3 * (size_t)t[2]);
+    if (a > largest[c]) largest[c] = a, vertex[c] = w->cluster[f];
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    if (largest[c] >= 0) continue;
+    uint32_t x = w->heir[c];
+    for (uint32_t steps = 0; x != MCO_NONE && largest[x] < 0 && steps < C; ++steps) x = w->heir[x];
+    vertex[c] = x != MCO_NONE && largest[x] >= 0 ? vertex[x] : MCO_NONE;
+  }
+  for (uint32_t i = 0; i < input_faces; ++i)
+    if (face_map[i] != MCO_NONE) face_map[i] = vertex[face_map[i]];
+  free(vertex);
+  free(largest);
+  return MCO_OK;
 }
