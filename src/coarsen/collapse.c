@@ -768,6 +768,96 @@ static mco_result record(const coarse *m, mco_topology_change_kind kind, mco_cha
                                                                           : MCO_ERROR_OUT_OF_MEMORY;
 }
 
+/* Where no collapse is legal and there are still too many vertices: the
+   first change of topology that applies (docs/method.md section 6, "When
+   topology has to change"), counted and recorded. */
+static mco_result change_topology(coarse *m, mco_collapse_report *report) {
+  int done = close_triangle_hole(m), handle = 0;
+  if (done > 0) {
+    report->holes_closed++;
+    mco_result r = recount_components(m);
+    return r == MCO_OK ? record(m, MCO_CHANGE_HOLE_CLOSED_COARSE, &report->changes) : r;
+  }
+  if (done == 0) done = cut_three_cycle(m, 0, &handle);
+  if (done == 0) done = cut_three_cycle(m, 1, &handle);
+  if (done > 0) {
+    if (handle)
+      report->handles_cut++;
+    else
+      report->necks_cut++;
+    return record(m, handle ? MCO_CHANGE_HANDLE_CUT_COARSE : MCO_CHANGE_NECK_CUT_COARSE,
+                  &report->changes);
+  }
+  if (done == 0) done = close_shortest_loop(m);
+  if (done > 0) {
+    report->holes_closed++;
+    return record(m, MCO_CHANGE_HOLE_CLOSED_COARSE, &report->changes);
+  }
+  if (done < 0) return MCO_ERROR_OUT_OF_MEMORY;
+  if (drop_smallest_component(m)) {
+    report->components_dropped++;
+    return record(m, MCO_CHANGE_COMPONENT_DROPPED, &report->changes);
+  }
+  if (open_closed_component(m)) {
+    report->holes_opened++;
+    return record(m, MCO_CHANGE_HOLE_OPENED_COARSE, &report->changes);
+  }
+  return MCO_ERROR_INTERNAL; /* a manifold with no legal collapse and no such cycle: a bug */
+}
+
+/* The n live vertices of m (in index order) and its live triangles into
+   *mesh (replaced); vertex_map[v] for the V0 vertices given, *origin the
+   given vertex each stands for. */
+static mco_result compact(coarse *m, uint32_t n, uint32_t V0, mco_mesh *mesh, uint32_t *vertex_map,
+                          uint32_t **origin) {
+  uint32_t live_triangles = 0;
+  for (uint32_t t = 0; t < m->T; ++t) live_triangles += !m->dead[t];
+  uint32_t *new_id = (uint32_t *)mco_alloc_array((size_t)m->V + 1, sizeof(uint32_t));
+  double *positions = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
+  uint32_t *indices = (uint32_t *)mco_alloc_array(3 * (size_t)live_triangles + 1, sizeof(uint32_t));
+  uint32_t *from = (uint32_t *)mco_alloc_array((size_t)n + 1, sizeof(uint32_t));
+  mco_result r = new_id && positions && indices && from ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    uint32_t count = 0, out = 0;
+    for (uint32_t v = 0; v < m->V; ++v) {
+      new_id[v] = MCO_NONE;
+      if (!m->alive[v]) continue;
+      memcpy(positions + 3 * (size_t)count, m->pos + 3 * (size_t)v, 3 * sizeof(double));
+      from[count] = m->origin[v];
+      new_id[v] = count++;
+    }
+    for (uint32_t t = 0; t < m->T; ++t) {
+      if (m->dead[t]) continue;
+      for (uint32_t k = 0; k < 3; ++k)
+        indices[3 * (size_t)out + k] = new_id[m->tri[3 * (size_t)t + k]];
+      ++out;
+    }
+    /* each given vertex goes where its chain of collapses ends (halved
+       on the way) */
+    for (uint32_t v = 0; v < V0; ++v) {
+      uint32_t x = v;
+      while (x != MCO_NONE && m->merged[x] != x) {
+        uint32_t up = m->merged[x];
+        if (up != MCO_NONE && m->merged[up] != up) m->merged[x] = m->merged[up];
+        x = up;
+      }
+      vertex_map[v] = x == MCO_NONE ? MCO_NONE : new_id[x];
+    }
+    mco_mesh_free(mesh);
+    mesh->positions = positions;
+    mesh->vertex_count = count;
+    mesh->indices = indices;
+    mesh->face_count = out;
+    *origin = from;
+    positions = NULL, indices = NULL, from = NULL;
+  }
+  free(new_id);
+  free(positions);
+  free(indices);
+  free(from);
+  return r;
+}
+
 mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint32_t *vertex_map,
                            uint32_t **origin, mco_collapse_report *report) {
   memset(report, 0, sizeof *report); /* report->changes: the caller frees it, also on failure */
@@ -787,93 +877,12 @@ mco_result mco_collapse_to(mco_mesh *mesh, const double *area, uint32_t n, uint3
     }
     r = collapse_shortest(&m, n, 1, &report->collapses);
     if (r == MCO_OK && m.live > n) r = collapse_shortest(&m, n, 0, &report->collapses_folding);
-    if (r != MCO_OK || m.live <= n) continue;
-    int done = close_triangle_hole(&m), handle = 0;
-    if (done > 0) {
-      report->holes_closed++;
-      r = recount_components(&m);
-      if (r == MCO_OK) r = record(&m, MCO_CHANGE_HOLE_CLOSED_COARSE, &report->changes);
-      continue;
-    }
-    if (done == 0) done = cut_three_cycle(&m, 0, &handle);
-    if (done == 0) done = cut_three_cycle(&m, 1, &handle);
-    if (done > 0) {
-      if (handle)
-        report->handles_cut++;
-      else
-        report->necks_cut++;
-      r = record(&m, handle ? MCO_CHANGE_HANDLE_CUT_COARSE : MCO_CHANGE_NECK_CUT_COARSE,
-                 &report->changes);
-      continue;
-    }
-    if (done == 0) done = close_shortest_loop(&m);
-    if (done > 0) {
-      report->holes_closed++;
-      r = record(&m, MCO_CHANGE_HOLE_CLOSED_COARSE, &report->changes);
-      continue;
-    }
-    if (done < 0)
-      r = MCO_ERROR_OUT_OF_MEMORY;
-    else if (drop_smallest_component(&m))
-      report->components_dropped++, r = record(&m, MCO_CHANGE_COMPONENT_DROPPED, &report->changes);
-    else if (open_closed_component(&m))
-      report->holes_opened++, r = record(&m, MCO_CHANGE_HOLE_OPENED_COARSE, &report->changes);
-    else
-      r = MCO_ERROR_INTERNAL; /* a manifold with no legal collapse and no such cycle: a bug */
+    if (r == MCO_OK && m.live > n) r = change_topology(&m, report);
   }
   /* the collapses' neighbourhoods: valences evened by flips */
   if (r == MCO_OK && report->collapses + report->collapses_folding > 0)
     r = flip_edges(&m, 0, &report->flips);
-  /* compact: live vertices in index order */
-  uint32_t live_triangles = 0;
-  for (uint32_t t = 0; r == MCO_OK && t < m.T; ++t) live_triangles += !m.dead[t];
-  uint32_t *new_id = NULL, *from = NULL, *indices = NULL;
-  double *positions = NULL;
-  if (r == MCO_OK) {
-    new_id = (uint32_t *)mco_alloc_array((size_t)m.V + 1, sizeof(uint32_t));
-    positions = (double *)mco_alloc_array(3 * (size_t)n + 1, sizeof(double));
-    indices = (uint32_t *)mco_alloc_array(3 * (size_t)live_triangles + 1, sizeof(uint32_t));
-    from = (uint32_t *)mco_alloc_array((size_t)n + 1, sizeof(uint32_t));
-    if (!new_id || !positions || !indices || !from) r = MCO_ERROR_OUT_OF_MEMORY;
-  }
-  if (r == MCO_OK) {
-    uint32_t count = 0, out = 0;
-    for (uint32_t v = 0; v < m.V; ++v) {
-      new_id[v] = MCO_NONE;
-      if (!m.alive[v]) continue;
-      memcpy(positions + 3 * (size_t)count, m.pos + 3 * (size_t)v, 3 * sizeof(double));
-      from[count] = m.origin[v];
-      new_id[v] = count++;
-    }
-    for (uint32_t t = 0; t < m.T; ++t) {
-      if (m.dead[t]) continue;
-      for (uint32_t k = 0; k < 3; ++k)
-        indices[3 * (size_t)out + k] = new_id[m.tri[3 * (size_t)t + k]];
-      ++out;
-    }
-    /* each given vertex goes where its chain of collapses ends (halved
-       on the way) */
-    for (uint32_t v = 0; v < V0; ++v) {
-      uint32_t x = v;
-      while (x != MCO_NONE && m.merged[x] != x) {
-        uint32_t up = m.merged[x];
-        if (up != MCO_NONE && m.merged[up] != up) m.merged[x] = m.merged[up];
-        x = up;
-      }
-      vertex_map[v] = x == MCO_NONE ? MCO_NONE : new_id[x];
-    }
-    mco_mesh_free(mesh);
-    mesh->positions = positions;
-    mesh->vertex_count = count;
-    mesh->indices = indices;
-    mesh->face_count = out;
-    *origin = from;
-    positions = NULL, indices = NULL, from = NULL;
-  }
-  free(new_id);
-  free(positions);
-  free(indices);
-  free(from);
+  if (r == MCO_OK) r = compact(&m, n, V0, mesh, vertex_map, origin);
   coarse_free(&m);
   return r;
 }

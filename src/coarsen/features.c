@@ -164,20 +164,12 @@ static int well_shaped(const mco_mesh *m, uint32_t f, double mean_area) {
   return area >= 0.01 * mean_area && (q >= 0.1 || area >= mean_area);
 }
 
-mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, double angle_degrees,
-                             double min_length, double window, double scale, mco_features *f) {
-  memset(f, 0, sizeof *f);
-  const uint32_t F = surface->face_count, V = surface->vertex_count;
-  const double cosine = cos(angle_degrees * MCO_PI / 180);
-  const double turn_cosine = cos(CORNER_TURN_DEGREES * MCO_PI / 180);
-  f->sharp = (uint8_t *)mco_calloc_array(3 * (size_t)F + 1, 1);
-  f->corner = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
-  uint32_t *start = (uint32_t *)mco_calloc_array((size_t)V + 2, sizeof(uint32_t));
-  if (!f->sharp || !f->corner || !start) {
-    free(start);
-    mco_features_free(f);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+/* The candidates (both half-edges of each pair): interior edges whose two
+   faces' normals differ by more than the angle of `cosine`, both faces
+   having a normal to trust. */
+static void mark_candidates(const mco_mesh *surface, const mco_topology *t, double cosine,
+                            uint8_t *sharp) {
+  const uint32_t F = surface->face_count;
   double mean_area = 0;
   for (uint32_t k = 0; k < F; ++k) {
     const uint32_t *v = surface->indices + 3 * (size_t)k;
@@ -186,8 +178,6 @@ mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, dou
                                    surface->positions + 3 * (size_t)v[2]);
   }
   mean_area = F ? mean_area / F : 0;
-  /* sharp half-edges, both of each pair */
-  uint64_t pairs = 0;
   for (uint32_t h = 0; h < 3 * F; ++h) {
     uint32_t g = t->opposite[h];
     if (g == MCO_NONE || g < h) continue;
@@ -206,107 +196,153 @@ mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, dou
     /* (slivers and specks have no normal to trust) */
     if (n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < cosine * sqrt(nn * mm) &&
         well_shaped(surface, h / 3, mean_area) && well_shaped(surface, g / 3, mean_area))
-      f->sharp[h] = f->sharp[g] = 1;
+      sharp[h] = sharp[g] = 1;
   }
+}
+
+/* The sharp edges at each vertex, and the scratch of the chains along
+   them. */
+typedef struct sharp_graph {
+  uint32_t *start;        /* vertex v's sharp edges (each as its half-edge h < opposite): */
+  uint32_t *edges;        /* edges[start[v] .. start[v + 1]) */
+  uint8_t *seen;          /* per slot of edges: walked */
+  uint32_t *chain, *seq;  /* one chain: its edges, its vertices */
+  double *arc;            /* scratch of chain_corners */
+  uint32_t *network;      /* union-find over the vertices, joined by sharp edges */
+  double *network_length; /* per network (its root): the length of its edges */
+} sharp_graph;
+
+static void sharp_graph_free(sharp_graph *g) {
+  free(g->start);
+  free(g->edges);
+  free(g->seen);
+  free(g->chain);
+  free(g->seq);
+  free(g->arc);
+  free(g->network);
+  free(g->network_length);
+}
+
+/* g->start counted (its room made by the caller, zeroed), g->edges and the
+   networks of the sharp edges (f->sharp's 2, refused at scale, cleared);
+   the chains' scratch. */
+static mco_result sharp_graph_build(const mco_mesh *surface, const mco_topology *t, uint8_t *sharp,
+                                    sharp_graph *g) {
+  const uint32_t F = surface->face_count, V = surface->vertex_count;
+  uint64_t pairs = 0;
+  for (uint32_t h = 0; h < 3 * F; ++h) {
+    uint32_t o = t->opposite[h];
+    if (sharp[h] == 2) sharp[h] = 0;
+    if (o == MCO_NONE || o < h || sharp[h] != 1) continue;
+    ++g->start[surface->indices[h] + 1], ++g->start[surface->indices[next_corner_of(h)] + 1];
+    ++pairs;
+  }
+  for (uint32_t v = 0; v < V; ++v) g->start[v + 1] += g->start[v];
+  g->edges = (uint32_t *)mco_alloc_array(2 * (size_t)pairs + 1, sizeof(uint32_t));
+  uint32_t *fill = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  g->seen = (uint8_t *)mco_calloc_array(2 * (size_t)pairs + 1, 1);
+  g->chain = (uint32_t *)mco_alloc_array((size_t)pairs + 1, sizeof(uint32_t));
+  g->seq = (uint32_t *)mco_alloc_array((size_t)pairs + 2, sizeof(uint32_t));
+  g->arc = (double *)mco_alloc_array((size_t)pairs + 2, sizeof(double));
+  g->network = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  g->network_length = (double *)mco_calloc_array((size_t)V + 1, sizeof(double));
+  if (!g->edges || !fill || !g->seen || !g->chain || !g->seq || !g->arc || !g->network ||
+      !g->network_length) {
+    free(fill);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t v = 0; v < V; ++v) g->network[v] = v;
+  for (uint32_t h = 0; h < 3 * F; ++h)
+    if (sharp[h] && t->opposite[h] > h)
+      mco_uf_union(g->network, surface->indices[h], surface->indices[next_corner_of(h)]);
+  for (uint32_t h = 0; h < 3 * F; ++h)
+    if (sharp[h] && t->opposite[h] > h)
+      g->network_length[mco_uf_find(g->network, surface->indices[h])] +=
+          mco_halfedge_length(surface, h);
+  memcpy(fill, g->start, sizeof(uint32_t) * V);
+  for (uint32_t h = 0; h < 3 * F; ++h)
+    if (sharp[h] && t->opposite[h] > h) {
+      g->edges[fill[surface->indices[h]]++] = h;
+      g->edges[fill[surface->indices[next_corner_of(h)]]++] = h;
+    }
+  free(fill);
+  return MCO_OK;
+}
+
+/* The chain that leaves vertex v by the sharp edge in slot i, along
+   vertices where two sharp edges meet, into g->chain (its edges) and
+   g->seq (its vertices, one more); returns its edge count. */
+static uint32_t walk_chain(const mco_mesh *surface, sharp_graph *g, uint32_t v, uint32_t i) {
+  const uint32_t *start = g->start, *edges = g->edges;
+  uint32_t count = 0, at = v, slot = i;
+  g->seq[0] = v;
+  for (;;) {
+    uint32_t h = edges[slot];
+    uint32_t a = surface->indices[h], b = surface->indices[next_corner_of(h)];
+    uint32_t other = a == at ? b : a;
+    g->seen[slot] = 1;
+    /* the same edge in the other vertex's list */
+    for (uint32_t j = start[other]; j < start[other + 1]; ++j)
+      if (edges[j] == h) g->seen[j] = 1;
+    g->chain[count++] = h;
+    g->seq[count] = other;
+    at = other;
+    if (start[at + 1] - start[at] != 2) break;
+    uint32_t next = MCO_NONE;
+    for (uint32_t j = start[at]; j < start[at + 1]; ++j)
+      if (!g->seen[j]) next = j;
+    if (next == MCO_NONE) break; /* a loop closed */
+    slot = next;
+  }
+  return count;
+}
+
+mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, double angle_degrees,
+                             double min_length, double window, double scale, mco_features *f) {
+  memset(f, 0, sizeof *f);
+  const uint32_t F = surface->face_count, V = surface->vertex_count;
+  const double cosine = cos(angle_degrees * MCO_PI / 180);
+  const double turn_cosine = cos(CORNER_TURN_DEGREES * MCO_PI / 180);
+  sharp_graph g;
+  memset(&g, 0, sizeof g);
+  f->sharp = (uint8_t *)mco_calloc_array(3 * (size_t)F + 1, 1);
+  f->corner = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
+  g.start = (uint32_t *)mco_calloc_array((size_t)V + 2, sizeof(uint32_t));
+  mco_result r = f->sharp && f->corner && g.start ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) mark_candidates(surface, t, cosine, f->sharp);
   /* at the scale of the output: the normals of each side, over the faces
      within `scale`, still differ by more than the threshold (a scan's
      noise: they do not) */
-  mco_result r0 = scale > 0 ? keep_at_scale(surface, t, cosine, scale, f->sharp) : MCO_OK;
-  if (r0 != MCO_OK) {
-    free(start);
-    mco_features_free(f);
-    return r0;
-  }
-  for (uint32_t h = 0; h < 3 * F; ++h) {
-    uint32_t g = t->opposite[h];
-    if (f->sharp[h] == 2) f->sharp[h] = 0;
-    if (g == MCO_NONE || g < h || f->sharp[h] != 1) continue;
-    ++start[surface->indices[h] + 1], ++start[surface->indices[next_corner_of(h)] + 1];
-    ++pairs;
-  }
-  /* each vertex's sharp edges (as the half-edge h < opposite) */
-  for (uint32_t v = 0; v < V; ++v) start[v + 1] += start[v];
-  uint32_t *edges = (uint32_t *)mco_alloc_array(2 * (size_t)pairs + 1, sizeof(uint32_t));
-  uint32_t *fill = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
-  uint8_t *seen = (uint8_t *)mco_calloc_array(2 * (size_t)pairs + 1, 1);
-  uint32_t *chain = (uint32_t *)mco_alloc_array((size_t)pairs + 1, sizeof(uint32_t));
-  uint32_t *seq = (uint32_t *)mco_alloc_array((size_t)pairs + 2, sizeof(uint32_t));
-  double *arc = (double *)mco_alloc_array((size_t)pairs + 2, sizeof(double));
-  /* the length of each network of sharp edges (joined at their vertices) */
-  uint32_t *network = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
-  double *network_length = (double *)mco_calloc_array((size_t)V + 1, sizeof(double));
-  mco_result r = edges && fill && seen && chain && seq && arc && network && network_length
-                     ? MCO_OK
-                     : MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK) {
-    for (uint32_t v = 0; v < V; ++v) network[v] = v;
-    for (uint32_t h = 0; h < 3 * F; ++h)
-      if (f->sharp[h] && t->opposite[h] > h)
-        mco_uf_union(network, surface->indices[h], surface->indices[next_corner_of(h)]);
-    for (uint32_t h = 0; h < 3 * F; ++h)
-      if (f->sharp[h] && t->opposite[h] > h)
-        network_length[mco_uf_find(network, surface->indices[h])] +=
-            mco_halfedge_length(surface, h);
-    memcpy(fill, start, sizeof(uint32_t) * V);
-    for (uint32_t h = 0; h < 3 * F; ++h)
-      if (f->sharp[h] && t->opposite[h] > h) {
-        edges[fill[surface->indices[h]]++] = h;
-        edges[fill[surface->indices[next_corner_of(h)]]++] = h;
-      }
-    /* chains: from each vertex where other than two meet (then the loops
-       left), along vertices where two do */
-    for (int loops = 0; loops < 2; ++loops)
-      for (uint32_t v = 0; v < V; ++v) {
-        uint32_t degree = start[v + 1] - start[v];
-        if (!degree || (degree == 2) != loops) continue;
-        for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
-          if (seen[i]) continue;
-          uint32_t count = 0, at = v, slot = i;
-          seq[0] = v;
-          for (;;) {
-            uint32_t h = edges[slot];
-            uint32_t a = surface->indices[h], b = surface->indices[next_corner_of(h)];
-            uint32_t other = a == at ? b : a;
-            seen[slot] = 1;
-            /* the same edge in the other vertex's list */
-            for (uint32_t j = start[other]; j < start[other + 1]; ++j)
-              if (edges[j] == h) seen[j] = 1;
-            chain[count++] = h;
-            seq[count] = other;
-            at = other;
-            if (start[at + 1] - start[at] != 2) break;
-            uint32_t next = MCO_NONE;
-            for (uint32_t j = start[at]; j < start[at + 1]; ++j)
-              if (!seen[j]) next = j;
-            if (next == MCO_NONE) break; /* a loop closed */
-            slot = next;
-          }
-          if (network_length[mco_uf_find(network, v)] < min_length)
-            for (uint32_t k = 0; k < count; ++k)
-              f->sharp[chain[k]] = f->sharp[t->opposite[chain[k]]] = 0;
-          else
-            chain_corners(surface, seq, count + 1, window, turn_cosine, arc, f->corner);
-        }
-      }
-    /* corners also where three or more kept edges meet (a chain that ends,
-       where a crease fades out, has none) */
+  if (r == MCO_OK && scale > 0) r = keep_at_scale(surface, t, cosine, scale, f->sharp);
+  if (r == MCO_OK) r = sharp_graph_build(surface, t, f->sharp, &g);
+  /* chains: from each vertex where other than two meet (then the loops
+     left), along vertices where two do; those of a network shorter than
+     min_length dropped, the others' corners marked */
+  for (int loops = 0; r == MCO_OK && loops < 2; ++loops)
     for (uint32_t v = 0; v < V; ++v) {
-      uint32_t kept = 0;
-      for (uint32_t i = start[v]; i < start[v + 1]; ++i) kept += f->sharp[edges[i]];
-      if (kept > 2) f->corner[v] = 1;
+      uint32_t degree = g.start[v + 1] - g.start[v];
+      if (!degree || (degree == 2) != loops) continue;
+      for (uint32_t i = g.start[v]; i < g.start[v + 1]; ++i) {
+        if (g.seen[i]) continue;
+        uint32_t count = walk_chain(surface, &g, v, i);
+        if (g.network_length[mco_uf_find(g.network, v)] < min_length)
+          for (uint32_t k = 0; k < count; ++k)
+            f->sharp[g.chain[k]] = f->sharp[t->opposite[g.chain[k]]] = 0;
+        else
+          chain_corners(surface, g.seq, count + 1, window, turn_cosine, g.arc, f->corner);
+      }
     }
-    for (uint32_t v = 0; v < V; ++v) f->corners += f->corner[v];
-    for (uint32_t h = 0; h < 3 * F; ++h) f->sharp_edges += f->sharp[h] && t->opposite[h] > h;
+  /* corners also where three or more kept edges meet (a chain that ends,
+     where a crease fades out, has none) */
+  for (uint32_t v = 0; r == MCO_OK && v < V; ++v) {
+    uint32_t kept = 0;
+    for (uint32_t i = g.start[v]; i < g.start[v + 1]; ++i) kept += f->sharp[g.edges[i]];
+    if (kept > 2) f->corner[v] = 1;
   }
-  free(start);
-  free(edges);
-  free(fill);
-  free(seen);
-  free(chain);
-  free(seq);
-  free(arc);
-  free(network);
-  free(network_length);
+  for (uint32_t v = 0; r == MCO_OK && v < V; ++v) f->corners += f->corner[v];
+  for (uint32_t h = 0; r == MCO_OK && h < 3 * F; ++h)
+    f->sharp_edges += f->sharp[h] && t->opposite[h] > h;
+  sharp_graph_free(&g);
   if (r != MCO_OK) mco_features_free(f);
   return r;
 }

@@ -33,82 +33,91 @@ static uint32_t find_key(const uint64_t *keys, size_t n, uint64_t key) {
   return lo < n && keys[lo] == key ? (uint32_t)lo : MCO_NONE;
 }
 
-mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
-                      const double *group_limit, uint32_t *rounds) {
-  *rounds = 0;
-  if (face_origin && !*face_origin) face_origin = NULL;
-  for (;;) {
-    const uint32_t F = mesh->face_count, V = mesh->vertex_count;
-    uint32_t *group = *face_group, *origin = face_origin ? *face_origin : NULL;
-    const double *P = mesh->positions;
-    const uint32_t *idx = mesh->indices;
-    /* 1. the longest edge of every face over its limit */
-    mco_vec_u32 marked;
-    memset(&marked, 0, sizeof marked);
-    size_t key_count = 0;
-    uint64_t *keys = NULL;
-    for (uint32_t f = 0; f < F; ++f) {
-      const uint32_t *t = idx + 3 * (size_t)f;
-      double area =
-          mco_triangle_area(P + 3 * (size_t)t[0], P + 3 * (size_t)t[1], P + 3 * (size_t)t[2]);
-      double limit = group_limit[group[f]];
-      if (!(area > limit) || (limit < 0 && *rounds > 0)) continue; /* negative: once */
-      if (!mco_vec_u32_grow(&marked, 1)) {
-        free(marked.data);
-        return MCO_ERROR_OUT_OF_MEMORY;
-      }
-      marked.data[marked.size++] = f;
-    }
-    if (marked.size == 0) {
-      free(marked.data);
-      return MCO_OK;
-    }
-    keys = (uint64_t *)mco_alloc_array(marked.size + 1, sizeof(uint64_t));
-    if (!keys) {
+/* A round's edges to split: the longest edge of every face over its
+   group's limit (a negative limit: every face of its group, in the first
+   round only), as the sorted distinct keys *split (*count of them; none:
+   NULL and 0). */
+static mco_result edges_to_split(const mco_mesh *mesh, const uint32_t *group,
+                                 const double *group_limit, uint32_t round, uint64_t **split,
+                                 size_t *count) {
+  const uint32_t F = mesh->face_count;
+  const double *P = mesh->positions;
+  const uint32_t *idx = mesh->indices;
+  *split = NULL, *count = 0;
+  mco_vec_u32 marked;
+  memset(&marked, 0, sizeof marked);
+  size_t key_count = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t *t = idx + 3 * (size_t)f;
+    double area =
+        mco_triangle_area(P + 3 * (size_t)t[0], P + 3 * (size_t)t[1], P + 3 * (size_t)t[2]);
+    double limit = group_limit[group[f]];
+    if (!(area > limit) || (limit < 0 && round > 0)) continue; /* negative: once */
+    if (!mco_vec_u32_grow(&marked, 1)) {
       free(marked.data);
       return MCO_ERROR_OUT_OF_MEMORY;
     }
-    for (size_t i = 0; i < marked.size; ++i) {
-      const uint32_t *t = idx + 3 * (size_t)marked.data[i];
-      int best = 0;
-      double l[3] = {length2(P, t[0], t[1]), length2(P, t[1], t[2]), length2(P, t[2], t[0])};
-      if (l[1] > l[best]) best = 1;
-      if (l[2] > l[best]) best = 2;
-      keys[key_count++] = mco_pair_key(t[best], t[(best + 1) % 3]);
-    }
+    marked.data[marked.size++] = f;
+  }
+  if (marked.size == 0) {
     free(marked.data);
-    qsort(keys, key_count, sizeof(uint64_t), mco_compare_u64);
-    size_t unique = 0;
-    for (size_t i = 0; i < key_count; ++i)
-      if (i == 0 || keys[i] != keys[i - 1]) keys[unique++] = keys[i];
-    /* 2. the new mesh: one midpoint per split edge, 2 to 4 faces per face */
-    uint64_t new_v = (uint64_t)V + unique, new_f_max = (uint64_t)F + 3 * (uint64_t)unique * 2;
-    if (new_v > MCO_MAX_ELEMENTS || new_f_max > MCO_MAX_ELEMENTS) {
-      free(keys);
-      return MCO_ERROR_TOO_LARGE;
-    }
-    double *positions = (double *)mco_alloc_array((size_t)new_v * 3, sizeof(double));
-    uint32_t *indices = (uint32_t *)mco_alloc_array((size_t)new_f_max * 3, sizeof(uint32_t));
-    uint32_t *groups = (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t));
-    uint32_t *origins =
-        origin ? (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t)) : NULL;
-    if (!positions || !indices || !groups || (origin && !origins)) {
-      free(keys);
-      free(positions);
-      free(indices);
-      free(groups);
-      free(origins);
-      return MCO_ERROR_OUT_OF_MEMORY;
-    }
-    memcpy(positions, P, (size_t)V * 3 * sizeof(double));
-    for (size_t e = 0; e < unique; ++e) {
-      uint64_t pair = keys[e] - 1; /* mco_pair_key: (low << 32 | high) + 1 */
-      uint32_t a = (uint32_t)(pair >> 32), b = (uint32_t)pair;
-      for (int k = 0; k < 3; ++k)
-        positions[3 * ((size_t)V + e) + (size_t)k] =
-            0.5 * (P[3 * (size_t)a + (size_t)k] + P[3 * (size_t)b + (size_t)k]);
-    }
-    uint32_t out = 0;
+    return MCO_OK;
+  }
+  uint64_t *keys = (uint64_t *)mco_alloc_array(marked.size + 1, sizeof(uint64_t));
+  if (!keys) {
+    free(marked.data);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (size_t i = 0; i < marked.size; ++i) {
+    const uint32_t *t = idx + 3 * (size_t)marked.data[i];
+    int best = 0;
+    double l[3] = {length2(P, t[0], t[1]), length2(P, t[1], t[2]), length2(P, t[2], t[0])};
+    if (l[1] > l[best]) best = 1;
+    if (l[2] > l[best]) best = 2;
+    keys[key_count++] = mco_pair_key(t[best], t[(best + 1) % 3]);
+  }
+  free(marked.data);
+  qsort(keys, key_count, sizeof(uint64_t), mco_compare_u64);
+  size_t unique = 0;
+  for (size_t i = 0; i < key_count; ++i)
+    if (i == 0 || keys[i] != keys[i - 1]) keys[unique++] = keys[i];
+  *split = keys, *count = unique;
+  return MCO_OK;
+}
+
+/* The mesh with each edge of keys[0 .. unique) split at its midpoint in
+   every face that uses it (new vertices appended), each face replaced by
+   2 to 4 faces of its orientation; *face_group and *face_origin (optional)
+   follow the faces. */
+static mco_result split_edges(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
+                              const uint64_t *keys, size_t unique) {
+  const uint32_t F = mesh->face_count, V = mesh->vertex_count;
+  const uint32_t *group = *face_group, *origin = face_origin ? *face_origin : NULL;
+  const double *P = mesh->positions;
+  const uint32_t *idx = mesh->indices;
+  uint64_t new_v = (uint64_t)V + unique, new_f_max = (uint64_t)F + 3 * (uint64_t)unique * 2;
+  if (new_v > MCO_MAX_ELEMENTS || new_f_max > MCO_MAX_ELEMENTS) return MCO_ERROR_TOO_LARGE;
+  double *positions = (double *)mco_alloc_array((size_t)new_v * 3, sizeof(double));
+  uint32_t *indices = (uint32_t *)mco_alloc_array((size_t)new_f_max * 3, sizeof(uint32_t));
+  uint32_t *groups = (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t));
+  uint32_t *origins =
+      origin ? (uint32_t *)mco_alloc_array((size_t)new_f_max + 1, sizeof(uint32_t)) : NULL;
+  if (!positions || !indices || !groups || (origin && !origins)) {
+    free(positions);
+    free(indices);
+    free(groups);
+    free(origins);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  memcpy(positions, P, (size_t)V * 3 * sizeof(double));
+  for (size_t e = 0; e < unique; ++e) {
+    uint64_t pair = keys[e] - 1; /* mco_pair_key: (low << 32 | high) + 1 */
+    uint32_t a = (uint32_t)(pair >> 32), b = (uint32_t)pair;
+    for (int k = 0; k < 3; ++k)
+      positions[3 * ((size_t)V + e) + (size_t)k] =
+          0.5 * (P[3 * (size_t)a + (size_t)k] + P[3 * (size_t)b + (size_t)k]);
+  }
+  uint32_t out = 0;
 #define EMIT(x, y, z)                                                   \
   do {                                                                  \
     indices[3 * (size_t)out] = (x), indices[3 * (size_t)out + 1] = (y), \
@@ -116,58 +125,71 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_ori
     if (origins) origins[out] = origin[f];                              \
     groups[out++] = group[f];                                           \
   } while (0)
-    for (uint32_t f = 0; f < F; ++f) {
-      const uint32_t *t = idx + 3 * (size_t)f;
-      uint32_t m[3]; /* midpoint of edge k (t[k], t[k+1]) or MCO_NONE */
-      int splits = 0;
-      for (int k = 0; k < 3; ++k) {
-        uint32_t e = find_key(keys, unique, mco_pair_key(t[k], t[(k + 1) % 3]));
-        m[k] = e == MCO_NONE ? MCO_NONE : V + e;
-        splits += e != MCO_NONE;
-      }
-      if (splits == 0) {
-        EMIT(t[0], t[1], t[2]);
-      } else if (splits == 3) {
-        EMIT(t[0], m[0], m[2]);
-        EMIT(m[0], t[1], m[1]);
-        EMIT(m[2], m[1], t[2]);
-        EMIT(m[0], m[1], m[2]);
-      } else if (splits == 1) {
-        int k = m[0] != MCO_NONE ? 0 : m[1] != MCO_NONE ? 1 : 2;
-        uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3], s = m[k];
-        EMIT(a, s, c);
-        EMIT(s, b, c);
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t *t = idx + 3 * (size_t)f;
+    uint32_t m[3]; /* midpoint of edge k (t[k], t[k+1]) or MCO_NONE */
+    int splits = 0;
+    for (int k = 0; k < 3; ++k) {
+      uint32_t e = find_key(keys, unique, mco_pair_key(t[k], t[(k + 1) % 3]));
+      m[k] = e == MCO_NONE ? MCO_NONE : V + e;
+      splits += e != MCO_NONE;
+    }
+    if (splits == 0) {
+      EMIT(t[0], t[1], t[2]);
+    } else if (splits == 3) {
+      EMIT(t[0], m[0], m[2]);
+      EMIT(m[0], t[1], m[1]);
+      EMIT(m[2], m[1], t[2]);
+      EMIT(m[0], m[1], m[2]);
+    } else if (splits == 1) {
+      int k = m[0] != MCO_NONE ? 0 : m[1] != MCO_NONE ? 1 : 2;
+      uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3], s = m[k];
+      EMIT(a, s, c);
+      EMIT(s, b, c);
+    } else {
+      /* two split edges: k is the one left whole, the corner c opposite it
+         meets both splits */
+      int k = m[0] == MCO_NONE ? 0 : m[1] == MCO_NONE ? 1 : 2;
+      uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      uint32_t mbc = m[(k + 1) % 3], mca = m[(k + 2) % 3];
+      EMIT(mca, mbc, c);
+      /* the quad a, b, mbc, mca: cut along its shorter diagonal */
+      if (length2(positions, a, mbc) <= length2(positions, b, mca)) {
+        EMIT(a, b, mbc);
+        EMIT(a, mbc, mca);
       } else {
-        /* two split edges: k is the one left whole, the corner c opposite it
-           meets both splits */
-        int k = m[0] == MCO_NONE ? 0 : m[1] == MCO_NONE ? 1 : 2;
-        uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-        uint32_t mbc = m[(k + 1) % 3], mca = m[(k + 2) % 3];
-        EMIT(mca, mbc, c);
-        /* the quad a, b, mbc, mca: cut along its shorter diagonal */
-        if (length2(positions, a, mbc) <= length2(positions, b, mca)) {
-          EMIT(a, b, mbc);
-          EMIT(a, mbc, mca);
-        } else {
-          EMIT(a, b, mca);
-          EMIT(b, mbc, mca);
-        }
+        EMIT(a, b, mca);
+        EMIT(b, mbc, mca);
       }
     }
+  }
 #undef EMIT
+  free(mesh->positions);
+  free(mesh->indices);
+  free(*face_group);
+  mesh->positions = positions;
+  mesh->indices = indices;
+  mesh->vertex_count = (uint32_t)new_v;
+  mesh->face_count = out;
+  *face_group = groups;
+  if (origins) {
+    free(*face_origin);
+    *face_origin = origins;
+  }
+  return MCO_OK;
+}
+
+mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
+                      const double *group_limit, uint32_t *rounds) {
+  *rounds = 0;
+  if (face_origin && !*face_origin) face_origin = NULL;
+  for (;;) {
+    uint64_t *keys = NULL;
+    size_t unique = 0;
+    mco_result r = edges_to_split(mesh, *face_group, group_limit, *rounds, &keys, &unique);
+    if (r == MCO_OK && unique) r = split_edges(mesh, face_group, face_origin, keys, unique);
     free(keys);
-    free(mesh->positions);
-    free(mesh->indices);
-    free(*face_group);
-    mesh->positions = positions;
-    mesh->indices = indices;
-    mesh->vertex_count = (uint32_t)new_v;
-    mesh->face_count = out;
-    *face_group = groups;
-    if (origins) {
-      free(*face_origin);
-      *face_origin = origins;
-    }
+    if (r != MCO_OK || unique == 0) return r;
     ++*rounds;
     if (*rounds > 200) return MCO_ERROR_INTERNAL; /* cannot happen: areas halve */
   }

@@ -32,18 +32,11 @@ static void sort3(uint32_t *t) {
   if (t[0] > t[1]) x = t[0], t[0] = t[1], t[1] = x;
 }
 
-mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
-                          uint8_t *bad, uint32_t *bad_count) {
-  memset(bad, 0, vertex_count);
-  size_t T = triangle_count;
-  uint64_t *edges = (uint64_t *)mco_alloc_array(3 * T + 1, sizeof(uint64_t));
-  uint64_t *sorted = (uint64_t *)mco_alloc_array(2 * T + 1, sizeof(uint64_t));
-  uint32_t *degree = (uint32_t *)mco_calloc_array((size_t)vertex_count + 1, sizeof(uint32_t));
-  uint32_t *offsets = NULL, *far = NULL, *id = NULL, *parent = NULL, *uses = NULL;
-  mco_result r = MCO_ERROR_OUT_OF_MEMORY;
-  if (!edges || !sorted || !degree) goto done;
-  /* triangles repeated (as vertex sets), and degenerate ones: each as its
-     sorted indices in two words, sorted by the second then the first */
+/* Marks the vertices of repeated (as vertex sets) and of degenerate
+   triangles: each as its sorted indices in two words (scratch: 2 T),
+   sorted by the second then the first. 0 out of memory. */
+static int mark_repeated_triangles(const uint32_t *triangles, size_t T, uint64_t *sorted,
+                                   uint8_t *bad) {
   for (size_t i = 0; i < T; ++i) {
     uint32_t t[3];
     memcpy(t, triangles + 3 * i, sizeof t);
@@ -52,21 +45,28 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
     sorted[2 * i + 1] = t[2];
     if (t[0] == t[1] || t[1] == t[2]) bad[t[0]] = bad[t[1]] = bad[t[2]] = 1;
   }
-  if (!mco_radix_sort(sorted, T, 2, 1) || !mco_radix_sort(sorted, T, 2, 0)) goto done;
+  if (!mco_radix_sort(sorted, T, 2, 1) || !mco_radix_sort(sorted, T, 2, 0)) return 0;
   for (size_t i = 1; i < T; ++i)
     if (sorted[2 * i] == sorted[2 * i - 2] && sorted[2 * i + 1] == sorted[2 * i - 1]) {
       bad[sorted[2 * i] >> 32] = bad[(uint32_t)sorted[2 * i]] = 1;
       bad[sorted[2 * i + 1]] = 1;
     }
-  /* edges of three or more triangles, and directed edges used twice (two
-     triangles on one side: the orientation cannot hold) */
+  return 1;
+}
+
+/* Marks the ends of edges of three or more triangles, and of directed
+   edges used twice (two triangles on one side: the orientation cannot
+   hold); degree[v] (zeroed by the caller) counts the triangles at v.
+   Scratch: edges, 3 T. 0 out of memory. */
+static int mark_bad_edges(const uint32_t *triangles, size_t T, uint64_t *edges, uint32_t *degree,
+                          uint8_t *bad) {
   for (size_t i = 0; i < T; ++i)
     for (int k = 0; k < 3; ++k) {
       uint32_t a = triangles[3 * i + (size_t)k], b = triangles[3 * i + (size_t)(k + 1) % 3];
       edges[3 * i + (size_t)k] = ((uint64_t)a << 32) | b;
       degree[a]++;
     }
-  if (!mco_radix_sort(edges, 3 * T, 1, 0)) goto done;
+  if (!mco_radix_sort(edges, 3 * T, 1, 0)) return 0;
   for (size_t i = 1; i < 3 * T; ++i)
     if (edges[i] == edges[i - 1]) bad[edges[i] >> 32] = bad[(uint32_t)edges[i]] = 1;
   for (size_t i = 0; i < 3 * T; ++i) {
@@ -74,17 +74,56 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
     uint64_t key = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
     edges[i] = key;
   }
-  if (!mco_radix_sort(edges, 3 * T, 1, 0)) goto done;
+  if (!mco_radix_sort(edges, 3 * T, 1, 0)) return 0;
   for (size_t i = 0; i < 3 * T;) {
     size_t j = i + 1;
     while (j < 3 * T && edges[j] == edges[i]) ++j;
     if (j - i > 2) bad[edges[i] >> 32] = bad[(uint32_t)edges[i]] = 1;
     i = j;
   }
-  /* one fan per vertex: the far edges (b, c) of its triangles (v, b, c)
-     form one path or one cycle */
-  offsets = (uint32_t *)mco_alloc_array((size_t)vertex_count + 2, sizeof(uint32_t));
-  far = (uint32_t *)mco_alloc_array(6 * T + 1, sizeof(uint32_t));
+  return 1;
+}
+
+/* 1 when the n far edges link[0 .. 2n) of a vertex's triangles form one
+   fan: one piece, a path (two ends) or a cycle (none), no far vertex used
+   more than twice. id, parent, uses: scratch of 2 n. */
+static int one_fan(const uint32_t *link, uint32_t n, uint32_t *id, uint32_t *parent,
+                   uint32_t *uses) {
+  /* the link's vertices (distinct far ends), how often each is used, and
+     its pieces by union-find over the far edges */
+  uint32_t distinct = 0;
+  int ok = 1;
+  for (uint32_t i = 0; i < 2 * n; ++i) {
+    uint32_t j = 0;
+    while (j < distinct && id[j] != link[i]) ++j;
+    if (j == distinct) id[distinct] = link[i], parent[distinct] = distinct, uses[distinct++] = 0;
+    uses[j]++;
+  }
+  uint32_t ends = 0, pieces = distinct;
+  for (uint32_t j = 0; j < distinct; ++j) {
+    if (uses[j] > 2) ok = 0;
+    ends += uses[j] == 1;
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    uint32_t x = 0, y = 0;
+    while (id[x] != link[2 * i]) ++x;
+    while (id[y] != link[2 * i + 1]) ++y;
+    while (parent[x] != x) x = parent[x];
+    while (parent[y] != y) y = parent[y];
+    if (x != y) parent[x > y ? x : y] = x < y ? x : y, --pieces;
+  }
+  return ok && pieces == 1 && (ends == 0 || ends == 2);
+}
+
+/* Marks every vertex that no triangle uses, and every vertex whose
+   triangles (v, b, c) do not form one fan by their far edges (b, c);
+   degree[v]: the triangles at v (reset here). */
+static mco_result mark_bad_fans(const uint32_t *triangles, size_t T, uint32_t vertex_count,
+                                uint32_t *degree, uint8_t *bad) {
+  uint32_t *offsets = (uint32_t *)mco_alloc_array((size_t)vertex_count + 2, sizeof(uint32_t));
+  uint32_t *far = (uint32_t *)mco_alloc_array(6 * T + 1, sizeof(uint32_t));
+  uint32_t *id = NULL, *parent = NULL, *uses = NULL;
+  mco_result r = MCO_ERROR_OUT_OF_MEMORY;
   if (!offsets || !far) goto done;
   offsets[0] = 0;
   for (uint32_t v = 0; v < vertex_count; ++v) offsets[v + 1] = offsets[v] + degree[v];
@@ -105,39 +144,8 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
   if (!id || !parent || !uses) goto done;
   for (uint32_t v = 0; v < vertex_count; ++v) {
     uint32_t b = offsets[v], n = offsets[v + 1] - b;
-    if (n == 0) {
-      bad[v] = 1; /* unused */
-      continue;
-    }
-    /* the link's vertices (distinct far ends), how often each is used, and
-       its pieces by union-find over the far edges */
-    uint32_t distinct = 0;
-    const uint32_t *link = far + 2 * (size_t)b;
-    for (uint32_t i = 0; i < 2 * n; ++i) {
-      uint32_t j = 0;
-      while (j < distinct && id[j] != link[i]) ++j;
-      if (j == distinct) id[distinct] = link[i], parent[distinct] = distinct, uses[distinct++] = 0;
-      uses[j]++;
-    }
-    uint32_t ends = 0, pieces = distinct;
-    for (uint32_t j = 0; j < distinct; ++j) {
-      if (uses[j] > 2) bad[v] = 1;
-      ends += uses[j] == 1;
-    }
-    for (uint32_t i = 0; i < n; ++i) {
-      uint32_t x = 0, y = 0;
-      while (id[x] != link[2 * i]) ++x;
-      while (id[y] != link[2 * i + 1]) ++y;
-      while (parent[x] != x) x = parent[x];
-      while (parent[y] != y) y = parent[y];
-      if (x != y) parent[x > y ? x : y] = x < y ? x : y, --pieces;
-    }
-    /* one fan: one piece, a path (two ends) or a cycle (none) */
-    if (pieces != 1 || (ends != 0 && ends != 2)) bad[v] = 1;
+    if (n == 0 || !one_fan(far + 2 * (size_t)b, n, id, parent, uses)) bad[v] = 1; /* or unused */
   }
-  uint32_t count = 0;
-  for (uint32_t v = 0; v < vertex_count; ++v) count += bad[v];
-  *bad_count = count;
   r = MCO_OK;
 done:
   free(id);
@@ -145,6 +153,23 @@ done:
   free(uses);
   free(offsets);
   free(far);
+  return r;
+}
+
+mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, uint32_t vertex_count,
+                          uint8_t *bad, uint32_t *bad_count) {
+  memset(bad, 0, vertex_count);
+  size_t T = triangle_count;
+  uint64_t *edges = (uint64_t *)mco_alloc_array(3 * T + 1, sizeof(uint64_t));
+  uint64_t *sorted = (uint64_t *)mco_alloc_array(2 * T + 1, sizeof(uint64_t));
+  uint32_t *degree = (uint32_t *)mco_calloc_array((size_t)vertex_count + 1, sizeof(uint32_t));
+  mco_result r = edges && sorted && degree && mark_repeated_triangles(triangles, T, sorted, bad) &&
+                         mark_bad_edges(triangles, T, edges, degree, bad)
+                     ? mark_bad_fans(triangles, T, vertex_count, degree, bad)
+                     : MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t count = 0;
+  for (uint32_t v = 0; r == MCO_OK && v < vertex_count; ++v) count += bad[v];
+  if (r == MCO_OK) *bad_count = count;
   free(edges);
   free(sorted);
   free(degree);

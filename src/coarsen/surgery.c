@@ -631,13 +631,118 @@ static mco_result inherit_removed(mco_work *w, const uint8_t *removed) {
   return MCO_OK;
 }
 
+/* The removed faces taken out of w's mesh, which goes into *kept (with
+   w->group and w->origin into *group and *origin), the kept faces moved up
+   over the removed ones with their groups and origins; the corners of the
+   removed faces, sorted, into *cut (3 values each, *cut_count of them). */
+static mco_result take_out_rings(mco_work *w, const uint8_t *removed, mco_mesh *kept,
+                                 uint32_t **group, uint32_t **origin, double **cut,
+                                 size_t *cut_count) {
+  uint32_t F = w->mesh.face_count;
+  size_t removed_count = 0;
+  for (uint32_t f = 0; f < F; ++f) removed_count += removed[f] != 0;
+  double *cut_positions = *cut = (double *)mco_alloc_array(9 * removed_count + 1, sizeof(double));
+  *kept = w->mesh, *group = w->group, *origin = w->origin;
+  memset(&w->mesh, 0, sizeof w->mesh);
+  w->group = NULL;
+  w->origin = NULL;
+  *cut_count = 0;
+  if (!cut_positions) return MCO_ERROR_OUT_OF_MEMORY;
+  size_t count = 0;
+  kept->face_count = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t *t = kept->indices + 3 * (size_t)f;
+    if (removed[f]) {
+      for (int k = 0; k < 3; ++k)
+        memcpy(cut_positions + 3 * count++, kept->positions + 3 * (size_t)t[k], 3 * sizeof(double));
+      continue;
+    }
+    memmove(kept->indices + 3 * (size_t)kept->face_count, t, 3 * sizeof(uint32_t));
+    if (*origin) (*origin)[kept->face_count] = (*origin)[f];
+    (*group)[kept->face_count++] = (*group)[f];
+  }
+  qsort(cut_positions, count, 3 * sizeof(double), compare_positions);
+  *cut_count = count;
+  return MCO_OK;
+}
+
+/* The boundary loops of the kept mesh (topo: its topology) into *loops,
+   all of component 0, each to be closed (keep 0) where every vertex of it
+   is a corner of a removed face (cut: those corners, sorted). */
+static mco_result loops_to_close(const mco_mesh *kept, const mco_topology *topo, const double *cut,
+                                 size_t cut_count, mco_vec_u32 *halfedges,
+                                 mco_boundary_loop **loops, uint32_t *loop_count) {
+  mco_result r = mco_find_loops(kept, topo, halfedges, loops, loop_count);
+  for (uint32_t i = 0; r == MCO_OK && i < *loop_count; ++i) {
+    mco_boundary_loop *loop = &(*loops)[i];
+    int all = 1;
+    for (uint32_t j = 0; j < loop->count && all; ++j) {
+      uint32_t h = halfedges->data[loop->first + j];
+      all = bsearch(kept->positions + 3 * (size_t)kept->indices[h], cut, cut_count,
+                    3 * sizeof(double), compare_positions) != NULL;
+    }
+    loop->keep = !all;
+    loop->component = 0;
+  }
+  return r;
+}
+
+/* The kept mesh with the loops to close closed by fans, as
+   mco_build_work_mesh closes them, into w->mesh; w->group: the kept faces'
+   groups, and each fan its loop's face's; w->origin (where there are
+   origins): the kept faces', the fans none (they are no input face). */
+static mco_result close_loops(mco_work *w, const mco_mesh *kept, mco_topology *topo,
+                              const mco_boundary_loop *loops, uint32_t loop_count,
+                              const mco_vec_u32 *halfedges, const uint32_t *group,
+                              const uint32_t *origin) {
+  uint32_t one = 1, capped = 0;
+  mco_work closed;
+  memset(&closed, 0, sizeof closed);
+  /* every face in component 0 of a budget of one: mco_build_work_mesh keeps them all */
+  uint32_t *zero = (uint32_t *)mco_calloc_array((size_t)kept->face_count + 1, sizeof(uint32_t));
+  uint32_t *saved = topo->face_component;
+  mco_result r = zero ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    topo->face_component = zero;
+    r = mco_build_work_mesh(kept, topo, &one, loops, loop_count, halfedges, &closed, &capped);
+    topo->face_component = saved;
+  }
+  free(zero);
+  if (r == MCO_OK) {
+    uint32_t *g = (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
+    uint32_t *o =
+        origin ? (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t))
+               : NULL;
+    if (!g || (origin && !o)) r = MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t f = 0; r == MCO_OK && f < kept->face_count; ++f) g[f] = group[f];
+    for (uint32_t f = 0; r == MCO_OK && o && f < closed.mesh.face_count; ++f)
+      o[f] = f < kept->face_count ? origin[f] : MCO_NONE;
+    uint32_t next = kept->face_count;
+    for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
+      if (loops[i].keep) continue;
+      uint32_t face = halfedges->data[loops[i].first] / 3;
+      for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
+    }
+    if (r == MCO_OK) {
+      w->mesh = closed.mesh;
+      w->group = g;
+      w->origin = o;
+      memset(&closed.mesh, 0, sizeof closed.mesh);
+    } else {
+      free(g);
+      free(o);
+    }
+  }
+  mco_work_free(&closed);
+  return r;
+}
+
 /* Removes the faces with removed[] != 0, cleans the mesh again (the order of
    faces stays; vertices where two rings met are split) and closes by a fan
    every boundary loop all of whose vertices were on removed faces. The
    working mesh's topology, face data and clusters are freed (they are the
    old mesh's); on failure the mesh too. */
 static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
-  uint32_t F = w->mesh.face_count;
   mco_result r = w->origin ? inherit_removed(w, removed) : MCO_OK;
   /* what was built on the mesh goes now (the caller builds it again for the
      new one): one mesh's worth of memory at a time */
@@ -647,35 +752,12 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   free(w->cluster);
   w->weight = w->centroid = NULL;
   w->cluster = NULL;
-  /* positions of the vertices of removed faces, sorted */
+  mco_mesh kept;
+  uint32_t *group = NULL, *origin = NULL;
+  double *cut = NULL;
   size_t cut_count = 0;
-  size_t removed_count = 0;
-  for (uint32_t f = 0; f < F; ++f) removed_count += removed[f] != 0;
-  double *cut_positions = (double *)mco_alloc_array(9 * removed_count + 1, sizeof(double));
-  /* the kept faces: the mesh itself, its faces (and their groups) moved up
-     over the removed ones */
-  mco_mesh kept = w->mesh;
-  uint32_t *group = w->group, *origin = w->origin;
-  memset(&w->mesh, 0, sizeof w->mesh);
-  w->group = NULL;
-  w->origin = NULL;
-  if (!cut_positions) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK) {
-    kept.face_count = 0;
-    for (uint32_t f = 0; f < F; ++f) {
-      const uint32_t *t = kept.indices + 3 * (size_t)f;
-      if (removed[f]) {
-        for (int k = 0; k < 3; ++k)
-          memcpy(cut_positions + 3 * cut_count++, kept.positions + 3 * (size_t)t[k],
-                 3 * sizeof(double));
-        continue;
-      }
-      memmove(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
-      if (origin) origin[kept.face_count] = origin[f];
-      group[kept.face_count++] = group[f];
-    }
-    qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
-  }
+  mco_result taken = take_out_rings(w, removed, &kept, &group, &origin, &cut, &cut_count);
+  if (r == MCO_OK) r = taken;
   /* clean again: the order of faces stays, vertices where rings met split */
   mco_topology topo;
   memset(&topo, 0, sizeof topo);
@@ -683,78 +765,20 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   if (r == MCO_OK) r = mco_clean_again_in_place(&kept, &topo);
   /* the groups follow the faces: the clean-up must have kept them all, in order */
   if (r == MCO_OK && kept.face_count != faces_kept) r = MCO_ERROR_INTERNAL;
-  if (r == MCO_OK) {
-    /* the loops to close: every vertex on a removed face */
-    mco_vec_u32 halfedges;
-    memset(&halfedges, 0, sizeof halfedges);
-    mco_boundary_loop *loops = NULL;
-    uint32_t loop_count = 0;
-    r = mco_find_loops(&kept, &topo, &halfedges, &loops, &loop_count);
-    for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
-      loops[i].keep = 1;
-      int all = 1;
-      for (uint32_t j = 0; j < loops[i].count && all; ++j) {
-        uint32_t h = halfedges.data[loops[i].first + j];
-        all = bsearch(kept.positions + 3 * (size_t)kept.indices[h], cut_positions, cut_count,
-                      3 * sizeof(double), compare_positions) != NULL;
-      }
-      loops[i].keep = !all;
-      loops[i].component = 0;
-    }
-    /* close them: the kept mesh with fans, as mco_build_work_mesh does */
-    if (r == MCO_OK) {
-      uint32_t one = 1, capped = 0;
-      mco_work closed;
-      memset(&closed, 0, sizeof closed);
-      /* every face in component 0 of a budget of one: mco_build_work_mesh keeps them all */
-      uint32_t *zero = (uint32_t *)mco_calloc_array((size_t)kept.face_count + 1, sizeof(uint32_t));
-      uint32_t *saved = topo.face_component;
-      if (!zero) r = MCO_ERROR_OUT_OF_MEMORY;
-      if (r == MCO_OK) {
-        topo.face_component = zero;
-        r = mco_build_work_mesh(&kept, &topo, &one, loops, loop_count, &halfedges, &closed,
-                                &capped);
-        topo.face_component = saved;
-      }
-      free(zero);
-      if (r == MCO_OK) {
-        /* the groups: kept faces keep theirs, each fan takes its loop's face's */
-        uint32_t *g =
-            (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
-        /* the origins likewise, the fans none (they are no input face) */
-        uint32_t *o = origin ? (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1,
-                                                           sizeof(uint32_t))
-                             : NULL;
-        if (!g || (origin && !o)) r = MCO_ERROR_OUT_OF_MEMORY;
-        for (uint32_t f = 0; r == MCO_OK && f < kept.face_count; ++f) g[f] = group[f];
-        for (uint32_t f = 0; r == MCO_OK && o && f < closed.mesh.face_count; ++f)
-          o[f] = f < kept.face_count ? origin[f] : MCO_NONE;
-        uint32_t next = kept.face_count;
-        for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
-          if (loops[i].keep) continue;
-          uint32_t face = halfedges.data[loops[i].first] / 3;
-          for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
-        }
-        if (r == MCO_OK) {
-          w->mesh = closed.mesh;
-          w->group = g;
-          w->origin = o;
-          memset(&closed.mesh, 0, sizeof closed.mesh);
-        } else {
-          free(g);
-          free(o);
-        }
-      }
-      mco_work_free(&closed);
-    }
-    free(loops);
-    free(halfedges.data);
-  }
+  mco_vec_u32 halfedges;
+  memset(&halfedges, 0, sizeof halfedges);
+  mco_boundary_loop *loops = NULL;
+  uint32_t loop_count = 0;
+  if (r == MCO_OK)
+    r = loops_to_close(&kept, &topo, cut, cut_count, &halfedges, &loops, &loop_count);
+  if (r == MCO_OK) r = close_loops(w, &kept, &topo, loops, loop_count, &halfedges, group, origin);
+  free(loops);
+  free(halfedges.data);
   mco_topology_free(&topo);
   mco_mesh_free(&kept);
   free(group);
   free(origin);
-  free(cut_positions);
+  free(cut);
   return r;
 }
 
