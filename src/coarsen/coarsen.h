@@ -29,6 +29,7 @@ int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const d
    component's minimum fits. */
 mco_result mco_cluster_budget(const double *component_area, const uint8_t *component_closed,
                               uint32_t component_count, uint32_t n, uint32_t *budget);
+
 /* ---- refinement (refine.c) ---- */
 
 /* Splits the faces of `mesh` conformingly until no face has more area than
@@ -142,6 +143,7 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
                           const double *cluster_position, uint32_t cluster_count,
                           mco_dual_cache *cache, mco_vec_u32 *triangles, mco_dual_defects *defects,
                           uint8_t *skipped, uint8_t *dirty);
+
 /* ---- the checks of the dual (repair.c) and the splits of clusters (split.c) ---- */
 
 /* Marks (bad[v] = 1) every vertex of a triangle soup that is unused, on a
@@ -167,6 +169,7 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
    clusters after. */
 mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster,
                              uint32_t cluster_count, const uint8_t *selected, uint32_t *new_count);
+
 /* ---- placement (place.c) ---- */
 
 /* Each cluster's vertex at the point of its own faces nearest its mass
@@ -211,6 +214,7 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
    of one earlier in position order moves a tenth of the way towards the
    mean of its neighbours, rounds repeated until none shares one. */
 mco_result mco_mesh_positions_apart(mco_mesh *mesh);
+
 /* ---- the collapses back to n (collapse.c) ---- */
 
 /* What mco_collapse_to did. */

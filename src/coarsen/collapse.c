@@ -1,6 +1,7 @@
 /*
  * Exactly n vertices from a manifold, consistently oriented coarse mesh with
- * more: the repairs of the dual (repair.c) add clusters where the dual is not
+ * more (docs/method.md section 6, "Back to exactly n" and "When topology has
+ * to change"): the repairs of the dual (repair.c) add clusters where it is not
  * manifold, and this stage removes as many vertices again by edge
  * collapses that pass the link condition (Dey, Edelsbrunner, Guha and
  * Nekhayev, "Topology preserving edge contraction", 1999): with the input

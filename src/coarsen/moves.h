@@ -112,8 +112,8 @@ static inline int mco_meets_along_one_arc(const mco_cluster_input *in, const uin
    touches the input boundary): such a cluster makes a repeated or a folded
    dual triangle. */
 typedef struct mco_contacts {
-  mco_pair_table pairs; /* per pair: value[0] the edges it shares, value[1] its stretch ends
-                           (where three clusters meet: docs/method.md section 5) */
+  mco_pair_table pairs;            /* per pair, two counts: the edges it shares, and the ends of its
+                                      stretches (where three clusters meet: docs/method.md section 5) */
   uint32_t *neighbours, *boundary; /* per cluster (boundary: kept by the minimiser's moves only) */
   uint32_t *runs;                  /* per cluster: stretches of input boundary edges it holds */
 } mco_contacts;

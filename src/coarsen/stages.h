@@ -75,14 +75,6 @@ mco_result mco_choose_loops(mco_boundary_loop *loops, uint32_t loop_count, const
 mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, const uint32_t *budget,
                                const mco_boundary_loop *loops, uint32_t loop_count,
                                const mco_vec_u32 *loop_halfedges, mco_work *w, uint32_t *capped);
-/* Cuts the handles that the forced faces (growth wrapped a cluster around
-   them) sit on; *cut counts the rings removed. */
-mco_result mco_cut_handles(mco_work *w, const mco_vec_u32 *forced, uint32_t *cut);
-/* Cuts the handles found by disks of `clusters` clusters' area that meet
-   themselves (on components of genus above 0); *cut counts them. */
-mco_result mco_cut_thin_handles(mco_work *w, const mco_cluster_input *in, double clusters,
-                                uint32_t *cut);
-
 /* face_map (per input face, its face in the cleaned mesh of clean_faces;
    MCO_NONE: none) turned into each input face's cluster: a cleaned face's
    is the cluster of its piece of largest area (the lowest piece on a tie),
@@ -239,4 +231,5 @@ mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_features *features, const mco_feature_segments_of *segments,
                         uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
                         uint32_t *flips, uint32_t on_features[2]);
+
 #endif /* MCO_COARSEN_STAGES_H */

@@ -1,7 +1,8 @@
 /*
  * The foundations every other folder of src/ builds on (and nothing else of
  * src/): results and errors, checked allocation and growable arrays, the
- * public mesh's arrays, geometry kernels, sorting, a heap, union-find and
+ * public mesh's arrays, the mesh builder, geometry kernels, mixing
+ * (SplitMix64), sorting, a table of unordered pairs, a heap, union-find and
  * threads. Every module of the library includes this header.
  */
 #ifndef MCO_COMMON_H
