@@ -44,12 +44,13 @@ endif()
 set(MCO_SOURCES
   src/common/error.c src/common/alloc.c src/common/heap.c src/common/sort.c
   src/common/union_find.c src/common/parallel.c src/common/geometry.c src/common/builder.c
-  src/common/clock.c src/common/palette.c
+  src/common/clock.c src/common/palette.c src/common/pair_table.c
   src/io/text.c src/io/output.c src/io/ply.c src/io/obj.c src/io/off.c
   src/io/stl.c src/io/file.c
   src/mesh/incidence.c src/mesh/weld.c src/mesh/stats.c src/mesh/topology.c src/mesh/clean.c
   src/mesh/scale.c src/mesh/demo.c
-  src/coarsen/changes.c src/coarsen/cluster.c src/coarsen/surgery.c src/coarsen/refine.c
+  src/coarsen/changes.c src/coarsen/budget.c src/coarsen/init.c src/coarsen/minimise.c
+  src/coarsen/split.c src/coarsen/surgery.c src/coarsen/refine.c
   src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
   src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/coarsen.c
   src/coarsen/options.c

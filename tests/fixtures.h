@@ -8,7 +8,7 @@
 #ifndef MCO_TESTS_FIXTURES_H
 #define MCO_TESTS_FIXTURES_H
 
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <stddef.h>
 #include <stdint.h>

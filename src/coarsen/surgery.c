@@ -8,9 +8,10 @@
  * removal leaves its component connected, the mesh is cleaned again and
  * the two loops are closed by fans. Each face keeps a group (its cleaned
  * component), which the cuts and caps carry along, and with
- * keep_face_vertex its origin (its face in the cleaned mesh; none on a cap).
+ * keep_face_vertex its origin (its face in the cleaned mesh; none on a cap),
+ * from which each input face's output vertex follows at the end.
  */
-#include "coarsen/coarsen.h"
+#include "coarsen/stages.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -69,11 +70,38 @@ oom:
   return MCO_ERROR_OUT_OF_MEMORY;
 }
 
-int mco_compare_loops_longest_first(const void *a, const void *b) {
+/* qsort order of loop pointers: longest first, then by first half-edge. */
+static int compare_loops_longest_first(const void *a, const void *b) {
   const mco_boundary_loop *x = *(const mco_boundary_loop *const *)a,
                           *y = *(const mco_boundary_loop *const *)b;
   if (x->length != y->length) return x->length > y->length ? -1 : 1;
   return x->first < y->first ? -1 : x->first > y->first;
+}
+
+mco_result mco_choose_loops(mco_boundary_loop *loops, uint32_t loop_count, const uint32_t *budget,
+                            const double *area, uint32_t component_count) {
+  if (!loop_count) return MCO_OK;
+  uint32_t *kept = (uint32_t *)mco_calloc_array((size_t)component_count + 1, sizeof(uint32_t));
+  mco_boundary_loop **by_length =
+      (mco_boundary_loop **)mco_alloc_array(loop_count, sizeof(mco_boundary_loop *));
+  if (!kept || !by_length) {
+    free(kept);
+    free(by_length);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t i = 0; i < loop_count; ++i) by_length[i] = &loops[i];
+  qsort(by_length, loop_count, sizeof *by_length, compare_loops_longest_first);
+  for (uint32_t i = 0; i < loop_count; ++i) {
+    mco_boundary_loop *loop = by_length[i];
+    uint32_t c = loop->component, b = budget[c];
+    if (!b) continue;
+    double D = mco_cluster_diameter(area[c], b);
+    int room = kept[c] < b / 3;
+    if ((loop->length >= 2 * D && room) || (kept[c] == 0 && b < 4)) loop->keep = 1, kept[c]++;
+  }
+  free(kept);
+  free(by_length);
+  return MCO_OK;
 }
 
 /* ---- the working mesh ---- */
@@ -603,13 +631,118 @@ static mco_result inherit_removed(mco_work *w, const uint8_t *removed) {
   return MCO_OK;
 }
 
+/* The removed faces taken out of w's mesh, which goes into *kept (with
+   w->group and w->origin into *group and *origin), the kept faces moved up
+   over the removed ones with their groups and origins; the corners of the
+   removed faces, sorted, into *cut (3 values each, *cut_count of them). */
+static mco_result take_out_rings(mco_work *w, const uint8_t *removed, mco_mesh *kept,
+                                 uint32_t **group, uint32_t **origin, double **cut,
+                                 size_t *cut_count) {
+  uint32_t F = w->mesh.face_count;
+  size_t removed_count = 0;
+  for (uint32_t f = 0; f < F; ++f) removed_count += removed[f] != 0;
+  double *cut_positions = *cut = (double *)mco_alloc_array(9 * removed_count + 1, sizeof(double));
+  *kept = w->mesh, *group = w->group, *origin = w->origin;
+  memset(&w->mesh, 0, sizeof w->mesh);
+  w->group = NULL;
+  w->origin = NULL;
+  *cut_count = 0;
+  if (!cut_positions) return MCO_ERROR_OUT_OF_MEMORY;
+  size_t count = 0;
+  kept->face_count = 0;
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t *t = kept->indices + 3 * (size_t)f;
+    if (removed[f]) {
+      for (int k = 0; k < 3; ++k)
+        memcpy(cut_positions + 3 * count++, kept->positions + 3 * (size_t)t[k], 3 * sizeof(double));
+      continue;
+    }
+    memmove(kept->indices + 3 * (size_t)kept->face_count, t, 3 * sizeof(uint32_t));
+    if (*origin) (*origin)[kept->face_count] = (*origin)[f];
+    (*group)[kept->face_count++] = (*group)[f];
+  }
+  qsort(cut_positions, count, 3 * sizeof(double), compare_positions);
+  *cut_count = count;
+  return MCO_OK;
+}
+
+/* The boundary loops of the kept mesh (topo: its topology) into *loops,
+   all of component 0, each to be closed (keep 0) where every vertex of it
+   is a corner of a removed face (cut: those corners, sorted). */
+static mco_result loops_to_close(const mco_mesh *kept, const mco_topology *topo, const double *cut,
+                                 size_t cut_count, mco_vec_u32 *halfedges,
+                                 mco_boundary_loop **loops, uint32_t *loop_count) {
+  mco_result r = mco_find_loops(kept, topo, halfedges, loops, loop_count);
+  for (uint32_t i = 0; r == MCO_OK && i < *loop_count; ++i) {
+    mco_boundary_loop *loop = &(*loops)[i];
+    int all = 1;
+    for (uint32_t j = 0; j < loop->count && all; ++j) {
+      uint32_t h = halfedges->data[loop->first + j];
+      all = bsearch(kept->positions + 3 * (size_t)kept->indices[h], cut, cut_count,
+                    3 * sizeof(double), compare_positions) != NULL;
+    }
+    loop->keep = !all;
+    loop->component = 0;
+  }
+  return r;
+}
+
+/* The kept mesh with the loops to close closed by fans, as
+   mco_build_work_mesh closes them, into w->mesh; w->group: the kept faces'
+   groups, and each fan its loop's face's; w->origin (where there are
+   origins): the kept faces', the fans none (they are no input face). */
+static mco_result close_loops(mco_work *w, const mco_mesh *kept, mco_topology *topo,
+                              const mco_boundary_loop *loops, uint32_t loop_count,
+                              const mco_vec_u32 *halfedges, const uint32_t *group,
+                              const uint32_t *origin) {
+  uint32_t one = 1, capped = 0;
+  mco_work closed;
+  memset(&closed, 0, sizeof closed);
+  /* every face in component 0 of a budget of one: mco_build_work_mesh keeps them all */
+  uint32_t *zero = (uint32_t *)mco_calloc_array((size_t)kept->face_count + 1, sizeof(uint32_t));
+  uint32_t *saved = topo->face_component;
+  mco_result r = zero ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    topo->face_component = zero;
+    r = mco_build_work_mesh(kept, topo, &one, loops, loop_count, halfedges, &closed, &capped);
+    topo->face_component = saved;
+  }
+  free(zero);
+  if (r == MCO_OK) {
+    uint32_t *g = (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
+    uint32_t *o =
+        origin ? (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t))
+               : NULL;
+    if (!g || (origin && !o)) r = MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t f = 0; r == MCO_OK && f < kept->face_count; ++f) g[f] = group[f];
+    for (uint32_t f = 0; r == MCO_OK && o && f < closed.mesh.face_count; ++f)
+      o[f] = f < kept->face_count ? origin[f] : MCO_NONE;
+    uint32_t next = kept->face_count;
+    for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
+      if (loops[i].keep) continue;
+      uint32_t face = halfedges->data[loops[i].first] / 3;
+      for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
+    }
+    if (r == MCO_OK) {
+      w->mesh = closed.mesh;
+      w->group = g;
+      w->origin = o;
+      memset(&closed.mesh, 0, sizeof closed.mesh);
+    } else {
+      free(g);
+      free(o);
+    }
+  }
+  mco_work_free(&closed);
+  return r;
+}
+
 /* Removes the faces with removed[] != 0, cleans the mesh again (the order of
    faces stays; vertices where two rings met are split) and closes by a fan
    every boundary loop all of whose vertices were on removed faces. The
    working mesh's topology, face data and clusters are freed (they are the
    old mesh's); on failure the mesh too. */
 static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
-  uint32_t F = w->mesh.face_count;
   mco_result r = w->origin ? inherit_removed(w, removed) : MCO_OK;
   /* what was built on the mesh goes now (the caller builds it again for the
      new one): one mesh's worth of memory at a time */
@@ -619,35 +752,12 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   free(w->cluster);
   w->weight = w->centroid = NULL;
   w->cluster = NULL;
-  /* positions of the vertices of removed faces, sorted */
+  mco_mesh kept;
+  uint32_t *group = NULL, *origin = NULL;
+  double *cut = NULL;
   size_t cut_count = 0;
-  size_t removed_count = 0;
-  for (uint32_t f = 0; f < F; ++f) removed_count += removed[f] != 0;
-  double *cut_positions = (double *)mco_alloc_array(9 * removed_count + 1, sizeof(double));
-  /* the kept faces: the mesh itself, its faces (and their groups) moved up
-     over the removed ones */
-  mco_mesh kept = w->mesh;
-  uint32_t *group = w->group, *origin = w->origin;
-  memset(&w->mesh, 0, sizeof w->mesh);
-  w->group = NULL;
-  w->origin = NULL;
-  if (!cut_positions) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK) {
-    kept.face_count = 0;
-    for (uint32_t f = 0; f < F; ++f) {
-      const uint32_t *t = kept.indices + 3 * (size_t)f;
-      if (removed[f]) {
-        for (int k = 0; k < 3; ++k)
-          memcpy(cut_positions + 3 * cut_count++, kept.positions + 3 * (size_t)t[k],
-                 3 * sizeof(double));
-        continue;
-      }
-      memmove(kept.indices + 3 * (size_t)kept.face_count, t, 3 * sizeof(uint32_t));
-      if (origin) origin[kept.face_count] = origin[f];
-      group[kept.face_count++] = group[f];
-    }
-    qsort(cut_positions, cut_count, 3 * sizeof(double), compare_positions);
-  }
+  mco_result taken = take_out_rings(w, removed, &kept, &group, &origin, &cut, &cut_count);
+  if (r == MCO_OK) r = taken;
   /* clean again: the order of faces stays, vertices where rings met split */
   mco_topology topo;
   memset(&topo, 0, sizeof topo);
@@ -655,77 +765,54 @@ static mco_result remove_rings(mco_work *w, const uint8_t *removed) {
   if (r == MCO_OK) r = mco_clean_again_in_place(&kept, &topo);
   /* the groups follow the faces: the clean-up must have kept them all, in order */
   if (r == MCO_OK && kept.face_count != faces_kept) r = MCO_ERROR_INTERNAL;
-  if (r == MCO_OK) {
-    /* the loops to close: every vertex on a removed face */
-    mco_vec_u32 halfedges;
-    memset(&halfedges, 0, sizeof halfedges);
-    mco_boundary_loop *loops = NULL;
-    uint32_t loop_count = 0;
-    r = mco_find_loops(&kept, &topo, &halfedges, &loops, &loop_count);
-    for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
-      loops[i].keep = 1;
-      int all = 1;
-      for (uint32_t j = 0; j < loops[i].count && all; ++j) {
-        uint32_t h = halfedges.data[loops[i].first + j];
-        all = bsearch(kept.positions + 3 * (size_t)kept.indices[h], cut_positions, cut_count,
-                      3 * sizeof(double), compare_positions) != NULL;
-      }
-      loops[i].keep = !all;
-      loops[i].component = 0;
-    }
-    /* close them: the kept mesh with fans, as mco_build_work_mesh does */
-    if (r == MCO_OK) {
-      uint32_t one = 1, capped = 0;
-      mco_work closed;
-      memset(&closed, 0, sizeof closed);
-      /* every face in component 0 of a budget of one: mco_build_work_mesh keeps them all */
-      uint32_t *zero = (uint32_t *)mco_calloc_array((size_t)kept.face_count + 1, sizeof(uint32_t));
-      uint32_t *saved = topo.face_component;
-      if (!zero) r = MCO_ERROR_OUT_OF_MEMORY;
-      if (r == MCO_OK) {
-        topo.face_component = zero;
-        r = mco_build_work_mesh(&kept, &topo, &one, loops, loop_count, &halfedges, &closed,
-                                &capped);
-        topo.face_component = saved;
-      }
-      free(zero);
-      if (r == MCO_OK) {
-        /* the groups: kept faces keep theirs, each fan takes its loop's face's */
-        uint32_t *g =
-            (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1, sizeof(uint32_t));
-        /* the origins likewise, the fans none (they are no input face) */
-        uint32_t *o = origin ? (uint32_t *)mco_alloc_array((size_t)closed.mesh.face_count + 1,
-                                                           sizeof(uint32_t))
-                             : NULL;
-        if (!g || (origin && !o)) r = MCO_ERROR_OUT_OF_MEMORY;
-        for (uint32_t f = 0; r == MCO_OK && f < kept.face_count; ++f) g[f] = group[f];
-        for (uint32_t f = 0; r == MCO_OK && o && f < closed.mesh.face_count; ++f)
-          o[f] = f < kept.face_count ? origin[f] : MCO_NONE;
-        uint32_t next = kept.face_count;
-        for (uint32_t i = 0; r == MCO_OK && i < loop_count; ++i) {
-          if (loops[i].keep) continue;
-          uint32_t face = halfedges.data[loops[i].first] / 3;
-          for (uint32_t j = 0; j < loops[i].count; ++j) g[next++] = group[face];
-        }
-        if (r == MCO_OK) {
-          w->mesh = closed.mesh;
-          w->group = g;
-          w->origin = o;
-          memset(&closed.mesh, 0, sizeof closed.mesh);
-        } else {
-          free(g);
-          free(o);
-        }
-      }
-      mco_work_free(&closed);
-    }
-    free(loops);
-    free(halfedges.data);
-  }
+  mco_vec_u32 halfedges;
+  memset(&halfedges, 0, sizeof halfedges);
+  mco_boundary_loop *loops = NULL;
+  uint32_t loop_count = 0;
+  if (r == MCO_OK)
+    r = loops_to_close(&kept, &topo, cut, cut_count, &halfedges, &loops, &loop_count);
+  if (r == MCO_OK) r = close_loops(w, &kept, &topo, loops, loop_count, &halfedges, group, origin);
+  free(loops);
+  free(halfedges.data);
   mco_topology_free(&topo);
   mco_mesh_free(&kept);
   free(group);
   free(origin);
-  free(cut_positions);
+  free(cut);
   return r;
+}
+
+/* ---- what follows the input's faces ---- */
+
+mco_result mco_work_face_vertices(const mco_work *w, uint32_t clean_faces, uint32_t *face_map,
+                                  uint32_t input_faces) {
+  const uint32_t C = clean_faces;
+  uint32_t *vertex = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  double *largest = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  if (!vertex || !largest) {
+    free(vertex);
+    free(largest);
+    return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (uint32_t c = 0; c < C; ++c) vertex[c] = MCO_NONE, largest[c] = -1;
+  for (uint32_t f = 0; f < w->mesh.face_count; ++f) {
+    uint32_t c = w->origin[f];
+    if (c == MCO_NONE) continue;
+    const uint32_t *t = w->mesh.indices + 3 * (size_t)f;
+    double a = mco_triangle_area(w->mesh.positions + 3 * (size_t)t[0],
+                                 w->mesh.positions + 3 * (size_t)t[1],
+                                 w->mesh.positions + 3 * (size_t)t[2]);
+    if (a > largest[c]) largest[c] = a, vertex[c] = w->cluster[f];
+  }
+  for (uint32_t c = 0; c < C; ++c) {
+    if (largest[c] >= 0) continue;
+    uint32_t x = w->heir[c];
+    for (uint32_t steps = 0; x != MCO_NONE && largest[x] < 0 && steps < C; ++steps) x = w->heir[x];
+    vertex[c] = x != MCO_NONE && largest[x] >= 0 ? vertex[x] : MCO_NONE;
+  }
+  for (uint32_t i = 0; i < input_faces; ++i)
+    if (face_map[i] != MCO_NONE) face_map[i] = vertex[face_map[i]];
+  free(vertex);
+  free(largest);
+  return MCO_OK;
 }
