@@ -29,7 +29,8 @@ set(MCO_UNIT_TESTS
   sort                                              # common/
   text ply obj off stl file                         # io/
   stats weld topology clean demo                    # mesh/
-  split density features place collapse optimize    # coarsen/ (the stages, on small meshes)
+  budget split density features place collapse     # coarsen/ (the stages, on small meshes)
+  optimize repair
   compare                                           # measure/
   json_reports render html_report)                  # report/
 foreach(module ${MCO_UNIT_TESTS})
@@ -65,10 +66,14 @@ elseif(MCO_TSAN)
   set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=thread")
 endif()
 
-add_executable(test_cluster test_cluster.c)
-target_link_libraries(test_cluster PRIVATE meshcoarsen_static)
-target_compile_options(test_cluster PRIVATE ${MCO_WARNINGS})
-add_test(NAME cluster COMMAND test_cluster ${MCO_DATA_DIR})
+# the stages on real meshes (DATA_DIR/meshes)
+foreach(module refine init minimise dual)
+  add_executable(test_${module} test_${module}.c)
+  target_link_libraries(test_${module} PRIVATE mco_test_fixtures)
+  target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
+  add_test(NAME ${module} COMMAND test_${module} ${MCO_DATA_DIR})
+  set_tests_properties(${module} PROPERTIES FIXTURES_REQUIRED meshes)
+endforeach()
 
 add_executable(test_coarsen test_coarsen.c)
 target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
@@ -83,7 +88,7 @@ target_link_libraries(test_threads PRIVATE meshcoarsen_static)
 target_compile_options(test_threads PRIVATE ${MCO_WARNINGS})
 add_test(NAME threads COMMAND test_threads ${MCO_DATA_DIR})
 set_tests_properties(threads PROPERTIES TIMEOUT 900)
-set_tests_properties(real_meshes manifest cli cluster coarsen out_of_memory threads
+set_tests_properties(real_meshes manifest cli coarsen out_of_memory threads
                      PROPERTIES FIXTURES_REQUIRED meshes)
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel

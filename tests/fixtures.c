@@ -5,6 +5,7 @@
 #include "common/common.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -441,4 +442,112 @@ void cluster_centroid(const mco_mesh *m, const uint32_t *cluster, const double *
     total += weight[f];
   }
   for (int k = 0; k < 3; ++k) z[k] /= total > 0 ? total : 1;
+}
+
+/* ---- real meshes for the clusterings' tests ---- */
+
+int clusters_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F, uint32_t n) {
+  uint32_t *seen = (uint32_t *)calloc(n + 1, sizeof(uint32_t));
+  uint32_t *queue = (uint32_t *)malloc(sizeof(uint32_t) * (F + 1));
+  uint8_t *done = (uint8_t *)calloc(F + 1, 1);
+  int ok = 1;
+  for (uint32_t f = 0; f < F && ok; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE || done[f]) continue;
+    if (seen[c]) ok = 0; /* a second piece of the same cluster */
+    seen[c] = 1;
+    uint32_t head = 0, tail = 0;
+    queue[tail++] = f;
+    done[f] = 1;
+    while (head < tail) {
+      uint32_t g = queue[head++];
+      for (int j = 0; j < 3; ++j) {
+        uint32_t o = t->opposite[3 * g + j];
+        if (o == MCO_NONE || done[o / 3] || cluster[o / 3] != c) continue;
+        done[o / 3] = 1;
+        queue[tail++] = o / 3;
+      }
+    }
+  }
+  for (uint32_t c = 0; c < n && ok; ++c) ok = seen[c] != 0; /* none empty */
+  free(seen);
+  free(queue);
+  free(done);
+  return ok;
+}
+
+void change_clusters(const mco_topology *t, uint32_t F, uint32_t *cluster, uint32_t *count,
+                     int changes, int split, uint64_t *x) {
+  for (int k = 0; k < changes; ++k) {
+    uint64_t r = next_random(x);
+    uint32_t f = (uint32_t)(r % F), o = t->opposite[3 * f + (uint32_t)(r >> 40) % 3];
+    if (o != MCO_NONE && cluster[f] != MCO_NONE && cluster[o / 3] != MCO_NONE)
+      cluster[f] = cluster[o / 3];
+  }
+  if (!split) return;
+  uint32_t f = (uint32_t)(next_random(x) % F);
+  if (cluster[f] == MCO_NONE) return;
+  cluster[f] = *count;
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = t->opposite[3 * f + j];
+    if (o != MCO_NONE && cluster[o / 3] != MCO_NONE) cluster[o / 3] = *count;
+  }
+  ++*count;
+}
+
+const char *const real_clustering_names[REAL_CLUSTERINGS] = {
+    "bunny_lowpoly", "fandisk", "eight", "blobby_3cc", "bunny", "spider_dirty"};
+const uint32_t real_clustering_sizes[REAL_CLUSTERINGS] = {200, 1000, 80, 100, 2000, 60};
+
+mco_result real_clustering_load(real_clustering *r, const char *data_dir, const char *name,
+                                uint32_t n) {
+  memset(r, 0, sizeof *r);
+  char path[1024];
+  snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, name);
+  mco_error e;
+  mco_result res = mco_read(path, &r->raw, &e);
+  if (res == MCO_OK)
+    res = mco_clean_topology(&r->raw, NULL, &r->mesh, &r->report, &r->topology, NULL);
+  if (res != MCO_OK) {
+    fprintf(stderr, "%s: cannot be read and cleaned (%s)\n", path, mco_result_string(res));
+    return res;
+  }
+  const mco_mesh *m = &r->mesh;
+  uint32_t F = m->face_count, C = r->topology.component_count;
+  r->weight = (double *)checked_calloc(F, sizeof(double));
+  r->centroid = (double *)checked_calloc(3 * (size_t)F, sizeof(double));
+  r->area = (double *)checked_calloc(C, sizeof(double));
+  r->closed = (uint8_t *)checked_calloc(C, 1);
+  r->budget = (uint32_t *)checked_calloc(C, sizeof(uint32_t));
+  double centre[3], mean = r->report.result.area / F;
+  for (int k = 0; k < 3; ++k)
+    centre[k] = 0.5 * (r->report.result.bbox_min[k] + r->report.result.bbox_max[k]);
+  for (uint32_t f = 0; f < F; ++f) {
+    const double *a = mco_face_vertex(m, f, 0), *b = mco_face_vertex(m, f, 1),
+                 *c = mco_face_vertex(m, f, 2);
+    double w = mco_triangle_area(a, b, c);
+    r->weight[f] = w > 1e-9 * mean ? w : 1e-9 * mean;
+    for (int k = 0; k < 3; ++k) r->centroid[3 * f + k] = (a[k] + b[k] + c[k]) / 3 - centre[k];
+    r->area[r->topology.face_component[f]] += w;
+  }
+  for (uint32_t c = 0; c < C; ++c) r->closed[c] = r->report.components[c].boundary_loops == 0;
+  r->n = n;
+  r->budget_result = mco_cluster_budget(r->area, r->closed, C, n, r->budget);
+  mco_cluster_input in = {F,    m->indices, &r->topology, r->weight, r->centroid, 0,    NULL, 1,
+                          NULL, NULL,       NULL,         NULL,      NULL,        NULL, 0};
+  r->in = in;
+  return MCO_OK;
+}
+
+void real_clustering_free(real_clustering *r) {
+  free(r->weight);
+  free(r->centroid);
+  free(r->area);
+  free(r->closed);
+  free(r->budget);
+  mco_topology_free(&r->topology);
+  mco_clean_report_free(&r->report);
+  mco_mesh_free(&r->mesh);
+  mco_mesh_free(&r->raw);
+  memset(r, 0, sizeof *r);
 }

@@ -97,4 +97,37 @@ double distance2_to_faces(const mco_mesh *surface, const uint32_t *cluster, uint
 void cluster_centroid(const mco_mesh *m, const uint32_t *cluster, const double *weight, uint32_t c,
                       double *z);
 
+/* ---- real meshes for the clusterings' tests ---- */
+
+/* Every cluster of 0 .. n - 1 one piece through face adjacency, and none
+   empty. */
+int clusters_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F, uint32_t n);
+/* Random faces take a neighbour's cluster (`changes` times); with split,
+   a face and its neighbours also go to a new cluster (*count grows). */
+void change_clusters(const mco_topology *t, uint32_t F, uint32_t *cluster, uint32_t *count,
+                     int changes, int split, uint64_t *x);
+/* A real mesh read and cleaned, with its topology, and the clusterings'
+   input for n clusters: each face's weight (its area, floored at 1e-9 of
+   the mean), its centroid (centred on the box), and the budget per
+   component (of which `budget_result` is mco_cluster_budget's result). */
+typedef struct real_clustering {
+  mco_mesh raw, mesh;
+  mco_clean_report report;
+  mco_topology topology;
+  double *weight, *centroid, *area;
+  uint8_t *closed;
+  uint32_t *budget, n;
+  mco_result budget_result;
+  mco_cluster_input in;
+} real_clustering;
+/* Loads DATA_DIR/meshes/NAME.ply (data_dir and name); MCO_OK, or the
+   reader's or clean-up's result (the caller's CHECK fails loudly). */
+mco_result real_clustering_load(real_clustering *r, const char *data_dir, const char *name,
+                                uint32_t n);
+void real_clustering_free(real_clustering *r);
+/* The meshes and sizes the clusterings' tests run on. */
+enum { REAL_CLUSTERINGS = 6 };
+extern const char *const real_clustering_names[REAL_CLUSTERINGS];
+extern const uint32_t real_clustering_sizes[REAL_CLUSTERINGS];
+
 #endif

@@ -1,5 +1,5 @@
 /*
- * Tests of mco_cluster_split (coarsen/cluster.c), the split of the clusters at
+ * Tests of mco_cluster_split (coarsen/split.c), the split of the clusters at
  * fault in the dual's repair, on a jittered planar grid cut into blocks:
  * every selected cluster of two faces or more becomes two connected
  * clusters, the old id kept by the face farthest from its centroid and the

@@ -14,7 +14,7 @@
 
 /* The boundary half-edges after and before boundary half-edge h along its
    loop: the first face of an open fan has the boundary edge leaving the
-   vertex, the last the one arriving (topology.c). */
+   vertex, the last the one arriving (mesh/topology.c). */
 static inline uint32_t mco_boundary_next(const mco_cluster_input *in, uint32_t h) {
   const mco_topology *t = in->topology;
   uint32_t b = in->indices[h - h % 3 + (h % 3 + 1) % 3];

@@ -135,17 +135,17 @@ static inline void mco_triangle_normal(const double *a, const double *b, const d
 }
 
 /* Q = 6 / sqrt(3) * area / (half-perimeter * longest edge) of triangle
-   a b c, and its smallest angle in degrees (compare.c). */
+   a b c, and its smallest angle in degrees (geometry.c). */
 void mco_triangle_shape(const double *a, const double *b, const double *c, double *q,
                         double *smallest_angle_degrees);
 /* The smallest angle of triangle a b c in radians, 0 when an edge has no
-   length (compare.c). */
+   length (geometry.c). */
 double mco_triangle_smallest_angle(const double *a, const double *b, const double *c);
 /* The flip of edge u v, between triangles u v x and v u y, into u y x and
    y v x: 0 when a new triangle turns over against the pair's normal, else
    1 with the pair's smallest angle before and after, and (when `cosines`
    is not NULL) the cosines between the two triangles' normals before and
-   after (compare.c). */
+   after (geometry.c). */
 int mco_flip_geometry(const double *u, const double *v, const double *x, const double *y,
                       double *old_angle, double *new_angle, double *cosines);
 

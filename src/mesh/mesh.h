@@ -12,7 +12,7 @@
 /* The power of two by which the pipeline works on a mesh's coordinates:
    0 unless its largest coordinate or its extent lies outside 2^-40 ..
    2^40 (their squares and fourth powers would overflow or underflow), then
-   one that brings its extent near 1 (src/util.c). */
+   one that brings its extent near 1 (scale.c). */
 int mco_working_scale(const mco_mesh *mesh);
 /* x[i] *= 2^scale for count values (exact within the range of doubles). */
 void mco_scale_positions(double *x, size_t count, int scale);

@@ -45,7 +45,7 @@ void mco_json_kbool(mco_json_writer *j, const char *key, int value);
 int64_t mco_total_genus(const mco_clean_report *clean);
 const char *mco_init_name(mco_init init);
 const char *mco_placement_name(mco_placement placement);
-/* The seconds of the coarsening's stages, summed (report.c). */
+/* The seconds of the coarsening's stages, summed (json_reports.c). */
 double mco_coarsen_stage_seconds(const mco_coarsen_report *report);
 
 /* ---- pictures ---- */
