@@ -42,7 +42,7 @@ foreach(module ${MCO_UNIT_TESTS})
 endforeach()
 
 add_executable(test_meshes test_meshes.c)
-target_link_libraries(test_meshes PRIVATE meshcoarsen_static)
+target_link_libraries(test_meshes PRIVATE mco_test_fixtures)
 target_compile_options(test_meshes PRIVATE ${MCO_WARNINGS})
 add_test(NAME real_meshes COMMAND test_meshes ${MCO_DATA_DIR})
 set_tests_properties(real_meshes PROPERTIES TIMEOUT 1800)
@@ -75,26 +75,31 @@ foreach(module refine init minimise dual)
   set_tests_properties(${module} PROPERTIES FIXTURES_REQUIRED meshes)
 endforeach()
 
-add_executable(test_coarsen test_coarsen.c)
-target_link_libraries(test_coarsen PRIVATE meshcoarsen_static)
-target_compile_options(test_coarsen PRIVATE ${MCO_WARNINGS})
-add_test(NAME coarsen COMMAND test_coarsen ${MCO_DATA_DIR})
-add_test(NAME out_of_memory COMMAND test_coarsen ${MCO_DATA_DIR} --out-of-memory)
+# the coarsening as a whole, and every allocation of it failed in turn
+foreach(module coarsen out_of_memory)
+  add_executable(test_${module} test_${module}.c)
+  target_link_libraries(test_${module} PRIVATE mco_test_fixtures)
+  target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
+  add_test(NAME ${module} COMMAND test_${module} ${MCO_DATA_DIR})
+endforeach()
 
 # four threads at once on four real meshes, against the same calls made
 # one after the other (also under ThreadSanitizer: MCO_TSAN, scripts/test.sh)
 add_executable(test_threads test_threads.c)
-target_link_libraries(test_threads PRIVATE meshcoarsen_static)
+target_link_libraries(test_threads PRIVATE mco_test_fixtures)
 target_compile_options(test_threads PRIVATE ${MCO_WARNINGS})
 add_test(NAME threads COMMAND test_threads ${MCO_DATA_DIR})
 set_tests_properties(threads PROPERTIES TIMEOUT 900)
 set_tests_properties(real_meshes manifest cli coarsen out_of_memory threads
                      PROPERTIES FIXTURES_REQUIRED meshes)
+add_executable(test_sweep test_sweep.c)
+target_link_libraries(test_sweep PRIVATE mco_test_fixtures)
+target_compile_options(test_sweep PRIVATE ${MCO_WARNINGS})
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
 foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes
         fandisk hinge_cad igea nefertiti ogre pig_stl rotor spider_dirty suzanne_lowpoly demo)
-  add_test(NAME sweep_${mesh} COMMAND test_coarsen ${MCO_DATA_DIR} --sweep ${mesh})
+  add_test(NAME sweep_${mesh} COMMAND test_sweep ${MCO_DATA_DIR} ${mesh})
   set_tests_properties(sweep_${mesh} PROPERTIES LABELS slow FIXTURES_REQUIRED meshes)
 endforeach()
 

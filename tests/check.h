@@ -2,7 +2,8 @@
  * A minimal test harness shared by the C test programs: CHECK counts a
  * failure (with file and line) without stopping; each test is a static
  * function run by RUN; the runner ends with the line "N passed, M failed"
- * and a non-zero exit status when anything failed.
+ * and a non-zero exit status when anything failed. Every test program
+ * links fixtures.c, which holds the counters.
  */
 #ifndef MCO_TESTS_CHECK_H
 #define MCO_TESTS_CHECK_H
@@ -10,8 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static int check_failures_in_test = 0;
-static int tests_passed = 0, tests_failed = 0;
+/* The counters, in fixtures.c (so that the shared checks count too). */
+extern int check_failures_in_test, tests_passed, tests_failed;
 
 #define CHECK(cond)                                                            \
   do {                                                                         \

@@ -2,6 +2,7 @@
  * The small meshes and helpers the unit tests share (fixtures.h).
  */
 #include "fixtures.h"
+#include "check.h"
 #include "common/common.h"
 
 #include <math.h>
@@ -74,6 +75,101 @@ int brackets_balance(const char *text) {
     }
   }
   return depth == 0 && !in_string;
+}
+
+int check_failures_in_test = 0, tests_passed = 0, tests_failed = 0;
+
+/* ---- the coarsening's output ---- */
+
+int read_data_mesh(const char *data_dir, const char *name, mco_mesh *m) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, name);
+  mco_error e;
+  if (mco_read(path, m, &e) == MCO_OK) return 1;
+  fprintf(stderr, "*** missing mesh %s ***\n", path);
+  CHECK(0);
+  return 0;
+}
+
+void check_output(const char *what, const mco_mesh *out, uint32_t n,
+                  const mco_coarsen_report *rep) {
+  mco_mesh_stats s;
+  CHECK(mco_mesh_stats_compute(out, &s) == MCO_OK);
+  if (s.vertices != n || s.referenced_vertices != n || s.nonmanifold_edges ||
+      s.nonmanifold_vertices || s.degenerate_faces || s.duplicate_faces)
+    fprintf(stderr, "%s: V=%u used=%u nmE=%llu nmV=%u deg=%u dup=%u\n", what, s.vertices,
+            s.referenced_vertices, (unsigned long long)s.nonmanifold_edges, s.nonmanifold_vertices,
+            s.degenerate_faces, s.duplicate_faces);
+  CHECK_EQ_U(s.vertices, n);
+  CHECK_EQ_U(s.referenced_vertices, n);
+  CHECK_EQ_U(s.nonmanifold_edges, 0);
+  CHECK_EQ_U(s.nonmanifold_vertices, 0);
+  CHECK_EQ_U(s.degenerate_faces, 0);
+  CHECK_EQ_U(s.duplicate_faces, 0);
+  mco_mesh again;
+  mco_clean_report cr;
+  CHECK(mco_clean(out, NULL, &again, &cr) == MCO_OK);
+  CHECK_EQ_U(cr.flipped_faces, 0);
+  CHECK_EQ_U(cr.orientation_cuts, 0);
+  CHECK_EQ_U(again.vertex_count, n);
+  mco_clean_report_free(&cr);
+  mco_mesh_free(&again);
+  /* strictly falling energy at every pass that moved (the last may not) */
+  for (uint32_t i = 1; i < rep->passes; ++i)
+    if (i + 1 < rep->passes || rep->energy_per_pass[i] != rep->energy_per_pass[i - 1])
+      CHECK(rep->energy_per_pass[i] < rep->energy_per_pass[i - 1]);
+  CHECK(rep->energy_final <= rep->energy_initial);
+}
+
+int same_mesh(const mco_mesh *a, const mco_mesh *b) {
+  return a->vertex_count == b->vertex_count && a->face_count == b->face_count &&
+         (!a->vertex_count ||
+          memcmp(a->positions, b->positions, 24 * (size_t)a->vertex_count) == 0) &&
+         (!a->face_count || memcmp(a->indices, b->indices, 12 * (size_t)a->face_count) == 0);
+}
+
+void check_near_input(const char *what, const mco_mesh *input, const mco_mesh *out, uint32_t n,
+                      double area) {
+  mco_compare_result c;
+  CHECK(mco_compare(input, out, 0, 1, &c) == MCO_OK); /* the vertices only */
+  double D = mco_cluster_diameter(area, n);
+  double far = c.hausdorff_mesh_to_reference_pct / 100 * c.diagonal;
+  if (!(far <= D)) fprintf(stderr, "%s: a vertex %g from the input, D = %g\n", what, far, D);
+  CHECK(far <= D);
+}
+
+shape shape_of(const mco_mesh *m) {
+  shape s = {0, m->face_count, m->vertex_count, 0, 0, 0};
+  mco_component *c = NULL;
+  CHECK(mco_mesh_components(m, &c, &s.components) == MCO_OK);
+  for (uint32_t i = 0; c && i < s.components; ++i)
+    s.genus += c[i].genus, s.loops += c[i].boundary_loops;
+  mco_free(c);
+  for (uint32_t f = 0; f < m->face_count; ++f) {
+    const double *a = m->positions + 3 * (size_t)m->indices[3 * (size_t)f],
+                 *b = m->positions + 3 * (size_t)m->indices[3 * (size_t)f + 1],
+                 *d = m->positions + 3 * (size_t)m->indices[3 * (size_t)f + 2];
+    s.volume += (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                 a[2] * (b[0] * d[1] - b[1] * d[0])) /
+                6;
+  }
+  return s;
+}
+
+void make_torus_tube(double R, double r, uint32_t nu, uint32_t nv, mco_mesh *m) {
+  CHECK(mco_mesh_alloc(m, nu * nv, 2 * nu * nv) == MCO_OK);
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      double u = 6.283185307179586 * i / nu, v = 6.283185307179586 * j / nv;
+      double *p = m->positions + 3 * (size_t)(i * nv + j);
+      p[0] = (R + r * cos(v)) * cos(u), p[1] = (R + r * cos(v)) * sin(u), p[2] = r * sin(v);
+    }
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      uint32_t a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
+               d = i * nv + (j + 1) % nv, *t = m->indices + 6 * (size_t)a;
+      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
+    }
 }
 
 /* ---- meshes for the stages' tests ---- */

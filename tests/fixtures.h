@@ -32,6 +32,34 @@ mco_result read_text(const char *text, mco_format format, mco_mesh *m, mco_error
    strings closed and nothing after it. */
 int brackets_balance(const char *text);
 
+/* ---- the coarsening's output (checks that count in check.h) ---- */
+
+/* Reads DATA_DIR/meshes/NAME.ply; a missing mesh fails loudly (0). */
+int read_data_mesh(const char *data_dir, const char *name, mco_mesh *m);
+/* The output is what mco_coarsen promises: exactly n vertices, all used,
+   manifold, no degenerate or duplicate face, oriented (a clean-up flips
+   nothing), and the report's energy fell strictly at every pass that
+   moved. */
+void check_output(const char *what, const mco_mesh *out, uint32_t n, const mco_coarsen_report *rep);
+/* A torus of radii R (ring) and r (tube), nu by nv vertices, faces
+   outward, into *m. */
+void make_torus_tube(double R, double r, uint32_t nu, uint32_t nv, mco_mesh *m);
+/* 1 when a and b are the same mesh, bit for bit. */
+int same_mesh(const mco_mesh *a, const mco_mesh *b);
+/* No output vertex farther from the input surface than one cluster
+   diameter D = 2 sqrt(A / (pi n)) (the input's area shared by the n
+   vertices). */
+void check_near_input(const char *what, const mco_mesh *input, const mco_mesh *out, uint32_t n,
+                      double area);
+/* Components, their genus and boundary loops summed, and the signed
+   volume: what the optimisation at fixed n must not change. */
+typedef struct shape {
+  uint32_t components, faces, vertices;
+  int64_t genus, loops;
+  double volume;
+} shape;
+shape shape_of(const mco_mesh *m);
+
 /* ---- meshes for the stages' tests ---- */
 
 /* A copy of a mesh. */

@@ -1,284 +1,25 @@
 /*
- * Tests of the coarsening (mco_coarsen) and of the measures (mco_compare).
- * The sweep (--sweep MESH...): every mesh of DATA_DIR/meshes and the demo mesh
- * at its minimum, 1%, 5%, 20%, 200, 1000 and 3000 vertices (those in
- * range) gives a mesh of exactly n vertices, every one used, without
- * non-manifold edge or vertex, degenerate or duplicate face, consistently
- * oriented, no two vertices at one position (a clean-up flips and welds
- * nothing), no vertex farther from the input than one cluster diameter,
- * with an energy that fell strictly at every pass that moved; no case may
- * fail. The same run twice gives the same bytes; n out of range is
- * MCO_ERROR_RANGE. --out-of-memory: every allocation of a run failed in
- * turn gives MCO_ERROR_OUT_OF_MEMORY (or, where the failure costs nothing,
- * the same bytes). compare: an icosahedron against itself (distance 0,
- * Q = 1), a sphere against a copy scaled by 1.1 (about 10% of the radius),
- * two crossing triangles (one self-intersection). The closed meshes at
- * n = 80 (and 200) keep their genus and components, with the default and
- * with every handle kept; cheese keeps its handles; on the bunny every
- * cluster has one outer curve, and mco_coarsen_consume gives the same
- * mesh; a torus thinner than the clusters has its handle cut once, a
- * thick one keeps it; the dragon at 20,000 is valid. The output vertex of
- * each input face (keep_face_vertex, --face-vertex alone) on the demo mesh,
- * real, dirty and multi-component meshes, a dropped component and a cut
- * handle: see check_face_vertex.
+ * The coarsening as a whole (mco_coarsen, coarsen/coarsen.c) on real and
+ * made meshes: the closed meshes at n = 80 (and 200) keep their genus and
+ * components, with the default and with every handle kept; cheese keeps its
+ * handles; on the bunny every cluster has one outer curve, and
+ * mco_coarsen_consume gives the same mesh; a torus thinner than the clusters
+ * has its handle cut once, a thick one keeps it; the dragon at 20,000 is
+ * valid; coordinates far from unit size give the same mesh scaled; --adapt
+ * grades the sizes by the curvature; the sharp edges of a cube are followed;
+ * the output vertex of each input face (keep_face_vertex, --face-vertex
+ * alone) on the demo mesh, real, dirty and multi-component meshes, a dropped
+ * component and a cut handle: see check_face_vertex.
  */
 #include "check.h"
-#include "report/report.h"
+#include "fixtures.h"
 
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *data_dir;
-static int successes = 0;
-
-/* The output is what mco_coarsen promises. */
-static void check_output(const char *what, const mco_mesh *out, uint32_t n,
-                         const mco_coarsen_report *rep) {
-  mco_mesh_stats s;
-  CHECK(mco_mesh_stats_compute(out, &s) == MCO_OK);
-  if (s.vertices != n || s.referenced_vertices != n || s.nonmanifold_edges ||
-      s.nonmanifold_vertices || s.degenerate_faces || s.duplicate_faces)
-    fprintf(stderr, "%s: V=%u used=%u nmE=%llu nmV=%u deg=%u dup=%u\n", what, s.vertices,
-            s.referenced_vertices, (unsigned long long)s.nonmanifold_edges, s.nonmanifold_vertices,
-            s.degenerate_faces, s.duplicate_faces);
-  CHECK_EQ_U(s.vertices, n);
-  CHECK_EQ_U(s.referenced_vertices, n);
-  CHECK_EQ_U(s.nonmanifold_edges, 0);
-  CHECK_EQ_U(s.nonmanifold_vertices, 0);
-  CHECK_EQ_U(s.degenerate_faces, 0);
-  CHECK_EQ_U(s.duplicate_faces, 0);
-  mco_mesh again;
-  mco_clean_report cr;
-  CHECK(mco_clean(out, NULL, &again, &cr) == MCO_OK);
-  CHECK_EQ_U(cr.flipped_faces, 0);
-  CHECK_EQ_U(cr.orientation_cuts, 0);
-  CHECK_EQ_U(again.vertex_count, n);
-  mco_clean_report_free(&cr);
-  mco_mesh_free(&again);
-  /* strictly falling energy at every pass that moved (the last may not) */
-  for (uint32_t i = 1; i < rep->passes; ++i)
-    if (i + 1 < rep->passes || rep->energy_per_pass[i] != rep->energy_per_pass[i - 1])
-      CHECK(rep->energy_per_pass[i] < rep->energy_per_pass[i - 1]);
-  CHECK(rep->energy_final <= rep->energy_initial);
-}
-
-/* 1 when a and b are the same mesh, bit for bit. */
-static int same_mesh(const mco_mesh *a, const mco_mesh *b) {
-  return a->vertex_count == b->vertex_count && a->face_count == b->face_count &&
-         memcmp(a->positions, b->positions, 24 * (size_t)a->vertex_count) == 0 &&
-         memcmp(a->indices, b->indices, 12 * (size_t)a->face_count) == 0;
-}
-
-/* Reads DATA_DIR/meshes/NAME.ply; a missing mesh fails loudly. */
-static int read_mesh(const char *name, mco_mesh *m) {
-  char path[1024];
-  snprintf(path, sizeof path, "%s/meshes/%s.ply", data_dir, name);
-  mco_error e;
-  if (mco_read(path, m, &e) == MCO_OK) return 1;
-  fprintf(stderr, "*** missing mesh %s ***\n", path);
-  CHECK(0);
-  return 0;
-}
-
-/* No output vertex farther from the input surface than one cluster
-   diameter D = 2 sqrt(A / (pi n)) (the input's area shared by the n
-   vertices). */
-static void check_near_input(const char *what, const mco_mesh *input, const mco_mesh *out,
-                             uint32_t n, double area) {
-  mco_compare_result c;
-  CHECK(mco_compare(input, out, 0, 1, &c) == MCO_OK); /* the vertices only */
-  double D = 2 * sqrt(area / (3.14159265358979323846 * n));
-  double far = c.hausdorff_mesh_to_reference_pct / 100 * c.diagonal;
-  if (!(far <= D)) fprintf(stderr, "%s: a vertex %g from the input, D = %g\n", what, far, D);
-  CHECK(far <= D);
-}
-
-/* One mesh of the sweep at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
-   vertices (those in range): every case valid, none refused. */
-/* Components, their genus and boundary loops summed, and the signed
-   volume: what the optimisation at fixed n must not change. */
-typedef struct shape {
-  uint32_t components, faces, vertices;
-  int64_t genus, loops;
-  double volume;
-} shape;
-
-static shape shape_of(const mco_mesh *m) {
-  shape s = {0, m->face_count, m->vertex_count, 0, 0, 0};
-  mco_component *c = NULL;
-  CHECK(mco_mesh_components(m, &c, &s.components) == MCO_OK);
-  for (uint32_t i = 0; c && i < s.components; ++i)
-    s.genus += c[i].genus, s.loops += c[i].boundary_loops;
-  mco_free(c);
-  for (uint32_t f = 0; f < m->face_count; ++f) {
-    const double *a = m->positions + 3 * (size_t)m->indices[3 * (size_t)f],
-                 *b = m->positions + 3 * (size_t)m->indices[3 * (size_t)f + 1],
-                 *d = m->positions + 3 * (size_t)m->indices[3 * (size_t)f + 2];
-    s.volume += (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
-                 a[2] * (b[0] * d[1] - b[1] * d[0])) /
-                6;
-  }
-  return s;
-}
-
-/* The optimisation at fixed n against the dual as placed (--optimize 0):
-   the same vertex and face counts, components, genus, boundary loops, and
-   orientation (the signed volume of a closed mesh keeps its sign); and its
-   triangles no worse (Q mean). */
-static void check_optimize_keeps(const char *what, const mco_mesh *m, const mco_coarsen_options *o,
-                                 const mco_mesh *optimized) {
-  mco_coarsen_options dual_options = *o;
-  dual_options.optimize_rounds = -1;
-  mco_mesh dual;
-  mco_coarsen_report rep;
-  CHECK(mco_coarsen(m, &dual_options, &dual, &rep) == MCO_OK);
-  CHECK_EQ_U(rep.optimize_rounds, 0);
-  shape a = shape_of(&dual), b = shape_of(optimized);
-  if (a.components != b.components || a.genus != b.genus || a.loops != b.loops ||
-      a.faces != b.faces)
-    fprintf(stderr,
-            "%s: optimisation changed the mesh: %u/%u components, genus %lld/%lld, loops "
-            "%lld/%lld, faces %u/%u\n",
-            what, a.components, b.components, (long long)a.genus, (long long)b.genus,
-            (long long)a.loops, (long long)b.loops, a.faces, b.faces);
-  CHECK_EQ_U(a.vertices, b.vertices);
-  CHECK_EQ_U(a.faces, b.faces);
-  CHECK_EQ_U(a.components, b.components);
-  CHECK(a.genus == b.genus);
-  CHECK(a.loops == b.loops);
-  if (a.loops == 0) CHECK((a.volume > 0) == (b.volume > 0));
-  mco_compare_result qa, qb;
-  CHECK(mco_compare(m, &dual, 1000, 1, &qa) == MCO_OK);
-  CHECK(mco_compare(m, optimized, 1000, 1, &qb) == MCO_OK);
-  if (!(qb.q_mean >= qa.q_mean - 0.005))
-    fprintf(stderr, "%s: Q mean %.4f after the optimisation, %.4f before\n", what, qb.q_mean,
-            qa.q_mean);
-  CHECK(qb.q_mean >= qa.q_mean - 0.005);
-  mco_mesh_free(&dual);
-  mco_coarsen_report_free(&rep);
-}
-
-static void coarsen_sweep(const char *name, const mco_mesh *m) {
-  uint32_t n_min = 0, n_max = 0;
-  CHECK(mco_coarsen_range(m, NULL, &n_min, &n_max) == MCO_OK);
-  /* out of range: refused, with the range in the report */
-  mco_coarsen_options o;
-  memset(&o, 0, sizeof o);
-  mco_mesh out;
-  mco_coarsen_report rep;
-  o.n = n_min - 1;
-  CHECK(mco_coarsen(m, &o, &out, &rep) == MCO_ERROR_RANGE);
-  CHECK_EQ_U(rep.n_min, n_min);
-  mco_coarsen_report_free(&rep);
-  o.n = n_max + 1;
-  CHECK(mco_coarsen(m, &o, &out, &rep) == MCO_ERROR_RANGE);
-  mco_coarsen_report_free(&rep);
-  mco_mesh cleaned;
-  mco_clean_report cr;
-  CHECK(mco_clean(m, NULL, &cleaned, &cr) == MCO_OK);
-  uint32_t referenced = cr.result.referenced_vertices;
-  double area = cr.result.area;
-  mco_clean_report_free(&cr);
-  mco_mesh_free(&cleaned);
-  static const char *const levels[] = {"min", "1%", "5%", "20%", "200", "1000", "3000"};
-  static const double shares[] = {0, 0.01, 0.05, 0.2, 0, 0, 0};
-  static const uint32_t counts[] = {0, 0, 0, 0, 200, 1000, 3000};
-  for (int l = 0; l < 7; ++l) {
-    memset(&o, 0, sizeof o);
-    uint32_t n = l == 0 ? n_min : counts[l] ? counts[l] : (uint32_t)(shares[l] * referenced + 0.5);
-    if (counts[l] && n > n_max) continue;
-    if (n < n_min) n = n_min; /* a share below the minimum: the minimum */
-    if (shares[l] > 0 && n > n_min)
-      o.share = shares[l]; /* as mco_coarsen rounds it */
-    else
-      o.n = n;
-    char what[256];
-    snprintf(what, sizeof what, "%s at %s", name, levels[l]);
-    mco_result r = mco_coarsen(m, &o, &out, &rep);
-    if (r != MCO_OK) printf("  %-28s %s\n", what, mco_result_string(r));
-    CHECK(r == MCO_OK);
-    if (r != MCO_OK) {
-      CHECK(out.vertex_count == 0 && out.positions == NULL);
-      mco_coarsen_report_free(&rep);
-      continue;
-    }
-    ++successes;
-    CHECK_EQ_U(rep.n, n);
-    printf(
-        "  %-28s n=%u faces=%u passes=%u repair rounds=%u clusters added=%u genus cut=%u "
-        "holes closed=%u\n",
-        what, rep.n, out.face_count, rep.passes, rep.repair_rounds, rep.clusters_added,
-        rep.handles_cut, rep.holes_closed);
-    check_output(what, &out, n, &rep);
-    check_near_input(what, m, &out, n, area);
-    if (l == 2) {
-      check_optimize_keeps(what, m, &o, &out);
-      /* the same run again: the same mesh, bit for bit */
-      mco_mesh twice;
-      mco_coarsen_report rep2;
-      CHECK(mco_coarsen(m, &o, &twice, &rep2) == MCO_OK);
-      CHECK(same_mesh(&twice, &out));
-      mco_mesh_free(&twice);
-      mco_coarsen_report_free(&rep2);
-      /* adaptive density: exactly n and valid too */
-      mco_coarsen_options adaptive = o;
-      adaptive.adapt = 2;
-      snprintf(what, sizeof what, "%s at %s, adapt 2", name, levels[l]);
-      CHECK(mco_coarsen(m, &adaptive, &twice, &rep2) == MCO_OK);
-      check_output(what, &twice, n, &rep2);
-      check_near_input(what, m, &twice, n, area);
-      mco_mesh_free(&twice);
-      mco_coarsen_report_free(&rep2);
-    }
-    mco_mesh_free(&out);
-    mco_coarsen_report_free(&rep);
-  }
-}
-
-static void coarsen_mesh(const char *name) {
-  mco_mesh m;
-  if (!read_mesh(name, &m)) return;
-  coarsen_sweep(name, &m);
-  mco_mesh_free(&m);
-}
-
-/* the sweep on the meshes named on the command line (all of DATA_DIR/meshes
-   and the demo mesh when none is) */
-static const char *const *sweep_names;
-static int sweep_count;
-
-static void test_sweep(void) {
-  static const char *const all[] = {"armadillo_26k",
-                                    "blobby_3cc",
-                                    "bunny",
-                                    "bunny_lowpoly",
-                                    "cheese",
-                                    "dragon",
-                                    "eight",
-                                    "elephant_holes",
-                                    "fandisk",
-                                    "hinge_cad",
-                                    "igea",
-                                    "nefertiti",
-                                    "ogre",
-                                    "pig_stl",
-                                    "rotor",
-                                    "spider_dirty",
-                                    "suzanne_lowpoly",
-                                    "demo"};
-  const char *const *names = sweep_count ? sweep_names : all;
-  int count = sweep_count ? sweep_count : (int)(sizeof all / sizeof all[0]);
-  for (int i = 0; i < count; ++i) {
-    if (strcmp(names[i], "demo") == 0) {
-      mco_mesh demo;
-      CHECK(mco_demo_mesh(NULL, &demo) == MCO_OK);
-      coarsen_sweep("demo", &demo);
-      mco_mesh_free(&demo);
-    } else {
-      coarsen_mesh(names[i]);
-    }
-  }
-  printf("  %d coarsened\n", successes);
-}
 
 /* Every cluster has one outer curve: the edges between its faces and other
    clusters' (or the input boundary) form one connected curve, counted as
@@ -342,7 +83,7 @@ static void check_one_outer_curve(const char *what, const mco_coarsen_report *re
 /* the bunny at the sizes the issue names */
 static void test_bunny_sizes(void) {
   mco_mesh m;
-  if (!read_mesh("bunny", &m)) return;
+  if (!read_data_mesh(data_dir, "bunny", &m)) return;
   static const uint32_t sizes[] = {100, 2000, 10000};
   for (int i = 0; i < 3; ++i) {
     mco_coarsen_options o;
@@ -391,7 +132,7 @@ static void test_topology_kept(void) {
                {"rotor", 80},   {"rotor", 200},    {"bunny_lowpoly", 80}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
     mco_mesh m;
-    if (!read_mesh(cases[i].name, &m)) continue;
+    if (!read_data_mesh(data_dir, cases[i].name, &m)) continue;
     mco_coarsen_options o;
     memset(&o, 0, sizeof o);
     o.n = cases[i].n;
@@ -448,7 +189,7 @@ static void test_topology_min_handle(void) {
   int tried = 0;
   for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
     mco_mesh m;
-    if (!read_mesh(names[i], &m)) continue;
+    if (!read_data_mesh(data_dir, names[i], &m)) continue;
     mco_mesh cleaned;
     mco_clean_report cr;
     CHECK(mco_clean(&m, NULL, &cleaned, &cr) == MCO_OK);
@@ -482,7 +223,7 @@ static void test_topology_min_handle(void) {
   }
   CHECK(tried >= 8); /* the closed meshes of DATA_DIR/meshes */
   mco_mesh cheese;
-  if (!read_mesh("cheese", &cheese)) return;
+  if (!read_data_mesh(data_dir, "cheese", &cheese)) return;
   static const struct {
     double share, min_handle;
     int64_t at_least;
@@ -512,23 +253,6 @@ static void test_topology_min_handle(void) {
   mco_mesh_free(&cheese);
 }
 
-/* A torus of radii R and r, nu by nv vertices, faces outward. */
-static void torus(double R, double r, uint32_t nu, uint32_t nv, mco_mesh *m) {
-  CHECK(mco_mesh_alloc(m, nu * nv, 2 * nu * nv) == MCO_OK);
-  for (uint32_t i = 0; i < nu; ++i)
-    for (uint32_t j = 0; j < nv; ++j) {
-      double u = 6.283185307179586 * i / nu, v = 6.283185307179586 * j / nv;
-      double *p = m->positions + 3 * (size_t)(i * nv + j);
-      p[0] = (R + r * cos(v)) * cos(u), p[1] = (R + r * cos(v)) * sin(u), p[2] = r * sin(v);
-    }
-  for (uint32_t i = 0; i < nu; ++i)
-    for (uint32_t j = 0; j < nv; ++j) {
-      uint32_t a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
-               d = i * nv + (j + 1) % nv, *t = m->indices + 6 * (size_t)a;
-      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
-    }
-}
-
 /* The cuts of thin handles: with --min-handle 3 (disks of perimeter 3 D,
    which close around loops up to about 3 D / pi), a torus whose tube is
    0.8 D around has it cut once (the scan finds rings all along the tube;
@@ -543,7 +267,7 @@ static void test_handle_cuts(void) {
   } cases[] = {{0.04, 3, 1600, 12, 1, 0}, {0.35, 3, 64, 24, 0, 1}, {0.04, -1, 1600, 12, 0, 1}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
     mco_mesh m, out;
-    torus(1, cases[i].r, cases[i].nu, cases[i].nv, &m);
+    make_torus_tube(1, cases[i].r, cases[i].nu, cases[i].nv, &m);
     mco_coarsen_options o;
     memset(&o, 0, sizeof o);
     o.n = 20;
@@ -572,7 +296,7 @@ static void test_handle_cuts(void) {
 /* the dragon at 20,000 (the benchmark's largest case) */
 static void test_dragon(void) {
   mco_mesh m;
-  if (!read_mesh("dragon", &m)) return;
+  if (!read_data_mesh(data_dir, "dragon", &m)) return;
   mco_coarsen_options o;
   memset(&o, 0, sizeof o);
   o.n = 20000;
@@ -587,78 +311,6 @@ static void test_dragon(void) {
   mco_coarsen_report_free(&rep);
   mco_mesh_free(&m);
 }
-
-/* Out of memory at any allocation: MCO_ERROR_OUT_OF_MEMORY, no output, and
-   nothing leaked (LeakSanitizer says so in the sanitizer build). The k-th
-   allocation of a run fails, for every k up to the run's count; where a
-   failure costs nothing (a shrinking reallocation kept at its old size) the
-   run succeeds with the same bytes as without it, else it must report
-   the lack of memory. */
-static void out_of_memory_mesh(const char *name, mco_mesh *given, uint32_t n, double min_handle,
-                               int keep_face_vertex) {
-  mco_mesh m = *given;
-  mco_coarsen_options o;
-  memset(&o, 0, sizeof o);
-  o.n = n;
-  o.min_handle = min_handle;
-  o.keep_face_vertex = keep_face_vertex;
-  o.clean.threads = 1;
-  mco_mesh base, out;
-  mco_coarsen_report rep;
-  mco_alloc_failure_after(0);
-  CHECK(mco_coarsen(&m, &o, &base, &rep) == MCO_OK);
-  uint64_t total = mco_alloc_count();
-  mco_coarsen_report_free(&rep);
-  uint64_t wrong = 0, harmless = 0;
-  for (uint64_t k = 1; k <= total; ++k) {
-    mco_alloc_failure_after(k);
-    mco_result r = mco_coarsen(&m, &o, &out, &rep);
-    int ok = r == MCO_ERROR_OUT_OF_MEMORY && !out.positions && !out.indices;
-    if (r == MCO_OK) {
-      ok = same_mesh(&out, &base);
-      harmless += ok;
-      mco_mesh_free(&out);
-    }
-    if (!ok && !wrong)
-      fprintf(stderr, "%s: allocation %llu of %llu failed: %s\n", name, (unsigned long long)k,
-              (unsigned long long)total, mco_result_string(r));
-    wrong += !ok;
-    mco_coarsen_report_free(&rep);
-  }
-  mco_alloc_failure_after(0);
-  printf(
-      "  %s at %u: %llu allocations failed in turn: %llu out of memory, %llu harmless, "
-      "%llu wrong\n",
-      name, n, (unsigned long long)total, (unsigned long long)(total - harmless - wrong),
-      (unsigned long long)harmless, (unsigned long long)wrong);
-  CHECK_EQ_U(wrong, 0);
-  CHECK(harmless < total / 4);
-  mco_mesh_free(&base);
-}
-
-static void out_of_memory_case(const char *name, uint32_t n, double min_handle,
-                               int keep_face_vertex) {
-  mco_mesh m;
-  if (!read_mesh(name, &m)) return;
-  out_of_memory_mesh(name, &m, n, min_handle, keep_face_vertex);
-  mco_mesh_free(&m);
-}
-
-static void test_out_of_memory(void) {
-  out_of_memory_case("eight", 30, -1, 0);         /* splits and collapses, every handle kept */
-  out_of_memory_case("eight", 6, 0, 0);           /* handles cut before clustering */
-  out_of_memory_case("rotor", 8, 0, 0);           /* a handle cut on the coarse mesh */
-  out_of_memory_case("suzanne_lowpoly", 3, 0, 0); /* components dropped, the last one opened */
-  /* the map of faces too: through cuts, and a repeated face */
-  out_of_memory_case("eight", 6, 0, 1);
-  out_of_memory_case("suzanne_lowpoly", 3, 0, 1);
-  mco_mesh m;
-  torus(1, 0.08, 30, 6, &m); /* a ring cut out before clustering */
-  out_of_memory_mesh("thin torus", &m, 8, 3, 1);
-  mco_mesh_free(&m);
-}
-
-/* ---- the output vertex of each input face ---- */
 
 /* The largest ratios to D met by the map's checks, over every case (printed
    at the end). */
@@ -920,9 +572,8 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
 /* A unit sphere (an icosphere of 5,120 faces) and, far from it, a sphere
    of a hundredth of its radius: at a small n the little one has no budget
    and is dropped. */
-static mco_mesh icosphere(int subdivisions, double scale);
 static void sphere_and_speck(mco_mesh *m) {
-  mco_mesh big = icosphere(4, 1), small = icosphere(1, 0.01);
+  mco_mesh big = make_icosphere(4, 1), small = make_icosphere(1, 0.01);
   CHECK(mco_mesh_alloc(m, big.vertex_count + small.vertex_count,
                        big.face_count + small.face_count) == MCO_OK);
   memcpy(m->positions, big.positions, 24 * (size_t)big.vertex_count);
@@ -942,7 +593,7 @@ static void sphere_and_speck(mco_mesh *m) {
    face also as a copy on copies of its vertices (welded back onto them);
    source[f] is the sphere's face that face f is (MCO_NONE: degenerate). */
 static void dirty_sphere(mco_mesh *m, uint32_t *source) {
-  mco_mesh s = icosphere(3, 1);
+  mco_mesh s = make_icosphere(3, 1);
   uint32_t F = s.face_count, V = s.vertex_count, repeats = 0, copies = 0;
   for (uint32_t f = 0; f < F; ++f) repeats += f % 7 == 0, copies += f % 11 == 0;
   uint32_t degenerate = 12;
@@ -1005,7 +656,7 @@ static void test_face_vertex(void) {
                {"eight", 30, -1},        {"eight", 6, 0},        {"rotor", 8, 0},
                {"suzanne_lowpoly", 3, 0}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-    if (!read_mesh(cases[i].name, &m)) continue;
+    if (!read_data_mesh(data_dir, cases[i].name, &m)) continue;
     char what[64];
     snprintf(what, sizeof what, "%s at %u", cases[i].name, cases[i].n);
     o.n = cases[i].n;
@@ -1048,7 +699,7 @@ static void test_face_vertex(void) {
   mco_mesh_free(&m);
   /* a torus thinner than the clusters: a ring cut out, its faces mapped
      like their neighbours' */
-  torus(1, 0.04, 1600, 12, &m);
+  make_torus_tube(1, 0.04, 1600, 12, &m);
   o.n = 60;
   o.min_handle = 3;
   check_face_vertex("thin torus at 60", &m, &o);
@@ -1057,191 +708,11 @@ static void test_face_vertex(void) {
          FACE_VERTEX_FACE_BOUND, face_vertex_worst_pool, FACE_VERTEX_POOL_BOUND);
 }
 
-/* ---- the collapse stage on its own ---- */
-
-typedef struct soup {
-  double p[3 * 256];
-  uint32_t t[3 * 512];
-  uint32_t V, T;
-} soup;
-
-static uint32_t soup_vertex(soup *s, double x, double y, double z) {
-  s->p[3 * s->V] = x, s->p[3 * s->V + 1] = y, s->p[3 * s->V + 2] = z;
-  return s->V++;
-}
-
-static void soup_face(soup *s, uint32_t a, uint32_t b, uint32_t c) {
-  s->t[3 * s->T] = a, s->t[3 * s->T + 1] = b, s->t[3 * s->T + 2] = c, s->T++;
-}
-
-/* the 7-vertex torus (no edge of it can collapse) */
-static void soup_k7(soup *s, double ox) {
-  uint32_t b = s->V;
-  for (int i = 0; i < 7; ++i)
-    soup_vertex(s, ox + cos(6.283185307179586 * i / 7) * (1 + 0.3 * (i % 2)),
-                sin(6.283185307179586 * i / 7), 0.2 * (i % 3));
-  for (uint32_t i = 0; i < 7; ++i) {
-    soup_face(s, b + i, b + (i + 1) % 7, b + (i + 3) % 7);
-    soup_face(s, b + i, b + (i + 3) % 7, b + (i + 2) % 7);
-  }
-}
-
-/* an open tube of u rings of v vertices (an annulus) */
-static void soup_tube(soup *s, double ox, uint32_t u, uint32_t v) {
-  uint32_t b = s->V;
-  for (uint32_t i = 0; i < u; ++i)
-    for (uint32_t j = 0; j < v; ++j)
-      soup_vertex(s, ox + cos(6.283185307179586 * j / v), sin(6.283185307179586 * j / v), 0.5 * i);
-  for (uint32_t i = 0; i + 1 < u; ++i)
-    for (uint32_t j = 0; j < v; ++j) {
-      uint32_t a = b + i * v + j, c = b + i * v + (j + 1) % v, d = c + v, e = a + v;
-      soup_face(s, a, c, d);
-      soup_face(s, a, d, e);
-    }
-}
-
-static void soup_tetra(soup *s, double ox) {
-  uint32_t a = soup_vertex(s, ox, 0, 0), b = soup_vertex(s, ox + 1, 0, 0),
-           c = soup_vertex(s, ox, 1, 0), d = soup_vertex(s, ox, 0, 1);
-  soup_face(s, a, c, b), soup_face(s, a, b, d), soup_face(s, a, d, c), soup_face(s, b, c, d);
-}
-
-/* mco_collapse_to on meshes whose collapses run out: the torus of 7
-   vertices (below 7 a handle must be cut; above, edges split), a tube
-   (3 needs its holes closed), several components (dropped); every result
-   has exactly n vertices and passes the dual's check (manifold, one fan
-   per vertex, no triangle twice), and the vertex map stays in range. */
-static void test_collapse(void) {
-  static const struct {
-    int shape; /* 0: k7, 1: tube, 2: k7 + tube + tetrahedron */
-    uint32_t n;
-  } cases[] = {{0, 7}, {0, 4}, {0, 16}, {0, 30}, {1, 3}, {1, 8}, {2, 4}, {2, 9}, {2, 40}};
-  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-    static soup s;
-    s.V = s.T = 0;
-    if (cases[i].shape != 1) soup_k7(&s, 0);
-    if (cases[i].shape != 0) soup_tube(&s, 10, 4, 6);
-    if (cases[i].shape == 2) soup_tetra(&s, 20);
-    mco_mesh m;
-    CHECK(mco_mesh_alloc(&m, s.V, s.T) == MCO_OK);
-    memcpy(m.positions, s.p, 24 * (size_t)s.V);
-    memcpy(m.indices, s.t, 12 * (size_t)s.T);
-    uint32_t map[256], *origin = NULL, V0 = s.V;
-    mco_collapse_report rep;
-    mco_result r = mco_collapse_to(&m, NULL, cases[i].n, map, &origin, &rep);
-    CHECK(r == MCO_OK);
-    if (r == MCO_OK) {
-      uint8_t bad[512];
-      uint32_t count = 0;
-      CHECK_EQ_U(m.vertex_count, cases[i].n);
-      CHECK(mco_dual_check(m.indices, m.face_count, m.vertex_count, bad, &count) == MCO_OK);
-      CHECK_EQ_U(count, 0);
-      for (uint32_t v = 0; v < V0; ++v) CHECK(map[v] == MCO_NONE || map[v] < cases[i].n);
-      printf(
-          "  shape %d to %u: %u faces, %u collapses, %u handles cut, %u holes closed, %u opened, "
-          "%u dropped, %u splits\n",
-          cases[i].shape, cases[i].n, m.face_count, rep.collapses + rep.collapses_folding,
-          rep.handles_cut, rep.holes_closed, rep.holes_opened, rep.components_dropped,
-          rep.edge_splits);
-    }
-    free(rep.changes.items);
-    free(origin);
-    mco_mesh_free(&m);
-  }
-}
-
-/* ---- compare ---- */
-
-static mco_mesh icosphere(int subdivisions, double scale) {
-  const double t = (1 + sqrt(5.0)) / 2;
-  double p[12][3] = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                     {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  static const uint32_t f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  mco_mesh m;
-  m.vertex_count = 12;
-  m.face_count = 20;
-  m.positions = (double *)malloc(sizeof p);
-  m.indices = (uint32_t *)malloc(sizeof f);
-  memcpy(m.indices, f, sizeof f);
-  for (int i = 0; i < 12; ++i)
-    for (int k = 0; k < 3; ++k) m.positions[3 * i + k] = p[i][k];
-  for (int s = 0; s < subdivisions; ++s) {
-    /* 1-to-4 split; midpoints are duplicated per face, welded below */
-    mco_mesh next;
-    next.face_count = m.face_count * 4;
-    next.vertex_count = m.vertex_count + 3 * m.face_count;
-    next.positions = (double *)malloc(24 * (size_t)next.vertex_count);
-    next.indices = (uint32_t *)malloc(12 * (size_t)next.face_count);
-    memcpy(next.positions, m.positions, 24 * (size_t)m.vertex_count);
-    uint32_t nv = m.vertex_count;
-    for (uint32_t i = 0; i < m.face_count; ++i) {
-      uint32_t a = m.indices[3 * i], b = m.indices[3 * i + 1], c = m.indices[3 * i + 2];
-      uint32_t ab = nv++, bc = nv++, ca = nv++;
-      for (int k = 0; k < 3; ++k) {
-        next.positions[3 * ab + k] = (m.positions[3 * a + k] + m.positions[3 * b + k]) / 2;
-        next.positions[3 * bc + k] = (m.positions[3 * b + k] + m.positions[3 * c + k]) / 2;
-        next.positions[3 * ca + k] = (m.positions[3 * c + k] + m.positions[3 * a + k]) / 2;
-      }
-      uint32_t t4[12] = {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca};
-      memcpy(next.indices + 12 * i, t4, sizeof t4);
-    }
-    mco_mesh_free(&m);
-    CHECK(mco_clean(&next, NULL, &m, NULL) == MCO_OK);
-    mco_mesh_free(&next);
-  }
-  for (uint32_t v = 0; v < m.vertex_count; ++v) {
-    double *q = m.positions + 3 * v, r = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
-    for (int k = 0; k < 3; ++k) q[k] *= scale / r;
-  }
-  return m;
-}
-
-/* A cube of side 2 about the origin, each face a k by k grid of squares cut
-   in two, outwards. */
-static mco_mesh cube(uint32_t k) {
-  mco_mesh grid;
-  grid.vertex_count = 6 * 6 * k * k;
-  grid.face_count = 6 * 2 * k * k;
-  grid.positions = (double *)malloc(24 * (size_t)grid.vertex_count);
-  grid.indices = (uint32_t *)malloc(12 * (size_t)grid.face_count);
-  uint32_t v = 0, t = 0;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int sign = -1; sign <= 1; sign += 2) {
-      int u = (axis + 1) % 3, w = (axis + 2) % 3; /* e_u x e_w = e_axis */
-      if (sign < 0) u = (axis + 2) % 3, w = (axis + 1) % 3;
-      for (uint32_t i = 0; i < k; ++i)
-        for (uint32_t j = 0; j < k; ++j) {
-          double corner[4][2] = {{(double)i, (double)j},
-                                 {i + 1.0, (double)j},
-                                 {i + 1.0, j + 1.0},
-                                 {(double)i, j + 1.0}};
-          uint32_t first = v;
-          for (int c = 0; c < 4; ++c) {
-            double *x = grid.positions + 3 * (size_t)v++;
-            x[axis] = sign;
-            x[u] = -1 + 2 * corner[c][0] / k;
-            x[w] = -1 + 2 * corner[c][1] / k;
-          }
-          uint32_t quad[6] = {first, first + 1, first + 2, first, first + 2, first + 3};
-          memcpy(grid.indices + 3 * (size_t)t, quad, sizeof quad);
-          t += 2;
-        }
-    }
-  grid.vertex_count = v;
-  mco_mesh m;
-  CHECK(mco_clean(&grid, NULL, &m, NULL) == MCO_OK);
-  mco_mesh_free(&grid);
-  return m;
-}
-
 /* Sharp edges on a cube: its 8 corners are found and are vertices of the
    output, which is far closer to the cube than without them (its edges
    cut across otherwise), at exactly n, valid, with good triangles. */
 static void test_sharp_edges(void) {
-  mco_mesh m = cube(24);
+  mco_mesh m = make_box(24);
   const uint32_t n = 200;
   double hausdorff[2] = {0, 0};
   for (int sharp = 0; sharp < 2; ++sharp) {
@@ -1320,7 +791,7 @@ static double mean_edge_where(const mco_mesh *m, double lo, double hi) {
    without it; triangles smaller at the tips than at the waist, where the
    uniform mesh's are of one size; and closer to the surface. */
 static void test_adapt(void) {
-  mco_mesh m = icosphere(5, 1);
+  mco_mesh m = make_icosphere(5, 1);
   for (uint32_t v = 0; v < m.vertex_count; ++v) m.positions[3 * (size_t)v] *= 4;
   const uint32_t n = 500;
   double ratio[2] = {0, 0}, hausdorff[2] = {0, 0};
@@ -1365,51 +836,6 @@ static void test_adapt(void) {
   mco_mesh_free(&m);
 }
 
-static void test_compare(void) {
-  mco_compare_result c;
-  mco_mesh ico = icosphere(0, 1);
-  CHECK(mco_compare(&ico, &ico, 200000, 1, &c) == MCO_OK);
-  CHECK(c.hausdorff_pct < 1e-9 && c.rms_pct < 1e-9); /* rounding only */
-  CHECK(fabs(c.q_min - 1) < 1e-12 && fabs(c.q_mean - 1) < 1e-12);
-  CHECK(fabs(c.min_angle_min - 60) < 1e-9);
-  CHECK_EQ_U(c.self_intersections, 0);
-  CHECK_EQ_U(c.interior_vertices, 12);
-  CHECK(c.pct_valence6_interior == 0 && c.pct_valence5to7_interior == 100); /* valence 5 */
-  /* the histograms: 20 triangles of 60 degrees, 12 vertices of valence 5 */
-  for (int b = 0; b < MCO_ANGLE_BINS; ++b) CHECK_EQ_U(c.angle_histogram[b], b == 5 ? 20 : 0);
-  for (int b = 0; b < MCO_VALENCE_BINS; ++b) CHECK_EQ_U(c.valence_histogram[b], b == 2 ? 12 : 0);
-  mco_mesh_free(&ico);
-  /* a fine sphere against one scaled by 1.1: 10% of the radius; the
-     diagonal of the unit sphere's box is 2 sqrt(3) */
-  mco_mesh a = icosphere(5, 1), b = icosphere(5, 1.1);
-  CHECK(mco_compare(&a, &b, 200000, 1, &c) == MCO_OK);
-  double expected = 0.1 / (2 * sqrt(3.0)) * 100;
-  printf("  sphere x1.1: Hausdorff %.4f%% (expected %.4f%%), RMS %.4f%%\n", c.hausdorff_pct,
-         expected, c.rms_pct);
-  CHECK(fabs(c.hausdorff_pct - expected) < 0.02 * expected);
-  CHECK(c.rms_pct <= c.hausdorff_pct && c.rms_pct > 0.9 * expected);
-  /* every triangle and interior vertex in one bin: valences 5 and 6 only */
-  uint64_t triangles = 0, vertices = 0;
-  for (int k = 0; k < MCO_ANGLE_BINS; ++k) triangles += c.angle_histogram[k];
-  for (int k = 0; k < MCO_VALENCE_BINS; ++k) vertices += c.valence_histogram[k];
-  CHECK_EQ_U(triangles, b.face_count);
-  CHECK_EQ_U(vertices, c.interior_vertices);
-  CHECK_EQ_U(c.valence_histogram[2], 12);
-  CHECK_EQ_U(c.valence_histogram[3], b.vertex_count - 12);
-  mco_mesh_free(&a);
-  mco_mesh_free(&b);
-  /* two triangles that cross, and two that do not */
-  double p[] = {0, 0, 0, 2, 0, 0, 0, 2, 0, 0.5, 0.5, -1, 0.5, 0.5, 1, 1.5, 1.5, 0};
-  uint32_t f[] = {0, 1, 2, 3, 4, 5};
-  mco_mesh x = {6, 2, p, f};
-  CHECK(mco_compare(&x, &x, 1000, 1, &c) == MCO_OK);
-  CHECK_EQ_U(c.self_intersections, 1);
-  double q[] = {0, 0, 0, 2, 0, 0, 0, 2, 0, 0.5, 0.5, 1, 0.5, 0.5, 2, 1.5, 1.5, 1};
-  mco_mesh y = {6, 2, q, f};
-  CHECK(mco_compare(&y, &y, 1000, 1, &c) == MCO_OK);
-  CHECK_EQ_U(c.self_intersections, 0);
-}
-
 /* Coordinates far from unit size (a mesh in the wrong units): the bunny
    scaled by 1e100, 1e300, 1e-200 and 1e-300 coarsens as at its own size
    (exact n, the same measures within rounding), and compare measures each
@@ -1418,7 +844,7 @@ static void test_compare(void) {
    for the factor between them. */
 static void test_far_scales(void) {
   mco_mesh m, out;
-  if (!read_mesh("bunny_lowpoly", &m)) return;
+  if (!read_data_mesh(data_dir, "bunny_lowpoly", &m)) return;
   mco_coarsen_options o;
   memset(&o, 0, sizeof o);
   o.n = 100;
@@ -1502,30 +928,17 @@ static void test_far_scales(void) {
 
 int main(int argc, char **argv) {
   if (argc < 2) {
-    printf("usage: test_coarsen DATA_DIR [--sweep MESH...]\n0 passed, 1 failed\n");
+    printf("usage: test_coarsen DATA_DIR [--face-vertex]\n0 passed, 1 failed\n");
     return 1;
   }
   data_dir = argv[1];
-  if (argc > 2 && strcmp(argv[2], "--sweep") == 0) {
-    /* only the sweep, on the meshes named */
-    sweep_names = (const char *const *)(argv + 3);
-    sweep_count = argc - 3;
-    RUN(test_sweep);
-    FINISH();
-  }
   if (argc > 2 && strcmp(argv[2], "--face-vertex") == 0) {
     RUN(test_face_vertex);
     FINISH();
   }
-  if (argc > 2 && strcmp(argv[2], "--out-of-memory") == 0) {
-    RUN(test_out_of_memory);
-    FINISH();
-  }
-  RUN(test_compare);
   RUN(test_far_scales);
   RUN(test_adapt);
   RUN(test_sharp_edges);
-  RUN(test_collapse);
   RUN(test_bunny_sizes);
   RUN(test_topology_kept);
   RUN(test_topology_min_handle);

@@ -372,6 +372,97 @@ static void test_jittered_lattice(void) {
   mco_mesh_free(&m);
 }
 
+typedef struct soup {
+  double p[3 * 256];
+  uint32_t t[3 * 512];
+  uint32_t V, T;
+} soup;
+
+static uint32_t soup_vertex(soup *s, double x, double y, double z) {
+  s->p[3 * s->V] = x, s->p[3 * s->V + 1] = y, s->p[3 * s->V + 2] = z;
+  return s->V++;
+}
+
+static void soup_face(soup *s, uint32_t a, uint32_t b, uint32_t c) {
+  s->t[3 * s->T] = a, s->t[3 * s->T + 1] = b, s->t[3 * s->T + 2] = c, s->T++;
+}
+
+/* the 7-vertex torus (no edge of it can collapse) */
+static void soup_k7(soup *s, double ox) {
+  uint32_t b = s->V;
+  for (int i = 0; i < 7; ++i)
+    soup_vertex(s, ox + cos(2 * MCO_PI * i / 7) * (1 + 0.3 * (i % 2)), sin(2 * MCO_PI * i / 7),
+                0.2 * (i % 3));
+  for (uint32_t i = 0; i < 7; ++i) {
+    soup_face(s, b + i, b + (i + 1) % 7, b + (i + 3) % 7);
+    soup_face(s, b + i, b + (i + 3) % 7, b + (i + 2) % 7);
+  }
+}
+
+/* an open tube of u rings of v vertices (an annulus) */
+static void soup_tube(soup *s, double ox, uint32_t u, uint32_t v) {
+  uint32_t b = s->V;
+  for (uint32_t i = 0; i < u; ++i)
+    for (uint32_t j = 0; j < v; ++j)
+      soup_vertex(s, ox + cos(2 * MCO_PI * j / v), sin(2 * MCO_PI * j / v), 0.5 * i);
+  for (uint32_t i = 0; i + 1 < u; ++i)
+    for (uint32_t j = 0; j < v; ++j) {
+      uint32_t a = b + i * v + j, c = b + i * v + (j + 1) % v, d = c + v, e = a + v;
+      soup_face(s, a, c, d);
+      soup_face(s, a, d, e);
+    }
+}
+
+static void soup_tetra(soup *s, double ox) {
+  uint32_t a = soup_vertex(s, ox, 0, 0), b = soup_vertex(s, ox + 1, 0, 0),
+           c = soup_vertex(s, ox, 1, 0), d = soup_vertex(s, ox, 0, 1);
+  soup_face(s, a, c, b), soup_face(s, a, b, d), soup_face(s, a, d, c), soup_face(s, b, c, d);
+}
+
+/* mco_collapse_to on meshes whose collapses run out: the torus of 7
+   vertices (below 7 a handle must be cut; above, edges split), a tube
+   (3 needs its holes closed), several components (dropped); every result
+   has exactly n vertices and passes the dual's check (manifold, one fan
+   per vertex, no triangle twice), and the vertex map stays in range. */
+static void test_collapse_to_n(void) {
+  static const struct {
+    int shape; /* 0: k7, 1: tube, 2: k7 + tube + tetrahedron */
+    uint32_t n;
+  } cases[] = {{0, 7}, {0, 4}, {0, 16}, {0, 30}, {1, 3}, {1, 8}, {2, 4}, {2, 9}, {2, 40}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    static soup s;
+    s.V = s.T = 0;
+    if (cases[i].shape != 1) soup_k7(&s, 0);
+    if (cases[i].shape != 0) soup_tube(&s, 10, 4, 6);
+    if (cases[i].shape == 2) soup_tetra(&s, 20);
+    mco_mesh m;
+    CHECK(mco_mesh_alloc(&m, s.V, s.T) == MCO_OK);
+    memcpy(m.positions, s.p, 24 * (size_t)s.V);
+    memcpy(m.indices, s.t, 12 * (size_t)s.T);
+    uint32_t map[256], *origin = NULL, V0 = s.V;
+    mco_collapse_report rep;
+    mco_result r = mco_collapse_to(&m, NULL, cases[i].n, map, &origin, &rep);
+    CHECK(r == MCO_OK);
+    if (r == MCO_OK) {
+      uint8_t bad[512];
+      uint32_t count = 0;
+      CHECK_EQ_U(m.vertex_count, cases[i].n);
+      CHECK(mco_dual_check(m.indices, m.face_count, m.vertex_count, bad, &count) == MCO_OK);
+      CHECK_EQ_U(count, 0);
+      for (uint32_t v = 0; v < V0; ++v) CHECK(map[v] == MCO_NONE || map[v] < cases[i].n);
+      printf(
+          "  shape %d to %u: %u faces, %u collapses, %u handles cut, %u holes closed, %u opened, "
+          "%u dropped, %u splits\n",
+          cases[i].shape, cases[i].n, m.face_count, rep.collapses + rep.collapses_folding,
+          rep.handles_cut, rep.holes_closed, rep.holes_opened, rep.components_dropped,
+          rep.edge_splits);
+    }
+    free(rep.changes.items);
+    free(origin);
+    mco_mesh_free(&m);
+  }
+}
+
 int main(void) {
   RUN(test_one_bad_diagonal_flips_back);
   RUN(test_three_bad_diagonals);
@@ -381,5 +472,6 @@ int main(void) {
   RUN(test_no_triangle_turned_over);
   RUN(test_no_edge_made_twice);
   RUN(test_jittered_lattice);
+  RUN(test_collapse_to_n);
   FINISH();
 }

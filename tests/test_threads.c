@@ -21,6 +21,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "check.h"
+#include "fixtures.h"
 #include "meshcoarsen.h"
 
 #include <pthread.h>
@@ -174,13 +175,6 @@ static void outcome_free(outcome *o) {
   mco_mesh_free(&o->demo_clean);
   mco_free(o->demo_json);
   memset(o, 0, sizeof *o);
-}
-
-static int same_mesh(const mco_mesh *a, const mco_mesh *b) {
-  return a->vertex_count == b->vertex_count && a->face_count == b->face_count &&
-         (!a->vertex_count ||
-          memcmp(a->positions, b->positions, 24 * (size_t)a->vertex_count) == 0) &&
-         (!a->face_count || memcmp(a->indices, b->indices, 12 * (size_t)a->face_count) == 0);
 }
 
 static int same_bytes(const void *a, const void *b, size_t size) {
