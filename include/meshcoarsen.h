@@ -325,8 +325,9 @@ typedef enum mco_placement {
 } mco_placement;
 
 /* Called between stages and passes with the stage's name ("clean",
-   "refine", "init", "minimise", "repair", "dual", "place", "optimize") and
-   the share of the run done, in [0, 1]. Returning nonzero cancels the run
+   "budget", "refine", "init", "minimise", "adapt", "repair", "collapse",
+   "place", "optimize", in that order) and the share of the run done, in
+   [0, 1]. Returning nonzero cancels the run
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 
@@ -496,8 +497,9 @@ typedef struct mco_coarsen_report {
   uint32_t n_asked;         /* the n asked for (a share turned into a count); also on failure */
   uint32_t n_min, n_max;    /* the range of n for this input (also on failure, once known) */
   const char *stage;        /* the stage running when the coarsening stopped: "clean",
-                               "budget", "refine", "init", "minimise", "repair", "collapse",
-                               "place", "optimize" (a static string; NULL before the first) */
+                               "budget", "refine", "init", "minimise", "adapt", "repair",
+                               "collapse", "place", "optimize" (a static string; NULL before
+                               the first) */
   uint32_t components_kept; /* edge-connected components of the cleaned input coarsened */
   uint32_t *dropped;        /* indices (into clean.components) of the components dropped */
   uint32_t dropped_count;

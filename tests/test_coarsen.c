@@ -926,6 +926,91 @@ static void test_far_scales(void) {
   mco_mesh_free(&m);
 }
 
+/* The progress callback's stages come in the order of the header's list,
+   each once in a row, with shares that never go back, from 0 to at most
+   1; "adapt" only with --adapt; a cancellation at a stage stops the run
+   there, with that stage in the report. */
+typedef struct progress_log {
+  const char *names[64];
+  uint32_t count;
+  double last;
+  int backwards;
+  const char *cancel_at;
+} progress_log;
+
+static int log_progress(void *user, const char *stage, double done) {
+  progress_log *l = (progress_log *)user;
+  if (done < l->last || done < 0 || done > 1) l->backwards = 1;
+  l->last = done;
+  if ((!l->count || strcmp(l->names[l->count - 1], stage) != 0) && l->count < 64)
+    l->names[l->count++] = stage;
+  return l->cancel_at && strcmp(stage, l->cancel_at) == 0;
+}
+
+static int stages_in_order(const progress_log *l) {
+  static const char *const order[] = {"clean", "budget", "refine",   "init",  "minimise",
+                                      "adapt", "repair", "collapse", "place", "optimize"};
+  int at = -1;
+  for (uint32_t i = 0; i < l->count; ++i) {
+    int k = 0;
+    while (k < 10 && strcmp(order[k], l->names[i]) != 0) ++k;
+    if (k == 10 || k <= at) return 0; /* unknown, repeated or out of order */
+    at = k;
+  }
+  return 1;
+}
+
+static int logged(const progress_log *l, const char *stage) {
+  for (uint32_t i = 0; i < l->count; ++i)
+    if (strcmp(l->names[i], stage) == 0) return 1;
+  return 0;
+}
+
+static void test_progress(void) {
+  mco_mesh m = make_icosphere(4, 1);
+  for (int adapt = 0; adapt < 2; ++adapt) {
+    progress_log l;
+    memset(&l, 0, sizeof l);
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = 300;
+    o.adapt = adapt ? 2 : 0;
+    o.progress = log_progress;
+    o.progress_user = &l;
+    mco_mesh out;
+    mco_coarsen_report rep;
+    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
+    CHECK(!l.backwards);
+    CHECK(stages_in_order(&l));
+    CHECK(logged(&l, "clean") && logged(&l, "minimise") && logged(&l, "optimize"));
+    CHECK(logged(&l, "adapt") == adapt);
+    mco_mesh_free(&out);
+    mco_coarsen_report_free(&rep);
+  }
+  static const char *const stops[] = {"clean", "init", "minimise", "adapt", "repair", "optimize"};
+  for (int i = 0; i < 6; ++i) {
+    progress_log l;
+    memset(&l, 0, sizeof l);
+    l.cancel_at = stops[i];
+    mco_coarsen_options o;
+    memset(&o, 0, sizeof o);
+    o.n = 300;
+    o.adapt = 2;
+    o.progress = log_progress;
+    o.progress_user = &l;
+    mco_mesh out;
+    mco_coarsen_report rep;
+    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_CANCELLED);
+    CHECK(out.vertex_count == 0 && out.positions == NULL);
+    if (!rep.stage || strcmp(rep.stage, stops[i]) != 0)
+      fprintf(stderr, "cancelled at %s, the report says %s\n", stops[i],
+              rep.stage ? rep.stage : "(none)");
+    CHECK(rep.stage && strcmp(rep.stage, stops[i]) == 0);
+    mco_coarsen_report_free(&rep);
+  }
+  mco_mesh_free(&m);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     printf("usage: test_coarsen DATA_DIR [--face-vertex]\n0 passed, 1 failed\n");
@@ -936,6 +1021,7 @@ int main(int argc, char **argv) {
     RUN(test_face_vertex);
     FINISH();
   }
+  RUN(test_progress);
   RUN(test_far_scales);
   RUN(test_adapt);
   RUN(test_sharp_edges);
