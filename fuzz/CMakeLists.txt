@@ -13,6 +13,7 @@ set(MCO_FUZZ_LIB_SOURCES ${MCO_SOURCES})
 list(TRANSFORM MCO_FUZZ_LIB_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 add_library(mco_fuzz_objects OBJECT ${MCO_FUZZ_LIB_SOURCES})
 target_include_directories(mco_fuzz_objects PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(mco_fuzz_objects PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mco_fuzz_objects PRIVATE ${MCO_WARNINGS} ${MCO_FUZZ_FLAGS})
 target_link_libraries(mco_fuzz_objects PUBLIC ZLIB::ZLIB Threads::Threads m)
 
