@@ -519,17 +519,16 @@ static mco_result start_contacts(const mco_cluster_input *in, const uint32_t *cl
    cluster p lowers F most, by more than eps (dF of docs/method.md section
    3, with the sharp edges' penalty), that edge in *edge; MCO_NONE where no
    move does. */
-static uint32_t best_move(const mco_cluster_input *in, const uint32_t *cluster,
-                          const cluster_sums *c, uint32_t f, uint32_t p, double eps,
-                          uint32_t *edge) {
-  const uint32_t *opposite = in->topology->opposite;
+static uint32_t best_move(const mco_cluster_input *in, const uint32_t *opposite,
+                          const uint32_t *cluster, cluster_sums c, uint32_t f, uint32_t p,
+                          double eps, uint32_t *edge) {
   const double *x = in->centroid + 3 * (size_t)f;
   double w = in->weight[f];
-  const double *sp = c->s + 3 * (size_t)p;
-  double zp[3] = {sp[0] / c->w[p], sp[1] / c->w[p], sp[2] / c->w[p]};
-  double wp = c->w[p] - w;
+  const double *sp = c.s + 3 * (size_t)p;
+  double zp[3] = {sp[0] / c.w[p], sp[1] / c.w[p], sp[2] / c.w[p]};
+  double wp = c.w[p] - w;
   if (!(wp > 0)) return MCO_NONE;
-  double leave = w * c->w[p] / wp * mco_distance2(x, zp);
+  double leave = w * c.w[p] / wp * mco_distance2(x, zp);
   double best = -eps;
   uint32_t best_q = MCO_NONE;
   for (uint32_t j = 0; j < 3; ++j) {
@@ -537,9 +536,9 @@ static uint32_t best_move(const mco_cluster_input *in, const uint32_t *cluster,
     if (o == MCO_NONE) continue;
     uint32_t q = cluster[o / 3];
     if (q == p || q == MCO_NONE) continue;
-    const double *sq = c->s + 3 * (size_t)q;
-    double zq[3] = {sq[0] / c->w[q], sq[1] / c->w[q], sq[2] / c->w[q]};
-    double de = w * c->w[q] / (c->w[q] + w) * mco_distance2(x, zq) - leave;
+    const double *sq = c.s + 3 * (size_t)q;
+    double zq[3] = {sq[0] / c.w[q], sq[1] / c.w[q], sq[2] / c.w[q]};
+    double de = w * c.w[q] / (c.w[q] + w) * mco_distance2(x, zq) - leave;
     if (in->sharp) de += sharp_change(in, cluster, f, p, q);
     if (de < best) best = de, best_q = q, *edge = j;
   }
@@ -559,17 +558,16 @@ static int may_move(const mco_cluster_input *in, const uint32_t *cluster, const 
 
 /* Face f moved from p to q: the sums at once, its label, and f and its
    neighbours marked for the next pass. */
-static void move_face(const mco_cluster_input *in, uint32_t *cluster, cluster_sums *c, uint32_t f,
-                      uint32_t p, uint32_t q, uint8_t *next) {
-  const uint32_t *opposite = in->topology->opposite;
+static void move_face(const mco_cluster_input *in, const uint32_t *opposite, uint32_t *cluster,
+                      cluster_sums c, uint32_t f, uint32_t p, uint32_t q, uint8_t *next) {
   const double *x = in->centroid + 3 * (size_t)f;
   double w = in->weight[f];
   double wx[3] = {w * x[0], w * x[1], w * x[2]},
          wxx = w * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-  c->w[p] -= w, c->w[q] += w;
-  for (int k = 0; k < 3; ++k) c->s[3 * (size_t)p + k] -= wx[k], c->s[3 * (size_t)q + k] += wx[k];
-  c->q[p] -= wxx, c->q[q] += wxx;
-  c->faces[p]--, c->faces[q]++;
+  c.w[p] -= w, c.w[q] += w;
+  for (int k = 0; k < 3; ++k) c.s[3 * (size_t)p + k] -= wx[k], c.s[3 * (size_t)q + k] += wx[k];
+  c.q[p] -= wxx, c.q[q] += wxx;
+  c.faces[p]--, c.faces[q]++;
   cluster[f] = q;
   next[f] = 1;
   for (uint32_t j = 0; j < 3; ++j) {
@@ -579,11 +577,14 @@ static void move_face(const mco_cluster_input *in, uint32_t *cluster, cluster_su
 }
 
 /* One pass over the active faces, in index order, each moved where that
-   lowers F and keeps the clusters valid; *moves counts the moves. */
-static mco_result minimise_pass(const mco_cluster_input *in, uint32_t *cluster, cluster_sums *c,
+   lowers F and keeps the clusters valid; *moves counts the moves. The sums'
+   arrays and the opposites come as values, which the pass's stores to its
+   marks (bytes, which may alias anything) cannot change: they are not
+   loaded again for every face. */
+static mco_result minimise_pass(const mco_cluster_input *in, uint32_t *cluster, cluster_sums c,
                                 mco_contacts *ct, const uint8_t *active, uint8_t *next, double eps,
                                 uint64_t *moves) {
-  const uint32_t F = in->face_count;
+  const uint32_t F = in->face_count, *opposite = in->topology->opposite;
   end_changes changes;
   uint64_t moved = 0;
   for (uint32_t f = 0; f < F; ++f) {
@@ -594,15 +595,15 @@ static mco_result minimise_pass(const mco_cluster_input *in, uint32_t *cluster, 
     }
     if (!active[f]) continue;
     uint32_t p = cluster[f], j = 0;
-    if (p == MCO_NONE || c->faces[p] <= 1) continue;
-    uint32_t q = best_move(in, cluster, c, f, p, eps, &j);
+    if (p == MCO_NONE || c.faces[p] <= 1) continue;
+    uint32_t q = best_move(in, opposite, cluster, c, f, p, eps, &j);
     if (q == MCO_NONE || !may_move(in, cluster, ct, f, p, q, j, &changes)) continue;
     if (in->keep_topology &&
         (!contacts_move(ct, in, cluster, f, p, q) || !apply_stretch_ends(ct, &changes))) {
       *moves = moved;
       return MCO_ERROR_OUT_OF_MEMORY;
     }
-    move_face(in, cluster, c, f, p, q, next);
+    move_face(in, opposite, cluster, c, f, p, q, next);
     ++moved;
   }
   *moves = moved;
@@ -637,7 +638,7 @@ mco_result mco_cluster_minimize(const mco_cluster_input *in, uint32_t *cluster,
     double eps = 1e-12 * (energy > 0 ? energy : 1);
     for (uint32_t pass = 0; pass < max_passes; ++pass) {
       uint64_t moves = 0;
-      r = minimise_pass(in, cluster, &c, ct, active, next, eps, &moves);
+      r = minimise_pass(in, cluster, c, ct, active, next, eps, &moves);
       if (r != MCO_OK) break;
       energy = total_energy(in, cluster, &c, cluster_count);
       if (progress->energy_per_pass && pass < progress->energy_capacity)
