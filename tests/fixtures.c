@@ -160,7 +160,7 @@ void make_torus_tube(double R, double r, uint32_t nu, uint32_t nv, mco_mesh *m) 
   CHECK(mco_mesh_alloc(m, nu * nv, 2 * nu * nv) == MCO_OK);
   for (uint32_t i = 0; i < nu; ++i)
     for (uint32_t j = 0; j < nv; ++j) {
-      double u = 6.283185307179586 * i / nu, v = 6.283185307179586 * j / nv;
+      double u = 2 * MCO_PI * i / nu, v = 2 * MCO_PI * j / nv;
       double *p = m->positions + 3 * (size_t)(i * nv + j);
       p[0] = (R + r * cos(v)) * cos(u), p[1] = (R + r * cos(v)) * sin(u), p[2] = r * sin(v);
     }

@@ -134,9 +134,8 @@ static void test_mobius_strip_is_cut(void) {
   enum { N = 12 };
   double p[2 * N * 3];
   uint32_t f[2 * N * 3];
-  const double pi = 3.14159265358979323846;
   for (int i = 0; i < N; ++i) {
-    double t = 2 * pi * i / N, c = cos(t / 2), s = sin(t / 2);
+    double t = 2 * MCO_PI * i / N, c = cos(t / 2), s = sin(t / 2);
     for (int side = 0; side < 2; ++side) {
       double w = side ? 0.3 : -0.3;
       double *q = p + 3 * (2 * i + side);

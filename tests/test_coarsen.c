@@ -452,7 +452,7 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
      coarse mesh make vertices without */
   uint32_t *faces = (uint32_t *)calloc((size_t)n + 1, sizeof(uint32_t));
   double *pool = (double *)calloc(4 * (size_t)n + 1, sizeof(double));
-  double D = 2 * sqrt(rep.clean.result.area / (3.14159265358979323846 * n)), worst = 0;
+  double D = mco_cluster_diameter(rep.clean.result.area, n), worst = 0;
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t v = rep.face_vertex[f];
     if (v >= n) continue;

@@ -24,7 +24,7 @@ static void incident_hashes(const mco_vec_u32 *tris, uint32_t count, uint64_t *h
   for (size_t i = 0; i < tris->size; i += 3) {
     const uint32_t *t = tris->data + i;
     uint32_t low = t[0] < t[1] ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2);
-    uint64_t key = 0x9e3779b97f4a7c15ull;
+    uint64_t key = MCO_GOLDEN_GAMMA;
     for (uint32_t k = 0; k < 3; ++k) {
       key ^= t[(low + k) % 3];
       next_random(&key);

@@ -32,10 +32,10 @@ static void test_torus_genus(void) {
 static void test_fans_are_ordered(void) {
   /* a hexagon fan around vertex 0 (closed) and a half fan (open) */
   double p[3 * 8];
-  const double pi = 3.14159265358979323846;
   p[0] = p[1] = p[2] = 0;
   for (int i = 0; i < 6; ++i)
-    p[3 * (i + 1)] = cos(pi * i / 3), p[3 * (i + 1) + 1] = sin(pi * i / 3), p[3 * (i + 1) + 2] = 0;
+    p[3 * (i + 1)] = cos(MCO_PI * i / 3), p[3 * (i + 1) + 1] = sin(MCO_PI * i / 3),
+               p[3 * (i + 1) + 2] = 0;
   uint32_t f[18];
   const int order[6] = {3, 0, 5, 1, 4, 2}; /* faces stored out of order */
   for (int i = 0; i < 6; ++i) {
