@@ -381,7 +381,8 @@ static void put_run(FILE *f, const page *p) {
   row(f, "options",
       "init %s, place %s, relax %u, optimize %u, min-handle %g, adapt %g, sharp %g, faces per "
       "cluster %g, seed %llu",
-      mco_init_name(o->init), mco_placement_name(o->placement), r->relax_rounds, r->optimize_rounds,
+      mco_coarsen_choice_name("init", (int)o->init),
+      mco_coarsen_choice_name("place", (int)o->placement), r->relax_rounds, r->optimize_rounds,
       r->min_handle, r->adapt, r->sharp_angle, r->faces_per_cluster, (unsigned long long)o->seed);
   row(f, "faces clustered", "%s (after %u rounds of refinement)", count_text(a, r->refined_faces),
       r->refine_rounds);

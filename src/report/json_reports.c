@@ -96,12 +96,6 @@ static void json_stats(mco_json_writer *j, const mco_mesh_stats *s) {
   mco_json_kdouble(j, "area", s->area);
 }
 
-const char *mco_init_name(mco_init init) { return mco_coarsen_choice_name("init", (int)init); }
-
-const char *mco_placement_name(mco_placement placement) {
-  return mco_coarsen_choice_name("place", (int)placement);
-}
-
 double mco_coarsen_stage_seconds(const mco_coarsen_report *r) {
   return r->seconds_clean + r->seconds_refine + r->seconds_init + r->seconds_minimise +
          r->seconds_repair + r->seconds_dual + r->seconds_place + r->seconds_collapse +
@@ -114,8 +108,8 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_begin_object(j);
   mco_json_kstring(j, "n", n_text);
   mco_json_kuint(j, "seed", o->seed);
-  mco_json_kstring(j, "init", mco_init_name(o->init));
-  mco_json_kstring(j, "place", mco_placement_name(o->placement));
+  mco_json_kstring(j, "init", mco_coarsen_choice_name("init", (int)o->init));
+  mco_json_kstring(j, "place", mco_coarsen_choice_name("place", (int)o->placement));
   /* as run: the report's, the option table's defaults filled in */
   mco_json_kuint(j, "relax", report->relax_rounds);
   mco_json_kuint(j, "optimize", report->optimize_rounds);

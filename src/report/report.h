@@ -42,10 +42,9 @@ void mco_json_kdouble(mco_json_writer *j, const char *key, double value);
 void mco_json_kstring(mco_json_writer *j, const char *key, const char *value);
 void mco_json_kbool(mco_json_writer *j, const char *key, int value);
 
+/* For the reports (json_reports.c): the sum of the components' genus, and
+   the seconds of the coarsening's stages, summed. */
 int64_t mco_total_genus(const mco_clean_report *clean);
-const char *mco_init_name(mco_init init);
-const char *mco_placement_name(mco_placement placement);
-/* The seconds of the coarsening's stages, summed (json_reports.c). */
 double mco_coarsen_stage_seconds(const mco_coarsen_report *report);
 
 /* ---- pictures ---- */
