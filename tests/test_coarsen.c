@@ -966,48 +966,56 @@ static int logged(const progress_log *l, const char *stage) {
   return 0;
 }
 
+/* One run of the progress test: stages in order, shares never back,
+   adapt only with adapt; then a cancellation at each stage it saw stops
+   there, with that stage in the report and no output. */
+static void check_progress(const char *what, const mco_mesh *m, uint32_t n, double adapt) {
+  progress_log l;
+  memset(&l, 0, sizeof l);
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = n;
+  o.adapt = adapt;
+  o.progress = log_progress;
+  o.progress_user = &l;
+  mco_mesh out;
+  mco_coarsen_report rep;
+  CHECK(mco_coarsen(m, &o, &out, &rep) == MCO_OK);
+  if (l.backwards || !stages_in_order(&l)) {
+    fprintf(stderr, "%s: stages", what);
+    for (uint32_t i = 0; i < l.count; ++i) fprintf(stderr, " %s", l.names[i]);
+    fprintf(stderr, "%s\n", l.backwards ? " (a share went back)" : "");
+  }
+  CHECK(!l.backwards);
+  CHECK(stages_in_order(&l));
+  CHECK(logged(&l, "clean") && logged(&l, "minimise") && logged(&l, "optimize"));
+  CHECK(logged(&l, "adapt") == (adapt > 1));
+  mco_mesh_free(&out);
+  mco_coarsen_report_free(&rep);
+  for (uint32_t i = 0; i < l.count; ++i) {
+    progress_log c;
+    memset(&c, 0, sizeof c);
+    c.cancel_at = l.names[i];
+    o.progress_user = &c;
+    CHECK(mco_coarsen(m, &o, &out, &rep) == MCO_ERROR_CANCELLED);
+    CHECK(out.vertex_count == 0 && out.positions == NULL);
+    if (!rep.stage || strcmp(rep.stage, l.names[i]) != 0)
+      fprintf(stderr, "%s: cancelled at %s, the report says %s\n", what, l.names[i],
+              rep.stage ? rep.stage : "(none)");
+    CHECK(rep.stage && strcmp(rep.stage, l.names[i]) == 0);
+    mco_coarsen_report_free(&rep);
+  }
+}
+
 static void test_progress(void) {
   mco_mesh m = make_icosphere(4, 1);
-  for (int adapt = 0; adapt < 2; ++adapt) {
-    progress_log l;
-    memset(&l, 0, sizeof l);
-    mco_coarsen_options o;
-    memset(&o, 0, sizeof o);
-    o.n = 300;
-    o.adapt = adapt ? 2 : 0;
-    o.progress = log_progress;
-    o.progress_user = &l;
-    mco_mesh out;
-    mco_coarsen_report rep;
-    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
-    CHECK(!l.backwards);
-    CHECK(stages_in_order(&l));
-    CHECK(logged(&l, "clean") && logged(&l, "minimise") && logged(&l, "optimize"));
-    CHECK(logged(&l, "adapt") == adapt);
-    mco_mesh_free(&out);
-    mco_coarsen_report_free(&rep);
-  }
-  static const char *const stops[] = {"clean", "init", "minimise", "adapt", "repair", "optimize"};
-  for (int i = 0; i < 6; ++i) {
-    progress_log l;
-    memset(&l, 0, sizeof l);
-    l.cancel_at = stops[i];
-    mco_coarsen_options o;
-    memset(&o, 0, sizeof o);
-    o.n = 300;
-    o.adapt = 2;
-    o.progress = log_progress;
-    o.progress_user = &l;
-    mco_mesh out;
-    mco_coarsen_report rep;
-    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_CANCELLED);
-    CHECK(out.vertex_count == 0 && out.positions == NULL);
-    if (!rep.stage || strcmp(rep.stage, stops[i]) != 0)
-      fprintf(stderr, "cancelled at %s, the report says %s\n", stops[i],
-              rep.stage ? rep.stage : "(none)");
-    CHECK(rep.stage && strcmp(rep.stage, stops[i]) == 0);
-    mco_coarsen_report_free(&rep);
-  }
+  check_progress("icosphere at 300", &m, 300, 0);
+  check_progress("icosphere at 300, adapt 2", &m, 300, 2);
+  mco_mesh_free(&m);
+  /* with repair rounds and collapses, and the rounds after them */
+  if (!read_data_mesh(data_dir, "bunny", &m)) return;
+  check_progress("bunny at 2000", &m, 2000, 0);
+  check_progress("bunny at 2000, adapt 2", &m, 2000, 2);
   mco_mesh_free(&m);
 }
 

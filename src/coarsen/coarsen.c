@@ -96,22 +96,32 @@ static const stage_row STAGES[STAGE_COUNT] = {
     [STAGE_PLACE] = {"place", 0.90, 0.97},       [STAGE_OPTIMIZE] = {"optimize", 0.97, 1.00},
 };
 
-int mco_stage_start(const mco_stage_progress *s) {
-  if (s->report_stage) *s->report_stage = s->name;
-  return s->callback && s->callback(s->user, s->name, s->begin);
+/* Reports `share` of the run done in stage s, never going back: a stage
+   that runs again after a later one reports as that one, a share below
+   the highest reported as that. Returns the callback's answer. */
+static int report(const mco_stage_progress *s, double share) {
+  mco_run_progress *run = s->run;
+  const char *name = s->name;
+  if (s->index >= run->stage)
+    run->stage = s->index, run->name = s->name;
+  else
+    name = run->name;
+  if (share < run->done) share = run->done;
+  run->done = share;
+  if (s->report_stage) *s->report_stage = name;
+  return s->callback && s->callback(s->user, name, share);
 }
 
-int mco_stage_cancelled(void *stage) {
-  const mco_stage_progress *s = (const mco_stage_progress *)stage;
-  return s->callback && s->callback(s->user, s->name, s->begin);
-}
+int mco_stage_start(const mco_stage_progress *s) { return report(s, s->begin); }
+
+int mco_stage_cancelled(void *stage) { return mco_stage_start((const mco_stage_progress *)stage); }
 
 /* progress through the passes, as far as they can be foreseen (the share
    grows towards the stage's end) */
 int mco_stage_pass(void *stage, uint32_t pass) {
   const mco_stage_progress *s = (const mco_stage_progress *)stage;
   double share = 1.0 - 1.0 / (1.0 + 0.1 * (pass + 1));
-  return s->callback && s->callback(s->user, s->name, s->begin + share * (s->end - s->begin));
+  return report(s, s->begin + share * (s->end - s->begin));
 }
 
 /* Rounds of cuts of the handles the growth had to wrap a cluster around. */
@@ -148,7 +158,8 @@ typedef struct pipeline {
      (then its output vertex) */
   uint32_t *face_map;
   uint32_t input_faces, clean_faces;
-  int scale; /* the working coordinates are the input's times 2^scale */
+  int scale;                 /* the working coordinates are the input's times 2^scale */
+  mco_run_progress progress; /* what the stages have reported */
 } pipeline;
 
 static void pipeline_free(pipeline *p) {
@@ -196,15 +207,15 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
 }
 
 /* Stage `id` of this run, for the stages' modules. */
-static mco_stage_progress stage_progress(const pipeline *p, stage_id id) {
-  mco_stage_progress s = {p->o->progress,  p->o->progress_user, &p->rep->stage,
-                          STAGES[id].name, STAGES[id].begin,    STAGES[id].end};
+static mco_stage_progress stage_progress(pipeline *p, stage_id id) {
+  mco_stage_progress s = {p->o->progress, p->o->progress_user, &p->rep->stage,   &p->progress,
+                          (int)id,        STAGES[id].name,     STAGES[id].begin, STAGES[id].end};
   return s;
 }
 
 /* Stage `id` starts (report->stage, the progress callback):
    MCO_ERROR_CANCELLED when the callback asks to stop. */
-static mco_result stage_start(const pipeline *p, stage_id id) {
+static mco_result stage_start(pipeline *p, stage_id id) {
   mco_stage_progress s = stage_progress(p, id);
   return mco_stage_start(&s) ? MCO_ERROR_CANCELLED : MCO_OK;
 }
@@ -642,6 +653,7 @@ static mco_result coarsen(const mco_mesh *input, mco_mesh *owned,
   pipeline p;
   memset(&p, 0, sizeof p);
   p.rep = rep;
+  p.progress.stage = -1;
   mco_result r = stage_options(&p, options);
   if (r == MCO_OK) r = stage_clean(&p, input, owned);
   if (r == MCO_OK) r = stage_budget(&p);

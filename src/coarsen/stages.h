@@ -14,20 +14,31 @@
 /* ---- a stage's progress (coarsen.c) ----
    The pipeline's stages have their names and shares of the run in one
    table (coarsen.c); a stage gets its row as a mco_stage_progress, through
-   which it reports progress and learns of a cancellation without knowing
-   the pipeline. */
+   which it reports progress and learns of a cancellation (every report is
+   a point where the callback may cancel) without knowing the pipeline.
+   What the run has reported so far is shared by all its stages, so that
+   the callback never sees a stage before one it has seen, nor a share
+   lower than one it has seen (a stage that runs again after a later one,
+   such as the repairs after the collapses, reports as that later one). */
+typedef struct mco_run_progress {
+  int stage;        /* the latest stage reported (its index in the table), -1: none */
+  const char *name; /* its name */
+  double done;      /* the highest share reported */
+} mco_run_progress;
 typedef struct mco_stage_progress {
   mco_progress_callback callback; /* the options' (optional) */
   void *user;
-  const char **report_stage; /* gets `name` when the stage starts (the report's stage) */
+  const char **report_stage; /* gets the name reported when the stage starts (the report's) */
+  mco_run_progress *run;     /* the run's progress so far */
+  int index;                 /* the stage's row in the table */
   const char *name;
   double begin, end; /* the share of the run done when the stage starts, and ends */
 } mco_stage_progress;
-/* The stage starts: its name into *report_stage, the callback at its start
-   share; nonzero when the callback asks to stop. */
+/* The stage starts (or starts again): its name into *report_stage, the
+   callback at its start share; nonzero when the callback asks to stop. */
 int mco_stage_start(const mco_stage_progress *s);
-/* The callback at the stage's start share (for mco_cluster_input.cancel
-   and mco_optimize's cancel, with the stage as user): nonzero to stop. */
+/* mco_stage_start with the stage as a callback's user (for
+   mco_cluster_input.cancel and mco_optimize's cancel). */
 int mco_stage_cancelled(void *stage);
 /* After pass `pass` of a minimisation (for mco_cluster_progress.tick, with
    the stage as user): the share moves towards the stage's end as passes
