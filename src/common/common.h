@@ -262,10 +262,8 @@ static inline size_t mco_pair_insert(mco_pair_table *t, uint64_t key) {
 /* The pair's counts (in a table with counts), the pair added first where
    it is not in the table; NULL out of memory. */
 static inline uint32_t *mco_pair_counts(mco_pair_table *t, uint64_t key) {
-  if (2 * (t->used + 1) > t->size && !mco_pair_table_grow(t)) return NULL;
-  size_t i = mco_pair_slot(t, key);
-  if (!t->keys[i]) t->keys[i] = key, t->used++;
-  return t->counts + i * (size_t)t->values;
+  size_t i = mco_pair_insert(t, key);
+  return i == (size_t)-1 ? NULL : t->counts + i * (size_t)t->values;
 }
 
 /* Adds delta to the pair's count `value` (in a table of no counts, only
