@@ -19,20 +19,24 @@
  * - The library never prints and never exits.
  * - Indices are 32-bit: a mesh holds fewer than 2^32 - 1 vertices and faces.
  * - Threads: every function may run at the same time as any other, on any
- *   number of threads, on different data; none is excepted. The library
- *   keeps no mutable state between calls (no globals, no static buffers:
- *   errors go to the caller's mco_error) and changes nothing process-wide
- *   (no locale, umask, signal handler, environment or working folder), but
- *   for mco_tune_allocator, which exists to tune the process's allocator.
- *   What a call only reads (a const argument: an input mesh, options, a
- *   report being formatted) may be shared by calls running at once; what a
- *   call writes (an output mesh or report, a mesh it takes over, a file)
- *   must not be used by another call meanwhile; two calls writing one path
- *   at once leave one of their files, whole. The progress callback runs on
- *   the thread that called mco_coarsen. On large meshes some functions
- *   work on threads of their own (as a `threads` option says, else on the
- *   machine's cores, at most 8), all ended before they return; results
- *   never depend on them. tests/test_threads.c checks this, also under
+ *   number of threads, on different data. The library keeps no state
+ *   between calls (no static buffers: errors go to the caller's mco_error)
+ *   but two things made once for the whole process and never changed
+ *   after: the C locale its number parsing uses (made at the first parse)
+ *   and the counters of the tests' allocation-failure hook (atomic). It
+ *   changes nothing process-wide (no locale, umask, signal handler,
+ *   environment or working folder) but in mco_tune_allocator, which exists
+ *   to tune the process's allocator and is best called before other
+ *   threads allocate. What a call only reads (a const argument: an input
+ *   mesh, options, a report being formatted) may be shared by calls
+ *   running at once; what a call writes (an output mesh or report, a mesh
+ *   it takes over, a file) must not be used by another call meanwhile; two
+ *   calls writing one path at once leave one of their files, whole. The
+ *   progress callback runs on the thread that called mco_coarsen. On large
+ *   meshes some functions work on threads of their own (as a `threads`
+ *   option says, else on the machine's cores, at most
+ *   MCO_DEFAULT_THREADS_CAP), all ended before they return; results never
+ *   depend on them. tests/test_threads.c checks this, also under
  *   ThreadSanitizer.
  */
 #ifndef MESHCOARSEN_H
@@ -224,9 +228,11 @@ MCO_API mco_result mco_mesh_stats_compute(const mco_mesh *mesh, mco_mesh_stats *
 /* Clean-up                                                                  */
 /* ------------------------------------------------------------------------ */
 
-/* The largest weld tolerance, and the most threads a call may ask for. */
+/* The largest weld tolerance, the most threads a call may ask for, and the
+   most it gets when it asks for 0 (the machine's cores, up to this). */
 #define MCO_MAX_WELD_TOLERANCE 0.1
 #define MCO_MAX_THREADS 64
+#define MCO_DEFAULT_THREADS_CAP 8
 
 typedef struct mco_clean_options {
   /* Also weld vertices closer than this fraction of the bounding-box
@@ -234,8 +240,8 @@ typedef struct mco_clean_options {
      Range [0, MCO_MAX_WELD_TOLERANCE]. */
   double weld_tolerance;
   /* Threads for the edge and fan walks. 0 (default): the machine's cores, at
-     most 8; 1: the calling thread only; at most MCO_MAX_THREADS. The result
-     does not depend on it. */
+     most MCO_DEFAULT_THREADS_CAP; 1: the calling thread only; at most
+     MCO_MAX_THREADS. The result does not depend on it. */
   int threads;
 } mco_clean_options;
 

@@ -318,7 +318,8 @@ uint32_t mco_uf_label(uint32_t *parent, uint32_t count);
 /* Runs fn(ctx, part, parts) for every part, on `parts` threads (this one
    included); returns when all are done. */
 void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *ctx);
-/* The number of threads to use for a request (0: the machine's cores, at most 8). */
+/* The number of threads to use for a request (0: the machine's cores, at most
+   MCO_DEFAULT_THREADS_CAP). */
 int mco_thread_count(int requested);
 
 #endif /* MCO_COMMON_H */

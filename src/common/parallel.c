@@ -42,5 +42,5 @@ void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *c
 int mco_thread_count(int requested) {
   if (requested > 0) return requested > MCO_MAX_THREADS ? MCO_MAX_THREADS : requested;
   long n = sysconf(_SC_NPROCESSORS_ONLN);
-  return n < 1 ? 1 : n > 8 ? 8 : (int)n;
+  return n < 1 ? 1 : n > MCO_DEFAULT_THREADS_CAP ? MCO_DEFAULT_THREADS_CAP : (int)n;
 }

@@ -100,7 +100,8 @@ typedef struct mco_pair_extras {
                                   have room for it where faces may repeat an index */
   uint8_t *vertex_flags;       /* with walker: MCO_VERTEX_BOUNDARY / MCO_VERTEX_MULTI_FAN */
   uint32_t multi_fan_vertices; /* out, with walker */
-  int threads;                 /* 0: as many as cores (up to 8); results do not depend on it */
+  int threads; /* 0: as many as cores (up to MCO_DEFAULT_THREADS_CAP); results do not depend on it
+                */
 } mco_pair_extras;
 /* opposite may be NULL where the walk finds fans locally (see walker): the
    counts, sets and fans are then had without the pairing. */
