@@ -49,6 +49,10 @@ set_tests_properties(real_meshes PROPERTIES TIMEOUT 1800)
 add_test(NAME manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/manifest_check.py
          $<TARGET_FILE:meshcoarsen> ${MCO_DATA_DIR})
 
+# the layout's rules: one-way includes between src/'s folders, sizes
+add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py
+         ${CMAKE_SOURCE_DIR})
+
 add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
          $<TARGET_FILE:meshcoarsen> ${MCO_DATA_DIR})
 
