@@ -337,30 +337,38 @@ typedef enum mco_placement {
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 
-/* The defaults of the coarsening options: what 0 means in each field of
-   mco_coarsen_options below (the option table, mco_coarsen_option_at,
-   gives them with their ranges and meanings). */
+/* The defaults of the coarsening options, what 0 means in each field of
+   mco_coarsen_options below, and their ranges (the option table,
+   mco_coarsen_option_at, gives them with their meanings; max_passes is not
+   in it: the program and the Python package take it as it is). */
 
 /* The angle in degrees above which an input edge is sharp, unless asked
    otherwise. */
 #define MCO_DEFAULT_SHARP_ANGLE 40
+#define MCO_MAX_SHARP_ANGLE 180
 
 /* The rounds of optimisation of the coarse mesh unless asked otherwise. */
 #define MCO_DEFAULT_OPTIMIZE_ROUNDS 3
+#define MCO_MAX_OPTIMIZE_ROUNDS 100
 
 /* The rounds of relaxation of the placed vertices unless asked otherwise. */
 #define MCO_DEFAULT_RELAX_ROUNDS 1
+#define MCO_MAX_RELAX_ROUNDS 100
 
 /* Faces per cluster, s, unless asked otherwise. */
 #define MCO_DEFAULT_FACES_PER_CLUSTER 8.0
+#define MCO_MIN_FACES_PER_CLUSTER 1.0
+#define MCO_MAX_FACES_PER_CLUSTER 1000.0
 
 /* The handles cut before clustering, in cluster diameters, unless asked
    otherwise. */
 #define MCO_DEFAULT_MIN_HANDLE 1.0
+#define MCO_MAX_MIN_HANDLE 100.0
 
 /* The largest ratio of sizes of neighbouring triangles unless asked
    otherwise: uniform. */
 #define MCO_DEFAULT_ADAPT 1.0
+#define MCO_MAX_ADAPT 10.0
 
 /* The passes of the minimisation at most, unless asked otherwise. */
 #define MCO_DEFAULT_MAX_PASSES 200
@@ -376,23 +384,26 @@ typedef struct mco_coarsen_options {
                                placement): each vertex off the input boundary moves a quarter
                                of the way to the mean of its neighbours, then to the nearest
                                point of its own cluster's faces; 0: the default
-                               (MCO_DEFAULT_RELAX_ROUNDS), negative: none; at most 100 */
+                               (MCO_DEFAULT_RELAX_ROUNDS), negative: none; at most
+                               MCO_MAX_RELAX_ROUNDS */
   int optimize_rounds;      /* rounds of optimisation of the coarse mesh at fixed n, after
                                placement (docs/method.md section 7): valence flips, then
                                tangential relaxation of every vertex towards the mean of its
                                neighbours and projection onto the input; 0: the default
                                (MCO_DEFAULT_OPTIMIZE_ROUNDS), negative: none (the dual as
-                               placed); at most 100; none with MCO_PLACE_VERTEX */
+                               placed); at most MCO_MAX_OPTIMIZE_ROUNDS; none with
+                               MCO_PLACE_VERTEX */
   double faces_per_cluster; /* s: faces are split until none has more than 1/s of its
                                component's area per cluster; 0: the default
-                               (MCO_DEFAULT_FACES_PER_CLUSTER); else 1 to 1000 */
+                               (MCO_DEFAULT_FACES_PER_CLUSTER); else
+                               MCO_MIN_FACES_PER_CLUSTER to MCO_MAX_FACES_PER_CLUSTER */
   uint32_t max_passes;      /* of the minimisation; 0: MCO_DEFAULT_MAX_PASSES */
   double min_handle;        /* handles around which a disk of a perimeter of this many
                                cluster diameters D = 2 sqrt(A_c / (pi n_c)) closes (tubes less
                                than about min_handle D / pi around) are cut before clustering
                                and capped; 0: the default (MCO_DEFAULT_MIN_HANDLE); negative:
                                none (every handle and component kept while the vertex budget
-                               allows); at most 100 */
+                               allows); at most MCO_MAX_MIN_HANDLE */
   mco_clean_options clean;  /* for the input's clean-up */
   mco_progress_callback progress; /* optional */
   void *progress_user;
@@ -400,12 +411,14 @@ typedef struct mco_coarsen_options {
   int keep_face_vertex; /* 1: report->face_vertex gets the output vertex of each input face */
   double adapt;         /* G >= 1: cluster sizes follow the curvature, the largest ratio of
                            sizes between neighbouring triangles about G (docs/method.md
-                           section 8); 0 or 1: uniform (the default); at most 10 */
+                           section 8); 0 or 1: uniform (the default); at most
+                           MCO_MAX_ADAPT */
   double sharp_angle;   /* an input edge whose faces' normals differ by more than this many
                            degrees is sharp: the clusters cross such edges rather than end on
                            them, and the vertices of the clusters that hold them go onto them
                            (docs/method.md section 7); 0: the default
-                           (MCO_DEFAULT_SHARP_ANGLE), negative: none; at most 180 */
+                           (MCO_DEFAULT_SHARP_ANGLE), negative: none; at most
+                           MCO_MAX_SHARP_ANGLE */
 } mco_coarsen_options;
 
 /* The kind of value a coarsening option takes (mco_coarsen_option_info). */

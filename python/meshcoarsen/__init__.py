@@ -314,16 +314,10 @@ def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False,
     interpreter's lock is released while it runs."""
     m = _Mesh(vertices, faces, what="coarsen")
     o = ffi.new("mco_coarsen_options *")
-    if isinstance(n, bool) or not isinstance(n, numbers.Real):
+    if isinstance(n, str) or isinstance(n, bool) or not isinstance(n, numbers.Real):
         raise ValueError("n must be a vertex count (int) or a share in (0, 1] (float), not %r" % (n,))
-    if isinstance(n, numbers.Integral):
-        if not 1 <= n <= 0xFFFFFFFE:
-            raise ValueError("n must be a positive vertex count, not %r" % (n,))
-        o.n, n_text = int(n), str(int(n))
-    else:
-        if not 0.0 < n <= 1.0:
-            raise ValueError("n as a share must be in (0, 1], not %r" % (n,))
-        o.share, n_text = float(n), "%.15g%%" % (100.0 * float(n))
+    n_text = _options.n_text(n)
+    _options.set_option(o, "n", n_text)
     _options.set_options(o, options)
     if clusters is not None:
         clusters = _path(clusters)

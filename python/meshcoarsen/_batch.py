@@ -35,18 +35,6 @@ def _program():
     return program
 
 
-def _n_text(n):
-    if isinstance(n, str):
-        return n
-    if isinstance(n, bool):
-        raise ValueError("n must be a vertex count or a share, not %r" % (n,))
-    if isinstance(n, int):
-        return str(n)
-    if isinstance(n, float) and 0.0 < n <= 1.0:
-        return "%.15g%%" % (100.0 * n)
-    raise ValueError("n must be a vertex count (int), a share in (0, 1] (float) or 'P%%', not %r" % (n,))
-
-
 def _arguments(options):
     """The program's arguments for the options (by keyword, sorted; None:
     not given), each checked now by the library's parser: ValueError with
@@ -151,7 +139,8 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     distributed `client`, the files run on its workers (each needs the
     program installed); else on `jobs` processes of this machine (default:
     its cores). `progress(done, total, line)` is called after each file."""
-    n_text = _n_text(n)
+    n_text = _options.n_text(n)
+    _options.set_option(ffi.new("mco_coarsen_options *"), "n", n_text)  # checked before any file
     args = _arguments(options)
     if timeout is not None and not timeout > 0:
         raise ValueError("timeout must be a positive number of seconds, not %r" % (timeout,))

@@ -82,6 +82,19 @@ def set_option(options, name, value):
         raise ValueError(ffi.string(message).decode("utf-8", "replace"))
 
 
+def n_text(n):
+    """n as the program's -n takes it: an int a vertex count ("2000"), a
+    float a share of the cleaned input's vertices ("5%" for 0.05), a string
+    as it is ("5%"); the library's parser checks it (set_option "n")."""
+    if isinstance(n, str):
+        return n
+    if isinstance(n, numbers.Integral) and not isinstance(n, bool):
+        return str(int(n))
+    if isinstance(n, numbers.Real) and not isinstance(n, bool):
+        return "%.15g%%" % (100.0 * float(n))
+    raise ValueError("n must be a vertex count (int), a share in (0, 1] (float) or 'P%%', not %r" % (n,))
+
+
 def set_options(options, given):
     """Every option of the dict `given` set on `options` (in its order: the
     first one refused raises); None is an option not given (the library's

@@ -145,6 +145,11 @@ def test_n_out_of_range(small):
     for bad in (0, -5, 1.5, 0.0, True, "10", None):
         with pytest.raises(ValueError):
             mc.coarsen(v, f, bad)
+    # the library's parser's messages, as the program's -n gives them
+    with pytest.raises(ValueError, match="'0'"):
+        mc.coarsen(v, f, 0)
+    with pytest.raises(ValueError, match="'150%'"):
+        mc.coarsen(v, f, 1.5)
     for option, value in [("init", "k-means"), ("place", "top"), ("relax", 101), ("threads", -1),
                           ("min_handle", -1), ("faces_per_cluster", 0.5), ("adapt", 0.9), ("adapt", 11), ("sharp", -1), ("sharp", 200), ("weld_tolerance", 1), ("seed", -1)]:
         with pytest.raises(ValueError, match=option):
@@ -502,6 +507,9 @@ def test_batch_timeout(tmp_path):
     # the options checked by the library before any file is run, with its message
     with pytest.raises(ValueError, match=r"^relax takes a whole number of rounds from 0 \(none\) to 100, not '101'$"):
         mc.batch([big], tmp_path / "never", 10, relax=101)
+    assert not (tmp_path / "never").exists()
+    with pytest.raises(ValueError, match="'0'"):  # n too, before any file
+        mc.batch([big], tmp_path / "never", 0)
     assert not (tmp_path / "never").exists()
     run = subprocess.run([PROGRAM, "batch", str(big), "-o", str(tmp_path / "never"), "-n", "10", "--sharp", "200"],
                          capture_output=True, text=True)
