@@ -38,6 +38,10 @@ enum {
 
 /* The help, in two parts around the coarsening options, which the
    library's option table gives (print_usage). */
+/* A macro's value as text, for the usage text. */
+#define TEXT_OF(x) #x
+#define TEXT(x) TEXT_OF(x)
+
 static const char usage_head[] =
     "usage: meshcoarsen COMMAND [ARGS]\n"
     "\n"
@@ -65,7 +69,8 @@ static const char usage_tail[] =
     "  render MESH OUT.png [--compare OTHER] [--size WxH] [--no-edges] [--clusters]\n"
     "      a flat-shaded picture with the edges drawn, the camera fitted to the mesh\n"
     "      (with --compare: both side by side, at one scale; --size is each view's,\n"
-    "      default 800x600); --clusters colours\n"
+    "      default " TEXT(MCO_DEFAULT_RENDER_WIDTH) "x" TEXT(MCO_DEFAULT_RENDER_HEIGHT)
+    "); --clusters colours\n"
     "      each face by its cluster, the PLY face property `cluster` that coarsen\n"
     "      --clusters writes (with --compare, each side that has it)\n"
     "  batch IN... -o OUTDIR -n N|P% [--jobs J] [--timeout S] [coarsen's options]\n"
@@ -394,8 +399,10 @@ static int command_demo(int argc, char **argv) {
   for (int i = 0; i < argc; ++i) {
     uint64_t v = 0;
     if (strcmp(argv[i], "--resolution") == 0) {
-      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v < 16 || v > 800)
-        return usage_error("--resolution takes a whole number from 16 to 800");
+      if (i + 1 >= argc || !parse_u64(argv[++i], &v) || v < MCO_MIN_DEMO_RESOLUTION ||
+          v > MCO_MAX_DEMO_RESOLUTION)
+        return usage_error("--resolution takes a whole number from %d to %d",
+                           MCO_MIN_DEMO_RESOLUTION, MCO_MAX_DEMO_RESOLUTION);
       options.resolution = (uint32_t)v;
     } else if (strcmp(argv[i], "--seed") == 0) {
       if (i + 1 >= argc || !parse_u64(argv[++i], &v))
@@ -767,8 +774,9 @@ static int parse_render(int argc, char **argv, render_request *q) {
       unsigned w = 0, h = 0;
       char tail = 0;
       if (i + 1 >= argc || sscanf(argv[++i], "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 ||
-          w > 8192 || h > 8192)
-        return usage_error("--size takes WIDTHxHEIGHT, each from 16 to 8192");
+          w > MCO_MAX_RENDER_SIZE || h > MCO_MAX_RENDER_SIZE)
+        return usage_error("--size takes WIDTHxHEIGHT, each from %d to %d", MCO_MIN_RENDER_SIZE,
+                           MCO_MAX_RENDER_SIZE);
       q->options.width = w, q->options.height = h;
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return usage_error("render: unknown option '%s'", argv[i]);

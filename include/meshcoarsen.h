@@ -689,9 +689,18 @@ MCO_API mco_result mco_mesh_quality(const mco_mesh *mesh, double *q, double *min
 /* Pictures                                                                  */
 /* ------------------------------------------------------------------------ */
 
+/* A view's size by default and its limits, in pixels, and the most meshes
+   one picture holds. */
+#define MCO_DEFAULT_RENDER_WIDTH 800
+#define MCO_DEFAULT_RENDER_HEIGHT 600
+#define MCO_MIN_RENDER_SIZE 16
+#define MCO_MAX_RENDER_SIZE 8192
+#define MCO_MAX_RENDER_MESHES 16
+
 typedef struct mco_render_options {
-  uint32_t width, height;             /* of each mesh's view, pixels; 0: 800 by 600; 16 to 8192, and
-                                         2^26 pixels in all */
+  uint32_t width, height;             /* of each mesh's view, pixels; 0: the defaults above;
+                                         MCO_MIN_RENDER_SIZE to MCO_MAX_RENDER_SIZE, and 2^26
+                                         pixels in all */
   int no_edges;                       /* 1: faces only; 0: the edges drawn dark over them */
   const uint8_t *const *face_colours; /* NULL, or per mesh NULL or 3 bytes (red, green,
                                          blue) per face: its colour before shading, in
@@ -813,8 +822,14 @@ MCO_API mco_result mco_write_report_html(const char *path, const mco_mesh *input
 /* Built-in test surface                                                     */
 /* ------------------------------------------------------------------------ */
 
+/* The demo surface's resolution by default, and its range. */
+#define MCO_DEFAULT_DEMO_RESOLUTION 160
+#define MCO_MIN_DEMO_RESOLUTION 16
+#define MCO_MAX_DEMO_RESOLUTION 800
+
 typedef struct mco_demo_options {
-  uint32_t resolution; /* grid cells along the long axis; 0: 160. Range [16, 800] (coarser grids
+  uint32_t resolution; /* grid cells along the long axis; 0: MCO_DEFAULT_DEMO_RESOLUTION; from
+                          MCO_MIN_DEMO_RESOLUTION to MCO_MAX_DEMO_RESOLUTION (coarser grids
                           lose the genus) */
   uint64_t seed;       /* jitter of the sampling grid; any value */
 } mco_demo_options;

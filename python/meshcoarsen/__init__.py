@@ -201,11 +201,12 @@ def write(path, vertices, faces, ascii=False):
         _file_error(r, error)
 
 
-def demo(resolution=160, seed=0):
+def demo(resolution=constants["MCO_DEFAULT_DEMO_RESOLUTION"], seed=0):
     """The built-in test surface: closed, genus 2, triangulated like a scan
     (about 8.7 resolution^2 faces; resolution 16 to 800)."""
-    if not isinstance(resolution, numbers.Integral) or not 16 <= resolution <= 800:
-        raise ValueError("resolution must be a whole number from 16 to 800, not %r" % (resolution,))
+    low, high = constants["MCO_MIN_DEMO_RESOLUTION"], constants["MCO_MAX_DEMO_RESOLUTION"]
+    if not isinstance(resolution, numbers.Integral) or not low <= resolution <= high:
+        raise ValueError("resolution must be a whole number from %d to %d, not %r" % (low, high, resolution))
     options = ffi.new("mco_demo_options *")
     options.resolution = int(resolution)
     options.seed = _unsigned(seed, "seed")
@@ -428,23 +429,25 @@ if coarsen.__doc__:  # the options' lines from the library's table (none under p
 # ---- pictures ----
 
 
-def render(path, *meshes, labels=None, size=(800, 600), edges=True):
+def render(path, *meshes, labels=None,
+           size=(constants["MCO_DEFAULT_RENDER_WIDTH"], constants["MCO_DEFAULT_RENDER_HEIGHT"]), edges=True):
     """Draws the meshes (each a (vertices, faces) pair or a path) side by
     side into the PNG `path`, flat-shaded at one scale, as `meshcoarsen
     render` does; `size` is each view's (width, height), 16 to 8192 pixels;
     `labels` (one per mesh, None or a label per face, such as the clusters)
     colours the faces by label."""
-    if not meshes or len(meshes) > 16:
-        raise ValueError("render: 1 to 16 meshes, not %d" % len(meshes))
+    if not meshes or len(meshes) > constants["MCO_MAX_RENDER_MESHES"]:
+        raise ValueError("render: 1 to %d meshes, not %d" % (constants["MCO_MAX_RENDER_MESHES"], len(meshes)))
     views = [_as_mesh(m, "render") for m in meshes]
     try:
         width, height = size
     except (TypeError, ValueError):
         raise ValueError("render: size must be (width, height), not %r" % (size,)) from None
     for value in (width, height):
-        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 16 <= value <= 8192:
-            raise ValueError("render: size must be whole pixels from 16 to 8192 (of each view), not %r"
-                             % (size,))
+        low, high = constants["MCO_MIN_RENDER_SIZE"], constants["MCO_MAX_RENDER_SIZE"]
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= value <= high:
+            raise ValueError("render: size must be whole pixels from %d to %d (of each view), not %r"
+                             % (low, high, size))
     options = ffi.new("mco_render_options *")
     options.width, options.height, options.no_edges = int(width), int(height), 0 if edges else 1
     pointers = ffi.new("mco_mesh *[]", [v.c for v in views])

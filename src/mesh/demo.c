@@ -151,9 +151,10 @@ static int march_tet(demo_state *s, const uint32_t *node) {
 mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh) {
   if (!mesh) return MCO_ERROR_INVALID_ARGUMENT;
   memset(mesh, 0, sizeof *mesh);
-  uint32_t res = options && options->resolution ? options->resolution : 160;
+  uint32_t res = options && options->resolution ? options->resolution : MCO_DEFAULT_DEMO_RESOLUTION;
   uint64_t seed = options ? options->seed : 0;
-  if (res < 16 || res > 800) return MCO_ERROR_INVALID_ARGUMENT;
+  if (res < MCO_MIN_DEMO_RESOLUTION || res > MCO_MAX_DEMO_RESOLUTION)
+    return MCO_ERROR_INVALID_ARGUMENT;
   const double x0 = -2.5, x1 = 2.5, y0 = -1.5, y1 = 1.5, z0 = -0.5, z1 = 0.5;
   uint32_t nx = res, ny = (uint32_t)ceil(res * (y1 - y0) / (x1 - x0)) + 1;
   uint32_t nz = (uint32_t)ceil(res * (z1 - z0) / (x1 - x0)) + 2;

@@ -182,12 +182,14 @@ static mco_result render(const char *name, const mco_mesh *const *meshes,
   mco_render_options o;
   memset(&o, 0, sizeof o);
   if (options) o = *options;
-  uint32_t vw = o.width ? o.width : 800, vh = o.height ? o.height : 600;
-  if (!meshes || !png || !png_size || count == 0 || count > 16 || vw > 8192 || vh > 8192 ||
-      vw < 16 || vh < 16 || (uint64_t)vw * vh * count > ((uint64_t)1 << 26))
+  uint32_t vw = o.width ? o.width : MCO_DEFAULT_RENDER_WIDTH;
+  uint32_t vh = o.height ? o.height : MCO_DEFAULT_RENDER_HEIGHT;
+  if (!meshes || !png || !png_size || count == 0 || count > MCO_MAX_RENDER_MESHES ||
+      vw > MCO_MAX_RENDER_SIZE || vh > MCO_MAX_RENDER_SIZE || vw < MCO_MIN_RENDER_SIZE ||
+      vh < MCO_MIN_RENDER_SIZE || (uint64_t)vw * vh * count > ((uint64_t)1 << 26))
     return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, name, 0, -1,
-                    "render: 1 to 16 meshes, views of 16 to 8192 pixels a side, 2^26 pixels "
-                    "in all");
+                    "render: 1 to %d meshes, views of %d to %d pixels a side, 2^26 pixels in all",
+                    MCO_MAX_RENDER_MESHES, MCO_MIN_RENDER_SIZE, MCO_MAX_RENDER_SIZE);
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (uint32_t k = 0; k < count; ++k) {
     const mco_mesh *m = meshes[k];
