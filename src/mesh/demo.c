@@ -39,40 +39,8 @@ static double warp(double u, double phase) {
   return u + 0.75 * (sin(2 * MCO_PI * u + phase) - sin(phase)) / (2 * MCO_PI);
 }
 
-typedef struct edge_map {
-  uint64_t *keys;
-  uint32_t *values;
-  size_t size;
-  size_t used;
-} edge_map;
-
-static int edge_map_grow(edge_map *m) {
-  size_t size = m->size ? m->size * 2 : 1 << 16;
-  uint64_t *keys = (uint64_t *)mco_alloc_array(size, sizeof(uint64_t));
-  uint32_t *values = (uint32_t *)mco_alloc_array(size, sizeof(uint32_t));
-  if (!keys || !values) {
-    free(keys);
-    free(values);
-    return 0;
-  }
-  memset(keys, 0xff, size * sizeof(uint64_t));
-  for (size_t i = 0; i < m->size; ++i) {
-    if (m->keys[i] == UINT64_MAX) continue;
-    size_t slot = (size_t)mco_splitmix64(m->keys[i]) & (size - 1);
-    while (keys[slot] != UINT64_MAX) slot = (slot + 1) & (size - 1);
-    keys[slot] = m->keys[i];
-    values[slot] = m->values[i];
-  }
-  free(m->keys);
-  free(m->values);
-  m->keys = keys;
-  m->values = values;
-  m->size = size;
-  return 1;
-}
-
 typedef struct demo_state {
-  edge_map map;
+  mco_pair_table edge_vertices; /* per grid edge with a vertex: that vertex + 1 */
   mco_builder b;
   const double *node_pos; /* 3 per grid node */
   const double *node_val;
@@ -80,13 +48,9 @@ typedef struct demo_state {
 
 /* The vertex on grid edge (i, j), created on first use. MCO_NONE on no memory. */
 static uint32_t edge_vertex(demo_state *s, uint32_t i, uint32_t j) {
-  uint64_t key = i < j ? ((uint64_t)i << 32) | j : ((uint64_t)j << 32) | i;
-  if ((s->map.used + 1) * 2 > s->map.size && !edge_map_grow(&s->map)) return MCO_NONE;
-  size_t slot = (size_t)mco_splitmix64(key) & (s->map.size - 1);
-  while (s->map.keys[slot] != UINT64_MAX) {
-    if (s->map.keys[slot] == key) return s->map.values[slot];
-    slot = (slot + 1) & (s->map.size - 1);
-  }
+  uint32_t *known = mco_pair_counts(&s->edge_vertices, mco_pair_key(i, j));
+  if (!known) return MCO_NONE;
+  if (*known) return *known - 1;
   if (!mco_vec_f64_grow(&s->b.positions, 3)) return MCO_NONE;
   double a = s->node_val[i], c = s->node_val[j];
   double t = a / (a - c);
@@ -95,9 +59,7 @@ static uint32_t edge_vertex(demo_state *s, uint32_t i, uint32_t j) {
   for (int k = 0; k < 3; ++k) out[k] = p[k] + t * (q[k] - p[k]);
   uint32_t id = (uint32_t)(s->b.positions.size / 3);
   s->b.positions.size += 3;
-  s->map.keys[slot] = key;
-  s->map.values[slot] = id;
-  s->map.used++;
+  *known = id + 1;
   return id;
 }
 
@@ -163,9 +125,10 @@ mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh) {
   double *val = (double *)mco_alloc_array(nodes, sizeof(double));
   demo_state s;
   memset(&s, 0, sizeof s);
-  if (!pos || !val) {
+  if (!pos || !val || !mco_pair_table_init(&s.edge_vertices, 1, (size_t)1 << 16)) {
     free(pos);
     free(val);
+    mco_pair_table_free(&s.edge_vertices);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
   double hx = (x1 - x0) / nx, hy = (y1 - y0) / ny, hz = (z1 - z0) / nz;
@@ -207,8 +170,7 @@ mco_result mco_demo_mesh(const mco_demo_options *options, mco_mesh *mesh) {
       }
   free(pos);
   free(val);
-  free(s.map.keys);
-  free(s.map.values);
+  mco_pair_table_free(&s.edge_vertices);
   if (!ok) {
     mco_builder_free(&s.b);
     return MCO_ERROR_OUT_OF_MEMORY;
