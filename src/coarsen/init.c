@@ -611,7 +611,7 @@ static mco_result hfc_patch_pairs(uint32_t F, hfc_arrays *a, mco_heap *q) {
       uint32_t o = nb[3 * (size_t)p + (size_t)k];
       if (o == MCO_NONE || o <= p || patch[o] == x) continue;
       uint32_t y = patch[o];
-      pairs[n++] = x < y ? ((uint64_t)x << 32) | y : ((uint64_t)y << 32) | x;
+      pairs[n++] = mco_pair_ordered(x, y);
     }
   }
   free(a->nb);
@@ -622,7 +622,7 @@ static mco_result hfc_patch_pairs(uint32_t F, hfc_arrays *a, mco_heap *q) {
     if (i == 0 || pairs[i] != pairs[i - 1]) pairs[unique++] = pairs[i];
   if (r == MCO_OK && !mco_heap_reserve(q, unique + 1)) r = MCO_ERROR_OUT_OF_MEMORY;
   for (size_t i = 0; r == MCO_OK && i < unique; ++i) {
-    uint32_t x = (uint32_t)(pairs[i] >> 32), y = (uint32_t)pairs[i];
+    uint32_t x = mco_pair_low(pairs[i]), y = mco_pair_high(pairs[i]);
     mco_heap_item item = {ward_cost(a->w, a->s, x, y), x, y};
     mco_heap_push(q, item); /* reserved */
   }

@@ -74,7 +74,7 @@ static mco_result edges_to_split(const mco_mesh *mesh, const uint32_t *group,
     double l[3] = {length2(P, t[0], t[1]), length2(P, t[1], t[2]), length2(P, t[2], t[0])};
     if (l[1] > l[best]) best = 1;
     if (l[2] > l[best]) best = 2;
-    keys[key_count++] = mco_pair_key(t[best], t[(best + 1) % 3]);
+    keys[key_count++] = mco_pair_ordered(t[best], t[(best + 1) % 3]);
   }
   free(marked.data);
   qsort(keys, key_count, sizeof(uint64_t), mco_compare_u64);
@@ -111,8 +111,7 @@ static mco_result split_edges(mco_mesh *mesh, uint32_t **face_group, uint32_t **
   }
   memcpy(positions, P, (size_t)V * 3 * sizeof(double));
   for (size_t e = 0; e < unique; ++e) {
-    uint64_t pair = keys[e] - 1; /* mco_pair_key: (low << 32 | high) + 1 */
-    uint32_t a = (uint32_t)(pair >> 32), b = (uint32_t)pair;
+    uint32_t a = mco_pair_low(keys[e]), b = mco_pair_high(keys[e]);
     for (int k = 0; k < 3; ++k)
       positions[3 * ((size_t)V + e) + (size_t)k] =
           0.5 * (P[3 * (size_t)a + (size_t)k] + P[3 * (size_t)b + (size_t)k]);
@@ -130,7 +129,7 @@ static mco_result split_edges(mco_mesh *mesh, uint32_t **face_group, uint32_t **
     uint32_t m[3]; /* midpoint of edge k (t[k], t[k+1]) or MCO_NONE */
     int splits = 0;
     for (int k = 0; k < 3; ++k) {
-      uint32_t e = find_key(keys, unique, mco_pair_key(t[k], t[(k + 1) % 3]));
+      uint32_t e = find_key(keys, unique, mco_pair_ordered(t[k], t[(k + 1) % 3]));
       m[k] = e == MCO_NONE ? MCO_NONE : V + e;
       splits += e != MCO_NONE;
     }

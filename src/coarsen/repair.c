@@ -70,15 +70,13 @@ static int mark_bad_edges(const uint32_t *triangles, size_t T, uint64_t *edges, 
   for (size_t i = 1; i < 3 * T; ++i)
     if (edges[i] == edges[i - 1]) bad[edges[i] >> 32] = bad[(uint32_t)edges[i]] = 1;
   for (size_t i = 0; i < 3 * T; ++i) {
-    uint32_t a = (uint32_t)(edges[i] >> 32), b = (uint32_t)edges[i];
-    uint64_t key = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
-    edges[i] = key;
+    edges[i] = mco_pair_ordered((uint32_t)(edges[i] >> 32), (uint32_t)edges[i]);
   }
   if (!mco_radix_sort(edges, 3 * T, 1, 0)) return 0;
   for (size_t i = 0; i < 3 * T;) {
     size_t j = i + 1;
     while (j < 3 * T && edges[j] == edges[i]) ++j;
-    if (j - i > 2) bad[edges[i] >> 32] = bad[(uint32_t)edges[i]] = 1;
+    if (j - i > 2) bad[mco_pair_low(edges[i])] = bad[mco_pair_high(edges[i])] = 1;
     i = j;
   }
   return 1;
@@ -234,8 +232,7 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
       uint32_t c = cluster[h / 3], d;
       if (c >= cluster_count || (recheck && !recheck[c])) continue;
       if (!stretch_edge(t, cluster, cluster_count, recheck, h, c, &d)) continue;
-      uint32_t lo = c < d ? c : d, hi = c < d ? d : c;
-      pairs[2 * e] = ((uint64_t)lo << 32 | hi);
+      pairs[2 * e] = mco_pair_ordered(c, d);
       pairs[2 * e + 1] = e;
       ends[2 * e] = mesh->indices[h];
       ends[2 * e + 1] = mesh->indices[h - h % 3 + (h % 3 + 1) % 3];
@@ -270,7 +267,7 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
         for (int s = 0; s < 2; ++s) degree[vertex_at[ends[2 * pairs[2 * k + 1] + (size_t)s]]]++;
       for (uint32_t k = 0; k < nodes; ++k) path_ends += degree[k] == 1;
       if (pieces > 1 || path_ends == 0) {
-        uint32_t lo = (uint32_t)(pairs[2 * i] >> 32), hi = (uint32_t)pairs[2 * i];
+        uint32_t lo = mco_pair_low(pairs[2 * i]), hi = mco_pair_high(pairs[2 * i]);
         if (lo < cluster_count && !bad[lo]) bad[lo] = 1, ++*bad_count;
         if (hi < cluster_count && !bad[hi]) bad[hi] = 1, ++*bad_count;
       }

@@ -370,7 +370,7 @@ static int ring_is_annulus(const mco_work *w, const uint32_t *ring, size_t count
       for (int c = 0; c < 3; ++c) {
         uint32_t a = t[c], b = t[(c + 1) % 3];
         vertices[3 * k + (size_t)c] = a;
-        edges[3 * k + (size_t)c] = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
+        edges[3 * k + (size_t)c] = mco_pair_ordered(a, b);
       }
     }
     qsort(vertices, 3 * count, sizeof(uint32_t), mco_compare_u32);

@@ -203,11 +203,18 @@ int mco_radix_sort(uint64_t *records, size_t n, size_t words, size_t key);
    [lo, lo + extent]: the 30-bit code of `point` (clamped into the box). */
 uint64_t mco_morton_code(const double point[3], const double lo[3], double extent);
 
-/* An unordered pair of indices as one nonzero key: (low << 32 | high) + 1
-   (0 marks an empty slot of a pair table). */
-static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) {
-  return (a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a) + 1;
+/* An unordered pair of indices as one value, low << 32 | high: pairs sort
+   by their lower index, then their higher; mco_pair_low and mco_pair_high
+   give them back. */
+static inline uint64_t mco_pair_ordered(uint32_t a, uint32_t b) {
+  return a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
 }
+static inline uint32_t mco_pair_low(uint64_t pair) { return (uint32_t)(pair >> 32); }
+static inline uint32_t mco_pair_high(uint64_t pair) { return (uint32_t)pair; }
+
+/* The same as the key of a pair table, never 0 (which marks an empty
+   slot): mco_pair_ordered + 1, in the same order. */
+static inline uint64_t mco_pair_key(uint32_t a, uint32_t b) { return mco_pair_ordered(a, b) + 1; }
 
 /* ---- a table of unordered pairs (pair_table.c) ----
    Open addressing keyed by mco_pair_key, hashed with mco_splitmix64; each
