@@ -353,7 +353,7 @@ static const double VALENCE_FLIP_ANGLE = 0.6;
 /* angles: 0 flips for valence (above), 1 for angles: an edge of a
    triangle with an angle below SMALL_ANGLE flips where the smallest angle
    of its two triangles grows and no vertex falls below valence 4. */
-static const double SMALL_ANGLE = 0.5235987755982988; /* 30 degrees */
+static const double SMALL_ANGLE = MCO_PI / 6; /* 30 degrees */
 
 static mco_result flip_edges(coarse *m, int angles, uint32_t *flips) {
   for (int round = 0; round < VALENCE_FLIP_ROUNDS; ++round) {

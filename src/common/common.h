@@ -189,6 +189,12 @@ static inline uint64_t mco_splitmix64(uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
+/* The next value of the SplitMix64 sequence at *state (advanced). */
+static inline uint64_t mco_splitmix_next(uint64_t *state) {
+  uint64_t x = mco_splitmix64(*state);
+  *state += MCO_GOLDEN_GAMMA;
+  return x;
+}
 
 /* ---- sorting ---- */
 

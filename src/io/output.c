@@ -120,8 +120,7 @@ static int create_temp(char *temp) {
     struct timespec now;
     clock_gettime(CLOCK_REALTIME, &now);
     state += (uint64_t)now.tv_nsec + ((uint64_t)now.tv_sec << 30);
-    uint64_t z = mco_splitmix64(state);
-    state += MCO_GOLDEN_GAMMA;
+    uint64_t z = mco_splitmix_next(&state);
     for (int i = 0; i < 6; ++i, z /= 62) x[i] = letters[z % 62];
     int fd = open(temp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0 || errno != EEXIST) return fd;

@@ -16,14 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The next value of a SplitMix64 sequence. */
-static uint64_t next_random(uint64_t *state) {
-  uint64_t x = mco_splitmix64(*state);
-  *state += MCO_GOLDEN_GAMMA;
-  return x;
+static double uniform01(uint64_t *state) {
+  return (double)(mco_splitmix_next(state) >> 11) * 0x1p-53;
 }
-
-static double uniform01(uint64_t *state) { return (double)(next_random(state) >> 11) * 0x1p-53; }
 
 /* The largest and the sum of squared distances from samples of `from`
    (`samples` spread uniformly by area, then all its vertices) to `to`. */
