@@ -178,12 +178,8 @@ static uint32_t next_corner(coarse *m, uint32_t v, uint32_t corner) {
 #define FOR_CORNERS(m, v, c) \
   for (uint32_t c = next_corner(m, v, MCO_NONE); c != MCO_NONE; c = next_corner(m, v, c))
 
-static uint32_t corner_next(const coarse *m, uint32_t c) {
-  return m->tri[c - c % 3 + (c % 3 + 1) % 3];
-}
-static uint32_t corner_prev(const coarse *m, uint32_t c) {
-  return m->tri[c - c % 3 + (c % 3 + 2) % 3];
-}
+static uint32_t corner_next(const coarse *m, uint32_t c) { return m->tri[mco_halfedge_next(c)]; }
+static uint32_t corner_prev(const coarse *m, uint32_t c) { return m->tri[mco_halfedge_prev(c)]; }
 
 /* Stamps v's neighbours (stamp == clock) with the triangles of each edge in
    count; returns whether v is on the boundary (an edge of one triangle). */

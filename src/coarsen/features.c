@@ -34,8 +34,6 @@ void mco_features_free(mco_features *f) {
   memset(f, 0, sizeof *f);
 }
 
-static uint32_t next_corner_of(uint32_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
-
 static double edge_length(const mco_mesh *m, uint32_t a, uint32_t b) {
   return sqrt(mco_distance2(m->positions + 3 * (size_t)a, m->positions + 3 * (size_t)b));
 }
@@ -234,7 +232,7 @@ static mco_result sharp_graph_build(const mco_mesh *surface, const mco_topology 
     uint32_t o = t->opposite[h];
     if (sharp[h] == 2) sharp[h] = 0;
     if (o == MCO_NONE || o < h || sharp[h] != 1) continue;
-    ++g->start[surface->indices[h] + 1], ++g->start[surface->indices[next_corner_of(h)] + 1];
+    ++g->start[surface->indices[h] + 1], ++g->start[surface->indices[mco_halfedge_next(h)] + 1];
     ++pairs;
   }
   for (uint32_t v = 0; v < V; ++v) g->start[v + 1] += g->start[v];
@@ -254,7 +252,7 @@ static mco_result sharp_graph_build(const mco_mesh *surface, const mco_topology 
   for (uint32_t v = 0; v < V; ++v) g->network[v] = v;
   for (uint32_t h = 0; h < 3 * F; ++h)
     if (sharp[h] && t->opposite[h] > h)
-      mco_uf_union(g->network, surface->indices[h], surface->indices[next_corner_of(h)]);
+      mco_uf_union(g->network, surface->indices[h], surface->indices[mco_halfedge_next(h)]);
   for (uint32_t h = 0; h < 3 * F; ++h)
     if (sharp[h] && t->opposite[h] > h)
       g->network_length[mco_uf_find(g->network, surface->indices[h])] +=
@@ -263,7 +261,7 @@ static mco_result sharp_graph_build(const mco_mesh *surface, const mco_topology 
   for (uint32_t h = 0; h < 3 * F; ++h)
     if (sharp[h] && t->opposite[h] > h) {
       g->edges[fill[surface->indices[h]]++] = h;
-      g->edges[fill[surface->indices[next_corner_of(h)]]++] = h;
+      g->edges[fill[surface->indices[mco_halfedge_next(h)]]++] = h;
     }
   free(fill);
   return MCO_OK;
@@ -278,7 +276,7 @@ static uint32_t walk_chain(const mco_mesh *surface, sharp_graph *g, uint32_t v, 
   g->seq[0] = v;
   for (;;) {
     uint32_t h = edges[slot];
-    uint32_t a = surface->indices[h], b = surface->indices[next_corner_of(h)];
+    uint32_t a = surface->indices[h], b = surface->indices[mco_halfedge_next(h)];
     uint32_t other = a == at ? b : a;
     g->seen[slot] = 1;
     /* the same edge in the other vertex's list */

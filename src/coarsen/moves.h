@@ -17,7 +17,7 @@
    vertex, the last the one arriving (mesh/topology.c). */
 static inline uint32_t mco_boundary_next(const mco_cluster_input *in, uint32_t h) {
   const mco_topology *t = in->topology;
-  uint32_t b = in->indices[h - h % 3 + (h % 3 + 1) % 3];
+  uint32_t b = in->indices[mco_halfedge_next(h)];
   uint32_t g = t->fan_faces[t->fan_offsets[b]], k = 0;
   while (k < 2 && in->indices[3 * (size_t)g + k] != b) ++k;
   return 3 * g + k;

@@ -68,9 +68,6 @@ typedef struct opt {
   const mco_feature_segments_of *segments;
 } opt;
 
-static uint32_t he_next(uint32_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
-static uint32_t he_prev(uint32_t h) { return h - h % 3 + (h % 3 + 2) % 3; }
-
 static const double *position_of(const opt *o, uint32_t v) { return o->pos + 3 * (size_t)v; }
 
 static void opt_free(opt *o) {
@@ -89,7 +86,7 @@ static void opt_free(opt *o) {
 static uint32_t fan_start(const opt *o, uint32_t h) {
   uint32_t first = h;
   while (o->opp[h] != MCO_NONE) {
-    h = he_next(o->opp[h]);
+    h = mco_halfedge_next(o->opp[h]);
     if (h == first) return h; /* interior: any */
   }
   return h;
@@ -99,10 +96,10 @@ static uint32_t fan_start(const opt *o, uint32_t h) {
 static uint32_t ring_of(const opt *o, uint32_t v) {
   uint32_t count = 0, h = o->out[v], first = h;
   do {
-    o->ring[count++] = o->tri[he_next(h)];
-    uint32_t back = o->opp[he_prev(h)];
+    o->ring[count++] = o->tri[mco_halfedge_next(h)];
+    uint32_t back = o->opp[mco_halfedge_prev(h)];
     if (back == MCO_NONE) {
-      o->ring[count++] = o->tri[he_prev(h)];
+      o->ring[count++] = o->tri[mco_halfedge_prev(h)];
       break;
     }
     h = back;
@@ -174,9 +171,9 @@ static int valence_target(const opt *o, uint32_t v) {
   double sum = 0;
   uint32_t h = o->out[v];
   for (;;) {
-    sum += mco_corner_angle(position_of(o, v), position_of(o, o->tri[he_next(h)]),
-                            position_of(o, o->tri[he_prev(h)]));
-    h = o->opp[he_prev(h)];
+    sum += mco_corner_angle(position_of(o, v), position_of(o, o->tri[mco_halfedge_next(h)]),
+                            position_of(o, o->tri[mco_halfedge_prev(h)]));
+    h = o->opp[mco_halfedge_prev(h)];
     if (h == MCO_NONE) break;
   }
   int target = (int)floor(sum / (MCO_PI / 3) + 0.5) + 1;
@@ -200,7 +197,7 @@ static int follows_feature(const opt *o, uint32_t h) {
   const uint32_t on = OPT_SHARP | OPT_CORNER;
   if (!o->features) return 0;
   uint32_t g = o->opp[h];
-  uint32_t u = o->tri[h], v = o->tri[he_next(h)];
+  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)];
   if (!(o->flags[u] & on) || !(o->flags[v] & on)) return 0;
   const double *pu = position_of(o, u), *pv = position_of(o, v);
   double mid[3], q[3], length2 = mco_distance2(pu, pv);
@@ -212,7 +209,8 @@ static int follows_feature(const opt *o, uint32_t h) {
       off = e2 < off ? e2 : off;
     }
   if (!(off <= 0.01 * length2)) return 0;
-  uint32_t apex[2] = {o->tri[he_prev(h)], g == MCO_NONE ? MCO_NONE : o->tri[he_prev(g)]};
+  uint32_t apex[2] = {o->tri[mco_halfedge_prev(h)],
+                      g == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(g)]};
   for (int k = 0; k < 2; ++k)
     if (apex[k] != MCO_NONE && (o->flags[apex[k]] & on) &&
         mco_segment_closest(position_of(o, apex[k]), pu, pv, q) < 0.0625 * length2)
@@ -226,7 +224,8 @@ static int follows_feature(const opt *o, uint32_t h) {
 static int try_flip(opt *o, uint32_t h) {
   uint32_t g = o->opp[h];
   if (g == MCO_NONE) return 0;
-  uint32_t u = o->tri[h], v = o->tri[he_next(h)], x = o->tri[he_prev(h)], y = o->tri[he_prev(g)];
+  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
+           y = o->tri[mco_halfedge_prev(g)];
   if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
   if (follows_feature(o, h)) return 0;
   int before = excess(o, u, 0) + excess(o, v, 0) + excess(o, x, 0) + excess(o, y, 0);
@@ -249,11 +248,12 @@ static int try_flip(opt *o, uint32_t h) {
 /* The flip of interior half-edge h (see try_flip), done. */
 static void apply_flip(opt *o, uint32_t h) {
   uint32_t g = o->opp[h];
-  uint32_t u = o->tri[h], v = o->tri[he_next(h)], x = o->tri[he_prev(h)], y = o->tri[he_prev(g)];
+  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
+           y = o->tri[mco_halfedge_prev(g)];
   /* t = (x, u, y), s = (y, v, x): their outer half-edges keep their opposites */
   uint32_t t = h / 3, s = g / 3;
-  uint32_t vx = o->opp[he_next(h)], xu = o->opp[he_prev(h)], uy = o->opp[he_next(g)],
-           yv = o->opp[he_prev(g)];
+  uint32_t vx = o->opp[mco_halfedge_next(h)], xu = o->opp[mco_halfedge_prev(h)],
+           uy = o->opp[mco_halfedge_next(g)], yv = o->opp[mco_halfedge_prev(g)];
   uint32_t *a = o->tri + 3 * (size_t)t, *b = o->tri + 3 * (size_t)s;
   a[0] = x, a[1] = u, a[2] = y;
   b[0] = y, b[1] = v, b[2] = x;
@@ -321,7 +321,8 @@ static double distance_to_clusters(const opt *o, const uint32_t *c, int count, c
 static int try_fitting_flip(opt *o, uint32_t h) {
   uint32_t g = o->opp[h];
   if (g == MCO_NONE) return 0;
-  uint32_t u = o->tri[h], v = o->tri[he_next(h)], x = o->tri[he_prev(h)], y = o->tri[he_prev(g)];
+  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
+           y = o->tri[mco_halfedge_prev(g)];
   if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
   if (!((o->flags[x] | o->flags[y]) & (OPT_SHARP | OPT_CORNER))) return 0;
   const double *pu = position_of(o, u), *pv = position_of(o, v), *px = position_of(o, x),
@@ -381,7 +382,8 @@ static int keeps_fan(const opt *o, uint32_t v, const double *p, int guarded) {
   uint32_t h = o->out[v], first = h;
   double worst_before = 1, worst_after = 1, sum_before = 0, sum_after = 0;
   do {
-    const double *a = position_of(o, o->tri[he_next(h)]), *b = position_of(o, o->tri[he_prev(h)]);
+    const double *a = position_of(o, o->tri[mco_halfedge_next(h)]),
+                 *b = position_of(o, o->tri[mco_halfedge_prev(h)]);
     double before[3], after[3];
     mco_triangle_normal(position_of(o, v), a, b, before);
     mco_triangle_normal(p, a, b, after);
@@ -392,7 +394,7 @@ static int keeps_fan(const opt *o, uint32_t v, const double *p, int guarded) {
       worst_after = fmin(worst_after, qa);
       sum_before += qb, sum_after += qa;
     }
-    uint32_t back = o->opp[he_prev(h)];
+    uint32_t back = o->opp[mco_halfedge_prev(h)];
     if (back == MCO_NONE) break;
     h = back;
   } while (h != first);

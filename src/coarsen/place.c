@@ -208,7 +208,7 @@ mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
     uint32_t c = cluster[h / 3];
     if (t->opposite[h] != MCO_NONE || c == MCO_NONE || (only && !only[c])) continue;
     const double *a = mesh->positions + 3 * (size_t)idx[h],
-                 *b = mesh->positions + 3 * (size_t)idx[h - h % 3 + (h % 3 + 1) % 3];
+                 *b = mesh->positions + 3 * (size_t)idx[mco_halfedge_next(h)];
     const double *p = position + 3 * (size_t)c;
     /* the point of segment ab nearest p */
     double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};

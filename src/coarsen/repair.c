@@ -235,7 +235,7 @@ static mco_result mark_split_stretches(const mco_mesh *mesh, const mco_topology 
       pairs[2 * e] = mco_pair_ordered(c, d);
       pairs[2 * e + 1] = e;
       ends[2 * e] = mesh->indices[h];
-      ends[2 * e + 1] = mesh->indices[h - h % 3 + (h % 3 + 1) % 3];
+      ends[2 * e + 1] = mesh->indices[mco_halfedge_next(h)];
       ++e;
     }
     /* sort (key, edge) pairs: keys in the even slots, edges in the odd ones */

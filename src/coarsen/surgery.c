@@ -48,7 +48,7 @@ mco_result mco_find_loops(const mco_mesh *mesh, const mco_topology *t, mco_vec_u
       if (!mco_vec_u32_grow(halfedges, 1)) goto oom;
       halfedges->data[halfedges->size++] = h;
       loop->count++;
-      uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+      uint32_t a = idx[h], b = idx[mco_halfedge_next(h)];
       const double *pa = mesh->positions + 3 * (size_t)a, *pb = mesh->positions + 3 * (size_t)b;
       double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
       loop->length += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -160,7 +160,7 @@ mco_result mco_build_work_mesh(const mco_mesh *clean, const mco_topology *t, con
       w->mesh.positions[3 * (size_t)nv + (size_t)k] = centre[k] / loop->count;
     for (uint32_t j = 0; j < loop->count; ++j) {
       uint32_t h = loop_halfedges->data[loop->first + j];
-      uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+      uint32_t a = idx[h], b = idx[mco_halfedge_next(h)];
       uint32_t *tri = w->mesh.indices + 3 * (size_t)nf;
       tri[0] = b, tri[1] = a, tri[2] = nv; /* against the loop: the face's orientation */
       if (w->origin) w->origin[nf] = MCO_NONE;

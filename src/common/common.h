@@ -100,6 +100,11 @@ static inline double mco_cluster_diameter(double area, uint32_t clusters) {
   return clusters ? 2 * sqrt(area / (MCO_PI * clusters)) : 0;
 }
 
+/* Half-edge (or corner) h = 3 f + k of a triangle mesh: the next and the
+   previous of its face, counter-clockwise. */
+static inline size_t mco_halfedge_next(size_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
+static inline size_t mco_halfedge_prev(size_t h) { return h - h % 3 + (h % 3 + 2) % 3; }
+
 /* The length of half-edge h's edge (corner h % 3 to the next of face h / 3). */
 static inline double mco_halfedge_length(const mco_mesh *m, size_t h) {
   const uint32_t *t = m->indices + h - h % 3;

@@ -826,7 +826,7 @@ mco_result mco_topology_build(const mco_mesh *mesh, mco_topology *t) {
    unpaired half-edge is a boundary unless its edge was cut for orientation). */
 static int is_boundary_halfedge(const mco_mesh *mesh, const mco_topology *t, uint32_t h) {
   const uint32_t *idx = mesh->indices;
-  uint32_t a = idx[h], b = idx[h - h % 3 + (h % 3 + 1) % 3];
+  uint32_t a = idx[h], b = idx[mco_halfedge_next(h)];
   for (uint32_t i = t->fan_offsets[a]; i < t->fan_offsets[a + 1]; ++i) {
     uint32_t f = t->fan_faces[i];
     if (f == h / 3) continue;

@@ -129,7 +129,8 @@ mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uin
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           int64_t q[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
-          uint64_t h = mco_splitmix64(mco_splitmix64(mco_splitmix64((uint64_t)q[0]) ^ (uint64_t)q[1]) ^ (uint64_t)q[2]);
+          uint64_t h = mco_splitmix64(
+              mco_splitmix64(mco_splitmix64((uint64_t)q[0]) ^ (uint64_t)q[1]) ^ (uint64_t)q[2]);
           size_t slot = (size_t)h & (size - 1);
           while (table[slot] != MCO_NONE) {
             uint32_t head = table[slot];
@@ -151,7 +152,8 @@ mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uin
     }
     rep[v] = v;
     for (int k = 0; k < 3; ++k) cell[3 * (size_t)v + (size_t)k] = c[k];
-    uint64_t h = mco_splitmix64(mco_splitmix64(mco_splitmix64((uint64_t)c[0]) ^ (uint64_t)c[1]) ^ (uint64_t)c[2]);
+    uint64_t h = mco_splitmix64(mco_splitmix64(mco_splitmix64((uint64_t)c[0]) ^ (uint64_t)c[1]) ^
+                                (uint64_t)c[2]);
     size_t slot = (size_t)h & (size - 1);
     for (;;) {
       uint32_t head = table[slot];
