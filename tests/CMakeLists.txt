@@ -26,11 +26,11 @@ add_library(mco_test_fixtures STATIC fixtures.c)
 target_link_libraries(mco_test_fixtures PUBLIC meshcoarsen_static)
 target_compile_options(mco_test_fixtures PRIVATE ${MCO_WARNINGS})
 set(MCO_UNIT_TESTS
-  sort                                              # common/
+  sort pair_table geometry heap union_find          # common/
   text ply obj off stl file                         # io/
   stats weld topology clean demo                    # mesh/
   budget split density features place collapse     # coarsen/ (the stages, on small meshes)
-  optimize repair
+  optimize repair options
   compare                                           # measure/
   json_reports render html_report)                  # report/
 foreach(module ${MCO_UNIT_TESTS})

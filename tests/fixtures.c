@@ -35,22 +35,6 @@ int count_same_direction_edges(const mco_mesh *m) {
   return same;
 }
 
-mco_mesh make_torus(int n, int k) {
-  mco_mesh m;
-  if (mco_mesh_alloc(&m, (uint32_t)(n * k), (uint32_t)(2 * n * k)) != MCO_OK) abort();
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < k; ++j) {
-      double u = 2 * MCO_PI * i / n, v = 2 * MCO_PI * j / k;
-      double *q = m.positions + 3 * (i * k + j);
-      q[0] = (2 + cos(v)) * cos(u), q[1] = (2 + cos(v)) * sin(u), q[2] = sin(v);
-      uint32_t a = (uint32_t)(i * k + j), b = (uint32_t)(((i + 1) % n) * k + j);
-      uint32_t c = (uint32_t)(((i + 1) % n) * k + (j + 1) % k), d = (uint32_t)(i * k + (j + 1) % k);
-      uint32_t *t = m.indices + 6 * (i * k + j);
-      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
-    }
-  return m;
-}
-
 mco_result read_text(const char *text, mco_format format, mco_mesh *m, mco_error *e) {
   return mco_read_memory(text, strlen(text), format, 0, "test", m, e);
 }

@@ -21,8 +21,6 @@ mco_mesh make_mesh(const double *positions, uint32_t vertex_count, const uint32_
 /* A tetrahedron, outward-facing: 4 vertices, 4 faces. */
 extern const double tet_p[12];
 extern const uint32_t tet_f[12];
-/* A torus of n x k quads, each split in two (closed, genus 1). */
-mco_mesh make_torus(int n, int k);
 /* The number of pairs of faces that run an edge they share the same way
    (0 in an oriented mesh). */
 int count_same_direction_edges(const mco_mesh *m);

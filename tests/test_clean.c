@@ -177,7 +177,8 @@ static void test_mobius_strip_is_cut(void) {
 static void test_klein_bottle_keeps_its_cuts(void) {
   /* a torus grid glued with a reflection: closed, not orientable */
   enum { N = 16, K = 8 };
-  mco_mesh m = make_torus(N, K);
+  mco_mesh m;
+  make_torus_tube(2, 1, N, K, &m);
   for (int j = 0; j < K; ++j) {
     uint32_t *t = m.indices + 6 * ((N - 1) * K + j);
     uint32_t b = (uint32_t)((K - j) % K), c = (uint32_t)((K - j - 1 + K) % K);

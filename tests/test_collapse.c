@@ -1,6 +1,7 @@
 /*
- * Tests of mco_flip_small_angles (coarsen/collapse.c), the last touch on the
- * output: edges of triangles with an angle below 30 degrees flip where that
+ * Tests of coarsen/collapse.c: mco_flip_small_angles, the last touch on the
+ * output, and mco_collapse_to, the edge collapses back to n.
+ * mco_flip_small_angles: edges of triangles with an angle below 30 degrees flip where that
  * raises the smallest angle of their two triangles. On a lattice of tall
  * triangles (smallest angle 53 degrees) with bad diagonals put in by hand,
  * exactly those flip back (the count is right, the lattice is restored, the
@@ -11,6 +12,9 @@
  * over or make an edge that exists elsewhere is refused; on a jittered lattice the vertex and face
  * counts and the positions stay, no edge appears twice, no triangle turns over, the boundary stays,
  * no vertex falls below valence 4 and the smallest angle does not fall.
+ * mco_collapse_to, on meshes whose collapses run out (the 7-vertex torus taken below and above
+ * 7, a tube taken down to 3, several components): every result has exactly n vertices and passes
+ * the dual's check (mco_dual_check), and the vertex map stays in range.
  */
 #include "check.h"
 #include "fixtures.h"

@@ -4,7 +4,6 @@
  */
 #include "check.h"
 #include "fixtures.h"
-#include "mesh/mesh.h"
 
 #include <math.h>
 #include <string.h>

@@ -276,10 +276,9 @@ static mco_mesh plate_with_skirt(void) {
   memcpy(m.indices, plate.indices, sizeof(uint32_t) * 3 * plate.face_count);
   uint32_t count = plate.face_count, next = plate.vertex_count;
   mco_mesh_free(&plate);
-  /* the rim counter-clockwise from (-1, -1): side s runs along dir[s] with
-     the outside towards out[s] */
-  const double dir[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}},
-               out[4][2] = {{0, -1}, {1, 0}, {0, 1}, {-1, 0}};
+  /* the rim counter-clockwise from (-1, -1): side s runs from start[s] by
+     step[s] with the outside towards out[s] */
+  const double out[4][2] = {{0, -1}, {1, 0}, {0, 1}, {-1, 0}};
   const uint32_t start[4] = {0, N, (N + 1) * (N + 1) - 1, N * (N + 1)};
   const int32_t step[4] = {1, N + 1, -1, -(int32_t)(N + 1)};
   uint32_t outer[4][N + 1];
@@ -298,7 +297,6 @@ static mco_mesh plate_with_skirt(void) {
       add_facing(&m, &count, b0, outer[s][i], outer[s][i + 1], up);
       add_facing(&m, &count, b0, outer[s][i + 1], b1, up);
     }
-    (void)dir;
   }
   for (int s = 0; s < 4; ++s) {
     /* the corner at the end of side s, between out[s] and out[s + 1] */

@@ -57,7 +57,8 @@ static void test_format_detection(void) {
 static void test_writers_round_trip_and_replace_atomically(void) {
   char dir[] = "/tmp/mco-test-XXXXXX";
   CHECK(mkdtemp(dir) != NULL);
-  mco_mesh m = make_torus(10, 6);
+  mco_mesh m;
+  make_torus_tube(2, 1, 10, 6, &m);
   m.positions[0] = 0.1; /* a value that is not a float: double output */
   const char *names[] = {"t.ply", "t.obj", "t.off", "t.ply.gz", "t.OBJ.gz"};
   for (int i = 0; i < 5; ++i) {

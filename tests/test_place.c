@@ -1,5 +1,5 @@
 /*
- * Tests of the placements of the coarse vertices (coarsen/dual.c):
+ * Tests of the placements of the coarse vertices (coarsen/place.c):
  * - mco_place_qem: a flat cluster's vertex stays at its mass centroid (off
  *   its faces, for a U-shaped cluster); a
  *   cluster across a fold goes onto the fold line; a cluster that holds the

@@ -110,7 +110,8 @@ static void test_ply_strip_orientation_alternates(void) {
 static void test_face_property(void) {
   char dir[] = "/tmp/mco-test-XXXXXX";
   CHECK(mkdtemp(dir) != NULL);
-  mco_mesh m = make_torus(10, 6);
+  mco_mesh m;
+  make_torus_tube(2, 1, 10, 6, &m);
   uint32_t *labels = (uint32_t *)malloc(sizeof(uint32_t) * m.face_count);
   if (!labels) abort();
   for (uint32_t f = 0; f < m.face_count; ++f)

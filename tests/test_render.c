@@ -16,7 +16,8 @@
 static void test_render_memory(void) {
   char dir[] = "/tmp/mco-test-XXXXXX";
   CHECK(mkdtemp(dir) != NULL);
-  mco_mesh m = make_torus(12, 8);
+  mco_mesh m;
+  make_torus_tube(2, 1, 12, 8, &m);
   const mco_mesh *views[1] = {&m};
   mco_render_options o;
   memset(&o, 0, sizeof o);

@@ -2,10 +2,14 @@
  * Tests of the checks the repairs split clusters for (coarsen/repair.c):
  * mco_cluster_check marks a cluster that is no disk and one that touches
  * itself at a vertex, not two halves, and checked again where the clusters
- * changed it marks what the whole check marks.
+ * changed it marks what the whole check marks; mco_dual_check marks
+ * exactly the vertices of each defect of a triangle soup (unused, on a
+ * repeated or degenerate triangle, on an edge of three triangles or a
+ * directed edge used twice, not one fan) and nothing of a tetrahedron.
  */
 #include "check.h"
 #include "fixtures.h"
+#include "common/common.h"
 
 #include <string.h>
 
@@ -61,13 +65,13 @@ static void test_cluster_check(void) {
   uint8_t own[4] = {0, 0, 0, 0}, full[4], recheck[4];
   count = 0;
   CHECK(mco_cluster_check(&m, &t, now, 4, NULL, own, &count) == MCO_OK);
-  uint64_t x = 0x9e3779b97f4a7c15ull;
+  uint64_t x = MCO_GOLDEN_GAMMA;
   uint32_t differ = 0, marked = 0;
   for (int round = 0; round < 300; ++round) {
     memcpy(before, now, sizeof now);
     for (int k = 0; k < 3; ++k) {
-      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
-      uint32_t f = (uint32_t)(x % (2 * W * W)), o = t.opposite[3 * f + (uint32_t)(x >> 40) % 3];
+      uint64_t r = next_random(&x);
+      uint32_t f = (uint32_t)(r % (2 * W * W)), o = t.opposite[3 * f + (uint32_t)(r >> 40) % 3];
       if (o != MCO_NONE) now[f] = now[o / 3];
     }
     memset(recheck, 0, sizeof recheck);
@@ -104,7 +108,73 @@ static void test_cluster_check(void) {
   mco_mesh_free(&m);
 }
 
+/* mco_dual_check of a soup of `count` triangles over `vertices` vertices
+   marks exactly the vertices of `want` (a string of 0 and 1 per vertex),
+   *bad_count their number; bad[] is cleared first (filled with 1 before). */
+static int dual_marks(const uint32_t *triangles, uint32_t count, uint32_t vertices,
+                      const char *want) {
+  uint8_t bad[16];
+  memset(bad, 1, sizeof bad);
+  uint32_t marked = 12345, expect = 0;
+  int ok = mco_dual_check(triangles, count, vertices, bad, &marked) == MCO_OK;
+  for (uint32_t v = 0; v < vertices; ++v) {
+    ok = ok && bad[v] == (want[v] == '1');
+    expect += want[v] == '1';
+  }
+  ok = ok && marked == expect;
+  if (!ok) {
+    fprintf(stderr, "  marked %u:", marked);
+    for (uint32_t v = 0; v < vertices; ++v) fprintf(stderr, " %u", bad[v]);
+    fprintf(stderr, " (want %s)\n", want);
+  }
+  return ok;
+}
+
+/* mco_dual_check on literal soups, one per defect, each beside a
+   tetrahedron (0 to 3) that stays unmarked: a closed tetrahedron marks
+   nothing; an unused vertex; a triangle and its reverse (a closed surface
+   of two triangles, every edge used once each way, every link a cycle:
+   only repetition marks them); a degenerate triangle (4, 4, 5); three
+   triangles on one edge (a book of three pages); two triangles on the
+   same side of an edge (the directed edge 4 -> 5 twice, every link a
+   path); two tetrahedra sharing one vertex (its triangles two fans); and
+   the repeated triangle of a tetrahedron. */
+static void test_dual_check(void) {
+  CHECK(dual_marks(tet_f, 4, 4, "0000"));
+  /* an unused vertex (4) */
+  CHECK(dual_marks(tet_f, 4, 5, "00001"));
+  uint32_t soup[3 * 12];
+  memcpy(soup, tet_f, sizeof tet_f);
+  /* a triangle and its reverse */
+  const uint32_t twice[] = {4, 5, 6, 4, 6, 5};
+  memcpy(soup + 12, twice, sizeof twice);
+  CHECK(dual_marks(soup, 6, 7, "0000111"));
+  /* degenerate: (4, 4, 5) alone passes the edge and fan checks */
+  const uint32_t degenerate[] = {4, 4, 5};
+  memcpy(soup + 12, degenerate, sizeof degenerate);
+  CHECK(dual_marks(soup, 5, 6, "000011"));
+  /* a book of three pages on edge 4 5 */
+  const uint32_t book[] = {4, 5, 6, 5, 4, 7, 4, 5, 8};
+  memcpy(soup + 12, book, sizeof book);
+  CHECK(dual_marks(soup, 7, 9, "000011000"));
+  /* two triangles on one side of edge 4 5: 4 -> 5 twice */
+  const uint32_t same_side[] = {4, 5, 6, 4, 5, 7};
+  memcpy(soup + 12, same_side, sizeof same_side);
+  CHECK(dual_marks(soup, 6, 8, "00001100"));
+  /* two tetrahedra sharing vertex 0: two fans at 0 */
+  const uint32_t pinched[] = {0, 5, 4, 0, 4, 6, 4, 5, 6, 0, 6, 5};
+  memcpy(soup + 12, pinched, sizeof pinched);
+  CHECK(dual_marks(soup, 8, 7, "1000000"));
+  /* the tetrahedron with a face repeated (the same way): its three
+     vertices, not the fourth (whose link is still one cycle) */
+  memcpy(soup + 12, tet_f + 3, 3 * sizeof(uint32_t));
+  CHECK(dual_marks(soup, 5, 4, "1101"));
+  /* no triangles: every vertex unused */
+  CHECK(dual_marks(NULL, 0, 3, "111"));
+}
+
 int main(void) {
   RUN(test_cluster_check);
+  RUN(test_dual_check);
   FINISH();
 }

@@ -16,9 +16,9 @@ static void test_radix_sort(void) {
   uint64_t x = 88172645463325252ull;
   for (int key = 0; key < 2; ++key) {
     for (size_t i = 0; i < N; ++i) {
-      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      uint64_t r = next_random(&x);
       /* few distinct keys (stability shows), spread over the high bytes */
-      rec[2 * i + (size_t)key] = (x % 37) << 40 | (x % 5);
+      rec[2 * i + (size_t)key] = (r % 37) << 40 | (r % 5);
       rec[2 * i + 1 - (size_t)key] = i; /* the original place */
     }
     CHECK(mco_radix_sort(rec, N, 2, (size_t)key));
@@ -29,8 +29,7 @@ static void test_radix_sort(void) {
     }
   }
   for (size_t i = 0; i < N; ++i) {
-    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
-    keys[i] = sorted[i] = x;
+    keys[i] = sorted[i] = next_random(&x);
   }
   qsort(sorted, N, sizeof(uint64_t), mco_compare_u64);
   CHECK(mco_radix_sort(keys, N, 1, 0));

@@ -21,7 +21,7 @@
 enum { NX = 6, NY = 6, BLOCKS = 9 };
 static mco_mesh block_grid(uint32_t *cluster) {
   mco_mesh m = make_grid(NX, NY, 6, 6);
-  jitter_grid(&m, NX, NY, 0.2, 0x9e3779b97f4a7c15ull);
+  jitter_grid(&m, NX, NY, 0.2, MCO_GOLDEN_GAMMA);
   for (uint32_t j = 0; j < NY; ++j)
     for (uint32_t i = 0; i < NX; ++i) {
       uint32_t c = (j / 2) * 3 + i / 2, f = 2 * (j * NX + i);

@@ -13,12 +13,7 @@
 
 static uint64_t rng_state = 0x1234567;
 
-static uint64_t rng(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return rng_state;
-}
+static uint64_t rng(void) { return next_random(&rng_state); }
 
 static void test_number_parsing_is_exact(void) {
   char buf[64];

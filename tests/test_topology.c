@@ -10,7 +10,8 @@
 #include <string.h>
 
 static void test_torus_genus(void) {
-  mco_mesh m = make_torus(24, 12);
+  mco_mesh m;
+  make_torus_tube(2, 1, 24, 12, &m);
   mco_mesh clean;
   mco_clean_report rep;
   CHECK(mco_clean(&m, NULL, &clean, &rep) == MCO_OK);
