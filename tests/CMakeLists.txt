@@ -79,8 +79,9 @@ foreach(module refine init minimise dual)
   set_tests_properties(${module} PROPERTIES FIXTURES_REQUIRED meshes)
 endforeach()
 
-# the coarsening as a whole, and every allocation of it failed in turn
-foreach(module coarsen out_of_memory)
+# the coarsening as a whole, the output vertex of each input face, and every
+# allocation of the coarsening failed in turn
+foreach(module coarsen face_vertex out_of_memory)
   add_executable(test_${module} test_${module}.c)
   target_link_libraries(test_${module} PRIVATE mco_test_fixtures)
   target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})
@@ -94,7 +95,7 @@ target_link_libraries(test_threads PRIVATE mco_test_fixtures)
 target_compile_options(test_threads PRIVATE ${MCO_WARNINGS})
 add_test(NAME threads COMMAND test_threads ${MCO_DATA_DIR})
 set_tests_properties(threads PROPERTIES TIMEOUT 900)
-set_tests_properties(real_meshes manifest cli coarsen out_of_memory threads
+set_tests_properties(real_meshes manifest cli coarsen face_vertex out_of_memory threads
                      PROPERTIES FIXTURES_REQUIRED meshes)
 add_executable(test_sweep test_sweep.c)
 target_link_libraries(test_sweep PRIVATE mco_test_fixtures)

@@ -27,7 +27,6 @@
 #include <pthread.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #define THREADS 4
@@ -284,12 +283,6 @@ static pthread_barrier_t barrier;
 static outcome expected[MESHES];
 static outcome got[ROUNDS][THREADS];
 
-static double now_seconds(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static int mesh_of(int round, int thread) { return (thread + round) % MESHES; }
 
 static void *thread_main(void *arg) {
@@ -305,7 +298,7 @@ static void *thread_main(void *arg) {
 
 static void test_threads(void) {
   /* one after the other, on this thread */
-  double t0 = now_seconds();
+  double t0 = mco_seconds();
   for (int i = 0; i < MESHES; ++i) {
     char path[1200];
     snprintf(path, sizeof path, "%s/alone-%d.html", temp_dir, i);
@@ -324,7 +317,7 @@ static void test_threads(void) {
     CHECK(expected[i].compare.hausdorff_pct > 0);
   }
   /* then on four threads at once */
-  double t1 = now_seconds();
+  double t1 = mco_seconds();
   pthread_t threads[THREADS];
   CHECK(pthread_barrier_init(&barrier, NULL, THREADS) == 0);
   for (int t = 0; t < THREADS; ++t)
@@ -334,7 +327,7 @@ static void test_threads(void) {
   pthread_barrier_destroy(&barrier);
   CHECK_EQ_U(umask(027), 027);
   printf("one after the other: %.1f s; %d rounds on %d threads: %.1f s\n", t1 - t0, ROUNDS, THREADS,
-         now_seconds() - t1);
+         mco_seconds() - t1);
   for (int round = 0; round < ROUNDS; ++round)
     for (int t = 0; t < THREADS; ++t) {
       char what[200];

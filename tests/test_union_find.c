@@ -3,7 +3,8 @@
  * root, so mco_uf_find gives every element its set's lowest element; and
  * mco_uf_label numbers the sets in order of their lowest element and
  * returns their count; both against a brute-force labelling of random
- * unions.
+ * unions; mco_uf_union_shared on 1, 2 and 4 threads at once gives every
+ * element the root the sequential unions give.
  */
 #include "check.h"
 #include "fixtures.h"
@@ -104,8 +105,54 @@ static void test_against_brute_force(void) {
   free(pairs);
 }
 
+/* The pairs of the shared unions, cut into parts by mco_parallel. */
+typedef struct shared_unions {
+  uint32_t *parent;
+  const uint32_t *pairs;
+  size_t pair_count;
+} shared_unions;
+
+static void union_part(void *ctx, int part, int parts) {
+  shared_unions *u = (shared_unions *)ctx;
+  size_t begin = u->pair_count * (size_t)part / (size_t)parts;
+  size_t end = u->pair_count * (size_t)(part + 1) / (size_t)parts;
+  for (size_t i = begin; i < end; ++i)
+    mco_uf_union_shared(u->parent, u->pairs[2 * i], u->pairs[2 * i + 1]);
+}
+
+/* 200,000 random unions over 100,000 elements (in runs of near neighbours,
+   as the edges of a mesh, and far ones), made on 1, 2 and 4 threads at
+   once: every element's root the one of the same unions made in turn. */
+static void test_shared_unions(void) {
+  enum { N = 100000, PAIRS = 200000 };
+  uint32_t *pairs = (uint32_t *)checked_calloc(2 * (size_t)PAIRS, sizeof(uint32_t));
+  uint32_t *want = (uint32_t *)checked_calloc(N, sizeof(uint32_t));
+  uint32_t *got = (uint32_t *)checked_calloc(N, sizeof(uint32_t));
+  uint64_t x = MCO_GOLDEN_GAMMA;
+  for (size_t i = 0; i < PAIRS; ++i) {
+    uint32_t a = (uint32_t)(next_random(&x) % N), r = (uint32_t)next_random(&x);
+    uint32_t b = r % 4 ? (a + 1 + r % 7) % N : r % N;
+    pairs[2 * i] = a, pairs[2 * i + 1] = b;
+  }
+  for (uint32_t i = 0; i < N; ++i) want[i] = i;
+  for (size_t i = 0; i < PAIRS; ++i) mco_uf_union(want, pairs[2 * i], pairs[2 * i + 1]);
+  for (uint32_t i = 0; i < N; ++i) want[i] = mco_uf_find(want, i);
+  for (int threads = 1; threads <= 4; threads *= 2) {
+    for (uint32_t i = 0; i < N; ++i) got[i] = i;
+    shared_unions u = {got, pairs, PAIRS};
+    mco_parallel(threads, union_part, &u);
+    uint32_t wrong = 0;
+    for (uint32_t i = 0; i < N; ++i) wrong += mco_uf_find(got, i) != want[i];
+    CHECK_EQ_U(wrong, 0);
+  }
+  free(pairs);
+  free(want);
+  free(got);
+}
+
 int main(void) {
   RUN(test_smaller_root_kept);
   RUN(test_against_brute_force);
+  RUN(test_shared_unions);
   FINISH();
 }

@@ -215,13 +215,6 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
-/* Moves the vertex of each cluster that holds input boundary edges onto
-   them: the point of its boundary edges nearest where it was placed
-   (docs/method.md section 7: the output boundary follows the input's); with
-   `only`, those of the clusters marked there. */
-mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *topology,
-                                 const uint32_t *cluster, uint32_t cluster_count,
-                                 const uint8_t *only, double *position);
 /* Each cluster's vertex: the input vertex of its faces nearest to its mass
    centroid that no earlier cluster has taken (the paper's placement). */
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,

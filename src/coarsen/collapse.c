@@ -54,12 +54,6 @@ typedef struct coarse {
   uint32_t *stamp, *count, clock;
 } coarse;
 
-/* the collapses' heap: squared length, the edge's two vertices */
-typedef mco_heap_item edge_item;
-typedef mco_heap edge_heap;
-#define edge_push mco_heap_push
-#define edge_pop mco_heap_pop
-
 /* The order of the collapses: the pair that stands for the least area
    first (the two smallest clusters merge: sizes even out), then the
    shortest edge. */
@@ -288,11 +282,11 @@ static double collapse_key(const coarse *m, uint32_t a, uint32_t b) {
   return area > 0 ? area : length2(m, a, b);
 }
 
-static int push_edges(coarse *m, edge_heap *h, uint32_t v) {
+static int push_edges(coarse *m, mco_heap *h, uint32_t v) {
   FOR_CORNERS(m, v, c) {
     uint32_t x = corner_next(m, c);
-    edge_item e = {collapse_key(m, v, x), v < x ? v : x, v < x ? x : v};
-    if (!edge_push(h, e)) return 0;
+    mco_heap_item e = {collapse_key(m, v, x), v < x ? v : x, v < x ? x : v};
+    if (!mco_heap_push(h, e)) return 0;
   }
   return 1;
 }
@@ -301,7 +295,7 @@ static int push_edges(coarse *m, edge_heap *h, uint32_t v) {
    legal collapse remains. */
 static mco_result collapse_shortest(coarse *m, uint32_t target, int check_orientation,
                                     uint32_t *collapses) {
-  edge_heap h = {NULL, 0, 0};
+  mco_heap h = {NULL, 0, 0};
   for (uint32_t v = 0; v < m->V; ++v)
     if (m->alive[v] && !push_edges(m, &h, v)) {
       free(h.items);
@@ -309,7 +303,7 @@ static mco_result collapse_shortest(coarse *m, uint32_t target, int check_orient
     }
   mco_result r = MCO_OK;
   while (m->live > target && h.size) {
-    edge_item e = edge_pop(&h);
+    mco_heap_item e = mco_heap_pop(&h);
     if (!m->alive[e.a] || !m->alive[e.b] || collapse_key(m, e.a, e.b) != e.key) continue;
     double p[3];
     uint32_t keep;

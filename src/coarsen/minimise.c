@@ -113,7 +113,7 @@ static uint32_t vertex_ends(const mco_cluster_input *in, const uint32_t *cluster
 /* How moving f to q changes the stretch ends of each pair (only f's
    vertices can change): keys[i] gains delta[i]. 0 when a vertex has too
    many clusters around it to follow (it counts for nothing, as in
-   contacts_build: the change is still right to apply, not to trust). */
+   mco_contacts_build: the change is still right to apply, not to trust). */
 typedef struct end_changes {
   uint64_t keys[6 * MAX_ENDS];
   int delta[6 * MAX_ENDS];
@@ -144,7 +144,7 @@ static int stretch_ends_change(const mco_cluster_input *in, const uint32_t *clus
     for (int after = 0; after < 2; ++after) {
       uint32_t n = vertex_ends(in, cluster, v, after ? f : MCO_NONE, q, keys);
       if (n > MAX_ENDS) {
-        n = 0; /* as contacts_build counts it: nothing */
+        n = 0; /* as mco_contacts_build counts it: nothing */
         followed = 0;
       }
       for (uint32_t i = 0; i < n; ++i) {

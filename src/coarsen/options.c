@@ -4,8 +4,7 @@
  * declare_arg). The program parses its command line with it, prints its
  * help from it; the Python package and the batch set the options through
  * it by name; the pipeline (coarsen.c's stage_options) checks and resolves
- * the fields of mco_coarsen_options against it. And the allocator's tuning
- * for big runs, which the program and the Python package both ask for.
+ * the fields of mco_coarsen_options against it.
  */
 #include "coarsen/coarsen.h"
 
@@ -16,9 +15,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 /* Where an option's value goes in mco_coarsen_options. */
 typedef enum field_type {
@@ -451,16 +447,4 @@ const char *mco_coarsen_choice_name(const char *name, int value) {
   for (uint32_t i = 0; x->info.choices[i]; ++i)
     if (x->values[i] == value) return x->info.choices[i];
   return x->info.choices[0];
-}
-
-/* ---- the allocator ---- */
-
-int mco_tune_allocator(void) {
-#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
-  int tuned = mallopt(M_MMAP_THRESHOLD, 4 * 1024 * 1024);
-  tuned = mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) && tuned;
-  return tuned ? 1 : 0;
-#else
-  return 0;
-#endif
 }

@@ -192,9 +192,13 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
   return r;
 }
 
-mco_result mco_place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
-                                 const uint32_t *cluster, uint32_t cluster_count,
-                                 const uint8_t *only, double *position) {
+/* Moves the vertex of each cluster that holds input boundary edges onto
+   them: the point of its boundary edges nearest where it was placed
+   (docs/method.md section 7: the output boundary follows the input's); with
+   `only`, those of the clusters marked there. */
+static mco_result place_on_boundary(const mco_mesh *mesh, const mco_topology *t,
+                                    const uint32_t *cluster, uint32_t cluster_count,
+                                    const uint8_t *only, double *position) {
   double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
   double *moved = (double *)mco_alloc_array(3 * (size_t)cluster_count + 1, sizeof(double));
   if (!best || !moved) {
@@ -459,7 +463,7 @@ mco_result mco_place_clusters(const mco_work *w, uint32_t n, mco_placement place
                      ? mco_place_qem(&w->mesh, w->cluster, w->weight, n, position)
                      : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, which, own);
   if (placement == MCO_PLACE_VERTEX) return r;
-  if (r == MCO_OK) r = mco_place_on_boundary(&w->mesh, &w->topo, w->cluster, n, which, own);
+  if (r == MCO_OK) r = place_on_boundary(&w->mesh, &w->topo, w->cluster, n, which, own);
   if (r == MCO_OK && own != position) memcpy(position, own, 3 * sizeof(double) * n);
   if (r == MCO_OK) r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, n, position);
   return r;

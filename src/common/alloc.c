@@ -1,11 +1,13 @@
 /*
  * Checked allocation: every size overflow-checked, large arrays marked for
  * transparent huge pages, an allocation made to fail on request (the
- * out-of-memory tests); the growable arrays; the public mesh's arrays.
+ * out-of-memory tests); the growable arrays; the public mesh's arrays; the
+ * process's allocator tuned for the pipeline (mco_tune_allocator).
  */
 #define _GNU_SOURCE
 #include "common/common.h"
 
+#include <malloc.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -117,11 +119,14 @@ void mco_mesh_free(mco_mesh *mesh) {
   memset(mesh, 0, sizeof *mesh);
 }
 
-int mco_positions_are_float(const mco_mesh *mesh) {
-  size_t n = (size_t)mesh->vertex_count * 3;
-  for (size_t i = 0; i < n; ++i) {
-    double x = mesh->positions[i];
-    if ((double)(float)x != x) return 0;
-  }
-  return 1;
+/* Big blocks from the heap, not mmap, and free memory kept: the pipeline
+   frees and allocates arrays of the same sizes stage after stage. */
+int mco_tune_allocator(void) {
+#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
+  int tuned = mallopt(M_MMAP_THRESHOLD, 4 * 1024 * 1024);
+  tuned = mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) && tuned;
+  return tuned ? 1 : 0;
+#else
+  return 0;
+#endif
 }

@@ -2,8 +2,8 @@
  * The foundations every other folder of src/ builds on (and nothing else of
  * src/): results and errors, checked allocation and growable arrays, the
  * public mesh's arrays, the mesh builder, geometry kernels, mixing
- * (SplitMix64), sorting, a table of unordered pairs, a heap, union-find and
- * threads. Every module of the library includes this header.
+ * (SplitMix64), sorting, a table of unordered pairs, a heap, union-find,
+ * threads, the clock and the labels' palette. Every module of the library includes this header.
  */
 #ifndef MCO_COMMON_H
 #define MCO_COMMON_H
@@ -53,11 +53,6 @@ int mco_vec_u32_reserve(mco_vec_u32 *v, size_t capacity); /* 0 on failure */
 int mco_vec_f64_reserve(mco_vec_f64 *v, size_t capacity);
 int mco_vec_u32_grow(mco_vec_u32 *v, size_t extra); /* room for `extra` more */
 int mco_vec_f64_grow(mco_vec_f64 *v, size_t extra);
-
-/* ---- the public mesh ---- */
-
-/* 1 when every coordinate is exactly representable as a float. */
-int mco_positions_are_float(const mco_mesh *mesh);
 
 /* ---- the mesh builder (readers, the demo surface) ---- */
 
@@ -155,7 +150,7 @@ int mco_flip_geometry(const double *u, const double *v, const double *x, const d
                       double *old_angle, double *new_angle, double *cosines);
 
 /* The point of segment a b nearest p, into q; returns the squared distance
-   (features.c). */
+   (geometry.c). */
 double mco_segment_closest(const double *p, const double *a, const double *b, double *q);
 
 /* The position of corner k of face f of mesh m. */
@@ -327,6 +322,9 @@ void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uin
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
 void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b); /* keeps the smaller root */
+/* mco_uf_union that threads may run on the same sets at once (the same sets
+   and roots whatever the interleaving); only with other shared unions. */
+void mco_uf_union_shared(uint32_t *parent, uint32_t a, uint32_t b);
 /* Replaces each element's parent by its set's label, sets numbered in
    order of their lowest element; returns the number of sets. */
 uint32_t mco_uf_label(uint32_t *parent, uint32_t count);

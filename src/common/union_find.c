@@ -1,6 +1,7 @@
 /*
- * Union-find over 32-bit ids (path compression, the smaller root kept) and
- * the labelling of its sets in order of their lowest element.
+ * Union-find over 32-bit ids (path compression, the smaller root kept), its
+ * union that threads may share (compare-and-swap), and the labelling of its
+ * sets in order of their lowest element.
  */
 #include "common/common.h"
 
@@ -22,6 +23,37 @@ void mco_uf_union(uint32_t *parent, uint32_t a, uint32_t b) {
     parent[b] = a;
   else if (b < a)
     parent[a] = b;
+}
+
+/* The shared union: a root is linked under a smaller one by compare-and-swap,
+   and paths are halved; parents only ever decrease, so a set's root is its
+   lowest element whatever the interleaving. */
+static uint32_t find_shared(uint32_t *parent, uint32_t x) {
+  for (;;) {
+    uint32_t p = __atomic_load_n(&parent[x], __ATOMIC_RELAXED);
+    if (p == x) return x;
+    uint32_t g = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
+    if (g == p) return p;
+    __atomic_compare_exchange_n(&parent[x], &p, g, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+    x = g;
+  }
+}
+
+void mco_uf_union_shared(uint32_t *parent, uint32_t a, uint32_t b) {
+  for (;;) {
+    a = find_shared(parent, a);
+    b = find_shared(parent, b);
+    if (a == b) return;
+    if (a < b) {
+      uint32_t t = a;
+      a = b;
+      b = t;
+    }
+    uint32_t expected = a;
+    if (__atomic_compare_exchange_n(&parent[a], &expected, b, 0, __ATOMIC_RELAXED,
+                                    __ATOMIC_RELAXED))
+      return;
+  }
 }
 
 uint32_t mco_uf_label(uint32_t *parent, uint32_t count) {

@@ -1,6 +1,6 @@
 /*
  * Reading and writing mesh files: the text cursor and number parsing the
- * text formats share, the mesh builder, each format's reader (from a whole,
+ * text formats share, each format's reader (from a whole,
  * decompressed buffer) and writer (through a buffered output stream), and
  * the atomic writer. Uses common/ only.
  */
@@ -34,6 +34,9 @@ void mco_text_skip_space(mco_text *t);       /* blanks and line ends, counting l
 void mco_text_next_line(mco_text *t);        /* past the next LF */
 int mco_text_at_line_end(const mco_text *t); /* LF, end, or '#' comment */
 int64_t mco_text_offset(const mco_text *t);
+/* Whether the text goes on with `word` (case as given), then a blank, a line
+   end or the end. */
+int mco_text_word(const mco_text *t, const char *word);
 /* Error at the cursor: "file:line: message". */
 mco_result mco_text_fail(mco_text *t, const char *format, ...) MCO_PRINTF(2, 3);
 /* "out of memory" at the cursor's line. */
@@ -70,7 +73,6 @@ mco_result mco_read_stl(const uint8_t *data, size_t size, const char *name, mco_
 typedef struct mco_out mco_out;
 void mco_out_write(mco_out *out, const void *data, size_t size);
 void mco_out_printf(mco_out *out, const char *format, ...) MCO_PRINTF(2, 3);
-void mco_out_real(mco_out *out, double value, int as_float); /* mco_format_real's text */
 /* Writes each vertex as `prefix` x y z on a line (text formats). */
 void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, int as_float);
 

@@ -9,14 +9,6 @@
 
 #include <string.h>
 
-static int is_word(const mco_text *t, const char *word) {
-  size_t n = strlen(word);
-  if ((size_t)(t->end - t->p) < n || memcmp(t->p, word, n) != 0) return 0;
-  if ((size_t)(t->end - t->p) == n) return 1;
-  char c = t->p[n];
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
-}
-
 /* The reader's state: the text, the mesh so far, and the largest positive
    index (it may refer to a vertex defined later: checked at the end,
    against the line where it appeared). */
@@ -131,9 +123,9 @@ mco_result mco_read_obj(const uint8_t *data, size_t size, const char *name, mco_
   mco_result res = MCO_OK;
   while (res == MCO_OK && r.t.p < r.t.end) {
     mco_text_skip_blanks(&r.t);
-    if (is_word(&r.t, "v"))
+    if (mco_text_word(&r.t, "v"))
       res = read_vertex(&r);
-    else if (is_word(&r.t, "f"))
+    else if (mco_text_word(&r.t, "f"))
       res = read_face(&r);
     if (res == MCO_OK) mco_text_next_line(&r.t);
   }

@@ -86,7 +86,8 @@ void mco_out_printf(mco_out *out, const char *format, ...) {
   mco_out_write(out, line, (size_t)n < sizeof line ? (size_t)n : sizeof line - 1);
 }
 
-void mco_out_real(mco_out *out, double value, int as_float) {
+/* mco_format_real's text. */
+static void out_real(mco_out *out, double value, int as_float) {
   char buf[40];
   int n = mco_format_real(buf, value, as_float);
   mco_out_write(out, buf, (size_t)n);
@@ -97,11 +98,11 @@ void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, i
   const double *p = mesh->positions;
   for (uint32_t v = 0; v < mesh->vertex_count; ++v, p += 3) {
     mco_out_write(out, prefix, prefix_length);
-    mco_out_real(out, p[0], as_float);
+    out_real(out, p[0], as_float);
     mco_out_write(out, " ", 1);
-    mco_out_real(out, p[1], as_float);
+    out_real(out, p[1], as_float);
     mco_out_write(out, " ", 1);
-    mco_out_real(out, p[2], as_float);
+    out_real(out, p[2], as_float);
     mco_out_write(out, "\n", 1);
   }
 }

@@ -844,6 +844,16 @@ mco_result mco_read_ply_labelled(const uint8_t *data, size_t size, const char *n
   return res;
 }
 
+/* Whether every coordinate is a float's value (then written as floats). */
+static int positions_are_float(const mco_mesh *mesh) {
+  size_t n = (size_t)mesh->vertex_count * 3;
+  for (size_t i = 0; i < n; ++i) {
+    double x = mesh->positions[i];
+    if ((double)(float)x != x) return 0;
+  }
+  return 1;
+}
+
 mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_mesh *mesh,
                         mco_error *error) {
   return mco_read_ply_labelled(data, size, name, NULL, mesh, NULL, error);
@@ -852,7 +862,7 @@ mco_result mco_read_ply(const uint8_t *data, size_t size, const char *name, mco_
 /* ---- writer ---- */
 
 mco_result mco_write_ply(mco_out *out, const mco_mesh *mesh, int ascii, const uint32_t *labels) {
-  int as_float = mco_positions_are_float(mesh);
+  int as_float = positions_are_float(mesh);
   const char *type = as_float ? "float" : "double";
   mco_out_printf(out,
                  "ply\nformat %s 1.0\ncomment written by meshcoarsen %s\nelement vertex %u\n"

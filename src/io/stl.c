@@ -14,17 +14,9 @@
 #include <stdio.h>
 #include <string.h>
 
-static int word_at(const mco_text *t, const char *word) {
-  size_t n = strlen(word);
-  if ((size_t)(t->end - t->p) < n || memcmp(t->p, word, n) != 0) return 0;
-  if ((size_t)(t->end - t->p) == n) return 1;
-  char c = t->p[n];
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
-}
-
 static mco_result expect(mco_text *t, const char *word) {
   mco_text_skip_space(t);
-  if (!word_at(t, word)) return mco_text_fail(t, "expected '%s'", word);
+  if (!mco_text_word(t, word)) return mco_text_fail(t, "expected '%s'", word);
   t->p += strlen(word);
   return MCO_OK;
 }
@@ -40,7 +32,7 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
   for (;;) {
     mco_text_skip_space(&t);
     if (t.p >= t.end) break;
-    if (!word_at(&t, "solid")) {
+    if (!mco_text_word(&t, "solid")) {
       res = mco_text_fail(&t, solids ? "expected 'solid' or end of file" : "expected 'solid'");
       break;
     }
@@ -48,7 +40,7 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
     mco_text_next_line(&t); /* the solid's name */
     for (;;) {
       mco_text_skip_space(&t);
-      if (word_at(&t, "endsolid")) {
+      if (mco_text_word(&t, "endsolid")) {
         mco_text_next_line(&t);
         break;
       }
@@ -62,7 +54,7 @@ static mco_result read_ascii(const uint8_t *data, size_t size, const char *name,
       b.polygon.size = 0;
       for (;;) {
         mco_text_skip_space(&t);
-        if (word_at(&t, "endloop")) {
+        if (mco_text_word(&t, "endloop")) {
           t.p += 7;
           break;
         }

@@ -241,6 +241,14 @@ static void describe_token(const mco_text *t, char *buf, size_t size) {
   if (n == 0) snprintf(buf, size, "a blank");
 }
 
+int mco_text_word(const mco_text *t, const char *word) {
+  size_t n = strlen(word);
+  if ((size_t)(t->end - t->p) < n || memcmp(t->p, word, n) != 0) return 0;
+  if ((size_t)(t->end - t->p) == n) return 1;
+  char c = t->p[n];
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+}
+
 mco_result mco_text_real(mco_text *t, int as_float, double *out, const char *what) {
   mco_text_skip_blanks(t);
   const char *q = mco_parse_real(t->p, t->end, as_float, out);
@@ -260,8 +268,7 @@ mco_result mco_text_real(mco_text *t, int as_float, double *out, const char *wha
 mco_result mco_text_integer(mco_text *t, int64_t *out, const char *what) {
   mco_text_skip_blanks(t);
   const char *q = mco_parse_integer(t->p, t->end, out);
-  if (!q || !(q >= t->end || *q == ' ' || *q == '\t' || *q == '\r' || *q == '\n' || *q == '/' ||
-              *q == '#' || *q == '\f' || *q == '\v')) {
+  if (!q || !is_delimiter(q, t->end)) {
     char token[32];
     describe_token(t, token, sizeof token);
     return mco_text_fail(t, "expected %s, found '%s'", what, token);

@@ -556,7 +556,7 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
     r = component ? repair_round(&w, round, component, &component_count, rep, &done, &detached)
                   : MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK && !done && !detached && round > 12)
-      r = MCO_ERROR_INVALID_ARGUMENT; /* cannot happen: each round removes non-manifoldness */
+      r = MCO_ERROR_INTERNAL; /* cannot happen: each round removes non-manifoldness */
   }
   if (r == MCO_OK)
     r = finish(&w, component, component_count, rep, topology);

@@ -129,10 +129,6 @@ struct mco_fan_walker {
 };
 uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint32_t *opposite,
                       uint32_t v, mco_fan_walker *walker);
-/* Labels faces by edge-connected component (through `opposite`), numbered in
-   order of their lowest face. */
-mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, uint32_t *component,
-                               uint32_t *count);
 
 /* Rewrites each vertex's range of the incidence as its faces (no longer
    corners), fan by fan, counter-clockwise (see mco_fan_walk); counts the

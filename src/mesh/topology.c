@@ -19,7 +19,6 @@
  */
 #include "mesh/mesh.h"
 
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -143,37 +142,6 @@ typedef struct walk_job {
   uint32_t multi;
   mco_result result;
 } walk_job;
-
-/* Union-find that threads may share: a root is linked under a smaller one
-   by compare-and-swap, and paths are halved; parents only ever decrease, so
-   a set's root is its lowest element whatever the interleaving. */
-static uint32_t uf_find_shared(uint32_t *parent, uint32_t x) {
-  for (;;) {
-    uint32_t p = __atomic_load_n(&parent[x], __ATOMIC_RELAXED);
-    if (p == x) return x;
-    uint32_t g = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
-    if (g == p) return p;
-    __atomic_compare_exchange_n(&parent[x], &p, g, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
-    x = g;
-  }
-}
-
-static void uf_union_shared(uint32_t *parent, uint32_t a, uint32_t b) {
-  for (;;) {
-    a = uf_find_shared(parent, a);
-    b = uf_find_shared(parent, b);
-    if (a == b) return;
-    if (a < b) {
-      uint32_t t = a;
-      a = b;
-      b = t;
-    }
-    uint32_t expected = a;
-    if (__atomic_compare_exchange_n(&parent[a], &expected, b, 0, __ATOMIC_RELAXED,
-                                    __ATOMIC_RELAXED))
-      return;
-  }
-}
 
 /* Fans of v once all of v's edges are paired, through the pairing (where
    faces may repeat an index); the walker's order, flags and multi-fan count
@@ -350,7 +318,7 @@ static int walk_edge(walk_job *job, uint32_t v, uint32_t w, const mco_edge_use *
       if (job->direct)
         mco_uf_union(x->face_parent, a / 3, b / 3);
       else
-        uf_union_shared(x->face_parent, a / 3, b / 3);
+        mco_uf_union_shared(x->face_parent, a / 3, b / 3);
     }
     uint32_t t = third_vertex(idx, b);
     if (t > w && t == third_vertex(idx, a)) { /* the same face twice */
@@ -400,7 +368,7 @@ static int walk_local(walk_job *job, uint32_t v, local_fans *l, mco_vec_u32 *dup
           if (job->direct)
             mco_uf_union(x->face_parent, ha / 3, hb / 3);
           else
-            uf_union_shared(x->face_parent, ha / 3, hb / 3);
+            mco_uf_union_shared(x->face_parent, ha / 3, hb / 3);
         }
         uint32_t ta = l->ends[a ^ 1], tb = l->ends[b ^ 1];
         if (tb > w && ta == tb) { /* the same face twice */
@@ -509,26 +477,19 @@ static uint32_t walk_vertex(const mco_mesh *mesh, mco_incidence *inc, const uint
   return fans > 1;
 }
 
-static void *walk_thread(void *arg) {
-  walk_job *job = (walk_job *)arg;
+/* One part of mco_parallel: job `part`'s walk. */
+static void walk_part(void *ctx, int part, int parts) {
+  (void)parts;
+  walk_job *job = (walk_job *)ctx + part;
   job->result = job->fans_only ? fan_range(job) : pair_range(job);
-  return NULL;
 }
 
-/* Runs the jobs on threads (the last on the calling thread). */
+/* Runs the jobs on threads, one each (the first on the calling thread). */
 static mco_result run_jobs(walk_job *jobs, int count) {
-  pthread_t threads[MCO_MAX_THREADS];
-  int started[MCO_MAX_THREADS] = {0};
-  for (int i = 0; i + 1 < count; ++i)
-    started[i] = pthread_create(&threads[i], NULL, walk_thread, &jobs[i]) == 0;
-  for (int i = 0; i + 1 < count; ++i)
-    if (!started[i]) walk_thread(&jobs[i]); /* no thread to be had: do it here */
-  walk_thread(&jobs[count - 1]);
+  mco_parallel(count, walk_part, jobs);
   mco_result r = MCO_OK;
-  for (int i = 0; i < count; ++i) {
-    if (i + 1 < count && started[i]) pthread_join(threads[i], NULL);
+  for (int i = 0; i < count; ++i)
     if (jobs[i].result != MCO_OK) r = jobs[i].result;
-  }
   return r;
 }
 
@@ -699,8 +660,10 @@ uint32_t mco_fan_walk(const mco_mesh *mesh, const mco_incidence *inc, const uint
   return fans;
 }
 
-mco_result mco_face_components(const mco_mesh *mesh, const uint32_t *opposite, uint32_t *component,
-                               uint32_t *count) {
+/* Labels faces by edge-connected component (through `opposite`), numbered in
+   order of their lowest face. */
+static mco_result face_components(const mco_mesh *mesh, const uint32_t *opposite,
+                                  uint32_t *component, uint32_t *count) {
   uint32_t faces = mesh->face_count;
   uint32_t *queue = (uint32_t *)mco_alloc_array(faces, sizeof(uint32_t));
   if (!queue) return MCO_ERROR_OUT_OF_MEMORY;
@@ -789,9 +752,8 @@ mco_result mco_topology_finish(const mco_mesh *mesh, mco_incidence *fans, uint32
   mco_result r = MCO_OK;
   if (!face_component) {
     t->face_component = (uint32_t *)mco_alloc_array((size_t)mesh->face_count + 1, sizeof(uint32_t));
-    r = t->face_component
-            ? mco_face_components(mesh, opposite, t->face_component, &t->component_count)
-            : MCO_ERROR_OUT_OF_MEMORY;
+    r = t->face_component ? face_components(mesh, opposite, t->face_component, &t->component_count)
+                          : MCO_ERROR_OUT_OF_MEMORY;
   }
   if (r != MCO_OK) mco_topology_free(t);
   return r;

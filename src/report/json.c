@@ -1,4 +1,4 @@
-/* The JSON writer of the reports and the program (see json.h). */
+/* The JSON writer of the reports and the program (its functions in report.h). */
 #include "report/report.h"
 
 #include <math.h>
