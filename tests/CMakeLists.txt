@@ -79,9 +79,10 @@ foreach(module refine init minimise dual)
   set_tests_properties(${module} PROPERTIES FIXTURES_REQUIRED meshes)
 endforeach()
 
-# the coarsening as a whole, the output vertex of each input face, and every
-# allocation of the coarsening failed in turn
-foreach(module coarsen face_vertex out_of_memory)
+# the coarsening as a whole, the output vertex of each input face, damaged
+# meshes the fuzzer found at every n, and every allocation of the
+# coarsening failed in turn
+foreach(module coarsen face_vertex damaged out_of_memory)
   add_executable(test_${module} test_${module}.c)
   target_link_libraries(test_${module} PRIVATE mco_test_fixtures)
   target_compile_options(test_${module} PRIVATE ${MCO_WARNINGS})

@@ -7,7 +7,8 @@
  * split) starting at the face farthest from that one; every face goes to
  * the seed nearer along paths through the cluster's faces; unselected
  * clusters, one-face clusters and faces of no cluster stay as they are;
- * *new_count counts the clusters after.
+ * *new_count counts the clusters after; where the faces' centroids
+ * coincide, each half still holds its seed.
  */
 #include "check.h"
 #include "fixtures.h"
@@ -209,9 +210,39 @@ static void test_split_everything_twice(void) {
   mco_mesh_free(&m);
 }
 
+/* Faces whose centroids coincide (a cluster of faces folded onto one
+   point, as clean-up leaves them around duplicated positions): every path
+   inside the cluster has length 0, and each half still holds its seed, so
+   no cluster is left without faces; both halves connected. */
+static void test_split_coincident_centroids(void) {
+  uint32_t before[2 * NX * NY], after[2 * NX * NY];
+  mco_mesh m = block_grid(before);
+  mco_topology t = make_topology(&m);
+  mco_cluster_input in = make_cluster_input(&m, &t);
+  double *centroid = (double *)in.centroid;
+  for (uint32_t f = 0; f < m.face_count; ++f)
+    centroid[3 * (size_t)f] = 1, centroid[3 * (size_t)f + 1] = 2, centroid[3 * (size_t)f + 2] = 3;
+  uint8_t selected[BLOCKS];
+  memset(selected, 1, sizeof selected);
+  memcpy(after, before, sizeof before);
+  uint32_t n = 0, faces[2 * BLOCKS] = {0};
+  CHECK(mco_cluster_split(&in, after, BLOCKS, selected, &n) == MCO_OK);
+  CHECK_EQ_U(n, 2 * BLOCKS);
+  for (uint32_t f = 0; f < m.face_count; ++f)
+    if (after[f] < 2 * BLOCKS) faces[after[f]]++;
+  for (uint32_t c = 0; c < 2 * BLOCKS; ++c) {
+    CHECK(faces[c] >= 1);
+    CHECK(cluster_connected(&t, after, m.face_count, c));
+  }
+  free_cluster_input(&in);
+  mco_topology_free(&t);
+  mco_mesh_free(&m);
+}
+
 int main(void) {
   RUN(test_split_selected_blocks);
   RUN(test_split_small_clusters_and_none);
   RUN(test_split_everything_twice);
+  RUN(test_split_coincident_centroids);
   FINISH();
 }

@@ -15,10 +15,24 @@
 
 /* ---- splitting clusters (the local repair of the dual) ---- */
 
+/* The faces of cluster c beside face f (at distance `key` from its seed)
+   not settled yet, onto the heap for the half `label`; 0 out of memory. */
+static int push_neighbours(const mco_cluster_input *in, const uint32_t *face_cluster,
+                           const uint8_t *settled, uint32_t c, uint32_t f, double key,
+                           uint32_t label, mco_heap *h) {
+  for (uint32_t j = 0; j < 3; ++j) {
+    uint32_t o = in->topology->opposite[3 * (size_t)f + j];
+    if (o == MCO_NONE || settled[o / 3] || face_cluster[o / 3] != c) continue;
+    const double *x = in->centroid + 3 * (size_t)f, *y = in->centroid + 3 * (size_t)(o / 3);
+    mco_heap_item next = {key + sqrt(mco_distance2(x, y)), o / 3, label};
+    if (!mco_heap_push(h, next)) return 0;
+  }
+  return 1;
+}
+
 mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster,
                              uint32_t cluster_count, const uint8_t *selected, uint32_t *new_count) {
   const uint32_t F = in->face_count;
-  const mco_topology *t = in->topology;
   uint32_t *offsets = (uint32_t *)mco_calloc_array((size_t)cluster_count + 2, sizeof(uint32_t));
   uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
   uint8_t *settled = (uint8_t *)mco_calloc_array((size_t)F + 1, 1);
@@ -70,25 +84,24 @@ mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster
     }
     /* the two halves grown together by shortest paths inside the cluster:
        each face joins the seed it is nearest through the cluster's own
-       faces, so both halves are connected */
+       faces, so both halves are connected; the seeds are settled first, so
+       that each half holds its seed even where faces' centroids coincide
+       (a path of length 0 from the other seed) */
     uint32_t fresh = count++;
     h.size = 0;
-    mco_heap_item ia = {0.0, a, c}, ib = {0.0, b, fresh};
-    if (!mco_heap_push(&h, ia) || !mco_heap_push(&h, ib)) r = MCO_ERROR_OUT_OF_MEMORY;
+    settled[a] = settled[b] = 1;
+    face_cluster[a] = c, face_cluster[b] = fresh;
+    if (!push_neighbours(in, face_cluster, settled, c, a, 0.0, c, &h) ||
+        !push_neighbours(in, face_cluster, settled, c, b, 0.0, fresh, &h))
+      r = MCO_ERROR_OUT_OF_MEMORY;
     while (r == MCO_OK && h.size) {
       mco_heap_item top = mco_heap_pop(&h);
       uint32_t f = top.a;
       if (settled[f]) continue;
       settled[f] = 1;
       face_cluster[f] = top.b;
-      for (uint32_t j = 0; j < 3; ++j) {
-        uint32_t o = t->opposite[3 * (size_t)f + j];
-        if (o == MCO_NONE || settled[o / 3] || face_cluster[o / 3] != c) continue;
-        mco_heap_item next = {top.key + sqrt(mco_distance2(in->centroid + 3 * (size_t)f,
-                                                           in->centroid + 3 * (size_t)(o / 3))),
-                              o / 3, top.b};
-        if (!mco_heap_push(&h, next)) r = MCO_ERROR_OUT_OF_MEMORY;
-      }
+      if (!push_neighbours(in, face_cluster, settled, c, f, top.key, top.b, &h))
+        r = MCO_ERROR_OUT_OF_MEMORY;
     }
     for (uint32_t i = begin; i < end; ++i) settled[faces[i]] = 0;
   }
