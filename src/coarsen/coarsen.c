@@ -5,8 +5,8 @@
  *  1. clean-up (section 0), the range of n;
  *  2. the budget per edge-connected component (section 2);
  *  3. boundary loops too short for the clusters capped (section 2);
- *  4. refinement until no face has more than A_c / (s n_c) of area
- *     (section 1);
+ *  4. refinement until no face has more than A_c / (s n_c) of area nor an
+ *     edge longer than 0.75 D (section 1);
  *  5. the initial clusters (section 4), thin handles cut first (section 2);
  *  6. sharp edges (section 7), for the energy's penalty;
  *  7. the minimisation of the energy (sections 3 and 5);

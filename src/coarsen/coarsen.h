@@ -49,14 +49,27 @@ mco_result mco_cluster_budget(const double *component_area, const uint8_t *compo
 
 /* ---- refinement (refine.c) ---- */
 
-/* Splits the faces of `mesh` conformingly until no face has more area than
-   group_limit[(*face_group)[f]]; a negative limit splits
-   every face of its group once. *face_group (one group per
-   face, e.g. its component) is replaced and follows the faces; so does
-   *face_origin (optional: NULL, or pointing to NULL for none); new vertices
-   are appended. *rounds counts the rounds of splits. */
+/* The limits of refinement, per group of faces (e.g. per component). */
+typedef struct mco_refine_limits {
+  const double *area;         /* the most area a face may have; negative: split every face once */
+  const double *edge2;        /* optional: the squared length no edge may exceed ... */
+  const uint32_t *edge_faces; /* ... while the group has fewer faces than this */
+  uint32_t group_count;
+} mco_refine_limits;
+
+/* The edges' limit of the working mesh's refinement, as a fraction of the
+   cluster diameter D (docs/method.md section 1). */
+#define MCO_REFINE_EDGE_FRACTION 0.75
+
+/* Splits the faces of `mesh` conformingly, each round the longest edge of
+   every face over its group's limits, until none is: its area over
+   limits->area, or (with limits->edge2) an edge longer than that while its
+   group has fewer faces than limits->edge_faces. *face_group (one group
+   per face) is replaced and follows the faces; so does *face_origin
+   (optional: NULL, or pointing to NULL for none); new vertices are
+   appended. *rounds counts the rounds of splits. */
 mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
-                      const double *group_limit, uint32_t *rounds);
+                      const mco_refine_limits *limits, uint32_t *rounds);
 
 /* ---- the clusterings' input and the initial clusterings (init.c) ---- */
 

@@ -1,17 +1,19 @@
 /*
  * Refinement before clustering (docs/method.md section 1): split faces
- * until none has more area than the limit of its component (A_c / (s n_c)),
- * conformingly: each round marks the longest edge of every face over its
- * limit, splits every marked edge at its midpoint in all the faces that use
- * it (a midpoint is shared, keyed by the edge's two vertices, so no
- * T-junction can appear), and replaces each face by 2, 3 or 4 faces of the
- * same orientation. Splitting keeps the surface exactly. Rounds repeat until
- * no face is over its limit; each at least halves the faces that were.
- * Also the working mesh's refinement for its budget, and that of its pieces
+ * until none has more area than the limit of its component (A_c / (s n_c))
+ * nor, while the component has not made too many faces, an edge longer than
+ * a fraction of its cluster diameter; conformingly: each round marks the
+ * longest edge of every face over its limits, splits every marked edge at
+ * its midpoint in all the faces that use it (a midpoint is shared, keyed by
+ * the edge's two vertices, so no T-junction can appear), and replaces each
+ * face by 2, 3 or 4 faces of the same orientation. Splitting keeps the
+ * surface exactly. Rounds repeat until no face is over its limits. Also
+ * the working mesh's refinement for its budget, and that of its pieces
  * with fewer faces than clusters (every face split once).
  */
 #include "coarsen/stages.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,26 +35,42 @@ static uint32_t find_key(const uint64_t *keys, size_t n, uint64_t key) {
   return lo < n && keys[lo] == key ? (uint32_t)lo : MCO_NONE;
 }
 
+/* Whether face t is over its group's limits: its area over `limit` (a
+   negative limit: every face, in the first round only), or (with
+   `edge_limit2`) its longest edge longer than the square root of it. */
+static int over_limits(const double *P, const uint32_t *t, double limit, double edge_limit2,
+                       uint32_t round) {
+  if (limit < 0) return round == 0; /* negative: once */
+  const double *a = P + 3 * (size_t)t[0], *b = P + 3 * (size_t)t[1], *c = P + 3 * (size_t)t[2];
+  if (mco_triangle_area(a, b, c) > limit) return 1;
+  return mco_distance2(a, b) > edge_limit2 || mco_distance2(b, c) > edge_limit2 ||
+         mco_distance2(c, a) > edge_limit2;
+}
+
 /* A round's edges to split: the longest edge of every face over its
-   group's limit (a negative limit: every face of its group, in the first
-   round only), as the sorted distinct keys *split (*count of them; none:
-   NULL and 0). */
+   group's limits (over_limits; edge_limit2 NULL: area only; a group's
+   edge limit no longer applies once it has edge_faces[group] faces), as
+   the sorted distinct keys *split (*count of them; none: NULL and 0).
+   group_faces: scratch per group. */
 static mco_result edges_to_split(const mco_mesh *mesh, const uint32_t *group,
-                                 const double *group_limit, uint32_t round, uint64_t **split,
-                                 size_t *count) {
+                                 const mco_refine_limits *limits, uint32_t round,
+                                 uint32_t *group_faces, uint64_t **split, size_t *count) {
   const uint32_t F = mesh->face_count;
   const double *P = mesh->positions;
   const uint32_t *idx = mesh->indices;
   *split = NULL, *count = 0;
+  if (limits->edge2) {
+    memset(group_faces, 0, sizeof(uint32_t) * limits->group_count);
+    for (uint32_t f = 0; f < F; ++f) group_faces[group[f]]++;
+  }
   mco_vec_u32 marked;
   memset(&marked, 0, sizeof marked);
   size_t key_count = 0;
   for (uint32_t f = 0; f < F; ++f) {
-    const uint32_t *t = idx + 3 * (size_t)f;
-    double area =
-        mco_triangle_area(P + 3 * (size_t)t[0], P + 3 * (size_t)t[1], P + 3 * (size_t)t[2]);
-    double limit = group_limit[group[f]];
-    if (!(area > limit) || (limit < 0 && round > 0)) continue; /* negative: once */
+    const uint32_t *t = idx + 3 * (size_t)f, g = group[f];
+    double edge2 =
+        limits->edge2 && group_faces[g] < limits->edge_faces[g] ? limits->edge2[g] : INFINITY;
+    if (!over_limits(P, t, limits->area[g], edge2, round)) continue;
     if (!mco_vec_u32_grow(&marked, 1)) {
       free(marked.data);
       return MCO_ERROR_OUT_OF_MEMORY;
@@ -179,19 +197,29 @@ static mco_result split_edges(mco_mesh *mesh, uint32_t **face_group, uint32_t **
 }
 
 mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_origin,
-                      const double *group_limit, uint32_t *rounds) {
+                      const mco_refine_limits *limits, uint32_t *rounds) {
   *rounds = 0;
   if (face_origin && !*face_origin) face_origin = NULL;
+  uint32_t *group_faces = NULL;
+  if (limits->edge2 && !(group_faces = (uint32_t *)mco_alloc_array((size_t)limits->group_count + 1,
+                                                                   sizeof(uint32_t))))
+    return MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = MCO_OK;
   for (;;) {
     uint64_t *keys = NULL;
     size_t unique = 0;
-    mco_result r = edges_to_split(mesh, *face_group, group_limit, *rounds, &keys, &unique);
+    r = edges_to_split(mesh, *face_group, limits, *rounds, group_faces, &keys, &unique);
     if (r == MCO_OK && unique) r = split_edges(mesh, face_group, face_origin, keys, unique);
     free(keys);
-    if (r != MCO_OK || unique == 0) return r;
+    if (r != MCO_OK || unique == 0) break;
     ++*rounds;
-    if (*rounds > 200) return MCO_ERROR_INTERNAL; /* cannot happen: areas halve */
+    if (*rounds > 200) {
+      r = MCO_ERROR_INTERNAL; /* cannot happen: areas halve, the edges' rule stops */
+      break;
+    }
   }
+  free(group_faces);
+  return r;
 }
 
 /* ---- the working mesh's refinement (docs/method.md section 1) ---- */
@@ -209,7 +237,27 @@ mco_result mco_refine_work(mco_work *w, const uint32_t *budget, uint32_t C, doub
                                            w->mesh.positions + 3 * (size_t)t[2]);
   }
   for (uint32_t c = 0; c < C; ++c) limit[c] = budget[c] ? area[c] / (s * budget[c]) : INFINITY;
-  return mco_refine(&w->mesh, &w->group, &w->origin, limit, rounds);
+  /* the edges' limit: a fraction of the cluster diameter, for as long as
+     the group has fewer faces than it had plus what the area's limit aims
+     at, twice over (so that no sliver of a part, long but of no area, is
+     cut into more faces than that) */
+  double *edge2 = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  uint32_t *edge_faces = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  mco_result r = edge2 && edge_faces ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    for (uint32_t f = 0; f < w->mesh.face_count; ++f) edge_faces[w->group[f]]++;
+    for (uint32_t c = 0; c < C; ++c) {
+      double d = MCO_REFINE_EDGE_FRACTION * mco_cluster_diameter(area[c], budget[c]);
+      edge2[c] = budget[c] && d > 0 ? d * d : INFINITY;
+      double aim = 2 * s * (double)budget[c], most = (double)edge_faces[c] + aim;
+      edge_faces[c] = most < (double)MCO_MAX_ELEMENTS / 8 ? (uint32_t)most : MCO_MAX_ELEMENTS / 8;
+    }
+    mco_refine_limits limits = {limit, edge2, edge_faces, C};
+    r = mco_refine(&w->mesh, &w->group, &w->origin, &limits, rounds);
+  }
+  free(edge2);
+  free(edge_faces);
+  return r;
 }
 
 mco_result mco_refine_short_pieces(mco_work *w, uint32_t C, int *refined) {
@@ -226,7 +274,8 @@ mco_result mco_refine_short_pieces(mco_work *w, uint32_t C, int *refined) {
       if (faces[k] < w->budget[k]) limit[w->group[f]] = -1, *refined = 1; /* every face */
     }
     uint32_t rounds = 0;
-    if (*refined) r = mco_refine(&w->mesh, &w->group, &w->origin, limit, &rounds);
+    mco_refine_limits limits = {limit, NULL, NULL, C};
+    if (*refined) r = mco_refine(&w->mesh, &w->group, &w->origin, &limits, &rounds);
   }
   free(faces);
   free(limit);
