@@ -48,13 +48,13 @@ set(MCO_SOURCES
   src/io/text.c src/io/output.c src/io/ply.c src/io/obj.c src/io/off.c
   src/io/stl.c src/io/file.c
   src/mesh/incidence.c src/mesh/weld.c src/mesh/stats.c src/mesh/topology.c src/mesh/clean.c
-  src/mesh/scale.c src/mesh/demo.c
+  src/mesh/scale.c src/mesh/demo.c src/mesh/bvh.c
   src/coarsen/changes.c src/coarsen/budget.c src/coarsen/init.c src/coarsen/minimise.c
   src/coarsen/split.c src/coarsen/surgery.c src/coarsen/refine.c
   src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
   src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/coarsen.c
   src/coarsen/options.c
-  src/measure/bvh.c src/measure/compare.c
+  src/measure/compare.c
   src/report/json.c src/report/json_reports.c src/report/render.c src/report/html_report.c)
 
 # one set of objects, built position-independent, for both libraries

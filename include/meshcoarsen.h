@@ -330,6 +330,15 @@ typedef enum mco_placement {
   MCO_PLACE_QEM      /* the point minimising the cluster's face quadrics (as ACVD) */
 } mco_placement;
 
+/* How n is shared over the input's parts, its edge-connected components
+   (docs/method.md section 2). */
+typedef enum mco_budget {
+  MCO_BUDGET_DEFAULT = 0,
+  MCO_BUDGET_SHAPE, /* as close to the input as n allows: a part is kept where dropping it would
+                       move the surface more than the others lose by its vertices */
+  MCO_BUDGET_AREA   /* every part whose minimum fits, largest first, shares by area */
+} mco_budget;
+
 /* Called between stages and passes with the stage's name ("clean",
    "budget", "refine", "init", "minimise", "adapt", "repair", "collapse",
    "place", "optimize", in that order) and the share of the run done, in
@@ -419,6 +428,7 @@ typedef struct mco_coarsen_options {
                            (docs/method.md section 7); 0: the default
                            (MCO_DEFAULT_SHARP_ANGLE), negative: none; at most
                            MCO_MAX_SHARP_ANGLE */
+  mco_budget budget;    /* 0: the default (MCO_BUDGET_SHAPE) */
 } mco_coarsen_options;
 
 /* The kind of value a coarsening option takes (mco_coarsen_option_info). */
@@ -520,7 +530,9 @@ typedef struct mco_coarsen_report {
                                "collapse", "place", "optimize" (a static string; NULL before
                                the first) */
   uint32_t components_kept; /* edge-connected components of the cleaned input coarsened */
-  uint32_t *dropped;        /* indices (into clean.components) of the components dropped */
+  uint32_t components_at_minimum; /* of those, kept with their minimum (4 vertices when closed,
+                                     3 with boundary) */
+  uint32_t *dropped;              /* indices (into clean.components) of the components dropped */
   uint32_t dropped_count;
   uint32_t refined_faces; /* faces clustered, after refinement */
   uint32_t refine_rounds;

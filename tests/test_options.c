@@ -27,7 +27,7 @@
 /* Each option of the header's list: its field in mco_coarsen_options, the
    field's type, whether its minimum means none (stored as -1) and its
    default (MCO_DEFAULT_*). */
-enum { F_U32, F_U64, F_INT, F_DOUBLE, F_INIT, F_PLACE };
+enum { F_U32, F_U64, F_INT, F_DOUBLE, F_INIT, F_PLACE, F_BUDGET };
 static const struct expected {
   const char *name;
   mco_option_kind kind;
@@ -51,6 +51,7 @@ static const struct expected {
      MCO_DEFAULT_SHARP_ANGLE},
     {"faces-per-cluster", MCO_OPTION_REAL, offsetof(mco_coarsen_options, faces_per_cluster),
      F_DOUBLE, 0, MCO_DEFAULT_FACES_PER_CLUSTER},
+    {"budget", MCO_OPTION_CHOICE, offsetof(mco_coarsen_options, budget), F_BUDGET, 0, 0},
     {"threads", MCO_OPTION_COUNT, offsetof(mco_coarsen_options, clean.threads), F_INT, 0, 0},
     {"weld-tolerance", MCO_OPTION_REAL, offsetof(mco_coarsen_options, clean.weld_tolerance),
      F_DOUBLE, 0, 0},
@@ -316,12 +317,12 @@ static void test_choices(void) {
   static const struct {
     const char *option, *value;
     int index, enum_value;
-  } cases[] = {{"init", "hfc", 2, MCO_INIT_HIERARCHICAL},
-               {"init", "grow", 2, MCO_INIT_GROW},
-               {"place", "surface", 3, MCO_PLACE_SURFACE},
-               {"place", "qem", 3, MCO_PLACE_QEM},
-               {"place", "vertex", 3, MCO_PLACE_VERTEX}};
-  for (int i = 0; i < 5; ++i) {
+  } cases[] = {
+      {"init", "hfc", 2, MCO_INIT_HIERARCHICAL},  {"init", "grow", 2, MCO_INIT_GROW},
+      {"place", "surface", 3, MCO_PLACE_SURFACE}, {"place", "qem", 3, MCO_PLACE_QEM},
+      {"place", "vertex", 3, MCO_PLACE_VERTEX},   {"budget", "shape", 10, MCO_BUDGET_SHAPE},
+      {"budget", "area", 10, MCO_BUDGET_AREA}};
+  for (int i = 0; i < 7; ++i) {
     mco_coarsen_options opt;
     pattern(&opt);
     char name[32];
@@ -351,6 +352,8 @@ static void test_choices(void) {
   CHECK(strcmp(mco_coarsen_choice_name("place", -3), "surface") == 0);
   CHECK(strcmp(mco_coarsen_option_find("init")->choices[0], "hfc") == 0);
   CHECK(strcmp(mco_coarsen_option_find("place")->choices[0], "surface") == 0);
+  CHECK(strcmp(mco_coarsen_choice_name("budget", 0), "shape") == 0);
+  CHECK(parse_refused(&opt, "--budget", "every"));
 }
 
 /* An unknown name: refused, the options untouched, the message naming it

@@ -1,14 +1,18 @@
 /*
- * The budget per component (docs/method.md section 2): n shared over the
- * edge-connected components in proportion to area, by largest remainder,
- * each kept component getting its minimum first (4 clusters when closed, 3
- * with boundary); below the sum of the minima the smallest components get
- * none. The paper leaves the number of clusters per component open; ACVD
- * clusters the whole mesh at once. Also each working piece's budget, where
- * a cut made pieces of a component (shared the same way).
+ * The budget per component (docs/method.md section 2). By shape (the
+ * default): the components kept are those whose dropping would move the
+ * surface farther than the error the kept ones are left with, as small an
+ * error as n allows; each kept one gets what that error needs, the rest in
+ * proportion to area. By area: every component whose minimum fits, largest
+ * first, in proportion to area, by largest remainder, each kept component
+ * getting its minimum first (4 clusters when closed, 3 with boundary). The
+ * paper leaves the number of clusters per component open; ACVD clusters
+ * the whole mesh at once. Also each working piece's budget, where a cut
+ * made pieces of a component (shared by area).
  */
 #include "coarsen/stages.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -82,6 +86,217 @@ mco_result mco_cluster_budget(const double *component_area, const uint8_t *compo
   for (uint32_t i = 0; given < rest; i = (i + 1) % kept, ++given) budget[by_area[i].index]++;
   free(by_remainder);
   free(order);
+  return MCO_OK;
+}
+
+/* ---- by shape ---- */
+
+/* The error of a kept component, as a share of its cluster diameter D:
+   measured, the two-sided Hausdorff distance of the output is 0.38 to 0.71
+   D on the scans and CAD parts (bunny at 500 and 2,000, igea at 5,000,
+   fandisk at 500). */
+#define ERROR_PER_DIAMETER 0.5
+/* Points of a component whose distance to the larger ones is looked up:
+   so many of its vertices (spread in the order met: its extremes are
+   vertices), and so many points spread by area (the inside of large
+   faces, far from their corners). */
+enum { VERTEX_SAMPLES = 256, AREA_SAMPLES = 256 };
+
+/* component -> its place in the order by area, largest first */
+static mco_result area_ranks(const double *area, uint32_t C, uint32_t *rank) {
+  keyed_index *order = (keyed_index *)mco_alloc_array((size_t)C + 1, sizeof(keyed_index));
+  if (!order) return MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t c = 0; c < C; ++c) order[c].key = area[c], order[c].index = c;
+  qsort(order, C, sizeof *order, compare_keyed_descending);
+  for (uint32_t i = 0; i < C; ++i) rank[order[i].index] = i;
+  free(order);
+  return MCO_OK;
+}
+
+/* What the search of the distances shares. */
+typedef struct part_search {
+  const mco_mesh *mesh;
+  const mco_topology *t;
+  mco_bvh bvh;
+  uint32_t *rank;      /* per component: its place by area, largest first */
+  uint32_t *face_rank; /* per face: its component's */
+  uint32_t *node_rank, *stack;
+  double *distance2; /* per component: the largest squared distance found */
+} part_search;
+
+/* Point q of component c: its distance to the larger components. */
+static void farther(part_search *s, uint32_t c, const double *q) {
+  double d = mco_bvh_distance2_below(&s->bvh, q, s->stack, s->face_rank, s->node_rank, s->rank[c]);
+  if (d > s->distance2[c]) s->distance2[c] = d;
+}
+
+/* Every stride-th vertex of each component, VERTEX_SAMPLES at most. */
+static mco_result sample_vertices(part_search *s) {
+  const mco_mesh *mesh = s->mesh;
+  const uint32_t V = mesh->vertex_count, F = mesh->face_count, C = s->t->component_count;
+  uint32_t *component = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
+  uint32_t *count = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  uint32_t *met = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  mco_result r = component && count && met ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) {
+    memset(component, 0xff, sizeof(uint32_t) * V);
+    for (uint32_t f = 0; f < F; ++f)
+      for (int k = 0; k < 3; ++k) {
+        uint32_t v = mesh->indices[3 * (size_t)f + (size_t)k], c = s->t->face_component[f];
+        if (component[v] == MCO_NONE) component[v] = c, count[c]++;
+      }
+    for (uint32_t v = 0; v < V; ++v) {
+      uint32_t c = component[v];
+      if (c == MCO_NONE || s->rank[c] == 0) continue;
+      uint32_t stride = (count[c] + VERTEX_SAMPLES - 1) / VERTEX_SAMPLES;
+      if (met[c]++ % stride == 0) farther(s, c, mesh->positions + 3 * (size_t)v);
+    }
+  }
+  free(component);
+  free(count);
+  free(met);
+  return r;
+}
+
+/* Points of each component spread by area, as many as it has faces,
+   AREA_SAMPLES at most: a face's points at the steps of area it covers,
+   each at the next point of a low-discrepancy sequence over the face. */
+static mco_result sample_area(part_search *s, const double *area) {
+  const uint32_t F = s->mesh->face_count, C = s->t->component_count;
+  uint32_t *taken = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  uint32_t *samples = (uint32_t *)mco_calloc_array((size_t)C + 1, sizeof(uint32_t));
+  double *swept = (double *)mco_calloc_array((size_t)C + 1, sizeof(double));
+  mco_result r = taken && samples && swept ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f)
+    if (samples[s->t->face_component[f]] < AREA_SAMPLES) samples[s->t->face_component[f]]++;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+    uint32_t c = s->t->face_component[f];
+    if (s->rank[c] == 0 || !(area[c] > 0)) continue;
+    const double *a = mco_face_vertex(s->mesh, f, 0), *b = mco_face_vertex(s->mesh, f, 1),
+                 *e = mco_face_vertex(s->mesh, f, 2);
+    double step = area[c] / samples[c];
+    swept[c] += mco_triangle_area(a, b, e);
+    for (uint32_t i = 0; taken[c] < samples[c] && (taken[c] + 0.5) * step <= swept[c];
+         ++i, ++taken[c]) {
+      double u = fmod(0.5 + i * 0.6180339887498949, 1), w = fmod(0.5 + i * 0.7548776662466927, 1);
+      if (u + w > 1) u = 1 - u, w = 1 - w;
+      double q[3];
+      for (int k = 0; k < 3; ++k) q[k] = a[k] + u * (b[k] - a[k]) + w * (e[k] - a[k]);
+      farther(s, c, q);
+    }
+  }
+  free(taken);
+  free(samples);
+  free(swept);
+  return r;
+}
+
+mco_result mco_part_distances(const mco_mesh *mesh, const mco_topology *t, const double *area,
+                              double *distance) {
+  const uint32_t C = t->component_count, F = mesh->face_count;
+  for (uint32_t c = 0; c < C; ++c) distance[c] = 0;
+  part_search s;
+  memset(&s, 0, sizeof s);
+  s.mesh = mesh, s.t = t, s.distance2 = distance;
+  s.rank = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
+  s.face_rank = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
+  mco_result r = s.rank && s.face_rank ? area_ranks(area, C, s.rank) : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && C > 1) {
+    r = mco_bvh_build(mesh, &s.bvh);
+    if (r == MCO_OK) {
+      s.node_rank = (uint32_t *)mco_alloc_array((size_t)s.bvh.node_count + 1, sizeof(uint32_t));
+      s.stack = (uint32_t *)mco_alloc_array(2 * (size_t)s.bvh.node_count + 64, sizeof(uint32_t));
+      if (!s.node_rank || !s.stack) r = MCO_ERROR_OUT_OF_MEMORY;
+    }
+    if (r == MCO_OK) {
+      for (uint32_t f = 0; f < F; ++f) s.face_rank[f] = s.rank[t->face_component[f]];
+      mco_bvh_node_min(&s.bvh, s.face_rank, s.node_rank);
+      r = sample_vertices(&s);
+    }
+    if (r == MCO_OK) r = sample_area(&s, area);
+  }
+  for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
+    distance[c] = s.rank[c] == 0 ? INFINITY : sqrt(distance[c]);
+  mco_bvh_free(&s.bvh);
+  free(s.rank);
+  free(s.face_rank);
+  free(s.node_rank);
+  free(s.stack);
+  return r;
+}
+
+/* The clusters component c needs for an error of at most e: its minimum,
+   or as many as bring ERROR_PER_DIAMETER D_c down to e (D_c = 2 sqrt(A_c /
+   (pi n_c))); n + 1 at most. */
+static uint32_t clusters_for(double area, uint8_t closed, double e, uint32_t n) {
+  uint32_t minimum = closed ? 4 : 3;
+  double need = 4 * ERROR_PER_DIAMETER * ERROR_PER_DIAMETER * area / (MCO_PI * e * e);
+  if (!(need < (double)n)) return n + 1 > minimum ? n + 1 : minimum;
+  uint32_t k = (uint32_t)ceil(need);
+  return k > minimum ? k : minimum;
+}
+
+/* The clusters the components need for an error of e: those whose
+   distance to the larger ones is more than e (the others are dropped). */
+static uint64_t clusters_needed(const double *area, const uint8_t *closed, const double *distance,
+                                uint32_t C, uint32_t n, double e) {
+  uint64_t sum = 0;
+  for (uint32_t c = 0; c < C; ++c)
+    if (distance[c] > e) sum += clusters_for(area[c], closed[c], e, n);
+  return sum;
+}
+
+mco_result mco_cluster_budget_shape(const double *area, const uint8_t *closed,
+                                    const double *distance, uint32_t C, uint32_t n,
+                                    uint32_t *budget) {
+  /* the least error whose needs fit in n, by bisection over its logarithm
+     (the needs only fall as the error grows): at `high` only the largest
+     component is needed, at its minimum */
+  double high = 0;
+  for (uint32_t c = 0; c < C; ++c) {
+    if (isfinite(distance[c]) && distance[c] > high) high = distance[c];
+  }
+  double largest = 0;
+  for (uint32_t c = 0; c < C; ++c)
+    if (!isfinite(distance[c])) largest = area[c];
+  double at_minimum = ERROR_PER_DIAMETER * mco_cluster_diameter(largest, 3);
+  if (at_minimum > high) high = at_minimum;
+  high = high > 0 ? 2 * high : 1;
+  if (clusters_needed(area, closed, distance, C, n, high) > n)
+    return MCO_ERROR_INVALID_ARGUMENT; /* n below the largest component's minimum */
+  double low = high * 1e-9;
+  if (clusters_needed(area, closed, distance, C, n, low) <= n) high = low;
+  for (int i = 0; i < 100 && high > low * (1 + 1e-12); ++i) {
+    double mid = sqrt(low * high);
+    if (clusters_needed(area, closed, distance, C, n, mid) <= n)
+      high = mid;
+    else
+      low = mid;
+  }
+  /* each kept component what the error needs, then the rest by area
+     (whole parts, then by largest remainder, ties by index) */
+  uint64_t given = 0;
+  double kept_area = 0;
+  for (uint32_t c = 0; c < C; ++c) {
+    budget[c] = distance[c] > high ? clusters_for(area[c], closed[c], high, n) : 0;
+    given += budget[c];
+    if (budget[c]) kept_area += area[c];
+  }
+  uint32_t rest = (uint32_t)(n - given), kept = 0;
+  keyed_index *by_remainder = (keyed_index *)mco_alloc_array((size_t)C + 1, sizeof(keyed_index));
+  if (!by_remainder) return MCO_ERROR_OUT_OF_MEMORY;
+  uint32_t spread = 0;
+  for (uint32_t c = 0; c < C; ++c) {
+    if (!budget[c]) continue;
+    double share = kept_area > 0 ? rest * area[c] / kept_area : 0;
+    uint32_t whole = (uint32_t)share;
+    if (whole > rest - spread) whole = rest - spread;
+    budget[c] += whole, spread += whole;
+    by_remainder[kept].key = share - whole, by_remainder[kept].index = c, ++kept;
+  }
+  qsort(by_remainder, kept, sizeof *by_remainder, compare_keyed_descending);
+  for (uint32_t i = 0; spread < rest; i = (i + 1) % kept, ++spread) budget[by_remainder[i].index]++;
+  free(by_remainder);
   return MCO_OK;
 }
 

@@ -145,6 +145,7 @@ typedef struct pipeline {
   uint32_t *sharp_list;             /* the sharp half-edges h < opposite */
   uint32_t n, C, max_passes, relax_rounds, optimize_rounds;
   mco_placement placement;
+  mco_budget budget_rule; /* how n is shared over the components */
   mco_mesh clean;
   mco_topology topo;
   double *area, *limit; /* per cleaned component */
@@ -199,6 +200,7 @@ static mco_result stage_options(pipeline *p, const mco_coarsen_options *options)
   p->adapt = p->rep->adapt = u.adapt;
   p->sharp_angle = p->rep->sharp_angle = u.sharp_angle;
   p->placement = u.placement;
+  p->budget_rule = u.budget;
   /* vertex placement keeps the output's vertices on input vertices */
   if (p->placement == MCO_PLACE_VERTEX) p->relax_rounds = 0, p->optimize_rounds = 0;
   p->rep->relax_rounds = p->relax_rounds;
@@ -302,11 +304,21 @@ static mco_result stage_budget(pipeline *p) {
     p->area[c] = rep->clean.components[c].area;
     p->closed[c] = rep->clean.components[c].boundary_loops == 0;
   }
-  mco_result r = mco_cluster_budget(p->area, p->closed, C, p->n, p->budget);
+  mco_result r = MCO_OK;
+  if (p->budget_rule == MCO_BUDGET_AREA) {
+    r = mco_cluster_budget(p->area, p->closed, C, p->n, p->budget);
+  } else {
+    double *distance = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+    r = distance ? mco_part_distances(&p->clean, &p->topo, p->area, distance)
+                 : MCO_ERROR_OUT_OF_MEMORY;
+    if (r == MCO_OK) r = mco_cluster_budget_shape(p->area, p->closed, distance, C, p->n, p->budget);
+    free(distance);
+  }
   if (r == MCO_ERROR_INVALID_ARGUMENT) r = MCO_ERROR_RANGE;
   for (uint32_t c = 0; r == MCO_OK && c < C; ++c) {
     if (p->budget[c]) {
       rep->components_kept++;
+      rep->components_at_minimum += p->budget[c] == (p->closed[c] ? 4u : 3u);
       continue;
     }
     uint32_t *d = (uint32_t *)mco_realloc_array(rep->dropped, (size_t)rep->dropped_count + 1,

@@ -21,6 +21,7 @@ typedef struct mco_options_used {
   uint32_t relax_rounds, optimize_rounds, max_passes;
   double faces_per_cluster, min_handle, adapt, sharp_angle;
   mco_placement placement;
+  mco_budget budget;
 } mco_options_used;
 /* `options` checked against the table and resolved; MCO_ERROR_INVALID_ARGUMENT
    for a field outside the values the table gives it. */
@@ -46,6 +47,20 @@ int mco_change_add(mco_change_list *list, mco_topology_change_kind kind, const d
    component's minimum fits. */
 mco_result mco_cluster_budget(const double *component_area, const uint8_t *component_closed,
                               uint32_t component_count, uint32_t n, uint32_t *budget);
+/* Per component of a cleaned mesh (t its topology), the largest distance
+   from points of it (some of its vertices and points spread by area) to
+   the components of larger area (ties: of lower index); INFINITY for the
+   largest: roughly what dropping it would cost. */
+mco_result mco_part_distances(const mco_mesh *mesh, const mco_topology *t, const double *area,
+                              double *distance);
+/* Clusters per component by shape: the least error e whose needs fit in n;
+   a component kept where its distance (mco_part_distances) is over e, with
+   its minimum or as many clusters as bring half its cluster diameter down
+   to e; what is left by area. MCO_ERROR_INVALID_ARGUMENT when not even
+   the largest component's minimum fits. */
+mco_result mco_cluster_budget_shape(const double *area, const uint8_t *closed,
+                                    const double *distance, uint32_t C, uint32_t n,
+                                    uint32_t *budget);
 
 /* ---- refinement (refine.c) ---- */
 

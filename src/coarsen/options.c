@@ -23,7 +23,8 @@ typedef enum field_type {
   FIELD_INT,
   FIELD_DOUBLE,
   FIELD_INIT,
-  FIELD_PLACEMENT
+  FIELD_PLACEMENT,
+  FIELD_BUDGET
 } field_type;
 
 typedef struct option {
@@ -40,6 +41,8 @@ static const char *const init_names[] = {"hfc", "grow", NULL};
 static const int init_values[] = {MCO_INIT_HIERARCHICAL, MCO_INIT_GROW};
 static const char *const placement_names[] = {"surface", "qem", "vertex", NULL};
 static const int placement_values[] = {MCO_PLACE_SURFACE, MCO_PLACE_QEM, MCO_PLACE_VERTEX};
+static const char *const budget_names[] = {"shape", "area", NULL};
+static const int budget_values[] = {MCO_BUDGET_SHAPE, MCO_BUDGET_AREA};
 
 #define FIELD(member) offsetof(mco_coarsen_options, member)
 
@@ -55,6 +58,7 @@ enum {
   OPTION_ADAPT,
   OPTION_SHARP,
   OPTION_FACES_PER_CLUSTER,
+  OPTION_BUDGET,
   OPTION_THREADS,
   OPTION_WELD_TOLERANCE,
   OPTION_COUNT
@@ -185,6 +189,18 @@ static const option table[OPTION_COUNT] = {
                                   FIELD_DOUBLE,
                                   0,
                                   NULL},
+    [OPTION_BUDGET] = {{.name = "budget",
+                        .kind = MCO_OPTION_CHOICE,
+                        .value_name = "shape|area",
+                        .choices = budget_names,
+                        .help = "how n is shared over the input's parts: as close to the input "
+                                "as n allows (a part kept where dropping it would move the "
+                                "surface more than its vertices would give the others), or every "
+                                "part whose minimum fits, largest first, by area"},
+                       FIELD(budget),
+                       FIELD_BUDGET,
+                       0,
+                       budget_values},
     [OPTION_THREADS] = {{.name = "threads",
                          .kind = MCO_OPTION_COUNT,
                          .value_name = "T",
@@ -358,6 +374,8 @@ mco_result mco_coarsen_option_parse(mco_coarsen_options *options, const char *na
       if (strcmp(value, o->choices[i]) != 0) continue;
       if (x->type == FIELD_INIT)
         options->init = (mco_init)x->values[i];
+      else if (x->type == FIELD_BUDGET)
+        options->budget = (mco_budget)x->values[i];
       else
         options->placement = (mco_placement)x->values[i];
       return MCO_OK;
@@ -425,19 +443,20 @@ static int choice_taken(int index, int value) {
 mco_result mco_coarsen_options_use(const mco_coarsen_options *o, mco_options_used *used) {
   memset(used, 0, sizeof *used);
   double relax = 0, optimize = 0, ignored = 0;
-  int ok = resolve(o, OPTION_RELAX, &relax) && resolve(o, OPTION_OPTIMIZE, &optimize) &&
-           resolve(o, OPTION_MIN_HANDLE, &used->min_handle) &&
-           resolve(o, OPTION_ADAPT, &used->adapt) && resolve(o, OPTION_SHARP, &used->sharp_angle) &&
-           resolve(o, OPTION_FACES_PER_CLUSTER, &used->faces_per_cluster) &&
-           resolve(o, OPTION_THREADS, &ignored) && resolve(o, OPTION_WELD_TOLERANCE, &ignored) &&
-           choice_taken(OPTION_INIT, (int)o->init) &&
-           choice_taken(OPTION_PLACE, (int)o->placement) &&
-           (o->n != 0 || (o->share > 0 && o->share <= 1));
+  int ok =
+      resolve(o, OPTION_RELAX, &relax) && resolve(o, OPTION_OPTIMIZE, &optimize) &&
+      resolve(o, OPTION_MIN_HANDLE, &used->min_handle) && resolve(o, OPTION_ADAPT, &used->adapt) &&
+      resolve(o, OPTION_SHARP, &used->sharp_angle) &&
+      resolve(o, OPTION_FACES_PER_CLUSTER, &used->faces_per_cluster) &&
+      resolve(o, OPTION_THREADS, &ignored) && resolve(o, OPTION_WELD_TOLERANCE, &ignored) &&
+      choice_taken(OPTION_INIT, (int)o->init) && choice_taken(OPTION_PLACE, (int)o->placement) &&
+      choice_taken(OPTION_BUDGET, (int)o->budget) && (o->n != 0 || (o->share > 0 && o->share <= 1));
   if (!ok) return MCO_ERROR_INVALID_ARGUMENT;
   used->relax_rounds = (uint32_t)relax;
   used->optimize_rounds = (uint32_t)optimize;
   used->max_passes = o->max_passes ? o->max_passes : MCO_DEFAULT_MAX_PASSES;
   used->placement = o->placement ? o->placement : (mco_placement)table[OPTION_PLACE].values[0];
+  used->budget = o->budget ? o->budget : (mco_budget)table[OPTION_BUDGET].values[0];
   return MCO_OK;
 }
 

@@ -11,7 +11,7 @@
  * smallest angle and each interior vertex's valence (mco_mesh_quality), and
  * the exact distance from any points to a surface (mco_point_distances).
  */
-#include "measure/measure.h"
+#include "mesh/mesh.h"
 
 #include <stdlib.h>
 #include <string.h>

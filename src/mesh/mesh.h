@@ -1,8 +1,9 @@
 /*
  * The mesh and what the coarsening reads off it: the vertex -> corner
  * incidence, welding, the edge walk (half-edge pairing, fans, components),
- * the topology of a cleaned mesh, the clean-up that hands it over, and the
- * working scale of far-scaled coordinates. Uses common/ only.
+ * the topology of a cleaned mesh, the clean-up that hands it over, the
+ * working scale of far-scaled coordinates, and a bounding-volume hierarchy
+ * over its triangles. Uses common/ only.
  */
 #ifndef MCO_MESH_H
 #define MCO_MESH_H
@@ -177,5 +178,38 @@ mco_result mco_weld_exact(const double *positions, uint32_t count, const uint8_t
    representative within `distance` of it, or becomes one. */
 mco_result mco_weld_tolerance(const double *positions, uint32_t count, const uint8_t *mask,
                               double distance, uint32_t *rep);
+
+/* ---- the bounding-volume hierarchy over a mesh's triangles (bvh.c):
+   compare's distances and self-intersections, the budget's distances
+   between parts ---- */
+
+typedef struct mco_bvh_node {
+  double lo[3], hi[3];
+  uint32_t first, count; /* leaf: triangles order[first .. first + count); inner: count 0 */
+  uint32_t left, right;
+} mco_bvh_node;
+
+typedef struct mco_bvh {
+  const mco_mesh *mesh;
+  mco_bvh_node *nodes;
+  uint32_t node_count;
+  uint32_t *order;
+  double *centre; /* per triangle */
+} mco_bvh;
+
+/* The hierarchy of mesh m's triangles (m must outlive it). */
+mco_result mco_bvh_build(const mco_mesh *m, mco_bvh *b);
+void mco_bvh_free(mco_bvh *b);
+/* The squared distance from p to the nearest triangle; stack: room for
+   2 node_count + 64 values. */
+double mco_bvh_distance2(const mco_bvh *b, const double *p, uint32_t *stack);
+/* node_rank[i]: the least face_rank over node i's triangles (room for
+   b->node_count). */
+void mco_bvh_node_min(const mco_bvh *b, const uint32_t *face_rank, uint32_t *node_rank);
+/* mco_bvh_distance2 over the triangles whose face_rank is below `below`
+   only (node_rank from mco_bvh_node_min); INFINITY where none is. */
+double mco_bvh_distance2_below(const mco_bvh *b, const double *p, uint32_t *stack,
+                               const uint32_t *face_rank, const uint32_t *node_rank,
+                               uint32_t below);
 
 #endif /* MCO_MESH_H */

@@ -3,7 +3,7 @@
  * (mco_write_report_html): no script and nothing fetched. Four pictures
  * made by the renderer in one view (the input, its clusters, the output, and
  * the output coloured by each triangle's distance to the input, exact
- * closest points through the measures' hierarchy, measure/bvh.c) as PNG data URIs; the
+ * closest points through the measures' hierarchy, mesh/bvh.c) as PNG data URIs; the
  * colour ramp's legend and the histograms of the output's smallest angles,
  * Q and interior valences, and the energy per pass, as inline SVG; the
  * measures of `compare` and the run's figures as tables. The page is

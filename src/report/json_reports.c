@@ -110,6 +110,7 @@ static void json_options(mco_json_writer *j, const mco_coarsen_options *o, const
   mco_json_kuint(j, "seed", o->seed);
   mco_json_kstring(j, "init", mco_coarsen_choice_name("init", (int)o->init));
   mco_json_kstring(j, "place", mco_coarsen_choice_name("place", (int)o->placement));
+  mco_json_kstring(j, "budget", mco_coarsen_choice_name("budget", (int)o->budget));
   /* as run: the report's, the option table's defaults filled in */
   mco_json_kuint(j, "relax", report->relax_rounds);
   mco_json_kuint(j, "optimize", report->optimize_rounds);
@@ -166,6 +167,7 @@ static void json_components(mco_json_writer *j, const mco_coarsen_report *report
   mco_json_kuint(j, "components", report->clean.component_count);
   mco_json_kuint(j, "vertex_components", report->clean.result.components);
   mco_json_kuint(j, "components_kept", report->components_kept);
+  mco_json_kuint(j, "components_at_minimum", report->components_at_minimum);
   mco_json_key(j, "components_dropped_list");
   mco_json_begin_array(j);
   for (uint32_t i = 0; i < report->dropped_count; ++i) {

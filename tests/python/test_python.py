@@ -168,7 +168,7 @@ def test_options_are_the_librarys(small):
                            "to 10, not 'True'"),
         (dict(threads=1.5), "threads takes a whole number from 0 (all cores) to 64, not '1.5'"),
         (dict(colour="red"), "unknown option 'colour' (known: n, seed, init, place, relax, optimize, min_handle, "
-                             "adapt, sharp, faces_per_cluster, threads, weld_tolerance)"),
+                             "adapt, sharp, faces_per_cluster, budget, threads, weld_tolerance)"),
     ]:
         with pytest.raises(ValueError) as raised:
             mc.coarsen(v, f, 10, **options)

@@ -2,9 +2,11 @@
  * A bounding-volume hierarchy over a mesh's triangles (median splits of
  * the triangles' centres along each box's longest axis, four triangles a
  * leaf) and the squared distance from a point to the nearest triangle,
- * searched nearer child first and pruned by the boxes.
+ * searched nearer child first and pruned by the boxes; also to the nearest
+ * of the triangles ranked below a given rank (the budget's distances
+ * between parts), pruned by each node's least rank too.
  */
-#include "measure/measure.h"
+#include "mesh/mesh.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -126,17 +128,37 @@ static double box_distance2(const mco_bvh_node *n, const double *p) {
   return d;
 }
 
-/* The squared distance from p to the nearest triangle of the hierarchy. */
-double mco_bvh_distance2(const mco_bvh *b, const double *p, uint32_t *stack) {
+void mco_bvh_node_min(const mco_bvh *b, const uint32_t *face_rank, uint32_t *node_rank) {
+  /* children come after their parent: from the last node back */
+  for (uint32_t i = b->node_count; i-- > 0;) {
+    const mco_bvh_node *n = &b->nodes[i];
+    uint32_t least = MCO_NONE;
+    if (n->count)
+      for (uint32_t k = n->first; k < n->first + n->count; ++k) {
+        uint32_t r = face_rank[b->order[k]];
+        if (r < least) least = r;
+      }
+    else
+      least = node_rank[n->left] < node_rank[n->right] ? node_rank[n->left] : node_rank[n->right];
+    node_rank[i] = least;
+  }
+}
+
+/* The search of both queries: with face_rank, the triangles ranked below
+   `below` only. */
+static double nearest2(const mco_bvh *b, const double *p, uint32_t *stack,
+                       const uint32_t *face_rank, const uint32_t *node_rank, uint32_t below) {
   double best = INFINITY, q[3];
   uint32_t top = 0;
   stack[top++] = 0;
   while (top) {
-    const mco_bvh_node *n = &b->nodes[stack[--top]];
-    if (box_distance2(n, p) >= best) continue;
+    uint32_t at = stack[--top];
+    const mco_bvh_node *n = &b->nodes[at];
+    if (box_distance2(n, p) >= best || (node_rank && node_rank[at] >= below)) continue;
     if (n->count) {
       for (uint32_t i = n->first; i < n->first + n->count; ++i) {
         uint32_t f = b->order[i];
+        if (face_rank && face_rank[f] >= below) continue;
         double d =
             mco_triangle_closest(p, mco_face_vertex(b->mesh, f, 0), mco_face_vertex(b->mesh, f, 1),
                                  mco_face_vertex(b->mesh, f, 2), q);
@@ -155,4 +177,15 @@ double mco_bvh_distance2(const mco_bvh *b, const double *p, uint32_t *stack) {
     }
   }
   return best;
+}
+
+/* The squared distance from p to the nearest triangle of the hierarchy. */
+double mco_bvh_distance2(const mco_bvh *b, const double *p, uint32_t *stack) {
+  return nearest2(b, p, stack, NULL, NULL, 0);
+}
+
+double mco_bvh_distance2_below(const mco_bvh *b, const double *p, uint32_t *stack,
+                               const uint32_t *face_rank, const uint32_t *node_rank,
+                               uint32_t below) {
+  return nearest2(b, p, stack, face_rank, node_rank, below);
 }
