@@ -104,7 +104,10 @@ target_compile_options(test_sweep PRIVATE ${MCO_WARNINGS})
 # the sweep of every mesh at its minimum, 1%, 5%, 20%, 200, 1000 and 3000
 # vertices, one test per mesh so that they run in parallel
 foreach(mesh armadillo_26k blobby_3cc bunny bunny_lowpoly cheese dragon eight elephant_holes
-        fandisk hinge_cad igea nefertiti ogre pig_stl rotor spider_dirty suzanne_lowpoly demo)
+        fandisk hinge_cad igea nefertiti ogre pig_stl rotor spider_dirty suzanne_lowpoly
+        asterion_bed_cad gmax_bed_cad hex_nut_cad koonovo_bed_cad sl1_bed_cad
+        bicycle_thin ford_focus_artist piano_artist pine_leaves table_football_dirty teddy_artist
+        wheelchair_dirty demo)
   add_test(NAME sweep_${mesh} COMMAND test_sweep ${MCO_DATA_DIR} ${mesh})
   set_tests_properties(sweep_${mesh} PROPERTIES LABELS slow FIXTURES_REQUIRED meshes)
 endforeach()

@@ -75,6 +75,30 @@ static uint32_t faces_not_in(const mco_mesh *m, const mco_mesh *ref) {
   return missing;
 }
 
+/* 1 when some face of `m` has its reverse among m's faces too (a face and
+   its flip both kept by the input: which one clean-up keeps is then not
+   told by orientation). */
+static int has_reversed_pair(const mco_mesh *m) {
+  mco_mesh r;
+  if (mco_mesh_alloc(&r, m->vertex_count, m->face_count) != MCO_OK) abort();
+  memcpy(r.positions, m->positions, sizeof(double) * 3 * (size_t)m->vertex_count);
+  memcpy(r.indices, m->indices, sizeof(uint32_t) * 3 * (size_t)m->face_count);
+  for (uint32_t f = 0; f < r.face_count; ++f) {
+    uint32_t *t = r.indices + 3 * (size_t)f, x = t[1];
+    t[1] = t[2], t[2] = x;
+  }
+  uint32_t missing = faces_not_in(&r, m);
+  uint32_t degenerate = 0; /* a face with a repeated position is its own reverse */
+  tri *x = triangle_set(m, 0);
+  for (uint32_t f = 0; f < m->face_count; ++f)
+    degenerate += !compare_doubles(x[f].p, x[f].p + 3, 3) ||
+                  !compare_doubles(x[f].p + 3, x[f].p + 6, 3) ||
+                  !compare_doubles(x[f].p, x[f].p + 6, 3);
+  free(x);
+  mco_mesh_free(&r);
+  return missing + degenerate < m->face_count;
+}
+
 static int same_stats(const mco_mesh_stats *a, const mco_mesh_stats *b) {
   return a->vertices == b->vertices && a->faces == b->faces &&
          a->referenced_vertices == b->referenced_vertices && a->components == b->components &&
@@ -144,7 +168,12 @@ static void check_mesh(const char *name, const char *original) {
   CHECK_EQ_U(s.referenced_vertices, s.vertices);
   CHECK_EQ_U(s.components, rep.component_count);
   CHECK_EQ_I(same_way_edges(&clean), 0);
-  CHECK_EQ_U(faces_not_in(&clean, &m), rep.flipped_faces);
+  /* every face as in the input, or flipped (where the input has a face and
+     its reverse, a flipped one may be the reverse's: at most) */
+  if (has_reversed_pair(&m))
+    CHECK(faces_not_in(&clean, &m) <= rep.flipped_faces);
+  else
+    CHECK_EQ_U(faces_not_in(&clean, &m), rep.flipped_faces);
   int64_t chi = 0;
   for (uint32_t i = 0; i < rep.component_count; ++i) {
     const mco_component *c = &rep.components[i];

@@ -11,6 +11,10 @@
  *   each other one moves to the centroid of its own face nearest its mass
  *   centroid (with input boundary: the midpoint of its own boundary edge
  *   nearest), all positions distinct after, the rest unchanged;
+ * - mco_place_at_vertices: each cluster at an input vertex of its own faces
+ *   nearest its centroid, none taken twice; a cluster whose every vertex
+ *   others took at the point of its faces nearest its centroid; a cluster
+ *   without faces left as it was (it used to fail the whole placement);
  * - mco_relax_on_clusters: one round moves each vertex off the input
  *   boundary a quarter of the way to the mean of its neighbours in the
  *   dual, then onto the nearest point of its own cluster's faces (also where
@@ -495,8 +499,34 @@ static void test_relax_on_sphere_stays_on_own_faces(void) {
   mco_mesh_free(&m);
 }
 
+/* A triangle T and, at each of its corners, a long flat triangle whose
+   centroid lies nearest that corner: clusters 0, 1 and 2 those three (they
+   take T's corners), cluster 3 T (every vertex taken: it goes to the point
+   of T nearest its centroid, the centroid), cluster 4 without faces (left
+   as it was); all at distinct points. */
+static void test_vertices_taken_and_empty(void) {
+  const double p[] = {0,  0,  0, 1, 0,  0, 0, 1, 0, /* T */
+                      -5, -1, 0, 5, -1, 0,          /* at corner 0 */
+                      6,  -5, 0, 6, 5,  0,          /* at corner 1 */
+                      -5, 2,  0, 5, 2,  0};         /* at corner 2 */
+  const uint32_t f[] = {3, 0, 4, 1, 5, 6, 2, 8, 7, 0, 1, 2};
+  mco_mesh m = make_mesh(p, 9, f, 4);
+  const uint32_t cluster[4] = {0, 1, 2, 3};
+  double weight[4], position[15];
+  for (uint32_t k = 0; k < 4; ++k) weight[k] = face_area(&m, k);
+  for (int k = 0; k < 15; ++k) position[k] = 99;
+  CHECK(mco_place_at_vertices(&m, cluster, weight, 5, position) == MCO_OK);
+  for (uint32_t c = 0; c < 3; ++c) /* cluster c at corner c of T */
+    CHECK(mco_distance2(position + 3 * c, p + 3 * c) == 0);
+  const double centroid[3] = {1.0 / 3, 1.0 / 3, 0};
+  CHECK(mco_distance2(position + 9, centroid) < 1e-24);
+  for (int k = 0; k < 3; ++k) CHECK(position[12 + k] == 99);
+  mco_mesh_free(&m);
+}
+
 int main(void) {
   RUN(test_qem_flat_cluster_at_centroid);
+  RUN(test_vertices_taken_and_empty);
   RUN(test_qem_cluster_across_fold);
   RUN(test_qem_box_corner);
   RUN(test_qem_falls_back_beyond_half_reach);

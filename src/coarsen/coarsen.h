@@ -244,7 +244,9 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *triangles, uint32_t triangle_count,
                                  uint32_t rounds, double *position);
 /* Each cluster's vertex: the input vertex of its faces nearest to its mass
-   centroid that no earlier cluster has taken (the paper's placement). */
+   centroid that no earlier cluster has taken (the paper's placement);
+   where others took every one, the point of its faces nearest the
+   centroid; a cluster without faces is left as it is. */
 mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
                                  const double *weight, uint32_t cluster_count, double *position);
 

@@ -55,9 +55,16 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
     return MCO_ERROR_OUT_OF_MEMORY;
   }
   cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
-  mco_result r = MCO_OK;
-  for (int round = 0; round < 8; ++round) {
-    uint32_t unplaced = 0;
+  /* a cluster without faces (merged away) has no vertex to take: left as
+     it is, marked placed */
+  for (uint32_t c = 0; c < cluster_count; ++c) best[c] = MCO_NONE;
+  for (uint32_t f = 0; f < mesh->face_count; ++f)
+    if (cluster[f] != MCO_NONE) best[cluster[f]] = 0;
+  for (uint32_t c = 0; c < cluster_count; ++c)
+    if (best[c] == MCO_NONE) z[4 * (size_t)c + 3] = -1;
+  uint32_t unplaced = 1;
+  for (int round = 0; round < 8 && unplaced; ++round) {
+    unplaced = 0;
     for (uint32_t c = 0; c < cluster_count; ++c) best[c] = MCO_NONE, best_d[c] = 0;
     for (uint32_t f = 0; f < mesh->face_count; ++f) {
       uint32_t c = cluster[f];
@@ -82,9 +89,19 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
       memcpy(position + 3 * (size_t)c, mesh->positions + 3 * (size_t)u, 3 * sizeof(double));
       z[4 * (size_t)c + 3] = -1;
     }
-    if (!unplaced) break;
-    if (round == 7) r = MCO_ERROR_INVALID_ARGUMENT; /* a cluster whose every vertex others took */
   }
+  /* a cluster whose every vertex others took: the point of its faces
+     nearest its centroid */
+  for (uint32_t c = 0; unplaced && c < cluster_count; ++c) best_d[c] = INFINITY;
+  for (uint32_t f = 0; unplaced && f < mesh->face_count; ++f) {
+    uint32_t c = cluster[f];
+    if (c == MCO_NONE || z[4 * (size_t)c + 3] < 0) continue;
+    double q[3],
+        d = mco_triangle_closest(z + 4 * (size_t)c, mco_face_vertex(mesh, f, 0),
+                                 mco_face_vertex(mesh, f, 1), mco_face_vertex(mesh, f, 2), q);
+    if (d < best_d[c]) best_d[c] = d, memcpy(position + 3 * (size_t)c, q, sizeof q);
+  }
+  mco_result r = MCO_OK;
   free(z);
   free(best);
   free(best_d);
