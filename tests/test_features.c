@@ -8,7 +8,8 @@
  * than min_length is dropped and a longer one kept whole, whatever the
  * length of its single chains; a bump smaller than `scale` has no sharp
  * edge at that scale; a closed crease (a plate's rim above a sloping
- * skirt) has a corner at each of its four 90-degree turns and nowhere else.
+ * skirt) has a corner at each of its four 90-degree turns and nowhere else,
+ * also where the walk along it starts at one of them.
  */
 #include "check.h"
 #include "fixtures.h"
@@ -376,8 +377,21 @@ static void test_turning_crease_corners(void) {
   mco_mesh_free(&m);
 }
 
+/* The same rim numbered as built: the walk along the closed rim starts at
+   vertex 0, (-1, -1, 0), a corner; that first vertex is looked at like the
+   others (a closed chain is walked three times round, its middle round
+   marked): the 4 corners, and nothing else, whatever the numbering. */
+static void test_corner_where_closed_crease_walk_starts(void) {
+  mco_mesh m = plate_with_skirt();
+  int only = 0;
+  CHECK_EQ_U(rim_corners(&m, &only), 4);
+  CHECK(only);
+  mco_mesh_free(&m);
+}
+
 int main(void) {
   RUN(test_box_edges_and_corners);
+  RUN(test_corner_where_closed_crease_walk_starts);
   RUN(test_flat_and_smooth_have_none);
   RUN(test_cylinder_threshold);
   RUN(test_fold_threshold);

@@ -41,9 +41,11 @@ static double edge_length(const mco_mesh *m, uint32_t a, uint32_t b) {
 /* Corners along one chain of vertices seq[0 .. count): where the chain
    turns by more than the threshold (cosine) between the points a `window`
    of length before and after (or its ends), the vertex that turns most
-   within a window of each other. s: scratch, count values. */
+   within a window of each other; marked where it lies in seq[mark_begin ..
+   mark_end). s: scratch, count values. */
 static void chain_corners(const mco_mesh *m, const uint32_t *seq, uint32_t count, double window,
-                          double cosine, double *s, uint8_t *corner) {
+                          double cosine, double *s, uint32_t mark_begin, uint32_t mark_end,
+                          uint8_t *corner) {
   s[0] = 0;
   for (uint32_t i = 1; i < count; ++i) s[i] = s[i - 1] + edge_length(m, seq[i - 1], seq[i]);
   uint32_t best = MCO_NONE;
@@ -60,12 +62,26 @@ static void chain_corners(const mco_mesh *m, const uint32_t *seq, uint32_t count
     double turn = uu > 0 && ww > 0 ? mco_dot3(u, w) / sqrt(uu * ww) : 1; /* its cosine */
     /* a run of turning vertices ends where one turns less or a window passed */
     if (best != MCO_NONE && (turn >= cosine || s[i] - s[best] >= window)) {
-      corner[seq[best]] = 1;
+      if (best >= mark_begin && best < mark_end) corner[seq[best]] = 1;
       best = MCO_NONE, best_turn = 2;
     }
     if (turn < cosine && turn < best_turn) best = i, best_turn = turn;
   }
-  if (best != MCO_NONE) corner[seq[best]] = 1;
+  if (best != MCO_NONE && best >= mark_begin && best < mark_end) corner[seq[best]] = 1;
+}
+
+/* The corners of the chain in g->seq, `edges` long: an open one as it is;
+   a closed one (back at its first vertex) three times round, the corners
+   of the middle round only, so that every vertex of it, the first too, is
+   looked at with a whole window on either side. */
+static void corners_of_chain(const mco_mesh *m, uint32_t *seq, uint32_t edges, double window,
+                             double cosine, double *s, uint8_t *corner) {
+  if (seq[edges] != seq[0]) {
+    chain_corners(m, seq, edges + 1, window, cosine, s, 0, edges + 1, corner);
+    return;
+  }
+  for (uint32_t j = edges + 1; j <= 3 * edges; ++j) seq[j] = seq[j % edges];
+  chain_corners(m, seq, 3 * edges + 1, window, cosine, s, edges, 2 * edges, corner);
 }
 
 /* The area-weighted normals n1, n2 of the faces within `scale` of the
@@ -205,7 +221,7 @@ typedef struct sharp_graph {
   uint32_t *edges;        /* edges[start[v] .. start[v + 1]) */
   uint8_t *seen;          /* per slot of edges: walked */
   uint32_t *chain, *seq;  /* one chain: its edges, its vertices */
-  double *arc;            /* scratch of chain_corners */
+  double *arc;            /* scratch of corners_of_chain */
   uint32_t *network;      /* union-find over the vertices, joined by sharp edges */
   double *network_length; /* per network (its root): the length of its edges */
 } sharp_graph;
@@ -240,8 +256,9 @@ static mco_result sharp_graph_build(const mco_mesh *surface, const mco_topology 
   uint32_t *fill = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
   g->seen = (uint8_t *)mco_calloc_array(2 * (size_t)pairs + 1, 1);
   g->chain = (uint32_t *)mco_alloc_array((size_t)pairs + 1, sizeof(uint32_t));
-  g->seq = (uint32_t *)mco_alloc_array((size_t)pairs + 2, sizeof(uint32_t));
-  g->arc = (double *)mco_alloc_array((size_t)pairs + 2, sizeof(double));
+  /* room for a closed chain three times round (corners_of_chain) */
+  g->seq = (uint32_t *)mco_alloc_array(3 * (size_t)pairs + 2, sizeof(uint32_t));
+  g->arc = (double *)mco_alloc_array(3 * (size_t)pairs + 2, sizeof(double));
   g->network = (uint32_t *)mco_alloc_array((size_t)V + 1, sizeof(uint32_t));
   g->network_length = (double *)mco_calloc_array((size_t)V + 1, sizeof(double));
   if (!g->edges || !fill || !g->seen || !g->chain || !g->seq || !g->arc || !g->network ||
@@ -327,7 +344,7 @@ mco_result mco_features_find(const mco_mesh *surface, const mco_topology *t, dou
           for (uint32_t k = 0; k < count; ++k)
             f->sharp[g.chain[k]] = f->sharp[t->opposite[g.chain[k]]] = 0;
         else
-          chain_corners(surface, g.seq, count + 1, window, turn_cosine, g.arc, f->corner);
+          corners_of_chain(surface, g.seq, count, window, turn_cosine, g.arc, f->corner);
       }
     }
   /* corners also where three or more kept edges meet (a chain that ends,
