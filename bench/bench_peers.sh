@@ -14,8 +14,8 @@
 # then `meshcoarsen compare MESH OUT --json` on every output, and prints one
 # markdown table, a row per case and tool: the output's vertices (= N when
 # exactly N), Q mean and min, % valence 6 of the interior vertices, % triangles
-# with an angle below 30 degrees, two-sided Hausdorff distance in % of the
-# input's diagonal, self-intersecting triangle pairs, genus and edge components
+# with an angle below 30 degrees, two-sided Hausdorff distance and RMS distance
+# in % of the input's diagonal, self-intersecting triangle pairs, genus and edge components
 # of the output, seconds and peak MB; each case's first row is the cleaned
 # input's vertices, genus, edge components and boundary loops. A second table
 # gives compare's histograms of each output: triangles by smallest angle (bins
@@ -25,13 +25,18 @@
 #
 #   bench/bench_peers.sh BUILD_DIR [CASE ...]     CASE: mesh:n or mesh:P% (P% of the
 #                                                  cleaned input's vertices, as
-#                                                  meshcoarsen's -n P%), or FILE:n
+#                                                  meshcoarsen's -n P%), or FILE:n,
+#                                                  or a group: cad (the CAD parts)
+#                                                  or parts (the models of many
+#                                                  parts), each at 500 and 2,000
+#                                                  where the mesh takes it
 #
 # Default cases: bunny:2000 igea:5000 dragon:20000 fandisk:1000 hinge_cad:20%
 # hinge_cad:5%, meshes from BUILD_DIR/data/meshes (scripts/meshes.py
 # assembles them; MCO_DATA_DIR overrides BUILD_DIR/data). For a P% case N is
 # the vertex count meshcoarsen resolves P% to (its JSON's n), given to the
 # peers. BENCH_KEEP=DIR keeps every output as DIR/<mesh>_<n>_<tool>.ply.
+# BENCH_TOOLS (default "dual meshcoarsen adaptive cgal meshopt") chooses the rows.
 # Exit status 0 when every case ran (whatever the tools did), 1 on a setup
 # error.
 set -uo pipefail
@@ -39,10 +44,26 @@ set -uo pipefail
 [[ $# -ge 1 ]] || { echo "usage: bench/bench_peers.sh BUILD_DIR [mesh:n ...]" >&2; exit 2; }
 build=$1
 shift
-cases=("$@")
-[[ ${#cases[@]} -gt 0 ]] || cases=(bunny:2000 igea:5000 dragon:20000 fandisk:1000 hinge_cad:20% hinge_cad:5%)
+asked=("$@")
+[[ ${#asked[@]} -gt 0 ]] || asked=(bunny:2000 igea:5000 dragon:20000 fandisk:1000 hinge_cad:20% hinge_cad:5%)
 meshes=${MCO_DATA_DIR:-$build/data}/meshes
 mco=$build/meshcoarsen
+tools=${BENCH_TOOLS:-dual meshcoarsen adaptive cgal meshopt}
+declare -A group=([cad]="fandisk hinge_cad rotor sl1_bed_cad hex_nut_cad asterion_bed_cad gmax_bed_cad koonovo_bed_cad"
+  [parts]="ford_focus_artist piano_artist table_football_dirty teddy_artist pine_leaves wheelchair_dirty bicycle_thin")
+cases=()
+for a in "${asked[@]}"; do
+  if [[ -n ${group[$a]:-} ]]; then
+    for mesh in ${group[$a]}; do
+      # n_max: twice the cleaned input's vertices
+      most=$("$mco" info "$meshes/$mesh.ply" --json 2>/dev/null |
+        python3 -c 'import json,sys; print(2 * json.load(sys.stdin)["clean"]["referenced_vertices"])') || most=0
+      for n in 500 2000; do [[ $n -le $most ]] && cases+=("$mesh:$n"); done
+    done
+  else
+    cases+=("$a")
+  fi
+done
 cgal=$build/bench/cgal_remesh
 meshopt=$build/bench/meshopt_driver
 for tool in "$mco" "$cgal" "$meshopt" /usr/bin/time; do
@@ -67,7 +88,7 @@ timed() {
 row() {
   local case=$1 tool=$2 n=$3 s=$4 kb=$5 notes=$6 input=$7 output=$8
   "$mco" compare "$input" "$output" --json 2>"$tmp/compare.err" >"$tmp/compare.json" ||
-    { echo "| $case | $tool | compare failed: $(tail -n 1 "$tmp/compare.err") | | | | | | | | | | |"; return; }
+    { echo "| $case | $tool | compare failed: $(tail -n 1 "$tmp/compare.err") | | | | | | | | | | | |"; return; }
   python3 - "$tmp/compare.json" "$case" "$tool" "$n" "$s" "$kb" "$notes" "$tmp/histograms" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -75,9 +96,9 @@ case, tool, n, s, kb, notes = sys.argv[2:8]
 t = d["topology"]["mesh"]
 v = t["referenced_vertices"]
 verts = "%d = N" % v if v == int(n) else "%d (%+d)" % (v, v - int(n))
-print("| %s | %s | %s | %.3f | %.3f | %.1f | %.2f | %.3f | %d | %s / %d | %.2f | %.0f | %s |" % (
+print("| %s | %s | %s | %.3f | %.3f | %.1f | %.2f | %.3f | %.3f | %d | %s / %d | %.2f | %.0f | %s |" % (
   case, tool, verts, d["q_mean"], d["q_min"], d["pct_valence6_interior"],
-  d["pct_angle_below_30"], d["hausdorff_pct"], d["self_intersections"],
+  d["pct_angle_below_30"], d["hausdorff_pct"], d["rms_pct"], d["self_intersections"],
   t.get("genus", "?"), t["edge_components"], float(s), float(kb) / 1024, notes))
 with open(sys.argv[8], "a") as h:
     h.write("| %s | %s | %s | %s |\n" % (case, tool, " / ".join(map(str, d["angle_histogram"])),
@@ -88,8 +109,8 @@ PY
 declare -A shown=([dual]="meshcoarsen --optimize 0 (the dual)" [meshcoarsen]="meshcoarsen"
   [adaptive]="meshcoarsen --adapt 2"
   [cgal]="CGAL isotropic_remeshing" [meshopt]="meshopt_simplify")
-echo "| case | tool | vertices | Q mean | Q min | valence 6 % | < 30 deg % | Hausdorff % | self-x | genus / comp. | s | peak MB | notes |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| case | tool | vertices | Q mean | Q min | valence 6 % | < 30 deg % | Hausdorff % | RMS % | self-x | genus / comp. | s | peak MB | notes |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for case in "${cases[@]}"; do
   mesh=${case%:*} n=${case##*:}
   file=$meshes/$mesh.ply
@@ -100,12 +121,12 @@ for case in "${cases[@]}"; do
   "$mco" info "$file" --json 2>/dev/null | python3 -c '
 import json, sys
 c = json.load(sys.stdin)["clean"]
-print("| %s | input (cleaned) | %d | | | | | | | %s / %d | | | %d boundary loops |" % (
+print("| %s | input (cleaned) | %d | | | | | | | | %s / %d | | | %d boundary loops |" % (
   sys.argv[1], c["referenced_vertices"], c.get("genus", "?"), c["edge_components"], c["boundary_loops"]))' "$name $n"
   # the dual first: for a P% case its JSON says which N that is
   N=
   [[ $n == *% ]] || N=$n
-  for tool in dual meshcoarsen adaptive cgal meshopt; do
+  for tool in $tools; do
     out=$tmp/$tool.ply
     rm -f "$out"
     case $tool in
@@ -114,7 +135,7 @@ print("| %s | input (cleaned) | %d | | | | | | | %s / %d | | | %d boundary loops
       adaptive) r=$(timed "$tmp/$tool" "$mco" coarsen "$file" "$out" -n "${N:-$n}" --adapt 2 --threads 1 --json -q) ;;
       cgal | meshopt)
         if [[ -z $N ]]; then
-          echo "| $label | ${shown[$tool]} | not run: N unknown (meshcoarsen failed to resolve $n) | | | | | | | | | | |"
+          echo "| $label | ${shown[$tool]} | not run: N unknown (meshcoarsen failed to resolve $n) | | | | | | | | | | | |"
           continue
         fi
         bin=$cgal
@@ -127,7 +148,7 @@ print("| %s | input (cleaned) | %d | | | | | | | %s / %d | | | %d boundary loops
     fi
     if [[ $r == failed* ]]; then
       msg=$(tail -n 1 "$tmp/$tool.err" | tr '|' '/')
-      echo "| $label | ${shown[$tool]} | failed (exit ${r#failed }): $msg | | | | | | | | | | |"
+      echo "| $label | ${shown[$tool]} | failed (exit ${r#failed }): $msg | | | | | | | | | | | |"
       continue
     fi
     notes=

@@ -4,7 +4,8 @@
  * components getting more, the smallest dropped first below the sum of the
  * minima, and a refusal where not even the largest component's minimum
  * fits. By shape: the parts' distances to the larger ones (a far part far,
- * a part lying on a larger one near); budgets that sum to n at every n, a
+ * a part lying on a larger one near; the same up to a cap when only the
+ * faces near the small parts are searched); budgets that sum to n at every n, a
  * part at no distance never kept, a far one kept once its minimum fits, the
  * largest alone at its minimum; and the whole coarsening on three spheres,
  * the one on the big sphere dropped by shape, kept by area.
@@ -53,11 +54,25 @@ static void test_part_distances(void) {
   CHECK_EQ_U(t.component_count, 3);
   double area[3] = {0, 0, 0}, distance[3];
   for (uint32_t f = 0; f < m.face_count; ++f) area[t.face_component[f]] += face_area(&m, f);
-  CHECK(mco_part_distances(&m, &t, area, distance) == MCO_OK);
+  CHECK(mco_part_distances(&m, &t, area, INFINITY, distance) == MCO_OK);
   /* components in order of their lowest face: big, far, near */
   CHECK(isinf(distance[0]));
   CHECK(distance[1] > 8.8 && distance[1] < 9.2);
   CHECK(distance[2] > 0.05 && distance[2] <= 0.2);
+  /* with a cap of 1: the same below it (only faces near the small parts
+     searched), more than it above */
+  double capped[3];
+  CHECK(mco_part_distances(&m, &t, area, 1.0, capped) == MCO_OK);
+  CHECK(isinf(capped[0]) && capped[1] > 1 && capped[2] == distance[2]);
+  /* the error at which all three fit: finite from their minima on, and
+     then every part farther than it is kept by shape */
+  const uint8_t closed[3] = {1, 1, 1};
+  CHECK(isinf(mco_budget_error_all_kept(area, closed, 3, 11)));
+  double e = mco_budget_error_all_kept(area, closed, 3, 60);
+  CHECK(isfinite(e) && e > 0);
+  uint32_t b[3];
+  CHECK(mco_cluster_budget_shape(area, closed, capped, 3, 60, b) == MCO_OK);
+  CHECK(b[0] + b[1] + b[2] == 60 && b[1] >= 4);
   mco_topology_free(&t);
   mco_mesh_free(&m);
 }

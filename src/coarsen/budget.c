@@ -191,25 +191,132 @@ static mco_result sample_area(part_search *s, const double *area) {
   return r;
 }
 
+/* Cells a side of the grid that tells which faces lie near a smaller part,
+   and the most cells the smaller parts' boxes may cover before every face
+   is taken as near. */
+enum { NEAR_GRID = 64, NEAR_CELLS_MOST = 8 * NEAR_GRID * NEAR_GRID * NEAR_GRID };
+
+/* The cells of box lo..hi (clamped to the grid at `origin`, cells `cell`
+   wide) into the range i0..i1 per axis. */
+static void cells_of(const double *lo, const double *hi, const double *origin, double cell, int *i0,
+                     int *i1) {
+  for (int k = 0; k < 3; ++k) {
+    double a = (lo[k] - origin[k]) / cell, b = (hi[k] - origin[k]) / cell;
+    i0[k] = a < 0 ? 0 : a >= NEAR_GRID ? NEAR_GRID - 1 : (int)a;
+    i1[k] = b < 0 ? 0 : b >= NEAR_GRID ? NEAR_GRID - 1 : (int)b;
+  }
+}
+
+/* near[f] = 1 for the faces the distances can need: those of every part
+   but the largest, and those within `cap` of one (their boxes meeting a
+   cell that a smaller part's box, grown by cap, covers); all where cap is
+   not finite or the boxes cover too much. */
+static mco_result near_faces(const mco_mesh *mesh, const mco_topology *t, const uint32_t *rank,
+                             double cap, uint8_t *near) {
+  const uint32_t F = mesh->face_count, C = t->component_count;
+  memset(near, 1, F);
+  if (!isfinite(cap)) return MCO_OK;
+  double *box = (double *)mco_alloc_array(6 * (size_t)C + 6, sizeof(double));
+  uint8_t *grid = (uint8_t *)mco_calloc_array((size_t)NEAR_GRID * NEAR_GRID * NEAR_GRID, 1);
+  mco_result r = box && grid ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  double origin[3] = {INFINITY, INFINITY, INFINITY}, top[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (uint32_t c = 0; r == MCO_OK && c <= C; ++c)
+    for (int k = 0; k < 3; ++k)
+      box[6 * (size_t)c + k] = INFINITY, box[6 * (size_t)c + 3 + k] = -INFINITY;
+  for (uint32_t f = 0; r == MCO_OK && f < F; ++f)
+    for (int j = 0; j < 3; ++j) {
+      const double *p = mco_face_vertex(mesh, f, j);
+      double *b = box + 6 * (size_t)t->face_component[f];
+      for (int k = 0; k < 3; ++k) {
+        if (p[k] < b[k]) b[k] = p[k];
+        if (p[k] > b[3 + k]) b[3 + k] = p[k];
+        if (p[k] < origin[k]) origin[k] = p[k];
+        if (p[k] > top[k]) top[k] = p[k];
+      }
+    }
+  double extent = 0;
+  for (int k = 0; k < 3; ++k)
+    if (top[k] - origin[k] > extent) extent = top[k] - origin[k];
+  double cell = extent > 0 ? extent / (NEAR_GRID - 1) : 1;
+  uint64_t covered = 0;
+  for (uint32_t c = 0; r == MCO_OK && c < C && covered <= NEAR_CELLS_MOST; ++c) {
+    if (rank[c] == 0) continue;
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k)
+      lo[k] = box[6 * (size_t)c + k] - cap, hi[k] = box[6 * (size_t)c + 3 + k] + cap;
+    int i0[3], i1[3];
+    cells_of(lo, hi, origin, cell, i0, i1);
+    covered += (uint64_t)(i1[0] - i0[0] + 1) * (uint64_t)(i1[1] - i0[1] + 1) *
+               (uint64_t)(i1[2] - i0[2] + 1);
+    if (covered > NEAR_CELLS_MOST) break;
+    for (int z = i0[2]; z <= i1[2]; ++z)
+      for (int y = i0[1]; y <= i1[1]; ++y)
+        memset(grid + ((size_t)z * NEAR_GRID + (size_t)y) * NEAR_GRID + (size_t)i0[0], 1,
+               (size_t)(i1[0] - i0[0] + 1));
+  }
+  for (uint32_t f = 0; r == MCO_OK && covered <= NEAR_CELLS_MOST && f < F; ++f) {
+    if (rank[t->face_component[f]] != 0) continue;
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) lo[k] = INFINITY, hi[k] = -INFINITY;
+    for (int j = 0; j < 3; ++j) {
+      const double *p = mco_face_vertex(mesh, f, j);
+      for (int k = 0; k < 3; ++k)
+        lo[k] = p[k] < lo[k] ? p[k] : lo[k], hi[k] = p[k] > hi[k] ? p[k] : hi[k];
+    }
+    int i0[3], i1[3], hit = 0;
+    cells_of(lo, hi, origin, cell, i0, i1);
+    for (int z = i0[2]; z <= i1[2] && !hit; ++z)
+      for (int y = i0[1]; y <= i1[1] && !hit; ++y)
+        for (int x = i0[0]; x <= i1[0] && !hit; ++x)
+          hit = grid[((size_t)z * NEAR_GRID + (size_t)y) * NEAR_GRID + (size_t)x];
+    near[f] = (uint8_t)hit;
+  }
+  free(box);
+  free(grid);
+  return r;
+}
+
 mco_result mco_part_distances(const mco_mesh *mesh, const mco_topology *t, const double *area,
-                              double *distance) {
+                              double cap, double *distance) {
   const uint32_t C = t->component_count, F = mesh->face_count;
   for (uint32_t c = 0; c < C; ++c) distance[c] = 0;
   part_search s;
   memset(&s, 0, sizeof s);
-  s.mesh = mesh, s.t = t, s.distance2 = distance;
+  s.t = t, s.distance2 = distance;
   s.rank = (uint32_t *)mco_alloc_array((size_t)C + 1, sizeof(uint32_t));
-  s.face_rank = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
-  mco_result r = s.rank && s.face_rank ? area_ranks(area, C, s.rank) : MCO_ERROR_OUT_OF_MEMORY;
+  mco_result r = s.rank ? area_ranks(area, C, s.rank) : MCO_ERROR_OUT_OF_MEMORY;
+  /* the hierarchy over the faces near the smaller parts only (a scan with
+     a few specks: a few of its faces), a mesh of those on the same
+     positions */
+  mco_mesh near_mesh;
+  memset(&near_mesh, 0, sizeof near_mesh);
+  uint8_t *near = NULL;
   if (r == MCO_OK && C > 1) {
-    r = mco_bvh_build(mesh, &s.bvh);
+    near = (uint8_t *)mco_alloc_array((size_t)F + 1, 1);
+    r = near ? near_faces(mesh, t, s.rank, cap, near) : MCO_ERROR_OUT_OF_MEMORY;
+  }
+  if (r == MCO_OK && C > 1) {
+    uint32_t kept = 0;
+    for (uint32_t f = 0; f < F; ++f) kept += near[f];
+    near_mesh.positions = mesh->positions;
+    near_mesh.vertex_count = mesh->vertex_count;
+    near_mesh.indices = (uint32_t *)mco_alloc_array(3 * (size_t)kept + 1, sizeof(uint32_t));
+    s.face_rank = (uint32_t *)mco_alloc_array((size_t)kept + 1, sizeof(uint32_t));
+    r = near_mesh.indices && s.face_rank ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t f = 0; r == MCO_OK && f < F; ++f) {
+      if (!near[f]) continue;
+      memcpy(near_mesh.indices + 3 * (size_t)near_mesh.face_count, mesh->indices + 3 * (size_t)f,
+             3 * sizeof(uint32_t));
+      s.face_rank[near_mesh.face_count++] = s.rank[t->face_component[f]];
+    }
+    s.mesh = mesh;
+    if (r == MCO_OK) r = mco_bvh_build(&near_mesh, &s.bvh);
     if (r == MCO_OK) {
       s.node_rank = (uint32_t *)mco_alloc_array((size_t)s.bvh.node_count + 1, sizeof(uint32_t));
       s.stack = (uint32_t *)mco_alloc_array(2 * (size_t)s.bvh.node_count + 64, sizeof(uint32_t));
       if (!s.node_rank || !s.stack) r = MCO_ERROR_OUT_OF_MEMORY;
     }
     if (r == MCO_OK) {
-      for (uint32_t f = 0; f < F; ++f) s.face_rank[f] = s.rank[t->face_component[f]];
       mco_bvh_node_min(&s.bvh, s.face_rank, s.node_rank);
       r = sample_vertices(&s);
     }
@@ -218,6 +325,8 @@ mco_result mco_part_distances(const mco_mesh *mesh, const mco_topology *t, const
   for (uint32_t c = 0; r == MCO_OK && c < C; ++c)
     distance[c] = s.rank[c] == 0 ? INFINITY : sqrt(distance[c]);
   mco_bvh_free(&s.bvh);
+  free(near);
+  free(near_mesh.indices);
   free(s.rank);
   free(s.face_rank);
   free(s.node_rank);
@@ -244,6 +353,30 @@ static uint64_t clusters_needed(const double *area, const uint8_t *closed, const
   for (uint32_t c = 0; c < C; ++c)
     if (distance[c] > e) sum += clusters_for(area[c], closed[c], e, n);
   return sum;
+}
+
+double mco_budget_error_all_kept(const double *area, const uint8_t *closed, uint32_t C,
+                                 uint32_t n) {
+  uint64_t minima = 0;
+  double largest = 0;
+  for (uint32_t c = 0; c < C; ++c) {
+    minima += closed[c] ? 4 : 3;
+    if (area[c] > largest) largest = area[c];
+  }
+  if (minima > n) return INFINITY;
+  /* by bisection over the logarithm, from an error each minimum meets */
+  double high = 2 * ERROR_PER_DIAMETER * mco_cluster_diameter(largest, 3) + 1e-300;
+  double low = high * 1e-12;
+  for (int i = 0; i < 80 && high > low * (1 + 1e-9); ++i) {
+    double mid = sqrt(low * high);
+    uint64_t sum = 0;
+    for (uint32_t c = 0; c < C; ++c) sum += clusters_for(area[c], closed[c], mid, n);
+    if (sum <= n)
+      high = mid;
+    else
+      low = mid;
+  }
+  return high;
 }
 
 mco_result mco_cluster_budget_shape(const double *area, const uint8_t *closed,

@@ -309,7 +309,8 @@ static mco_result stage_budget(pipeline *p) {
     r = mco_cluster_budget(p->area, p->closed, C, p->n, p->budget);
   } else {
     double *distance = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
-    r = distance ? mco_part_distances(&p->clean, &p->topo, p->area, distance)
+    double cap = mco_budget_error_all_kept(p->area, p->closed, C, p->n);
+    r = distance ? mco_part_distances(&p->clean, &p->topo, p->area, cap, distance)
                  : MCO_ERROR_OUT_OF_MEMORY;
     if (r == MCO_OK) r = mco_cluster_budget_shape(p->area, p->closed, distance, C, p->n, p->budget);
     free(distance);

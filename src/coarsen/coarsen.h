@@ -50,9 +50,16 @@ mco_result mco_cluster_budget(const double *component_area, const uint8_t *compo
 /* Per component of a cleaned mesh (t its topology), the largest distance
    from points of it (some of its vertices and points spread by area) to
    the components of larger area (ties: of lower index); INFINITY for the
-   largest: roughly what dropping it would cost. */
+   largest: roughly what dropping it would cost. Exact up to `cap`, more
+   than cap (or INFINITY) beyond: only the faces within cap of a smaller
+   part are searched. */
 mco_result mco_part_distances(const mco_mesh *mesh, const mco_topology *t, const double *area,
-                              double *distance);
+                              double cap, double *distance);
+/* The least error at which every component's needs (as
+   mco_cluster_budget_shape counts them) fit in n, INFINITY where their
+   minima do not: no distance above it changes the budget by shape (a part
+   farther is kept at any error the budget can choose). */
+double mco_budget_error_all_kept(const double *area, const uint8_t *closed, uint32_t C, uint32_t n);
 /* Clusters per component by shape: the least error e whose needs fit in n;
    a component kept where its distance (mco_part_distances) is over e, with
    its minimum or as many clusters as bring half its cluster diameter down
