@@ -55,9 +55,11 @@ cases=()
 for a in "${asked[@]}"; do
   if [[ -n ${group[$a]:-} ]]; then
     for mesh in ${group[$a]}; do
+      [[ -f $meshes/$mesh.ply ]] || { echo "bench_peers.sh: ERROR: *** missing $meshes/$mesh.ply ***" >&2; exit 1; }
       # n_max: twice the cleaned input's vertices
-      most=$("$mco" info "$meshes/$mesh.ply" --json 2>/dev/null |
-        python3 -c 'import json,sys; print(2 * json.load(sys.stdin)["clean"]["referenced_vertices"])') || most=0
+      most=$("$mco" info "$meshes/$mesh.ply" --json |
+        python3 -c 'import json,sys; print(2 * json.load(sys.stdin)["clean"]["referenced_vertices"])') ||
+        { echo "bench_peers.sh: ERROR: info failed on $meshes/$mesh.ply" >&2; exit 1; }
       for n in 500 2000; do [[ $n -le $most ]] && cases+=("$mesh:$n"); done
     done
   else
