@@ -97,6 +97,14 @@ static void test_budget_shape(void) {
   CHECK(mco_cluster_budget_shape(area, closed, distance, 4, 4, b) == MCO_OK);
   CHECK(b[0] == 4 && b[1] == 0 && b[2] == 0 && b[3] == 0);
   CHECK(mco_cluster_budget_shape(area, closed, distance, 4, 3, b) == MCO_ERROR_INVALID_ARGUMENT);
+  /* a distance not known (INFINITY: beyond a cap) is farther than every
+     known one, not a part that must be kept: at the largest's minimum only
+     the largest, still */
+  const double unknown[4] = {0.3, INFINITY, 0.8, INFINITY};
+  CHECK(mco_cluster_budget_shape(area, closed, unknown, 4, 4, b) == MCO_OK);
+  CHECK(b[0] == 4 && b[1] == 0 && b[2] == 0 && b[3] == 0);
+  CHECK(mco_cluster_budget_shape(area, closed, unknown, 4, 12, b) == MCO_OK);
+  CHECK(b[0] + b[1] + b[2] + b[3] == 12 && b[0] >= 4 && b[1] >= 4 && b[3] >= 4);
   /* at 400 every part that costs something to drop is kept */
   CHECK(mco_cluster_budget_shape(area, closed, distance, 4, 400, b) == MCO_OK);
   CHECK(b[1] >= 4 && b[2] >= 4 && b[3] == 0);

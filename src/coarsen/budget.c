@@ -382,26 +382,33 @@ double mco_budget_error_all_kept(const double *area, const uint8_t *closed, uint
 mco_result mco_cluster_budget_shape(const double *area, const uint8_t *closed,
                                     const double *distance, uint32_t C, uint32_t n,
                                     uint32_t *budget) {
+  /* the component of largest area (the first of equals, as the range of n
+     has it) is kept whatever its distance; a distance not known (beyond a
+     cap) counts as farther than every known one */
+  uint32_t largest = 0;
+  for (uint32_t c = 1; c < C; ++c)
+    if (area[c] > area[largest]) largest = c;
+  double far = ERROR_PER_DIAMETER * mco_cluster_diameter(area[largest], 3);
+  for (uint32_t c = 0; c < C; ++c)
+    if (c != largest && isfinite(distance[c]) && distance[c] > far) far = distance[c];
+  far = far > 0 ? 2 * far : 1;
+  double *d = (double *)mco_alloc_array((size_t)C + 1, sizeof(double));
+  if (!d) return MCO_ERROR_OUT_OF_MEMORY;
+  for (uint32_t c = 0; c < C; ++c)
+    d[c] = c == largest ? INFINITY : isfinite(distance[c]) ? distance[c] : far;
   /* the least error whose needs fit in n, by bisection over its logarithm
      (the needs only fall as the error grows): at `high` only the largest
      component is needed, at its minimum */
-  double high = 0;
-  for (uint32_t c = 0; c < C; ++c) {
-    if (isfinite(distance[c]) && distance[c] > high) high = distance[c];
-  }
-  double largest = 0;
-  for (uint32_t c = 0; c < C; ++c)
-    if (!isfinite(distance[c])) largest = area[c];
-  double at_minimum = ERROR_PER_DIAMETER * mco_cluster_diameter(largest, 3);
-  if (at_minimum > high) high = at_minimum;
-  high = high > 0 ? 2 * high : 1;
-  if (clusters_needed(area, closed, distance, C, n, high) > n)
+  double high = 2 * far;
+  if (clusters_needed(area, closed, d, C, n, high) > n) {
+    free(d);
     return MCO_ERROR_INVALID_ARGUMENT; /* n below the largest component's minimum */
+  }
   double low = high * 1e-9;
-  if (clusters_needed(area, closed, distance, C, n, low) <= n) high = low;
+  if (clusters_needed(area, closed, d, C, n, low) <= n) high = low;
   for (int i = 0; i < 100 && high > low * (1 + 1e-12); ++i) {
     double mid = sqrt(low * high);
-    if (clusters_needed(area, closed, distance, C, n, mid) <= n)
+    if (clusters_needed(area, closed, d, C, n, mid) <= n)
       high = mid;
     else
       low = mid;
@@ -411,10 +418,11 @@ mco_result mco_cluster_budget_shape(const double *area, const uint8_t *closed,
   uint64_t given = 0;
   double kept_area = 0;
   for (uint32_t c = 0; c < C; ++c) {
-    budget[c] = distance[c] > high ? clusters_for(area[c], closed[c], high, n) : 0;
+    budget[c] = d[c] > high ? clusters_for(area[c], closed[c], high, n) : 0;
     given += budget[c];
     if (budget[c]) kept_area += area[c];
   }
+  free(d);
   uint32_t rest = (uint32_t)(n - given), kept = 0;
   keyed_index *by_remainder = (keyed_index *)mco_alloc_array((size_t)C + 1, sizeof(keyed_index));
   if (!by_remainder) return MCO_ERROR_OUT_OF_MEMORY;
