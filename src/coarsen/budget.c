@@ -102,6 +102,15 @@ mco_result mco_cluster_budget(const double *component_area, const uint8_t *compo
    faces, far from their corners). */
 enum { VERTEX_SAMPLES = 256, AREA_SAMPLES = 256 };
 
+/* The component of largest area, the first of equals (as the range of n
+   has it). */
+static uint32_t largest_component(const double *area, uint32_t C) {
+  uint32_t largest = 0;
+  for (uint32_t c = 1; c < C; ++c)
+    if (area[c] > area[largest]) largest = c;
+  return largest;
+}
+
 /* component -> its place in the order by area, largest first */
 static mco_result area_ranks(const double *area, uint32_t C, uint32_t *rank) {
   keyed_index *order = (keyed_index *)mco_alloc_array((size_t)C + 1, sizeof(keyed_index));
@@ -295,7 +304,7 @@ mco_result mco_part_distances(const mco_mesh *mesh, const mco_topology *t, const
     near = (uint8_t *)mco_alloc_array((size_t)F + 1, 1);
     r = near ? near_faces(mesh, t, s.rank, cap, near) : MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (r == MCO_OK && C > 1) {
+  if (r == MCO_OK && near) {
     uint32_t kept = 0;
     for (uint32_t f = 0; f < F; ++f) kept += near[f];
     near_mesh.positions = mesh->positions;
@@ -358,12 +367,9 @@ static uint64_t clusters_needed(const double *area, const uint8_t *closed, const
 double mco_budget_error_all_kept(const double *area, const uint8_t *closed, uint32_t C,
                                  uint32_t n) {
   uint64_t minima = 0;
-  double largest = 0;
-  for (uint32_t c = 0; c < C; ++c) {
-    minima += closed[c] ? 4 : 3;
-    if (area[c] > largest) largest = area[c];
-  }
-  if (minima > n) return INFINITY;
+  for (uint32_t c = 0; c < C; ++c) minima += closed[c] ? 4 : 3;
+  if (minima > n || C == 0) return INFINITY;
+  double largest = area[largest_component(area, C)];
   /* by bisection over the logarithm, from an error each minimum meets */
   double high = 2 * ERROR_PER_DIAMETER * mco_cluster_diameter(largest, 3) + 1e-300;
   double low = high * 1e-12;
@@ -385,9 +391,7 @@ mco_result mco_cluster_budget_shape(const double *area, const uint8_t *closed,
   /* the component of largest area (the first of equals, as the range of n
      has it) is kept whatever its distance; a distance not known (beyond a
      cap) counts as farther than every known one */
-  uint32_t largest = 0;
-  for (uint32_t c = 1; c < C; ++c)
-    if (area[c] > area[largest]) largest = c;
+  const uint32_t largest = largest_component(area, C);
   double far = ERROR_PER_DIAMETER * mco_cluster_diameter(area[largest], 3);
   for (uint32_t c = 0; c < C; ++c)
     if (c != largest && isfinite(distance[c]) && distance[c] > far) far = distance[c];
