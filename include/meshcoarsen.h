@@ -565,6 +565,7 @@ typedef struct mco_coarsen_report {
   uint32_t relax_rounds;    /* rounds of relaxation run (0 with MCO_PLACE_VERTEX) */
   uint32_t optimize_rounds; /* rounds of optimisation run */
   uint32_t optimize_flips;  /* edges flipped by them */
+  uint32_t optimize_moves;  /* vertices moved by them: an edge collapsed, one split elsewhere */
   double seconds_optimize;
   double min_handle;      /* as used, in cluster diameters (0: none cut) */
   double adapt;           /* as used (1: uniform) */

@@ -420,15 +420,28 @@ int cluster_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F
   return members > 0 && tail == members;
 }
 
-double mean_q(const mco_mesh *m) {
-  double sum = 0;
+/* The sum and the least of the faces' Q. */
+static void q_over_faces(const mco_mesh *m, double *sum, double *least) {
+  *sum = 0, *least = 1;
   for (uint32_t f = 0; f < m->face_count; ++f) {
     const uint32_t *t = m->indices + 3 * (size_t)f;
     double q, angle;
     mco_triangle_shape(m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
                        m->positions + 3 * (size_t)t[2], &q, &angle);
-    sum += q;
+    *sum += q;
+    *least = q < *least ? q : *least;
   }
+}
+
+double smallest_q(const mco_mesh *m) {
+  double sum, least;
+  q_over_faces(m, &sum, &least);
+  return least;
+}
+
+double mean_q(const mco_mesh *m) {
+  double sum, least;
+  q_over_faces(m, &sum, &least);
   return m->face_count ? sum / m->face_count : 0;
 }
 

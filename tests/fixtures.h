@@ -106,6 +106,7 @@ int cluster_connected(const mco_topology *t, const uint32_t *cluster, uint32_t F
 /* Mesh measures: mean Q and the smallest angle (radians) of its triangles;
    the share of its interior vertices (one closed fan) of valence 6. */
 double mean_q(const mco_mesh *m);
+double smallest_q(const mco_mesh *m); /* the least Q of a face (1 with none) */
 double smallest_angle(const mco_mesh *m);
 double valence6_share(const mco_mesh *m);
 /* The number of distinct undirected edges, and whether every directed edge

@@ -152,7 +152,7 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
   CHECK_EQ_U(unlike, 0);
   free(keys);
   /* every vertex of a cluster has a face: only edge splits and cuts of the
-     coarse mesh make vertices without */
+     coarse mesh, and the optimisation's splits, make vertices without */
   uint32_t *faces = (uint32_t *)calloc((size_t)n + 1, sizeof(uint32_t));
   double *pool = (double *)calloc(4 * (size_t)n + 1, sizeof(double));
   double D = mco_cluster_diameter(rep.clean.result.area, n), worst = 0;
@@ -186,21 +186,34 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
     if (sqrt(d2) / D > worst_pool) worst_pool = sqrt(d2) / D;
   }
   /* the faces that refinement left whole (the same corners in the
-     clustered mesh): each maps exactly to its own cluster */
+     clustered mesh): each maps to its own cluster's vertex, the same for
+     all of a cluster's (the one it went into, for a vertex the
+     optimisation collapsed) */
   corner_key *ck = (corner_key *)malloc(sizeof(corner_key) * ((size_t)F + 1));
   for (uint32_t f = 0; f < F; ++f) ck[f] = corner_key_of(m, f);
   qsort(ck, F, sizeof(corner_key), compare_corner_keys);
-  uint32_t whole_faces = 0, whole_wrong = 0;
+  uint32_t whole_faces = 0, whole_wrong = 0, handed = 0;
+  uint32_t *vertex_of = (uint32_t *)malloc(sizeof(uint32_t) * ((size_t)n + 1));
+  for (uint32_t c = 0; c < n; ++c) vertex_of[c] = MCO_NONE;
   for (uint32_t g = 0; g < rep.clusters.face_count; ++g) {
     corner_key k = corner_key_of(&rep.clusters, g);
     const corner_key *at =
         (const corner_key *)bsearch(&k, ck, F, sizeof(corner_key), compare_corner_keys);
     if (!at) continue;
     ++whole_faces;
-    whole_wrong += rep.face_vertex[at->face] != rep.face_cluster[g];
+    /* a cluster's faces all with one vertex: its own, or (where the
+       optimisation collapsed its vertex's edge) the one it went into */
+    uint32_t c = rep.face_cluster[g], v = rep.face_vertex[at->face];
+    if (c >= n) {
+      ++whole_wrong;
+      continue;
+    }
+    if (vertex_of[c] == MCO_NONE) vertex_of[c] = v, handed += v != c;
+    whole_wrong += v != vertex_of[c];
   }
   free(ck);
   CHECK_EQ_U(whole_wrong, 0);
+  CHECK(handed <= rep.optimize_moves);
   /* vertices of clusters: none without a face unless each face of its
      cluster is a cap (off the input surface) or a piece of an input face
      that refinement split (which maps to its largest piece's cluster, where
@@ -209,6 +222,10 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
   uint32_t minor = 0, empty = 0, whole = 0;
   for (uint32_t v = 0; v < n; ++v) {
     if (faces[v]) continue;
+    if (vertex_of[v] != MCO_NONE && vertex_of[v] != v) {
+      ++empty; /* its cluster went to another vertex: a split made it */
+      continue;
+    }
     uint32_t held = 0;
     for (uint32_t g = 0; g < rep.clusters.face_count; ++g) {
       if (rep.face_cluster[g] != v) continue;
@@ -235,7 +252,8 @@ static void check_face_vertex(const char *what, const mco_mesh *m,
     empty += held == 0;
   }
   uint32_t made = rep.edge_splits + 3 * (rep.necks_cut + rep.handles_cut_coarse) +
-                  rep.holes_closed_coarse + rep.holes_opened_coarse;
+                  rep.holes_closed_coarse + rep.holes_opened_coarse + rep.optimize_moves;
+  free(vertex_of);
   CHECK_EQ_U(whole, 0);
   CHECK(empty <= made);
   printf(

@@ -19,6 +19,11 @@
  * - a vertex whose neighbours' mean lies where its triangles would turn
  *   over (and half-way, where one would flatten) goes a quarter of the way:
  *   its move halved twice; none turns over;
+ * - crowded vertices (one moved to a tenth of its edge from a neighbour, on
+ *   a sphere; a boundary vertex moved next to a corner of a grid): the short
+ *   edge collapsed and a long one split, n and the counts kept, the boundary
+ *   on the boundary, no triangle below Q 0.5, the collapsed vertex's faces handed
+ *   to another;
  * - zero rounds change nothing, not even with features; a cancel before the
  *   first round stops with MCO_ERROR_CANCELLED.
  */
@@ -88,16 +93,40 @@ static double farthest_from_surface(const mco_mesh *coarse, const mco_mesh *surf
   return sqrt(worst);
 }
 
-/* What every run keeps: counts, edges, a consistently oriented manifold,
-   no triangle turned over, the vertices on the surface. */
+/* Per vertex of m: 1 where it lies on an edge of one triangle. */
+static uint8_t *boundary_of(const mco_mesh *m) {
+  uint8_t *on = (uint8_t *)checked_calloc(m->vertex_count, 1);
+  for (uint32_t t = 0; t < m->face_count; ++t)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = m->indices[3 * t + k], b = m->indices[3 * t + (k + 1) % 3], uses = 0;
+      for (uint32_t s = 0; s < m->face_count; ++s)
+        for (int j = 0; j < 3; ++j)
+          uses += m->indices[3 * s + j] == b && m->indices[3 * s + (j + 1) % 3] == a;
+      if (!uses) on[a] = on[b] = 1;
+    }
+  return on;
+}
+
+/* What every run keeps: the vertex count, the Euler characteristic and the
+   vertices on the boundary (a collapse and a split move one vertex, off or
+   onto the boundary: the faces' count may change by one with it), a
+   consistently oriented manifold, no triangle turned over, the vertices
+   on the surface. With no moves, the faces and edges as they were. */
 static void check_kept(const mco_mesh *before, const mco_mesh *after, const mco_mesh *surface,
-                       const uint32_t *face_vertex) {
+                       const uint32_t *face_vertex, uint32_t moves) {
   CHECK_EQ_U(after->vertex_count, before->vertex_count);
-  CHECK_EQ_U(after->face_count, before->face_count);
   uint32_t e_before = 0, e_after = 0;
   CHECK(edges_manifold(before, &e_before));
   CHECK(edges_manifold(after, &e_after));
-  CHECK_EQ_U(e_after, e_before);
+  CHECK_EQ_I((int64_t)after->vertex_count - e_after + after->face_count,
+             (int64_t)before->vertex_count - e_before + before->face_count);
+  if (!moves) CHECK_EQ_U(after->face_count, before->face_count);
+  uint8_t *on_before = boundary_of(before), *on_after = boundary_of(after);
+  uint32_t count_before = 0, count_after = 0;
+  for (uint32_t v = 0; v < before->vertex_count; ++v)
+    count_before += on_before[v], count_after += on_after[v];
+  CHECK_EQ_I((int64_t)count_before - count_after, (int64_t)after->face_count - before->face_count);
+  free(on_before), free(on_after);
   CHECK_EQ_U(turned_over(after, surface, face_vertex), 0);
   CHECK(farthest_from_surface(after, surface) < 1e-12);
 }
@@ -138,11 +167,12 @@ static void test_sphere_quality_raised(void) {
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0); /* the start is valid */
   double q_before = mean_q(&coarse), six_before = valence6_share(&coarse);
   CHECK(six_before < 0.6); /* 30 of 42 in the icosphere, fewer after the flips */
-  uint32_t flips = 0, on[2] = {9, 9};
-  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, 3, NULL, NULL, &flips, on) == MCO_OK);
+  uint32_t flips = 0, moves = 0, on[2] = {9, 9};
+  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, NULL, 3, NULL, NULL, &flips, &moves, on,
+                     NULL) == MCO_OK);
   CHECK(flips >= 6);
   CHECK(on[0] == 0 && on[1] == 0);
-  check_kept(&given, &coarse, &surface, fv);
+  check_kept(&given, &coarse, &surface, fv, moves);
   CHECK(mean_q(&coarse) > q_before + 0.02);
   CHECK(valence6_share(&coarse) > six_before);
   free(fv);
@@ -191,13 +221,111 @@ static void test_grid_boundary_stays(void) {
     CHECK_EQ_I(boundary[v], v % 5 == 0 || v % 5 == 4 || v < 5 || v >= 20);
   }
   double q_before = mean_q(&coarse);
-  uint32_t flips = 0, on[2];
-  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, 3, NULL, NULL, &flips, on) == MCO_OK);
-  check_kept(&given, &coarse, &surface, fv);
+  uint32_t flips = 0, moves = 0, on[2];
+  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, NULL, 3, NULL, NULL, &flips, &moves, on,
+                     NULL) == MCO_OK);
+  check_kept(&given, &coarse, &surface, fv, moves);
+  uint8_t *on_boundary = boundary_of(&coarse);
   for (uint32_t v = 0; v < coarse.vertex_count; ++v)
-    if (boundary[v]) CHECK(on_square_boundary(coarse.positions + 3 * v));
+    if (on_boundary[v]) CHECK(on_square_boundary(coarse.positions + 3 * v));
   CHECK(mean_q(&coarse) >= q_before);
+  free(on_boundary);
   free(boundary);
+  free(fv);
+  mco_mesh_free(&given);
+  mco_mesh_free(&coarse);
+  mco_topology_free(&t);
+  mco_mesh_free(&surface);
+}
+
+/* ---- crowded vertices: collapses paired with splits ---- */
+
+/* The coarse vertices that hold a face of the surface. */
+static uint32_t vertices_holding_faces(const mco_mesh *surface, const mco_mesh *coarse,
+                                       const uint32_t *face_vertex) {
+  uint8_t *holds = (uint8_t *)checked_calloc(coarse->vertex_count, 1);
+  uint32_t count = 0;
+  for (uint32_t f = 0; f < surface->face_count; ++f) {
+    CHECK(face_vertex[f] < coarse->vertex_count);
+    if (face_vertex[f] < coarse->vertex_count && !holds[face_vertex[f]])
+      holds[face_vertex[f]] = 1, ++count;
+  }
+  free(holds);
+  return count;
+}
+
+/* A coarse icosphere of 162 vertices whose clusters are those of its
+   vertices as made, with one vertex then moved to a tenth of its edge from
+   a neighbour (the crowding of a crumpled input): one round collapses that
+   edge and splits the longest one elsewhere; everything check_kept says,
+   no triangle below Q 0.5, the collapsed vertex's faces handed on. */
+static void test_crowded_vertex_moved(void) {
+  mco_mesh surface = make_icosphere(4, 1);
+  mco_topology t = make_topology(&surface);
+  mco_mesh coarse = make_icosphere(2, 1);
+  uint32_t *fv = nearest_vertices(&surface, &coarse);
+  uint32_t a = coarse.indices[0], b = coarse.indices[1];
+  double *pa = coarse.positions + 3 * (size_t)a, *pb = coarse.positions + 3 * (size_t)b;
+  for (int k = 0; k < 3; ++k) pa[k] = pb[k] + 0.1 * (pa[k] - pb[k]);
+  project_all(&coarse, &surface);
+  mco_mesh given = copy_mesh(&coarse);
+  CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
+  CHECK(smallest_q(&coarse) < 0.2);
+  CHECK_EQ_U(vertices_holding_faces(&surface, &coarse, fv), coarse.vertex_count);
+  uint32_t flips = 0, moves = 0, on[2], V = coarse.vertex_count;
+  uint32_t *cluster_vertex = (uint32_t *)checked_calloc(V, sizeof(uint32_t));
+  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, NULL, 1, NULL, NULL, &flips, &moves, on,
+                     cluster_vertex) == MCO_OK);
+  CHECK(moves >= 1);
+  check_kept(&given, &coarse, &surface, fv, moves);
+  CHECK(smallest_q(&coarse) >= 0.5);
+  /* each vertex's faces now with the vertex standing for them: a collapsed
+     one's with a neighbour, the others' with themselves */
+  uint32_t handed = 0;
+  for (uint32_t v = 0; v < V; ++v) {
+    CHECK(cluster_vertex[v] < V);
+    handed += cluster_vertex[v] != v;
+  }
+  CHECK(handed >= 1 && handed <= moves);
+  for (uint32_t f = 0; f < surface.face_count; ++f) fv[f] = cluster_vertex[fv[f]];
+  uint32_t holding = vertices_holding_faces(&surface, &coarse, fv);
+  CHECK(holding < V && holding + moves >= V);
+  free(cluster_vertex);
+  free(fv);
+  mco_mesh_free(&given);
+  mco_mesh_free(&coarse);
+  mco_topology_free(&t);
+  mco_mesh_free(&surface);
+}
+
+/* A coarse grid of 4 x 4 cells over [0, 6]^2 whose second boundary vertex
+   is moved to 0.2 from the corner, and two on the far side apart (their
+   edges to the middle one 2.1 long): the short boundary edge collapses into
+   the corner and a long boundary edge of the far side splits; every
+   boundary vertex on the square's boundary still, the worst Q raised above
+   0.5. */
+static void test_crowded_boundary_vertex(void) {
+  mco_mesh surface = make_grid(12, 12, 6, 6);
+  mco_topology t = make_topology(&surface);
+  mco_mesh coarse = make_grid(4, 4, 6, 6);
+  uint32_t *fv = nearest_vertices(&surface, &coarse);
+  CHECK(coarse.positions[3] == 1.5 && coarse.positions[4] == 0);
+  coarse.positions[3] = 0.2;
+  CHECK(coarse.positions[3 * 21] == 1.5 && coarse.positions[3 * 23] == 4.5);
+  coarse.positions[3 * 21] = 0.9, coarse.positions[3 * 23] = 5.1;
+  mco_mesh given = copy_mesh(&coarse);
+  CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
+  CHECK(smallest_q(&coarse) < 0.2);
+  uint32_t flips = 0, moves = 0, on[2];
+  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, NULL, 1, NULL, NULL, &flips, &moves, on,
+                     NULL) == MCO_OK);
+  CHECK(moves >= 1);
+  check_kept(&given, &coarse, &surface, fv, moves);
+  uint8_t *on_boundary = boundary_of(&coarse);
+  for (uint32_t v = 0; v < coarse.vertex_count; ++v)
+    if (on_boundary[v]) CHECK(on_square_boundary(coarse.positions + 3 * v));
+  free(on_boundary);
+  CHECK(smallest_q(&coarse) >= 0.5);
   free(fv);
   mco_mesh_free(&given);
   mco_mesh_free(&coarse);
@@ -295,19 +423,19 @@ static void test_box_vertices_onto_features(void) {
   box_case b;
   make_box_case(&b);
   CHECK_EQ_U(turned_over(&b.coarse, &b.surface, b.fv), 0);
-  uint32_t flips = 0, on[2] = {0, 0};
-  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, &b.features, &b.segments, 1, NULL, NULL,
-                     &flips, on) == MCO_OK);
+  uint32_t flips = 0, moves = 0, on[2] = {0, 0};
+  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, NULL, &b.features, &b.segments, 1, NULL,
+                     NULL, &flips, &moves, on, NULL) == MCO_OK);
   CHECK_EQ_U(on[0], 12); /* edge vertices onto their edges */
   CHECK_EQ_U(on[1], 8);  /* corners onto their corners */
-  check_kept(&b.given, &b.coarse, &b.surface, b.fv);
+  check_kept(&b.given, &b.coarse, &b.surface, b.fv, moves);
   check_on_features(&b.coarse);
   /* two rounds more: still on them, edge vertices moved along their edge
      only, corners not at all */
   mco_mesh one = copy_mesh(&b.coarse);
-  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, &b.features, &b.segments, 2, NULL, NULL,
-                     &flips, on) == MCO_OK);
-  check_kept(&one, &b.coarse, &b.surface, b.fv);
+  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, NULL, &b.features, &b.segments, 2, NULL,
+                     NULL, &flips, &moves, on, NULL) == MCO_OK);
+  check_kept(&one, &b.coarse, &b.surface, b.fv, moves);
   check_on_features(&b.coarse);
   for (uint32_t v = 0; v < b.coarse.vertex_count; ++v) {
     const double *p = b.coarse.positions + 3 * v, *q = one.positions + 3 * v;
@@ -398,13 +526,13 @@ static void test_pyramid_corner_and_ridges(void) {
         MCO_OK);
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
   mco_mesh given = copy_mesh(&coarse);
-  uint32_t flips = 0, on[2] = {0, 0};
+  uint32_t flips = 0, moves = 0, on[2] = {0, 0};
   for (int pass = 0; pass < 2; ++pass) {
-    CHECK(mco_optimize(&coarse, &surface, &t, fv, &features, &segments, 3, NULL, NULL, &flips,
-                       on) == MCO_OK);
+    CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, &features, &segments, 3, NULL, NULL, &flips,
+                       &moves, on, NULL) == MCO_OK);
     /* onto the sharp edges: the 3 inner and the 3 outer ridge vertices */
     if (pass == 0) CHECK(on[0] == 6 && on[1] == 1);
-    check_kept(&given, &coarse, &surface, fv);
+    check_kept(&given, &coarse, &surface, fv, moves);
     CHECK(!memcmp(coarse.positions, surface.positions, 3 * sizeof(double))); /* the apex */
     for (uint32_t i = 1; i < 12; i += 2) { /* 60, 180, 300 degrees: on their ridges */
       const double *p = coarse.positions + 3 * (1 + i);
@@ -428,9 +556,10 @@ static void test_pyramid_corner_and_ridges(void) {
    (0.1, -0.2), (0.1, 0.2), (0.5, 3), (-0.2, 0), (0.5, -3) have their mean
    at (0.2, 0), beyond the edge from the first to the second: moving v there
    would turn two triangles over, half-way (0.1, 0) would flatten one to
-   nothing. v (the first vertex relaxed) goes a quarter of the way, to
-   (0.05, 0): the move halved twice. Nothing turns over (the fan's boundary
-   vertices then move onto the grid's boundary). */
+   nothing. v (the first vertex relaxed) goes a quarter of the way at most
+   (the move halved twice), and not where the worst Q of its needles would
+   drop (here it stays). Nothing turns over (the fan's boundary vertices
+   then move onto the grid's boundary). */
 static void test_no_fold_from_relaxation(void) {
   mco_mesh surface = make_grid(6, 14, 3, 7);
   for (uint32_t v = 0; v < surface.vertex_count; ++v)
@@ -441,11 +570,13 @@ static void test_no_fold_from_relaxation(void) {
   mco_mesh coarse = make_mesh(P, 6, T, 5), given = copy_mesh(&coarse);
   uint32_t *fv = nearest_vertices(&surface, &coarse);
   CHECK_EQ_U(turned_over(&coarse, &surface, fv), 0);
-  uint32_t flips = 0, on[2];
-  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, 1, NULL, NULL, &flips, on) == MCO_OK);
-  check_kept(&given, &coarse, &surface, fv);
-  const double quarter[3] = {0.05, 0, 0};
-  CHECK(mco_distance2(coarse.positions, quarter) < 1e-24);
+  uint32_t flips = 0, moves = 0, on[2];
+  CHECK(mco_optimize(&coarse, &surface, &t, fv, NULL, NULL, NULL, 1, NULL, NULL, &flips, &moves, on,
+                     NULL) == MCO_OK);
+  check_kept(&given, &coarse, &surface, fv, moves);
+  const double origin[3] = {0, 0, 0};
+  CHECK(mco_distance2(coarse.positions, origin) <= 0.05 * 0.05 * (1 + 1e-9));
+  CHECK(smallest_q(&coarse) >= smallest_q(&given));
   free(fv);
   mco_mesh_free(&given);
   mco_mesh_free(&coarse);
@@ -466,15 +597,15 @@ static int cancel_now(void *user) {
 static void test_zero_rounds_and_cancel(void) {
   box_case b;
   make_box_case(&b);
-  uint32_t flips = 9, on[2] = {9, 9};
-  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, &b.features, &b.segments, 0, NULL, NULL,
-                     &flips, on) == MCO_OK);
+  uint32_t flips = 9, moves = 0, on[2] = {9, 9};
+  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, NULL, &b.features, &b.segments, 0, NULL,
+                     NULL, &flips, &moves, on, NULL) == MCO_OK);
   CHECK(flips == 0 && on[0] == 0 && on[1] == 0);
   CHECK(!memcmp(b.coarse.positions, b.given.positions, 24 * b.given.vertex_count));
   CHECK(!memcmp(b.coarse.indices, b.given.indices, 12 * b.given.face_count));
   int asked = 0;
-  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, NULL, NULL, 3, cancel_now, &asked, &flips,
-                     on) == MCO_ERROR_CANCELLED);
+  CHECK(mco_optimize(&b.coarse, &b.surface, &b.t, b.fv, NULL, NULL, NULL, 3, cancel_now, &asked,
+                     &flips, &moves, on, NULL) == MCO_ERROR_CANCELLED);
   CHECK_EQ_I(asked, 1);
   CHECK(!memcmp(b.coarse.positions, b.given.positions, 24 * b.given.vertex_count));
   CHECK(!memcmp(b.coarse.indices, b.given.indices, 12 * b.given.face_count));
@@ -484,6 +615,8 @@ static void test_zero_rounds_and_cancel(void) {
 int main(void) {
   RUN(test_sphere_quality_raised);
   RUN(test_grid_boundary_stays);
+  RUN(test_crowded_vertex_moved);
+  RUN(test_crowded_boundary_vertex);
   RUN(test_box_vertices_onto_features);
   RUN(test_pyramid_corner_and_ridges);
   RUN(test_no_fold_from_relaxation);

@@ -7,9 +7,9 @@
  * no vertex farther from the input than one cluster diameter, with an energy
  * that fell strictly at every pass that moved; no case may fail; n out of
  * range is MCO_ERROR_RANGE. At 5%: the same run twice gives the same bytes,
- * the optimisation at fixed n changes neither counts nor topology nor
- * orientation and lowers no quality, and --adapt 2 is exactly n and valid
- * too.
+ * the optimisation at fixed n changes neither counts (but faces where it
+ * moved vertices off or onto the boundary) nor topology nor orientation and lowers no quality, and
+ * --adapt 2 is exactly n and valid too.
  */
 #include "check.h"
 #include "fixtures.h"
@@ -22,11 +22,13 @@ static const char *data_dir;
 static int successes = 0;
 
 /* The optimisation at fixed n against the dual as placed (--optimize 0):
-   the same vertex and face counts, components, genus, boundary loops, and
-   orientation (the signed volume of a closed mesh keeps its sign); and its
+   the same vertex count, components, genus, boundary loops, and
+   orientation (the signed volume of a closed mesh keeps its sign), the same
+   face count but where a collapse and a split moved a vertex off or onto
+   the boundary (one face for each at most: `moves` of them); and its
    triangles no worse (Q mean). */
 static void check_optimize_keeps(const char *what, const mco_mesh *m, const mco_coarsen_options *o,
-                                 const mco_mesh *optimized) {
+                                 const mco_mesh *optimized, uint32_t moves) {
   mco_coarsen_options dual_options = *o;
   dual_options.optimize_rounds = -1;
   mco_mesh dual;
@@ -42,7 +44,8 @@ static void check_optimize_keeps(const char *what, const mco_mesh *m, const mco_
             what, a.components, b.components, (long long)a.genus, (long long)b.genus,
             (long long)a.loops, (long long)b.loops, a.faces, b.faces);
   CHECK_EQ_U(a.vertices, b.vertices);
-  CHECK_EQ_U(a.faces, b.faces);
+  if (a.loops == 0) CHECK_EQ_U(a.faces, b.faces);
+  CHECK((a.faces > b.faces ? a.faces - b.faces : b.faces - a.faces) <= moves);
   CHECK_EQ_U(a.components, b.components);
   CHECK(a.genus == b.genus);
   CHECK(a.loops == b.loops);
@@ -114,7 +117,7 @@ static void coarsen_sweep(const char *name, const mco_mesh *m) {
     check_output(what, &out, n, &rep);
     check_near_input(what, m, &out, n, area);
     if (l == 2) {
-      check_optimize_keeps(what, m, &o, &out);
+      check_optimize_keeps(what, m, &o, &out, rep.optimize_moves);
       /* the same run again: the same mesh, bit for bit */
       mco_mesh twice;
       mco_coarsen_report rep2;

@@ -158,6 +158,8 @@ typedef struct pipeline {
   /* with keep_face_vertex: per input face, its face in the cleaned mesh
      (then its output vertex) */
   uint32_t *face_map;
+  uint32_t
+      *cluster_vertex; /* with face_map: per cluster, its output vertex after the optimisation */
   uint32_t input_faces, clean_faces;
   int scale;                 /* the working coordinates are the input's times 2^scale */
   mco_run_progress progress; /* what the stages have reported */
@@ -179,6 +181,7 @@ static void pipeline_free(pipeline *p) {
   free(p->changes.items);
   mco_mesh_free(&p->coarse);
   free(p->face_map);
+  free(p->cluster_vertex);
 }
 
 /* Options as used (their defaults filled in), or MCO_ERROR_INVALID_ARGUMENT. */
@@ -594,10 +597,19 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   double t0 = mco_seconds();
   int sharp = p->features.sharp_edges && p->segments.start;
   uint32_t on_features[2] = {0, 0};
-  mco_result r =
-      mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, sharp ? &p->features : NULL,
-                   sharp ? &p->segments : NULL, p->optimize_rounds, mco_stage_cancelled, &stage,
-                   &rep->optimize_flips, on_features);
+  mco_result r = MCO_OK;
+  if (p->face_map) {
+    /* each input face's vertex comes from its cluster's */
+    p->cluster_vertex =
+        (uint32_t *)mco_alloc_array((size_t)output->vertex_count + 1, sizeof(uint32_t));
+    if (!p->cluster_vertex) return MCO_ERROR_OUT_OF_MEMORY;
+    for (uint32_t v = 0; v < output->vertex_count; ++v) p->cluster_vertex[v] = v;
+  }
+  if (r == MCO_OK)
+    r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->w.weight,
+                     sharp ? &p->features : NULL, sharp ? &p->segments : NULL, p->optimize_rounds,
+                     mco_stage_cancelled, &stage, &rep->optimize_flips, &rep->optimize_moves,
+                     on_features, p->cluster_vertex);
   rep->vertices_on_corners = on_features[1];
   rep->vertices_on_sharp_edges = on_features[0];
   /* two vertices projected onto one point: moved apart */
@@ -636,6 +648,8 @@ static mco_result stage_report(pipeline *p, const mco_mesh *output) {
   free(out_components);
   if (r == MCO_OK && p->face_map) {
     r = mco_work_face_vertices(&p->w, p->clean_faces, p->face_map, p->input_faces);
+    for (uint32_t f = 0; r == MCO_OK && p->cluster_vertex && f < p->input_faces; ++f)
+      if (p->face_map[f] != MCO_NONE) p->face_map[f] = p->cluster_vertex[p->face_map[f]];
     rep->face_vertex = p->face_map; /* the report's now */
     rep->face_vertex_count = p->input_faces;
     p->face_map = NULL;

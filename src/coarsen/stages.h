@@ -232,15 +232,24 @@ mco_result mco_place_merged(const mco_work *w, uint32_t n, mco_placement placeme
 
 /* ---- the optimisation at fixed n (optimize.c) ---- */
 
-/* `rounds` of optimisation of the coarse mesh at fixed n:
-   valence flips, tangential relaxation, projection onto `surface`, whose
-   face f belongs to coarse vertex face_vertex[f] (MCO_NONE: to none).
-   *flips counts the flips. `cancel` (optional), asked before each round,
-   stops it with MCO_ERROR_CANCELLED when it returns nonzero. */
+/* `rounds` of optimisation of the coarse mesh at fixed n: valence and
+   quality flips, edge collapses each paired with a split elsewhere,
+   tangential relaxation, projection onto `surface`, whose face f belongs to
+   coarse vertex face_vertex[f] (MCO_NONE: to none) and weighs weight[f]
+   (its area, times the density with adaptive sizes; NULL: its area).
+   *flips counts the flips, *moves the collapse-split pairs; on_features[0]
+   and [1] the vertices put on sharp edges and on corners. With
+   cluster_vertex (optional, coarse->vertex_count values): for each vertex
+   as given, the vertex that stands for its faces after (itself, or the one
+   its edge collapsed into). `cancel` (optional), asked before each round,
+   stops it with MCO_ERROR_CANCELLED when it returns nonzero. The faces'
+   count changes by one for each pair of which one edge, not both, is on the
+   boundary. */
 mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
-                        const mco_features *features, const mco_feature_segments_of *segments,
-                        uint32_t rounds, int (*cancel)(void *user), void *cancel_user,
-                        uint32_t *flips, uint32_t on_features[2]);
+                        const double *weight, const mco_features *features,
+                        const mco_feature_segments_of *segments, uint32_t rounds,
+                        int (*cancel)(void *user), void *cancel_user, uint32_t *flips,
+                        uint32_t *moves, uint32_t on_features[2], uint32_t *cluster_vertex);
 
 #endif /* MCO_COARSEN_STAGES_H */

@@ -210,6 +210,7 @@ static void json_stages(mco_json_writer *j, const mco_coarsen_report *report) {
   mco_json_begin_object(j);
   mco_json_kuint(j, "rounds", report->optimize_rounds);
   mco_json_kuint(j, "flips", report->optimize_flips);
+  mco_json_kuint(j, "moves", report->optimize_moves);
   mco_json_end_object(j);
   mco_json_key(j, "sharp");
   mco_json_begin_object(j);
