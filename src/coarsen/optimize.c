@@ -270,9 +270,10 @@ static int try_quality_flip(mco_opt *o, uint32_t h) {
   if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
   const double *pu = mco_opt_position(o, u), *pv = mco_opt_position(o, v),
                *px = mco_opt_position(o, x), *py = mco_opt_position(o, y);
-  double q[2];
-  pair_q(pu, pv, px, py, q);
-  if (!(q[0] < MCO_OPT_Q_FLOOR) || !(q[1] > q[0])) return 0;
+  double old_q = fmin(mco_opt_triangle_q(pu, pv, px), mco_opt_triangle_q(pv, pu, py));
+  if (!(old_q < MCO_OPT_Q_FLOOR)) return 0;
+  double new_q = fmin(mco_opt_triangle_q(pu, py, px), mco_opt_triangle_q(py, pv, px));
+  if (!(new_q > old_q)) return 0;
   double old_angle, new_angle, cosines[2];
   if (!mco_flip_geometry(pu, pv, px, py, &old_angle, &new_angle, cosines)) return 0;
   if (!(cosines[0] > BENT_QUAD_COSINE) || !(cosines[1] > BENT_QUAD_COSINE)) return 0;
@@ -396,9 +397,18 @@ static uint32_t flip_round(mco_opt *o) {
     uint32_t g = o->opp[h];
     if (g != MCO_NONE && g > h) flips += (uint32_t)try_flip(o, (uint32_t)h);
   }
-  for (size_t h = 0; h < 3 * (size_t)o->T; ++h) {
-    uint32_t g = o->opp[h];
-    if (g != MCO_NONE && g > h) flips += (uint32_t)try_quality_flip(o, (uint32_t)h);
+  /* the bad triangles' sides */
+  for (size_t t = 0; t < o->T; ++t) {
+    const uint32_t *c = o->tri + 3 * t;
+    if (c[0] == MCO_NONE ||
+        !(mco_opt_triangle_q(mco_opt_position(o, c[0]), mco_opt_position(o, c[1]),
+                             mco_opt_position(o, c[2])) < MCO_OPT_Q_FLOOR))
+      continue;
+    for (size_t k = 0; k < 3; ++k)
+      if (o->opp[3 * t + k] != MCO_NONE && try_quality_flip(o, (uint32_t)(3 * t + k))) {
+        ++flips;
+        break;
+      }
   }
   return flips;
 }
@@ -434,10 +444,13 @@ static int keeps_fan(const mco_opt *o, uint32_t v, const double *p, int mode) {
     mco_triangle_normal(mco_opt_position(o, v), a, b, before);
     mco_triangle_normal(p, a, b, after);
     if (!(mco_dot3(before, after) > 0.1 * mco_dot3(before, before))) return 0;
-    double qb = mco_opt_triangle_q(mco_opt_position(o, v), a, b), qa = mco_opt_triangle_q(p, a, b);
-    worst_before = fmin(worst_before, qb);
-    worst_after = fmin(worst_after, qa);
-    sum_before += qb, sum_after += qa;
+    if (mode != FAN_ORIENTED) {
+      double qb = mco_opt_triangle_q(mco_opt_position(o, v), a, b),
+             qa = mco_opt_triangle_q(p, a, b);
+      worst_before = fmin(worst_before, qb);
+      worst_after = fmin(worst_after, qa);
+      sum_before += qb, sum_after += qa;
+    }
     uint32_t back = o->opp[mco_halfedge_prev(h)];
     if (back == MCO_NONE) break;
     h = back;

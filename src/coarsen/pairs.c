@@ -77,24 +77,6 @@ static const double COLLAPSE_RATIO = 0.5;
 static const double SPLIT_RATIO = 1.0;
 static const double COLLAPSE_OFF = 0.2;
 
-/* Whether half-edge h is worth collapsing: a side of a bad triangle
-   (either of its two) that is short, below COLLAPSE_RATIO of its length
-   (`short_edge`) or the shortest side of that triangle and below half its
-   longest (a needle's). */
-static int worth_collapsing(const mco_opt *o, uint32_t h, int short_edge) {
-  for (int side = 0; side < 2; ++side) {
-    uint32_t e = side ? o->opp[h] : h;
-    if (e == MCO_NONE) continue;
-    const double *a = mco_opt_position(o, o->tri[e]),
-                 *b = mco_opt_position(o, o->tri[mco_halfedge_next(e)]),
-                 *c = mco_opt_position(o, o->tri[mco_halfedge_prev(e)]);
-    if (!(mco_opt_triangle_q(a, b, c) < MCO_OPT_Q_FLOOR)) continue;
-    double ab = mco_distance2(a, b), bc = mco_distance2(b, c), ca = mco_distance2(c, a);
-    if (short_edge || (ab < 0.25 * fmax(bc, ca) && ab <= fmin(bc, ca))) return 1;
-  }
-  return 0;
-}
-
 static double edge_ratio(const mco_opt *o, uint32_t h) {
   uint32_t a = o->tri[h], b = o->tri[mco_halfedge_next(h)];
   double size = 0.5 * (o->size[a] + o->size[b]);
@@ -385,12 +367,14 @@ static void quad_of(const mco_opt *o, uint32_t h, uint32_t four[4]) {
   four[3] = g == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(g)];
 }
 
-/* The longest edge of `splits` (inside, or on the boundary) whose ends and
-   apexes no pair has touched and none of them in `near`, and its middle on
-   the surface into at; MCO_NONE when there is none. */
-static uint32_t next_split(mco_opt *o, mco_heap *splits, const uint32_t near[4], double at[3]) {
-  while (splits->size) {
-    uint32_t c = mco_heap_pop(splits).a, ends[4];
+/* The longest of the edges split[0 .. *count) (ascending by length over
+   the length asked for; taken from the end) whose ends and apexes no pair
+   has touched and none of them in `near`, and its middle on the surface
+   into at; MCO_NONE when there is none. */
+static uint32_t next_split(mco_opt *o, const mco_heap_item *split, size_t *count,
+                           const uint32_t near[4], double at[3]) {
+  while (*count) {
+    uint32_t c = split[--*count].a, ends[4];
     quad_of(o, c, ends);
     if (any_touched(o, ends, 4)) continue;
     int shared = 0;
@@ -401,32 +385,80 @@ static uint32_t next_split(mco_opt *o, mco_heap *splits, const uint32_t near[4],
   return MCO_NONE;
 }
 
+/* Into `collapses` the edges worth collapsing: the sides of bad triangles
+   that are short, below COLLAPSE_RATIO of their length, or the shortest of
+   their triangle and below half its longest (a needle's); 0 out of
+   memory. */
+static int find_collapses(const mco_opt *o, mco_heap *collapses) {
+  for (size_t t = 0; t < o->T; ++t) {
+    const uint32_t *c = o->tri + 3 * t;
+    if (c[0] == MCO_NONE) continue;
+    const double *p[3] = {mco_opt_position(o, c[0]), mco_opt_position(o, c[1]),
+                          mco_opt_position(o, c[2])};
+    if (!(mco_opt_triangle_q(p[0], p[1], p[2]) < MCO_OPT_Q_FLOOR)) continue;
+    double side[3]; /* side k: corner k to k + 1 */
+    for (int k = 0; k < 3; ++k) side[k] = mco_distance2(p[k], p[(k + 1) % 3]);
+    for (int k = 0; k < 3; ++k) {
+      uint32_t h = (uint32_t)(3 * t + (size_t)k);
+      double ratio = edge_ratio(o, h), others = fmax(side[(k + 1) % 3], side[(k + 2) % 3]);
+      int needle = side[k] < 0.25 * others && side[k] <= fmin(side[(k + 1) % 3], side[(k + 2) % 3]);
+      mco_heap_item item = {ratio, h, 0};
+      if ((ratio < COLLAPSE_RATIO || needle) && !mco_heap_push(collapses, item)) return 0;
+    }
+  }
+  return 1;
+}
+
+/* The `most` longest edges worth splitting (longer than SPLIT_RATIO of
+   their length, not along a crease), ascending, into *split (count in
+   *count); 0 out of memory. */
+static int find_splits(const mco_opt *o, size_t most, mco_heap_item **split, size_t *count) {
+  mco_heap longest = {0}; /* the longest met so far, the shortest of them on top */
+  int ok = mco_heap_reserve(&longest, most + 1);
+  for (size_t h = 0; ok && h < 3 * (size_t)o->T; ++h) {
+    uint32_t g = o->opp[h];
+    if (o->tri[h] == MCO_NONE || (g != MCO_NONE && g < h)) continue;
+    double ratio = edge_ratio(o, (uint32_t)h);
+    if (!(ratio > SPLIT_RATIO) || (longest.size == most && !(ratio > longest.items[0].key)))
+      continue;
+    if (mco_opt_follows_feature(o, (uint32_t)h)) continue;
+    mco_heap_item item = {ratio, (uint32_t)h, 0};
+    ok = mco_heap_push(&longest, item);
+    if (longest.size > most) mco_heap_pop(&longest);
+  }
+  *count = 0;
+  *split = longest.items;
+  if (!ok) return 0;
+  /* popped in ascending order into the heap's own array, from the back */
+  size_t n = longest.size;
+  mco_heap_item *sorted = (mco_heap_item *)mco_alloc_array(n + 1, sizeof(mco_heap_item));
+  if (!sorted) return 0;
+  for (size_t i = 0; i < n; ++i) sorted[i] = mco_heap_pop(&longest);
+  free(longest.items);
+  *split = sorted, *count = n;
+  return 1;
+}
+
 /* One pass: the edges to collapse, shortest first, each with the longest
    edge to split (inside or on the boundary: the faces' count changes by
    one where one of the two is on it), no two pairs touching one vertex's
    fan. Into *pairs the pairs made; 0 out of memory. */
 int mco_opt_pairs_pass(mco_opt *o, uint32_t *pairs) {
-  mco_heap collapses = {0}, splits = {0};
-  int ok = 1;
-  for (size_t h = 0; ok && h < 3 * (size_t)o->T; ++h) {
-    uint32_t g = o->opp[h];
-    if (o->tri[h] == MCO_NONE || (g != MCO_NONE && g < h)) continue;
-    double ratio = edge_ratio(o, (uint32_t)h);
-    mco_heap_item item = {ratio, (uint32_t)h, 0};
-    if (worth_collapsing(o, (uint32_t)h, ratio < COLLAPSE_RATIO))
-      ok = mco_heap_push(&collapses, item);
-    if (ratio > SPLIT_RATIO && !mco_opt_follows_feature(o, (uint32_t)h))
-      item.key = -ratio, ok = ok && mco_heap_push(&splits, item);
-  }
+  mco_heap collapses = {0};
+  mco_heap_item *split = NULL;
+  size_t splits = 0;
+  int ok = find_collapses(o, &collapses);
+  /* room for every collapse to pass over a few splits its pairs touched */
+  if (ok && collapses.size) ok = find_splits(o, 4 * collapses.size + 16, &split, &splits);
   memset(o->touched, 0, o->V);
-  while (ok && collapses.size) {
+  while (ok && collapses.size && splits) {
     uint32_t h = mco_heap_pop(&collapses).a, four[4];
     quad_of(o, h, four);
     if (any_touched(o, four, 4)) continue;
     uint32_t kept, gone;
     double p[3], at[3];
     if (!collapse_allowed(o, h, &kept, p)) continue;
-    uint32_t e = next_split(o, &splits, four, at);
+    uint32_t e = next_split(o, split, &splits, four, at);
     if (e == MCO_NONE) continue;
     touch_fan(o, four[0]), touch_fan(o, four[1]);
     touch_fan(o, o->tri[e]), touch_fan(o, o->tri[mco_halfedge_next(e)]);
@@ -439,6 +471,6 @@ int mco_opt_pairs_pass(mco_opt *o, uint32_t *pairs) {
     ++*pairs;
   }
   free(collapses.items);
-  free(splits.items);
+  free(split);
   return ok;
 }
