@@ -375,6 +375,7 @@ static uint32_t next_split(mco_opt *o, const mco_heap_item *split, size_t *count
                            const uint32_t near[4], double at[3]) {
   while (*count) {
     uint32_t c = split[--*count].a, ends[4];
+    if (o->tri[c] == MCO_NONE) continue; /* its triangle collapsed, its slot not yet taken */
     quad_of(o, c, ends);
     if (any_touched(o, ends, 4)) continue;
     int shared = 0;
@@ -453,6 +454,7 @@ int mco_opt_pairs_pass(mco_opt *o, uint32_t *pairs) {
   memset(o->touched, 0, o->V);
   while (ok && collapses.size && splits) {
     uint32_t h = mco_heap_pop(&collapses).a, four[4];
+    if (o->tri[h] == MCO_NONE) continue;
     quad_of(o, h, four);
     if (any_touched(o, four, 4)) continue;
     uint32_t kept, gone;
