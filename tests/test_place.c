@@ -10,7 +10,8 @@
  * - mco_place_apart: of vertices at one position the first by index stays,
  *   each other one moves to the centroid of its own face nearest its mass
  *   centroid (with input boundary: the midpoint of its own boundary edge
- *   nearest), all positions distinct after, the rest unchanged;
+ *   nearest), all positions distinct after, the rest unchanged; 0 and -0
+ *   are one position;
  * - mco_place_at_vertices: each cluster at an input vertex of its own faces
  *   nearest its centroid, none taken twice; a cluster whose every vertex
  *   others took at the point of its faces nearest its centroid; a cluster
@@ -231,21 +232,45 @@ static void nearest_own_point(const mco_mesh *m, const mco_topology *t, const ui
   }
 }
 
+/* The 9 clusters of blocks_6, each vertex placed on its own faces, for the
+   tests of mco_place_apart. */
+typedef struct apart_case {
+  uint32_t cluster[72];
+  mco_mesh m;
+  mco_topology t;
+  mco_cluster_input in;
+  double position[27];
+} apart_case;
+
+static void make_apart_case(apart_case *a) {
+  a->m = blocks_6(a->cluster);
+  a->t = make_topology(&a->m);
+  a->in = make_cluster_input(&a->m, &a->t);
+  CHECK(mco_place_on_surface(&a->m, a->cluster, a->in.weight, 9, NULL, a->position) == MCO_OK);
+}
+
+static mco_result apart(apart_case *a) {
+  return mco_place_apart(&a->m, &a->t, a->cluster, a->in.weight, 9, a->position);
+}
+
+static void free_apart_case(apart_case *a) {
+  free_cluster_input(&a->in);
+  mco_topology_free(&a->t);
+  mco_mesh_free(&a->m);
+}
+
 /* Clusters 1 and 4 at one point (1 stays, 4 moves to a face centroid),
    clusters 0, 2 and 8 at 8's point (0 stays there, 2 and 8 move to
    boundary edge midpoints); 3, 5, 6, 7 untouched. */
 static void test_apart_first_stays_others_move(void) {
-  uint32_t cluster[72];
-  mco_mesh m = blocks_6(cluster);
-  mco_topology t = make_topology(&m);
-  mco_cluster_input in = make_cluster_input(&m, &t);
-  double position[27], given[27];
-  CHECK(mco_place_on_surface(&m, cluster, in.weight, 9, NULL, position) == MCO_OK);
+  apart_case ac;
+  make_apart_case(&ac);
+  double *position = ac.position, given[27];
   memcpy(position + 3 * 4, position + 3 * 1, 3 * sizeof(double));
   memcpy(position + 3 * 0, position + 3 * 8, 3 * sizeof(double));
   memcpy(position + 3 * 2, position + 3 * 8, 3 * sizeof(double));
   memcpy(given, position, sizeof given);
-  CHECK(mco_place_apart(&m, &t, cluster, in.weight, 9, position) == MCO_OK);
+  CHECK(apart(&ac) == MCO_OK);
   /* all apart */
   for (uint32_t a = 0; a < 9; ++a)
     for (uint32_t b = a + 1; b < 9; ++b)
@@ -260,29 +285,44 @@ static void test_apart_first_stays_others_move(void) {
   for (int i = 0; i < 3; ++i) {
     uint32_t c = moved[i];
     double q[3] = {INFINITY, INFINITY, INFINITY};
-    nearest_own_point(&m, &t, cluster, in.weight, c, c != 4, q);
+    nearest_own_point(&ac.m, &ac.t, ac.cluster, ac.in.weight, c, c != 4, q);
     CHECK(mco_distance2(position + 3 * c, q) < 1e-24);
-    CHECK(distance2_to_faces(&m, cluster, c, position + 3 * c, NULL) < 1e-24);
+    CHECK(distance2_to_faces(&ac.m, ac.cluster, c, position + 3 * c, NULL) < 1e-24);
   }
-  free_cluster_input(&in);
-  mco_topology_free(&t);
-  mco_mesh_free(&m);
+  free_apart_case(&ac);
 }
 
 /* Positions all apart already: nothing moves. */
 static void test_apart_nothing_to_do(void) {
-  uint32_t cluster[72];
-  mco_mesh m = blocks_6(cluster);
-  mco_topology t = make_topology(&m);
-  mco_cluster_input in = make_cluster_input(&m, &t);
-  double position[27], given[27];
-  CHECK(mco_place_on_surface(&m, cluster, in.weight, 9, NULL, position) == MCO_OK);
+  apart_case ac;
+  make_apart_case(&ac);
+  double *position = ac.position, given[27];
   memcpy(given, position, sizeof given);
-  CHECK(mco_place_apart(&m, &t, cluster, in.weight, 9, position) == MCO_OK);
+  CHECK(apart(&ac) == MCO_OK);
   CHECK(!memcmp(position, given, sizeof given));
-  free_cluster_input(&in);
-  mco_topology_free(&t);
-  mco_mesh_free(&m);
+  free_apart_case(&ac);
+}
+
+/* Points equal as numbers though not as bits (0 and -0) are one point:
+   cluster 6 at cluster 3's point with its zero coordinates negated moves,
+   3 stays. */
+static void test_apart_signed_zero(void) {
+  apart_case ac;
+  make_apart_case(&ac);
+  double *position = ac.position, given[27];
+  int zeros = 0;
+  for (int k = 0; k < 3; ++k) {
+    double x = position[3 * 3 + k];
+    position[3 * 6 + k] = x == 0 ? -0.0 : x;
+    zeros += x == 0;
+  }
+  CHECK(zeros > 0); /* the grid lies in z = 0 */
+  memcpy(given, position, sizeof given);
+  CHECK(apart(&ac) == MCO_OK);
+  CHECK(!memcmp(position + 3 * 3, given + 3 * 3, 3 * sizeof(double)));
+  CHECK(memcmp(position + 3 * 6, given + 3 * 6, 3 * sizeof(double)) != 0);
+  CHECK(distance2_to_faces(&ac.m, ac.cluster, 6, position + 3 * 6, NULL) < 1e-24);
+  free_apart_case(&ac);
 }
 
 /* ---- relaxation on the clusters ---- */
@@ -533,6 +573,7 @@ int main(void) {
   RUN(test_qem_bound_on_sphere);
   RUN(test_apart_first_stays_others_move);
   RUN(test_apart_nothing_to_do);
+  RUN(test_apart_signed_zero);
   RUN(test_relax_one_round);
   RUN(test_relax_target_outside_cluster);
   RUN(test_relax_zero_rounds);

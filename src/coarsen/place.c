@@ -152,9 +152,53 @@ static int compare_placed(const void *a, const void *b) {
   return x->cluster < y->cluster ? -1 : x->cluster > y->cluster;
 }
 
+/* The bits of a coordinate, the same for 0 and -0 (which compare equal). */
+static uint64_t coordinate_bits(double x) {
+  uint64_t bits;
+  if (x == 0) x = 0;
+  memcpy(&bits, &x, sizeof bits);
+  return bits;
+}
+
+/* moving[c] = 1 for every point c of position[0 .. 3 count) that equals a
+   point of lower index (so one of each group of equal points stays),
+   *marked their count: by a hash of the points, sorted (a radix sort, in
+   index order among equal hashes), the points of one hash compared. scratch
+   holds 2 count values. 0 out of memory. */
+static int mark_coincident(const double *position, uint32_t count, uint64_t *scratch,
+                           uint8_t *moving, uint32_t *marked) {
+  memset(moving, 0, count);
+  *marked = 0;
+  for (uint32_t c = 0; c < count; ++c) {
+    const double *p = position + 3 * (size_t)c;
+    uint64_t hash = 0x9e3779b97f4a7c15ull;
+    for (int k = 0; k < 3; ++k) {
+      hash ^= coordinate_bits(p[k]) + 0x9e3779b97f4a7c15ull + (hash << 6) + (hash >> 2);
+      hash *= 0xff51afd7ed558ccdull;
+    }
+    scratch[2 * (size_t)c] = hash, scratch[2 * (size_t)c + 1] = c;
+  }
+  if (!mco_radix_sort(scratch, count, 2, 0)) return 0;
+  for (uint32_t i = 0, j; i < count; i = j) {
+    for (j = i + 1; j < count && scratch[2 * (size_t)j] == scratch[2 * (size_t)i]; ++j) {
+    }
+    for (uint32_t b = i + 1; b < j; ++b) {
+      const double *q = position + 3 * (size_t)scratch[2 * (size_t)b + 1];
+      for (uint32_t a = i; a < b; ++a) {
+        const double *p = position + 3 * (size_t)scratch[2 * (size_t)a + 1];
+        if (p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) {
+          moving[scratch[2 * (size_t)b + 1]] = 1, ++*marked;
+          break;
+        }
+      }
+    }
+  }
+  return 1;
+}
+
 mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
                            const double *weight, uint32_t cluster_count, double *position) {
-  placed *order = (placed *)mco_alloc_array((size_t)cluster_count + 1, sizeof(placed));
+  uint64_t *order = (uint64_t *)mco_alloc_array(2 * (size_t)cluster_count + 1, sizeof(uint64_t));
   uint8_t *moving = (uint8_t *)mco_alloc_array((size_t)cluster_count + 1, 1);
   uint8_t *edge = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
   double *z = (double *)mco_alloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
@@ -163,17 +207,11 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
   if (r == MCO_OK) mark_boundary_clusters(mesh, t, cluster, edge);
   /* a few rounds: a moved vertex could (in theory) land on another */
   for (int round = 0; r == MCO_OK && round < 4; ++round) {
-    for (uint32_t c = 0; c < cluster_count; ++c) {
-      memcpy(order[c].p, position + 3 * (size_t)c, sizeof order[c].p);
-      order[c].cluster = c;
-    }
-    qsort(order, cluster_count, sizeof(placed), compare_placed);
-    memset(moving, 0, cluster_count);
     uint32_t count = 0;
-    for (uint32_t i = 1; i < cluster_count; ++i)
-      if (order[i].p[0] == order[i - 1].p[0] && order[i].p[1] == order[i - 1].p[1] &&
-          order[i].p[2] == order[i - 1].p[2])
-        moving[order[i].cluster] = 1, ++count;
+    if (!mark_coincident(position, cluster_count, order, moving, &count)) {
+      r = MCO_ERROR_OUT_OF_MEMORY;
+      break;
+    }
     if (!count) break;
     memset(z, 0, sizeof(double) * 4 * cluster_count);
     cluster_centroids(mesh, cluster, weight, cluster_count, moving, z);
