@@ -158,8 +158,8 @@ typedef struct pipeline {
   /* with keep_face_vertex: per input face, its face in the cleaned mesh
      (then its output vertex) */
   uint32_t *face_map;
-  uint32_t
-      *cluster_vertex; /* with face_map: per cluster, its output vertex after the optimisation */
+  /* with face_map: per cluster, its output vertex after the optimisation */
+  uint32_t *cluster_vertex;
   uint32_t input_faces, clean_faces;
   int scale;                 /* the working coordinates are the input's times 2^scale */
   mco_run_progress progress; /* what the stages have reported */
@@ -597,7 +597,6 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   double t0 = mco_seconds();
   int sharp = p->features.sharp_edges && p->segments.start;
   uint32_t on_features[2] = {0, 0};
-  mco_result r = MCO_OK;
   if (p->face_map) {
     /* each input face's vertex comes from its cluster's */
     p->cluster_vertex =
@@ -605,11 +604,10 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
     if (!p->cluster_vertex) return MCO_ERROR_OUT_OF_MEMORY;
     for (uint32_t v = 0; v < output->vertex_count; ++v) p->cluster_vertex[v] = v;
   }
-  if (r == MCO_OK)
-    r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->w.weight,
-                     sharp ? &p->features : NULL, sharp ? &p->segments : NULL, p->optimize_rounds,
-                     mco_stage_cancelled, &stage, &rep->optimize_flips, &rep->optimize_moves,
-                     on_features, p->cluster_vertex);
+  mco_result r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->w.weight,
+                              sharp ? &p->features : NULL, sharp ? &p->segments : NULL,
+                              p->optimize_rounds, mco_stage_cancelled, &stage, &rep->optimize_flips,
+                              &rep->optimize_moves, on_features, p->cluster_vertex);
   rep->vertices_on_corners = on_features[1];
   rep->vertices_on_sharp_edges = on_features[0];
   /* two vertices projected onto one point: moved apart */

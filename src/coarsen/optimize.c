@@ -196,6 +196,14 @@ static int excess(const mco_opt *o, uint32_t v, int change) {
   return d * d;
 }
 
+/* Whether interior half-edge h may flip at all (two distinct apexes, both
+   ends above 3 edges), its ends and apexes into four (mco_opt_quad). */
+static int flippable(const mco_opt *o, uint32_t h, uint32_t four[4]) {
+  if (o->opp[h] == MCO_NONE) return 0;
+  mco_opt_quad(o, h, four);
+  return four[2] != four[3] && o->degree[four[0]] > 3 && o->degree[four[1]] > 3;
+}
+
 static void apply_flip(mco_opt *o, uint32_t h);
 
 /* Interior half-edge h (u -> v, apexes x and y) runs along the input's
@@ -232,11 +240,9 @@ int mco_opt_follows_feature(const mco_opt *o, uint32_t h) {
    v u y) into u y x and y v x, when it lowers the valence excess and
    is legal. 1 when flipped. */
 static int try_flip(mco_opt *o, uint32_t h) {
-  uint32_t g = o->opp[h];
-  if (g == MCO_NONE) return 0;
-  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
-           y = o->tri[mco_halfedge_prev(g)];
-  if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
+  uint32_t quad[4];
+  if (!flippable(o, h, quad)) return 0;
+  uint32_t u = quad[0], v = quad[1], x = quad[2], y = quad[3];
   if (mco_opt_follows_feature(o, h)) return 0;
   int before = excess(o, u, 0) + excess(o, v, 0) + excess(o, x, 0) + excess(o, y, 0);
   int after = excess(o, u, -1) + excess(o, v, -1) + excess(o, x, 1) + excess(o, y, 1);
@@ -263,11 +269,9 @@ static int try_flip(mco_opt *o, uint32_t h) {
    it does to the valences (a bent pair must come out flatter). 1 when
    flipped. */
 static int try_quality_flip(mco_opt *o, uint32_t h) {
-  uint32_t g = o->opp[h];
-  if (g == MCO_NONE) return 0;
-  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
-           y = o->tri[mco_halfedge_prev(g)];
-  if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
+  uint32_t quad[4];
+  if (!flippable(o, h, quad)) return 0;
+  uint32_t u = quad[0], v = quad[1], x = quad[2], y = quad[3];
   const double *pu = mco_opt_position(o, u), *pv = mco_opt_position(o, v),
                *px = mco_opt_position(o, x), *py = mco_opt_position(o, y);
   double old_q = fmin(mco_opt_triangle_q(pu, pv, px), mco_opt_triangle_q(pv, pu, py));
@@ -364,11 +368,9 @@ double mco_opt_closest_of_vertices(const mco_opt *o, const uint32_t *c, int coun
    as far: an edge across a crease (or across a hollow) becomes the one along
    it. 1 when flipped. */
 static int try_fitting_flip(mco_opt *o, uint32_t h) {
-  uint32_t g = o->opp[h];
-  if (g == MCO_NONE) return 0;
-  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
-           y = o->tri[mco_halfedge_prev(g)];
-  if (x == y || o->degree[u] <= 3 || o->degree[v] <= 3) return 0;
+  uint32_t quad[4];
+  if (!flippable(o, h, quad)) return 0;
+  uint32_t u = quad[0], v = quad[1], x = quad[2], y = quad[3];
   if (!((o->flags[x] | o->flags[y]) & (OPT_SHARP | OPT_CORNER))) return 0;
   const double *pu = mco_opt_position(o, u), *pv = mco_opt_position(o, v),
                *px = mco_opt_position(o, x), *py = mco_opt_position(o, y);
@@ -377,10 +379,9 @@ static int try_fitting_flip(mco_opt *o, uint32_t h) {
   if (cosines[0] > BENT_QUAD_COSINE || !(new_angle >= 0.5 * old_angle)) return 0;
   double m_old[3], m_new[3];
   for (int k = 0; k < 3; ++k) m_old[k] = 0.5 * (pu[k] + pv[k]), m_new[k] = 0.5 * (px[k] + py[k]);
-  uint32_t four[4] = {u, v, x, y};
-  double q[3], before = mco_opt_closest_of_vertices(o, four, 4, m_old, q);
+  double q[3], before = mco_opt_closest_of_vertices(o, quad, 4, m_old, q);
   if (!(before > 1e-4 * mco_distance2(pu, pv))) return 0; /* on the surface already */
-  if (!(mco_opt_closest_of_vertices(o, four, 4, m_new, q) <= 0.25 * before)) return 0;
+  if (!(mco_opt_closest_of_vertices(o, quad, 4, m_new, q) <= 0.25 * before)) return 0;
   if (has_edge(o, x, y)) return 0;
   apply_flip(o, h);
   return 1;

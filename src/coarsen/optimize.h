@@ -52,6 +52,15 @@ static inline const double *mco_opt_position(const mco_opt *o, uint32_t v) {
   return o->pos + 3 * (size_t)v;
 }
 
+/* Half-edge h's ends and apexes: u -> v in u v x, and y of v u y across
+   it (MCO_NONE on the boundary). */
+static inline void mco_opt_quad(const mco_opt *o, uint32_t h, uint32_t four[4]) {
+  uint32_t g = o->opp[h];
+  four[0] = o->tri[h], four[1] = o->tri[mco_halfedge_next(h)];
+  four[2] = o->tri[mco_halfedge_prev(h)];
+  four[3] = g == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(g)];
+}
+
 /* The half-edge leaving the start of h that starts its fan: on the
    boundary, the one with no opposite. */
 uint32_t mco_opt_fan_start(const mco_opt *o, uint32_t h);

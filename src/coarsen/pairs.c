@@ -84,11 +84,19 @@ static double edge_ratio(const mco_opt *o, uint32_t h) {
   return size > 0 ? length / size : INFINITY;
 }
 
-/* Whether the collapse of interior half-edge h (u -> v in u v x, v -> u in
-   v u y) keeps the mesh a manifold of the same topology and turns nothing
-   over: into *kept the vertex that stays (the one on the boundary or on
-   sharp edges, if one is; never both), into p where it goes (its own
-   place, or the middle of the edge on the surface). */
+/* The middle of the edge four[0] four[1] on the surface: of the clusters
+   of its ends and apexes four[2], four[3] (MCO_NONE: none), or, on the
+   boundary, of its ends' input boundary edges; into at. 0 where they
+   stand for no face. */
+static int middle_on_surface(const mco_opt *o, const uint32_t four[4], int boundary, double at[3]) {
+  const double *a = mco_opt_position(o, four[0]), *b = mco_opt_position(o, four[1]);
+  double mid[3], best = INFINITY;
+  for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (a[k] + b[k]);
+  for (int i = 0; i < (boundary ? 2 : 4); ++i)
+    mco_opt_closest_of_vertex(o, four[i], boundary, mid, &best, at);
+  return best < INFINITY;
+}
+
 /* Whether the boundary turns at boundary vertex v by more than 60 degrees
    (a corner of a plate, which a collapse must not move; a small hole's
    loop of six vertices or more turns less at each). */
@@ -121,9 +129,9 @@ static uint32_t loop_length(const mco_opt *o, uint32_t h, uint32_t most) {
    boundary edge). A boundary edge collapses only where its loop keeps 3
    vertices, and no corner or sharp vertex moves. */
 static int collapse_allowed(mco_opt *o, uint32_t h, uint32_t *kept, double p[3]) {
-  uint32_t g = o->opp[h];
-  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
-           y = g == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(g)];
+  uint32_t g = o->opp[h], four[4];
+  mco_opt_quad(o, h, four);
+  uint32_t u = four[0], v = four[1], x = four[2], y = four[3];
   if (x == y || o->degree[x] <= 3 || (y != MCO_NONE && o->degree[y] <= 3)) return 0;
   const uint8_t fixed = OPT_BOUNDARY | OPT_SHARP | OPT_CORNER;
   const uint8_t feature = OPT_SHARP | OPT_CORNER;
@@ -143,14 +151,8 @@ static int collapse_allowed(mco_opt *o, uint32_t h, uint32_t *kept, double p[3])
   if (g == MCO_NONE ? (o->flags[stay] & feature) || boundary_turns(o, stay)
                     : (o->flags[stay] & fixed) != 0) {
     memcpy(p, mco_opt_position(o, stay), 3 * sizeof(double));
-  } else {
-    double mid[3], best = INFINITY;
-    const double *pu = mco_opt_position(o, u), *pv = mco_opt_position(o, v);
-    for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (pu[k] + pv[k]);
-    uint32_t four[4] = {u, v, x, y};
-    for (int i = 0; i < (g == MCO_NONE ? 2 : 4); ++i)
-      mco_opt_closest_of_vertex(o, four[i], g == MCO_NONE, mid, &best, p);
-    if (!(best < INFINITY)) return 0;
+  } else if (!middle_on_surface(o, four, g == MCO_NONE, p)) {
+    return 0;
   }
   /* the link: u and v share no neighbour but x (and y) */
   uint32_t count = mco_opt_ring(o, u);
@@ -227,9 +229,9 @@ static void pair_opposites(mco_opt *o, uint32_t a, uint32_t b) {
    of the triangles removed (one on the boundary, two inside) onto
    free_slots (room for them made by reserve_slots). */
 static void apply_collapse(mco_opt *o, uint32_t h, uint32_t kept, const double *p, uint32_t *gone) {
-  uint32_t g = o->opp[h];
-  uint32_t u = o->tri[h], v = o->tri[mco_halfedge_next(h)], x = o->tri[mco_halfedge_prev(h)],
-           y = g == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(g)];
+  uint32_t g = o->opp[h], four[4];
+  mco_opt_quad(o, h, four);
+  uint32_t u = four[0], v = four[1], x = four[2], y = four[3];
   uint32_t other = kept == u ? v : u;
   /* the outer half-edges of u v x and v u y: x -> v, u -> x, y -> u, v -> y */
   uint32_t xv = o->opp[mco_halfedge_next(h)], ux = o->opp[mco_halfedge_prev(h)];
@@ -278,15 +280,9 @@ static void apply_collapse(mco_opt *o, uint32_t h, uint32_t kept, const double *
    and apexes; on the boundary, on the input's boundary near its ends) into
    at; 0 where there is none. */
 static int split_point(const mco_opt *o, uint32_t e, double at[3]) {
-  uint32_t f = o->opp[e];
-  uint32_t four[4] = {o->tri[e], o->tri[mco_halfedge_next(e)], o->tri[mco_halfedge_prev(e)],
-                      f == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(f)]};
-  const double *pa = mco_opt_position(o, four[0]), *pb = mco_opt_position(o, four[1]);
-  double mid[3], best = INFINITY;
-  for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (pa[k] + pb[k]);
-  for (int i = 0; i < (f == MCO_NONE ? 2 : 4); ++i)
-    mco_opt_closest_of_vertex(o, four[i], f == MCO_NONE, mid, &best, at);
-  if (!(best < INFINITY)) return 0;
+  uint32_t f = o->opp[e], four[4];
+  mco_opt_quad(o, e, four);
+  if (!middle_on_surface(o, four, f == MCO_NONE, at)) return 0;
   /* the halves of each triangle turned like it, and none bad (nor worse
      than it) */
   for (int side = 0; side < (f == MCO_NONE ? 1 : 2); ++side) {
@@ -311,9 +307,9 @@ static int split_point(const mco_opt *o, uint32_t e, double at[3]) {
    into vertex w at `at`, a w p, w b p (and
    b w q, w a q). */
 static void apply_split(mco_opt *o, uint32_t e, uint32_t w, const double at[3]) {
-  uint32_t f = o->opp[e];
-  uint32_t a = o->tri[e], b = o->tri[mco_halfedge_next(e)], p = o->tri[mco_halfedge_prev(e)],
-           q = f == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(f)];
+  uint32_t f = o->opp[e], four[4];
+  mco_opt_quad(o, e, four);
+  uint32_t a = four[0], b = four[1], p = four[2], q = four[3];
   uint32_t bp = o->opp[mco_halfedge_next(e)], pa = o->opp[mco_halfedge_prev(e)];
   uint32_t aq = f == MCO_NONE ? MCO_NONE : o->opp[mco_halfedge_next(f)],
            qb = f == MCO_NONE ? MCO_NONE : o->opp[mco_halfedge_prev(f)];
@@ -359,14 +355,6 @@ static void touch_fan(mco_opt *o, uint32_t v) {
   for (uint32_t i = 0; i < count; ++i) o->touched[o->ring[i]] = 1;
 }
 
-/* The half-edge h's ends and apexes (MCO_NONE for the missing one). */
-static void quad_of(const mco_opt *o, uint32_t h, uint32_t four[4]) {
-  uint32_t g = o->opp[h];
-  four[0] = o->tri[h], four[1] = o->tri[mco_halfedge_next(h)];
-  four[2] = o->tri[mco_halfedge_prev(h)];
-  four[3] = g == MCO_NONE ? MCO_NONE : o->tri[mco_halfedge_prev(g)];
-}
-
 /* The longest of the edges split[0 .. *count) (ascending by length over
    the length asked for; taken from the end) whose ends and apexes no pair
    has touched and none of them in `near`, and its middle on the surface
@@ -376,7 +364,7 @@ static uint32_t next_split(mco_opt *o, const mco_heap_item *split, size_t *count
   while (*count) {
     uint32_t c = split[--*count].a, ends[4];
     if (o->tri[c] == MCO_NONE) continue; /* its triangle collapsed, its slot not yet taken */
-    quad_of(o, c, ends);
+    mco_opt_quad(o, c, ends);
     if (any_touched(o, ends, 4)) continue;
     int shared = 0;
     for (int i = 0; i < 4; ++i)
@@ -455,7 +443,7 @@ int mco_opt_pairs_pass(mco_opt *o, uint32_t *pairs) {
   while (ok && collapses.size && splits) {
     uint32_t h = mco_heap_pop(&collapses).a, four[4];
     if (o->tri[h] == MCO_NONE) continue;
-    quad_of(o, h, four);
+    mco_opt_quad(o, h, four);
     if (any_touched(o, four, 4)) continue;
     uint32_t kept, gone;
     double p[3], at[3];

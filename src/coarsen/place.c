@@ -138,20 +138,6 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
   return MCO_OK;
 }
 
-/* A vertex's position and its cluster (or vertex), ordered by position,
-   then cluster. */
-typedef struct placed {
-  double p[3];
-  uint32_t cluster;
-} placed;
-
-static int compare_placed(const void *a, const void *b) {
-  const placed *x = (const placed *)a, *y = (const placed *)b;
-  for (int k = 0; k < 3; ++k)
-    if (x->p[k] != y->p[k]) return x->p[k] < y->p[k] ? -1 : 1;
-  return x->cluster < y->cluster ? -1 : x->cluster > y->cluster;
-}
-
 /* The bits of a coordinate, the same for 0 and -0 (which compare equal). */
 static uint64_t coordinate_bits(double x) {
   uint64_t bits;
@@ -171,11 +157,8 @@ static int mark_coincident(const double *position, uint32_t count, uint64_t *scr
   *marked = 0;
   for (uint32_t c = 0; c < count; ++c) {
     const double *p = position + 3 * (size_t)c;
-    uint64_t hash = 0x9e3779b97f4a7c15ull;
-    for (int k = 0; k < 3; ++k) {
-      hash ^= coordinate_bits(p[k]) + 0x9e3779b97f4a7c15ull + (hash << 6) + (hash >> 2);
-      hash *= 0xff51afd7ed558ccdull;
-    }
+    uint64_t hash = 0;
+    for (int k = 0; k < 3; ++k) hash = mco_splitmix64(hash ^ coordinate_bits(p[k]));
     scratch[2 * (size_t)c] = hash, scratch[2 * (size_t)c + 1] = c;
   }
   if (!mco_radix_sort(scratch, count, 2, 0)) return 0;
@@ -457,16 +440,13 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
 
 mco_result mco_mesh_positions_apart(mco_mesh *mesh) {
   const uint32_t n = mesh->vertex_count, T = mesh->face_count;
-  placed *order = (placed *)mco_alloc_array((size_t)n + 1, sizeof(placed));
+  uint64_t *scratch = (uint64_t *)mco_alloc_array(2 * (size_t)n + 1, sizeof(uint64_t));
+  uint8_t *moving = (uint8_t *)mco_alloc_array((size_t)n + 1, 1);
   double *mean = (double *)mco_calloc_array(4 * (size_t)n + 1, sizeof(double));
-  if (!order || !mean) {
-    free(order);
-    free(mean);
-    return MCO_ERROR_OUT_OF_MEMORY;
-  }
+  mco_result r = scratch && moving && mean ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
   double *P = mesh->positions;
   /* each vertex's neighbours' mean (both other corners of its triangles) */
-  for (uint32_t t = 0; t < T; ++t)
+  for (uint32_t t = 0; r == MCO_OK && t < T; ++t)
     for (int k = 0; k < 3; ++k) {
       uint32_t v = mesh->indices[3 * (size_t)t + k];
       for (int j = 1; j < 3; ++j) {
@@ -475,18 +455,17 @@ mco_result mco_mesh_positions_apart(mco_mesh *mesh) {
         mean[4 * (size_t)v + 3] += 1;
       }
     }
-  for (int round = 0; round < 16; ++round) {
-    for (uint32_t v = 0; v < n; ++v) {
-      memcpy(order[v].p, P + 3 * (size_t)v, sizeof order[v].p);
-      order[v].cluster = v;
+  for (int round = 0; r == MCO_OK && round < 16; ++round) {
+    uint32_t count = 0;
+    if (!mark_coincident(P, n, scratch, moving, &count)) {
+      r = MCO_ERROR_OUT_OF_MEMORY;
+      break;
     }
-    qsort(order, n, sizeof *order, compare_placed);
     uint32_t moved = 0;
-    for (uint32_t i = 1; i < n; ++i) {
-      uint32_t v = order[i].cluster;
+    for (uint32_t v = 0; v < n; ++v) {
       double *p = P + 3 * (size_t)v;
-      const double *q = order[i - 1].p, *m = mean + 4 * (size_t)v;
-      if (p[0] != q[0] || p[1] != q[1] || p[2] != q[2] || !(m[3] > 0)) continue;
+      const double *m = mean + 4 * (size_t)v;
+      if (!moving[v] || !(m[3] > 0)) continue;
       /* a tenth of the way towards its neighbours' mean (halved each round
          it stays on another vertex) */
       double share = 0.1 / (double)(1u << (round < 8 ? 0 : round - 8));
@@ -495,9 +474,10 @@ mco_result mco_mesh_positions_apart(mco_mesh *mesh) {
     }
     if (!moved) break;
   }
-  free(order);
+  free(scratch);
+  free(moving);
   free(mean);
-  return MCO_OK;
+  return r;
 }
 
 /* ---- the placement the options ask for (the pipeline's and the repairs') ---- */
