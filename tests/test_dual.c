@@ -53,7 +53,7 @@ static void check_incremental(const real_clustering *r, const uint32_t *start, u
   memset(&a, 0, sizeof a);
   memset(&b, 0, sizeof b);
   mco_dual_defects da, db;
-  CHECK(mco_place_on_surface(m, now, r->weight, count, NULL, position) == MCO_OK);
+  CHECK(mco_place_on_surface(m, now, r->weight, count, NULL, 1, position) == MCO_OK);
   CHECK(mco_dual_build(m, t, now, NULL, position, count, cache, &a, &da, NULL, NULL) == MCO_OK);
   incident_hashes(&a, count, hash_before);
   uint64_t x = 0x2545f4914f6cdd1dull;
@@ -61,7 +61,7 @@ static void check_incremental(const real_clustering *r, const uint32_t *start, u
   for (int round = 0; round < 40; ++round) {
     memcpy(before, now, sizeof(uint32_t) * F);
     change_clusters(t, F, now, &count, 20, round % 4 == 0, &x);
-    CHECK(mco_place_on_surface(m, now, r->weight, count, NULL, position) == MCO_OK);
+    CHECK(mco_place_on_surface(m, now, r->weight, count, NULL, 1, position) == MCO_OK);
     a.size = b.size = 0;
     memset(dirty, 0, most);
     memset(skip_a, 0, most);

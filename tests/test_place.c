@@ -158,7 +158,7 @@ static void test_qem_falls_back_beyond_half_reach(void) {
   CHECK(fabs(sqrt(mco_distance2(corner, z)) - sqrt(3.0) / 3) < 1e-12);
   CHECK(fabs(reach_of(&m, cluster, in.weight, 0) - 1) < 1e-12);
   CHECK(mco_place_qem(&m, cluster, in.weight, 2, position) == MCO_OK);
-  CHECK(mco_place_on_surface(&m, cluster, in.weight, 2, NULL, surface) == MCO_OK);
+  CHECK(mco_place_on_surface(&m, cluster, in.weight, 2, NULL, 1, surface) == MCO_OK);
   CHECK(!memcmp(position, surface, 3 * sizeof(double)));
   CHECK(mco_distance2(position, corner) > 0.1);
   free(cluster);
@@ -179,7 +179,7 @@ static void test_qem_bound_on_sphere(void) {
   CHECK_EQ_U(n, 12);
   double position[12 * 3], surface[12 * 3];
   CHECK(mco_place_qem(&m, cluster, in.weight, n, position) == MCO_OK);
-  CHECK(mco_place_on_surface(&m, cluster, in.weight, n, NULL, surface) == MCO_OK);
+  CHECK(mco_place_on_surface(&m, cluster, in.weight, n, NULL, 1, surface) == MCO_OK);
   uint32_t solved = 0;
   for (uint32_t c = 0; c < n; ++c) {
     double z[3];
@@ -246,7 +246,7 @@ static void make_apart_case(apart_case *a) {
   a->m = blocks_6(a->cluster);
   a->t = make_topology(&a->m);
   a->in = make_cluster_input(&a->m, &a->t);
-  CHECK(mco_place_on_surface(&a->m, a->cluster, a->in.weight, 9, NULL, a->position) == MCO_OK);
+  CHECK(mco_place_on_surface(&a->m, a->cluster, a->in.weight, 9, NULL, 1, a->position) == MCO_OK);
 }
 
 static mco_result apart(apart_case *a) {
@@ -340,7 +340,7 @@ static mco_mesh blocks_12(uint32_t *cluster, mco_vec_u32 *tris, mco_topology *t,
   }
   *t = make_topology(&m);
   *in = make_cluster_input(&m, t);
-  if (mco_place_on_surface(&m, cluster, in->weight, BLOCK_CLUSTERS, NULL, position) != MCO_OK)
+  if (mco_place_on_surface(&m, cluster, in->weight, BLOCK_CLUSTERS, NULL, 1, position) != MCO_OK)
     abort();
   memset(tris, 0, sizeof *tris);
   mco_dual_defects d;
@@ -430,7 +430,7 @@ static void test_relax_one_round(void) {
   scatter(&m, cluster, position);
   memcpy(given, position, sizeof given);
   CHECK(mco_relax_on_clusters(&m, &t, cluster, BLOCK_CLUSTERS, tris.data, (uint32_t)(tris.size / 3),
-                              1, position) == MCO_OK);
+                              1, 1, position) == MCO_OK);
   CHECK_EQ_U(check_one_round(&m, cluster, &tris, given, position), 16);
   free(tris.data);
   free_cluster_input(&in);
@@ -454,7 +454,7 @@ static void test_relax_target_outside_cluster(void) {
       for (int k = 0; k < 2; ++k) position[3 * c + k] = G / 2 + 4 * (position[3 * c + k] - G / 2);
   memcpy(given, position, sizeof given);
   CHECK(mco_relax_on_clusters(&m, &t, cluster, BLOCK_CLUSTERS, tris.data, (uint32_t)(tris.size / 3),
-                              1, position) == MCO_OK);
+                              1, 1, position) == MCO_OK);
   CHECK(check_one_round(&m, cluster, &tris, given, position) >= 12);
   free(tris.data);
   free_cluster_input(&in);
@@ -473,7 +473,7 @@ static void test_relax_zero_rounds(void) {
   scatter(&m, cluster, position);
   memcpy(given, position, sizeof given);
   CHECK(mco_relax_on_clusters(&m, &t, cluster, BLOCK_CLUSTERS, tris.data, (uint32_t)(tris.size / 3),
-                              0, position) == MCO_OK);
+                              0, 1, position) == MCO_OK);
   CHECK(!memcmp(position, given, sizeof given));
   free(tris.data);
   free_cluster_input(&in);
@@ -495,7 +495,7 @@ static void test_relax_evens_lengths(void) {
   memcpy(given, position, sizeof given);
   double before = length_spread(&tris, position);
   CHECK(mco_relax_on_clusters(&m, &t, cluster, BLOCK_CLUSTERS, tris.data, (uint32_t)(tris.size / 3),
-                              5, position) == MCO_OK);
+                              5, 1, position) == MCO_OK);
   double after = length_spread(&tris, position);
   CHECK(after < 0.8 * before);
   for (uint32_t c = 0; c < BLOCK_CLUSTERS; ++c) {
@@ -518,13 +518,13 @@ static void test_relax_on_sphere_stays_on_own_faces(void) {
   uint32_t budget = 40, n = 0;
   uint32_t *cluster = cluster_hierarchically(&in, &budget, &n);
   double position[40 * 3], given[40 * 3];
-  CHECK(mco_place_on_surface(&m, cluster, in.weight, n, NULL, position) == MCO_OK);
+  CHECK(mco_place_on_surface(&m, cluster, in.weight, n, NULL, 1, position) == MCO_OK);
   mco_vec_u32 tris;
   memset(&tris, 0, sizeof tris);
   mco_dual_defects d;
   CHECK(mco_dual_build(&m, &t, cluster, NULL, position, n, NULL, &tris, &d, NULL, NULL) == MCO_OK);
   memcpy(given, position, sizeof given);
-  CHECK(mco_relax_on_clusters(&m, &t, cluster, n, tris.data, (uint32_t)(tris.size / 3), 3,
+  CHECK(mco_relax_on_clusters(&m, &t, cluster, n, tris.data, (uint32_t)(tris.size / 3), 3, 1,
                               position) == MCO_OK);
   uint32_t moved = 0;
   for (uint32_t c = 0; c < n; ++c) {

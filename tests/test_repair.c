@@ -43,19 +43,19 @@ static void test_cluster_check(void) {
   CHECK(mco_topology_build(&m, &t) == MCO_OK);
   uint8_t bad[5] = {0, 0, 0, 0, 0};
   uint32_t count = 0;
-  CHECK(mco_cluster_check(&m, &t, cluster, 5, NULL, bad, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, cluster, 5, NULL, 1, bad, &count) == MCO_OK);
   CHECK(bad[0] == 1); /* the annulus */
   CHECK(count >= 1);
   uint8_t bad2[2] = {0, 0};
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, pinch, 2, NULL, bad2, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, pinch, 2, NULL, 1, bad2, &count) == MCO_OK);
   CHECK(bad2[1] == 1); /* touches itself at a vertex */
   /* a clustering of disks, one stretch per pair: nothing marked */
   uint32_t halves[2 * W * W];
   for (uint32_t f = 0; f < 2 * W * W; ++f) halves[f] = (f / 2) % W < W / 2 ? 0u : 1u;
   uint8_t bad3[2] = {0, 0};
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, halves, 2, NULL, bad3, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, halves, 2, NULL, 1, bad3, &count) == MCO_OK);
   CHECK_EQ_U(count, 0);
   /* checking again only the clusters of the faces that changed (old and
      new label) and of their neighbours gives what the whole check gives:
@@ -64,7 +64,7 @@ static void test_cluster_check(void) {
   for (uint32_t f = 0; f < 2 * W * W; ++f) now[f] = ((f / 2) % W) / 3 + 2 * ((f / 2) / W / 3);
   uint8_t own[4] = {0, 0, 0, 0}, full[4], recheck[4];
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, now, 4, NULL, own, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, now, 4, NULL, 1, own, &count) == MCO_OK);
   uint64_t x = MCO_GOLDEN_GAMMA;
   uint32_t differ = 0, marked = 0;
   for (int round = 0; round < 300; ++round) {
@@ -84,10 +84,10 @@ static void test_cluster_check(void) {
     for (int c = 0; c < 4; ++c)
       if (recheck[c]) own[c] = 0;
     count = 0;
-    CHECK(mco_cluster_check(&m, &t, now, 4, recheck, own, &count) == MCO_OK);
+    CHECK(mco_cluster_check(&m, &t, now, 4, recheck, 1, own, &count) == MCO_OK);
     memset(full, 0, sizeof full);
     count = 0;
-    CHECK(mco_cluster_check(&m, &t, now, 4, NULL, full, &count) == MCO_OK);
+    CHECK(mco_cluster_check(&m, &t, now, 4, NULL, 1, full, &count) == MCO_OK);
     for (int c = 0; c < 4; ++c) differ += own[c] != full[c], marked += full[c];
   }
   CHECK_EQ_U(differ, 0);
@@ -100,9 +100,9 @@ static void test_cluster_check(void) {
   memset(own, 0, sizeof own);
   memset(full, 0, sizeof full);
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, now, 4, recheck, own, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, now, 4, recheck, 1, own, &count) == MCO_OK);
   count = 0;
-  CHECK(mco_cluster_check(&m, &t, now, 4, NULL, full, &count) == MCO_OK);
+  CHECK(mco_cluster_check(&m, &t, now, 4, NULL, 1, full, &count) == MCO_OK);
   CHECK(memcmp(own, full, sizeof own) == 0);
   mco_topology_free(&t);
   mco_mesh_free(&m);

@@ -1,5 +1,7 @@
 /*
- * Tests of sorting (common/sort.c): the stable radix sort of keyed records.
+ * Tests of sorting (common/sort.c): the stable radix sort of keyed records;
+ * the counting sort of items by group on threads, the same as on one; and
+ * the range loop of common/parallel.c covering every item once.
  */
 #include "check.h"
 #include "fixtures.h"
@@ -39,7 +41,68 @@ static void test_radix_sort(void) {
   CHECK(mco_radix_sort(NULL, 0, 1, 0));
 }
 
+/* mco_group_items_on: on 1, 2, 3 and 8 threads, over more items than one
+   thread takes, the same starts and items as mco_group_items (items of a
+   group in ascending order, those of no group left out). */
+static void test_group_items_on(void) {
+  enum { N = 300000, G = 1000 };
+  static uint32_t group[N], items[N], want[N], start[G + 2], want_start[G + 2];
+  uint64_t x = 7;
+  for (uint32_t i = 0; i < N; ++i) {
+    uint64_t r = next_random(&x);
+    group[i] = r % 50 == 0 ? MCO_NONE : (uint32_t)(r % G);
+  }
+  memset(want_start, 0, sizeof want_start);
+  mco_group_items(group, N, G, want_start, want);
+  uint32_t kept = want_start[G];
+  CHECK(kept < N && kept > N / 2);
+  for (uint32_t g = 0; g < G; ++g)
+    for (uint32_t i = want_start[g]; i < want_start[g + 1]; ++i) {
+      CHECK_EQ_U(group[want[i]], g);
+      if (i > want_start[g]) CHECK(want[i - 1] < want[i]);
+    }
+  const int threads[] = {1, 2, 3, 8};
+  for (int k = 0; k < 4; ++k) {
+    memset(start, 0, sizeof start);
+    memset(items, 0xff, sizeof items);
+    CHECK(mco_group_items_on(group, N, G, threads[k], start, items));
+    CHECK(memcmp(start, want_start, sizeof(uint32_t) * (G + 1)) == 0);
+    CHECK(memcmp(items, want, sizeof(uint32_t) * kept) == 0);
+  }
+}
+
+/* mco_parallel_for: every item of [0, count) in exactly one range, ranges
+   of `grain` items at least, whatever the threads. */
+typedef struct count_job {
+  uint8_t *hits;
+  uint32_t grain, shortest;
+} count_job;
+
+static void count_range(void *ctx, uint32_t begin, uint32_t end) {
+  count_job *j = (count_job *)ctx;
+  for (uint32_t i = begin; i < end; ++i) j->hits[i]++;
+  if (end - begin < j->grain) j->shortest = end - begin; /* only a range too short writes */
+}
+
+static void test_parallel_for(void) {
+  enum { N = 10007 };
+  static uint8_t hits[N];
+  const int threads[] = {1, 2, 5, 64};
+  const uint32_t grains[] = {1, 1000, 6000, 20000};
+  for (int k = 0; k < 4; ++k)
+    for (int g = 0; g < 4; ++g) {
+      memset(hits, 0, sizeof hits);
+      count_job job = {hits, grains[g], 0};
+      mco_parallel_for(threads[k], N, grains[g], count_range, &job);
+      for (uint32_t i = 0; i < N; ++i) CHECK_EQ_U(hits[i], 1);
+      /* one range shorter than the grain only where the whole is */
+      CHECK(job.shortest == 0 || grains[g] > N);
+    }
+}
+
 int main(void) {
   RUN(test_radix_sort);
+  RUN(test_group_items_on);
+  RUN(test_parallel_for);
   FINISH();
 }

@@ -349,6 +349,7 @@ static mco_result stage_loops(pipeline *p) {
   mco_result r = mco_find_loops(&p->clean, &p->topo, &halfedges, &loops, &loop_count);
   if (r == MCO_OK) r = mco_choose_loops(loops, loop_count, p->budget, p->area, p->C);
   p->w.changes = &p->changes;
+  p->w.threads = p->o->clean.threads;
   if (r == MCO_OK && p->face_map) {
     /* the faces' origins are followed from here (mco_work) */
     p->clean_faces = p->clean.face_count;
@@ -569,7 +570,8 @@ static mco_result stage_place(pipeline *p, mco_mesh *output) {
   mco_result r = mco_place_merged(w, p->n, p->placement, &p->coarse);
   if (r == MCO_OK && p->relax_rounds) {
     r = mco_relax_on_clusters(&w->mesh, &w->topo, w->cluster, p->n, p->coarse.indices,
-                              p->coarse.face_count, p->relax_rounds, p->coarse.positions);
+                              p->coarse.face_count, p->relax_rounds, w->threads,
+                              p->coarse.positions);
     if (r == MCO_OK)
       r = mco_place_apart(&w->mesh, &w->topo, w->cluster, w->weight, p->n, p->coarse.positions);
   }

@@ -209,10 +209,10 @@ mco_result mco_dual_check(const uint32_t *triangles, uint32_t triangle_count, ui
    stretch of boundary with another, or that has more than one stretch of
    input boundary. With recheck (per cluster), only the clusters marked
    there are looked at (a pair with one of them may still mark the other);
-   NULL: all. */
+   NULL: all, cluster by cluster on `threads` (the same marks for any). */
 mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                             uint32_t cluster_count, const uint8_t *recheck, uint8_t *bad,
-                             uint32_t *bad_count);
+                             uint32_t cluster_count, const uint8_t *recheck, int threads,
+                             uint8_t *bad, uint32_t *bad_count);
 /* Splits each selected cluster of two faces or more in two connected
    halves: its face farthest from its centroid keeps the cluster, the face
    farthest from that one starts a new cluster (numbered from cluster_count
@@ -226,9 +226,11 @@ mco_result mco_cluster_split(const mco_cluster_input *in, uint32_t *face_cluster
 
 /* Each cluster's vertex at the point of its own faces nearest its mass
    centroid (the constrained centroid); with `only` (per cluster), the
-   vertices of the clusters marked there, the others left as they are. */
+   vertices of the clusters marked there, the others left as they are. On
+   `threads` (as mco_thread_count takes them), the same result for any. */
 mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                                uint32_t cluster_count, const uint8_t *only, double *position);
+                                uint32_t cluster_count, const uint8_t *only, int threads,
+                                double *position);
 /* Each cluster's vertex where the sum of its faces' plane quadrics is least
    (ACVD's QEM placement: singular values below 1e-3 of the largest
    dropped), kept within half the cluster's reach of its centroid, else at
@@ -245,11 +247,12 @@ mco_result mco_place_apart(const mco_mesh *mesh, const mco_topology *t, const ui
 /* `rounds` of relaxation of the dual's vertices: each vertex of a cluster
    off the input boundary moves a quarter of the way to the mean of its
    neighbours in the dual's triangles (measured: README, Quality), then to
-   the nearest point of its own cluster's faces. */
+   the nearest point of its own cluster's faces; on `threads`, the same
+   result for any. */
 mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
-                                 uint32_t rounds, double *position);
+                                 uint32_t rounds, int threads, double *position);
 /* Each cluster's vertex: the input vertex of its faces nearest to its mass
    centroid that no earlier cluster has taken (the paper's placement);
    where others took every one, the point of its faces nearest the

@@ -109,8 +109,53 @@ mco_result mco_place_at_vertices(const mco_mesh *mesh, const uint32_t *cluster,
   return r;
 }
 
-mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
-                                uint32_t cluster_count, const uint8_t *only, double *position) {
+/* What mco_place_on_surface's ranges of clusters share. */
+typedef struct surface_job {
+  const mco_mesh *mesh;
+  const double *weight;
+  const uint8_t *only;
+  const uint32_t *start, *faces; /* each cluster's faces, in order */
+  double *position;
+} surface_job;
+
+/* Clusters [begin, end): the mass centroid of each one's faces, summed in
+   face order, then the point of those faces nearest it (the first face's
+   on a tie). */
+static void surface_range(void *ctx, uint32_t begin, uint32_t end) {
+  const surface_job *j = (const surface_job *)ctx;
+  const mco_mesh *m = j->mesh;
+  for (uint32_t c = begin; c < end; ++c) {
+    uint32_t b = j->start[c], e = j->start[c + 1];
+    if ((j->only && !j->only[c]) || b == e) continue;
+    double z[3] = {0, 0, 0}, w = 0;
+    for (uint32_t i = b; i < e; ++i) {
+      uint32_t f = j->faces[i];
+      double x[3];
+      mco_face_centroid(m, f, x);
+      for (int k = 0; k < 3; ++k) z[k] += j->weight[f] * x[k];
+      w += j->weight[f];
+    }
+    for (int k = 0; k < 3; ++k) z[k] /= w > 0 ? w : 1;
+    double best = INFINITY;
+    for (uint32_t i = b; i < e; ++i) {
+      const uint32_t *t = m->indices + 3 * (size_t)j->faces[i];
+      double q[3];
+      double d =
+          mco_triangle_closest(z, m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
+                               m->positions + 3 * (size_t)t[2], q);
+      if (d < best) best = d, memcpy(j->position + 3 * (size_t)c, q, sizeof q);
+    }
+  }
+}
+
+/* Clusters a thread takes at least. */
+enum { CLUSTER_GRAIN = 512 };
+
+/* mco_place_on_surface on this thread: the same sums and ties, face by
+   face. */
+static mco_result surface_serial(const mco_mesh *mesh, const uint32_t *cluster,
+                                 const double *weight, uint32_t cluster_count, const uint8_t *only,
+                                 double *position) {
   double *z = (double *)mco_calloc_array(4 * (size_t)cluster_count + 1, sizeof(double));
   double *best = (double *)mco_alloc_array((size_t)cluster_count + 1, sizeof(double));
   if (!z || !best) {
@@ -128,14 +173,31 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
     double d = mco_triangle_closest(z + 4 * (size_t)c, mesh->positions + 3 * (size_t)t[0],
                                     mesh->positions + 3 * (size_t)t[1],
                                     mesh->positions + 3 * (size_t)t[2], q);
-    if (d < best[c]) {
-      best[c] = d;
-      memcpy(position + 3 * (size_t)c, q, sizeof q);
-    }
+    if (d < best[c]) best[c] = d, memcpy(position + 3 * (size_t)c, q, sizeof q);
   }
   free(z);
   free(best);
   return MCO_OK;
+}
+
+mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, const double *weight,
+                                uint32_t cluster_count, const uint8_t *only, int threads,
+                                double *position) {
+  /* on threads: each cluster's faces listed, then the clusters in ranges
+     (the grouping costs more than it saves on one) */
+  if (mco_thread_count(threads) == 1 || cluster_count < 2 * CLUSTER_GRAIN)
+    return surface_serial(mesh, cluster, weight, cluster_count, only, position);
+  uint32_t *start = (uint32_t *)mco_calloc_array((size_t)cluster_count + 2, sizeof(uint32_t));
+  uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)mesh->face_count + 1, sizeof(uint32_t));
+  int ok = start && faces &&
+           mco_group_items_on(cluster, mesh->face_count, cluster_count, threads, start, faces);
+  if (ok) {
+    surface_job job = {mesh, weight, only, start, faces, position};
+    mco_parallel_for(threads, cluster_count, CLUSTER_GRAIN, surface_range, &job);
+  }
+  free(start);
+  free(faces);
+  return ok ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
 }
 
 /* The bits of a coordinate, the same for 0 and -0 (which compare equal). */
@@ -319,7 +381,7 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
     return MCO_ERROR_OUT_OF_MEMORY;
   }
   cluster_centroids(mesh, cluster, weight, cluster_count, NULL, z);
-  mco_result r = mco_place_on_surface(mesh, cluster, weight, cluster_count, NULL, position);
+  mco_result r = mco_place_on_surface(mesh, cluster, weight, cluster_count, NULL, 1, position);
   for (uint32_t f = 0; r == MCO_OK && f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
     if (c == MCO_NONE) continue;
@@ -376,10 +438,47 @@ mco_result mco_place_qem(const mco_mesh *mesh, const uint32_t *cluster, const do
   return r;
 }
 
+/* What mco_relax_on_clusters' ranges of clusters share. */
+typedef struct relax_job {
+  const mco_mesh *mesh;
+  const uint32_t *face_start, *faces, *nb_start, *nb;
+  const uint8_t *fixed;
+  const double *position;
+  double *next;
+} relax_job;
+
+/* One round for clusters [begin, end): each vertex a quarter of the way
+   towards its neighbours' mean, onto the nearest point of its cluster's
+   faces, into next (from position: the same for any order). */
+static void relax_range(void *ctx, uint32_t begin, uint32_t end) {
+  const relax_job *j = (const relax_job *)ctx;
+  const mco_mesh *mesh = j->mesh;
+  for (uint32_t c = begin; c < end; ++c) {
+    double *p = j->next + 3 * (size_t)c;
+    memcpy(p, j->position + 3 * (size_t)c, 3 * sizeof(double));
+    uint32_t b = j->nb_start[c], e = j->nb_start[c + 1];
+    if (j->fixed[c] || b == e) continue;
+    double avg[3] = {0, 0, 0};
+    for (uint32_t i = b; i < e; ++i)
+      for (int k = 0; k < 3; ++k) avg[k] += j->position[3 * (size_t)j->nb[i] + k];
+    double target[3];
+    for (int k = 0; k < 3; ++k) target[k] = p[k] + 0.25 * (avg[k] / (e - b) - p[k]);
+    double best = INFINITY;
+    for (uint32_t i = j->face_start[c]; i < j->face_start[c + 1]; ++i) {
+      const uint32_t *v = mesh->indices + 3 * (size_t)j->faces[i];
+      double q[3];
+      double d = mco_triangle_closest(target, mesh->positions + 3 * (size_t)v[0],
+                                      mesh->positions + 3 * (size_t)v[1],
+                                      mesh->positions + 3 * (size_t)v[2], q);
+      if (d < best) best = d, memcpy(p, q, sizeof q);
+    }
+  }
+}
+
 mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count,
                                  const uint32_t *triangles, uint32_t triangle_count,
-                                 uint32_t rounds, double *position) {
+                                 uint32_t rounds, int threads, double *position) {
   const uint32_t F = mesh->face_count, n = cluster_count;
   uint32_t *face_start = (uint32_t *)mco_calloc_array((size_t)n + 2, sizeof(uint32_t));
   uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)F + 1, sizeof(uint32_t));
@@ -406,27 +505,9 @@ mco_result mco_relax_on_clusters(const mco_mesh *mesh, const mco_topology *t,
     for (uint32_t c = n; c > 0; --c) nb_start[c] = nb_start[c - 1];
     nb_start[0] = 0;
   }
+  relax_job job = {mesh, face_start, faces, nb_start, nb, fixed, position, next};
   for (uint32_t round = 0; r == MCO_OK && round < rounds; ++round) {
-    for (uint32_t c = 0; c < n; ++c) {
-      double *p = next + 3 * (size_t)c;
-      memcpy(p, position + 3 * (size_t)c, 3 * sizeof(double));
-      uint32_t b = nb_start[c], e = nb_start[c + 1];
-      if (fixed[c] || b == e) continue;
-      double avg[3] = {0, 0, 0};
-      for (uint32_t i = b; i < e; ++i)
-        for (int k = 0; k < 3; ++k) avg[k] += position[3 * (size_t)nb[i] + k];
-      double target[3];
-      for (int k = 0; k < 3; ++k) target[k] = p[k] + 0.25 * (avg[k] / (e - b) - p[k]);
-      double best = INFINITY;
-      for (uint32_t i = face_start[c]; i < face_start[c + 1]; ++i) {
-        const uint32_t *v = mesh->indices + 3 * (size_t)faces[i];
-        double q[3];
-        double d = mco_triangle_closest(target, mesh->positions + 3 * (size_t)v[0],
-                                        mesh->positions + 3 * (size_t)v[1],
-                                        mesh->positions + 3 * (size_t)v[2], q);
-        if (d < best) best = d, memcpy(p, q, sizeof q);
-      }
-    }
+    mco_parallel_for(threads, n, CLUSTER_GRAIN, relax_range, &job);
     memcpy(position, next, 3 * sizeof(double) * n);
   }
   free(face_start);
@@ -492,11 +573,12 @@ mco_result mco_place_clusters(const mco_work *w, uint32_t n, mco_placement place
   /* where the vertices from the clusters' own faces go, and which */
   double *own = placement == MCO_PLACE_SURFACE && raw ? raw : position;
   const uint8_t *which = own == raw ? only : NULL;
-  mco_result r = placement == MCO_PLACE_VERTEX
-                     ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, n, position)
-                 : placement == MCO_PLACE_QEM
-                     ? mco_place_qem(&w->mesh, w->cluster, w->weight, n, position)
-                     : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, which, own);
+  mco_result r =
+      placement == MCO_PLACE_VERTEX
+          ? mco_place_at_vertices(&w->mesh, w->cluster, w->weight, n, position)
+      : placement == MCO_PLACE_QEM
+          ? mco_place_qem(&w->mesh, w->cluster, w->weight, n, position)
+          : mco_place_on_surface(&w->mesh, w->cluster, w->weight, n, which, w->threads, own);
   if (placement == MCO_PLACE_VERTEX) return r;
   if (r == MCO_OK) r = place_on_boundary(&w->mesh, &w->topo, w->cluster, n, which, own);
   if (r == MCO_OK && own != position) memcpy(position, own, 3 * sizeof(double) * n);

@@ -311,22 +311,109 @@ static uint32_t vertex_runs(const mco_topology *t, const uint32_t *cluster, uint
   return count;
 }
 
+/* What the parts of mark_non_disks share: per part, each cluster's chi
+   (V - E + F, doubled), the vertex it was last seen at and its mark. */
+typedef struct disk_job {
+  const mco_mesh *mesh;
+  const mco_topology *t;
+  const uint32_t *cluster;
+  uint32_t clusters;
+  int64_t *chi;
+  uint32_t *seen_at;
+  uint8_t *pinch, *used;
+} disk_job;
+
+/* One part: the faces and the vertices of its share of each, into its own
+   sums (integers: the same totals for any cut). */
+static void disk_part(void *ctx, int part, int parts) {
+  const disk_job *j = (const disk_job *)ctx;
+  const mco_topology *t = j->t;
+  const uint32_t F = j->mesh->face_count, V = j->mesh->vertex_count;
+  size_t at = (size_t)part * j->clusters;
+  int64_t *chi = j->chi + at;
+  uint32_t *seen_at = j->seen_at + at;
+  uint8_t *pinch = j->pinch + at, *used = j->used + at;
+  uint32_t fb = (uint32_t)((uint64_t)F * (uint64_t)part / (uint64_t)parts),
+           fe = (uint32_t)((uint64_t)F * (uint64_t)(part + 1) / (uint64_t)parts);
+  for (uint32_t f = fb; f < fe; ++f) {
+    uint32_t c = j->cluster[f];
+    if (c >= j->clusters) continue;
+    used[c] = 1;
+    chi[c] += 2; /* F, doubled: E is counted by half-edges below */
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t o = t->opposite[3 * (size_t)f + k];
+      chi[c] -= o != MCO_NONE && j->cluster[o / 3] == c ? 1 : 2; /* inner edges twice */
+    }
+  }
+  uint32_t vb = (uint32_t)((uint64_t)V * (uint64_t)part / (uint64_t)parts),
+           ve = (uint32_t)((uint64_t)V * (uint64_t)(part + 1) / (uint64_t)parts);
+  for (uint32_t v = vb; v < ve; ++v)
+    vertex_runs(t, j->cluster, j->clusters, NULL, v, chi, seen_at, pinch);
+}
+
+/* Faces a thread takes at least. */
+enum { DISK_GRAIN = 65536 };
+
+/* Every cluster whose faces are not a disk (chi != 1, or a pinch: see
+   vertex_runs) marked, on threads (the same marks for any); the clusters
+   newly marked into *bad_count. */
+static mco_result mark_non_disks(const mco_mesh *mesh, const mco_topology *t,
+                                 const uint32_t *cluster, uint32_t cluster_count, int threads,
+                                 uint8_t *bad, uint32_t *bad_count) {
+  int parts = mco_thread_count(threads);
+  if ((uint32_t)parts > mesh->face_count / DISK_GRAIN)
+    parts = mesh->face_count / DISK_GRAIN ? (int)(mesh->face_count / DISK_GRAIN) : 1;
+  size_t n = (size_t)cluster_count * (size_t)parts + 1;
+  disk_job job = {mesh,
+                  t,
+                  cluster,
+                  cluster_count,
+                  (int64_t *)mco_calloc_array(n, sizeof(int64_t)),
+                  (uint32_t *)mco_calloc_array(n, sizeof(uint32_t)),
+                  (uint8_t *)mco_calloc_array(n, 1),
+                  (uint8_t *)mco_calloc_array(n, 1)};
+  int ok = job.chi && job.seen_at && job.pinch && job.used;
+  if (ok) {
+    mco_parallel(parts, disk_part, &job);
+    for (uint32_t c = 0; c < cluster_count; ++c) {
+      int64_t chi = 0;
+      uint8_t pinch = 0, used = 0;
+      for (int p = 0; p < parts; ++p) {
+        size_t at = (size_t)p * cluster_count + c;
+        chi += job.chi[at], pinch |= job.pinch[at], used |= job.used[at];
+      }
+      /* (an empty one: the dual's check) */
+      if ((pinch || (used && chi != 2)) && !bad[c]) bad[c] = 1, ++*bad_count;
+    }
+  }
+  free(job.chi);
+  free(job.seen_at);
+  free(job.pinch);
+  free(job.used);
+  return ok ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+}
+
 mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
-                             uint32_t cluster_count, const uint8_t *recheck, uint8_t *bad,
-                             uint32_t *bad_count) {
+                             uint32_t cluster_count, const uint8_t *recheck, int threads,
+                             uint8_t *bad, uint32_t *bad_count) {
+  if (!recheck) {
+    face_list all = {NULL, mesh->face_count};
+    mco_result r = mark_non_disks(mesh, t, cluster, cluster_count, threads, bad, bad_count);
+    if (r == MCO_OK)
+      r = mark_split_stretches(mesh, t, cluster, cluster_count, NULL, &all, bad, bad_count);
+    return r;
+  }
   /* chi = V - E + F of each cluster's faces: 1 exactly for a disk (a
      cluster is never a whole closed component) */
   int64_t *chi = (int64_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(int64_t));
   uint32_t *seen_at = (uint32_t *)mco_calloc_array((size_t)cluster_count + 1, sizeof(uint32_t));
   uint8_t *used = (uint8_t *)mco_calloc_array((size_t)cluster_count + 1, 1);
-  /* with recheck: the vertices of the checked clusters' faces, each once,
-     and those faces */
-  uint8_t *vertex_seen =
-      recheck ? (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1) : NULL;
+  /* the vertices of the checked clusters' faces, each once, and those faces */
+  uint8_t *vertex_seen = (uint8_t *)mco_calloc_array((size_t)mesh->vertex_count + 1, 1);
   mco_vec_u32 faces;
   memset(&faces, 0, sizeof faces);
-  int ok = chi && seen_at && used && (!recheck || vertex_seen);
-  for (uint32_t f = 0; ok && recheck && f < mesh->face_count; ++f) {
+  int ok = chi && seen_at && used && vertex_seen;
+  for (uint32_t f = 0; ok && f < mesh->face_count; ++f) {
     uint32_t c = cluster[f];
     if (c >= cluster_count || !recheck[c]) continue;
     if (!(ok = mco_vec_u32_grow(&faces, 1))) break;
@@ -340,9 +427,9 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
     free(faces.data);
     return MCO_ERROR_OUT_OF_MEMORY;
   }
-  face_list look = {recheck ? faces.data : NULL, recheck ? (uint32_t)faces.size : mesh->face_count};
+  face_list look = {faces.data, (uint32_t)faces.size};
   for (uint32_t i = 0; i < look.count; ++i) {
-    uint32_t f = face_at(&look, i), c = cluster[f];
+    uint32_t f = look.faces[i], c = cluster[f];
     if (c >= cluster_count) continue;
     used[c] = 1;
     chi[c] += 2; /* F, doubled: E is counted by half-edges below */
@@ -356,19 +443,15 @@ mco_result mco_cluster_check(const mco_mesh *mesh, const mco_topology *t, const 
      a point, which V - E + F does not see): not a disk. Every vertex, or
      with recheck each vertex of the checked clusters' faces once. */
   uint32_t count = 0;
-  if (!recheck)
-    for (uint32_t v = 0; v < mesh->vertex_count; ++v)
-      count += vertex_runs(t, cluster, cluster_count, NULL, v, chi, seen_at, bad);
-  else
-    for (uint32_t i = 0; i < look.count; ++i) {
-      uint32_t f = look.faces[i];
-      for (uint32_t k = 0; k < 3; ++k) {
-        uint32_t v = mesh->indices[3 * (size_t)f + k];
-        if (vertex_seen[v]) continue;
-        vertex_seen[v] = 1;
-        count += vertex_runs(t, cluster, cluster_count, recheck, v, chi, seen_at, bad);
-      }
+  for (uint32_t i = 0; i < look.count; ++i) {
+    uint32_t f = look.faces[i];
+    for (uint32_t k = 0; k < 3; ++k) {
+      uint32_t v = mesh->indices[3 * (size_t)f + k];
+      if (vertex_seen[v]) continue;
+      vertex_seen[v] = 1;
+      count += vertex_runs(t, cluster, cluster_count, recheck, v, chi, seen_at, bad);
     }
+  }
   for (uint32_t c = 0; c < cluster_count; ++c)
     if (used[c] && chi[c] != 2 && !bad[c])
       bad[c] = 1, ++count; /* (an empty one: the dual's check) */
@@ -529,7 +612,8 @@ static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_plac
     if (!recheck || recheck[c]) d->cluster_bad[c] = 0;
   uint32_t own = 0;
   if (r == MCO_OK)
-    r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, recheck, d->cluster_bad, &own);
+    r = mco_cluster_check(&w->mesh, &w->topo, w->cluster, clusters, recheck, w->threads,
+                          d->cluster_bad, &own);
   for (uint32_t c = 0; r == MCO_OK && c < clusters; ++c)
     if ((d->skipped[c] || d->cluster_bad[c]) && !d->bad[c]) d->bad[c] = 1, ++d->bad_count;
   return r;

@@ -70,6 +70,7 @@ typedef struct mco_work {
      heir, per face of the cleaned mesh, for one whose every piece a cut
      removed, the cleaned face it maps like (else MCO_NONE) */
   uint32_t *origin, *heir;
+  int threads; /* the threads the run may use, as mco_thread_count takes them */
 } mco_work;
 void mco_work_free(mco_work *w);
 /* Lists the boundary loops of a cleaned mesh: *halfedges holds each loop's

@@ -318,6 +318,10 @@ mco_heap_item mco_heap_pop(mco_heap *h);            /* h->size > 0 */
    (room for groups + 2), zeroed by the caller. */
 void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uint32_t *start,
                      uint32_t *items);
+/* mco_group_items on threads (mco_thread_count(threads)), the same result;
+   0 out of memory. */
+int mco_group_items_on(const uint32_t *group, uint32_t count, uint32_t groups, int threads,
+                       uint32_t *start, uint32_t *items);
 
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);
@@ -337,5 +341,11 @@ void mco_parallel(int parts, void (*fn)(void *ctx, int part, int parts), void *c
 /* The number of threads to use for a request (0: the machine's cores, at most
    MCO_DEFAULT_THREADS_CAP). */
 int mco_thread_count(int requested);
+/* Runs fn(ctx, begin, end) over [0, count) cut into contiguous ranges in
+   order, one per thread of mco_thread_count(threads), each of `grain`
+   items at least (one range: this thread alone). For work whose every item
+   writes only its own results, so that they do not depend on the cut. */
+void mco_parallel_for(int threads, uint32_t count, uint32_t grain,
+                      void (*fn)(void *ctx, uint32_t begin, uint32_t end), void *ctx);
 
 #endif /* MCO_COMMON_H */

@@ -44,3 +44,25 @@ int mco_thread_count(int requested) {
   long n = sysconf(_SC_NPROCESSORS_ONLN);
   return n < 1 ? 1 : n > MCO_DEFAULT_THREADS_CAP ? MCO_DEFAULT_THREADS_CAP : (int)n;
 }
+
+typedef struct range_task {
+  void (*fn)(void *ctx, uint32_t begin, uint32_t end);
+  void *ctx;
+  uint32_t count;
+} range_task;
+
+static void range_part(void *ctx, int part, int parts) {
+  const range_task *t = (const range_task *)ctx;
+  uint32_t begin = (uint32_t)((uint64_t)t->count * (uint64_t)part / (uint64_t)parts),
+           end = (uint32_t)((uint64_t)t->count * (uint64_t)(part + 1) / (uint64_t)parts);
+  if (begin < end) t->fn(t->ctx, begin, end);
+}
+
+void mco_parallel_for(int threads, uint32_t count, uint32_t grain,
+                      void (*fn)(void *ctx, uint32_t begin, uint32_t end), void *ctx) {
+  uint32_t most = grain ? count / grain : count;
+  int parts = mco_thread_count(threads);
+  if ((uint32_t)parts > most) parts = most ? (int)most : 1;
+  range_task t = {fn, ctx, count};
+  mco_parallel(parts, range_part, &t);
+}

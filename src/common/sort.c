@@ -68,3 +68,61 @@ void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uin
   for (uint32_t g = groups; g > 0; --g) start[g] = start[g - 1];
   start[0] = 0;
 }
+
+/* What mco_group_items_on's parts share: per part, a count (then a
+   cursor) per group. */
+typedef struct group_job {
+  const uint32_t *group;
+  uint32_t count, groups;
+  uint32_t *counts, *items;
+  int phase; /* 0: count, 1: place */
+} group_job;
+
+static void group_part(void *ctx, int part, int parts) {
+  group_job *j = (group_job *)ctx;
+  uint32_t begin = (uint32_t)((uint64_t)j->count * (uint64_t)part / (uint64_t)parts),
+           end = (uint32_t)((uint64_t)j->count * (uint64_t)(part + 1) / (uint64_t)parts);
+  uint32_t *mine = j->counts + (size_t)part * j->groups;
+  for (uint32_t i = begin; i < end; ++i) {
+    uint32_t g = j->group[i];
+    if (g >= j->groups) continue;
+    if (j->phase == 0)
+      mine[g]++;
+    else
+      j->items[mine[g]++] = i;
+  }
+}
+
+/* Items a thread takes at least. */
+enum { GROUP_GRAIN = 65536 };
+
+int mco_group_items_on(const uint32_t *group, uint32_t count, uint32_t groups, int threads,
+                       uint32_t *start, uint32_t *items) {
+  int parts = mco_thread_count(threads);
+  if ((uint32_t)parts > count / GROUP_GRAIN)
+    parts = count / GROUP_GRAIN ? (int)(count / GROUP_GRAIN) : 1;
+  if (parts == 1) {
+    mco_group_items(group, count, groups, start, items);
+    return 1;
+  }
+  uint32_t *counts =
+      (uint32_t *)mco_calloc_array((size_t)groups * (size_t)parts + 1, sizeof(uint32_t));
+  if (!counts) return 0;
+  group_job job = {group, count, groups, counts, items, 0};
+  mco_parallel(parts, group_part, &job);
+  /* each part's cursor: after the earlier groups' items and its earlier parts' */
+  uint32_t total = 0;
+  for (uint32_t g = 0; g < groups; ++g) {
+    start[g] = total;
+    for (int p = 0; p < parts; ++p) {
+      uint32_t n = counts[(size_t)p * groups + g];
+      counts[(size_t)p * groups + g] = total;
+      total += n;
+    }
+  }
+  start[groups] = total;
+  job.phase = 1;
+  mco_parallel(parts, group_part, &job);
+  free(counts);
+  return 1;
+}
