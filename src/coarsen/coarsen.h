@@ -105,8 +105,9 @@ typedef struct mco_cluster_input {
                                    not only its connectivity */
   mco_vec_u32 *forced;          /* optional: faces the growth had to give a cluster that
                                    could not take them as a disk (around a handle) */
-  int threads;                  /* for the hierarchical clustering's first level (0: the
-                                   machine's cores); the result does not depend on it */
+  int threads;                  /* for the hierarchical clustering's first level and the
+                                   steps the run's mco_work.threads serves (0: the machine's
+                                   cores); the result does not depend on it */
   int (*cancel)(void *user);    /* optional: asked now and then during the long steps (the
                                    scan for handles, the clustering); nonzero stops them with
                                    MCO_ERROR_CANCELLED */

@@ -209,8 +209,9 @@ static const option table[OPTION_COUNT] = {
                          .max = MCO_MAX_THREADS,
                          .min_meaning = "all cores",
                          .default_value = 0,
-                         .help = "threads of the clean-up and the clustering's first level (the "
-                                 "result does not depend on them)"},
+                         .help = "threads of the clean-up, the clustering's first level, the "
+                                 "placement, its relaxation and the clusters' check (the result "
+                                 "does not depend on them)"},
                         FIELD(clean.threads),
                         FIELD_INT,
                         0,
