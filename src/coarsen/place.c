@@ -185,7 +185,7 @@ mco_result mco_place_on_surface(const mco_mesh *mesh, const uint32_t *cluster, c
                                 double *position) {
   /* on threads: each cluster's faces listed, then the clusters in ranges
      (the grouping costs more than it saves on one) */
-  if (mco_thread_count(threads) == 1 || cluster_count < 2 * CLUSTER_GRAIN)
+  if (mco_parallel_parts(threads, cluster_count, CLUSTER_GRAIN) == 1)
     return surface_serial(mesh, cluster, weight, cluster_count, only, position);
   uint32_t *start = (uint32_t *)mco_calloc_array((size_t)cluster_count + 2, sizeof(uint32_t));
   uint32_t *faces = (uint32_t *)mco_alloc_array((size_t)mesh->face_count + 1, sizeof(uint32_t));

@@ -333,8 +333,7 @@ static void disk_part(void *ctx, int part, int parts) {
   int64_t *chi = j->chi + at;
   uint32_t *seen_at = j->seen_at + at;
   uint8_t *pinch = j->pinch + at, *used = j->used + at;
-  uint32_t fb = (uint32_t)((uint64_t)F * (uint64_t)part / (uint64_t)parts),
-           fe = (uint32_t)((uint64_t)F * (uint64_t)(part + 1) / (uint64_t)parts);
+  uint32_t fb = mco_part_start(F, part, parts), fe = mco_part_start(F, part + 1, parts);
   for (uint32_t f = fb; f < fe; ++f) {
     uint32_t c = j->cluster[f];
     if (c >= j->clusters) continue;
@@ -345,8 +344,7 @@ static void disk_part(void *ctx, int part, int parts) {
       chi[c] -= o != MCO_NONE && j->cluster[o / 3] == c ? 1 : 2; /* inner edges twice */
     }
   }
-  uint32_t vb = (uint32_t)((uint64_t)V * (uint64_t)part / (uint64_t)parts),
-           ve = (uint32_t)((uint64_t)V * (uint64_t)(part + 1) / (uint64_t)parts);
+  uint32_t vb = mco_part_start(V, part, parts), ve = mco_part_start(V, part + 1, parts);
   for (uint32_t v = vb; v < ve; ++v)
     vertex_runs(t, j->cluster, j->clusters, NULL, v, chi, seen_at, pinch);
 }
@@ -360,9 +358,7 @@ enum { DISK_GRAIN = 65536 };
 static mco_result mark_non_disks(const mco_mesh *mesh, const mco_topology *t,
                                  const uint32_t *cluster, uint32_t cluster_count, int threads,
                                  uint8_t *bad, uint32_t *bad_count) {
-  int parts = mco_thread_count(threads);
-  if ((uint32_t)parts > mesh->face_count / DISK_GRAIN)
-    parts = mesh->face_count / DISK_GRAIN ? (int)(mesh->face_count / DISK_GRAIN) : 1;
+  int parts = mco_parallel_parts(threads, mesh->face_count, DISK_GRAIN);
   size_t n = (size_t)cluster_count * (size_t)parts + 1;
   disk_job job = {mesh,
                   t,

@@ -347,5 +347,11 @@ int mco_thread_count(int requested);
    writes only its own results, so that they do not depend on the cut. */
 void mco_parallel_for(int threads, uint32_t count, uint32_t grain,
                       void (*fn)(void *ctx, uint32_t begin, uint32_t end), void *ctx);
+/* The parts to cut `count` items into: mco_thread_count(threads), fewer
+   where a part would hold under `grain` items, 1 at least. */
+int mco_parallel_parts(int threads, uint32_t count, uint32_t grain);
+/* The first of part `part`'s items when `count` are cut into `parts`
+   contiguous parts in order (part `parts`: count). */
+uint32_t mco_part_start(uint32_t count, int part, int parts);
 
 #endif /* MCO_COMMON_H */

@@ -1,7 +1,8 @@
 /*
- * Threads: the number of threads for a request, and a parallel loop that
- * runs one function over a fixed number of parts (the calling thread takes
- * part 0), each part's result independent of the others' timing.
+ * Threads: the number of threads for a request, a parallel loop that runs
+ * one function over a fixed number of parts (the calling thread takes part
+ * 0), each part's result independent of the others' timing, and a loop over
+ * contiguous ranges of items built on it.
  */
 #include "common/common.h"
 
@@ -45,6 +46,17 @@ int mco_thread_count(int requested) {
   return n < 1 ? 1 : n > MCO_DEFAULT_THREADS_CAP ? MCO_DEFAULT_THREADS_CAP : (int)n;
 }
 
+int mco_parallel_parts(int threads, uint32_t count, uint32_t grain) {
+  uint32_t most = grain ? count / grain : count;
+  int parts = mco_thread_count(threads);
+  if ((uint32_t)parts > most) parts = most ? (int)most : 1;
+  return parts;
+}
+
+uint32_t mco_part_start(uint32_t count, int part, int parts) {
+  return (uint32_t)((uint64_t)count * (uint64_t)part / (uint64_t)parts);
+}
+
 typedef struct range_task {
   void (*fn)(void *ctx, uint32_t begin, uint32_t end);
   void *ctx;
@@ -53,16 +65,13 @@ typedef struct range_task {
 
 static void range_part(void *ctx, int part, int parts) {
   const range_task *t = (const range_task *)ctx;
-  uint32_t begin = (uint32_t)((uint64_t)t->count * (uint64_t)part / (uint64_t)parts),
-           end = (uint32_t)((uint64_t)t->count * (uint64_t)(part + 1) / (uint64_t)parts);
+  uint32_t begin = mco_part_start(t->count, part, parts),
+           end = mco_part_start(t->count, part + 1, parts);
   if (begin < end) t->fn(t->ctx, begin, end);
 }
 
 void mco_parallel_for(int threads, uint32_t count, uint32_t grain,
                       void (*fn)(void *ctx, uint32_t begin, uint32_t end), void *ctx) {
-  uint32_t most = grain ? count / grain : count;
-  int parts = mco_thread_count(threads);
-  if ((uint32_t)parts > most) parts = most ? (int)most : 1;
   range_task t = {fn, ctx, count};
-  mco_parallel(parts, range_part, &t);
+  mco_parallel(mco_parallel_parts(threads, count, grain), range_part, &t);
 }

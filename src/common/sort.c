@@ -80,8 +80,8 @@ typedef struct group_job {
 
 static void group_part(void *ctx, int part, int parts) {
   group_job *j = (group_job *)ctx;
-  uint32_t begin = (uint32_t)((uint64_t)j->count * (uint64_t)part / (uint64_t)parts),
-           end = (uint32_t)((uint64_t)j->count * (uint64_t)(part + 1) / (uint64_t)parts);
+  uint32_t begin = mco_part_start(j->count, part, parts),
+           end = mco_part_start(j->count, part + 1, parts);
   uint32_t *mine = j->counts + (size_t)part * j->groups;
   for (uint32_t i = begin; i < end; ++i) {
     uint32_t g = j->group[i];
@@ -98,9 +98,7 @@ enum { GROUP_GRAIN = 65536 };
 
 int mco_group_items_on(const uint32_t *group, uint32_t count, uint32_t groups, int threads,
                        uint32_t *start, uint32_t *items) {
-  int parts = mco_thread_count(threads);
-  if ((uint32_t)parts > count / GROUP_GRAIN)
-    parts = count / GROUP_GRAIN ? (int)(count / GROUP_GRAIN) : 1;
+  int parts = mco_parallel_parts(threads, count, GROUP_GRAIN);
   if (parts == 1) {
     mco_group_items(group, count, groups, start, items);
     return 1;
