@@ -52,7 +52,7 @@ set(MCO_SOURCES
   src/coarsen/changes.c src/coarsen/budget.c src/coarsen/init.c src/coarsen/minimise.c
   src/coarsen/split.c src/coarsen/surgery.c src/coarsen/refine.c
   src/coarsen/features.c src/coarsen/density.c src/coarsen/dual.c src/coarsen/place.c
-  src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/pairs.c src/coarsen/coarsen.c
+  src/coarsen/checks.c src/coarsen/repair.c src/coarsen/collapse.c src/coarsen/optimize.c src/coarsen/pairs.c src/coarsen/coarsen.c
   src/coarsen/options.c
   src/measure/compare.c
   src/report/json.c src/report/json_reports.c src/report/render.c src/report/html_report.c)

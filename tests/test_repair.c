@@ -1,5 +1,5 @@
 /*
- * Tests of the checks the repairs split clusters for (coarsen/repair.c):
+ * Tests of the checks the repairs split clusters for (coarsen/checks.c):
  * mco_cluster_check marks a cluster that is no disk and one that touches
  * itself at a vertex, not two halves, and checked again where the clusters
  * changed it marks what the whole check marks; mco_dual_check marks

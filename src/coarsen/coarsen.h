@@ -182,6 +182,17 @@ typedef struct mco_dual_defects {
 typedef struct mco_dual_cache mco_dual_cache;
 mco_dual_cache *mco_dual_cache_new(void); /* NULL out of memory */
 void mco_dual_cache_free(mco_dual_cache *cache);
+/* The cache made to hold the clusters relabelled by map (each cluster a
+   of the last build is now map[a] of cluster_count; cluster: the faces'
+   new labels), so that the next build goes on from it; merged[b] marks
+   the labels that two clusters or more went to. dirty (optional, per
+   cluster) gets 1 for those and for the clusters of every triangle that
+   holds one or changed. Where a cluster went to none (map[a] >= cluster_count),
+   the next build is one from nothing. */
+mco_result mco_dual_cache_relabel(mco_dual_cache *cache, const mco_mesh *mesh,
+                                  const mco_topology *topology, const uint32_t *cluster,
+                                  const uint32_t *map, uint32_t cluster_count,
+                                  const uint8_t *merged, uint8_t *dirty);
 /* Appends the dual's triangles (3 cluster indices each) to `triangles`;
    skipped (optional, per cluster) marks the clusters of polygons it had to
    leave out. With a cache (optional) built before on the same mesh for
@@ -197,7 +208,7 @@ mco_result mco_dual_build(const mco_mesh *mesh, const mco_topology *topology,
                           mco_dual_cache *cache, mco_vec_u32 *triangles, mco_dual_defects *defects,
                           uint8_t *skipped, uint8_t *dirty);
 
-/* ---- the checks of the dual (repair.c) and the splits of clusters (split.c) ---- */
+/* ---- the checks of the dual (checks.c) and the splits of clusters (split.c) ---- */
 
 /* Marks (bad[v] = 1) every vertex of a triangle soup that is unused, on a
    repeated or degenerate triangle, on an edge of three or more triangles

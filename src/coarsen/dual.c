@@ -220,6 +220,35 @@ static int polygon_add(mco_dual_cache *c, uint32_t v) {
   return 1;
 }
 
+/* An empty table of contacts sized for `clusters`; 0 out of memory. */
+static int contacts_init(mco_pair_table *contacts, uint32_t clusters) {
+  size_t slots = 8 * (size_t)clusters;
+  return mco_pair_table_init(contacts, 1, slots > 1024 ? slots : 1024);
+}
+
+/* c->seen with room for `clusters`, all zero; 0 out of memory. */
+static int seen_reserve(mco_dual_cache *c, uint32_t clusters) {
+  uint8_t *s = (uint8_t *)mco_realloc_array(c->seen, (size_t)clusters + 1, 1);
+  if (!s) return 0;
+  c->seen = s;
+  memset(c->seen, 0, (size_t)clusters + 1);
+  return 1;
+}
+
+/* The polygons (those added since the first `before` unsorted) still
+   polygons, ascending, once each. */
+static void polygons_tidy(mco_dual_cache *c, size_t before) {
+  if (c->polygons.size > before)
+    qsort(c->polygons.data, c->polygons.size, sizeof(uint32_t), mco_compare_u32);
+  size_t kept = 0;
+  for (size_t i = 0; i < c->polygons.size; ++i) {
+    uint32_t v = c->polygons.data[i];
+    if (c->kind[v] != VERTEX_POLYGON || (kept && c->polygons.data[kept - 1] == v)) continue;
+    c->polygons.data[kept++] = v;
+  }
+  c->polygons.size = kept;
+}
+
 /* Walks every vertex (a cache not built yet) or those of the faces whose
    cluster changed from `previous`, and keeps the contacts. */
 static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, const uint32_t *cluster,
@@ -239,18 +268,13 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
     c->kind = (uint8_t *)mco_calloc_array((size_t)V + 1, 1);
     c->triangle = (uint32_t *)mco_alloc_array(3 * (size_t)V + 1, sizeof(uint32_t));
     c->fan = (uint32_t *)mco_alloc_array((size_t)longest + 1, sizeof(uint32_t));
-    size_t slots = 8 * (size_t)cluster_count;
-    int have_contacts = mco_pair_table_init(&c->contacts, 1, slots > 1024 ? slots : 1024);
+    int have_contacts = contacts_init(&c->contacts, cluster_count);
     c->polygons.size = 0;
     c->built = 0;
     if (!c->kind || !c->triangle || !c->fan || !have_contacts) return MCO_ERROR_OUT_OF_MEMORY;
   }
-  if (full || cluster_count > c->clusters) {
-    uint8_t *s = (uint8_t *)mco_realloc_array(c->seen, (size_t)cluster_count + 1, 1);
-    if (!s) return MCO_ERROR_OUT_OF_MEMORY;
-    c->seen = s;
-    memset(c->seen, 0, (size_t)cluster_count + 1);
-  }
+  if ((full || cluster_count > c->clusters) && !seen_reserve(c, cluster_count))
+    return MCO_ERROR_OUT_OF_MEMORY;
   size_t polygons_before = c->polygons.size;
   int became = 0;
   if (full) {
@@ -283,16 +307,66 @@ static mco_result cache_update(const mco_mesh *mesh, const mco_topology *t, cons
     if (dirty)
       for (uint32_t k = c->clusters; k < cluster_count; ++k) dirty[k] = 1;
   }
-  /* the polygons still polygons, ascending, once each */
-  if (c->polygons.size > polygons_before)
-    qsort(c->polygons.data, c->polygons.size, sizeof(uint32_t), mco_compare_u32);
-  size_t kept = 0;
-  for (size_t i = 0; i < c->polygons.size; ++i) {
-    uint32_t v = c->polygons.data[i];
-    if (c->kind[v] != VERTEX_POLYGON || (kept && c->polygons.data[kept - 1] == v)) continue;
-    c->polygons.data[kept++] = v;
+  polygons_tidy(c, polygons_before);
+  c->clusters = cluster_count;
+  c->built = 1;
+  return MCO_OK;
+}
+
+/* The contacts of `from` relabelled by map (each label a to map[a]) into
+   a new table: two clusters that merged are no longer in contact, and
+   pairs that became one add their edges. */
+static int contacts_relabel(const mco_pair_table *from, const uint32_t *map, uint32_t count,
+                            mco_pair_table *to) {
+  if (!contacts_init(to, count)) return 0;
+  for (size_t i = 0; i < from->size; ++i) {
+    if (!from->keys[i] || !from->counts[i]) continue;
+    uint64_t pair = from->keys[i] - 1;
+    uint32_t a = map[mco_pair_low(pair)], b = map[mco_pair_high(pair)];
+    if (a != b && !pair_add(to, a, b, (int)from->counts[i])) return 0;
   }
-  c->polygons.size = kept;
+  return 1;
+}
+
+/* Whether a triangle holds a label that `merged` marks. */
+static int holds_merged(const uint32_t *t, const uint8_t *merged) {
+  return merged[t[0]] || merged[t[1]] || merged[t[2]];
+}
+
+mco_result mco_dual_cache_relabel(mco_dual_cache *c, const mco_mesh *mesh, const mco_topology *t,
+                                  const uint32_t *cluster, const uint32_t *map,
+                                  uint32_t cluster_count, const uint8_t *merged, uint8_t *dirty) {
+  if (!c->built) return MCO_OK;
+  c->built = 0; /* until it holds the new labels */
+  for (uint32_t a = 0; a < c->clusters; ++a)
+    if (map[a] >= cluster_count) return MCO_OK; /* a label dropped: built from nothing next time */
+  mco_pair_table contacts;
+  if (!contacts_relabel(&c->contacts, map, cluster_count, &contacts))
+    return MCO_ERROR_OUT_OF_MEMORY;
+  mco_pair_table_free(&c->contacts);
+  c->contacts = contacts;
+  if (cluster_count > c->clusters && !seen_reserve(c, cluster_count))
+    return MCO_ERROR_OUT_OF_MEMORY;
+  size_t polygons_before = c->polygons.size;
+  int became = 0;
+  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+    if (c->kind[v] != VERTEX_TRIANGLE) continue;
+    uint32_t *x = c->triangle + 3 * (size_t)v;
+    x[0] = map[x[0]], x[1] = map[x[1]], x[2] = map[x[2]];
+    if (holds_merged(x, merged)) mark3(dirty, x);
+    if (x[0] != x[1] && x[1] != x[2] && x[2] != x[0]) continue;
+    /* two of its clusters merged: walked again */
+    vertex_update(t, cluster, cluster_count, v, c, dirty, &became);
+    if (became && !polygon_add(c, v)) return MCO_ERROR_OUT_OF_MEMORY;
+  }
+  for (size_t i = 0; i < polygons_before; ++i)
+    vertex_update(t, cluster, cluster_count, c->polygons.data[i], c, dirty, &became);
+  mco_vec_u32 *last = &c->last_triangles;
+  for (size_t i = 0; i < last->size; ++i) last->data[i] = map[last->data[i]];
+  for (size_t i = 0; i + 3 <= last->size; i += 3)
+    if (holds_merged(last->data + i, merged)) mark3(dirty, last->data + i);
+  polygons_tidy(c, polygons_before);
+  for (uint32_t b = 0; dirty && b < cluster_count; ++b) dirty[b] |= merged[b];
   c->clusters = cluster_count;
   c->built = 1;
   return MCO_OK;
