@@ -4,15 +4,23 @@ project(meshcoarsen VERSION 0.1.0 LANGUAGES C)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
 
 option(MCO_WERROR "Treat warnings as errors" OFF)
 option(MCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCO_TSAN "Build with ThreadSanitizer (clang; the thread test: scripts/test.sh)" OFF)
 option(MCO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev, libmeshoptimizer-dev, libcgal-dev)" OFF)
+# the tests only where this is the project built, not one used by another
+# (add_subdirectory, FetchContent: the libraries and their aliases only)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MCO_TOP_LEVEL ON)
+else()
+  set(MCO_TOP_LEVEL OFF)
+endif()
+option(MCO_TESTS "Build the tests" ${MCO_TOP_LEVEL})
+if(MCO_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
 # where scripts/meshes.py assembles the real meshes (DIR/meshes/) for the tests and benchmarks
 set(MCO_DATA_DIR "${CMAKE_BINARY_DIR}/data" CACHE PATH "The folder of the real meshes (meshes/)")
 
@@ -78,13 +86,29 @@ target_include_directories(meshcoarsen_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(meshcoarsen_shared PUBLIC ZLIB::ZLIB Threads::Threads m)
 
+# the names another project links: meshcoarsen::static, meshcoarsen::shared,
+# and meshcoarsen::meshcoarsen (here the static library unless
+# BUILD_SHARED_LIBS; in the installed package the shared one unless
+# meshcoarsen_STATIC, cmake/meshcoarsenConfig.cmake.in)
+set_target_properties(meshcoarsen_static PROPERTIES EXPORT_NAME static)
+set_target_properties(meshcoarsen_shared PROPERTIES EXPORT_NAME shared)
+add_library(meshcoarsen::static ALIAS meshcoarsen_static)
+add_library(meshcoarsen::shared ALIAS meshcoarsen_shared)
+if(BUILD_SHARED_LIBS)
+  add_library(meshcoarsen::meshcoarsen ALIAS meshcoarsen_shared)
+else()
+  add_library(meshcoarsen::meshcoarsen ALIAS meshcoarsen_static)
+endif()
+
 # the program uses the public header only
 add_executable(meshcoarsen cli/main.c)
 target_compile_options(meshcoarsen PRIVATE ${MCO_WARNINGS})
 target_link_libraries(meshcoarsen PRIVATE meshcoarsen_static)
 
-enable_testing()
-add_subdirectory(tests)
+if(MCO_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
 if(MCO_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -93,17 +117,28 @@ if(MCO_BENCH)
 endif()
 
 install(FILES include/meshcoarsen.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS meshcoarsen_static meshcoarsen_shared meshcoarsen
+install(TARGETS meshcoarsen_static meshcoarsen_shared EXPORT meshcoarsenTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS meshcoarsen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# CMake's package: find_package(meshcoarsen CONFIG) finds it under the prefix
+set(MCO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/meshcoarsen)
+install(EXPORT meshcoarsenTargets NAMESPACE meshcoarsen:: DESTINATION ${MCO_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/meshcoarsenConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsenConfig.cmake INSTALL_DESTINATION ${MCO_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshcoarsenConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsenConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsenConfigVersion.cmake DESTINATION ${MCO_CMAKE_DIR})
 # the pkg-config file finds the prefix relative to itself, so the install can move
 file(RELATIVE_PATH MCO_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(meshcoarsen.pc.in meshcoarsen.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshcoarsen.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 find_program(CLANG_FORMAT clang-format)
-if(CLANG_FORMAT)
+if(CLANG_FORMAT AND MCO_TOP_LEVEL)
   file(GLOB_RECURSE MCO_FORMAT_FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.[ch]
     ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.[ch]
     ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.[ch] ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.[ch]

@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
-# Installs the build into a temporary prefix and builds a program against
-# the installed header and library through pkg-config, static and shared;
-# checks that the shared library exports exactly the header's MCO_API
-# functions and carries its versioned SONAME.
+# Installs the build into a temporary prefix and builds a program
+# (tests/cmake_consumer_app.c) against the installed header and library
+# through pkg-config, static and shared, and through CMake's package
+# (tests/cmake_consumer: find_package, shared and static), and, in a build
+# without sanitizers, from the repository as a subdirectory; checks that the
+# shared library exports exactly the header's MCO_API functions and carries
+# its versioned SONAME.
 set -euo pipefail
 build="$1"
+source_dir="$(cd "$(dirname "$0")/.." && pwd)"
+app="$source_dir/tests/cmake_consumer_app.c"
 prefix="$(mktemp -d)"
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
@@ -12,29 +17,33 @@ test -f "$prefix/include/meshcoarsen.h"
 test -x "$prefix/bin/meshcoarsen"
 libdir=$(ls -d "$prefix"/lib*/ | head -n 1)
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
-cat > "$prefix/use.c" <<'C'
-#include <meshcoarsen.h>
-#include <stdio.h>
-#include <string.h>
-int main(void) {
-  mco_mesh m;
-  mco_demo_options o = {24, 1};
-  if (mco_demo_mesh(&o, &m) != MCO_OK) return 1;
-  mco_mesh_stats s;
-  if (mco_mesh_stats_compute(&m, &s) != MCO_OK || s.euler_characteristic != -2) {
-    fprintf(stderr, "unexpected statistics\n");
-    return 1;
-  }
-  printf("%s %u faces\n", mco_version(), m.face_count);
-  mco_mesh_free(&m);
-  return strcmp(mco_version(), MCO_VERSION_STRING) != 0;
-}
-C
-cc -std=c11 ${MCO_TEST_CFLAGS:-} "$prefix/use.c" -o "$prefix/use_static" $(pkg-config --cflags meshcoarsen) "$libdir/libmeshcoarsen.a" $(pkg-config --libs --static meshcoarsen | sed 's/-lmeshcoarsen//')
+cc -std=c11 ${MCO_TEST_CFLAGS:-} "$app" -o "$prefix/use_static" $(pkg-config --cflags meshcoarsen) "$libdir/libmeshcoarsen.a" $(pkg-config --libs --static meshcoarsen | sed 's/-lmeshcoarsen//')
 "$prefix/use_static"
-cc -std=c11 ${MCO_TEST_CFLAGS:-} "$prefix/use.c" -o "$prefix/use_shared" $(pkg-config --cflags --libs meshcoarsen)
+cc -std=c11 ${MCO_TEST_CFLAGS:-} "$app" -o "$prefix/use_shared" $(pkg-config --cflags --libs meshcoarsen)
 LD_LIBRARY_PATH="$libdir" "$prefix/use_shared"
 "$prefix/bin/meshcoarsen" --version
+# CMake: the installed package, shared then static, and the repository as a subdirectory
+flags="${MCO_TEST_CFLAGS:-}"
+consumer() { # NAME CMAKE_ARGS...: configure, build and run tests/cmake_consumer
+  local name=$1
+  shift
+  cmake -S "$source_dir/tests/cmake_consumer" -B "$prefix/$name" -DCMAKE_C_FLAGS="$flags" \
+    -DCMAKE_EXE_LINKER_FLAGS="$flags" "$@" >"$prefix/$name.log" 2>&1 &&
+    cmake --build "$prefix/$name" -j2 >>"$prefix/$name.log" 2>&1 ||
+    { cat "$prefix/$name.log" >&2; echo "CMake consumer $name does not build" >&2; exit 1; }
+  "$prefix/$name/app"
+}
+consumer package_shared -DCMAKE_PREFIX_PATH="$prefix"
+ldd "$prefix/package_shared/app" | grep -q libmeshcoarsen.so ||
+  { echo "meshcoarsen::meshcoarsen is not the shared library" >&2; exit 1; }
+consumer package_static -DCMAKE_PREFIX_PATH="$prefix" -Dmeshcoarsen_STATIC=ON
+if ldd "$prefix/package_static/app" | grep -q libmeshcoarsen; then
+  echo "meshcoarsen_STATIC: the program still needs the shared library" >&2
+  exit 1
+fi
+if [ -z "$flags" ]; then
+  consumer subdirectory -DMCO_SOURCE="$source_dir"
+fi
 # exports: the functions the header marks MCO_API, nothing more, nothing less
 so=$(ls "$libdir"/libmeshcoarsen.so.*.*.* | head -n 1)
 declared=$(sed -n 's/^MCO_API [^(]*[ *]\(mco_[a-z0-9_]*\)(.*/\1/p' "$prefix/include/meshcoarsen.h" | sort)

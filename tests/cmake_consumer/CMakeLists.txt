@@ -1,0 +1,21 @@
+# A program of another project that uses meshcoarsen through CMake: the
+# installed package (find_package, CMAKE_PREFIX_PATH at the install), or,
+# with -DMCO_SOURCE=REPOSITORY, the repository's sources through
+# FetchContent (which adds them as a subdirectory). tests/install_test.sh builds and runs it each way.
+cmake_minimum_required(VERSION 3.16)
+project(meshcoarsen_consumer LANGUAGES C)
+
+if(MCO_SOURCE)
+  # as with GIT_REPOSITORY and GIT_TAG in place of SOURCE_DIR
+  include(FetchContent)
+  FetchContent_Declare(meshcoarsen SOURCE_DIR ${MCO_SOURCE})
+  FetchContent_MakeAvailable(meshcoarsen)
+  set(expected "")
+else()
+  find_package(meshcoarsen 0.1 CONFIG REQUIRED)
+  set(expected "${meshcoarsen_VERSION}")
+endif()
+
+add_executable(app ../cmake_consumer_app.c)
+target_compile_definitions(app PRIVATE EXPECTED_VERSION="${expected}")
+target_link_libraries(app PRIVATE meshcoarsen::meshcoarsen)
