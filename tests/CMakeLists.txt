@@ -70,6 +70,14 @@ elseif(MCO_TSAN)
   set_tests_properties(install PROPERTIES ENVIRONMENT "MCO_TEST_CFLAGS=-fsanitize=thread")
 endif()
 
+# the Python package as pip builds it, in fresh virtual environments (not
+# again under the sanitizers: the package is built apart from this build)
+if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
+  add_test(NAME pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_test.sh ${CMAKE_BINARY_DIR}
+           ${MCO_DATA_DIR})
+  set_tests_properties(pip PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED meshes LABELS python)
+endif()
+
 # the stages on real meshes (DATA_DIR/meshes)
 foreach(module refine init minimise dual)
   add_executable(test_${module} test_${module}.c)

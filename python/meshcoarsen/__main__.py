@@ -1,10 +1,43 @@
-"""`python3 -m meshcoarsen batch ...`: the program's `meshcoarsen batch`."""
+"""`python3 -m meshcoarsen ...` (and the `meshcoarsen` command that pip
+installs): the program's command line. `batch` runs here, each file in a
+process of the program; every other command is the program's own, run in
+place of this process: the program inside the package where pip built it
+(setup.py), else the one on PATH (scripts/setup.sh installs it)."""
 
+import os
+import shutil
 import sys
 
-from ._batch import main
+from . import _config
 
-if len(sys.argv) < 2 or sys.argv[1] != "batch":
-    sys.stderr.write("usage: python3 -m meshcoarsen batch IN... -o OUTDIR -n N|P% [options]\n")
-    sys.exit(2)
-sys.exit(main(sys.argv[2:]))
+
+def _program():
+    bundled = getattr(_config, "PROGRAM", None)
+    if bundled and os.access(bundled, os.X_OK):
+        return bundled
+    found = shutil.which("meshcoarsen")
+    this = os.path.realpath(sys.argv[0]) if sys.argv and sys.argv[0] else ""
+    if found and os.path.realpath(found) != this:
+        return found
+    return None
+
+
+def run():
+    args = sys.argv[1:]
+    program = _program()
+    if args and args[0] == "batch":
+        if program and not os.environ.get("MESHCOARSEN_PROGRAM"):
+            os.environ["MESHCOARSEN_PROGRAM"] = program
+        from ._batch import main
+
+        return main(args[1:])
+    if not program:
+        sys.stderr.write("meshcoarsen: the program is neither in the package nor on PATH\n")
+        return 2
+    sys.stdout.flush()
+    os.execv(program, [program] + args)
+    return 2  # not reached
+
+
+if __name__ == "__main__":
+    sys.exit(run())
