@@ -440,15 +440,45 @@ static void on_interrupt(int signal_number) {
 typedef struct progress_state {
   int show; /* stderr is a terminal and not quiet */
   int shown;
+  double start;      /* when the run began (mco_seconds) */
+  double last_shown; /* when the line was last written */
+  int last_percent;  /* what it said */
+  const char *last_stage;
 } progress_state;
 
+/* Seconds as m:ss (or h:mm:ss). */
+static void format_duration(double seconds, char *out, size_t size) {
+  long s = seconds > 0 ? (long)(seconds + 0.5) : 0;
+  if (s >= 3600)
+    snprintf(out, size, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    snprintf(out, size, "%ld:%02ld", s / 60, s % 60);
+}
+
+/* One line on the terminal, written again in place: the stage, the share
+   of the run done (which only moves forward), the time since the start
+   and, once there is enough to go by, an estimate of what is left (at
+   most ten times a second, or when the stage or percentage changes). */
 static int show_progress(void *user, const char *stage, double done) {
   progress_state *p = (progress_state *)user;
-  if (p->show) {
-    fprintf(stderr, "\rmeshcoarsen: %-9s %3d%%", stage, (int)(100 * done + 0.5));
-    fflush(stderr);
-    p->shown = 1;
+  if (!p->show) return interrupted != 0;
+  double now = mco_seconds(), elapsed = now - p->start;
+  int percent = (int)(100 * done);
+  if (p->shown && percent == p->last_percent && stage == p->last_stage && now - p->last_shown < 0.1)
+    return interrupted != 0;
+  char spent[32], left[48] = "";
+  format_duration(elapsed, spent, sizeof spent);
+  if (done >= 0.05 && done < 1 && elapsed >= 0.25) {
+    char rest[24];
+    format_duration(elapsed * (1 - done) / done, rest, sizeof rest);
+    snprintf(left, sizeof left, ", about %s left", rest);
   }
+  fprintf(stderr, "\rmeshcoarsen: %-9s %3d%%  %s%-22s", stage, percent, spent, left);
+  fflush(stderr);
+  p->shown = 1;
+  p->last_shown = now;
+  p->last_percent = percent;
+  p->last_stage = stage;
   return interrupted != 0;
 }
 
@@ -550,6 +580,7 @@ static int read_input(coarsen_run *run) {
   run->options.progress_user = &run->progress;
   signal(SIGINT, on_interrupt);
   run->t0 = mco_seconds();
+  run->progress.start = run->t0;
   mco_error error;
   mco_result r = mco_read(run->in, &run->mesh, &error);
   run->t1 = mco_seconds();

@@ -339,10 +339,13 @@ typedef enum mco_budget {
   MCO_BUDGET_AREA   /* every part whose minimum fits, largest first, shares by area */
 } mco_budget;
 
-/* Called between stages and passes with the stage's name ("clean",
-   "budget", "refine", "init", "minimise", "adapt", "repair", "collapse",
-   "place", "optimize", in that order) and the share of the run done, in
-   [0, 1]. Returning nonzero cancels the run
+/* Called between stages and passes, and within the long steps, with the
+   stage's name ("clean", "budget", "refine", "init", "minimise", "adapt",
+   "repair", "collapse", "place", "optimize", in that order: the repairs'
+   later rounds, after the first collapses, report as "collapse") and the
+   share of the run done, in [0, 1]: it only moves forward, each stage's
+   part from what it takes of runs on scans and large meshes and its steps'
+   work done inside it, and 1 at the end. Returning nonzero cancels the run
    (MCO_ERROR_CANCELLED, no output). */
 typedef int (*mco_progress_callback)(void *user, const char *stage, double done);
 

@@ -278,4 +278,35 @@ with tempfile.TemporaryDirectory() as tmp:
     check("render to a .jpg is a usage error", run("render", demo, os.path.join(tmp, "x.jpg")).returncode == 2)
     check("render --size 8x8 is a usage error", run("render", demo, picture, "--size", "8x8").returncode == 2)
 
+    # progress: one line on a terminal, written again in place (stage, share
+    # only forward to 100%, the time spent, an estimate of what is left),
+    # nothing where stderr is not a terminal
+    import pty, re
+    igea = os.path.join(data_dir, "meshes", "igea.ply")  # half a second: long enough for an estimate
+    out_ply = os.path.join(tmp, "progress.ply")
+    leader, follower = pty.openpty()
+    proc = subprocess.Popen([exe, "coarsen", igea, out_ply, "-n", "5000"], stdout=subprocess.DEVNULL,
+                            stderr=follower)
+    os.close(follower)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(leader, 4096)
+        except OSError:  # the pty's other side closed
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    proc.wait()
+    os.close(leader)
+    screen = b"".join(chunks).decode("utf-8", "replace")
+    lines = [x for x in re.split(r"[\r\n]", screen) if x.startswith("meshcoarsen: ") and "%" in x]
+    shares = [int(re.match(r"meshcoarsen: \S+ +(\d+)%", x).group(1)) for x in lines]
+    check("progress on a terminal: one line redrawn, shares only forward to 100%, time spent and left",
+          proc.returncode == 0 and len(lines) >= 5 and shares == sorted(shares) and shares[-1] == 100
+          and all(re.search(r"\d+:\d\d", x) for x in lines) and any("left" in x for x in lines)
+          and screen.count("\n") <= 3, screen[-600:])
+    p = run("coarsen", igea, out_ply, "-n", "5000")
+    check("no progress where stderr is not a terminal", p.returncode == 0 and "%" not in p.stderr, p.stderr)
+
 finish()

@@ -530,20 +530,26 @@ static void test_far_scales(void) {
 }
 
 /* The progress callback's stages come in the order of the header's list,
-   each once in a row, with shares that never go back, from 0 to at most
-   1; "adapt" only with --adapt; a cancellation at a stage stops the run
-   there, with that stage in the report. */
+   each once in a row, with shares that never go back, from 0 to 1 at the
+   end; the clustering's share moves inside its stage (its steps report
+   their work: the stage is a third of the run); "adapt" only with
+   --adapt; a cancellation at a stage stops the run there, with that stage
+   in the report. */
 typedef struct progress_log {
   const char *names[64];
   uint32_t count;
   double last;
   int backwards;
+  uint32_t init_moves; /* reports of "init" above the one before */
   const char *cancel_at;
 } progress_log;
 
 static int log_progress(void *user, const char *stage, double done) {
   progress_log *l = (progress_log *)user;
   if (done < l->last || done < 0 || done > 1) l->backwards = 1;
+  if (strcmp(stage, "init") == 0 && done > l->last && l->count &&
+      strcmp(l->names[l->count - 1], "init") == 0)
+    l->init_moves++;
   l->last = done;
   if ((!l->count || strcmp(l->names[l->count - 1], stage) != 0) && l->count < 64)
     l->names[l->count++] = stage;
@@ -591,6 +597,8 @@ static void check_progress(const char *what, const mco_mesh *m, uint32_t n, doub
   }
   CHECK(!l.backwards);
   CHECK(stages_in_order(&l));
+  CHECK(l.last == 1.0);
+  CHECK(l.init_moves >= 2);
   CHECK(logged(&l, "clean") && logged(&l, "minimise") && logged(&l, "optimize"));
   CHECK(logged(&l, "adapt") == (adapt > 1));
   mco_mesh_free(&out);

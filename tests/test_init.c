@@ -15,8 +15,8 @@
 
 static const char *data_dir;
 
-static int always_cancel(void *user) {
-  (void)user;
+static int always_cancel(void *user, double done) {
+  (void)user, (void)done;
   return 1;
 }
 

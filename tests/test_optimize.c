@@ -586,9 +586,9 @@ static void test_no_fold_from_relaxation(void) {
 
 /* ---- zero rounds, cancel ---- */
 
-static int cancel_now(void *user) {
+static int cancel_now(void *user, double done) {
   ++*(int *)user;
-  return 1;
+  return done == 0; /* before the first round */
 }
 
 /* Zero rounds: the same bytes, no flip, nothing put on the features (with

@@ -19,6 +19,7 @@ byte offset and what was wrong.
 import json
 import numbers
 import os
+import sys
 import threading
 import time
 
@@ -289,7 +290,39 @@ def coarsen_options():
     return [dict(entry) for entry in _options.KEYWORDS.values()]
 
 
-def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False, **options):
+class _Bar:
+    """progress=True: a tqdm bar where tqdm is installed, else one line on
+    stderr written again in place (nothing where stderr is not a terminal)."""
+
+    def __init__(self):
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            tqdm = None
+        self.tqdm = tqdm(total=100, unit="%", bar_format="{desc} {percentage:3.0f}%|{bar}| "
+                         "{elapsed}<{remaining}") if tqdm else None
+        self.terminal = sys.stderr.isatty()
+        self.start = time.monotonic()
+
+    def __call__(self, stage, done):
+        if self.tqdm is not None:
+            self.tqdm.set_description_str("meshcoarsen: %-9s" % stage, refresh=False)
+            self.tqdm.update(100 * done - self.tqdm.n)
+        elif self.terminal:
+            spent = time.monotonic() - self.start
+            left = " about %.0f s left" % (spent * (1 - done) / done) if 0.05 <= done < 1 else ""
+            sys.stderr.write("\rmeshcoarsen: %-9s %3d%%  %.0f s%-22s" % (stage, 100 * done, spent, left))
+            sys.stderr.flush()
+
+    def close(self):
+        if self.tqdm is not None:
+            self.tqdm.close()
+        elif self.terminal:
+            sys.stderr.write("\n")
+
+
+def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False, progress=None,
+            **options):
     """A mesh of exactly n vertices, manifold, oriented like the input:
     (vertices float64 (n, 3), faces int32 (M, 3), report dict).
 
@@ -312,7 +345,13 @@ def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False,
     face, or one of a component dropped for the vertex budget); the mesh
     is the same as without it. A vertex count out of range raises
     ValueError with the range; Ctrl-C cancels (KeyboardInterrupt). The
-    interpreter's lock is released while it runs."""
+    interpreter's lock is released while it runs.
+
+    progress: a callable progress(stage, done), called on this thread as
+    the run goes with the stage's name and the share of the run done (0 to
+    1, only forward, 1 at the end); an exception it raises cancels the run
+    and is raised here. progress=True shows a tqdm bar (where tqdm is
+    installed; else a line on stderr, where it is a terminal)."""
     m = _Mesh(vertices, faces, what="coarsen")
     o = ffi.new("mco_coarsen_options *")
     if isinstance(n, str) or isinstance(n, bool) or not isinstance(n, numbers.Real):
@@ -336,12 +375,28 @@ def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False,
     o.keep_face_vertex = 1 if return_map else 0
 
     cancel = threading.Event()
+    latest = {}  # the run's last report, for this thread's progress()
 
     @ffi.callback("int(void *, const char *, double)")
-    def progress(user, stage, done):
+    def on_progress(user, stage, done):
+        latest["now"] = (ffi.string(stage).decode(), done)
         return 1 if cancel.is_set() else 0
 
-    o.progress = progress
+    bar = _Bar() if progress is True else None
+    if bar is not None:
+        progress = bar
+    elif progress is not None and not callable(progress):
+        raise ValueError("progress is a callable progress(stage, done) or True, not %r" % (progress,))
+    told = [None]
+
+    def tell():
+        now = latest.get("now")
+        if progress is None or now is None or now == told[0]:
+            return
+        told[0] = now
+        progress(now[0], now[1])
+
+    o.progress = on_progress
     output = ffi.new("mco_mesh *")
     report = ffi.new("mco_coarsen_report *")
     outcome = {}
@@ -364,7 +419,8 @@ def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False,
     try:
         worker.start()
         while not finished.wait(0.05):
-            pass
+            tell()
+        tell()
     except BaseException:
         cancel.set()
         while worker.ident is not None and not finished.is_set():
@@ -376,6 +432,9 @@ def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False,
         if outcome.get("result") == lib.MCO_OK:
             lib.mco_mesh_free(output)
         raise
+    finally:
+        if bar is not None:
+            bar.close()
     r = outcome["result"]
     try:
         if r != lib.MCO_OK:

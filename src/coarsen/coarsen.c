@@ -80,9 +80,14 @@ typedef enum stage_id {
 } stage_id;
 
 /* Each stage's name (for the progress callback and report->stage) and the
-   share of the run done when it starts and when it ends; a minimisation's
-   passes move from one towards the other. Every stage's start is a
-   cancellation point (the callback at its start share). */
+   share of the run done when it starts and when it ends, from what each
+   takes of the run on scans and on large meshes (--threads 1: the dragon
+   to 20,000, the dragon x4 to 200,000 and x64 to 1,000,000: the clustering
+   35-38%, the repairs 30-39% with their collapses, the optimisation
+   6-12%); inside a stage its steps' work done (mco_stage_at) or its
+   passes move the share from one towards the other. Every report is a
+   cancellation point. The collapses run inside the repairs' rounds: they
+   share the repairs' part of the run. */
 typedef struct stage_row {
   const char *name;
   double begin, end;
@@ -90,10 +95,10 @@ typedef struct stage_row {
 
 static const stage_row STAGES[STAGE_COUNT] = {
     [STAGE_CLEAN] = {"clean", 0.00, 0.05},       [STAGE_BUDGET] = {"budget", 0.05, 0.05},
-    [STAGE_REFINE] = {"refine", 0.05, 0.15},     [STAGE_INIT] = {"init", 0.15, 0.30},
-    [STAGE_MINIMISE] = {"minimise", 0.30, 0.70}, [STAGE_ADAPT] = {"adapt", 0.70, 0.80},
-    [STAGE_REPAIR] = {"repair", 0.80, 0.90},     [STAGE_COLLAPSE] = {"collapse", 0.90, 0.90},
-    [STAGE_PLACE] = {"place", 0.90, 0.97},       [STAGE_OPTIMIZE] = {"optimize", 0.97, 1.00},
+    [STAGE_REFINE] = {"refine", 0.05, 0.09},     [STAGE_INIT] = {"init", 0.09, 0.45},
+    [STAGE_MINIMISE] = {"minimise", 0.45, 0.52}, [STAGE_ADAPT] = {"adapt", 0.52, 0.56},
+    [STAGE_REPAIR] = {"repair", 0.56, 0.89},     [STAGE_COLLAPSE] = {"collapse", 0.56, 0.89},
+    [STAGE_PLACE] = {"place", 0.89, 0.91},       [STAGE_OPTIMIZE] = {"optimize", 0.91, 1.00},
 };
 
 /* Reports `share` of the run done in stage s, never going back: a stage
@@ -114,7 +119,19 @@ static int report(const mco_stage_progress *s, double share) {
 
 int mco_stage_start(const mco_stage_progress *s) { return report(s, s->begin); }
 
-int mco_stage_cancelled(void *stage) { return mco_stage_start((const mco_stage_progress *)stage); }
+int mco_stage_at(void *stage, double done) {
+  const mco_stage_progress *s = (const mco_stage_progress *)stage;
+  if (!(done > 0)) done = 0; /* (and not a number) */
+  if (done > 1) done = 1;
+  return report(s, s->begin + done * (s->end - s->begin));
+}
+
+mco_stage_progress mco_stage_part(const mco_stage_progress *s, double from, double to) {
+  mco_stage_progress part = *s;
+  part.begin = s->begin + from * (s->end - s->begin);
+  part.end = s->begin + to * (s->end - s->begin);
+  return part;
+}
 
 /* progress through the passes, as far as they can be foreseen (the share
    grows towards the stage's end) */
@@ -433,6 +450,12 @@ static mco_result stage_init(pipeline *p) {
   double t0 = mco_seconds();
   mco_stage_progress init = stage_progress(p, STAGE_INIT);
   if (mco_stage_start(&init)) return MCO_ERROR_CANCELLED;
+  /* its steps' parts of the stage (the dragon's: the pieces and the
+     clustering's input 13%, the scan for thin handles 34%, the clustering
+     53%) */
+  mco_stage_progress pieces = mco_stage_part(&init, 0, 0.13),
+                     scan = mco_stage_part(&init, 0.13, 0.47),
+                     clustering = mco_stage_part(&init, 0.47, 1);
   mco_vec_u32 forced;
   memset(&forced, 0, sizeof forced);
   int scanned = 0;
@@ -442,10 +465,11 @@ static mco_result stage_init(pipeline *p) {
     uint32_t cut = 0, rounds = 0;
     r = working_pieces(p, &refined);
     if (r == MCO_OK && refined) continue;
+    if (r == MCO_OK && mco_stage_at(&pieces, 0.6)) r = MCO_ERROR_CANCELLED;
     if (r == MCO_OK) r = mco_cluster_input_make(w, p->o->clean.threads, in);
     in->forced = &forced;
-    in->cancel = mco_stage_cancelled;
-    in->cancel_user = &init;
+    in->cancel = mco_stage_at;
+    in->cancel_user = &scan;
     forced.size = 0;
     if (r == MCO_OK && !scanned && p->scan_area > 0) {
       /* handles too thin for the clusters go first (then the mesh again) */
@@ -457,6 +481,7 @@ static mco_result stage_init(pipeline *p) {
         continue;
       }
     }
+    in->cancel_user = &clustering;
     if (r == MCO_OK) r = cluster_array(w);
     if (r == MCO_OK) r = initial_clusters(p);
     if (r != MCO_OK || forced.size == 0 || attempt == MAX_FORCED_CUTS || p->scan_area == 0) break;
@@ -534,8 +559,9 @@ static mco_result stage_adapt(pipeline *p) {
   double t0 = mco_seconds();
   mco_result r =
       mco_adapt_weights(&w->mesh, &w->topo, w->cluster, p->n, w->budget, p->adapt, w->weight);
-  p->in.cancel = mco_stage_cancelled;
-  p->in.cancel_user = &stage;
+  mco_stage_progress clustering = mco_stage_part(&stage, 0, 0.6);
+  p->in.cancel = mco_stage_at;
+  p->in.cancel_user = &clustering;
   if (r == MCO_OK) r = initial_clusters(p); /* the same faces and budgets as the first time */
   p->in.cancel = NULL;
   p->rep->seconds_init += mco_seconds() - t0;
@@ -608,13 +634,14 @@ static mco_result stage_optimize(pipeline *p, mco_mesh *output) {
   }
   mco_result r = mco_optimize(output, &p->w.mesh, &p->w.topo, p->w.cluster, p->w.weight,
                               sharp ? &p->features : NULL, sharp ? &p->segments : NULL,
-                              p->optimize_rounds, mco_stage_cancelled, &stage, &rep->optimize_flips,
+                              p->optimize_rounds, mco_stage_at, &stage, &rep->optimize_flips,
                               &rep->optimize_moves, on_features, p->cluster_vertex);
   rep->vertices_on_corners = on_features[1];
   rep->vertices_on_sharp_edges = on_features[0];
   /* two vertices projected onto one point: moved apart */
   if (r == MCO_OK && p->optimize_rounds) r = mco_mesh_positions_apart(output);
   rep->seconds_optimize = mco_seconds() - t0;
+  if (r == MCO_OK && mco_stage_at(&stage, 1)) r = MCO_ERROR_CANCELLED; /* the whole run done */
   return r;
 }
 

@@ -97,19 +97,20 @@ mco_result mco_refine(mco_mesh *mesh, uint32_t **face_group, uint32_t **face_ori
 
 typedef struct mco_cluster_input {
   uint32_t face_count;
-  const uint32_t *indices;      /* the cleaned mesh's faces */
-  const mco_topology *topology; /* its topology */
-  const double *weight;         /* per face: area, floored at a tiny positive value */
-  const double *centroid;       /* per face, 3 values, centred on the mesh */
-  int keep_topology;            /* moves keep each cluster's topology (disks stay disks),
-                                   not only its connectivity */
-  mco_vec_u32 *forced;          /* optional: faces the growth had to give a cluster that
-                                   could not take them as a disk (around a handle) */
-  int threads;                  /* for the hierarchical clustering's first level and the
-                                   steps the run's mco_work.threads serves (0: the machine's
-                                   cores); the result does not depend on it */
-  int (*cancel)(void *user);    /* optional: asked now and then during the long steps (the
-                                   scan for handles, the clustering); nonzero stops them with
+  const uint32_t *indices;                /* the cleaned mesh's faces */
+  const mco_topology *topology;           /* its topology */
+  const double *weight;                   /* per face: area, floored at a tiny positive value */
+  const double *centroid;                 /* per face, 3 values, centred on the mesh */
+  int keep_topology;                      /* moves keep each cluster's topology (disks stay disks),
+                                             not only its connectivity */
+  mco_vec_u32 *forced;                    /* optional: faces the growth had to give a cluster that
+                                             could not take them as a disk (around a handle) */
+  int threads;                            /* for the hierarchical clustering's first level and the
+                                             steps the run's mco_work.threads serves (0: the machine's
+                                             cores); the result does not depend on it */
+  int (*cancel)(void *user, double done); /* optional: asked now and then during the long
+                                   steps (the scan for handles, the clustering) with the share
+                                   of the step's work done (0 to 1); nonzero stops them with
                                    MCO_ERROR_CANCELLED */
   void *cancel_user;
   /* optional, for sharp edges: per half-edge 3 f + k, 1 on a sharp edge;

@@ -464,6 +464,13 @@ static int morton_order(const mco_cluster_input *in, uint32_t *order) {
 
 /* What the hierarchical clustering works on, by position (a face's place
    in Morton order) in the first level, by patch in the second. */
+/* The share of the clustering's work done after its steps, for the
+   progress (the dragon's: the positions 16%, the first level 40%, the
+   patches' pairs 9%, the second level the rest). */
+#define HFC_POSITIONS_DONE 0.16
+#define HFC_FIRST_DONE 0.56
+#define HFC_PAIRS_DONE 0.65
+
 typedef struct hfc_arrays {
   uint32_t *nb;           /* 3 per position: the positions across its edges (MCO_NONE) */
   uint32_t *component;    /* per position, then per patch: MCO_NONE where it has no budget */
@@ -640,11 +647,16 @@ static mco_result hfc_second_level(const mco_cluster_input *in, const uint32_t *
   budget_rule rule = {a->component, a->left, budget};
   mco_result r = MCO_OK;
   uint32_t x, y;
+  /* the merges to come, about: the patches less the clusters */
+  uint64_t clusters = 0;
+  for (uint32_t c = 0; c < C; ++c) clusters += budget[c];
+  double merges_left = a->patches > clusters ? (double)(a->patches - clusters) : 1;
   for (uint64_t merges = 1; r == MCO_OK && hfc_next_pair(q, &h, budget_admits, &rule, &x, &y, &r);
        ++merges) {
     a->left[a->component[x]]--;
     hfc_merge(&h, x, y);
-    if ((merges & 0xffff) == 0 && in->cancel && in->cancel(in->cancel_user))
+    if ((merges & 0xffff) == 0 && in->cancel &&
+        in->cancel(in->cancel_user, HFC_PAIRS_DONE + (1 - HFC_PAIRS_DONE) * (merges / merges_left)))
       r = MCO_ERROR_CANCELLED;
   }
   free(a->w);
@@ -685,10 +697,15 @@ mco_result mco_cluster_init_hierarchical(const mco_cluster_input *in, const uint
   mco_heap q;
   memset(&q, 0, sizeof q);
   mco_result r = hfc_positions(in, budget, face_cluster, &a);
+  if (r == MCO_OK && in->cancel && in->cancel(in->cancel_user, HFC_POSITIONS_DONE))
+    r = MCO_ERROR_CANCELLED;
   if (r == MCO_OK) r = hfc_first_level(in, budget, &a);
-  if (r == MCO_OK && in->cancel && in->cancel(in->cancel_user)) r = MCO_ERROR_CANCELLED;
+  if (r == MCO_OK && in->cancel && in->cancel(in->cancel_user, HFC_FIRST_DONE))
+    r = MCO_ERROR_CANCELLED;
   if (r == MCO_OK) r = hfc_patches(F, C, &a);
   if (r == MCO_OK) r = hfc_patch_pairs(F, &a, &q);
+  if (r == MCO_OK && in->cancel && in->cancel(in->cancel_user, HFC_PAIRS_DONE))
+    r = MCO_ERROR_CANCELLED;
   if (r == MCO_OK) r = hfc_second_level(in, budget, &a, &q);
   free(q.items);
   if (r == MCO_OK) r = hfc_labels(F, &a, face_cluster, cluster_count);

@@ -588,7 +588,7 @@ mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
                         const double *weight, const mco_features *features,
                         const mco_feature_segments_of *segments, uint32_t rounds,
-                        int (*cancel)(void *user), void *cancel_user, uint32_t *flips,
+                        int (*cancel)(void *user, double done), void *cancel_user, uint32_t *flips,
                         uint32_t *moves, uint32_t on_features[2], uint32_t *cluster_vertex) {
   *flips = *moves = 0;
   on_features[0] = on_features[1] = 0;
@@ -611,7 +611,7 @@ mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
     }
   }
   for (uint32_t round = 0; r == MCO_OK && round < rounds; ++round) {
-    if (cancel && cancel(cancel_user)) {
+    if (cancel && cancel(cancel_user, (double)round / rounds)) {
       r = MCO_ERROR_CANCELLED;
       break;
     }

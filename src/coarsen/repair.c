@@ -13,6 +13,7 @@
  */
 #include "coarsen/stages.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -559,6 +560,13 @@ mco_result mco_repair(const mco_cluster_input *in, mco_work *w, uint32_t n, uint
   checked_dual checked; /* from one round's minimisation to the next round's repair */
   memset(&checked, 0, sizeof checked);
   for (uint32_t round = 0; r == MCO_OK; ++round) {
+    /* the progress: each round in half of what the rounds before left of
+       the stage, its collapses from 60% of its part on */
+    double from = 1 - ldexp(1, -(int)round), to = 1 - ldexp(1, -(int)round - 1);
+    mco_stage_progress repair_part = mco_stage_part(repair, from, to),
+                       collapse_part = mco_stage_part(collapse, from + 0.6 * (to - from), to);
+    job.repair = &repair_part;
+    job.collapse = &collapse_part;
     int all = 0;
     free(made.changes.items);
     memset(&made, 0, sizeof made);

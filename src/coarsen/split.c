@@ -140,7 +140,7 @@ mco_result mco_cluster_scan_handles(const mco_cluster_input *in, const double *a
   for (uint32_t seed = 0; r == MCO_OK && seed < F; ++seed) {
     double limit = area_limit[t->face_component[seed]];
     if (covered[seed] || !(limit > 0)) continue;
-    if ((id & 1023) == 1023 && in->cancel && in->cancel(in->cancel_user)) {
+    if ((id & 1023) == 1023 && in->cancel && in->cancel(in->cancel_user, (double)seed / F)) {
       r = MCO_ERROR_CANCELLED;
       break;
     }

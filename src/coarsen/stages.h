@@ -37,9 +37,13 @@ typedef struct mco_stage_progress {
 /* The stage starts (or starts again): its name into *report_stage, the
    callback at its start share; nonzero when the callback asks to stop. */
 int mco_stage_start(const mco_stage_progress *s);
-/* mco_stage_start with the stage as a callback's user (for
-   mco_cluster_input.cancel and mco_optimize's cancel). */
-int mco_stage_cancelled(void *stage);
+/* `done` (0 to 1) of the stage's work done, with the stage as a callback's
+   user (for mco_cluster_input.cancel and mco_optimize's cancel): the share
+   between its begin and end; nonzero when the callback asks to stop. */
+int mco_stage_at(void *stage, double done);
+/* The part of stage s from `from` to `to` (shares of the stage, 0 to 1) as
+   a stage of its own: its reports fall in that part of s's. */
+mco_stage_progress mco_stage_part(const mco_stage_progress *s, double from, double to);
 /* After pass `pass` of a minimisation (for mco_cluster_progress.tick, with
    the stage as user): the share moves towards the stage's end as passes
    go; nonzero to stop. */
@@ -250,7 +254,7 @@ mco_result mco_optimize(mco_mesh *coarse, const mco_mesh *surface,
                         const mco_topology *surface_topology, const uint32_t *face_vertex,
                         const double *weight, const mco_features *features,
                         const mco_feature_segments_of *segments, uint32_t rounds,
-                        int (*cancel)(void *user), void *cancel_user, uint32_t *flips,
+                        int (*cancel)(void *user, double done), void *cancel_user, uint32_t *flips,
                         uint32_t *moves, uint32_t on_features[2], uint32_t *cluster_vertex);
 
 #endif /* MCO_COARSEN_STAGES_H */

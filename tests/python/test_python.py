@@ -334,6 +334,58 @@ def ctrl_c_cancels():
     assert len(mc.coarsen(*mc.demo(resolution=24), 20)[0]) == 20  # usable afterwards
 
 
+STAGE_ORDER = ["clean", "budget", "refine", "init", "minimise", "adapt", "repair", "collapse", "place",
+               "optimize"]
+
+
+def test_progress_callable(bunny):
+    """progress(stage, done) on this thread: shares only forward, in [0, 1],
+    ending at 1, stages in the library's order (it sees the run's latest
+    report as it polls: how many depends on the machine's speed); the same
+    mesh as without it."""
+    seen = []
+    caller = threading.get_ident()
+
+    def progress(stage, done):
+        assert threading.get_ident() == caller
+        seen.append((stage, done))
+
+    v, f, _ = mc.coarsen(*bunny, 2000, progress=progress)
+    v0, f0, _ = mc.coarsen(*bunny, 2000)
+    assert np.array_equal(v, v0) and np.array_equal(f, f0)
+    shares = [done for _, done in seen]
+    assert shares == sorted(shares) and 0 <= shares[0] and shares[-1] == 1.0
+    stages = [stage for stage, _ in seen]
+    order = [STAGE_ORDER.index(stage) for stage in stages]
+    assert order == sorted(order), stages
+    assert len(seen) >= 2, seen
+
+
+def test_progress_exception_cancels(bunny):
+    """An exception raised by progress cancels the run and comes out."""
+
+    class Stop(Exception):
+        pass
+
+    def progress(stage, done):
+        if stage == "init":
+            raise Stop(stage)
+
+    with pytest.raises(Stop):
+        mc.coarsen(*bunny, 2000, progress=progress)
+    with pytest.raises(ValueError, match="progress"):
+        mc.coarsen(*bunny, 2000, progress="yes")
+
+
+def test_progress_bar(bunny, capsys):
+    """progress=True: a tqdm bar on stderr (tqdm is installed for the
+    tests: Debian's python3-tqdm), at 100% at the end."""
+    import tqdm  # noqa: F401  (missing: this test fails, it does not skip)
+    mc.coarsen(*bunny, 2000, progress=True)
+    err = capsys.readouterr().err
+    assert "meshcoarsen" in err and "100%" in err, err[-400:]
+
+
 def test_lock_released_while_it_runs():
     v, f = mc.demo(resolution=160)
     done = threading.Event()
