@@ -14,7 +14,7 @@ packages=(build-essential cmake pkg-config zlib1g-dev python3
   python3-numpy python3-cffi python3-meshio python3-distributed)
 for arg in "$@"; do
   [ "$arg" = "--test" ] && packages+=(clang libclang-rt-14-dev python3-pytest chromium
-    python3-venv python3-pip python3-setuptools python3-wheel python3-tqdm
+    python3-venv python3-pip python3-setuptools python3-wheel python3-tqdm blender
     g++ libassimp-dev assimp-utils libmeshoptimizer-dev libcgal-dev)
 done
 missing=()

@@ -78,6 +78,14 @@ if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
   set_tests_properties(pip PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED meshes LABELS python)
 endif()
 
+# the Blender add-on in Debian's Blender (background mode), with the build's
+# staged package (not again under the sanitizers: Blender loads the package)
+if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
+  add_test(NAME blender COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender_test.sh)
+  set_tests_properties(blender PROPERTIES TIMEOUT 600 LABELS blender ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()
+
 # the stages on real meshes (DATA_DIR/meshes)
 foreach(module refine init minimise dual)
   add_executable(test_${module} test_${module}.c)
