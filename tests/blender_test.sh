@@ -16,5 +16,8 @@ out=$(HOME="$home" blender -b --factory-startup "${system_env[@]}" --python-exit
 rc=$?
 echo "$out" | grep -E "^(ok|FAIL|reported|package)|failed$|Error" || true
 [ $rc -eq 0 ] || { echo "$out" | tail -n 30 >&2; echo "blender_test.py failed (exit $rc)" >&2; exit 1; }
-echo "$out" | grep -q "out of range" || { echo "no ERROR report with the library's message" >&2; exit 1; }
+case "$out" in # (not grep -q: it would cut echo off, a failure under pipefail)
+  *"out of range"*) ;;
+  *) echo "no ERROR report with the library's message" >&2; exit 1 ;;
+esac
 echo "1 passed, 0 failed"

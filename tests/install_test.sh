@@ -34,13 +34,16 @@ consumer() { # NAME CMAKE_ARGS...: configure, build and run tests/cmake_consumer
   "$prefix/$name/app"
 }
 consumer package_shared -DCMAKE_PREFIX_PATH="$prefix"
-ldd "$prefix/package_shared/app" | grep -q libmeshcoarsen.so ||
-  { echo "meshcoarsen::meshcoarsen is not the shared library" >&2; exit 1; }
+needs=$(ldd "$prefix/package_shared/app") # (whole: grep -q would cut ldd off, a failure under pipefail)
+case "$needs" in
+  *libmeshcoarsen.so*) ;;
+  *) echo "meshcoarsen::meshcoarsen is not the shared library: $needs" >&2; exit 1 ;;
+esac
 consumer package_static -DCMAKE_PREFIX_PATH="$prefix" -Dmeshcoarsen_STATIC=ON
-if ldd "$prefix/package_static/app" | grep -q libmeshcoarsen; then
-  echo "meshcoarsen_STATIC: the program still needs the shared library" >&2
-  exit 1
-fi
+needs=$(ldd "$prefix/package_static/app")
+case "$needs" in
+  *libmeshcoarsen*) echo "meshcoarsen_STATIC: the program still needs the shared library" >&2; exit 1 ;;
+esac
 if [ -z "$flags" ]; then
   consumer subdirectory -DMCO_SOURCE="$source_dir"
 fi
