@@ -9,6 +9,7 @@ writes the package's _config.py (where the library and its header are,
 relative to the package) and a copy of the header beside them. The version
 is the header's MCO_VERSION_STRING."""
 
+import glob
 import os
 import re
 import shutil
@@ -82,8 +83,10 @@ setup(
     version=version(),
     ext_modules=[Extension(
         "meshcoarsen._libmeshcoarsen", sources=library_sources(), include_dirs=["include", "src"],
+        depends=glob.glob("include/*.h") + glob.glob("src/*/*.h"),
         define_macros=[("NDEBUG", None)], extra_compile_args=FLAGS, libraries=["z", "m"],
         extra_link_args=["-pthread"],
     )],
     cmdclass={"build_ext": BuildLibrary, "build_py": BuildPackage},
+    options={"build": {"build_base": "build-python"}},  # build/ is CMake's
 )

@@ -580,7 +580,6 @@ static int read_input(coarsen_run *run) {
   run->options.progress_user = &run->progress;
   signal(SIGINT, on_interrupt);
   run->t0 = mco_seconds();
-  run->progress.start = run->t0;
   mco_error error;
   mco_result r = mco_read(run->in, &run->mesh, &error);
   run->t1 = mco_seconds();
@@ -595,6 +594,7 @@ static int coarsen_input(coarsen_run *run) {
   mco_result r = MCO_OK;
   if (run->json) r = mco_mesh_stats_compute(&run->mesh, &run->input_stats);
   /* the report needs the input as read: only then is it kept */
+  run->progress.start = mco_seconds(); /* the shares are of the coarsening alone */
   if (r == MCO_OK)
     r = run->report_path
             ? mco_coarsen(&run->mesh, &run->options, &run->coarse, &run->report)

@@ -63,7 +63,7 @@ def _mesh(name, vertices, faces):
     mesh.polygons.add(len(faces))
     mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * len(faces), 3, dtype=np.int32))
     mesh.polygons.foreach_set("loop_total", np.full(len(faces), 3, dtype=np.int32))
-    mesh.update()
+    mesh.update(calc_edges=True)
     mesh.validate()
     return mesh
 
@@ -149,7 +149,7 @@ class OBJECT_OT_coarsen(bpy.types.Operator):
         try:
             result = self._mc.coarsen(vertices, faces, n, progress=lambda stage, done:
                                       wm.progress_update(100 * done), **options)
-        except ValueError as e:
+        except Exception as e:  # a refused request, out of memory, the library's own error
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
         finally:
@@ -191,8 +191,9 @@ class OBJECT_OT_coarsen(bpy.types.Operator):
         wm = context.window_manager
         if event.type == "ESC":
             self._cancel.set()
-        if event.type != "TIMER":
             return {"RUNNING_MODAL"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}  # Blender goes on meanwhile
         wm.progress_update(100 * self._done[0])
         if self._thread.is_alive():
             return {"RUNNING_MODAL"}
@@ -204,6 +205,11 @@ class OBJECT_OT_coarsen(bpy.types.Operator):
             return {"CANCELLED"}
         if error is not None:
             self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        try:
+            self._obj.name
+        except ReferenceError:
+            self.report({"ERROR"}, "coarsen: the object was deleted during the run")
             return {"CANCELLED"}
         return self._finish(context, self._obj, self._outcome["result"])
 

@@ -382,6 +382,8 @@ def coarsen(vertices, faces, n, *, clusters=None, report=None, return_map=False,
         latest["now"] = (ffi.string(stage).decode(), done)
         return 1 if cancel.is_set() else 0
 
+    if progress is False:
+        progress = None
     bar = _Bar() if progress is True else None
     if bar is not None:
         progress = bar

@@ -15,10 +15,11 @@ def _program():
     bundled = getattr(_config, "PROGRAM", None)
     if bundled and os.access(bundled, os.X_OK):
         return bundled
-    found = shutil.which("meshcoarsen")
     this = os.path.realpath(sys.argv[0]) if sys.argv and sys.argv[0] else ""
-    if found and os.path.realpath(found) != this:
-        return found
+    for folder in os.environ.get("PATH", "").split(os.pathsep):
+        found = shutil.which("meshcoarsen", path=folder or ".")
+        if found and os.path.realpath(found) != this:  # not this command again
+            return found
     return None
 
 

@@ -323,7 +323,10 @@ static int contacts_relabel(const mco_pair_table *from, const uint32_t *map, uin
     if (!from->keys[i] || !from->counts[i]) continue;
     uint64_t pair = from->keys[i] - 1;
     uint32_t a = map[mco_pair_low(pair)], b = map[mco_pair_high(pair)];
-    if (a != b && !pair_add(to, a, b, (int)from->counts[i])) return 0;
+    if (a != b && !pair_add(to, a, b, (int)from->counts[i])) {
+      mco_pair_table_free(to);
+      return 0;
+    }
   }
   return 1;
 }
