@@ -9,6 +9,7 @@ option(MCO_WERROR "Treat warnings as errors" OFF)
 option(MCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCO_TSAN "Build with ThreadSanitizer (clang; the thread test: scripts/test.sh)" OFF)
 option(MCO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(MCO_CHECK_INCREMENTAL "Check every incremental check of the repairs against a full one (tests)" OFF)
 option(MCO_BENCH "Build the benchmark programs (needs libassimp-dev, libmeshoptimizer-dev, libcgal-dev)" OFF)
 # the tests only where this is the project built, not one used by another
 # (add_subdirectory, FetchContent: the libraries and their aliases only)
@@ -27,6 +28,10 @@ set(MCO_DATA_DIR "${CMAKE_BINARY_DIR}/data" CACHE PATH "The folder of the real m
 include(GNUInstallDirs)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+
+if(MCO_CHECK_INCREMENTAL)
+  add_compile_definitions(MCO_CHECK_INCREMENTAL)
+endif()
 
 # the same bytes from gcc and clang: arithmetic as written, no fused
 # multiply-add contraction (and no fast-math anywhere)

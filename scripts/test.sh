@@ -52,8 +52,9 @@ done
 rm -rf "$work"
 
 # The same bytes from a clang build as from the gcc one, and from 1, 2 and 4
-# threads.
-CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DMCO_WERROR=ON \
+# threads; the clang build checks every incremental check of the repairs
+# against a full one (a difference fails the run), as the sanitizers' does.
+CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DMCO_WERROR=ON -DMCO_CHECK_INCREMENTAL=ON \
   -DMCO_DATA_DIR="$data" >/dev/null
 cmake --build build-clang -j "$(nproc)" --target meshcoarsen
 tests/same_bytes.sh build/meshcoarsen build-clang/meshcoarsen "$data"
@@ -66,6 +67,7 @@ cmake --build build-tsan -j "$(nproc)" --target test_threads
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 build-tsan/tests/test_threads "$data"
 
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCO_SANITIZE=ON -DMCO_WERROR=ON \
+  -DMCO_CHECK_INCREMENTAL=ON \
   -DMCO_DATA_DIR="$data"
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -175,6 +175,30 @@ static mco_result dual_and_checks(const mco_work *w, uint32_t clusters, mco_plac
   return r;
 }
 
+#ifdef MCO_CHECK_INCREMENTAL
+/* In a build for the tests (-DMCO_CHECK_INCREMENTAL=ON): the incremental
+   check d against one from nothing of the same clusters, placement,
+   triangles and every mark; MCO_ERROR_INTERNAL (a bug) where they differ. */
+static mco_result check_against_full(const mco_work *w, uint32_t n, mco_placement placement,
+                                     const checked_dual *d) {
+  checked_dual e;
+  memset(&e, 0, sizeof e);
+  mco_coarsen_report scratch;
+  memset(&scratch, 0, sizeof scratch);
+  mco_result r = checked_dual_reserve(&e, n) ? MCO_OK : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK) r = dual_and_checks(w, n, placement, NULL, NULL, &e, &scratch);
+  if (r == MCO_OK && (e.bad_count != d->bad_count || e.triangles.size != d->triangles.size ||
+                      (e.triangles.size && memcmp(e.triangles.data, d->triangles.data,
+                                                  sizeof(uint32_t) * e.triangles.size)) ||
+                      memcmp(e.position, d->position, 3 * sizeof(double) * n) ||
+                      memcmp(e.bad, d->bad, n) || memcmp(e.cluster_bad, d->cluster_bad, n) ||
+                      memcmp(e.dual_bad, d->dual_bad, n) || memcmp(e.skipped, d->skipped, n)))
+    r = MCO_ERROR_INTERNAL;
+  checked_dual_free(&e);
+  return r;
+}
+#endif
+
 /* recheck[c] = 1 for every cluster that has a face whose cluster changed
    from `previous` (under its old label or its new one) or was one of
    those `merged` marks (optional), or a face beside one: those whose own
@@ -302,6 +326,9 @@ static mco_result repair_by_splits(const repair_job *job, checked_dual *checked,
       if (round > 0) mark_recheck(w, previous, clusters, NULL, recheck);
       r = dual_and_checks(w, clusters, job->placement, round > 0 ? previous : NULL,
                           round > 0 ? recheck : NULL, &d, job->rep);
+#ifdef MCO_CHECK_INCREMENTAL
+      if (r == MCO_OK && round > 0) r = check_against_full(w, clusters, job->placement, &d);
+#endif
     }
     if (r != MCO_OK || d.bad_count == 0) break;
     uint32_t chosen = 0, after = clusters;
@@ -495,6 +522,9 @@ static mco_result minimise_merged(const repair_job *job, mco_mesh *coarse, int *
   free(d.merged);
   d.merged = NULL;
   if (r == MCO_OK) r = dual_and_checks(w, n, job->placement, previous, recheck, &d, job->rep);
+#ifdef MCO_CHECK_INCREMENTAL
+  if (r == MCO_OK && follow) r = check_against_full(w, n, job->placement, &d);
+#endif
   free(previous);
   free(recheck);
   if (r == MCO_OK && d.bad_count == 0) {
