@@ -365,9 +365,11 @@ mco_result mco_dual_cache_relabel(mco_dual_cache *c, const mco_mesh *mesh, const
   for (size_t i = 0; i < polygons_before; ++i)
     vertex_update(t, cluster, cluster_count, c->polygons.data[i], c, dirty, &became);
   mco_vec_u32 *last = &c->last_triangles;
-  for (size_t i = 0; i < last->size; ++i) last->data[i] = map[last->data[i]];
-  for (size_t i = 0; i + 3 <= last->size; i += 3)
-    if (holds_merged(last->data + i, merged)) mark3(dirty, last->data + i);
+  for (size_t i = 0; i + 3 <= last->size; i += 3) {
+    uint32_t *x = last->data + i;
+    x[0] = map[x[0]], x[1] = map[x[1]], x[2] = map[x[2]];
+    if (holds_merged(x, merged)) mark3(dirty, x);
+  }
   polygons_tidy(c, polygons_before);
   for (uint32_t b = 0; dirty && b < cluster_count; ++b) dirty[b] |= merged[b];
   c->clusters = cluster_count;

@@ -118,6 +118,19 @@ typedef struct surface_job {
   double *position;
 } surface_job;
 
+/* The point of faces[b .. e) nearest `target` into out (the first face's
+   on a tie; out as it was where there is none). */
+static void nearest_on_faces(const mco_mesh *m, const uint32_t *faces, uint32_t b, uint32_t e,
+                             const double *target, double *out) {
+  double best = INFINITY;
+  for (uint32_t i = b; i < e; ++i) {
+    double q[3], d = mco_triangle_closest(target, mco_face_vertex(m, faces[i], 0),
+                                          mco_face_vertex(m, faces[i], 1),
+                                          mco_face_vertex(m, faces[i], 2), q);
+    if (d < best) best = d, memcpy(out, q, sizeof q);
+  }
+}
+
 /* Clusters [begin, end): the mass centroid of each one's faces, summed in
    face order, then the point of those faces nearest it (the first face's
    on a tie). */
@@ -136,15 +149,7 @@ static void surface_range(void *ctx, uint32_t begin, uint32_t end) {
       w += j->weight[f];
     }
     for (int k = 0; k < 3; ++k) z[k] /= w > 0 ? w : 1;
-    double best = INFINITY;
-    for (uint32_t i = b; i < e; ++i) {
-      const uint32_t *t = m->indices + 3 * (size_t)j->faces[i];
-      double q[3];
-      double d =
-          mco_triangle_closest(z, m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
-                               m->positions + 3 * (size_t)t[2], q);
-      if (d < best) best = d, memcpy(j->position + 3 * (size_t)c, q, sizeof q);
-    }
+    nearest_on_faces(m, j->faces, b, e, z, j->position + 3 * (size_t)c);
   }
 }
 
@@ -452,7 +457,6 @@ typedef struct relax_job {
    faces, into next (from position: the same for any order). */
 static void relax_range(void *ctx, uint32_t begin, uint32_t end) {
   const relax_job *j = (const relax_job *)ctx;
-  const mco_mesh *mesh = j->mesh;
   for (uint32_t c = begin; c < end; ++c) {
     double *p = j->next + 3 * (size_t)c;
     memcpy(p, j->position + 3 * (size_t)c, 3 * sizeof(double));
@@ -463,15 +467,7 @@ static void relax_range(void *ctx, uint32_t begin, uint32_t end) {
       for (int k = 0; k < 3; ++k) avg[k] += j->position[3 * (size_t)j->nb[i] + k];
     double target[3];
     for (int k = 0; k < 3; ++k) target[k] = p[k] + 0.25 * (avg[k] / (e - b) - p[k]);
-    double best = INFINITY;
-    for (uint32_t i = j->face_start[c]; i < j->face_start[c + 1]; ++i) {
-      const uint32_t *v = mesh->indices + 3 * (size_t)j->faces[i];
-      double q[3];
-      double d = mco_triangle_closest(target, mesh->positions + 3 * (size_t)v[0],
-                                      mesh->positions + 3 * (size_t)v[1],
-                                      mesh->positions + 3 * (size_t)v[2], q);
-      if (d < best) best = d, memcpy(p, q, sizeof q);
-    }
+    nearest_on_faces(j->mesh, j->faces, j->face_start[c], j->face_start[c + 1], target, p);
   }
 }
 

@@ -210,7 +210,7 @@ static void mark_recheck(const mco_work *w, const uint32_t *previous, uint32_t c
     uint32_t c = w->cluster[f], p = previous[f];
     if (c == p && !(merged && p < clusters && merged[p])) continue;
     if (c < clusters) recheck[c] = 1;
-    if (previous[f] < clusters) recheck[previous[f]] = 1;
+    if (p < clusters) recheck[p] = 1;
     for (uint32_t k = 0; k < 3; ++k) {
       uint32_t o = w->topo.opposite[3 * (size_t)f + k];
       if (o != MCO_NONE && w->cluster[o / 3] < clusters) recheck[w->cluster[o / 3]] = 1;

@@ -322,6 +322,11 @@ void mco_group_items(const uint32_t *group, uint32_t count, uint32_t groups, uin
    0 out of memory. */
 int mco_group_items_on(const uint32_t *group, uint32_t count, uint32_t groups, int threads,
                        uint32_t *start, uint32_t *items);
+/* A counting sort in parts, between counting and placing: counts[p *
+   stride + g] (part p's items of group g) becomes where part p's first
+   item of group g goes (after the earlier groups' items, then the earlier
+   parts'); start[g] where group g begins, start[groups] the total. */
+void mco_part_cursors(uint32_t *counts, int parts, uint32_t groups, size_t stride, uint32_t *start);
 
 /* ---- union-find over 32-bit ids ---- */
 uint32_t mco_uf_find(uint32_t *parent, uint32_t x);

@@ -93,6 +93,20 @@ static void group_part(void *ctx, int part, int parts) {
   }
 }
 
+void mco_part_cursors(uint32_t *counts, int parts, uint32_t groups, size_t stride,
+                      uint32_t *start) {
+  uint32_t total = 0;
+  for (uint32_t g = 0; g < groups; ++g) {
+    start[g] = total;
+    for (int p = 0; p < parts; ++p) {
+      uint32_t n = counts[(size_t)p * stride + g];
+      counts[(size_t)p * stride + g] = total;
+      total += n;
+    }
+  }
+  start[groups] = total;
+}
+
 /* Items a thread takes at least. */
 enum { GROUP_GRAIN = 65536 };
 
@@ -108,17 +122,7 @@ int mco_group_items_on(const uint32_t *group, uint32_t count, uint32_t groups, i
   if (!counts) return 0;
   group_job job = {group, count, groups, counts, items, 0};
   mco_parallel(parts, group_part, &job);
-  /* each part's cursor: after the earlier groups' items and its earlier parts' */
-  uint32_t total = 0;
-  for (uint32_t g = 0; g < groups; ++g) {
-    start[g] = total;
-    for (int p = 0; p < parts; ++p) {
-      uint32_t n = counts[(size_t)p * groups + g];
-      counts[(size_t)p * groups + g] = total;
-      total += n;
-    }
-  }
-  start[groups] = total;
+  mco_part_cursors(counts, parts, groups, groups, start);
   job.phase = 1;
   mco_parallel(parts, group_part, &job);
   free(counts);

@@ -22,9 +22,9 @@ typedef struct incidence_job {
 
 static void incidence_part(void *ctx, int part, int parts) {
   incidence_job *job = (incidence_job *)ctx;
-  size_t corners = (size_t)job->mesh->face_count * 3;
-  size_t begin = corners / 3 * (size_t)part / (size_t)parts * 3,
-         end = corners / 3 * (size_t)(part + 1) / (size_t)parts * 3;
+  uint32_t faces = job->mesh->face_count;
+  size_t begin = 3 * (size_t)mco_part_start(faces, part, parts),
+         end = 3 * (size_t)mco_part_start(faces, part + 1, parts);
   const uint32_t *idx = job->mesh->indices;
   uint32_t *cursor = job->counts + (size_t)part * ((size_t)job->mesh->vertex_count + 1);
   if (job->phase == 0) {
@@ -59,16 +59,7 @@ mco_result mco_incidence_build(const mco_mesh *mesh, mco_incidence *inc, int par
   incidence_job job = {mesh, inc, counts, 0};
   mco_parallel(parts, incidence_part, &job);
   /* offsets, and each part's cursor: after the earlier parts' corners of v */
-  uint32_t total = 0;
-  for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-    inc->offsets[v] = total;
-    for (int p = 0; p < parts; ++p) {
-      uint32_t n = counts[(size_t)p * stride + v];
-      counts[(size_t)p * stride + v] = total;
-      total += n;
-    }
-  }
-  inc->offsets[mesh->vertex_count] = total;
+  mco_part_cursors(counts, parts, mesh->vertex_count, stride, inc->offsets);
   job.phase = 1;
   mco_parallel(parts, incidence_part, &job);
   free(counts);
