@@ -55,13 +55,15 @@ static const char usage_head[] =
     "  demo OUT [--resolution R] [--seed S]\n"
     "      write the built-in test surface (genus 2, scan-like triangulation)\n"
     "  coarsen IN OUT -n N|P% [OPTIONS] [--clusters CLUSTERS.ply] [--report REPORT.html]\n"
-    "          [--json]\n"
+    "          [--json] [--progress-lines]\n"
     "      a mesh of exactly N vertices (or P% of the cleaned input's), manifold,\n"
     "      oriented like the input; --clusters also writes the clustered input with\n"
     "      each face's cluster and a colour per cluster; --report writes one\n"
     "      self-contained web page about the run: pictures of the input, the\n"
     "      clusters, the output and its distance to the input, histograms of angles,\n"
-    "      Q and valence, compare's measures and the run's figures. OPTIONS:\n";
+    "      Q and valence, compare's measures and the run's figures; --progress-lines\n"
+    "      writes \"progress DONE STAGE\" lines on stderr as the run goes (DONE from 0\n"
+    "      to 1, only forward: for a program that runs this one). OPTIONS:\n";
 static const char usage_tail[] =
     "  compare REFERENCE MESH [--json] [--samples N]\n"
     "      quality (Q, angles, valence), two-sided Hausdorff and RMS distance in % of\n"
@@ -438,7 +440,8 @@ static void on_interrupt(int signal_number) {
 }
 
 typedef struct progress_state {
-  int show; /* stderr is a terminal and not quiet */
+  int show;  /* stderr is a terminal and not quiet */
+  int lines; /* --progress-lines: "progress DONE STAGE" lines instead, for a program */
   int shown;
   double start;      /* when the run began (mco_seconds) */
   double last_shown; /* when the line was last written */
@@ -461,9 +464,14 @@ static void format_duration(double seconds, char *out, size_t size) {
    most ten times a second, or when the stage or percentage changes). */
 static int show_progress(void *user, const char *stage, double done) {
   progress_state *p = (progress_state *)user;
+  int percent = (int)(100 * done);
+  if (p->lines && (percent != p->last_percent || stage != p->last_stage || !p->shown)) {
+    fprintf(stderr, "progress %.4f %s\n", done, stage);
+    fflush(stderr);
+    p->shown = 1, p->last_percent = percent, p->last_stage = stage;
+  }
   if (!p->show) return interrupted != 0;
   double now = mco_seconds(), elapsed = now - p->start;
-  int percent = (int)(100 * done);
   if (p->shown && percent == p->last_percent && stage == p->last_stage && now - p->last_shown < 0.1)
     return interrupted != 0;
   char spent[32], left[48] = "";
@@ -522,6 +530,8 @@ static int parse_coarsen(int argc, char **argv, coarsen_run *run) {
       if (option->kind == MCO_OPTION_VERTICES) run->n_text = value;
     } else if (strcmp(a, "--json") == 0) {
       run->json = 1;
+    } else if (strcmp(a, "--progress-lines") == 0) {
+      run->progress.lines = 1;
     } else if (strcmp(a, "--clusters") == 0) {
       if (i + 1 >= argc) return usage_error("--clusters takes a .ply file");
       run->clusters_path = argv[++i];
@@ -575,7 +585,7 @@ static int check_outputs(const coarsen_run *run) {
 
 static int read_input(coarsen_run *run) {
   run->options.keep_clusters = run->clusters_path != NULL || run->report_path != NULL;
-  run->progress.show = !quiet && isatty(2);
+  run->progress.show = !quiet && !run->progress.lines && isatty(2);
   run->options.progress = show_progress;
   run->options.progress_user = &run->progress;
   signal(SIGINT, on_interrupt);
@@ -600,7 +610,7 @@ static int coarsen_input(coarsen_run *run) {
             ? mco_coarsen(&run->mesh, &run->options, &run->coarse, &run->report)
             : mco_coarsen_consume(&run->mesh, &run->options, &run->coarse, &run->report);
   if (!run->report_path) mco_mesh_free(&run->mesh);
-  if (run->progress.shown) fputc('\n', stderr);
+  if (run->progress.shown && run->progress.show) fputc('\n', stderr);
   run->t2 = mco_seconds();
   if (r == MCO_OK) return EXIT_OK;
   const mco_coarsen_report *report = &run->report;

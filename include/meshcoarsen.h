@@ -191,6 +191,14 @@ typedef struct mco_write_options {
 MCO_API mco_result mco_write(const char *path, const mco_mesh *mesh,
                              const mco_write_options *options, mco_error *error);
 
+/* Writes `mesh` into memory, the bytes mco_write would put in a file of
+   options->format (required: there is no path to tell it; gzip is refused
+   with MCO_ERROR_INVALID_ARGUMENT). On success *data holds the bytes
+   (release with mco_free) and *size their number; on failure *data is
+   NULL. */
+MCO_API mco_result mco_write_memory(const mco_mesh *mesh, const mco_write_options *options,
+                                    void **data, size_t *size, mco_error *error);
+
 /* ------------------------------------------------------------------------ */
 /* Statistics of a mesh as it is                                             */
 /* ------------------------------------------------------------------------ */

@@ -6,7 +6,9 @@
 # imports it from any directory (found through pkg-config).
 # Usage: scripts/setup.sh [--test]   (--test also installs what the tests
 # and the benchmarks need: clang for the fuzz targets, pytest, Chromium for
-# the report's test, the benchmarks' peers; and builds the benchmarks)
+# the report's and the web page's tests, Blender, emscripten, Node.js, npm
+# and TypeScript for the npm package, the benchmarks' peers; and builds the
+# benchmarks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,7 +17,9 @@ packages=(build-essential cmake pkg-config zlib1g-dev python3
 for arg in "$@"; do
   [ "$arg" = "--test" ] && packages+=(clang libclang-rt-14-dev python3-pytest chromium
     python3-venv python3-pip python3-setuptools python3-wheel python3-tqdm blender
-    g++ libassimp-dev assimp-utils libmeshoptimizer-dev libcgal-dev)
+    g++ libassimp-dev assimp-utils libmeshoptimizer-dev libcgal-dev emscripten node-typescript)
+  # npm comes with Debian's nodejs as its own package, inside other builds of nodejs
+  [ "$arg" = "--test" ] && ! command -v npm > /dev/null && packages+=(npm)
 done
 missing=()
 for p in "${packages[@]}"; do

@@ -86,6 +86,14 @@ if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
 
+# the npm package (WebAssembly, built with emscripten apart from this build)
+# from Node, its declarations through tsc, and its page in headless Chromium
+if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
+  add_test(NAME web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_test.sh ${CMAKE_BINARY_DIR}
+           ${MCO_DATA_DIR})
+  set_tests_properties(web PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED meshes LABELS web)
+endif()
+
 # the stages on real meshes (DATA_DIR/meshes)
 foreach(module refine init minimise dual)
   add_executable(test_${module} test_${module}.c)

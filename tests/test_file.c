@@ -100,7 +100,67 @@ static void test_writers_round_trip_and_replace_atomically(void) {
   mco_mesh_free(&m);
 }
 
+/* mco_write_memory gives the bytes mco_write puts in the file, for each
+   format; refuses gzip, a missing format and a bad index */
+static void test_write_memory(void) {
+  char dir[] = "/tmp/mco-test-XXXXXX";
+  CHECK(mkdtemp(dir) != NULL);
+  mco_mesh m;
+  make_torus_tube(2, 1, 10, 6, &m);
+  m.positions[0] = 0.1;
+  const char *names[] = {"t.ply", "t.obj", "t.off", "t.stl"};
+  for (int i = 0; i < 4; ++i) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    mco_error e;
+    mco_write_options opt = {(mco_format)(MCO_FORMAT_PLY + i), 0, 0, NULL};
+    CHECK(mco_write(path, &m, &opt, &e) == MCO_OK);
+    void *data = NULL;
+    size_t size = 0;
+    CHECK(mco_write_memory(&m, &opt, &data, &size, &e) == MCO_OK);
+    FILE *f = fopen(path, "rb");
+    CHECK(f != NULL);
+    char *file = (char *)malloc(size + 1);
+    size_t got = f ? fread(file, 1, size + 1, f) : 0;
+    if (f) fclose(f);
+    CHECK(got == size && memcmp(file, data, size) == 0);
+    free(file);
+    mco_free(data);
+  }
+  mco_error e;
+  void *data = (void *)1;
+  size_t size = 7;
+  mco_write_options gz = {MCO_FORMAT_PLY, 0, 1, NULL};
+  CHECK(mco_write_memory(&m, &gz, &data, &size, &e) == MCO_ERROR_INVALID_ARGUMENT);
+  CHECK(data == NULL && size == 0);
+  CHECK(mco_write_memory(&m, NULL, &data, &size, &e) == MCO_ERROR_UNKNOWN_FORMAT);
+  mco_write_options ply = {MCO_FORMAT_PLY, 0, 0, NULL};
+  m.indices[4] = m.vertex_count;
+  CHECK(mco_write_memory(&m, &ply, &data, &size, &e) == MCO_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(e.message, "face 1 uses vertex") != NULL);
+  m.indices[4] = 0;
+  /* bigger than the first buffer (64 KiB): the buffer grows */
+  mco_mesh big;
+  make_torus_tube(2, 1, 200, 100, &big);
+  mco_write_options obj = {MCO_FORMAT_OBJ, 0, 0, NULL};
+  CHECK(mco_write_memory(&big, &obj, &data, &size, &e) == MCO_OK);
+  mco_mesh back;
+  CHECK(size > 1000000 &&
+        mco_read_memory(data, size, MCO_FORMAT_OBJ, 0, "big", &back, &e) == MCO_OK);
+  CHECK(back.vertex_count == big.vertex_count &&
+        memcmp(back.positions, big.positions, 3 * 8 * (size_t)big.vertex_count) == 0 &&
+        memcmp(back.indices, big.indices, 3 * 4 * (size_t)big.face_count) == 0);
+  mco_free(data);
+  mco_mesh_free(&back);
+  mco_mesh_free(&big);
+  mco_mesh_free(&m);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  CHECK(system(cmd) == 0);
+}
+
 int main(void) {
+  RUN(test_write_memory);
   RUN(test_gzip_input);
   RUN(test_format_detection);
   RUN(test_writers_round_trip_and_replace_atomically);

@@ -12,7 +12,8 @@
  * cosines before and after, a flip that would turn a triangle over is
  * refused); mco_corner_cosine and mco_corner_angle, with the edges of no
  * length the header documents; and the small inlines (area, normal,
- * distances, centroid, half-edge length, cluster diameter).
+ * distances, centroid, half-edge length, cluster diameter); mco_log and
+ * mco_exp against the C library's.
  */
 #include "check.h"
 #include "fixtures.h"
@@ -422,7 +423,32 @@ static void test_inlines(void) {
   CHECK(mco_cluster_diameter(5, 0) == 0);
 }
 
+/* mco_log and mco_exp: within 5 units in the last place of the C
+   library's over the whole normal range, exact where they must be, the C
+   library's at the edges (0, negative, infinite, NaN, underflow) */
+static void test_log_exp(void) {
+  uint64_t state = 12345;
+  double worst_log = 0, worst_exp = 0;
+  for (int i = 0; i < 200000; ++i) {
+    double u = (double)(mco_splitmix_next(&state) >> 11) / 9007199254740992.0;
+    double x = exp((u - 0.5) * 1400), y = (u - 0.5) * 1410;
+    double l = log(x), ml = mco_log(x);
+    if (l != 0)
+      worst_log = fmax(worst_log, fabs(ml - l) / (nextafter(fabs(l), INFINITY) - fabs(l)));
+    double ex = exp(y), me = mco_exp(y);
+    if (ex > 0 && isfinite(ex))
+      worst_exp = fmax(worst_exp, fabs(me - ex) / (nextafter(ex, INFINITY) - ex));
+  }
+  CHECK(worst_log <= 5 && worst_exp <= 5);
+  CHECK(mco_log(1) == 0 && mco_exp(0) == 1 && mco_log(2) == log(2) && mco_log(0.5) == -log(2));
+  CHECK(mco_log(0) == -INFINITY && isnan(mco_log(-1)) && mco_log(INFINITY) == INFINITY);
+  CHECK(isnan(mco_log(NAN)) && isnan(mco_exp(NAN)));
+  CHECK(mco_exp(-INFINITY) == 0 && mco_exp(INFINITY) == INFINITY && mco_exp(1000) == INFINITY);
+  CHECK(mco_exp(-800) == exp(-800));
+}
+
 int main(void) {
+  RUN(test_log_exp);
   RUN(test_triangle_closest);
   RUN(test_triangle_closest_random);
   RUN(test_segment_closest);

@@ -52,9 +52,46 @@ def _arguments(options):
     return args
 
 
-def coarsen_file(path, outdir, n_text, args, timeout=None, program=None):
+def _run_with_progress(command, timeout, on_progress):
+    """subprocess.run of the program with --progress-lines: each of its
+    "progress DONE STAGE" lines on stderr goes to on_progress(done, stage)
+    as it comes, the rest of stderr is kept."""
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    out, rest, fired = [], [], []
+
+    def stop():
+        fired.append(True)
+        proc.kill()
+
+    reader = threading.Thread(target=lambda: out.append(proc.stdout.read()), daemon=True)
+    reader.start()
+    timer = threading.Timer(timeout, stop) if timeout else None
+    if timer:
+        timer.start()
+    try:
+        for text in proc.stderr:
+            words = text.split()
+            if len(words) == 3 and words[0] == "progress":
+                on_progress(float(words[1]), words[2])
+            else:
+                rest.append(text)
+    except BaseException:
+        proc.kill()
+        raise
+    finally:
+        proc.wait()
+        reader.join()
+        if timer:
+            timer.cancel()
+    if fired:
+        raise subprocess.TimeoutExpired(command, timeout)
+    return subprocess.CompletedProcess(command, proc.returncode, "".join(out), "".join(rest))
+
+
+def coarsen_file(path, outdir, n_text, args, timeout=None, program=None, on_progress=None):
     """One file: the program run on it, its report as a dict (the log's
-    line). Never raises for a bad file."""
+    line). Never raises for a bad file. With `on_progress`, it is called
+    with (done, stage) as the program's run goes on, done from 0 to 1."""
     program = program or _program()
     output = os.path.join(outdir, os.path.basename(path))
     line = {"input": path, "output": output, "n_asked": n_text, "arguments": list(args)}
@@ -66,7 +103,10 @@ def coarsen_file(path, outdir, n_text, args, timeout=None, program=None):
     start = time.monotonic()
     command = [program, "coarsen", path, output, "-n", n_text, "--json", "-q"] + list(args)
     try:
-        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+        if on_progress is None:
+            done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+        else:
+            done = _run_with_progress(command + ["--progress-lines"], timeout, on_progress)
     except subprocess.TimeoutExpired:
         line.update(status="timeout", error="stopped after %g s" % timeout, seconds=time.monotonic() - start)
         return line
@@ -132,13 +172,17 @@ def _done(outdir, n_text, args):
     return done
 
 
-def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None, **options):
+def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None, file_progress=None,
+          **options):
     """Coarsens every file of `paths` into `outdir`: one dict per file (the
     log's lines, in the order of `paths`), "status" "ok", "skipped" (done
     before), "error" or "timeout". Never raises for a bad file. With a Dask
     distributed `client`, the files run on its workers (each needs the
     program installed); else on `jobs` processes of this machine (default:
-    its cores). `progress(done, total, line)` is called after each file."""
+    its cores). `progress(done, total, line)` is called after each file;
+    `file_progress(path, done, stage)` as each file's run goes on (the path
+    as given, done from 0 to 1, only forward), from the threads that run
+    the files (on this machine only: not with a Dask client)."""
     n_text = _options.n_text(n)
     _options.set_option(ffi.new("mco_coarsen_options *"), "n", n_text)  # checked before any file
     args = _arguments(options)
@@ -200,7 +244,13 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
             program = _program()
             workers = jobs or os.cpu_count() or 1
             with ThreadPoolExecutor(max_workers=workers) as pool:
-                futures = {pool.submit(coarsen_file, absolute[i], outdir, n_text, args, timeout, program): i
+                def watcher(i):
+                    if file_progress is None:
+                        return None
+                    return lambda done, stage: file_progress(paths[i], done, stage)
+
+                futures = {pool.submit(coarsen_file, absolute[i], outdir, n_text, args, timeout, program,
+                                       watcher(i)): i
                            for i in todo}
                 for future in as_completed(futures):
                     record(futures[future], future.result())
@@ -209,13 +259,39 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     return results
 
 
-def _bar(done, total, line):
-    width = 30
-    filled = width * done // max(total, 1)
-    status = line.get("status", "")
-    sys.stderr.write("\rmeshcoarsen batch [%s%s] %d/%d %s %-40.40s" % (
-        "#" * filled, "." * (width - filled), done, total, status, os.path.basename(line.get("input", ""))))
-    sys.stderr.flush()
+class _Bar:
+    """The terminal's line: the share of the whole batch done (the files
+    finished and the shares of those running), the files finished of all,
+    and the running files with their own shares; written again in place, at
+    most ten times a second but at once when a file ends."""
+
+    def __init__(self, total, stream=None):
+        self.total, self.finished, self.running = total, 0, {}
+        self.stream = stream or sys.stderr
+        self.lock, self.last = threading.Lock(), 0.0
+
+    def file(self, path, done, stage):
+        with self.lock:
+            self.running[path] = done
+            self._show(False)
+
+    def ended(self, done, total, line):
+        with self.lock:
+            self.running.pop(line.get("input"), None)
+            self.finished = done
+            self._show(True)
+
+    def _show(self, now):
+        if not now and time.monotonic() - self.last < 0.1:
+            return
+        self.last = time.monotonic()
+        share = min(1.0, (self.finished + sum(self.running.values())) / max(self.total, 1))
+        width = 24
+        filled = int(width * share)
+        files = " ".join("%s %d%%" % (os.path.basename(p), int(100 * d)) for p, d in list(self.running.items())[:3])
+        self.stream.write("\rmeshcoarsen batch [%s%s] %3d%% %d/%d done  %-50.50s" % (
+            "#" * filled, "." * (width - filled), int(100 * share), self.finished, self.total, files))
+        self.stream.flush()
 
 
 def _usage():
@@ -280,7 +356,9 @@ def main(argv=None):
         return 2
     show = not quiet and sys.stderr.isatty()
     try:
-        lines = batch(inputs, outdir, n, jobs=jobs, timeout=timeout, progress=_bar if show else None, **options)
+        bar = _Bar(len(inputs)) if show else None
+        lines = batch(inputs, outdir, n, jobs=jobs, timeout=timeout, progress=bar and bar.ended,
+                      file_progress=bar and bar.file, **options)
     except (ValueError, OSError) as e:
         sys.stderr.write("meshcoarsen batch: %s\n" % e)
         return 2

@@ -254,7 +254,7 @@ mco_result mco_adapt_weights(const mco_mesh *mesh, const mco_topology *topology,
     for (uint32_t f = 0; f < F; ++f) {
       uint32_t c = cluster[f];
       if (c >= cluster_count || !(h[c] > 0) || !isfinite(h[c])) continue;
-      double lh = log(h[c]), a = weight[f];
+      double lh = mco_log(h[c]), a = weight[f];
       for (int k = 0; k < 3; ++k) {
         uint32_t v = mesh->indices[3 * (size_t)f + (size_t)k];
         vertex_log[v] += a * lh;
@@ -283,7 +283,7 @@ mco_result mco_adapt_weights(const mco_mesh *mesh, const mco_topology *topology,
       if (cluster[f] >= cluster_count) continue;
       uint32_t k = topology->face_component[f];
       before[k] += weight[f];
-      weight[f] *= exp(-4 * face_log[f]);
+      weight[f] *= mco_exp(-4 * face_log[f]);
       after[k] += weight[f];
     }
     for (uint32_t f = 0; f < F; ++f) {

@@ -153,6 +153,13 @@ int mco_flip_geometry(const double *u, const double *v, const double *x, const d
    (geometry.c). */
 double mco_segment_closest(const double *p, const double *a, const double *b, double *q);
 
+/* log x and e^x to within 5 units in the last place, by additions,
+   multiplications and divisions only: the same bits on every machine and C
+   library (glibc picks its own variants by processor, and the WebAssembly
+   build has musl's), where the stages' decisions depend on them. */
+double mco_log(double x);
+double mco_exp(double x);
+
 /* The position of corner k of face f of mesh m. */
 static inline const double *mco_face_vertex(const mco_mesh *m, uint32_t f, int k) {
   return m->positions + 3 * (size_t)m->indices[3 * (size_t)f + (size_t)k];

@@ -1,7 +1,7 @@
 /*
  * Geometry kernels every stage uses: the closest point of a triangle and of
- * a segment, a triangle's shape (Q and smallest angle), and the geometry of
- * an edge flip.
+ * a segment, a triangle's shape (Q and smallest angle), the geometry of
+ * an edge flip, and log and exp by plain arithmetic.
  */
 #include "common/common.h"
 
@@ -103,4 +103,29 @@ double mco_segment_closest(const double *p, const double *a, const double *b, do
   double e = 0;
   for (int k = 0; k < 3; ++k) q[k] = a[k] + s * d[k], e += (p[k] - q[k]) * (p[k] - q[k]);
   return e;
+}
+
+/* ln 2 in two parts, the first with its low bits zero, so that e ln 2 is
+   exact in its first part (fdlibm's split) */
+#define LN2_HI 6.93147180369123816490e-01
+#define LN2_LO 1.90821492927058770002e-10
+
+double mco_log(double x) {
+  if (!(x > 0) || isinf(x)) return log(x); /* 0, negative, infinite, NaN: as the C library */
+  int e;
+  double m = frexp(x, &e); /* exact: x = m 2^e, m in [1/2, 1) */
+  if (m < 0.70710678118654752440) m *= 2, --e;
+  /* log m = 2 atanh s, s = (m - 1) / (m + 1), |s| < 0.172: s^29 / 29 < 1e-23 */
+  double s = (m - 1) / (m + 1), s2 = s * s, term = s, sum = 0;
+  for (int k = 1; k <= 27; k += 2, term *= s2) sum += term / k;
+  return e * LN2_HI + (e * LN2_LO + 2 * sum);
+}
+
+double mco_exp(double x) {
+  if (!(x > -708 && x < 709)) return exp(x); /* below the normal range, overflow, NaN */
+  double k = floor(x / (LN2_HI + LN2_LO) + 0.5);
+  double r = (x - k * LN2_HI) - k * LN2_LO; /* |r| < 0.347: r^18 / 18! < 1e-23 */
+  double term = 1, sum = 1;
+  for (int i = 1; i <= 17; ++i) term *= r / i, sum += term;
+  return ldexp(sum, (int)k); /* exact */
 }

@@ -2,7 +2,8 @@
  * File access for every format: tells the format from the extension, loads
  * a file (inflating gzip with zlib, growing the buffer as decoded data
  * arrives), hands the bytes to the format's reader, and writes a mesh in the
- * format of its path through the atomic writer (output.c).
+ * format of its path through the atomic writer (output.c), or into memory.
+ * Built with MCO_NO_ZLIB (the WebAssembly build), a gzip stream is refused.
  */
 #define _GNU_SOURCE
 #include "io/io.h"
@@ -13,7 +14,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifndef MCO_NO_ZLIB
 #include <zlib.h>
+#endif
 
 static int ends_with_ci(const char *s, size_t len, const char *suffix) {
   size_t n = strlen(suffix);
@@ -53,6 +56,14 @@ const char *mco_format_name(mco_format format) {
 
 /* ---- reading ---- */
 
+#ifdef MCO_NO_ZLIB
+static mco_result inflate_all(const uint8_t *data, size_t size, const char *name, uint8_t **out,
+                              size_t *out_size, mco_error *error) {
+  (void)data, (void)size, (void)out, (void)out_size;
+  return mco_fail(error, MCO_ERROR_PARSE, name, 0, 0,
+                  "a gzip stream, and this build has no zlib: decompress it first");
+}
+#else
 static mco_result inflate_all(const uint8_t *data, size_t size, const char *name, uint8_t **out,
                               size_t *out_size, mco_error *error) {
   z_stream z;
@@ -134,6 +145,7 @@ static mco_result inflate_all(const uint8_t *data, size_t size, const char *name
   *out_size = used;
   return MCO_OK;
 }
+#endif
 
 /* The format's reader; with `labels`, the PLY reader that also keeps the
    face property `label_name` (other formats have none). */
@@ -309,27 +321,59 @@ static mco_result write_mesh_body(mco_out *out, void *ctx) {
   }
 }
 
-mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
-                     mco_error *error) {
-  mco_error_clear(error, path);
-  mco_write_options opts;
-  memset(&opts, 0, sizeof opts);
-  if (options) opts = *options;
-  if (!path || !mesh || (mesh->vertex_count && !mesh->positions) ||
-      (mesh->face_count && !mesh->indices))
-    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path or no mesh");
-  int gzipped = 0;
-  mco_format from_path = mco_format_from_path(path, &gzipped);
-  mco_format format = opts.format ? opts.format : from_path;
-  if (format == MCO_FORMAT_UNKNOWN || format > MCO_FORMAT_STL)
-    return mco_fail(error, MCO_ERROR_UNKNOWN_FORMAT, path, 0, -1,
-                    "unknown output format (expected .ply, .obj, .off or .stl, optionally .gz)");
-  if (opts.gzip) gzipped = opts.gzip > 0;
+/* Checks a mesh to write and tells its format and compression, from the
+   options, else from `path` (when given). */
+static mco_result write_request(const char *path, const mco_mesh *mesh,
+                                const mco_write_options *options, mco_write_options *opts,
+                                mco_format *format, int *gzipped, mco_error *error) {
+  memset(opts, 0, sizeof *opts);
+  if (options) *opts = *options;
+  if (!mesh || (mesh->vertex_count && !mesh->positions) || (mesh->face_count && !mesh->indices))
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no mesh");
+  *gzipped = 0;
+  mco_format from_path = path ? mco_format_from_path(path, gzipped) : MCO_FORMAT_UNKNOWN;
+  *format = opts->format ? opts->format : from_path;
+  if (*format == MCO_FORMAT_UNKNOWN || *format > MCO_FORMAT_STL)
+    return mco_fail(
+        error, MCO_ERROR_UNKNOWN_FORMAT, path, 0, -1,
+        path ? "unknown output format (expected .ply, .obj, .off or .stl, optionally .gz)"
+             : "no output format given (options.format)");
+  if (opts->gzip) *gzipped = opts->gzip > 0;
   for (size_t i = 0; i < (size_t)mesh->face_count * 3; ++i)
     if (mesh->indices[i] >= mesh->vertex_count)
       return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
                       "face %zu uses vertex %u of %u", i / 3, mesh->indices[i], mesh->vertex_count);
+  return MCO_OK;
+}
 
+mco_result mco_write(const char *path, const mco_mesh *mesh, const mco_write_options *options,
+                     mco_error *error) {
+  mco_error_clear(error, path);
+  if (!path) return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1, "no path");
+  mco_write_options opts;
+  mco_format format = MCO_FORMAT_UNKNOWN;
+  int gzipped = 0;
+  mco_result r = write_request(path, mesh, options, &opts, &format, &gzipped, error);
+  if (r != MCO_OK) return r;
   mesh_body b = {mesh, &opts, format};
   return mco_write_atomically(path, gzipped, write_mesh_body, &b, error);
+}
+
+mco_result mco_write_memory(const mco_mesh *mesh, const mco_write_options *options, void **data,
+                            size_t *size, mco_error *error) {
+  mco_error_clear(error, NULL);
+  if (!data || !size)
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, NULL, 0, -1, "no place for the bytes");
+  *data = NULL;
+  *size = 0;
+  mco_write_options opts;
+  mco_format format = MCO_FORMAT_UNKNOWN;
+  int gzipped = 0;
+  mco_result r = write_request(NULL, mesh, options, &opts, &format, &gzipped, error);
+  if (r == MCO_OK && gzipped)
+    r = mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, NULL, 0, -1,
+                 "gzip is written to files only (mco_write)");
+  if (r != MCO_OK) return r;
+  mesh_body b = {mesh, &opts, format};
+  return mco_write_to_memory(NULL, write_mesh_body, &b, data, size, error);
 }

@@ -82,6 +82,10 @@ void mco_out_positions(mco_out *out, const mco_mesh *mesh, const char *prefix, i
 mco_result mco_write_atomically(const char *path, int gzipped,
                                 mco_result (*body)(mco_out *out, void *ctx), void *ctx,
                                 mco_error *error);
+/* body() into a buffer of memory that grows: on success *data (released with
+   free) and *size hold what it wrote; `name` is for the error. */
+mco_result mco_write_to_memory(const char *name, mco_result (*body)(mco_out *out, void *ctx),
+                               void *ctx, void **data, size_t *size, mco_error *error);
 /* mco_write_atomically of `size` bytes as they are. */
 mco_result mco_write_bytes_atomically(const char *path, const void *data, size_t size,
                                       mco_error *error);

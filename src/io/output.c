@@ -2,7 +2,9 @@
  * Writing: a buffered output stream (gzip-compressing when asked) that keeps
  * the first failure, and the atomic writer: a temporary file beside the
  * target, renamed into place only when everything was written and flushed,
- * so that a failed write leaves no file and never clobbers one.
+ * so that a failed write leaves no file and never clobbers one; or the
+ * same stream into a growing buffer in memory (mco_write_memory). Built with
+ * MCO_NO_ZLIB (the WebAssembly build), gzip is refused.
  */
 #define _GNU_SOURCE
 #include "io/io.h"
@@ -16,11 +18,16 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+#ifndef MCO_NO_ZLIB
 #include <zlib.h>
+#endif
 
 struct mco_out {
   int fd;
+#ifndef MCO_NO_ZLIB
   gzFile gz;
+#endif
+  int in_memory; /* the buffer grows and is the result: nothing is flushed */
   uint8_t *buf;
   size_t used, capacity;
   int failed;
@@ -32,6 +39,7 @@ static void out_flush(mco_out *out) {
     out->used = 0;
     return;
   }
+#ifndef MCO_NO_ZLIB
   if (out->gz) {
     size_t done = 0;
     while (done < out->used) {
@@ -44,7 +52,9 @@ static void out_flush(mco_out *out) {
       }
       done += (size_t)n;
     }
-  } else {
+  } else
+#endif
+  {
     size_t done = 0;
     while (done < out->used) {
       ssize_t n = write(out->fd, out->buf + done, out->used - done);
@@ -60,6 +70,18 @@ static void out_flush(mco_out *out) {
   out->used = 0;
 }
 
+/* In memory: twice the room, or the stream fails (out of memory). */
+static void out_grow(mco_out *out) {
+  uint8_t *grown = (uint8_t *)mco_realloc_array(out->buf, out->capacity, 2);
+  if (!grown) {
+    out->failed = 1;
+    out->saved_errno = ENOMEM;
+    return;
+  }
+  out->buf = grown;
+  out->capacity *= 2;
+}
+
 void mco_out_write(mco_out *out, const void *data, size_t size) {
   const uint8_t *p = (const uint8_t *)data;
   while (size && !out->failed) {
@@ -69,7 +91,7 @@ void mco_out_write(mco_out *out, const void *data, size_t size) {
     out->used += n;
     p += n;
     size -= n;
-    if (out->used == out->capacity) out_flush(out);
+    if (out->used == out->capacity) out->in_memory ? out_grow(out) : out_flush(out);
   }
 }
 
@@ -130,9 +152,41 @@ static int create_temp(char *temp) {
   return -1;
 }
 
+#ifdef MCO_NO_ZLIB
+static mco_result out_start_gzip(mco_out *out) {
+  (void)out;
+  return MCO_ERROR_INVALID_ARGUMENT; /* refused before: see mco_write_atomically */
+}
+static int out_end_gzip(mco_out *out) {
+  (void)out;
+  return 0;
+}
+#else
+/* The stream compresses from here on, into a duplicate of its descriptor
+   (closed by gzclose, so the file's own stays for fsync and close). */
+static mco_result out_start_gzip(mco_out *out) {
+  int dup_fd = dup(out->fd);
+  out->gz = dup_fd >= 0 ? gzdopen(dup_fd, "wb6") : NULL;
+  if (out->gz) return MCO_OK;
+  if (dup_fd >= 0) close(dup_fd);
+  return MCO_ERROR_OUT_OF_MEMORY;
+}
+/* Ends the compressed stream; nonzero when it could not be completed. */
+static int out_end_gzip(mco_out *out) {
+  int failed = out->gz && gzclose(out->gz) != Z_OK;
+  out->gz = NULL;
+  return failed;
+}
+#endif
+
 mco_result mco_write_atomically(const char *path, int gzipped,
                                 mco_result (*body)(mco_out *out, void *ctx), void *ctx,
                                 mco_error *error) {
+#ifdef MCO_NO_ZLIB
+  if (gzipped)
+    return mco_fail(error, MCO_ERROR_INVALID_ARGUMENT, path, 0, -1,
+                    "cannot compress: this build has no zlib");
+#endif
   size_t len = strlen(path);
   char *temp = (char *)malloc(len + 16);
   if (!temp) return mco_fail(error, MCO_ERROR_OUT_OF_MEMORY, path, 0, -1, "out of memory");
@@ -154,22 +208,14 @@ mco_result mco_write_atomically(const char *path, int gzipped,
   out.buf = (uint8_t *)malloc(out.capacity);
   mco_result r = MCO_OK;
   if (!out.buf) r = MCO_ERROR_OUT_OF_MEMORY;
-  if (r == MCO_OK && gzipped) {
-    int dup_fd = dup(fd);
-    out.gz = dup_fd >= 0 ? gzdopen(dup_fd, "wb6") : NULL;
-    if (!out.gz) {
-      if (dup_fd >= 0) close(dup_fd);
-      r = MCO_ERROR_OUT_OF_MEMORY;
-    }
-  }
+  if (r == MCO_OK && gzipped) r = out_start_gzip(&out);
   if (r == MCO_OK) {
     r = body(&out, ctx);
     out_flush(&out);
-    if (out.gz && gzclose(out.gz) != Z_OK && !out.failed) {
+    if (out_end_gzip(&out) != 0 && !out.failed) {
       out.failed = 1;
       out.saved_errno = EIO;
     }
-    out.gz = NULL;
     if (r == MCO_OK && out.failed) r = MCO_ERROR_WRITE;
   }
   if (r == MCO_OK && fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
@@ -195,6 +241,25 @@ mco_result mco_write_atomically(const char *path, int gzipped,
   free(out.buf);
   free(temp);
   return r;
+}
+
+mco_result mco_write_to_memory(const char *name, mco_result (*body)(mco_out *out, void *ctx),
+                               void *ctx, void **data, size_t *size, mco_error *error) {
+  mco_out out;
+  memset(&out, 0, sizeof out);
+  out.fd = -1;
+  out.in_memory = 1;
+  out.capacity = (size_t)1 << 16;
+  out.buf = (uint8_t *)malloc(out.capacity);
+  mco_result r = out.buf ? body(&out, ctx) : MCO_ERROR_OUT_OF_MEMORY;
+  if (r == MCO_OK && out.failed) r = MCO_ERROR_OUT_OF_MEMORY; /* only growing fails */
+  if (r != MCO_OK) {
+    free(out.buf);
+    return mco_fail(error, r, name, 0, -1, "%s", mco_result_string(r));
+  }
+  *data = out.buf;
+  *size = out.used;
+  return MCO_OK;
 }
 
 typedef struct bytes_body {

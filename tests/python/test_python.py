@@ -8,6 +8,7 @@ scripts/meshes.py assembles, by default build/data of the repository) or, on an 
 system, with `python3 -m pytest tests/python`."""
 
 import _thread
+import io
 import json
 import multiprocessing
 import os
@@ -503,6 +504,38 @@ def test_batch_program_and_function(tmp_path, batch_inputs):
     good = [p for p in batch_inputs if "broken" not in p]
     again = subprocess.run([PROGRAM, "batch", *good, "-o", str(outdir), "-n", "5%", "-q"], capture_output=True, text=True)
     assert again.returncode == 0 and again.stderr == ""
+
+
+def test_batch_progress_per_file_and_overall(tmp_path, batch_inputs):
+    seen, ended = {}, []
+    lock = threading.Lock()
+
+    def file_progress(path, done, stage):
+        with lock:
+            seen.setdefault(path, []).append((done, stage))
+
+    lines = mc.batch(batch_inputs, tmp_path / "out", 0.05, jobs=2, file_progress=file_progress,
+                     progress=lambda done, total, line: ended.append((done, total, line["input"])))
+    good = [p for p in batch_inputs if "broken" not in p]
+    assert [line["status"] == "ok" for line in lines] == ["broken" not in p for p in batch_inputs]
+    for path in good:  # each file's own shares, only forward, to 1
+        shares = [done for done, _ in seen[path]]
+        assert len(shares) > 5 and shares == sorted(shares) and shares[-1] == 1.0, shares
+        assert {stage for _, stage in seen[path]} >= {"clean", "init", "optimize"}
+    assert "broken.ply" not in " ".join(seen)  # it fails before its coarsening starts
+    assert sorted(done for done, _, _ in ended) == [1, 2, 3, 4] and {t for _, t, _ in ended} == {4}
+    # the terminal's line: overall share, files done, the running files' own
+    out = io.StringIO()
+    bar = mc._batch._Bar(2, out)
+    bar.file("a.ply", 0.5, "init")
+    bar.ended(1, 2, {"input": "b.ply"})
+    assert " 75% 1/2 done  a.ply 50%" in out.getvalue(), out.getvalue()
+    bar.ended(2, 2, {"input": "a.ply"})
+    assert out.getvalue().split("\r")[-1].startswith("meshcoarsen batch [" + "#" * 24 + "] 100% 2/2 done")
+    # a timeout still stops a run whose progress is read
+    big = mesh_path("dragon")
+    slow = mc.batch([big], tmp_path / "slow", 20000, timeout=0.5, file_progress=lambda *a: None)
+    assert slow[0]["status"] == "timeout"
 
 
 def test_batch_redoes_what_other_options_made(tmp_path, batch_inputs):

@@ -1,0 +1,183 @@
+// The page (web/demo) in headless Chromium, driven through the DevTools
+// protocol over a pipe (no package needed): served from a local folder, a
+// mesh file set on its file input, n typed, Coarsen clicked; checks exactly
+// n vertices out, both pictures drawn, the page responsive while the worker
+// works (frames keep coming), the downloaded PLY (read back by the program:
+// exactly n vertices, manifold), an n out of range reported with the
+// library's message, and Cancel stopping a run, after which a run works.
+//
+//   node tests/web_page_test.mjs PACKAGE_DIR MESH N PROGRAM OUT_DIR
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import http from 'node:http';
+import path from 'node:path';
+
+const [pkgArg, mesh, nText, program, outDir] = process.argv.slice(2);
+const pkg = path.resolve(pkgArg);
+const n = Number(nText);
+let failures = 0;
+function check(what, ok, detail = '') {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}${ok || !detail ? '' : ': ' + detail}`);
+  if (!ok) failures++;
+}
+
+// the package's folder, served as it would be from any static server
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
+const server = http.createServer((request, response) => {
+  const file = path.join(pkg, decodeURIComponent(new URL(request.url, 'http://x').pathname));
+  if (!file.startsWith(path.resolve(pkg)) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
+    response.writeHead(404);
+    response.end();
+    return;
+  }
+  response.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
+  fs.createReadStream(file).pipe(response);
+});
+await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+const page = `http://127.0.0.1:${server.address().port}/demo/index.html`;
+
+const chromium = ['chromium', 'chromium-browser'].map((c) => `/usr/bin/${c}`).find((c) => fs.existsSync(c));
+if (!chromium) {
+  check('chromium is installed (scripts/setup.sh --test installs it)', false);
+  process.exit(1);
+}
+const profile = fs.mkdtempSync(path.join(outDir, 'profile-'));
+const downloads = path.join(outDir, 'downloads');
+fs.mkdirSync(downloads, { recursive: true });
+const browser = spawn(chromium, ['--headless=new', '--no-sandbox', '--disable-gpu', '--remote-debugging-pipe',
+  `--user-data-dir=${profile}`, '--window-size=1200,800', 'about:blank'],
+  { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
+let stderr = '';
+browser.stderr.on('data', (d) => (stderr += d));
+
+// the protocol: JSON messages ended by NUL, ours on fd 3, Chromium's on fd 4
+let nextId = 1, pending = new Map(), received = Buffer.alloc(0), events = [];
+browser.stdio[4].on('data', (chunk) => {
+  received = Buffer.concat([received, chunk]);
+  let end;
+  while ((end = received.indexOf(0)) >= 0) {
+    const message = JSON.parse(received.subarray(0, end).toString());
+    received = received.subarray(end + 1);
+    if (message.id && pending.has(message.id)) {
+      const { resolve, reject } = pending.get(message.id);
+      pending.delete(message.id);
+      message.error ? reject(new Error(JSON.stringify(message.error))) : resolve(message.result);
+    } else events.push(message);
+  }
+});
+function send(method, params = {}, sessionId) {
+  const id = nextId++;
+  browser.stdio[3].write(JSON.stringify({ id, method, params, sessionId }) + '\0');
+  return new Promise((resolve, reject) => pending.set(id, { resolve, reject }));
+}
+
+const deadline = Date.now() + 240000;
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+let session;
+async function evaluate(expression) {
+  const r = await send('Runtime.evaluate', { expression, awaitPromise: true, returnByValue: true }, session);
+  if (r.exceptionDetails) throw new Error(JSON.stringify(r.exceptionDetails));
+  return r.result.value;
+}
+// waits until the page's status is one of `states`, and gives it
+async function settle(states) {
+  while (Date.now() < deadline) {
+    const s = await evaluate(`document.querySelector('#status').dataset.state`);
+    if (states.includes(s)) return s;
+    await sleep(100);
+  }
+  return 'timeout';
+}
+const statusText = () => evaluate(`document.querySelector('#status').textContent`);
+async function run(value) {
+  await evaluate(`document.querySelector('#n').value = ${JSON.stringify(String(value))};
+    document.querySelector('#run').click()`);
+  await settle(['running', 'done', 'error']);
+}
+// how many pixels of a canvas differ from its background
+const drawn = (id) => evaluate(`(() => {
+  const c = document.getElementById('${id}');
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let k = 0;
+  for (let i = 0; i < d.length; i += 4) if (d[i] !== d[0] || d[i + 1] !== d[1] || d[i + 2] !== d[2]) k++;
+  return k / (c.width * c.height);
+})()`);
+
+try {
+  const { targetId } = await send('Target.createTarget', { url: 'about:blank' });
+  ({ sessionId: session } = await send('Target.attachToTarget', { targetId, flatten: true }));
+  await send('Page.enable', {}, session);
+  await send('Runtime.enable', {}, session);
+  await send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: downloads, eventsEnabled: true });
+  await send('Page.navigate', { url: page }, session);
+  const ready = `location.href === ${JSON.stringify(page)} && document.readyState === 'complete' && !!document.querySelector('#file')`;
+  const loadBy = Date.now() + 30000;
+  while (Date.now() < loadBy && !(await evaluate(ready).catch(() => false))) await sleep(100);
+  check(`the page loads from ${page}`, await evaluate(ready).catch(() => false));
+  const errors = () => events.filter((e) => e.method === 'Runtime.exceptionThrown');
+
+  // the file in, as a user picks it
+  const { root } = await send('DOM.getDocument', {}, session);
+  const { nodeId } = await send('DOM.querySelector', { nodeId: root.nodeId, selector: '#file' }, session);
+  await send('DOM.setFileInputFiles', { nodeId, files: [path.resolve(mesh)] }, session);
+  const loaded = await settle(['loaded', 'error']);
+  check('the file is read', loaded === 'loaded', await statusText());
+  const inputVertices = Number(await evaluate(`document.querySelector('#input-stats').dataset.vertices`));
+  check('the input is shown with its vertices', inputVertices > n, String(inputVertices));
+
+  // n out of range: the library's message
+  await run(2);
+  const refused = await settle(['done', 'error']);
+  const refusal = await statusText();
+  check('n = 2 is refused with the range', refused === 'error' && /out of range: this mesh takes \d+ to \d+ vertices/.test(refusal), refusal);
+
+  // cancel a run, then run again
+  await run(n);
+  await evaluate(`document.querySelector('#cancel').click()`);
+  const cancelled = await settle(['cancelled', 'done', 'error']);
+  check('Cancel stops the run', cancelled === 'cancelled', await statusText());
+
+  const started = Date.now();
+  await run(n);
+  const done = await settle(['done', 'error']);
+  const seconds = (Date.now() - started) / 1000;
+  check('the run ends', done === 'done', await statusText());
+  const outVertices = Number(await evaluate(`document.querySelector('#output-stats').dataset.vertices`));
+  check(`exactly ${n} vertices out`, outVertices === n, String(outVertices));
+  const longest = await evaluate('window.meshcoarsenFrames.longest');
+  check(`the page stays responsive (longest frame ${longest.toFixed(0)} ms of a ${seconds.toFixed(1)} s run)`,
+    longest < 1000, String(longest));
+  while (Date.now() < deadline && Number(await evaluate(`document.querySelector('#output').dataset.drawn || 0`)) !== n) await sleep(100);
+  const inputShare = await drawn('input'), outputShare = await drawn('output');
+  check(`both pictures are drawn (${(100 * inputShare).toFixed(0)}% and ${(100 * outputShare).toFixed(0)}% of their pixels)`,
+    inputShare > 0.05 && outputShare > 0.05 && Math.abs(inputShare - outputShare) < 0.1 * inputShare,
+    `${inputShare} ${outputShare}`);
+  const shot = await send('Page.captureScreenshot', { format: 'png' }, session);
+  fs.writeFileSync(path.join(outDir, 'page.png'), Buffer.from(shot.data, 'base64'));
+
+  // the download, read back by the program
+  await evaluate(`document.querySelector('#download').click()`);
+  let file = null;
+  while (Date.now() < deadline && !file) {
+    file = fs.readdirSync(downloads).find((f) => f.endsWith('.ply'));
+    await sleep(100);
+  }
+  check('Download PLY saves a file', !!file);
+  if (file) {
+    while (Date.now() < deadline && !events.some((e) => e.method === 'Browser.downloadProgress' && e.params.state === 'completed')) await sleep(100);
+    const info = JSON.parse(execFileSync(program, ['info', path.join(downloads, file), '--json']).toString());
+    check(`the downloaded file has exactly ${n} vertices, no non-manifold edge`,
+      info.vertices === n && info.nonmanifold_edges === 0 && info.nonmanifold_vertices === 0,
+      JSON.stringify(info).slice(0, 400));
+  }
+  check('no exception on the page', errors().length === 0, JSON.stringify(errors()).slice(0, 800));
+} catch (e) {
+  check('the page test ran', false, e.stack + '\n' + stderr.slice(-2000));
+} finally {
+  const exited = new Promise((resolve) => browser.on('exit', resolve));
+  browser.kill();
+  await exited;
+  server.close();
+}
+console.log(failures ? `${failures} failed` : 'all passed');
+process.exit(failures ? 1 : 0);

@@ -1,0 +1,391 @@
+// meshcoarsen for JavaScript: a triangle mesh coarsened to exactly n vertices
+// of nearly equilateral triangles (docs/method.md), in WebAssembly, from a
+// browser module, a Web Worker or Node 18+. This module loads
+// meshcoarsen.wasm (built by build.sh from the library and binding.c), gives
+// it the few functions it imports, and turns typed arrays into meshes in its
+// memory and back. MeshcoarsenWorker runs the same calls in a module worker
+// (worker.js), so that a page stays responsive while it works.
+
+const WASI_ESUCCESS = 0;
+const WASI_EBADF = 8;
+
+/** An error of the library: `code` is its result's name ("MCO_ERROR_RANGE"). */
+export class MeshcoarsenError extends Error {
+  constructor(message, code, details) {
+    super(message);
+    this.name = 'MeshcoarsenError';
+    this.code = code;
+    if (details) Object.assign(this, details);
+  }
+}
+
+const isNode = typeof process === 'object' && !!(process.versions && process.versions.node);
+
+async function wasmBytes(source) {
+  if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return source;
+  const url = source instanceof URL ? source : new URL(String(source), import.meta.url);
+  if (url.protocol === 'file:' && isNode) {
+    const fs = await import(/* webpackIgnore: true */ /* @vite-ignore */ 'node:fs/promises');
+    return fs.readFile(url);
+  }
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`cannot load ${url}: HTTP ${response.status}`);
+  return response.arrayBuffer();
+}
+
+// One instance of the module: its exports, and views of its memory made
+// again whenever the memory has grown.
+class Instance {
+  constructor() {
+    this.exports = null;
+    this.onProgress = null; // set for the length of a coarsening
+    this.thrown = null; // what onProgress threw, to be thrown again after the call
+    this.output = ''; // what the library writes on its stderr, if anything
+  }
+
+  imports() {
+    const view = () => new DataView(this.exports.memory.buffer);
+    return {
+      env: {
+        progress: (stage, done) => {
+          if (!this.onProgress) return 0;
+          try {
+            return this.onProgress(done, this.string(stage)) === false ? 1 : 0;
+          } catch (e) {
+            this.thrown = e;
+            return 1;
+          }
+        },
+        emscripten_notify_memory_growth: () => {},
+      },
+      wasi_snapshot_preview1: {
+        clock_time_get: (id, precision, out) => {
+          const now = typeof performance === 'object' ? performance.now() : Date.now();
+          view().setBigUint64(out, BigInt(Math.round(now * 1e6)), true);
+          return WASI_ESUCCESS;
+        },
+        environ_sizes_get: (count, size) => {
+          view().setUint32(count, 0, true);
+          view().setUint32(size, 0, true);
+          return WASI_ESUCCESS;
+        },
+        environ_get: () => WASI_ESUCCESS,
+        fd_write: (fd, iovs, iovsLength, written) => {
+          if (fd !== 1 && fd !== 2) return WASI_EBADF;
+          let total = 0;
+          for (let i = 0; i < iovsLength; ++i) {
+            const base = view().getUint32(iovs + 8 * i, true);
+            const length = view().getUint32(iovs + 8 * i + 4, true);
+            this.output += new TextDecoder().decode(this.bytes(base, length));
+            total += length;
+          }
+          view().setUint32(written, total, true);
+          return WASI_ESUCCESS;
+        },
+      },
+    };
+  }
+
+  async load(source) {
+    const bytes = await wasmBytes(source);
+    const { instance } = await WebAssembly.instantiate(bytes, this.imports());
+    this.exports = instance.exports;
+    this.exports._initialize();
+    return this;
+  }
+
+  bytes(pointer, length) {
+    return new Uint8Array(this.exports.memory.buffer, pointer, length);
+  }
+
+  string(pointer) {
+    const memory = new Uint8Array(this.exports.memory.buffer);
+    let end = pointer;
+    while (memory[end]) ++end;
+    return new TextDecoder().decode(memory.subarray(pointer, end));
+  }
+
+  // NUL-terminated UTF-8 of `text` in the module's memory; free with web_free.
+  cString(text) {
+    const utf8 = new TextEncoder().encode(text);
+    const pointer = this.alloc(utf8.length + 1);
+    const memory = this.bytes(pointer, utf8.length + 1);
+    memory.set(utf8);
+    memory[utf8.length] = 0;
+    return pointer;
+  }
+
+  alloc(size) {
+    const pointer = this.exports.web_alloc(size);
+    if (!pointer) throw new MeshcoarsenError('out of memory', 'MCO_ERROR_OUT_OF_MEMORY');
+    return pointer;
+  }
+
+  // A mesh of the module made from the caller's arrays.
+  meshFrom(positions, indices) {
+    checkMesh(positions, indices);
+    const e = this.exports;
+    const mesh = e.web_mesh_new(positions.length / 3, indices.length / 3);
+    if (!mesh) throw new MeshcoarsenError('out of memory', 'MCO_ERROR_OUT_OF_MEMORY');
+    const buffer = e.memory.buffer;
+    new Float64Array(buffer, e.web_mesh_positions(mesh), positions.length).set(positions);
+    new Uint32Array(buffer, e.web_mesh_indices(mesh), indices.length).set(indices);
+    return mesh;
+  }
+
+  // Copies of a mesh's arrays, positions as Float32Array or Float64Array.
+  meshArrays(mesh, PositionArray) {
+    const e = this.exports;
+    const buffer = e.memory.buffer;
+    const vertices = e.web_mesh_vertex_count(mesh);
+    const faces = e.web_mesh_face_count(mesh);
+    return {
+      positions: new PositionArray(new Float64Array(buffer, e.web_mesh_positions(mesh), 3 * vertices)),
+      indices: new Uint32Array(buffer, e.web_mesh_indices(mesh), 3 * faces).slice(),
+    };
+  }
+
+  // Throws the result's error (and frees it) unless it succeeded.
+  check(result) {
+    const e = this.exports;
+    if (!result) throw new MeshcoarsenError('out of memory', 'MCO_ERROR_OUT_OF_MEMORY');
+    if (e.web_result_code(result) === 0) return result;
+    const message = this.string(e.web_result_message(result));
+    const code = this.string(e.web_result_name(result));
+    const report = e.web_result_report(result);
+    const details = report ? JSON.parse(this.string(report)) : null;
+    e.web_result_free(result);
+    const range = details && 'n_min' in details ? { nMin: details.n_min, nMax: details.n_max } : null;
+    throw new MeshcoarsenError(message, code, range);
+  }
+
+  coarsen(positions, indices, n, options = {}) {
+    const e = this.exports;
+    const { onProgress, ...rest } = options;
+    const list = optionList(n, rest);
+    const mesh = this.meshFrom(positions, indices);
+    const text = this.cString(list);
+    this.onProgress = onProgress || null;
+    this.thrown = null;
+    let result;
+    try {
+      result = e.web_coarsen(mesh, text, onProgress ? 1 : 0);
+    } finally {
+      this.onProgress = null;
+      e.web_free(text);
+    }
+    if (this.thrown) {
+      e.web_result_free(result);
+      const thrown = this.thrown;
+      this.thrown = null;
+      throw thrown;
+    }
+    this.check(result);
+    try {
+      const PositionArray = positions instanceof Float64Array ? Float64Array : Float32Array;
+      const out = this.meshArrays(e.web_result_mesh(result), PositionArray);
+      out.report = JSON.parse(this.string(e.web_result_report(result)));
+      return out;
+    } finally {
+      e.web_result_free(result);
+    }
+  }
+
+  readMesh(bytes, name) {
+    const e = this.exports;
+    const data = toBytes(bytes);
+    const pointer = this.alloc(data.length);
+    this.bytes(pointer, data.length).set(data);
+    const text = this.cString(name);
+    let result;
+    try {
+      result = this.check(e.web_read(pointer, data.length, text));
+    } finally {
+      e.web_free(pointer);
+      e.web_free(text);
+    }
+    try {
+      return this.meshArrays(e.web_result_mesh(result), Float64Array);
+    } finally {
+      e.web_result_free(result);
+    }
+  }
+
+  writeMesh(positions, indices, format, options = {}) {
+    const e = this.exports;
+    const mesh = this.meshFrom(positions, indices);
+    const text = this.cString(String(format));
+    let result;
+    try {
+      result = this.check(e.web_write(mesh, text, options.ascii ? 1 : 0));
+    } finally {
+      e.web_mesh_free(mesh);
+      e.web_free(text);
+    }
+    try {
+      return this.bytes(e.web_result_bytes(result), e.web_result_size(result)).slice();
+    } finally {
+      e.web_result_free(result);
+    }
+  }
+}
+
+function checkMesh(positions, indices) {
+  const arrayLike = (a) => ArrayBuffer.isView(a) || Array.isArray(a);
+  if (!arrayLike(positions) || positions.length % 3)
+    throw new MeshcoarsenError('positions must be an array of x, y, z triples', 'MCO_ERROR_INVALID_ARGUMENT');
+  if (!arrayLike(indices) || indices.length % 3)
+    throw new MeshcoarsenError('indices must be an array of triangles, 3 per face', 'MCO_ERROR_INVALID_ARGUMENT');
+  if (positions.length / 3 > 0xfffffffe || indices.length / 3 > 0xfffffffe)
+    throw new MeshcoarsenError('more than 2^32 - 2 vertices or faces', 'MCO_ERROR_TOO_LARGE');
+}
+
+function toBytes(bytes) {
+  if (bytes instanceof Uint8Array) return bytes;
+  if (bytes instanceof ArrayBuffer) return new Uint8Array(bytes);
+  if (ArrayBuffer.isView(bytes)) return new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  throw new MeshcoarsenError('the file is not bytes (Uint8Array or ArrayBuffer)', 'MCO_ERROR_INVALID_ARGUMENT');
+}
+
+// The options as the binding takes them: "name\0value\0", names as the
+// program spells them ("minHandle" and "min_handle" are "min-handle").
+function optionList(n, options) {
+  if (n === undefined || n === null)
+    throw new MeshcoarsenError('n is required: a vertex count, or a share such as "5%"', 'MCO_ERROR_INVALID_ARGUMENT');
+  let list = `n\0${n}\0`;
+  for (const [key, value] of Object.entries(options)) {
+    if (value === undefined) continue;
+    const name = key.replace(/[A-Z]/g, (c) => '-' + c.toLowerCase()).replace(/_/g, '-');
+    if (/\0/.test(name) || /\0/.test(String(value)) || !name)
+      throw new MeshcoarsenError(`option '${key}' is not a name and value`, 'MCO_ERROR_INVALID_ARGUMENT');
+    list += `${name}\0${value === true ? '' : value}\0`;
+  }
+  return list + '\0';
+}
+
+let loading = null;
+
+/** Loads the module (once); `source` is its URL or bytes, by default
+    meshcoarsen.wasm beside this file. Every function below awaits it. */
+export function init(source) {
+  if (!loading) {
+    loading = new Instance().load(source || new URL('./meshcoarsen.wasm', import.meta.url));
+    loading.catch(() => (loading = null));
+  }
+  return loading;
+}
+
+/** The library's version ("0.1.0"). */
+export async function version() {
+  const instance = await init();
+  return instance.string(instance.exports.web_version());
+}
+
+/** Coarsens a triangle mesh to exactly n vertices. */
+export async function coarsen(positions, indices, n, options) {
+  return (await init()).coarsen(positions, indices, n, options);
+}
+
+/** Reads a mesh from a file's bytes: PLY, OBJ, OFF or STL, told by `name`'s extension.
+    A gzip stream (".gz") is decompressed first where the platform can
+    (DecompressionStream, Node's zlib). */
+export async function readMesh(bytes, name) {
+  let data = toBytes(bytes);
+  if (/\.gz$/i.test(name)) {
+    data = await gunzip(data, name);
+    name = name.replace(/\.gz$/i, '');
+  }
+  return (await init()).readMesh(data, name);
+}
+
+/** A mesh as the bytes of a file: format "ply" (binary, or ascii with
+    { ascii: true }), "obj", "off" or "stl". */
+export async function writeMesh(positions, indices, format, options) {
+  return (await init()).writeMesh(positions, indices, format, options);
+}
+
+async function gunzip(data, name) {
+  try {
+    if (typeof DecompressionStream === 'function') {
+      const stream = new Blob([data]).stream().pipeThrough(new DecompressionStream('gzip'));
+      return new Uint8Array(await new Response(stream).arrayBuffer());
+    }
+    if (isNode) {
+      const zlib = await import(/* webpackIgnore: true */ /* @vite-ignore */ 'node:zlib');
+      return new Uint8Array(zlib.gunzipSync(data));
+    }
+  } catch (e) {
+    throw new MeshcoarsenError(`${name}: gzip stream is invalid: ${e.message}`, 'MCO_ERROR_PARSE');
+  }
+  throw new MeshcoarsenError(`${name}: cannot decompress gzip here`, 'MCO_ERROR_PARSE');
+}
+
+/** The same calls in a module worker (worker.js), one at a time, in order.
+    cancel() stops the one running (its promise rejects with
+    MCO_ERROR_CANCELLED) by ending the worker; the next call starts another. */
+export class MeshcoarsenWorker {
+  constructor(url) {
+    this.url = url || new URL('./worker.js', import.meta.url);
+    this.worker = null;
+    this.calls = new Map();
+    this.next = 1;
+  }
+
+  start() {
+    if (this.worker) return this.worker;
+    this.worker = new Worker(this.url, { type: 'module' });
+    this.worker.onmessage = ({ data }) => {
+      const call = this.calls.get(data.id);
+      if (!call) return;
+      if (data.progress !== undefined) {
+        if (call.onProgress) call.onProgress(data.progress, data.stage);
+        return;
+      }
+      this.calls.delete(data.id);
+      if (data.error) call.reject(new MeshcoarsenError(data.error.message, data.error.code, data.error.details));
+      else call.resolve(data.result);
+    };
+    this.worker.onerror = (event) => {
+      event.preventDefault();
+      this.fail(new MeshcoarsenError(`the worker failed: ${event.message}`, 'MCO_ERROR_INTERNAL'));
+    };
+    return this.worker;
+  }
+
+  call(op, args, onProgress, transfer = []) {
+    const worker = this.start();
+    const id = this.next++;
+    return new Promise((resolve, reject) => {
+      this.calls.set(id, { resolve, reject, onProgress });
+      worker.postMessage({ id, op, args, progress: !!onProgress }, transfer);
+    });
+  }
+
+  coarsen(positions, indices, n, options = {}) {
+    const { onProgress, ...rest } = options;
+    return this.call('coarsen', [positions, indices, n, rest], onProgress);
+  }
+
+  readMesh(bytes, name) {
+    return this.call('readMesh', [bytes, name]);
+  }
+
+  writeMesh(positions, indices, format, options) {
+    return this.call('writeMesh', [positions, indices, format, options]);
+  }
+
+  fail(error) {
+    if (this.worker) this.worker.terminate();
+    this.worker = null;
+    for (const call of this.calls.values()) call.reject(error);
+    this.calls.clear();
+  }
+
+  cancel() {
+    this.fail(new MeshcoarsenError('cancelled', 'MCO_ERROR_CANCELLED'));
+  }
+
+  terminate() {
+    this.cancel();
+  }
+}
