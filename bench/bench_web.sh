@@ -3,10 +3,11 @@
 # the module (web/build.sh, Debian's emscripten) into a temporary package,
 # then for each case (mesh, n) runs, taking turns, the whole process
 # `meshcoarsen coarsen MESH OUT -n N --threads 1 --json` and `node
-# bench/bench_wasm.mjs` (read, coarsen in a fresh process, write, and a
-# second coarsening in the same process), each under /usr/bin/time (elapsed
-# seconds, peak KB). It prints per case the medians: the whole processes,
-# the coarsening alone (the program's JSON seconds less read and write; the
+# bench/bench_wasm.mjs` (read, coarsen in a fresh process, write), each
+# under /usr/bin/time (elapsed seconds, peak KB), and bench_wasm.mjs
+# --again (a second coarsening in the same process, once V8 has compiled
+# the module). It prints per case the medians: the whole processes, the
+# coarsening alone (the program's JSON seconds less read and write; the
 # module's first call, and its second), their ratios, the peak memory of
 # both and the module's memory at the end, and whether the module wrote the
 # program's bytes; then the module's size, as built and gzip-compressed.
@@ -53,7 +54,9 @@ for c in "${cases[@]}"; do
     /usr/bin/time -f "%e %M" -o "$tmp/time" node "$repo/bench/bench_wasm.mjs" "$tmp/pkg" "$mesh" "$n" "$tmp/wasm.ply" > "$tmp/wasm.json"
     read -r s kb < <(tail -n 1 "$tmp/time")
     wp+=("$s") wk+=("$kb")
-    wc+=("$(field "$tmp/wasm.json" 'coarsen')") ww+=("$(field "$tmp/wasm.json" 'warm')")
+    wc+=("$(field "$tmp/wasm.json" 'coarsen')")
+    node "$repo/bench/bench_wasm.mjs" "$tmp/pkg" "$mesh" "$n" "$tmp/wasm2.ply" --again > "$tmp/wasm2.json"
+    ww+=("$(field "$tmp/wasm2.json" 'warm')")
   done
   same=no
   cmp -s "$tmp/native.ply" "$tmp/wasm.ply" && same=yes

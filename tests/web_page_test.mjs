@@ -4,13 +4,16 @@
 // n vertices out, both pictures drawn, the page responsive while the worker
 // works (frames keep coming), the downloaded PLY (read back by the program:
 // exactly n vertices, manifold), an n out of range reported with the
-// library's message, and Cancel stopping a run, after which a run works.
+// library's message, and Cancel stopping a run, after which a run works;
+// then the package as a browser module on the page's own thread: the mesh
+// fetched (and a gzip copy of it, decompressed by the browser) and coarsened.
 //
 //   node tests/web_page_test.mjs PACKAGE_DIR MESH N PROGRAM OUT_DIR
 import { spawn, execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
+import zlib from 'node:zlib';
 
 const [pkgArg, mesh, nText, program, outDir] = process.argv.slice(2);
 const pkg = path.resolve(pkgArg);
@@ -24,7 +27,14 @@ function check(what, ok, detail = '') {
 // the package's folder, served as it would be from any static server
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
 const server = http.createServer((request, response) => {
-  const file = path.join(pkg, decodeURIComponent(new URL(request.url, 'http://x').pathname));
+  const where = decodeURIComponent(new URL(request.url, 'http://x').pathname);
+  if (where === '/__mesh__/mesh.ply' || where === '/__mesh__/mesh.ply.gz') {
+    const bytes = fs.readFileSync(mesh);
+    response.writeHead(200, { 'content-type': 'application/octet-stream' });
+    response.end(where.endsWith('.gz') ? zlib.gzipSync(bytes) : bytes);
+    return;
+  }
+  const file = path.join(pkg, where);
   if (!file.startsWith(path.resolve(pkg)) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
     response.writeHead(404);
     response.end();
@@ -42,8 +52,7 @@ if (!chromium) {
   process.exit(1);
 }
 const profile = fs.mkdtempSync(path.join(outDir, 'profile-'));
-const downloads = path.join(outDir, 'downloads');
-fs.mkdirSync(downloads, { recursive: true });
+const downloads = fs.mkdtempSync(path.join(outDir, 'downloads-'));
 const browser = spawn(chromium, ['--headless=new', '--no-sandbox', '--disable-gpu', '--remote-debugging-pipe',
   `--user-data-dir=${profile}`, '--window-size=1200,800', 'about:blank'],
   { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
@@ -170,6 +179,21 @@ try {
       info.vertices === n && info.nonmanifold_edges === 0 && info.nonmanifold_vertices === 0,
       JSON.stringify(info).slice(0, 400));
   }
+  // the package as a module of the page, on its own thread
+  const direct = await evaluate(`(async () => {
+    const m = await import('/meshcoarsen.js');
+    const out = [];
+    for (const name of ['mesh.ply', 'mesh.ply.gz']) {
+      const bytes = new Uint8Array(await (await fetch('/__mesh__/' + name)).arrayBuffer());
+      const input = await m.readMesh(bytes, name);
+      const result = await m.coarsen(new Float32Array(input.positions), input.indices, 500);
+      out.push([input.positions.length / 3, result.positions.length / 3, result.positions.constructor.name]);
+    }
+    return out;
+  })()`);
+  check('the package as a browser module: read (and gunzipped) and coarsened to exactly 500',
+    direct.length === 2 && direct.every(([v, k, type]) => v === inputVertices && k === 500 && type === 'Float32Array'),
+    JSON.stringify(direct));
   check('no exception on the page', errors().length === 0, JSON.stringify(errors()).slice(0, 800));
 } catch (e) {
   check('the page test ran', false, e.stack + '\n' + stderr.slice(-2000));

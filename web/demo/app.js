@@ -1,6 +1,6 @@
 // The page: a file read and coarsened in a worker (MeshcoarsenWorker), the
-// input and the output drawn side by side (view.js, dragged to turn both),
-// and the output downloaded as binary PLY. #status's data-state says where
+// input and the output drawn side by side (view.js, dragged to turn both,
+// wheeled to zoom both), and the output downloaded as binary PLY. #status's data-state says where
 // it is (idle, reading, loaded, running, done, cancelled, error), and the
 // captions' data-vertices and data-faces the meshes' sizes.
 import { MeshcoarsenWorker } from '../meshcoarsen.js';
@@ -54,7 +54,7 @@ $('file').addEventListener('change', async () => {
     const mesh = await worker.readMesh(new Uint8Array(await file.arrayBuffer()), file.name);
     state.input = mesh;
     state.name = file.name.replace(/(\.gz)?$/i, '').replace(/\.[^.]*$/, '');
-    state.view = { ...bounds(mesh.positions), yaw: 0, pitch: 0 };
+    state.view = { ...bounds(mesh.positions), yaw: 0, pitch: 0, zoom: 1 };
     caption('input-stats', 'input', mesh);
     $('output-stats').textContent = 'output';
     delete $('output-stats').dataset.vertices;
@@ -123,8 +123,14 @@ function watchFrames() {
   requestAnimationFrame(tick);
 }
 
-// dragging turns both views
+// dragging turns both views, the wheel zooms both
 for (const canvas of [$('input'), $('output')]) {
+  canvas.addEventListener('wheel', (e) => {
+    if (!state.view) return;
+    e.preventDefault();
+    state.view.zoom = Math.max(0.2, Math.min(50, state.view.zoom * Math.exp(-e.deltaY * 0.002)));
+    redraw();
+  }, { passive: false });
   let from = null;
   canvas.addEventListener('pointerdown', (e) => {
     from = { x: e.clientX, y: e.clientY };

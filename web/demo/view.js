@@ -1,8 +1,10 @@
 // A mesh drawn into a canvas by the page itself: an orthographic view of
-// its bounding box turned by yaw and pitch, flat-shaded triangles (lit from
-// the eye, both sides) through a depth buffer, and optionally the edges of
-// the triangles (pixels within a pixel of a triangle's side darkened). No
-// GPU is needed, so it draws the same in a headless browser.
+// its bounding box turned by yaw and pitch and scaled by zoom, flat-shaded
+// triangles (lit from the eye, both sides) through a depth buffer, and
+// optionally the edges of the triangles (pixels within a pixel of a
+// triangle's side darkened), where the triangles are large enough on the
+// screen for them to be seen. No GPU is needed, so it draws the same in a
+// headless browser.
 
 export function bounds(positions) {
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
@@ -17,7 +19,19 @@ export function bounds(positions) {
   return { center, radius };
 }
 
-// view: {center, radius, yaw, pitch}; colour: [r, g, b] in 0..255.
+// The mean length in pixels of the edges of (a sample of) the triangles.
+function meanEdge(sx, sy, indices) {
+  const faces = indices.length / 3, step = Math.max(1, Math.floor(faces / 2000));
+  let total = 0, count = 0;
+  for (let f = 0; f < faces; f += step) {
+    const a = indices[3 * f], b = indices[3 * f + 1];
+    total += Math.hypot(sx[a] - sx[b], sy[a] - sy[b]);
+    ++count;
+  }
+  return count ? total / count : 0;
+}
+
+// view: {center, radius, yaw, pitch, zoom}; colour: [r, g, b] in 0..255.
 export function draw(canvas, mesh, view, colour, edges) {
   const width = canvas.width, height = canvas.height;
   const context = canvas.getContext('2d');
@@ -34,7 +48,7 @@ export function draw(canvas, mesh, view, colour, edges) {
   const sx = new Float32Array(count), sy = new Float32Array(count), sz = new Float32Array(count);
   const cy = Math.cos(view.yaw), syaw = Math.sin(view.yaw);
   const cp = Math.cos(view.pitch), sp = Math.sin(view.pitch);
-  const scale = (0.95 * Math.min(width, height)) / (2 * view.radius);
+  const scale = ((view.zoom || 1) * 0.95 * Math.min(width, height)) / (2 * view.radius);
   const [c0, c1, c2] = view.center;
   for (let v = 0; v < count; ++v) {
     const x = positions[3 * v] - c0, y = positions[3 * v + 1] - c1, z = positions[3 * v + 2] - c2;
@@ -45,6 +59,7 @@ export function draw(canvas, mesh, view, colour, edges) {
     sz[v] = z2;
   }
   const [r, g, b] = colour;
+  if (edges && meanEdge(sx, sy, indices) < 5) edges = false; // they would hide the surface
   for (let f = 0; f < indices.length; f += 3) {
     const a = indices[f], bb = indices[f + 1], c = indices[f + 2];
     const ax = sx[a], ay = sy[a], bx = sx[bb], by = sy[bb], cx = sx[c], cyy = sy[c];
@@ -56,7 +71,7 @@ export function draw(canvas, mesh, view, colour, edges) {
     const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
     const light = 0.3 + 0.7 * Math.abs(nz) / (Math.hypot(nx, ny, nz) || 1);
     const fill = 0xff000000 | (Math.round(b * light) << 16) | (Math.round(g * light) << 8) | Math.round(r * light);
-    const line = 0xff000000 | (Math.round(b * light * 0.45) << 16) | (Math.round(g * light * 0.45) << 8) | Math.round(r * light * 0.45);
+    const line = 0xff000000 | (Math.round(b * light * 0.55) << 16) | (Math.round(g * light * 0.55) << 8) | Math.round(r * light * 0.55);
     const x0 = Math.max(0, Math.floor(Math.min(ax, bx, cx))), x9 = Math.min(width - 1, Math.ceil(Math.max(ax, bx, cx)));
     const y0 = Math.max(0, Math.floor(Math.min(ay, by, cyy))), y9 = Math.min(height - 1, Math.ceil(Math.max(ay, by, cyy)));
     const inv = 1 / area;
@@ -76,7 +91,7 @@ export function draw(canvas, mesh, view, colour, edges) {
         let near = false;
         if (edges) {
           const s = Math.abs(area);
-          near = wa * s < 0.8 * la || wb * s < 0.8 * lb || wc * s < 0.8 * lc;
+          near = wa * s < 0.6 * la || wb * s < 0.6 * lb || wc * s < 0.6 * lc;
         }
         pixels[at] = near ? line : fill;
       }
