@@ -10,7 +10,10 @@
 # coarsening alone (the program's JSON seconds less read and write; the
 # module's first call, and its second), their ratios, the peak memory of
 # both and the module's memory at the end, and whether the module wrote the
-# program's bytes; then the module's size, as built and gzip-compressed.
+# program's bytes; then the same calls in headless Chromium
+# (bench/bench_wasm_browser.mjs: a new browser each run, the module imported
+# by a page and run on its thread), and the module's size, as built and
+# gzip-compressed.
 #
 #   bench/bench_web.sh BUILD_DIR [CASE ...]      CASE: mesh:n (default bunny:2000 dragon:20000)
 #
@@ -39,7 +42,7 @@ wasm=$tmp/pkg/meshcoarsen.wasm
 median() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {print (NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2)}'; }
 field() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, d))" "$@"; }
 
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); node $(node --version); emscripten $(emcc --version | head -n 1 | grep -o "[0-9]*\.[0-9]*\.[0-9]*")"
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); node $(node --version); $(/usr/bin/chromium --version 2>/dev/null); emscripten $(emcc --version | head -n 1 | grep -o "[0-9]*\.[0-9]*\.[0-9]*")"
 for c in "${cases[@]}"; do
   name=${c%%:*} n=${c##*:}
   mesh=$meshes/$name.ply
@@ -61,17 +64,28 @@ for c in "${cases[@]}"; do
   same=no
   cmp -s "$tmp/native.ply" "$tmp/wasm.ply" && same=yes
   memory=$(field "$tmp/wasm.json" 'memory // 1048576')
+  node "$repo/bench/bench_wasm_browser.mjs" "$tmp/pkg" "$mesh" "$n" "$tmp/browser.ply" "$runs" > "$tmp/browser.jsonl"
+  bf=() bs=()
+  while read -r line; do
+    bf+=("$(echo "$line" | python3 -c 'import json,sys; print(json.load(sys.stdin)["first"])')")
+    bs+=("$(echo "$line" | python3 -c 'import json,sys; print(json.load(sys.stdin)["second"])')")
+  done < "$tmp/browser.jsonl"
+  browser_same=no
+  cmp -s "$tmp/native.ply" "$tmp/browser.ply" && browser_same=yes
   python3 - "$name" "$n" "$(median "${np[@]}")" "$(median "${nc[@]}")" "$(median "${nk[@]}")" \
-    "$(median "${wp[@]}")" "$(median "${wc[@]}")" "$(median "${ww[@]}")" "$(median "${wk[@]}")" "$memory" "$same" <<'PY'
+    "$(median "${wp[@]}")" "$(median "${wc[@]}")" "$(median "${ww[@]}")" "$(median "${wk[@]}")" "$memory" "$same" \
+    "$(median "${bf[@]}")" "$(median "${bs[@]}")" "$browser_same" <<'PY'
 import sys
-name, n, np_, nc, nk, wp, wc, ww, wk, memory, same = sys.argv[1:]
-np_, nc, nk, wp, wc, ww, wk = map(float, (np_, nc, nk, wp, wc, ww, wk))
+name, n, np_, nc, nk, wp, wc, ww, wk, memory, same, bf, bs, bsame = sys.argv[1:]
+np_, nc, nk, wp, wc, ww, wk, bf, bs = map(float, (np_, nc, nk, wp, wc, ww, wk, bf, bs))
 print(f"{name} -> {n}:")
 print(f"  native program, one thread: process {np_:.2f} s, coarsening {nc:.2f} s, peak {nk / 1024:.0f} MiB")
 print(f"  WebAssembly in node:        process {wp:.2f} s, coarsening {wc:.2f} s first call, {ww:.2f} s second, "
       f"peak {wk / 1024:.0f} MiB (module memory {memory} MiB)")
 print(f"  ratio: process {wp / np_:.2f}x, coarsening {wc / nc:.2f}x first call, {ww / nc:.2f}x second; "
       f"the program's bytes: {same}")
+print(f"  WebAssembly in Chromium:    coarsening {bf:.2f} s first call, {bs:.2f} s second; "
+      f"ratio {bf / nc:.2f}x, {bs / nc:.2f}x; the program's bytes: {bsame}")
 PY
 done
 echo "module: $(wc -c < "$wasm") bytes, $(gzip -9 -c "$wasm" | wc -c) gzip-compressed; meshcoarsen.js $(wc -c < "$repo/web/meshcoarsen.js") bytes"

@@ -9,11 +9,11 @@
 // fetched (and a gzip copy of it, decompressed by the browser) and coarsened.
 //
 //   node tests/web_page_test.mjs PACKAGE_DIR MESH N PROGRAM OUT_DIR
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
-import http from 'node:http';
 import path from 'node:path';
 import zlib from 'node:zlib';
+import { serve, launch, open } from './browser.mjs';
 
 const [pkgArg, mesh, nText, program, outDir] = process.argv.slice(2);
 const pkg = path.resolve(pkgArg);
@@ -24,70 +24,25 @@ function check(what, ok, detail = '') {
   if (!ok) failures++;
 }
 
-// the package's folder, served as it would be from any static server
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
-const server = http.createServer((request, response) => {
-  const where = decodeURIComponent(new URL(request.url, 'http://x').pathname);
-  if (where === '/__mesh__/mesh.ply' || where === '/__mesh__/mesh.ply.gz') {
-    const bytes = fs.readFileSync(mesh);
-    response.writeHead(200, { 'content-type': 'application/octet-stream' });
-    response.end(where.endsWith('.gz') ? zlib.gzipSync(bytes) : bytes);
-    return;
-  }
-  const file = path.join(pkg, where);
-  if (!file.startsWith(path.resolve(pkg)) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
-    response.writeHead(404);
-    response.end();
-    return;
-  }
-  response.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
-  fs.createReadStream(file).pipe(response);
+// the package's folder, served as it would be from any static server, and
+// the mesh (and a gzip copy) for the page's own import of the package
+const server = await serve(pkg, {
+  '/__mesh__/mesh.ply': () => fs.readFileSync(mesh),
+  '/__mesh__/mesh.ply.gz': () => zlib.gzipSync(fs.readFileSync(mesh)),
 });
-await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-const page = `http://127.0.0.1:${server.address().port}/demo/index.html`;
-
-const chromium = ['chromium', 'chromium-browser'].map((c) => `/usr/bin/${c}`).find((c) => fs.existsSync(c));
-if (!chromium) {
-  check('chromium is installed (scripts/setup.sh --test installs it)', false);
+const page = `${server.url}/demo/index.html`;
+const downloads = fs.mkdtempSync(path.join(outDir, 'downloads-'));
+let tab;
+try {
+  tab = await launch(outDir);
+} catch (e) {
+  check('chromium starts', false, e.message);
   process.exit(1);
 }
-const profile = fs.mkdtempSync(path.join(outDir, 'profile-'));
-const downloads = fs.mkdtempSync(path.join(outDir, 'downloads-'));
-const browser = spawn(chromium, ['--headless=new', '--no-sandbox', '--disable-gpu', '--remote-debugging-pipe',
-  `--user-data-dir=${profile}`, '--window-size=1200,800', 'about:blank'],
-  { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
-let stderr = '';
-browser.stderr.on('data', (d) => (stderr += d));
-
-// the protocol: JSON messages ended by NUL, ours on fd 3, Chromium's on fd 4
-let nextId = 1, pending = new Map(), received = Buffer.alloc(0), events = [];
-browser.stdio[4].on('data', (chunk) => {
-  received = Buffer.concat([received, chunk]);
-  let end;
-  while ((end = received.indexOf(0)) >= 0) {
-    const message = JSON.parse(received.subarray(0, end).toString());
-    received = received.subarray(end + 1);
-    if (message.id && pending.has(message.id)) {
-      const { resolve, reject } = pending.get(message.id);
-      pending.delete(message.id);
-      message.error ? reject(new Error(JSON.stringify(message.error))) : resolve(message.result);
-    } else events.push(message);
-  }
-});
-function send(method, params = {}, sessionId) {
-  const id = nextId++;
-  browser.stdio[3].write(JSON.stringify({ id, method, params, sessionId }) + '\0');
-  return new Promise((resolve, reject) => pending.set(id, { resolve, reject }));
-}
+const { send, evaluate, events } = tab;
 
 const deadline = Date.now() + 240000;
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-let session;
-async function evaluate(expression) {
-  const r = await send('Runtime.evaluate', { expression, awaitPromise: true, returnByValue: true }, session);
-  if (r.exceptionDetails) throw new Error(JSON.stringify(r.exceptionDetails));
-  return r.result.value;
-}
 // waits until the page's status is one of `states`, and gives it
 async function settle(states) {
   while (Date.now() < deadline) {
@@ -113,22 +68,14 @@ const drawn = (id) => evaluate(`(() => {
 })()`);
 
 try {
-  const { targetId } = await send('Target.createTarget', { url: 'about:blank' });
-  ({ sessionId: session } = await send('Target.attachToTarget', { targetId, flatten: true }));
-  await send('Page.enable', {}, session);
-  await send('Runtime.enable', {}, session);
-  await send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: downloads, eventsEnabled: true });
-  await send('Page.navigate', { url: page }, session);
-  const ready = `location.href === ${JSON.stringify(page)} && document.readyState === 'complete' && !!document.querySelector('#file')`;
-  const loadBy = Date.now() + 30000;
-  while (Date.now() < loadBy && !(await evaluate(ready).catch(() => false))) await sleep(100);
-  check(`the page loads from ${page}`, await evaluate(ready).catch(() => false));
+  await send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: downloads, eventsEnabled: true }, true);
+  check(`the page loads from ${page}`, await open(tab, page, "document.querySelector('#file')"));
   const errors = () => events.filter((e) => e.method === 'Runtime.exceptionThrown');
 
   // the file in, as a user picks it
-  const { root } = await send('DOM.getDocument', {}, session);
-  const { nodeId } = await send('DOM.querySelector', { nodeId: root.nodeId, selector: '#file' }, session);
-  await send('DOM.setFileInputFiles', { nodeId, files: [path.resolve(mesh)] }, session);
+  const { root } = await send('DOM.getDocument', {});
+  const { nodeId } = await send('DOM.querySelector', { nodeId: root.nodeId, selector: '#file' });
+  await send('DOM.setFileInputFiles', { nodeId, files: [path.resolve(mesh)] });
   const loaded = await settle(['loaded', 'error']);
   check('the file is read', loaded === 'loaded', await statusText());
   const inputVertices = Number(await evaluate(`document.querySelector('#input-stats').dataset.vertices`));
@@ -161,7 +108,7 @@ try {
   check(`both pictures are drawn (${(100 * inputShare).toFixed(0)}% and ${(100 * outputShare).toFixed(0)}% of their pixels)`,
     inputShare > 0.05 && outputShare > 0.05 && Math.abs(inputShare - outputShare) < 0.1 * inputShare,
     `${inputShare} ${outputShare}`);
-  const shot = await send('Page.captureScreenshot', { format: 'png' }, session);
+  const shot = await send('Page.captureScreenshot', { format: 'png' });
   fs.writeFileSync(path.join(outDir, 'page.png'), Buffer.from(shot.data, 'base64'));
 
   // the download, read back by the program
@@ -196,11 +143,9 @@ try {
     JSON.stringify(direct));
   check('no exception on the page', errors().length === 0, JSON.stringify(errors()).slice(0, 800));
 } catch (e) {
-  check('the page test ran', false, e.stack + '\n' + stderr.slice(-2000));
+  check('the page test ran', false, e.stack + '\n' + tab.stderr().slice(-2000));
 } finally {
-  const exited = new Promise((resolve) => browser.on('exit', resolve));
-  browser.kill();
-  await exited;
+  await tab.close();
   server.close();
 }
 console.log(failures ? `${failures} failed` : 'all passed');
