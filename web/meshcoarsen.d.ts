@@ -64,7 +64,7 @@ export class MeshcoarsenError extends Error {
 
 /** Loads the module once (every call awaits it): by default meshcoarsen.wasm
     beside meshcoarsen.js, else the URL or bytes given. */
-export function init(source?: string | URL | ArrayBuffer | ArrayBufferView): Promise<unknown>;
+export function init(source?: string | URL | ArrayBuffer | ArrayBufferView | WebAssembly.Module): Promise<unknown>;
 
 /** The library's version, "0.1.0". */
 export function version(): Promise<string>;
@@ -98,10 +98,13 @@ export function writeMesh(
   options?: { ascii?: boolean },
 ): Promise<Uint8Array>;
 
-/** The same calls in a module worker, one at a time, off the page's thread. */
+/** The same calls in a module worker, one at a time, off the page's thread.
+    The module is compiled once, on the page, and given to each worker. */
 export class MeshcoarsenWorker {
-  /** `url`: worker.js, by default the one beside meshcoarsen.js */
-  constructor(url?: string | URL);
+  /** `url`: worker.js, by default the one beside meshcoarsen.js; `wasm`: the
+      module's URL, bytes or compiled module, by default meshcoarsen.wasm
+      beside meshcoarsen.js */
+  constructor(url?: string | URL, wasm?: string | URL | ArrayBuffer | ArrayBufferView | WebAssembly.Module);
   coarsen(
     positions: Float64Array,
     indices: Indices,

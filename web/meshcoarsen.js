@@ -21,6 +21,12 @@ export class MeshcoarsenError extends Error {
 
 const isNode = typeof process === 'object' && !!(process.versions && process.versions.node);
 
+// The compiled module from its URL, bytes or itself.
+async function compile(source) {
+  if (source instanceof WebAssembly.Module) return source;
+  return WebAssembly.compile(await wasmBytes(source));
+}
+
 async function wasmBytes(source) {
   if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return source;
   const url = source instanceof URL ? source : new URL(String(source), import.meta.url);
@@ -87,8 +93,7 @@ class Instance {
   }
 
   async load(source) {
-    const bytes = await wasmBytes(source);
-    const { instance } = await WebAssembly.instantiate(bytes, this.imports());
+    const instance = await WebAssembly.instantiate(await compile(source), this.imports());
     this.exports = instance.exports;
     this.exports._initialize();
     return this;
@@ -265,8 +270,9 @@ function optionList(n, options) {
 
 let loading = null;
 
-/** Loads the module (once); `source` is its URL or bytes, by default
-    meshcoarsen.wasm beside this file. Every function below awaits it. */
+/** Loads the module (once); `source` is its URL, bytes or compiled
+    WebAssembly.Module, by default meshcoarsen.wasm beside this file. Every
+    function below awaits it. */
 export function init(source) {
   if (!loading) {
     loading = new Instance().load(source || new URL('./meshcoarsen.wasm', import.meta.url));
@@ -322,10 +328,15 @@ async function gunzip(data, name) {
 
 /** The same calls in a module worker (worker.js), one at a time, in order.
     cancel() stops the one running (its promise rejects with
-    MCO_ERROR_CANCELLED) by ending the worker; the next call starts another. */
+    MCO_ERROR_CANCELLED) by ending the worker; the next call starts another.
+    The module is compiled once, here, and given to each worker (which then
+    shares its compiled code): `wasm` is its URL, bytes or module, by default
+    meshcoarsen.wasm beside this file. */
 export class MeshcoarsenWorker {
-  constructor(url) {
+  constructor(url, wasm) {
     this.url = url || new URL('./worker.js', import.meta.url);
+    this.compiled = null;
+    this.wasm = wasm || new URL('./meshcoarsen.wasm', import.meta.url);
     this.worker = null;
     this.calls = new Map();
     this.next = 1;
@@ -333,7 +344,12 @@ export class MeshcoarsenWorker {
 
   start() {
     if (this.worker) return this.worker;
+    if (!this.compiled) {
+      this.compiled = compile(this.wasm);
+      this.compiled.catch(() => (this.compiled = null));
+    }
     this.worker = new Worker(this.url, { type: 'module' });
+    this.moduleSent = false;
     this.worker.onmessage = ({ data }) => {
       const call = this.calls.get(data.id);
       if (!call) return;
@@ -354,10 +370,23 @@ export class MeshcoarsenWorker {
 
   call(op, args, onProgress, transfer = []) {
     const worker = this.start();
+    const compiled = this.compiled;
     const id = this.next++;
     return new Promise((resolve, reject) => {
       this.calls.set(id, { resolve, reject, onProgress });
-      worker.postMessage({ id, op, args, progress: !!onProgress }, transfer);
+      // every call waits for the module, in the order of the calls
+      this.ready = (this.ready || Promise.resolve())
+        .then(() => compiled)
+        .then((module) => {
+          if (this.worker !== worker) return; // cancelled meanwhile
+          if (!this.moduleSent) worker.postMessage({ module });
+          this.moduleSent = true;
+          worker.postMessage({ id, op, args, progress: !!onProgress }, transfer);
+        })
+        .catch((e) => {
+          this.calls.delete(id);
+          reject(new MeshcoarsenError(`cannot load the module: ${e.message}`, 'MCO_ERROR_OPEN'));
+        });
     });
   }
 

@@ -2,7 +2,8 @@
 // {id, op, args, progress} runs one of the module's calls here, off the
 // page's thread, and answers {id, result} with the arrays transferred, or
 // {id, error}; with `progress`, {id, progress, stage} messages come first.
-import { coarsen, readMesh, writeMesh } from './meshcoarsen.js';
+// The first message, {module}, is the compiled module to instantiate.
+import { coarsen, readMesh, writeMesh, init } from './meshcoarsen.js';
 
 const calls = { coarsen, readMesh, writeMesh };
 
@@ -10,7 +11,8 @@ const calls = { coarsen, readMesh, writeMesh };
 let queue = Promise.resolve();
 
 self.onmessage = ({ data }) => {
-  queue = queue.then(() => run(data));
+  if (data.module) queue = queue.then(() => init(data.module)).catch(() => {});
+  else queue = queue.then(() => run(data));
 };
 
 async function run({ id, op, args, progress }) {
