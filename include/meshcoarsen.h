@@ -294,7 +294,8 @@ MCO_API void mco_clean_report_free(mco_clean_report *report);
    edge has one or two faces, every vertex one fan; vertices keep the input's
    order (copies made by splits come last). `options` and `report` may be
    NULL; a report is released with mco_clean_report_free. MCO_ERROR_EMPTY
-   when no face is left. */
+   when no face is left; MCO_ERROR_INVALID_ARGUMENT for an index out of
+   range or a coordinate that is not finite (the readers never give one). */
 MCO_API mco_result mco_clean(const mco_mesh *input, const mco_clean_options *options,
                              mco_mesh *output, mco_clean_report *report);
 
@@ -619,7 +620,8 @@ MCO_API mco_result mco_coarsen_range(const mco_mesh *input, const mco_clean_opti
    or vertex, no degenerate or duplicate face, every component oriented like
    the input, no two vertices at one position, none farther from the input
    than one cluster diameter. It does not refuse: MCO_ERROR_RANGE when n is
-   below n_min or above n_max, MCO_ERROR_EMPTY when nothing is left after
+   below n_min or above n_max, MCO_ERROR_INVALID_ARGUMENT for a mesh that
+   mco_clean refuses or options out of range, MCO_ERROR_EMPTY when nothing is left after
    clean-up, MCO_ERROR_OUT_OF_MEMORY, MCO_ERROR_CANCELLED, and
    MCO_ERROR_INTERNAL only for a bug (report->stage says where). Every change
    of topology it makes is in report->changes. `report` may be NULL;

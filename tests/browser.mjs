@@ -53,8 +53,17 @@ export async function launch(folder) {
     { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
   let stderr = '';
   browser.stderr.on('data', (d) => (stderr += d));
-  const exited = new Promise((resolve) => browser.on('exit', resolve));
   const pending = new Map(), events = [];
+  let gone = null; // why Chromium is no longer there
+  const exited = new Promise((resolve) => browser.on('exit', resolve));
+  const lost = (why) => {
+    gone = gone || why;
+    for (const { reject } of pending.values()) reject(new Error(`${gone}\n${stderr.slice(-2000)}`));
+    pending.clear();
+  };
+  exited.then((code) => lost(`chromium exited (${code})`));
+  browser.stdio[3].on('error', (e) => lost(`cannot write to chromium: ${e.message}`));
+  browser.on('error', (e) => lost(`cannot start chromium: ${e.message}`));
   let nextId = 1, received = Buffer.alloc(0), session;
   browser.stdio[4].on('data', (chunk) => {
     received = Buffer.concat([received, chunk]);
@@ -69,10 +78,22 @@ export async function launch(folder) {
       } else events.push(message);
     }
   });
+  // each request answered within two minutes, or rejected
   const send = (method, params = {}, toBrowser = false) => {
+    if (gone) return Promise.reject(new Error(gone));
     const id = nextId++;
-    browser.stdio[3].write(JSON.stringify({ id, method, params, sessionId: toBrowser ? undefined : session }) + '\0');
-    return new Promise((resolve, reject) => pending.set(id, { resolve, reject }));
+    return new Promise((resolve, reject) => {
+      const timer = setTimeout(() => {
+        pending.delete(id);
+        reject(new Error(`no answer to ${method} within 120 s`));
+      }, 120000);
+      const done = (f) => (value) => {
+        clearTimeout(timer);
+        f(value);
+      };
+      pending.set(id, { resolve: done(resolve), reject: done(reject) });
+      browser.stdio[3].write(JSON.stringify({ id, method, params, sessionId: toBrowser ? undefined : session }) + '\0');
+    });
   };
   const evaluate = async (expression) => {
     const r = await send('Runtime.evaluate', { expression, awaitPromise: true, returnByValue: true });
@@ -89,6 +110,7 @@ export async function launch(folder) {
     events,
     stderr: () => stderr,
     close: async () => {
+      gone = gone || 'closed';
       browser.kill();
       await exited;
     },

@@ -7,7 +7,8 @@
  * has its handle cut once, a thick one keeps it; the dragon at 20,000 is
  * valid; coordinates far from unit size give the same mesh scaled; --adapt
  * grades the sizes by the curvature; the sharp edges of a cube are followed;
- * progress reported in order with every stage cancellable. The output
+ * progress reported in order with every stage cancellable; a coordinate
+ * that is not finite or an index out of range refused. The output
  * vertex of each input face: test_face_vertex.c.
  */
 #include "check.h"
@@ -445,6 +446,37 @@ static void test_adapt(void) {
    pair as at its own size. Scaled by 2^600 and by 2^200 (or 2^-600 and
    2^-200), the pipeline works on both at one scale: the same output but
    for the factor between them. */
+/* a coordinate that is not finite or an index out of range: refused by the
+   clean-up, MCO_ERROR_INVALID_ARGUMENT at stage clean, whatever n */
+static void test_invalid_meshes(void) {
+  mco_mesh m, out;
+  if (!read_data_mesh(data_dir, "bunny_lowpoly", &m)) return;
+  mco_coarsen_options o;
+  memset(&o, 0, sizeof o);
+  o.n = 100;
+  mco_coarsen_report rep;
+  const double bad[] = {NAN, INFINITY, -INFINITY};
+  for (int i = 0; i < 4; ++i) {
+    uint32_t where = m.vertex_count / 2 + (uint32_t)i, index = m.indices[7];
+    double saved = m.positions[3 * (size_t)where + 1];
+    if (i < 3)
+      m.positions[3 * (size_t)where + 1] = bad[i];
+    else
+      m.indices[7] = m.vertex_count;
+    mco_mesh cleaned;
+    CHECK(mco_clean(&m, NULL, &cleaned, NULL) == MCO_ERROR_INVALID_ARGUMENT);
+    CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_ERROR_INVALID_ARGUMENT);
+    CHECK(rep.stage && strcmp(rep.stage, "clean") == 0 && !out.positions);
+    mco_coarsen_report_free(&rep);
+    m.positions[3 * (size_t)where + 1] = saved;
+    m.indices[7] = index;
+  }
+  CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
+  mco_coarsen_report_free(&rep);
+  mco_mesh_free(&out);
+  mco_mesh_free(&m);
+}
+
 static void test_far_scales(void) {
   mco_mesh m, out;
   if (!read_data_mesh(data_dir, "bunny_lowpoly", &m)) return;
@@ -637,6 +669,7 @@ int main(int argc, char **argv) {
   }
   data_dir = argv[1];
   RUN(test_progress);
+  RUN(test_invalid_meshes);
   RUN(test_far_scales);
   RUN(test_adapt);
   RUN(test_sharp_edges);

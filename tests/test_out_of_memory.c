@@ -81,12 +81,45 @@ static void test_out_of_memory(void) {
   mco_mesh_free(&m);
 }
 
+/* mco_write_memory out of memory at its first buffer and at each time it
+   grows: MCO_ERROR_OUT_OF_MEMORY and no bytes (nothing leaked), else the
+   same bytes */
+static void test_write_memory_out_of_memory(void) {
+  mco_mesh m;
+  make_torus_tube(2, 1, 200, 100, &m); /* about 1.4 MB of OBJ: eight doublings */
+  mco_write_options obj = {MCO_FORMAT_OBJ, 0, 0, NULL};
+  void *base = NULL, *data = NULL;
+  size_t base_size = 0, size = 0;
+  mco_error e;
+  mco_alloc_failure_after(0);
+  CHECK(mco_write_memory(&m, &obj, &base, &base_size, &e) == MCO_OK);
+  uint64_t total = mco_alloc_count(), wrong = 0;
+  CHECK(total >= 5);
+  for (uint64_t k = 1; k <= total; ++k) {
+    mco_alloc_failure_after(k);
+    mco_result r = mco_write_memory(&m, &obj, &data, &size, &e);
+    mco_alloc_failure_after(0);
+    if (r == MCO_OK)
+      wrong += size != base_size || memcmp(data, base, size) != 0;
+    else
+      wrong += r != MCO_ERROR_OUT_OF_MEMORY || data || size;
+    mco_free(data);
+    data = NULL;
+  }
+  printf("  mco_write_memory: %llu allocations failed in turn, %llu wrong\n",
+         (unsigned long long)total, (unsigned long long)wrong);
+  CHECK_EQ_U(wrong, 0);
+  mco_free(base);
+  mco_mesh_free(&m);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     printf("usage: test_out_of_memory DATA_DIR\n0 passed, 1 failed\n");
     return 1;
   }
   data_dir = argv[1];
+  RUN(test_write_memory_out_of_memory);
   RUN(test_out_of_memory);
   FINISH();
 }

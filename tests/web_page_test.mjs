@@ -141,6 +141,24 @@ try {
   check('the package as a browser module: read (and gunzipped) and coarsened to exactly 500',
     direct.length === 2 && direct.every(([v, k, type]) => v === inputVertices && k === 500 && type === 'Float32Array'),
     JSON.stringify(direct));
+  // MeshcoarsenWorker from the page's own script: onProgress's false and
+  // throw as on the page's thread, a run after them, a module not found
+  const worker = await evaluate(`(async () => {
+    const m = await import('/meshcoarsen.js');
+    const w = new m.MeshcoarsenWorker();
+    const bytes = new Uint8Array(await (await fetch('/__mesh__/mesh.ply')).arrayBuffer());
+    const input = await w.readMesh(bytes, 'mesh.ply');
+    const outcome = (p) => p.then((r) => r.positions.length / 3, (e) => (e instanceof RangeError ? 'thrown' : e.code));
+    const stopped = await outcome(w.coarsen(input.positions, input.indices, 300, { onProgress: (d) => d < 0.3 }));
+    const thrown = await outcome(w.coarsen(input.positions, input.indices, 300, {
+      onProgress: (d) => { if (d > 0.3) throw new RangeError('stop'); } }));
+    const after = await outcome(w.coarsen(input.positions, input.indices, 300));
+    w.terminate();
+    const missing = await outcome(new m.MeshcoarsenWorker(undefined, '/nothing.wasm').coarsen(input.positions, input.indices, 300));
+    return [stopped, thrown, after, missing];
+  })()`);
+  check('MeshcoarsenWorker: onProgress false cancels, a throw comes out, the next run works, a missing module is MCO_ERROR_OPEN',
+    JSON.stringify(worker) === JSON.stringify(['MCO_ERROR_CANCELLED', 'thrown', 300, 'MCO_ERROR_OPEN']), JSON.stringify(worker));
   check('no exception on the page', errors().length === 0, JSON.stringify(errors()).slice(0, 800));
 } catch (e) {
   check('the page test ran', false, e.stack + '\n' + tab.stderr().slice(-2000));

@@ -70,7 +70,9 @@ check('Float32Array in, Float32Array out; Float64Array in, Float64Array out',
 check('a plain array of indices works as Uint32Array', f64.indices.length === 3 * f64.report.output.faces);
 
 // errors
-const memory = async () => (await init()).exports.memory.buffer.byteLength;
+// the bytes of the module's heap in use (its memory itself never shrinks)
+const heap = async () => (await init()).exports.web_heap_used();
+const heapAtStart = await heap();
 const range = await error(coarsen(bunny.positions, bunny.indices, 2));
 check('n out of range: MeshcoarsenError MCO_ERROR_RANGE with the range', range instanceof MeshcoarsenError &&
   range.code === 'MCO_ERROR_RANGE' && range.nMin === 3 && range.nMax > 35947 &&
@@ -82,7 +84,20 @@ const badValue = await error(coarsen(bunny.positions, bunny.indices, 100, { rela
 check('a value out of an option\'s range says what it takes', badValue && /^relax takes a whole number .* not '101'$/.test(badValue.message),
   badValue && badValue.message);
 const badIndex = await error(coarsen(new Float64Array(9), new Uint32Array([0, 1, 7]), 3));
-check('an index out of range is an error, not a crash', badIndex instanceof MeshcoarsenError, String(badIndex));
+check('an index out of range: the face and the vertex', badIndex instanceof MeshcoarsenError &&
+  badIndex.code === 'MCO_ERROR_INVALID_ARGUMENT' &&
+  badIndex.message === 'coarsen: face 0 refers to vertex 7, but the vertices are 0 to 2', String(badIndex));
+const nan = new Float64Array(bunny.positions);
+nan[3 * 100 + 1] = NaN;
+const badNumber = await error(coarsen(nan, bunny.indices, 1000));
+check('a coordinate not finite: the vertex and the column', badNumber && badNumber.code === 'MCO_ERROR_INVALID_ARGUMENT' &&
+  badNumber.message === 'coarsen: vertex 100 has a coordinate that is not finite (nan in column 1)', String(badNumber));
+const bigints = await error(coarsen(bunny.positions, new BigInt64Array(bunny.indices.length), 1000));
+check('BigInt arrays are refused', bigints && bigints.code === 'MCO_ERROR_INVALID_ARGUMENT', String(bigints));
+const symbols = await error(coarsen([0, 0, 0, 1, 0, 0, Symbol('x'), 1, 0], [0, 1, 2], 3));
+check('an array of what is not numbers is refused', symbols && symbols.code === 'MCO_ERROR_INVALID_ARGUMENT', String(symbols));
+const arrayLike = await coarsen({ length: 9, 0: 0, 1: 0, 2: 0, 3: 1, 4: 0, 5: 0, 6: 0, 7: 1, 8: 0 }, [0, 1, 2], 3);
+check('array-likes are taken', arrayLike.positions.length === 9);
 const badArray = await error(coarsen(new Float64Array(10), new Uint32Array(3), 3));
 check('positions not in triples are refused', badArray && badArray.code === 'MCO_ERROR_INVALID_ARGUMENT');
 const noN = await error(coarsen(bunny.positions, bunny.indices));
@@ -107,7 +122,7 @@ const withProgress = await coarsen(bunny.positions, bunny.indices, 1000, {
 check(`progress only moves forward, to 1 (${shares.length} calls, stages ${[...stages].join(' ')})`,
   shares.length > 10 && shares.every((v, i) => v >= 0 && v <= 1 && (i === 0 || v >= shares[i - 1])) &&
   shares[shares.length - 1] === 1 && stages.has('init'));
-const before = await memory();
+const before = await heap();
 const cancelled = await error(coarsen(bunny.positions, bunny.indices, 1000, { onProgress: (done) => done < 0.5 }));
 check('onProgress returning false cancels: MCO_ERROR_CANCELLED', cancelled && cancelled.code === 'MCO_ERROR_CANCELLED',
   String(cancelled));
@@ -117,15 +132,25 @@ const thrown = await error(coarsen(bunny.positions, bunny.indices, 1000, {
   },
 }));
 check('what onProgress throws comes out', thrown instanceof RangeError && thrown.message === 'stop here', String(thrown));
-for (let i = 0; i < 3; ++i) {
-  await error(coarsen(bunny.positions, bunny.indices, 1000, { onProgress: () => false }));
-  await error(coarsen(bunny.positions, bunny.indices, 2));
-  await error(readMesh(ply.subarray(0, 5000), 'cut.ply'));
-}
+const failures_ = [
+  () => coarsen(bunny.positions, bunny.indices, 1000, { onProgress: () => false }),
+  () => coarsen(bunny.positions, bunny.indices, 1000, { onProgress: () => { throw new Error('x'); } }),
+  () => coarsen(bunny.positions, bunny.indices, 2),
+  () => coarsen(bunny.positions, bunny.indices, 100, { relax: 101 }),
+  () => coarsen(nan, bunny.indices, 1000),
+  () => coarsen(bunny.positions, new BigInt64Array(bunny.indices.length), 1000),
+  () => coarsen(new Float64Array(9), new Uint32Array([0, 1, 7]), 3),
+  () => readMesh(ply.subarray(0, 5000), 'cut.ply'),
+  () => readMesh(ply, 'bunny.xyz'),
+  () => writeMesh(bunny.positions, new BigInt64Array(bunny.indices.length), 'ply'),
+  () => writeMesh(bunny.positions, bunny.indices, 'gltf'),
+];
+for (let i = 0; i < 2; ++i) for (const f of failures_) await error(f());
 const again = await coarsen(bunny.positions, bunny.indices, 1000);
-check('after failures the module works on, with the same result and no more memory',
-  equal(again.indices, withProgress.indices) && equal(again.positions, withProgress.positions) && (await memory()) === before,
-  `${before} -> ${await memory()}`);
+const after = await heap();
+check(`after ${2 * failures_.length} failures of every kind the module works on, the same, its heap as before (${before} bytes in use)`,
+  equal(again.indices, withProgress.indices) && equal(again.positions, withProgress.positions) && after === before,
+  `${before} -> ${after}`);
 
 // gzip and every format
 const gz = await readMesh(zlib.gzipSync(ply), 'bunny.ply.gz');
@@ -144,7 +169,26 @@ for (const format of ['ply', 'obj', 'off', 'stl']) {
 const ascii = new TextDecoder().decode((await writeMesh(f64.positions, f64.indices, 'ply', { ascii: true })).subarray(0, 40));
 check('ascii PLY', ascii.startsWith('ply\nformat ascii 1.0'), ascii);
 const badFormat = await error(writeMesh(f64.positions, f64.indices, 'gltf'));
-check('an unknown output format is refused', badFormat && badFormat.code === 'MCO_ERROR_UNKNOWN_FORMAT', String(badFormat));
+check('an unknown output format is refused by its name', badFormat && badFormat.code === 'MCO_ERROR_UNKNOWN_FORMAT' &&
+  badFormat.message === "unknown format 'gltf' (ply, obj, off or stl)", String(badFormat));
+
+// pointers past 2 GiB of the module's memory (it may grow to 4 GiB)
+const e = (await init()).exports;
+const fillers = [0, 1, 2].map(() => e.web_alloc(800 * 1024 * 1024)); // one block is at most 2 GiB
+check('2.4 GB taken in the module', fillers.every((f) => f > 0), String(fillers));
+if (fillers.every((f) => f > 0)) {
+  try {
+    const far = await coarsen(f64.positions, f64.indices, 100);
+    const bytes = await writeMesh(far.positions, far.indices, 'ply');
+    const back = await readMesh(bytes, 'far.ply');
+    check('with the heap past 2 GiB, coarsen, writeMesh and readMesh work', far.positions.length === 300 &&
+      equal(back.positions, far.positions) && (await heap()) > 2 ** 31);
+  } catch (e) {
+    check('with the heap past 2 GiB, coarsen, writeMesh and readMesh work', false, String(e));
+  }
+  for (const f of fillers) e.web_free(f);
+}
+check('every call freed what it took', (await heap()) === heapAtStart || (await heap()) <= before, `${heapAtStart} ${await heap()}`);
 
 console.log(failures ? `${failures} failed` : 'all passed');
 process.exit(failures ? 1 : 0);

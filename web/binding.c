@@ -8,6 +8,8 @@
  */
 #include "meshcoarsen.h"
 
+#include <malloc.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,6 +32,8 @@ typedef struct web_result {
 WEB_EXPORT void *web_alloc(size_t size) { return malloc(size ? size : 1); }
 WEB_EXPORT void web_free(void *pointer) { free(pointer); }
 WEB_EXPORT const char *web_version(void) { return mco_version(); }
+/* The bytes of the module's heap in use: what the tests compare after failures. */
+WEB_EXPORT size_t web_heap_used(void) { return mallinfo().uordblks; }
 
 /* A mesh of the given size, its arrays for the caller to fill; NULL when out
    of memory. */
@@ -93,10 +97,36 @@ WEB_EXPORT web_result *web_write(const mco_mesh *mesh, const char *format, int a
   memset(&options, 0, sizeof options);
   for (int f = MCO_FORMAT_PLY; f <= MCO_FORMAT_STL; ++f)
     if (!strcmp(format, mco_format_name((mco_format)f))) options.format = (mco_format)f;
+  if (!options.format) {
+    r->code = MCO_ERROR_UNKNOWN_FORMAT;
+    snprintf(r->message, sizeof r->message, "unknown format '%.200s' (ply, obj, off or stl)",
+             format);
+    return r;
+  }
   options.ascii = ascii;
   mco_error error;
   mco_result code = mco_write_memory(mesh, &options, &r->bytes, &r->size, &error);
   return code == MCO_OK ? r : failed_with_error(r, code, &error);
+}
+
+/* What the library would refuse in a mesh, said as the Python package says
+   it: a coordinate that is not finite, an index out of range. */
+static int mesh_refused(const mco_mesh *mesh, web_result *r) {
+  for (size_t i = 0; i < 3 * (size_t)mesh->vertex_count; ++i)
+    if (!isfinite(mesh->positions[i])) {
+      snprintf(r->message, sizeof r->message,
+               "coarsen: vertex %zu has a coordinate that is not finite (%g in column %zu)", i / 3,
+               mesh->positions[i], i % 3);
+      return 1;
+    }
+  for (size_t i = 0; i < 3 * (size_t)mesh->face_count; ++i)
+    if (mesh->indices[i] >= mesh->vertex_count) {
+      snprintf(r->message, sizeof r->message,
+               "coarsen: face %zu refers to vertex %u, but the vertices are 0 to %d", i / 3,
+               mesh->indices[i], (int)mesh->vertex_count - 1);
+      return 1;
+    }
+  return 0;
 }
 
 static int report_progress(void *user, const char *stage, double done) {
@@ -113,6 +143,11 @@ WEB_EXPORT web_result *web_coarsen(mco_mesh *input, const char *options, int pro
   if (!r) {
     web_mesh_free(input);
     return NULL;
+  }
+  if (mesh_refused(input, r)) {
+    r->code = MCO_ERROR_INVALID_ARGUMENT;
+    web_mesh_free(input);
+    return r;
   }
   mco_coarsen_options opts;
   memset(&opts, 0, sizeof opts);

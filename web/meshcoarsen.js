@@ -94,8 +94,13 @@ class Instance {
 
   async load(source) {
     const instance = await WebAssembly.instantiate(await compile(source), this.imports());
-    this.exports = instance.exports;
-    this.exports._initialize();
+    // the module's functions give pointers, sizes and counts as signed 32-bit
+    // numbers: read unsigned, a pointer past 2 GiB stays one
+    const exports = { memory: instance.exports.memory };
+    for (const [name, value] of Object.entries(instance.exports))
+      if (typeof value === 'function') exports[name] = (...args) => value(...args) >>> 0;
+    this.exports = exports;
+    instance.exports._initialize();
     return this;
   }
 
@@ -132,9 +137,14 @@ class Instance {
     const e = this.exports;
     const mesh = e.web_mesh_new(positions.length / 3, indices.length / 3);
     if (!mesh) throw new MeshcoarsenError('out of memory', 'MCO_ERROR_OUT_OF_MEMORY');
-    const buffer = e.memory.buffer;
-    new Float64Array(buffer, e.web_mesh_positions(mesh), positions.length).set(positions);
-    new Uint32Array(buffer, e.web_mesh_indices(mesh), indices.length).set(indices);
+    try {
+      const buffer = e.memory.buffer;
+      new Float64Array(buffer, e.web_mesh_positions(mesh), positions.length).set(positions);
+      new Uint32Array(buffer, e.web_mesh_indices(mesh), indices.length).set(indices);
+    } catch (error) {
+      e.web_mesh_free(mesh);
+      throw new MeshcoarsenError(`the arrays cannot be read as numbers: ${error.message}`, 'MCO_ERROR_INVALID_ARGUMENT');
+    }
     return mesh;
   }
 
@@ -155,11 +165,15 @@ class Instance {
     const e = this.exports;
     if (!result) throw new MeshcoarsenError('out of memory', 'MCO_ERROR_OUT_OF_MEMORY');
     if (e.web_result_code(result) === 0) return result;
-    const message = this.string(e.web_result_message(result));
-    const code = this.string(e.web_result_name(result));
-    const report = e.web_result_report(result);
-    const details = report ? JSON.parse(this.string(report)) : null;
-    e.web_result_free(result);
+    let message, code, details;
+    try {
+      message = this.string(e.web_result_message(result));
+      code = this.string(e.web_result_name(result));
+      const report = e.web_result_report(result);
+      details = report ? JSON.parse(this.string(report)) : null;
+    } finally {
+      e.web_result_free(result);
+    }
     const range = details && 'n_min' in details ? { nMin: details.n_min, nMax: details.n_max } : null;
     throw new MeshcoarsenError(message, code, range);
   }
@@ -168,8 +182,15 @@ class Instance {
     const e = this.exports;
     const { onProgress, ...rest } = options;
     const list = optionList(n, rest);
-    const mesh = this.meshFrom(positions, indices);
+    checkMesh(positions, indices);
     const text = this.cString(list);
+    let mesh;
+    try {
+      mesh = this.meshFrom(positions, indices);
+    } catch (error) {
+      e.web_free(text);
+      throw error;
+    }
     this.onProgress = onProgress || null;
     this.thrown = null;
     let result;
@@ -199,11 +220,11 @@ class Instance {
   readMesh(bytes, name) {
     const e = this.exports;
     const data = toBytes(bytes);
-    const pointer = this.alloc(data.length);
-    this.bytes(pointer, data.length).set(data);
-    const text = this.cString(name);
-    let result;
+    const text = this.cString(String(name));
+    let pointer = 0, result;
     try {
+      pointer = this.alloc(data.length);
+      this.bytes(pointer, data.length).set(data);
       result = this.check(e.web_read(pointer, data.length, text));
     } finally {
       e.web_free(pointer);
@@ -218,10 +239,10 @@ class Instance {
 
   writeMesh(positions, indices, format, options = {}) {
     const e = this.exports;
-    const mesh = this.meshFrom(positions, indices);
     const text = this.cString(String(format));
-    let result;
+    let mesh = 0, result;
     try {
+      mesh = this.meshFrom(positions, indices);
       result = this.check(e.web_write(mesh, text, options.ascii ? 1 : 0));
     } finally {
       e.web_mesh_free(mesh);
@@ -236,7 +257,9 @@ class Instance {
 }
 
 function checkMesh(positions, indices) {
-  const arrayLike = (a) => ArrayBuffer.isView(a) || Array.isArray(a);
+  const arrayLike = (a) =>
+    a !== null && typeof a === 'object' && Number.isSafeInteger(a.length) && a.length >= 0 &&
+    !(a instanceof DataView) && !(typeof BigInt64Array === 'function' && (a instanceof BigInt64Array || a instanceof BigUint64Array));
   if (!arrayLike(positions) || positions.length % 3)
     throw new MeshcoarsenError('positions must be an array of x, y, z triples', 'MCO_ERROR_INVALID_ARGUMENT');
   if (!arrayLike(indices) || indices.length % 3)
@@ -268,17 +291,35 @@ function optionList(n, options) {
   return list + '\0';
 }
 
-let loading = null;
+let loading = null, loadedFrom = null;
 
 /** Loads the module (once); `source` is its URL, bytes or compiled
     WebAssembly.Module, by default meshcoarsen.wasm beside this file. Every
     function below awaits it. */
 export function init(source) {
   if (!loading) {
-    loading = new Instance().load(source || new URL('./meshcoarsen.wasm', import.meta.url));
-    loading.catch(() => (loading = null));
+    loadedFrom = source || loadedFrom || new URL('./meshcoarsen.wasm', import.meta.url);
+    const started = new Instance().load(loadedFrom);
+    loading = started;
+    started.catch(() => {
+      if (loading === started) loading = null;
+    });
   }
   return loading;
+}
+
+// A call of the module's. Should the module trap (a bug), its instance is
+// dropped, and the next call makes a new one from the same source.
+async function guarded(call) {
+  const started = init();
+  const instance = await started;
+  try {
+    return call(instance);
+  } catch (e) {
+    if (!(e instanceof WebAssembly.RuntimeError)) throw e;
+    if (loading === started) loading = null;
+    throw new MeshcoarsenError(`the module stopped (${e.message}): a bug, please report it`, 'MCO_ERROR_INTERNAL');
+  }
 }
 
 /** The library's version ("0.1.0"). */
@@ -289,7 +330,7 @@ export async function version() {
 
 /** Coarsens a triangle mesh to exactly n vertices. */
 export async function coarsen(positions, indices, n, options) {
-  return (await init()).coarsen(positions, indices, n, options);
+  return guarded((instance) => instance.coarsen(positions, indices, n, options));
 }
 
 /** Reads a mesh from a file's bytes: PLY, OBJ, OFF or STL, told by `name`'s extension.
@@ -301,13 +342,13 @@ export async function readMesh(bytes, name) {
     data = await gunzip(data, name);
     name = name.replace(/\.gz$/i, '');
   }
-  return (await init()).readMesh(data, name);
+  return guarded((instance) => instance.readMesh(data, name));
 }
 
 /** A mesh as the bytes of a file: format "ply" (binary, or ascii with
     { ascii: true }), "obj", "off" or "stl". */
 export async function writeMesh(positions, indices, format, options) {
-  return (await init()).writeMesh(positions, indices, format, options);
+  return guarded((instance) => instance.writeMesh(positions, indices, format, options));
 }
 
 async function gunzip(data, name) {
@@ -344,17 +385,22 @@ export class MeshcoarsenWorker {
 
   start() {
     if (this.worker) return this.worker;
-    if (!this.compiled) {
-      this.compiled = compile(this.wasm);
-      this.compiled.catch(() => (this.compiled = null));
-    }
     this.worker = new Worker(this.url, { type: 'module' });
     this.moduleSent = false;
     this.worker.onmessage = ({ data }) => {
       const call = this.calls.get(data.id);
       if (!call) return;
       if (data.progress !== undefined) {
-        if (call.onProgress) call.onProgress(data.progress, data.stage);
+        if (!call.onProgress) return;
+        // as in a call on this thread: false cancels, a throw cancels and comes out
+        let verdict;
+        try {
+          verdict = call.onProgress(data.progress, data.stage);
+        } catch (e) {
+          this.stop(data.id, e);
+          return;
+        }
+        if (verdict === false) this.stop(data.id, new MeshcoarsenError('cancelled', 'MCO_ERROR_CANCELLED'));
         return;
       }
       this.calls.delete(data.id);
@@ -368,25 +414,42 @@ export class MeshcoarsenWorker {
     return this.worker;
   }
 
-  call(op, args, onProgress, transfer = []) {
+  // The compiled module, compiled once (again after a failure).
+  module() {
+    if (!this.compiled) {
+      const compiling = compile(this.wasm);
+      this.compiled = compiling;
+      compiling.catch(() => {
+        if (this.compiled === compiling) this.compiled = null;
+      });
+    }
+    return this.compiled;
+  }
+
+  call(op, args, onProgress) {
     const worker = this.start();
-    const compiled = this.compiled;
+    const compiled = this.module();
     const id = this.next++;
     return new Promise((resolve, reject) => {
       this.calls.set(id, { resolve, reject, onProgress });
+      const failed = (error) => {
+        this.calls.delete(id);
+        reject(error);
+      };
       // every call waits for the module, in the order of the calls
-      this.ready = (this.ready || Promise.resolve())
-        .then(() => compiled)
-        .then((module) => {
-          if (this.worker !== worker) return; // cancelled meanwhile
+      this.ready = (this.ready || Promise.resolve()).then(() => compiled).then(
+        (module) => {
+          if (this.worker !== worker || !this.calls.has(id)) return; // cancelled meanwhile
           if (!this.moduleSent) worker.postMessage({ module });
           this.moduleSent = true;
-          worker.postMessage({ id, op, args, progress: !!onProgress }, transfer);
-        })
-        .catch((e) => {
-          this.calls.delete(id);
-          reject(new MeshcoarsenError(`cannot load the module: ${e.message}`, 'MCO_ERROR_OPEN'));
-        });
+          try {
+            worker.postMessage({ id, op, args, progress: !!onProgress });
+          } catch (e) {
+            failed(new MeshcoarsenError(`cannot give the arguments to the worker: ${e.message}`, 'MCO_ERROR_INVALID_ARGUMENT'));
+          }
+        },
+        (e) => failed(new MeshcoarsenError(`cannot load the module: ${e.message}`, 'MCO_ERROR_OPEN')),
+      );
     });
   }
 
@@ -401,6 +464,15 @@ export class MeshcoarsenWorker {
 
   writeMesh(positions, indices, format, options) {
     return this.call('writeMesh', [positions, indices, format, options]);
+  }
+
+  // Ends the worker: the call `id` rejects with `error`, the others as cancelled.
+  stop(id, error) {
+    if (this.worker) this.worker.terminate();
+    this.worker = null;
+    const cancelled = new MeshcoarsenError('cancelled', 'MCO_ERROR_CANCELLED');
+    for (const [key, call] of this.calls) call.reject(key === id ? error : cancelled);
+    this.calls.clear();
   }
 
   fail(error) {

@@ -3,20 +3,22 @@
 // page's thread, and answers {id, result} with the arrays transferred, or
 // {id, error}; with `progress`, {id, progress, stage} messages come first.
 // The first message, {module}, is the compiled module to instantiate.
-import { coarsen, readMesh, writeMesh, init } from './meshcoarsen.js';
+import { coarsen, readMesh, writeMesh, init, MeshcoarsenError } from './meshcoarsen.js';
 
 const calls = { coarsen, readMesh, writeMesh };
 
 // Calls run one after another, in the order they came.
 let queue = Promise.resolve();
+let unloaded = null; // why the module given could not be instantiated
 
 self.onmessage = ({ data }) => {
-  if (data.module) queue = queue.then(() => init(data.module)).catch(() => {});
+  if ('module' in data) queue = queue.then(() => init(data.module)).then(() => {}, (e) => (unloaded = e));
   else queue = queue.then(() => run(data));
 };
 
 async function run({ id, op, args, progress }) {
   try {
+    if (unloaded) throw new MeshcoarsenError(`cannot load the module: ${unloaded.message}`, 'MCO_ERROR_OPEN');
     if (!calls[op]) throw new Error(`no call '${op}'`);
     if (op === 'coarsen' && progress) {
       args[3] = { ...args[3], onProgress: (done, stage) => self.postMessage({ id, progress: done, stage }) };

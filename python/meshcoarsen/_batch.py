@@ -52,16 +52,27 @@ def _arguments(options):
     return args
 
 
+class _ProgressError(Exception):
+    """What a progress callable raised, carried out of the file's run (which
+    it ends) to the caller of batch."""
+
+    def __init__(self, error):
+        super().__init__(str(error))
+        self.error = error
+
+
 def _run_with_progress(command, timeout, on_progress):
     """subprocess.run of the program with --progress-lines: each of its
     "progress DONE STAGE" lines on stderr goes to on_progress(done, stage)
-    as it comes, the rest of stderr is kept."""
+    as it comes, the rest of stderr is kept. What on_progress raises ends
+    the program and comes out as _ProgressError."""
     proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     out, rest, fired = [], [], []
 
     def stop():
-        fired.append(True)
-        proc.kill()
+        if proc.poll() is None:  # still running: a timeout, not a run that just ended
+            fired.append(True)
+            proc.kill()
 
     reader = threading.Thread(target=lambda: out.append(proc.stdout.read()), daemon=True)
     reader.start()
@@ -72,7 +83,10 @@ def _run_with_progress(command, timeout, on_progress):
         for text in proc.stderr:
             words = text.split()
             if len(words) == 3 and words[0] == "progress":
-                on_progress(float(words[1]), words[2])
+                try:
+                    on_progress(float(words[1]), words[2])
+                except BaseException as e:
+                    raise _ProgressError(e) from e
             else:
                 rest.append(text)
     except BaseException:
@@ -80,9 +94,9 @@ def _run_with_progress(command, timeout, on_progress):
         raise
     finally:
         proc.wait()
-        reader.join()
         if timer:
             timer.cancel()
+        reader.join()
     if fired:
         raise subprocess.TimeoutExpired(command, timeout)
     return subprocess.CompletedProcess(command, proc.returncode, "".join(out), "".join(rest))
@@ -182,7 +196,9 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
     its cores). `progress(done, total, line)` is called after each file;
     `file_progress(path, done, stage)` as each file's run goes on (the path
     as given, done from 0 to 1, only forward), from the threads that run
-    the files (on this machine only: not with a Dask client)."""
+    the files (on this machine only: not with a Dask client); what it
+    raises stops that file's run, no file starts after it, and it comes
+    out of batch once the files running have ended."""
     n_text = _options.n_text(n)
     _options.set_option(ffi.new("mco_coarsen_options *"), "n", n_text)  # checked before any file
     args = _arguments(options)
@@ -252,8 +268,12 @@ def batch(paths, outdir, n, client=None, jobs=None, timeout=None, progress=None,
                 futures = {pool.submit(coarsen_file, absolute[i], outdir, n_text, args, timeout, program,
                                        watcher(i)): i
                            for i in todo}
-                for future in as_completed(futures):
-                    record(futures[future], future.result())
+                try:
+                    for future in as_completed(futures):
+                        record(futures[future], future.result())
+                except _ProgressError as e:  # file_progress raised: no more files, and out it comes
+                    pool.shutdown(wait=True, cancel_futures=True)
+                    raise e.error
     finally:
         log.close()
     return results

@@ -250,7 +250,7 @@ mco_result mco_write_to_memory(const char *name, mco_result (*body)(mco_out *out
   out.fd = -1;
   out.in_memory = 1;
   out.capacity = (size_t)1 << 16;
-  out.buf = (uint8_t *)malloc(out.capacity);
+  out.buf = (uint8_t *)mco_alloc_array(out.capacity, 1);
   mco_result r = out.buf ? body(&out, ctx) : MCO_ERROR_OUT_OF_MEMORY;
   if (r == MCO_OK && out.failed) r = MCO_ERROR_OUT_OF_MEMORY; /* only growing fails */
   if (r != MCO_OK) {

@@ -541,6 +541,8 @@ static mco_result clean_run(mco_mesh *input, int consume, int weld,
     return MCO_ERROR_INVALID_ARGUMENT;
   for (size_t i = 0; i < (size_t)input->face_count * 3; ++i)
     if (input->indices[i] >= input->vertex_count) return MCO_ERROR_INVALID_ARGUMENT;
+  for (size_t i = 0; i < (size_t)input->vertex_count * 3; ++i)
+    if (!isfinite(input->positions[i])) return MCO_ERROR_INVALID_ARGUMENT;
   work_mesh w;
   memset(&w, 0, sizeof w);
   uint32_t *component = NULL, component_count = 0;

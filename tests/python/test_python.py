@@ -532,6 +532,15 @@ def test_batch_progress_per_file_and_overall(tmp_path, batch_inputs):
     assert " 75% 1/2 done  a.ply 50%" in out.getvalue(), out.getvalue()
     bar.ended(2, 2, {"input": "a.ply"})
     assert out.getvalue().split("\r")[-1].startswith("meshcoarsen batch [" + "#" * 24 + "] 100% 2/2 done")
+    # what file_progress raises comes out of batch; no file starts after it
+    def raising(path, done, stage):
+        if done > 0.2:
+            raise OSError("the terminal is gone")
+
+    with pytest.raises(OSError, match="the terminal is gone"):
+        mc.batch(good, tmp_path / "raised", 0.05, jobs=1, file_progress=raising)
+    log = (tmp_path / "raised" / "batch.jsonl").read_text().splitlines()
+    assert log == [], log  # the first file stopped, the others never started
     # a timeout still stops a run whose progress is read
     big = mesh_path("dragon")
     slow = mc.batch([big], tmp_path / "slow", 20000, timeout=0.5, file_progress=lambda *a: None)
