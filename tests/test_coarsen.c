@@ -440,20 +440,19 @@ static void test_adapt(void) {
   mco_mesh_free(&m);
 }
 
-/* Coordinates far from unit size (a mesh in the wrong units): the bunny
-   scaled by 1e100, 1e300, 1e-200 and 1e-300 coarsens as at its own size
-   (exact n, the same measures within rounding), and compare measures each
-   pair as at its own size. Scaled by 2^600 and by 2^200 (or 2^-600 and
-   2^-200), the pipeline works on both at one scale: the same output but
-   for the factor between them. */
+/* bunny_lowpoly, and options for 100 vertices; 0 when the mesh is missing */
+static int lowpoly_at_100(mco_mesh *m, mco_coarsen_options *o) {
+  memset(o, 0, sizeof *o);
+  o->n = 100;
+  return read_data_mesh(data_dir, "bunny_lowpoly", m);
+}
+
 /* a coordinate that is not finite or an index out of range: refused by the
    clean-up, MCO_ERROR_INVALID_ARGUMENT at stage clean, whatever n */
 static void test_invalid_meshes(void) {
   mco_mesh m, out;
-  if (!read_data_mesh(data_dir, "bunny_lowpoly", &m)) return;
   mco_coarsen_options o;
-  memset(&o, 0, sizeof o);
-  o.n = 100;
+  if (!lowpoly_at_100(&m, &o)) return;
   mco_coarsen_report rep;
   const double bad[] = {NAN, INFINITY, -INFINITY};
   for (int i = 0; i < 4; ++i) {
@@ -477,12 +476,16 @@ static void test_invalid_meshes(void) {
   mco_mesh_free(&m);
 }
 
+/* Coordinates far from unit size (a mesh in the wrong units): the bunny
+   scaled by 1e100, 1e300, 1e-200 and 1e-300 coarsens as at its own size
+   (exact n, the same measures within rounding), and compare measures each
+   pair as at its own size. Scaled by 2^600 and by 2^200 (or 2^-600 and
+   2^-200), the pipeline works on both at one scale: the same output but
+   for the factor between them. */
 static void test_far_scales(void) {
   mco_mesh m, out;
-  if (!read_data_mesh(data_dir, "bunny_lowpoly", &m)) return;
   mco_coarsen_options o;
-  memset(&o, 0, sizeof o);
-  o.n = 100;
+  if (!lowpoly_at_100(&m, &o)) return;
   mco_coarsen_report rep;
   CHECK(mco_coarsen(&m, &o, &out, &rep) == MCO_OK);
   mco_compare_result base;
