@@ -2,9 +2,13 @@
 // bench/bench_web.sh: each run a new browser with a new profile (a first
 // visit: nothing compiled or cached), a page of the package's origin that
 // imports meshcoarsen.js, fetches MESH, reads it, coarsens it to N twice on
-// the page's thread and writes binary PLY; prints one JSON line per run of
-// the seconds of the first and the second call, and writes the first
-// output to OUT.
+// the page's thread and writes binary PLY; then opens the page again in the
+// same browser (a returning visit: the module from the browser's cache, with
+// its compiled code where the browser kept it) for one more call, and once
+// more after the browser was closed and started again on the same profile
+// (a visit another day). Prints one JSON line per run of the seconds of the
+// first and the second call and of the returning visits' calls, and writes
+// the first output to OUT.
 //
 //   node bench/bench_wasm_browser.mjs PACKAGE_DIR MESH N OUT RUNS
 import fs from 'node:fs';
@@ -23,6 +27,13 @@ try {
     const tab = await launch(folder);
     try {
       if (!(await open(tab, `${server.url}/__bench__.html`))) throw new Error('the page did not load');
+      const once = `(async () => {
+        const m = await import('/meshcoarsen.js');
+        const input = await m.readMesh(new Uint8Array(await (await fetch('/__mesh__/mesh.ply')).arrayBuffer()), 'mesh.ply');
+        const t = performance.now();
+        await m.coarsen(input.positions, input.indices, ${JSON.stringify(n)});
+        return (performance.now() - t) / 1000;
+      })()`;
       const r = await tab.evaluate(`(async () => {
         const m = await import('/meshcoarsen.js');
         const bytes = new Uint8Array(await (await fetch('/__mesh__/mesh.ply')).arrayBuffer());
@@ -39,7 +50,19 @@ try {
         return { first, second, ply: btoa(binary) };
       })()`);
       if (run === 0) fs.writeFileSync(out, Buffer.from(r.ply, 'base64'));
-      console.log(JSON.stringify({ first: r.first, second: r.second }));
+      await new Promise((resolve) => setTimeout(resolve, 3000)); // time for the browser to keep the code
+      if (!(await open(tab, `${server.url}/__bench__.html?again`))) throw new Error('the page did not load again');
+      const returning = await tab.evaluate(once);
+      await tab.close();
+      const later = await launch(folder, tab.profile);
+      let restarted;
+      try {
+        if (!(await open(later, `${server.url}/__bench__.html?later`))) throw new Error('the page did not load later');
+        restarted = await later.evaluate(once);
+      } finally {
+        await later.close();
+      }
+      console.log(JSON.stringify({ first: r.first, second: r.second, returning, restarted }));
     } finally {
       await tab.close();
     }

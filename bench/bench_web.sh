@@ -12,7 +12,8 @@
 # both and the module's memory at the end, and whether the module wrote the
 # program's bytes; then the same calls in headless Chromium
 # (bench/bench_wasm_browser.mjs: a new browser each run, the module imported
-# by a page and run on its thread), and the module's size, as built and
+# by a page and run on its thread, twice; the page opened again; the browser
+# started again on its profile), and the module's size, as built and
 # gzip-compressed.
 #
 #   bench/bench_web.sh BUILD_DIR [CASE ...]      CASE: mesh:n (default bunny:2000 dragon:20000)
@@ -65,27 +66,28 @@ for c in "${cases[@]}"; do
   cmp -s "$tmp/native.ply" "$tmp/wasm.ply" && same=yes
   memory=$(field "$tmp/wasm.json" 'memory // 1048576')
   node "$repo/bench/bench_wasm_browser.mjs" "$tmp/pkg" "$mesh" "$n" "$tmp/browser.ply" "$runs" > "$tmp/browser.jsonl"
-  bf=() bs=()
+  bf=() bs=() br=() bl=()
   while read -r line; do
-    bf+=("$(echo "$line" | python3 -c 'import json,sys; print(json.load(sys.stdin)["first"])')")
-    bs+=("$(echo "$line" | python3 -c 'import json,sys; print(json.load(sys.stdin)["second"])')")
+    read -r f s r l < <(echo "$line" | python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["first"], d["second"], d["returning"], d["restarted"])')
+    bf+=("$f") bs+=("$s") br+=("$r") bl+=("$l")
   done < "$tmp/browser.jsonl"
   browser_same=no
   cmp -s "$tmp/native.ply" "$tmp/browser.ply" && browser_same=yes
   python3 - "$name" "$n" "$(median "${np[@]}")" "$(median "${nc[@]}")" "$(median "${nk[@]}")" \
     "$(median "${wp[@]}")" "$(median "${wc[@]}")" "$(median "${ww[@]}")" "$(median "${wk[@]}")" "$memory" "$same" \
-    "$(median "${bf[@]}")" "$(median "${bs[@]}")" "$browser_same" <<'PY'
+    "$(median "${bf[@]}")" "$(median "${bs[@]}")" "$browser_same" "$(median "${br[@]}")" "$(median "${bl[@]}")" <<'PY'
 import sys
-name, n, np_, nc, nk, wp, wc, ww, wk, memory, same, bf, bs, bsame = sys.argv[1:]
-np_, nc, nk, wp, wc, ww, wk, bf, bs = map(float, (np_, nc, nk, wp, wc, ww, wk, bf, bs))
+name, n, np_, nc, nk, wp, wc, ww, wk, memory, same, bf, bs, bsame, br, bl = sys.argv[1:]
+np_, nc, nk, wp, wc, ww, wk, bf, bs, br, bl = map(float, (np_, nc, nk, wp, wc, ww, wk, bf, bs, br, bl))
 print(f"{name} -> {n}:")
 print(f"  native program, one thread: process {np_:.2f} s, coarsening {nc:.2f} s, peak {nk / 1024:.0f} MiB")
 print(f"  WebAssembly in node:        process {wp:.2f} s, coarsening {wc:.2f} s first call, {ww:.2f} s second, "
       f"peak {wk / 1024:.0f} MiB (module memory {memory} MiB)")
 print(f"  ratio: process {wp / np_:.2f}x, coarsening {wc / nc:.2f}x first call, {ww / nc:.2f}x second; "
       f"the program's bytes: {same}")
-print(f"  WebAssembly in Chromium:    coarsening {bf:.2f} s first call, {bs:.2f} s second; "
-      f"ratio {bf / nc:.2f}x, {bs / nc:.2f}x; the program's bytes: {bsame}")
+print(f"  WebAssembly in Chromium:    coarsening {bf:.2f} s first call, {bs:.2f} s second, "
+      f"{br:.2f} s the page opened again, {bl:.2f} s after a restart of the browser; "
+      f"ratio {bf / nc:.2f}x, {bs / nc:.2f}x, {br / nc:.2f}x, {bl / nc:.2f}x; the program's bytes: {bsame}")
 PY
 done
 echo "module: $(wc -c < "$wasm") bytes, $(gzip -9 -c "$wasm" | wc -c) gzip-compressed; meshcoarsen.js $(wc -c < "$repo/web/meshcoarsen.js") bytes"

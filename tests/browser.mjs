@@ -28,7 +28,13 @@ export async function serve(root, routes = {}) {
       response.end();
       return;
     }
-    response.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
+    // as a static server does: its type, and cacheable (a browser keeps
+    // compiled WebAssembly with the cached response)
+    response.writeHead(200, {
+      'content-type': types[path.extname(file)] || 'application/octet-stream',
+      'last-modified': fs.statSync(file).mtime.toUTCString(),
+      'cache-control': 'max-age=3600',
+    });
     fs.createReadStream(file).pipe(response);
   });
   await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
@@ -40,14 +46,15 @@ export function chromiumPath() {
   return ['chromium', 'chromium-browser'].map((c) => `/usr/bin/${c}`).find((c) => fs.existsSync(c)) || null;
 }
 
-/** Starts headless Chromium with a profile in `folder` and opens a tab.
+/** Starts headless Chromium with a new profile in `folder` (or the
+    profile folder `profile`, to start again where a browser left) and opens a tab.
     Resolves to { send(method, params), evaluate(expression), events,
     stderr(), close() }: `send` to the tab's session unless `browser` is
     true, `evaluate` awaiting promises and giving the value. */
-export async function launch(folder) {
+export async function launch(folder, profile = null) {
   const chromium = chromiumPath();
   if (!chromium) throw new Error('chromium is not installed (scripts/setup.sh --test installs it)');
-  const profile = fs.mkdtempSync(path.join(folder, 'profile-'));
+  profile = profile || fs.mkdtempSync(path.join(folder, 'profile-'));
   const browser = spawn(chromium, ['--headless=new', '--no-sandbox', '--disable-gpu', '--remote-debugging-pipe',
     `--user-data-dir=${profile}`, '--window-size=1200,800', 'about:blank'],
     { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
@@ -105,6 +112,7 @@ export async function launch(folder) {
   await send('Page.enable');
   await send('Runtime.enable');
   return {
+    profile,
     send,
     evaluate,
     events,

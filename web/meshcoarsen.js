@@ -21,22 +21,23 @@ export class MeshcoarsenError extends Error {
 
 const isNode = typeof process === 'object' && !!(process.versions && process.versions.node);
 
-// The compiled module from its URL, bytes or itself.
+// The compiled module from its URL, bytes or itself. Fetched as
+// application/wasm, it is compiled as it arrives, which also lets a browser
+// keep the optimised code for the next visit (Chromium's code cache).
 async function compile(source) {
   if (source instanceof WebAssembly.Module) return source;
-  return WebAssembly.compile(await wasmBytes(source));
-}
-
-async function wasmBytes(source) {
-  if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return source;
+  if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return WebAssembly.compile(source);
   const url = source instanceof URL ? source : new URL(String(source), import.meta.url);
   if (url.protocol === 'file:' && isNode) {
     const fs = await import(/* webpackIgnore: true */ /* @vite-ignore */ 'node:fs/promises');
-    return fs.readFile(url);
+    return WebAssembly.compile(await fs.readFile(url));
   }
   const response = await fetch(url);
   if (!response.ok) throw new Error(`cannot load ${url}: HTTP ${response.status}`);
-  return response.arrayBuffer();
+  const type = response.headers.get('content-type') || '';
+  if (typeof WebAssembly.compileStreaming === 'function' && type.split(';')[0].trim() === 'application/wasm')
+    return WebAssembly.compileStreaming(response);
+  return WebAssembly.compile(await response.arrayBuffer());
 }
 
 // One instance of the module: its exports, and views of its memory made
