@@ -28,10 +28,11 @@ consumer() { # NAME CMAKE_ARGS...: configure, build and run tests/cmake_consumer
   local name=$1
   shift
   cmake -S "$source_dir/tests/cmake_consumer" -B "$prefix/$name" -DCMAKE_C_FLAGS="$flags" \
-    -DCMAKE_EXE_LINKER_FLAGS="$flags" "$@" >"$prefix/$name.log" 2>&1 &&
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" "$@" >"$prefix/$name.log" 2>&1 &&
     cmake --build "$prefix/$name" -j2 >>"$prefix/$name.log" 2>&1 ||
     { cat "$prefix/$name.log" >&2; echo "CMake consumer $name does not build" >&2; exit 1; }
   "$prefix/$name/app"
+  "$prefix/$name/app_cxx"
 }
 consumer package_shared -DCMAKE_PREFIX_PATH="$prefix"
 needs=$(ldd "$prefix/package_shared/app") # (whole: grep -q would cut ldd off, a failure under pipefail)
