@@ -60,7 +60,7 @@ add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_
 # scripts/setup.sh), its pictures decoded with NumPy; and render --clusters
 add_test(NAME report COMMAND ${MCO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py
          $<TARGET_FILE:meshcoarsen> ${MCO_DATA_DIR})
-set_tests_properties(report PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED meshes)
+set_tests_properties(report PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED meshes RESOURCE_LOCK chromium)
 
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
 if(MCO_SANITIZE)
@@ -91,7 +91,9 @@ endif()
 if(NOT MCO_SANITIZE AND NOT MCO_TSAN)
   add_test(NAME web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_test.sh ${CMAKE_BINARY_DIR}
            ${MCO_DATA_DIR})
-  set_tests_properties(web PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED meshes LABELS web)
+  # one Chromium at a time (with the report's test): a loaded machine draws late
+  set_tests_properties(web PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED meshes LABELS web
+    RESOURCE_LOCK chromium)
 endif()
 
 # the stages on real meshes (DATA_DIR/meshes)

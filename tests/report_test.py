@@ -200,33 +200,48 @@ with tempfile.TemporaryDirectory() as tmp:
     if chromium:
         shot = os.path.join(tmp, "shot.png")
         profile = os.path.join(tmp, "profile")
+
         # the virtual time budget: the screenshot waits until the page has
-        # decoded and painted everything (on a loaded machine the lower half
-        # could be caught before it was drawn)
-        p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu",
-                            "--hide-scrollbars", "--virtual-time-budget=10000",
-                            f"--user-data-dir={profile}",
-                            f"--screenshot={shot}", "--window-size=1400,1900",
-                            "file://" + page_path], capture_output=True, text=True, timeout=180)
-        ok = p.returncode == 0 and os.path.exists(shot)
-        check("chromium takes a screenshot of the page", ok, p.stderr[-2000:])
-        if ok:
-            s = png_image(open(shot, "rb").read())
-            bg = s[5, 5]
+        # decoded and painted everything; on a loaded machine a part can
+        # still be caught before it was drawn, so a screenshot that misses
+        # one is taken again (three times at most), the checks on the last
+        def screenshot():
+            p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu",
+                                "--hide-scrollbars", "--virtual-time-budget=10000",
+                                f"--user-data-dir={profile}",
+                                f"--screenshot={shot}", "--window-size=1400,1900",
+                                "file://" + page_path], capture_output=True, text=True, timeout=180)
+            ok = p.returncode == 0 and os.path.exists(shot)
+            return p, (png_image(open(shot, "rb").read()) if ok else None)
+
+        def layout(s):
+            """What the screenshot shows: the pictures drawn in each third of
+            their row, the clusters' hues, the share of the lower half drawn."""
+            band = s[200:620]  # the three images side by side near the top
+            thirds = [band[:, x0:x0 + 440] for x0 in (30, 480, 935)]
+            # the cards are white, the meshes coloured or grey-blue over them
+            drawn = [np.any(np.abs(t.astype(int) - 255) > 24, axis=2).mean() for t in thirds]
+            below = s[1150:1900]
+            lower = np.any(np.abs(below.astype(int) - s[5, 5].astype(int)) > 30, axis=2).mean()
+            return drawn, hues(thirds[1]), lower
+
+        for attempt in range(3):
+            p, s = screenshot()
+            if s is None:
+                break
+            drawn, colours, lower = layout(s)
+            if all(x > 0.12 for x in drawn) and colours >= 20 and lower > 0.05:
+                break
+            print("  (screenshot %d: pictures %s, hues %d, lower half %.3f: taken again)"
+                  % (attempt + 1, [round(x, 2) for x in drawn], colours, lower))
+        check("chromium takes a screenshot of the page", s is not None, p.stderr[-2000:])
+        if s is not None:
             check("the screenshot is not blank", distinct_colours(s) > 1000 and s.std() > 10,
                   str(distinct_colours(s)))
-            # the pictures' row: the three images side by side near the top;
-            # the cards are white, the meshes coloured or grey-blue over them
-            band = s[200:620]
-            thirds = [band[:, x0:x0 + 440] for x0 in (30, 480, 935)]
-            drawn = [np.any(np.abs(t.astype(int) - 255) > 24, axis=2).mean() for t in thirds]
             check("the screenshot shows the three pictures side by side",
                   all(x > 0.12 for x in drawn), str([round(x, 2) for x in drawn]))
-            check("the clusters picture is colourful in the screenshot", hues(thirds[1]) >= 20,
-                  str(hues(thirds[1])))
-            below = s[1150:1900]
-            check("the lower half shows the charts and tables",
-                  np.any(np.abs(below.astype(int) - bg.astype(int)) > 30, axis=2).mean() > 0.05)
+            check("the clusters picture is colourful in the screenshot", colours >= 20, str(colours))
+            check("the lower half shows the charts and tables", lower > 0.05, "%.3f" % lower)
 
     # a report into a folder that does not exist: fails before the run, no file
     missing_dir = os.path.join(tmp, "no_such_dir")
