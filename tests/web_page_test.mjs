@@ -101,8 +101,9 @@ try {
   const outVertices = Number(await evaluate(`document.querySelector('#output-stats').dataset.vertices`));
   check(`exactly ${n} vertices out`, outVertices === n, String(outVertices));
   const longest = await evaluate('window.meshcoarsenFrames.longest');
+  // a page the run blocked would have one frame as long as the run
   check(`the page stays responsive (longest frame ${longest.toFixed(0)} ms of a ${seconds.toFixed(1)} s run)`,
-    longest < 1000, String(longest));
+    seconds > 2 && longest < 1000 && longest < (1000 * seconds) / 3, String(longest));
   while (Date.now() < deadline && Number(await evaluate(`document.querySelector('#output').dataset.drawn || 0`)) !== n) await sleep(100);
   const inputShare = await drawn('input'), outputShare = await drawn('output');
   check(`both pictures are drawn (${(100 * inputShare).toFixed(0)}% and ${(100 * outputShare).toFixed(0)}% of their pixels)`,

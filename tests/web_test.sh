@@ -57,5 +57,6 @@ if tsc -p tsconfig.json > out/tsc_wrong.txt 2>&1; then
 fi
 echo "ok   a wrong type fails tsc: $(grep -o 'error TS[0-9]*' out/tsc_wrong.txt | head -n 1)"
 
-# the page, served from the installed package's folder
-node "$repo/tests/web_page_test.mjs" node_modules/meshcoarsen "$meshes/bunny.ply" 2000 "$build/meshcoarsen" out
+# the page, served from the installed package's folder, on the dragon (a run
+# of seconds, so that a page it blocked would show)
+node "$repo/tests/web_page_test.mjs" node_modules/meshcoarsen "$meshes/dragon.ply" 20000 "$build/meshcoarsen" out
