@@ -27,17 +27,17 @@ try {
     const tab = await launch(folder);
     try {
       if (!(await open(tab, `${server.url}/__bench__.html`))) throw new Error('the page did not load');
+      // the page's part: the package and the mesh, read
+      const load = `const m = await import('/meshcoarsen.js');
+        const input = await m.readMesh(new Uint8Array(await (await fetch('/__mesh__/mesh.ply')).arrayBuffer()), 'mesh.ply');`;
       const once = `(async () => {
-        const m = await import('/meshcoarsen.js');
-        const input = await m.readMesh(new Uint8Array(await (await fetch('/__mesh__/mesh.ply')).arrayBuffer()), 'mesh.ply');
+        ${load}
         const t = performance.now();
         await m.coarsen(input.positions, input.indices, ${JSON.stringify(n)});
         return (performance.now() - t) / 1000;
       })()`;
       const r = await tab.evaluate(`(async () => {
-        const m = await import('/meshcoarsen.js');
-        const bytes = new Uint8Array(await (await fetch('/__mesh__/mesh.ply')).arrayBuffer());
-        const input = await m.readMesh(bytes, 'mesh.ply');
+        ${load}
         let t = performance.now();
         const result = await m.coarsen(input.positions, input.indices, ${JSON.stringify(n)});
         const first = (performance.now() - t) / 1000;

@@ -465,15 +465,15 @@ static void format_duration(double seconds, char *out, size_t size) {
 static int show_progress(void *user, const char *stage, double done) {
   progress_state *p = (progress_state *)user;
   int percent = (int)(100 * done);
-  if (p->lines && (percent != p->last_percent || stage != p->last_stage || !p->shown)) {
+  int same = p->shown && percent == p->last_percent && stage == p->last_stage;
+  if (p->lines && !same) {
     fprintf(stderr, "progress %.4f %s\n", done, stage);
     fflush(stderr);
     p->shown = 1, p->last_percent = percent, p->last_stage = stage;
   }
   if (!p->show) return interrupted != 0;
   double now = mco_seconds(), elapsed = now - p->start;
-  if (p->shown && percent == p->last_percent && stage == p->last_stage && now - p->last_shown < 0.1)
-    return interrupted != 0;
+  if (same && now - p->last_shown < 0.1) return interrupted != 0;
   char spent[32], left[48] = "";
   format_duration(elapsed, spent, sizeof spent);
   if (done >= 0.05 && done < 1 && elapsed >= 0.25) {

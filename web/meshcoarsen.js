@@ -183,13 +183,12 @@ class Instance {
     const e = this.exports;
     const { onProgress, ...rest } = options;
     const list = optionList(n, rest);
-    checkMesh(positions, indices);
-    const text = this.cString(list);
-    let mesh;
+    const mesh = this.meshFrom(positions, indices);
+    let text;
     try {
-      mesh = this.meshFrom(positions, indices);
+      text = this.cString(list);
     } catch (error) {
-      e.web_free(text);
+      e.web_mesh_free(mesh);
       throw error;
     }
     this.onProgress = onProgress || null;
@@ -467,20 +466,17 @@ export class MeshcoarsenWorker {
     return this.call('writeMesh', [positions, indices, format, options]);
   }
 
-  // Ends the worker: the call `id` rejects with `error`, the others as cancelled.
-  stop(id, error) {
+  // Ends the worker: the call `id` rejects with `error`, the others with
+  // `others` (cancelled unless given).
+  stop(id, error, others = new MeshcoarsenError('cancelled', 'MCO_ERROR_CANCELLED')) {
     if (this.worker) this.worker.terminate();
     this.worker = null;
-    const cancelled = new MeshcoarsenError('cancelled', 'MCO_ERROR_CANCELLED');
-    for (const [key, call] of this.calls) call.reject(key === id ? error : cancelled);
+    for (const [key, call] of this.calls) call.reject(key === id ? error : others);
     this.calls.clear();
   }
 
   fail(error) {
-    if (this.worker) this.worker.terminate();
-    this.worker = null;
-    for (const call of this.calls.values()) call.reject(error);
-    this.calls.clear();
+    this.stop(null, error, error);
   }
 
   cancel() {
